@@ -1,0 +1,1 @@
+//! grainbond-bond (under construction).

@@ -1,0 +1,48 @@
+//! Frictional contact laws of grainbond (MODEL.md section 3, after Luding 2008).
+//!
+//! One law per file, each a pure function of the pair geometry
+//! ([`grainbond_geom::PairGeometry`]), its relative kinematics, the pair's parameters and
+//! the contact's history:
+//!
+//! - [`normal`]: `f_n = max(0, k_n delta - gamma_n (v_c . n))`, repulsive only (or the
+//!   purely linear law, selectable);
+//! - [`tangential`]: incremental spring `xi_t` with Coulomb limit `mu_s f_n` (slides at `mu_d f_n`);
+//! - [`rolling`]: the same from the rolling velocity, limit `mu_r f_n`;
+//! - [`torsion`]: the same from the spin velocity, limit `mu_o f_n`, `xi_o` kept along `n`.
+//!
+//! [`frictional_contact`] composes them into forces and torques on both bodies. Stiffness
+//! follows the per-material reading of MODEL.md section 4 ([`StiffnessReading`]), shared with
+//! the bond law so that one material gives one reading.
+//!
+//! ```
+//! use grainbond_contact::{frictional_contact, ContactHistory, ContactMaterial};
+//! use grainbond_geom::{math::Vector, sphere_sphere};
+//!
+//! let material = ContactMaterial::default();
+//! // Two 2 mm glass beads, 1 um overlap, at rest.
+//! let pair = sphere_sphere(Vector::new(0.0, 0.0, 4e-3 - 1e-6), 2e-3, Vector::zeros(), 2e-3).unwrap();
+//! let kin = pair.kinematics(Vector::zeros(), Vector::zeros(), Vector::zeros(), Vector::zeros());
+//! let params = material.pair_parameters(2e-3, Some(2e-3), 3.5e-5);
+//! let mut history = ContactHistory::default();
+//! let forces = frictional_contact(&pair, &kin, &params, &mut history, 1e-6);
+//! // Scaled stiffness: k = 4 k_n a_i a_j / (a_i + a_j) = 5.1e7 * 4e-3 N/m.
+//! assert!((forces.force_i.z - 5.1e7 * 4e-3 * 1e-6).abs() < 1e-9);
+//! ```
+
+mod frictional;
+mod history;
+mod material;
+pub mod normal;
+mod restitution;
+pub mod rolling;
+mod spring;
+mod stiffness;
+pub mod tangential;
+pub mod torsion;
+
+pub use frictional::{ContactForces, frictional_contact};
+pub use history::ContactHistory;
+pub use material::{ContactMaterial, NormalDamping, NormalLaw, PairParameters};
+pub use restitution::{damping_for_restitution, restitution_for_damping};
+pub use spring::{SpringAxis, SpringLaw, rotate_spring};
+pub use stiffness::{StiffnessReading, pair_stiffness};

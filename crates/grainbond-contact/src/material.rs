@@ -1,0 +1,187 @@
+//! A contact material and the parameters it gives one pair.
+
+use crate::restitution::damping_for_restitution;
+use crate::stiffness::{StiffnessReading, pair_stiffness};
+use grainbond_geom::math::Real;
+use serde::{Deserialize, Serialize};
+
+/// How the normal dashpot is specified.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum NormalDamping {
+    /// The coefficient of restitution `e` in `(0, 1]`; `gamma_n` follows per pair from its
+    /// stiffness and reduced mass (MODEL.md section 3).
+    Restitution(Real),
+    /// The damping coefficient `gamma_n` itself (N s/m).
+    Coefficient(Real),
+}
+
+/// Which normal law acts at the end of a contact.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum NormalLaw {
+    /// `f_n = max(0, k delta - gamma v_n)`: never attractive (MODEL.md's law).
+    #[default]
+    RepulsiveOnly,
+    /// `f_n = k delta - gamma v_n` while `delta > 0`: the dashpot may pull at the end of a
+    /// contact. The restitution formula is exact only for this law (docs/decisions.md).
+    Linear,
+}
+
+/// The frictional contact properties of one material (MODEL.md section 3).
+///
+/// Stiffnesses are read according to `stiffness`: in N/m^2 for `Scaled`, N/m for `Absolute`.
+/// Defaults are the seed paper's Table 1 (glass beads): `k_n = k_t = 5.1e7`,
+/// `k_r = k_o = 0.1 k_n`, `mu = 0.3`, with an elastic normal law (`e = 1`) and no tangential
+/// damping, rolling or torsion friction (a scene switches on what it needs).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ContactMaterial {
+    /// The stiffness reading shared by contacts and bonds of this material.
+    pub stiffness: StiffnessReading,
+    /// Normal stiffness constant.
+    pub k_n: Real,
+    /// Tangential stiffness constant.
+    pub k_t: Real,
+    /// Rolling stiffness constant.
+    pub k_r: Real,
+    /// Torsion stiffness constant.
+    pub k_o: Real,
+    /// Normal damping, as a restitution or a coefficient.
+    pub normal_damping: NormalDamping,
+    /// Which normal law acts at the end of a contact.
+    pub normal_law: NormalLaw,
+    /// Tangential damping `gamma_t` (N s/m).
+    pub gamma_t: Real,
+    /// Rolling damping `gamma_r` (N s/m).
+    pub gamma_r: Real,
+    /// Torsion damping `gamma_o` (N s/m).
+    pub gamma_o: Real,
+    /// Static friction coefficient (onset of sliding).
+    pub mu_s: Real,
+    /// Dynamic friction coefficient (while sliding).
+    pub mu_d: Real,
+    /// Rolling friction coefficient (0 switches rolling resistance off).
+    pub mu_r: Real,
+    /// Torsion friction coefficient (0 switches torsion resistance off).
+    pub mu_o: Real,
+}
+
+impl Default for ContactMaterial {
+    fn default() -> Self {
+        Self {
+            stiffness: StiffnessReading::Scaled,
+            k_n: 5.1e7,
+            k_t: 5.1e7,
+            k_r: 5.1e6,
+            k_o: 5.1e6,
+            normal_damping: NormalDamping::Restitution(1.0),
+            normal_law: NormalLaw::RepulsiveOnly,
+            gamma_t: 0.0,
+            gamma_r: 0.0,
+            gamma_o: 0.0,
+            mu_s: 0.3,
+            mu_d: 0.3,
+            mu_r: 0.0,
+            mu_o: 0.0,
+        }
+    }
+}
+
+/// The resolved constants of one pair: spring constants in N/m, dampings in N s/m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairParameters {
+    /// Normal spring constant.
+    pub k_n: Real,
+    /// Tangential spring constant.
+    pub k_t: Real,
+    /// Rolling spring constant.
+    pub k_r: Real,
+    /// Torsion spring constant.
+    pub k_o: Real,
+    /// Normal damping.
+    pub gamma_n: Real,
+    /// Tangential damping.
+    pub gamma_t: Real,
+    /// Rolling damping.
+    pub gamma_r: Real,
+    /// Torsion damping.
+    pub gamma_o: Real,
+    /// Normal law at the end of contact.
+    pub normal_law: NormalLaw,
+    /// Static friction coefficient.
+    pub mu_s: Real,
+    /// Dynamic friction coefficient.
+    pub mu_d: Real,
+    /// Rolling friction coefficient.
+    pub mu_r: Real,
+    /// Torsion friction coefficient.
+    pub mu_o: Real,
+}
+
+impl ContactMaterial {
+    /// Checks every constant, naming the first field that is out of range.
+    pub fn validate(&self) -> Result<(), String> {
+        let non_negative = [
+            ("k_n", self.k_n),
+            ("k_t", self.k_t),
+            ("k_r", self.k_r),
+            ("k_o", self.k_o),
+            ("gamma_t", self.gamma_t),
+            ("gamma_r", self.gamma_r),
+            ("gamma_o", self.gamma_o),
+            ("mu_s", self.mu_s),
+            ("mu_d", self.mu_d),
+            ("mu_r", self.mu_r),
+            ("mu_o", self.mu_o),
+        ];
+        for (name, value) in non_negative {
+            if !(value >= 0.0 && value.is_finite()) {
+                return Err(format!(
+                    "`{name}` must be finite and non-negative (got {value})"
+                ));
+            }
+        }
+        if self.k_n <= 0.0 {
+            return Err(format!("`k_n` must be positive (got {})", self.k_n));
+        }
+        match self.normal_damping {
+            NormalDamping::Restitution(e) if !(e > 0.0 && e <= 1.0) => Err(format!(
+                "`normal_damping`: restitution must lie in (0, 1] (got {e})"
+            )),
+            NormalDamping::Coefficient(g) if !(g >= 0.0 && g.is_finite()) => Err(format!(
+                "`normal_damping`: coefficient must be non-negative (got {g})"
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// The constants of a pair of radii `a_i`, `a_j` (`None` for a wall) and reduced mass
+    /// `m_ij` (`m_i` against a wall).
+    pub fn pair_parameters(
+        &self,
+        a_i: Real,
+        a_j: Option<Real>,
+        reduced_mass: Real,
+    ) -> PairParameters {
+        let k = |constant| pair_stiffness(constant, self.stiffness, a_i, a_j);
+        let k_n = k(self.k_n);
+        let gamma_n = match self.normal_damping {
+            NormalDamping::Restitution(e) => damping_for_restitution(e, k_n, reduced_mass),
+            NormalDamping::Coefficient(gamma) => gamma,
+        };
+        PairParameters {
+            k_n,
+            k_t: k(self.k_t),
+            k_r: k(self.k_r),
+            k_o: k(self.k_o),
+            gamma_n,
+            gamma_t: self.gamma_t,
+            gamma_r: self.gamma_r,
+            gamma_o: self.gamma_o,
+            normal_law: self.normal_law,
+            mu_s: self.mu_s,
+            mu_d: self.mu_d,
+            mu_r: self.mu_r,
+            mu_o: self.mu_o,
+        }
+    }
+}

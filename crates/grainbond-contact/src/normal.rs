@@ -1,0 +1,16 @@
+//! Normal law: linear spring-dashpot (MODEL.md section 3).
+//!
+//! `f_n = max(0, k_n delta - gamma_n (v_c . n))` for [`NormalLaw::RepulsiveOnly`];
+//! without the `max` for [`NormalLaw::Linear`]. The force on `i` is `f_n n`.
+
+use crate::material::{NormalLaw, PairParameters};
+use grainbond_geom::math::Real;
+
+/// The normal force magnitude for overlap `delta > 0` and normal relative speed `v_n`.
+pub fn normal_force(delta: Real, v_n: Real, params: &PairParameters) -> Real {
+    let force = params.k_n * delta - params.gamma_n * v_n;
+    match params.normal_law {
+        NormalLaw::RepulsiveOnly => force.max(0.0),
+        NormalLaw::Linear => force,
+    }
+}

@@ -1,0 +1,76 @@
+//! The incremental spring shared by the tangential, rolling and torsion laws (and, without a
+//! Coulomb limit, by the bond's shear, bending and torsion springs).
+//!
+//! Each step (MODEL.md section 3): rotate the stored displacement `xi` into the current
+//! geometry, increment it by `v dt`, form the trial force `f = -k xi - gamma v`; if a limit
+//! `f_max` is given and `|f| > f_max`, the spring slides: `f = f_slide t` with `t = f/|f|`,
+//! and `xi = -(f + gamma v)/k`.
+
+use grainbond_geom::math::{Real, Vector};
+
+/// Which subspace a spring lives in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SpringAxis {
+    /// The tangent plane (sliding and rolling springs).
+    Tangent,
+    /// The normal line (torsion springs).
+    Normal,
+}
+
+/// Rotates `xi` into the current geometry with unit normal `n`, keeping its length: for a
+/// tangent spring project out the normal part, for a torsion spring project onto `n`.
+pub fn rotate_spring(xi: &mut Vector, n: &Vector, axis: SpringAxis) {
+    let length = xi.norm();
+    if length == 0.0 {
+        return;
+    }
+    let along = xi.dot(n);
+    let projected = match axis {
+        SpringAxis::Tangent => *xi - along * n,
+        SpringAxis::Normal => along * n,
+    };
+    let projected_length = projected.norm();
+    *xi = if projected_length > 0.0 {
+        projected * (length / projected_length)
+    } else {
+        Vector::zeros()
+    };
+}
+
+/// One spring's constants for one pair.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpringLaw {
+    /// The subspace the spring lives in.
+    pub axis: SpringAxis,
+    /// Spring constant `k` (N/m).
+    pub stiffness: Real,
+    /// Viscous damping `gamma` (N s/m).
+    pub damping: Real,
+    /// `(f_static, f_slide)`: the trial force may not exceed `f_static`; when it does, the
+    /// spring slides at `f_slide`. `None` for an unlimited spring (an intact bond).
+    pub limit: Option<(Real, Real)>,
+}
+
+impl SpringLaw {
+    /// Advances the spring `xi` by one step `dt` of relative velocity `v` in the geometry of
+    /// unit normal `n`, and returns its force.
+    pub fn update(&self, xi: &mut Vector, n: &Vector, v: &Vector, dt: Real) -> Vector {
+        rotate_spring(xi, n, self.axis);
+        *xi += v * dt;
+        let trial = -self.stiffness * *xi - self.damping * v;
+        let Some((f_static, f_slide)) = self.limit else {
+            return trial;
+        };
+        let magnitude = trial.norm();
+        if magnitude <= f_static {
+            return trial;
+        }
+        let force = trial * (f_slide / magnitude);
+        *xi = if self.stiffness > 0.0 {
+            -(force + self.damping * v) / self.stiffness
+        } else {
+            Vector::zeros()
+        };
+        force
+    }
+}

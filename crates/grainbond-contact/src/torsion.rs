@@ -1,0 +1,19 @@
+//! Torsion resistance: a quasi-force from the relative spin about the normal (MODEL.md
+//! section 3).
+//!
+//! `f_o = -k_o xi_o - gamma_o v_o`, with `xi_o` kept along `n`, limited to `mu_o f_n`.
+//! Torques: `a_ij f_o` on `i`, `-a_ij f_o` on `j`.
+
+use crate::material::PairParameters;
+use crate::spring::{SpringAxis, SpringLaw};
+use grainbond_geom::math::Real;
+
+/// The torsion spring of a contact carrying normal force `f_n`.
+pub fn torsion_spring(params: &PairParameters, f_n: Real) -> SpringLaw {
+    SpringLaw {
+        axis: SpringAxis::Normal,
+        stiffness: params.k_o,
+        damping: params.gamma_o,
+        limit: Some((params.mu_o * f_n, params.mu_o * f_n)),
+    }
+}

@@ -1,0 +1,95 @@
+//! The geometry and relative kinematics of one interacting pair (MODEL.md section 2).
+
+use crate::math::{Real, Vector};
+
+/// The geometry of a pair `(i, j)` at one instant: sphere-sphere or sphere-wall.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairGeometry {
+    /// Unit normal `n`, pointing from `j` (or the wall) to `i`.
+    pub normal: Vector,
+    /// Overlap `delta = a_i + a_j - |d|`; positive when the pair touches.
+    pub overlap: Real,
+    /// Contact-corrected radius of `i`, `a'_i = a_i - delta/2`.
+    pub corrected_radius_i: Real,
+    /// Contact-corrected radius of `j`, `a'_j = a_j - delta/2` (infinite for a wall).
+    pub corrected_radius_j: Real,
+    /// Reduced corrected radius `a'_ij = a'_i a'_j / (a'_i + a'_j)` (`a'_i` for a wall).
+    pub reduced_corrected_radius: Real,
+    /// Reduced radius `a_ij = a_i a_j / (a_i + a_j)` (`a_i` for a wall).
+    pub reduced_radius: Real,
+}
+
+/// Relative velocities of `i` against `j` at the contact point (MODEL.md section 2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairKinematics {
+    /// `v_c`, the relative velocity of the contact point.
+    pub contact_velocity: Vector,
+    /// `v_c . n`: negative while the pair approaches.
+    pub normal_speed: Real,
+    /// `v_t = v_c - (v_c . n) n`, the sliding velocity.
+    pub tangential: Vector,
+    /// `v_r = -a'_ij n x (w_i - w_j)`, the rolling velocity.
+    pub rolling: Vector,
+    /// `v_o = a_ij (n . (w_i - w_j)) n`, the torsion (spin) velocity.
+    pub torsion: Vector,
+}
+
+impl PairGeometry {
+    /// Geometry of two spheres of radii `a_i`, `a_j` whose centres are `distance` apart
+    /// along the unit `normal` (from `j` to `i`).
+    pub fn between_spheres(normal: Vector, distance: Real, a_i: Real, a_j: Real) -> Self {
+        let overlap = a_i + a_j - distance;
+        let corrected_i = a_i - 0.5 * overlap;
+        let corrected_j = a_j - 0.5 * overlap;
+        Self {
+            normal,
+            overlap,
+            corrected_radius_i: corrected_i,
+            corrected_radius_j: corrected_j,
+            reduced_corrected_radius: corrected_i * corrected_j / (corrected_i + corrected_j),
+            reduced_radius: a_i * a_j / (a_i + a_j),
+        }
+    }
+
+    /// Geometry of a sphere of radius `a_i` against a wall (a body of infinite radius), the
+    /// wall surface being `distance` from the centre along the unit `normal` (wall to sphere).
+    pub fn against_wall(normal: Vector, distance: Real, a_i: Real) -> Self {
+        let overlap = a_i - distance;
+        let corrected_i = a_i - 0.5 * overlap;
+        Self {
+            normal,
+            overlap,
+            corrected_radius_i: corrected_i,
+            corrected_radius_j: Real::INFINITY,
+            reduced_corrected_radius: corrected_i,
+            reduced_radius: a_i,
+        }
+    }
+
+    /// True for a wall pair (the `j` side has infinite radius).
+    pub fn is_wall(&self) -> bool {
+        self.corrected_radius_j.is_infinite()
+    }
+
+    /// Relative kinematics from the velocities `v` and angular velocities `w` of both
+    /// bodies. For a wall pass its translation velocity as `v_j` and zero `w_j`.
+    pub fn kinematics(&self, v_i: Vector, w_i: Vector, v_j: Vector, w_j: Vector) -> PairKinematics {
+        let n = self.normal;
+        let spin_contribution_j = if self.is_wall() {
+            Vector::zeros()
+        } else {
+            self.corrected_radius_j * n.cross(&w_j)
+        };
+        let contact_velocity =
+            v_i - v_j + self.corrected_radius_i * n.cross(&w_i) + spin_contribution_j;
+        let normal_speed = contact_velocity.dot(&n);
+        let relative_spin = w_i - w_j;
+        PairKinematics {
+            contact_velocity,
+            normal_speed,
+            tangential: contact_velocity - normal_speed * n,
+            rolling: -self.reduced_corrected_radius * n.cross(&relative_spin),
+            torsion: self.reduced_radius * n.dot(&relative_spin) * n,
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! grainbond-integrate (under construction).

@@ -1,0 +1,222 @@
+//! Linked-cell search: bin particles into cubic cells, test adjacent cells only.
+
+use crate::bounds::bounding_box;
+use crate::criterion::within_cutoff;
+use nalgebra::Vector3;
+
+/// Upper bound on the number of grid cells per particle.
+///
+/// The cell edge starts at the largest possible reach `2 a_max + cutoff_gap`.
+/// When the particles are spread far apart (a dilute gas, or a few particles
+/// separated by kilometres) that would give an astronomically large, almost
+/// empty grid, so the edge is enlarged until the grid has at most this many
+/// cells per particle (and at least 64 cells in total). Beyond about one cell
+/// per particle, extra cells are mostly empty and only cost memory and
+/// look-ups, so 2 keeps the search `O(N)` with some room to spare.
+pub const MAX_CELLS_PER_PARTICLE: usize = 2;
+
+/// Reusable linked-cell search.
+///
+/// Holds the scratch buffers of the grid (cell of each particle, start of
+/// each cell, particles sorted by cell), so repeated searches over systems of
+/// similar size do not allocate. [`linked_cell_pairs`] is the one-shot form.
+///
+/// The grid spans the bounding box of the particles. Particles are binned
+/// with a counting sort on the cell index (`x` fastest, then `y`, then `z`),
+/// keeping ascending particle order inside each cell. Each particle `i` then
+/// visits the 3×3×3 block of cells around its own; because `x` is fastest,
+/// each of the nine rows of that block is one contiguous slice of the sorted
+/// particles.
+#[derive(Debug, Clone, Default)]
+pub struct LinkedCells {
+    /// Linear cell index of each particle.
+    cell_of: Vec<u32>,
+    /// `cell_start[c]..cell_start[c + 1]` indexes the particles of cell `c`
+    /// in `sorted`; one entry more than there are cells.
+    cell_start: Vec<u32>,
+    /// Particle indices sorted by cell, ascending within a cell.
+    sorted: Vec<u32>,
+    /// Cell edge of the last search.
+    cell_size: f64,
+    /// Cells along `x`, `y`, `z` of the last search.
+    dims: [usize; 3],
+}
+
+impl LinkedCells {
+    /// Empty search; buffers grow on first use.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Number of cells in the grid of the last search (0 before the first
+    /// search or when it had fewer than two particles or no reach).
+    pub fn cell_count(&self) -> usize {
+        self.dims.iter().product()
+    }
+
+    /// Edge length of the cells of the last search: at least
+    /// `2 a_max + cutoff_gap`, larger when capped by
+    /// [`MAX_CELLS_PER_PARTICLE`].
+    pub fn cell_size(&self) -> f64 {
+        self.cell_size
+    }
+
+    /// Writes into `out` every pair `[i, j]`, `i < j`, with
+    /// `|x_i - x_j| < a_i + a_j + cutoff_gap`, sorted lexicographically.
+    ///
+    /// `out` is cleared first and its capacity reused. The result is
+    /// identical to [`brute_force_pairs`](crate::brute_force_pairs). A
+    /// negative `cutoff_gap` is allowed (pairs overlapping by more than
+    /// `-cutoff_gap`).
+    ///
+    /// # Panics
+    /// If `radii.len() != positions.len()`, there are more than `u32::MAX`
+    /// particles, `cutoff_gap` or a radius is not finite, or a position is
+    /// not finite.
+    pub fn find_pairs(
+        &mut self,
+        positions: &[Vector3<f64>],
+        radii: &[f64],
+        cutoff_gap: f64,
+        out: &mut Vec<[u32; 2]>,
+    ) {
+        assert_eq!(positions.len(), radii.len(), "one radius per position");
+        assert!(
+            u32::try_from(positions.len()).is_ok(),
+            "particle indices must fit in u32"
+        );
+        assert!(cutoff_gap.is_finite(), "cutoff_gap must be finite");
+        out.clear();
+        self.dims = [0; 3];
+        self.cell_size = 0.0;
+        let a_max = radii.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        assert!(radii.iter().all(|a| a.is_finite()), "radii must be finite");
+        let reach = 2.0 * a_max + cutoff_gap;
+        if positions.len() < 2 || reach <= 0.0 {
+            return;
+        }
+        let Some((lo, hi)) = bounding_box(positions) else {
+            return;
+        };
+        let max_cells = (MAX_CELLS_PER_PARTICLE * positions.len()).max(64);
+        let (cell_size, dims) = grid_shape(hi - lo, reach, max_cells as f64);
+        self.cell_size = cell_size;
+        self.dims = dims;
+        self.bin(positions, lo);
+        self.emit_pairs(positions, radii, cutoff_gap, lo, out);
+    }
+
+    /// Counting sort of the particles by cell.
+    fn bin(&mut self, positions: &[Vector3<f64>], lo: Vector3<f64>) {
+        let n_cells = self.cell_count();
+        self.cell_of.clear();
+        self.cell_start.clear();
+        self.cell_start.resize(n_cells + 1, 0);
+        for x in positions {
+            let c = self.linear(self.cell_coords(x, lo));
+            self.cell_of.push(c as u32);
+            self.cell_start[c] += 1;
+        }
+        // Inclusive prefix sum: cell_start[c] is the end of cell c ...
+        let mut end = 0;
+        for count in &mut self.cell_start[..n_cells] {
+            end += *count;
+            *count = end;
+        }
+        self.cell_start[n_cells] = end;
+        // ... and filling each cell from its end, in descending particle
+        // order, leaves cell_start[c] at its start with ascending indices.
+        self.sorted.clear();
+        self.sorted.resize(positions.len(), 0);
+        for (i, &c) in self.cell_of.iter().enumerate().rev() {
+            let slot = &mut self.cell_start[c as usize];
+            *slot -= 1;
+            self.sorted[*slot as usize] = i as u32;
+        }
+    }
+
+    /// For each particle `i`, in order, the partners `j > i` in the 27
+    /// surrounding cells, sorted.
+    fn emit_pairs(
+        &self,
+        positions: &[Vector3<f64>],
+        radii: &[f64],
+        cutoff_gap: f64,
+        lo: Vector3<f64>,
+        out: &mut Vec<[u32; 2]>,
+    ) {
+        let [nx, ny, nz] = self.dims;
+        for (i, (x_i, &a_i)) in positions.iter().zip(radii).enumerate() {
+            let i = i as u32;
+            let [cx, cy, cz] = self.cell_coords(x_i, lo);
+            let first = out.len();
+            for z in cz.saturating_sub(1)..=(cz + 1).min(nz - 1) {
+                for y in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
+                    let row = nx * (y + ny * z);
+                    let start = self.cell_start[row + cx.saturating_sub(1)] as usize;
+                    let end = self.cell_start[row + (cx + 1).min(nx - 1) + 1] as usize;
+                    for &j in &self.sorted[start..end] {
+                        let (x_j, a_j) = (&positions[j as usize], radii[j as usize]);
+                        if j > i && within_cutoff(x_i, x_j, a_i, a_j, cutoff_gap) {
+                            out.push([i, j]);
+                        }
+                    }
+                }
+            }
+            out[first..].sort_unstable();
+        }
+    }
+
+    /// Cell coordinates of a position; clamped so rounding at the upper face
+    /// of the bounding box cannot leave the grid.
+    #[inline]
+    fn cell_coords(&self, x: &Vector3<f64>, lo: Vector3<f64>) -> [usize; 3] {
+        let inv = 1.0 / self.cell_size;
+        std::array::from_fn(|k| {
+            let c = ((x[k] - lo[k]) * inv) as usize;
+            c.min(self.dims[k] - 1)
+        })
+    }
+
+    #[inline]
+    fn linear(&self, [x, y, z]: [usize; 3]) -> usize {
+        x + self.dims[0] * (y + self.dims[1] * z)
+    }
+}
+
+/// Cell edge and cells per axis for a box of size `extent`: edge at least
+/// `min_cell`, enlarged until there are at most `max_cells` cells.
+fn grid_shape(extent: Vector3<f64>, min_cell: f64, max_cells: f64) -> (f64, [usize; 3]) {
+    // The longest axis alone needs more than `extent / cell` cells, so
+    // `extent.max() / max_cells` is a lower bound that also keeps the first
+    // cell counts finite.
+    let mut cell = min_cell.max(extent.max() / max_cells);
+    loop {
+        let dims = extent.map(|e| (e / cell).floor() + 1.0);
+        let total = dims.product();
+        if total <= max_cells {
+            return (cell, [dims.x as usize, dims.y as usize, dims.z as usize]);
+        }
+        // Shrinking every axis by the cube root is exact for a cube-shaped
+        // box; flat boxes and the `+ 1` need a few more rounds.
+        cell *= (total / max_cells).cbrt().max(1.01);
+    }
+}
+
+/// One-shot linked-cell search: every pair `[i, j]`, `i < j`, with
+/// `|x_i - x_j| < a_i + a_j + cutoff_gap`, sorted lexicographically, written
+/// into `out` (cleared first, capacity reused).
+///
+/// Equivalent to [`LinkedCells::find_pairs`] on a fresh [`LinkedCells`]; keep
+/// a [`LinkedCells`] around instead to also reuse the grid buffers.
+///
+/// # Panics
+/// As [`LinkedCells::find_pairs`].
+pub fn linked_cell_pairs(
+    positions: &[Vector3<f64>],
+    radii: &[f64],
+    cutoff_gap: f64,
+    out: &mut Vec<[u32; 2]>,
+) {
+    LinkedCells::new().find_pairs(positions, radii, cutoff_gap, out);
+}

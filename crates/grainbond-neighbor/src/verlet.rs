@@ -1,0 +1,110 @@
+//! Verlet (neighbour) list with a skin, rebuilt on a displacement criterion.
+
+use crate::linked_cells::LinkedCells;
+use nalgebra::Vector3;
+
+/// Candidate pairs within `a_i + a_j + skin`, reused over many steps.
+///
+/// **Invariant.** Between two rebuilds, every pair that actually overlaps,
+/// `|x_i - x_j| < a_i + a_j`, is in [`pairs`](Self::pairs). The list is
+/// rebuilt as soon as some particle has moved more than `skin / 2` from its
+/// position at the last build; while every particle stays within `skin / 2`,
+/// two particles approached each other by at most `skin`, so a pair that
+/// overlaps now was closer than `a_i + a_j + skin` at the build. The radii are
+/// assumed constant between rebuilds: call [`force_rebuild`](Self::force_rebuild)
+/// after changing them.
+///
+/// A larger skin means fewer rebuilds but longer lists (more pairs to test
+/// in the force loop). A list survives at least `skin / (2 v_max dt)` steps,
+/// where `v_max` is the largest particle speed, which is the usual way to
+/// pick it.
+#[derive(Debug, Clone)]
+pub struct VerletList {
+    /// Extra reach beyond contact; also twice the displacement that
+    /// triggers a rebuild.
+    skin: f64,
+    /// Pairs within `a_i + a_j + skin` at the last build, sorted.
+    pairs: Vec<[u32; 2]>,
+    /// Positions at the last build, to measure displacements.
+    reference: Vec<Vector3<f64>>,
+    /// Set by [`force_rebuild`](Self::force_rebuild) and before the first build.
+    stale: bool,
+    /// Number of builds so far.
+    rebuilds: u64,
+    /// Grid buffers reused across builds.
+    cells: LinkedCells,
+}
+
+impl VerletList {
+    /// Empty list with the given skin; the first [`update`](Self::update)
+    /// builds it.
+    ///
+    /// # Panics
+    /// If `skin` is negative or not finite.
+    pub fn new(skin: f64) -> Self {
+        assert!(
+            skin.is_finite() && skin >= 0.0,
+            "skin must be finite and non-negative"
+        );
+        Self {
+            skin,
+            pairs: Vec::new(),
+            reference: Vec::new(),
+            stale: true,
+            rebuilds: 0,
+            cells: LinkedCells::new(),
+        }
+    }
+
+    /// Rebuilds the list if needed and returns whether it did.
+    ///
+    /// Rebuilds on the first call, after [`force_rebuild`](Self::force_rebuild),
+    /// when the number of particles changed, or when some particle moved more
+    /// than `skin / 2` since the last build. Otherwise costs one pass over the
+    /// positions.
+    ///
+    /// # Panics
+    /// As [`LinkedCells::find_pairs`] when it rebuilds.
+    pub fn update(&mut self, positions: &[Vector3<f64>], radii: &[f64]) -> bool {
+        let trigger = 0.25 * self.skin * self.skin;
+        let rebuild = self.stale
+            || positions.len() != self.reference.len()
+            || positions
+                .iter()
+                .zip(&self.reference)
+                .any(|(x, x0)| (x - x0).norm_squared() > trigger);
+        if rebuild {
+            self.cells
+                .find_pairs(positions, radii, self.skin, &mut self.pairs);
+            self.reference.clear();
+            self.reference.extend_from_slice(positions);
+            self.stale = false;
+            self.rebuilds += 1;
+        }
+        rebuild
+    }
+
+    /// Pairs `[i, j]`, `i < j`, with `|x_i - x_j| < a_i + a_j + skin` at the
+    /// last build, sorted lexicographically. Empty before the first build.
+    pub fn pairs(&self) -> &[[u32; 2]] {
+        &self.pairs
+    }
+
+    /// Makes the next [`update`](Self::update) rebuild regardless of
+    /// displacements, e.g. after changing radii or renumbering particles
+    /// (a [`morton_order`](crate::morton_order) reordering can swap two
+    /// nearby particles without any index moving far).
+    pub fn force_rebuild(&mut self) {
+        self.stale = true;
+    }
+
+    /// Number of builds so far.
+    pub fn rebuild_count(&self) -> u64 {
+        self.rebuilds
+    }
+
+    /// The skin given to [`new`](Self::new).
+    pub fn skin(&self) -> f64 {
+        self.skin
+    }
+}

@@ -1,0 +1,1 @@
+//! grainbond-scene (under construction).

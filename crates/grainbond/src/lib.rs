@@ -1,0 +1,1 @@
+//! grainbond driver (under construction).
