@@ -17,25 +17,39 @@ pub const MAX_CELLS_PER_PARTICLE: usize = 2;
 
 /// Reusable linked-cell search.
 ///
-/// Holds the scratch buffers of the grid (cell of each particle, start of
-/// each cell, particles sorted by cell), so repeated searches over systems of
-/// similar size do not allocate. [`linked_cell_pairs`] is the one-shot form.
+/// Holds the scratch buffers of the grid, so repeated searches over systems
+/// of similar size do not allocate. [`linked_cell_pairs`] is the one-shot
+/// form.
 ///
 /// The grid spans the bounding box of the particles. Particles are binned
 /// with a counting sort on the cell index (`x` fastest, then `y`, then `z`),
-/// keeping ascending particle order inside each cell. Each particle `i` then
-/// visits the 3×3×3 block of cells around its own; because `x` is fastest,
-/// each of the nine rows of that block is one contiguous slice of the sorted
-/// particles.
+/// keeping ascending particle order inside each cell, and their positions and
+/// radii are copied in that order. The cells are then visited in order; each
+/// particle of a cell is tested against the particles with a larger index in
+/// the 3×3×3 block of cells around it (because `x` is fastest, each of the
+/// nine rows of the block is one contiguous slice of the sorted copy). All
+/// memory is thus read nearly sequentially, whatever the particle numbering.
+/// The pairs found for each particle form a block; the blocks are finally
+/// gathered in particle order and each sorted by partner (a handful of
+/// entries in a packing), which yields the lexicographically sorted list.
 #[derive(Debug, Clone, Default)]
 pub struct LinkedCells {
     /// Linear cell index of each particle.
     cell_of: Vec<u32>,
-    /// `cell_start[c]..cell_start[c + 1]` indexes the particles of cell `c`
-    /// in `sorted`; one entry more than there are cells.
+    /// `cell_start[c]..cell_start[c + 1]` are the slots of cell `c` in
+    /// `sorted`; one entry more than there are cells.
     cell_start: Vec<u32>,
-    /// Particle indices sorted by cell, ascending within a cell.
+    /// Particle index in each slot: sorted by cell, ascending within a cell.
     sorted: Vec<u32>,
+    /// Position and radius of the particle in each slot.
+    sorted_spheres: Vec<(Vector3<f64>, f64)>,
+    /// Slot of each particle (inverse of `sorted`).
+    slot_of: Vec<u32>,
+    /// Pairs in the order found: the block of slot `k` is
+    /// `found[block_start[k]..block_start[k + 1]]`.
+    found: Vec<[u32; 2]>,
+    /// Start of each slot's block in `found`, plus the end.
+    block_start: Vec<usize>,
     /// Cell edge of the last search.
     cell_size: f64,
     /// Cells along `x`, `y`, `z` of the last search.
@@ -86,11 +100,11 @@ impl LinkedCells {
             "particle indices must fit in u32"
         );
         assert!(cutoff_gap.is_finite(), "cutoff_gap must be finite");
+        assert!(radii.iter().all(|a| a.is_finite()), "radii must be finite");
         out.clear();
         self.dims = [0; 3];
         self.cell_size = 0.0;
         let a_max = radii.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        assert!(radii.iter().all(|a| a.is_finite()), "radii must be finite");
         let reach = 2.0 * a_max + cutoff_gap;
         if positions.len() < 2 || reach <= 0.0 {
             return;
@@ -102,12 +116,13 @@ impl LinkedCells {
         let (cell_size, dims) = grid_shape(hi - lo, reach, max_cells as f64);
         self.cell_size = cell_size;
         self.dims = dims;
-        self.bin(positions, lo);
-        self.emit_pairs(positions, radii, cutoff_gap, lo, out);
+        self.bin(positions, radii, lo);
+        self.find_blocks(cutoff_gap);
+        self.gather_sorted(out);
     }
 
     /// Counting sort of the particles by cell.
-    fn bin(&mut self, positions: &[Vector3<f64>], lo: Vector3<f64>) {
+    fn bin(&mut self, positions: &[Vector3<f64>], radii: &[f64], lo: Vector3<f64>) {
         let n_cells = self.cell_count();
         self.cell_of.clear();
         self.cell_start.clear();
@@ -128,41 +143,70 @@ impl LinkedCells {
         // order, leaves cell_start[c] at its start with ascending indices.
         self.sorted.clear();
         self.sorted.resize(positions.len(), 0);
+        self.slot_of.clear();
+        self.slot_of.resize(positions.len(), 0);
         for (i, &c) in self.cell_of.iter().enumerate().rev() {
             let slot = &mut self.cell_start[c as usize];
             *slot -= 1;
             self.sorted[*slot as usize] = i as u32;
+            self.slot_of[i] = *slot;
         }
+        self.sorted_spheres.clear();
+        self.sorted_spheres.extend(
+            self.sorted
+                .iter()
+                .map(|&j| (positions[j as usize], radii[j as usize])),
+        );
     }
 
-    /// For each particle `i`, in order, the partners `j > i` in the 27
-    /// surrounding cells, sorted.
-    fn emit_pairs(
-        &self,
-        positions: &[Vector3<f64>],
-        radii: &[f64],
-        cutoff_gap: f64,
-        lo: Vector3<f64>,
-        out: &mut Vec<[u32; 2]>,
-    ) {
+    /// Finds, cell by cell, the partners `j > i` of every particle `i`.
+    fn find_blocks(&mut self, cutoff_gap: f64) {
         let [nx, ny, nz] = self.dims;
-        for (i, (x_i, &a_i)) in positions.iter().zip(radii).enumerate() {
-            let i = i as u32;
-            let [cx, cy, cz] = self.cell_coords(x_i, lo);
-            let first = out.len();
-            for z in cz.saturating_sub(1)..=(cz + 1).min(nz - 1) {
-                for y in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
-                    let row = nx * (y + ny * z);
-                    let start = self.cell_start[row + cx.saturating_sub(1)] as usize;
-                    let end = self.cell_start[row + (cx + 1).min(nx - 1) + 1] as usize;
-                    for &j in &self.sorted[start..end] {
-                        let (x_j, a_j) = (&positions[j as usize], radii[j as usize]);
-                        if j > i && within_cutoff(x_i, x_j, a_i, a_j, cutoff_gap) {
-                            out.push([i, j]);
+        self.found.clear();
+        self.block_start.clear();
+        // Slot ranges of the (up to) nine rows of 3 cells around a cell.
+        let mut rows = [(0, 0); 9];
+        for cz in 0..nz {
+            for cy in 0..ny {
+                for cx in 0..nx {
+                    let mut n_rows = 0;
+                    for z in cz.saturating_sub(1)..=(cz + 1).min(nz - 1) {
+                        for y in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
+                            let row = nx * (y + ny * z);
+                            let start = self.cell_start[row + cx.saturating_sub(1)] as usize;
+                            let end = self.cell_start[row + (cx + 1).min(nx - 1) + 1] as usize;
+                            rows[n_rows] = (start, end);
+                            n_rows += 1;
+                        }
+                    }
+                    let c = self.linear([cx, cy, cz]);
+                    for k in self.cell_start[c] as usize..self.cell_start[c + 1] as usize {
+                        self.block_start.push(self.found.len());
+                        let (i, (x_i, a_i)) = (self.sorted[k], &self.sorted_spheres[k]);
+                        for &(start, end) in &rows[..n_rows] {
+                            let partners = self.sorted[start..end]
+                                .iter()
+                                .zip(&self.sorted_spheres[start..end]);
+                            for (&j, (x_j, a_j)) in partners {
+                                if j > i && within_cutoff(x_i, x_j, *a_i, *a_j, cutoff_gap) {
+                                    self.found.push([i, j]);
+                                }
+                            }
                         }
                     }
                 }
             }
+        }
+        self.block_start.push(self.found.len());
+    }
+
+    /// Gathers the blocks in particle order into `out`, each sorted.
+    fn gather_sorted(&self, out: &mut Vec<[u32; 2]>) {
+        out.reserve(self.found.len());
+        for &k in &self.slot_of {
+            let k = k as usize;
+            let first = out.len();
+            out.extend_from_slice(&self.found[self.block_start[k]..self.block_start[k + 1]]);
             out[first..].sort_unstable();
         }
     }

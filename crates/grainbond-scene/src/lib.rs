@@ -1,1 +1,35 @@
-//! grainbond-scene (under construction).
+//! Scenes of grainbond: a scene file is the whole experiment (materials, particles, walls,
+//! time step, what to record and the sequence of stages), written in RON and read with serde.
+//! This crate also generates particle packings (lattices, random non-overlapping spheres).
+//!
+//! Every field is documented on its type; unknown fields are rejected, and
+//! [`Scene::validate`] names the field and the reason of the first error it finds.
+//!
+//! ```
+//! let text = r#"
+//! Scene(
+//!     name: "two beads",
+//!     materials: { "glass": (density: 2600.0) },
+//!     particles: [Explicit([
+//!         (position: (0.0, 0.0, 0.0), radius: 0.002, material: "glass"),
+//!         (position: (0.0, 0.0, 0.005), radius: 0.002, material: "glass", velocity: (0.0, 0.0, -0.1)),
+//!     ])],
+//!     gravity: (0.0, 0.0, 0.0),
+//!     time_step: Auto(0.1),
+//!     stages: [Run((duration: 0.01))],
+//! )"#;
+//! let scene = grainbond_scene::Scene::from_ron(text, "two_beads.ron").unwrap();
+//! let particles = scene.build_particles().unwrap();
+//! assert_eq!(particles.len(), 2);
+//! ```
+
+mod error;
+mod generate;
+mod particles;
+mod scene;
+mod validate;
+
+pub use error::SceneError;
+pub use generate::{lattice, random_in_box, random_in_cylinder};
+pub use particles::ParticleInit;
+pub use scene::*;

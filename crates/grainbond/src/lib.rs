@@ -1,1 +1,36 @@
-//! grainbond driver (under construction).
+//! The grainbond driver: the [`World`] that glues geometry, contact laws, neighbour search and
+//! integrator into a running simulation, the stages of a scene, and the `grainbond` binary.
+//!
+//! ```
+//! use grainbond::World;
+//! use grainbond_scene::Scene;
+//!
+//! // A bead dropped on a floor, no damping: it bounces back to (almost) its height.
+//! let scene = Scene::from_ron(r#"Scene(
+//!     name: "drop",
+//!     materials: { "glass": (density: 2600.0) },
+//!     particles: [Explicit([(position: (0.0, 0.0, 0.004), radius: 0.002, material: "glass")])],
+//!     walls: { "floor": (shape: Plane((point: (0.0, 0.0, 0.0), normal: (0.0, 0.0, 1.0))), material: "glass") },
+//!     time_step: Auto(0.02),
+//!     stages: [Run((duration: 0.05))],
+//! )"#, "drop.ron").unwrap();
+//! let mut world = World::from_scene(&scene).unwrap();
+//! let mut highest_after_bounce: f64 = 0.0;
+//! while world.time < 0.05 {
+//!     world.step();
+//!     if world.particles.velocity[0].z > 0.0 {
+//!         highest_after_bounce = highest_after_bounce.max(world.particles.position[0].z);
+//!     }
+//! }
+//! assert!((highest_after_bounce - 0.004).abs() < 1e-5);
+//! ```
+
+mod error;
+mod mixing;
+mod pairs;
+mod particles;
+mod world;
+
+pub use error::RunError;
+pub use particles::Particles;
+pub use world::{StabilityEstimate, World, WorldWall};

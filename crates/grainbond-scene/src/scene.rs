@@ -1,0 +1,299 @@
+//! The scene file format.
+
+use grainbond_contact::ContactMaterial;
+use grainbond_geom::Wall;
+use grainbond_geom::math::{Real, Vector};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// A whole experiment: what is simulated, how, and what is recorded.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// A short title, used in reports and plots.
+    pub name: String,
+    /// Free text: where the scene comes from, what it shows.
+    #[serde(default)]
+    pub description: String,
+    /// Named materials; particles and walls refer to them by name.
+    pub materials: BTreeMap<String, Material>,
+    /// Where the particles come from, in order (ids follow this order).
+    pub particles: Vec<ParticleSource>,
+    /// Named walls.
+    #[serde(default)]
+    pub walls: BTreeMap<String, WallSpec>,
+    /// Gravitational acceleration (m/s^2).
+    #[serde(default = "default_gravity")]
+    pub gravity: Vector,
+    /// The time step.
+    pub time_step: TimeStep,
+    /// Run even with a time step above `dt_safety` times the critical estimate; the
+    /// watchdog still stops a run that blows up.
+    #[serde(default)]
+    pub allow_unstable_dt: bool,
+    /// The largest accepted time step as a fraction of the critical estimate.
+    #[serde(default = "default_dt_safety")]
+    pub dt_safety: Real,
+    /// Neighbour search settings.
+    #[serde(default)]
+    pub neighbor: NeighborSettings,
+    /// What to record in `series.csv`.
+    #[serde(default)]
+    pub record: Record,
+    /// The stages, run in order.
+    pub stages: Vec<Stage>,
+}
+
+fn default_gravity() -> Vector {
+    Vector::new(0.0, 0.0, -9.81)
+}
+
+fn default_dt_safety() -> Real {
+    1.0
+}
+
+/// A material: density and frictional contact properties.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// Density (kg/m^3).
+    pub density: Real,
+    /// Frictional contact properties (defaults: the paper's Table 1).
+    #[serde(default)]
+    pub contact: ContactMaterial,
+}
+
+/// One source of particles.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum ParticleSource {
+    /// Particles listed one by one.
+    Explicit(Vec<ParticleSpec>),
+    /// A simple-cubic lattice.
+    Lattice(LatticeSpec),
+    /// Random non-overlapping spheres in a box.
+    RandomBox(RandomBoxSpec),
+    /// Random non-overlapping spheres in an upright cylinder (axis along z).
+    RandomCylinder(RandomCylinderSpec),
+}
+
+/// One particle given explicitly.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParticleSpec {
+    /// Centre (m).
+    pub position: Vector,
+    /// Radius (m).
+    pub radius: Real,
+    /// Material name.
+    pub material: String,
+    /// Initial velocity (m/s).
+    #[serde(default = "Vector::zeros")]
+    pub velocity: Vector,
+    /// Initial angular velocity (rad/s).
+    #[serde(default = "Vector::zeros")]
+    pub spin: Vector,
+    /// Free, fixed or driven.
+    #[serde(default)]
+    pub motion: MotionSpec,
+}
+
+/// A simple-cubic lattice of equal spheres.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LatticeSpec {
+    /// Centre of the first sphere (m).
+    pub origin: Vector,
+    /// Centre-to-centre spacing (m).
+    pub spacing: Real,
+    /// Number of spheres along x, y and z.
+    pub counts: (u32, u32, u32),
+    /// Radius (m).
+    pub radius: Real,
+    /// Material name.
+    pub material: String,
+}
+
+/// Sphere diameters of a generated packing.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Diameters {
+    /// All the same (m).
+    Constant(Real),
+    /// Uniform in `[min, max]` (m).
+    Uniform(Real, Real),
+}
+
+impl Diameters {
+    /// The largest diameter.
+    pub fn max(&self) -> Real {
+        match *self {
+            Diameters::Constant(d) => d,
+            Diameters::Uniform(_, max) => max,
+        }
+    }
+
+    /// The mean diameter.
+    pub fn mean(&self) -> Real {
+        match *self {
+            Diameters::Constant(d) => d,
+            Diameters::Uniform(min, max) => 0.5 * (min + max),
+        }
+    }
+}
+
+/// Random non-overlapping spheres in an axis-aligned box (sequential random insertion).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomBoxSpec {
+    /// Lower corner of the region the spheres lie in entirely (m).
+    pub min: Vector,
+    /// Upper corner (m).
+    pub max: Vector,
+    /// Number of spheres.
+    pub count: u32,
+    /// Their diameters.
+    pub diameters: Diameters,
+    /// Material name.
+    pub material: String,
+    /// Random seed: the same seed gives the same packing.
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// Random non-overlapping spheres in an upright cylinder.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomCylinderSpec {
+    /// Centre of the cylinder's base (m).
+    pub base: Vector,
+    /// Radius of the region the spheres lie in entirely (m).
+    pub radius: Real,
+    /// Height (m).
+    pub height: Real,
+    /// Number of spheres.
+    pub count: u32,
+    /// Their diameters.
+    pub diameters: Diameters,
+    /// Material name.
+    pub material: String,
+    /// Random seed.
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// How a particle moves.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum MotionSpec {
+    /// Under forces and gravity.
+    #[default]
+    Free,
+    /// Held at rest.
+    Fixed,
+    /// At this velocity (m/s), without spin.
+    Driven(Vector),
+}
+
+/// A named wall.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    /// Its shape.
+    pub shape: Wall,
+    /// Material name (its contact properties act at the wall).
+    pub material: String,
+    /// Prescribed translation velocity (m/s).
+    #[serde(default = "Vector::zeros")]
+    pub velocity: Vector,
+}
+
+/// The time step.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum TimeStep {
+    /// This time step (s).
+    Fixed(Real),
+    /// This fraction of the critical time step.
+    Auto(Real),
+}
+
+/// Neighbour search settings.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NeighborSettings {
+    /// Verlet skin (m); default a tenth of the largest diameter.
+    #[serde(default)]
+    pub skin: Option<Real>,
+}
+
+/// The time series to record.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Record {
+    /// Simulated time between two rows (s); 0 records every step.
+    pub interval: Real,
+    /// The columns.
+    pub probes: Vec<Probe>,
+}
+
+impl Default for Record {
+    fn default() -> Self {
+        Self { interval: 1e-3, probes: vec![Probe::KineticEnergy] }
+    }
+}
+
+/// A recorded quantity. Time and step are always recorded.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Probe {
+    /// Total kinetic energy, translation and rotation (J).
+    KineticEnergy,
+    /// Number of touching unbonded pairs (contacts with walls included).
+    Contacts,
+    /// Force a named wall receives from the particles (N; x, y, z columns).
+    WallForce(String),
+    /// Position of one particle (m; x, y, z columns).
+    ParticlePosition(u32),
+    /// Velocity of one particle (m/s; x, y, z columns).
+    ParticleVelocity(u32),
+    /// Angular velocity of one particle (rad/s; x, y, z columns).
+    ParticleSpin(u32),
+}
+
+/// A stage of the run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Stage {
+    /// Run for a fixed simulated time.
+    Run(RunStage),
+}
+
+/// Run for a fixed simulated time.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunStage {
+    /// Simulated time (s).
+    pub duration: Real,
+}
+
+impl Scene {
+    /// Reads a scene from RON text; `file` names it in errors.
+    pub fn from_ron(text: &str, file: &str) -> Result<Scene, crate::SceneError> {
+        let scene: Scene = ron::from_str(text).map_err(|e| crate::SceneError::Parse {
+            file: file.to_string(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            reason: e.code.to_string(),
+        })?;
+        scene.validate(file)?;
+        Ok(scene)
+    }
+
+    /// Reads and checks a scene file.
+    pub fn from_file(path: &std::path::Path) -> Result<Scene, crate::SceneError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| crate::SceneError::Read { file: file.clone(), reason: e.to_string() })?;
+        Self::from_ron(&text, &file)
+    }
+
+    /// The material names in index order (particles refer to materials by this index).
+    pub fn material_names(&self) -> Vec<&str> {
+        self.materials.keys().map(String::as_str).collect()
+    }
+}

@@ -1,0 +1,44 @@
+//! Errors of the driver.
+
+use thiserror::Error;
+
+/// Why a run could not start or had to stop.
+#[derive(Debug, Error)]
+pub enum RunError {
+    /// The scene is invalid.
+    #[error(transparent)]
+    Scene(#[from] grainbond_scene::SceneError),
+    /// The time step exceeds the stability limit.
+    #[error(
+        "time step {dt:e} s is above the stability limit {limit:e} s ({safety} x the critical step {critical:e} s \
+         for stiffness {stiffness:e} N/m, mass {mass:e} kg, coordination {coordination}); lower `time_step` or set \
+         `allow_unstable_dt: true`"
+    )]
+    UnstableTimeStep {
+        /// The requested step (s).
+        dt: f64,
+        /// The largest accepted step (s).
+        limit: f64,
+        /// The critical step (s).
+        critical: f64,
+        /// `dt_safety`.
+        safety: f64,
+        /// Stiffest pair spring (N/m).
+        stiffness: f64,
+        /// Lightest particle (kg).
+        mass: f64,
+        /// Largest coordination used.
+        coordination: usize,
+    },
+    /// The watchdog stopped the run.
+    #[error("run stopped at step {step} (t = {time:e} s): {reason}")]
+    Diverged {
+        /// The step at which it stopped.
+        step: u64,
+        /// Simulated time (s).
+        time: f64,
+        /// What was wrong.
+        reason: String,
+    },
+    //OUTPUT
+}

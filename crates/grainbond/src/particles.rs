@@ -1,0 +1,73 @@
+//! Particle state as a structure of arrays (one vector per property).
+
+use grainbond_geom::math::{Real, Vector};
+use grainbond_integrate::Motion;
+use grainbond_scene::ParticleInit;
+use std::f64::consts::PI;
+
+/// Every particle's state; index `i` of each vector belongs to particle `i`.
+#[derive(Clone, Debug, Default)]
+pub struct Particles {
+    /// Centres (m).
+    pub position: Vec<Vector>,
+    /// Velocities (m/s).
+    pub velocity: Vec<Vector>,
+    /// Angular velocities (rad/s).
+    pub spin: Vec<Vector>,
+    /// Interaction forces of the last evaluation (N), gravity excluded.
+    pub force: Vec<Vector>,
+    /// Interaction torques of the last evaluation (N m).
+    pub torque: Vec<Vector>,
+    /// Radii (m).
+    pub radius: Vec<Real>,
+    /// Masses (kg).
+    pub mass: Vec<Real>,
+    /// Inverse masses (1/kg).
+    pub inv_mass: Vec<Real>,
+    /// Inverse moments of inertia `1/(2/5 m a^2)`.
+    pub inv_inertia: Vec<Real>,
+    /// Material index.
+    pub material: Vec<usize>,
+    /// Free, fixed or driven.
+    pub motion: Vec<Motion>,
+}
+
+impl Particles {
+    /// Particles from their initial states and the density of each material.
+    pub fn new(init: &[ParticleInit], density: &[Real]) -> Self {
+        let mut p = Particles::default();
+        for q in init {
+            let mass = density[q.material] * 4.0 / 3.0 * PI * q.radius.powi(3);
+            p.position.push(q.position);
+            p.velocity.push(q.velocity);
+            p.spin.push(q.spin);
+            p.force.push(Vector::zeros());
+            p.torque.push(Vector::zeros());
+            p.radius.push(q.radius);
+            p.mass.push(mass);
+            p.inv_mass.push(1.0 / mass);
+            p.inv_inertia.push(1.0 / (0.4 * mass * q.radius * q.radius));
+            p.material.push(q.material);
+            p.motion.push(q.motion);
+        }
+        p
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    /// True without particles.
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+
+    /// Kinetic energy (translation and rotation) of the free particles (J).
+    pub fn kinetic_energy(&self) -> Real {
+        (0..self.len())
+            .filter(|&i| self.motion[i] == Motion::Free)
+            .map(|i| 0.5 * self.mass[i] * self.velocity[i].norm_squared() + 0.5 / self.inv_inertia[i] * self.spin[i].norm_squared())
+            .sum()
+    }
+}

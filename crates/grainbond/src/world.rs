@@ -1,0 +1,275 @@
+//! The World: particle state, walls, the pair list with contact histories, and the clock.
+
+use crate::error::RunError;
+use crate::mixing::mix;
+use crate::pairs::PairList;
+use crate::particles::Particles;
+use grainbond_contact::{ContactHistory, ContactMaterial, frictional_contact, pair_stiffness};
+use grainbond_geom::math::{Real, Vector};
+use grainbond_geom::{Wall, sphere_sphere};
+use grainbond_integrate::{Motion, critical_time_step, drift, kick, predict_velocities};
+use grainbond_neighbor::VerletList;
+use grainbond_scene::{Scene, TimeStep};
+
+/// A wall taking part in the run.
+#[derive(Clone, Debug)]
+pub struct WorldWall {
+    /// Its name in the scene.
+    pub name: String,
+    /// Its current shape and position.
+    pub shape: Wall,
+    /// Material index.
+    pub material: usize,
+    /// Prescribed translation velocity (m/s).
+    pub velocity: Vector,
+    /// Force the particles exerted on it in the last evaluation (N).
+    pub force: Vector,
+}
+
+/// The critical time step estimate and what it was computed from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StabilityEstimate {
+    /// `dt_crit = 2/sqrt(2 k z/m)` (s).
+    pub critical: Real,
+    /// Stiffest pair spring `k` (N/m).
+    pub stiffness: Real,
+    /// Lightest free particle `m` (kg).
+    pub mass: Real,
+    /// Largest coordination `z` (at least 1).
+    pub coordination: usize,
+}
+
+/// The simulated system.
+#[derive(Clone, Debug)]
+pub struct World {
+    /// Particle state.
+    pub particles: Particles,
+    /// Walls taking part.
+    pub walls: Vec<WorldWall>,
+    /// Gravitational acceleration (m/s^2).
+    pub gravity: Vector,
+    /// Time step (s).
+    pub dt: Real,
+    /// Simulated time (s).
+    pub time: Real,
+    /// Steps taken.
+    pub step: u64,
+    /// Contact materials of every material pair, `contact[a * n + b]`.
+    contact: Vec<ContactMaterial>,
+    material_count: usize,
+    neighbors: VerletList,
+    pairs: PairList,
+    /// Contact histories against walls, `wall_histories[i * walls + w]`.
+    wall_histories: Vec<ContactHistory>,
+    predicted_velocity: Vec<Vector>,
+    predicted_spin: Vec<Vector>,
+    /// Touching unbonded pairs (walls included) in the last force evaluation.
+    contact_count: usize,
+}
+
+impl World {
+    /// Builds the world of a scene and checks its time step against the stability limit.
+    pub fn from_scene(scene: &Scene) -> Result<World, RunError> {
+        let init = scene.build_particles()?;
+        let density: Vec<Real> = scene.materials.values().map(|m| m.density).collect();
+        let particles = Particles::new(&init, &density);
+        let materials: Vec<&ContactMaterial> = scene.materials.values().map(|m| &m.contact).collect();
+        let material_count = materials.len();
+        let contact = (0..material_count * material_count)
+            .map(|k| mix(materials[k / material_count], materials[k % material_count]))
+            .collect();
+        let walls: Vec<WorldWall> = scene
+            .walls
+            .iter()
+            .map(|(name, w)| WorldWall {
+                name: name.clone(),
+                shape: w.shape.clone(),
+                material: scene.material_index(&w.material, "walls").expect("checked by Scene::validate"),
+                velocity: w.velocity,
+                force: Vector::zeros(),
+            })
+            .collect();
+        let max_diameter = 2.0 * particles.radius.iter().cloned().fold(0.0, Real::max);
+        let skin = scene.neighbor.skin.unwrap_or(0.1 * max_diameter);
+        let n = particles.len();
+        let mut world = World {
+            wall_histories: vec![ContactHistory::default(); n * walls.len()],
+            predicted_velocity: particles.velocity.clone(),
+            predicted_spin: particles.spin.clone(),
+            particles,
+            walls,
+            gravity: scene.gravity,
+            dt: 0.0,
+            time: 0.0,
+            step: 0,
+            contact,
+            material_count,
+            neighbors: VerletList::new(skin),
+            pairs: PairList::default(),
+            contact_count: 0,
+        };
+        world.update_neighbors();
+        let estimate = world.stability();
+        world.dt = match scene.time_step {
+            TimeStep::Fixed(dt) => dt,
+            TimeStep::Auto(fraction) => fraction * estimate.critical,
+        };
+        let limit = scene.dt_safety * estimate.critical;
+        if world.dt > limit && !scene.allow_unstable_dt {
+            return Err(RunError::UnstableTimeStep {
+                dt: world.dt,
+                limit,
+                critical: estimate.critical,
+                safety: scene.dt_safety,
+                stiffness: estimate.stiffness,
+                mass: estimate.mass,
+                coordination: estimate.coordination,
+            });
+        }
+        world.compute_forces();
+        Ok(world)
+    }
+
+    /// The critical time step of the current configuration (MODEL.md section 5): the
+    /// stiffest pair spring of any material (normal or tangential), the lightest free
+    /// particle, and the largest number of touching neighbours (walls included) of any particle.
+    pub fn stability(&self) -> StabilityEstimate {
+        let p = &self.particles;
+        let a_max = p.radius.iter().cloned().fold(0.0, Real::max);
+        let stiffness = self
+            .contact
+            .iter()
+            .map(|m| pair_stiffness(m.k_n.max(m.k_t), m.stiffness, a_max, Some(a_max)))
+            .fold(0.0, Real::max);
+        let mass = (0..p.len())
+            .filter(|&i| p.motion[i] == Motion::Free)
+            .map(|i| p.mass[i])
+            .fold(Real::INFINITY, Real::min);
+        let mass = if mass.is_finite() { mass } else { p.mass.iter().cloned().fold(Real::INFINITY, Real::min) };
+        let coordination = self.coordination().into_iter().max().unwrap_or(0).max(1);
+        StabilityEstimate { critical: critical_time_step(stiffness, mass, coordination), stiffness, mass, coordination }
+    }
+
+    /// Touching neighbours (particles and walls) of every particle.
+    pub fn coordination(&self) -> Vec<usize> {
+        let p = &self.particles;
+        let mut z = vec![0; p.len()];
+        for &[i, j] in &self.pairs.pairs {
+            let (i, j) = (i as usize, j as usize);
+            if (p.position[i] - p.position[j]).norm() < p.radius[i] + p.radius[j] {
+                z[i] += 1;
+                z[j] += 1;
+            }
+        }
+        for wall in &self.walls {
+            for (i, zi) in z.iter_mut().enumerate() {
+                if wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|c| c.overlap > 0.0) {
+                    *zi += 1;
+                }
+            }
+        }
+        z
+    }
+
+    /// Number of touching unbonded pairs (walls included) in the last force evaluation.
+    pub fn contact_count(&self) -> usize {
+        self.contact_count
+    }
+
+    /// Advances the world by one velocity Verlet step.
+    pub fn step(&mut self) {
+        let h = 0.5 * self.dt;
+        let p = &mut self.particles;
+        kick(&mut p.velocity, &mut p.spin, &p.force, &p.torque, &p.inv_mass, &p.inv_inertia, &p.motion, self.gravity, h);
+        drift(&mut p.position, &p.velocity, self.dt);
+        for wall in &mut self.walls {
+            wall.shape.translate(wall.velocity * self.dt);
+        }
+        self.update_neighbors();
+        let p = &mut self.particles;
+        predict_velocities(
+            &mut self.predicted_velocity,
+            &mut self.predicted_spin,
+            &p.velocity,
+            &p.spin,
+            &p.force,
+            &p.torque,
+            &p.inv_mass,
+            &p.inv_inertia,
+            &p.motion,
+            self.gravity,
+            h,
+        );
+        self.compute_forces();
+        let p = &mut self.particles;
+        kick(&mut p.velocity, &mut p.spin, &p.force, &p.torque, &p.inv_mass, &p.inv_inertia, &p.motion, self.gravity, h);
+        self.time += self.dt;
+        self.step += 1;
+    }
+
+    fn update_neighbors(&mut self) {
+        if self.neighbors.update(&self.particles.position, &self.particles.radius) {
+            self.pairs.rebuild(self.neighbors.pairs());
+        }
+    }
+
+    /// Evaluates every interaction at the current positions and predicted velocities.
+    fn compute_forces(&mut self) {
+        let n = self.particles.len();
+        let mut force = std::mem::take(&mut self.particles.force);
+        let mut torque = std::mem::take(&mut self.particles.torque);
+        force.iter_mut().for_each(|f| *f = Vector::zeros());
+        torque.iter_mut().for_each(|t| *t = Vector::zeros());
+        let mut contacts = 0;
+        let p = &self.particles;
+        let (v, w) = (&self.predicted_velocity, &self.predicted_spin);
+        for k in 0..self.pairs.pairs.len() {
+            let [i, j] = self.pairs.pairs[k];
+            let (i, j) = (i as usize, j as usize);
+            let history = &mut self.pairs.histories[k];
+            let Some(geometry) = sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j]) else {
+                continue;
+            };
+            if geometry.overlap <= 0.0 {
+                *history = ContactHistory::default();
+                continue;
+            }
+            contacts += 1;
+            let kinematics = geometry.kinematics(v[i], w[i], v[j], w[j]);
+            let reduced_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+            let material = &self.contact[p.material[i] * self.material_count + p.material[j]];
+            let params = material.pair_parameters(p.radius[i], Some(p.radius[j]), reduced_mass);
+            let f = frictional_contact(&geometry, &kinematics, &params, history, self.dt);
+            force[i] += f.force_i;
+            force[j] -= f.force_i;
+            torque[i] += f.torque_i;
+            torque[j] += f.torque_j;
+        }
+        let wall_count = self.walls.len();
+        for (w_index, wall) in self.walls.iter_mut().enumerate() {
+            wall.force = Vector::zeros();
+            let material = &self.contact;
+            for i in 0..n {
+                let history = &mut self.wall_histories[i * wall_count + w_index];
+                let geometry = match wall.shape.sphere_contact(p.position[i], p.radius[i]) {
+                    Some(g) if g.overlap > 0.0 => g,
+                    _ => {
+                        *history = ContactHistory::default();
+                        continue;
+                    }
+                };
+                contacts += 1;
+                let kinematics = geometry.kinematics(v[i], w[i], wall.velocity, Vector::zeros());
+                let params = material[p.material[i] * self.material_count + wall.material]
+                    .pair_parameters(p.radius[i], None, p.mass[i]);
+                let f = frictional_contact(&geometry, &kinematics, &params, history, self.dt);
+                force[i] += f.force_i;
+                torque[i] += f.torque_i;
+                wall.force -= f.force_i;
+            }
+        }
+        self.contact_count = contacts;
+        self.particles.force = force;
+        self.particles.torque = torque;
+    }
+}
