@@ -235,7 +235,10 @@ pub struct Record {
 
 impl Default for Record {
     fn default() -> Self {
-        Self { interval: 1e-3, probes: vec![Probe::KineticEnergy] }
+        Self {
+            interval: 1e-3,
+            probes: vec![Probe::KineticEnergy],
+        }
     }
 }
 
@@ -287,8 +290,10 @@ impl Scene {
     /// Reads and checks a scene file.
     pub fn from_file(path: &std::path::Path) -> Result<Scene, crate::SceneError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| crate::SceneError::Read { file: file.clone(), reason: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| crate::SceneError::Read {
+            file: file.clone(),
+            reason: e.to_string(),
+        })?;
         Self::from_ron(&text, &file)
     }
 

@@ -40,5 +40,7 @@ pub enum RunError {
         /// What was wrong.
         reason: String,
     },
-    //OUTPUT
+    /// An output file could not be written.
+    #[error(transparent)]
+    Output(#[from] grainbond_io::IoError),
 }

@@ -29,8 +29,12 @@ mod error;
 mod mixing;
 mod pairs;
 mod particles;
+mod record;
+mod run;
 mod world;
 
 pub use error::RunError;
 pub use particles::Particles;
+pub use record::Recorder;
+pub use run::{RunOutcome, Summary, run_scene};
 pub use world::{StabilityEstimate, World, WorldWall};

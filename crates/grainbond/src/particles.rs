@@ -67,7 +67,10 @@ impl Particles {
     pub fn kinetic_energy(&self) -> Real {
         (0..self.len())
             .filter(|&i| self.motion[i] == Motion::Free)
-            .map(|i| 0.5 * self.mass[i] * self.velocity[i].norm_squared() + 0.5 / self.inv_inertia[i] * self.spin[i].norm_squared())
+            .map(|i| {
+                0.5 * self.mass[i] * self.velocity[i].norm_squared()
+                    + 0.5 / self.inv_inertia[i] * self.spin[i].norm_squared()
+            })
             .sum()
     }
 }

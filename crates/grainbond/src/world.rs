@@ -70,10 +70,18 @@ pub struct World {
 impl World {
     /// Builds the world of a scene and checks its time step against the stability limit.
     pub fn from_scene(scene: &Scene) -> Result<World, RunError> {
+        let world = Self::build(scene)?;
+        world.check_time_step(scene)?;
+        Ok(world)
+    }
+
+    /// Builds the world of a scene, with the time step it asks for, without checking it.
+    pub fn build(scene: &Scene) -> Result<World, RunError> {
         let init = scene.build_particles()?;
         let density: Vec<Real> = scene.materials.values().map(|m| m.density).collect();
         let particles = Particles::new(&init, &density);
-        let materials: Vec<&ContactMaterial> = scene.materials.values().map(|m| &m.contact).collect();
+        let materials: Vec<&ContactMaterial> =
+            scene.materials.values().map(|m| &m.contact).collect();
         let material_count = materials.len();
         let contact = (0..material_count * material_count)
             .map(|k| mix(materials[k / material_count], materials[k % material_count]))
@@ -84,7 +92,9 @@ impl World {
             .map(|(name, w)| WorldWall {
                 name: name.clone(),
                 shape: w.shape.clone(),
-                material: scene.material_index(&w.material, "walls").expect("checked by Scene::validate"),
+                material: scene
+                    .material_index(&w.material, "walls")
+                    .expect("checked by Scene::validate"),
                 velocity: w.velocity,
                 force: Vector::zeros(),
             })
@@ -114,10 +124,18 @@ impl World {
             TimeStep::Fixed(dt) => dt,
             TimeStep::Auto(fraction) => fraction * estimate.critical,
         };
+        world.compute_forces();
+        Ok(world)
+    }
+
+    /// Refuses a time step above `dt_safety` times the critical estimate, unless the scene
+    /// allows it.
+    pub fn check_time_step(&self, scene: &Scene) -> Result<(), RunError> {
+        let estimate = self.stability();
         let limit = scene.dt_safety * estimate.critical;
-        if world.dt > limit && !scene.allow_unstable_dt {
+        if self.dt > limit && !scene.allow_unstable_dt {
             return Err(RunError::UnstableTimeStep {
-                dt: world.dt,
+                dt: self.dt,
                 limit,
                 critical: estimate.critical,
                 safety: scene.dt_safety,
@@ -126,8 +144,7 @@ impl World {
                 coordination: estimate.coordination,
             });
         }
-        world.compute_forces();
-        Ok(world)
+        Ok(())
     }
 
     /// The critical time step of the current configuration (MODEL.md section 5): the
@@ -145,9 +162,18 @@ impl World {
             .filter(|&i| p.motion[i] == Motion::Free)
             .map(|i| p.mass[i])
             .fold(Real::INFINITY, Real::min);
-        let mass = if mass.is_finite() { mass } else { p.mass.iter().cloned().fold(Real::INFINITY, Real::min) };
+        let mass = if mass.is_finite() {
+            mass
+        } else {
+            p.mass.iter().cloned().fold(Real::INFINITY, Real::min)
+        };
         let coordination = self.coordination().into_iter().max().unwrap_or(0).max(1);
-        StabilityEstimate { critical: critical_time_step(stiffness, mass, coordination), stiffness, mass, coordination }
+        StabilityEstimate {
+            critical: critical_time_step(stiffness, mass, coordination),
+            stiffness,
+            mass,
+            coordination,
+        }
     }
 
     /// Touching neighbours (particles and walls) of every particle.
@@ -163,7 +189,11 @@ impl World {
         }
         for wall in &self.walls {
             for (i, zi) in z.iter_mut().enumerate() {
-                if wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|c| c.overlap > 0.0) {
+                if wall
+                    .shape
+                    .sphere_contact(p.position[i], p.radius[i])
+                    .is_some_and(|c| c.overlap > 0.0)
+                {
                     *zi += 1;
                 }
             }
@@ -176,11 +206,79 @@ impl World {
         self.contact_count
     }
 
+    /// Elastic energy stored in the normal springs of touching pairs and wall contacts (J).
+    pub fn elastic_energy(&self) -> Real {
+        let p = &self.particles;
+        let mut energy = 0.0;
+        for &[i, j] in &self.pairs.pairs {
+            let (i, j) = (i as usize, j as usize);
+            if let Some(g) = sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j])
+                && g.overlap > 0.0
+            {
+                let m = &self.contact[p.material[i] * self.material_count + p.material[j]];
+                energy += 0.5
+                    * pair_stiffness(m.k_n, m.stiffness, p.radius[i], Some(p.radius[j]))
+                    * g.overlap.powi(2);
+            }
+        }
+        for wall in &self.walls {
+            for i in 0..p.len() {
+                if let Some(g) = wall
+                    .shape
+                    .sphere_contact(p.position[i], p.radius[i])
+                    .filter(|g| g.overlap > 0.0)
+                {
+                    let m = &self.contact[p.material[i] * self.material_count + wall.material];
+                    energy += 0.5
+                        * pair_stiffness(m.k_n, m.stiffness, p.radius[i], None)
+                        * g.overlap.powi(2);
+                }
+            }
+        }
+        energy
+    }
+
+    /// Power the surroundings put into the particles (W): gravity on free particles, the
+    /// prescribed motion of fixed and driven particles, and moving walls.
+    pub fn input_power(&self) -> Real {
+        let p = &self.particles;
+        let particles: Real = (0..p.len())
+            .map(|i| match p.motion[i] {
+                Motion::Free => p.mass[i] * self.gravity.dot(&p.velocity[i]),
+                _ => -p.force[i].dot(&p.velocity[i]),
+            })
+            .sum();
+        particles
+            - self
+                .walls
+                .iter()
+                .map(|w| w.force.dot(&w.velocity))
+                .sum::<Real>()
+    }
+
+    /// True while every position, velocity and spin is finite.
+    pub fn state_is_finite(&self) -> bool {
+        let p = &self.particles;
+        [&p.position, &p.velocity, &p.spin]
+            .iter()
+            .all(|a| a.iter().all(|v| v.iter().all(|c| c.is_finite())))
+    }
+
     /// Advances the world by one velocity Verlet step.
     pub fn step(&mut self) {
         let h = 0.5 * self.dt;
         let p = &mut self.particles;
-        kick(&mut p.velocity, &mut p.spin, &p.force, &p.torque, &p.inv_mass, &p.inv_inertia, &p.motion, self.gravity, h);
+        kick(
+            &mut p.velocity,
+            &mut p.spin,
+            &p.force,
+            &p.torque,
+            &p.inv_mass,
+            &p.inv_inertia,
+            &p.motion,
+            self.gravity,
+            h,
+        );
         drift(&mut p.position, &p.velocity, self.dt);
         for wall in &mut self.walls {
             wall.shape.translate(wall.velocity * self.dt);
@@ -202,13 +300,26 @@ impl World {
         );
         self.compute_forces();
         let p = &mut self.particles;
-        kick(&mut p.velocity, &mut p.spin, &p.force, &p.torque, &p.inv_mass, &p.inv_inertia, &p.motion, self.gravity, h);
+        kick(
+            &mut p.velocity,
+            &mut p.spin,
+            &p.force,
+            &p.torque,
+            &p.inv_mass,
+            &p.inv_inertia,
+            &p.motion,
+            self.gravity,
+            h,
+        );
         self.time += self.dt;
         self.step += 1;
     }
 
     fn update_neighbors(&mut self) {
-        if self.neighbors.update(&self.particles.position, &self.particles.radius) {
+        if self
+            .neighbors
+            .update(&self.particles.position, &self.particles.radius)
+        {
             self.pairs.rebuild(self.neighbors.pairs());
         }
     }
@@ -227,7 +338,9 @@ impl World {
             let [i, j] = self.pairs.pairs[k];
             let (i, j) = (i as usize, j as usize);
             let history = &mut self.pairs.histories[k];
-            let Some(geometry) = sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j]) else {
+            let Some(geometry) =
+                sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j])
+            else {
                 continue;
             };
             if geometry.overlap <= 0.0 {

@@ -1,0 +1,89 @@
+//! Probes: the columns of `series.csv`, sampled at the scene's interval.
+
+use crate::world::World;
+use grainbond_geom::math::{Real, Vector};
+use grainbond_io::{IoError, SeriesTable};
+use grainbond_scene::Probe;
+
+/// Samples the scene's probes into a table.
+#[derive(Clone, Debug)]
+pub struct Recorder {
+    probes: Vec<Probe>,
+    interval: Real,
+    next_time: Real,
+    /// The recorded rows.
+    pub table: SeriesTable,
+}
+
+fn vector_columns(name: &str) -> [String; 3] {
+    [
+        format!("{name}_x"),
+        format!("{name}_y"),
+        format!("{name}_z"),
+    ]
+}
+
+impl Recorder {
+    /// A recorder of `probes` every `interval` seconds of simulated time (0: every step).
+    pub fn new(probes: &[Probe], interval: Real) -> Self {
+        let mut columns = vec!["time_s".to_string(), "step".to_string()];
+        for probe in probes {
+            match probe {
+                Probe::KineticEnergy => columns.push("kinetic_energy_j".into()),
+                Probe::Contacts => columns.push("contacts".into()),
+                Probe::WallForce(wall) => {
+                    columns.extend(vector_columns(&format!("wall_force_n:{wall}")))
+                }
+                Probe::ParticlePosition(i) => {
+                    columns.extend(vector_columns(&format!("position_m:{i}")))
+                }
+                Probe::ParticleVelocity(i) => {
+                    columns.extend(vector_columns(&format!("velocity_m_s:{i}")))
+                }
+                Probe::ParticleSpin(i) => {
+                    columns.extend(vector_columns(&format!("spin_rad_s:{i}")))
+                }
+            }
+        }
+        Self {
+            probes: probes.to_vec(),
+            interval,
+            next_time: 0.0,
+            table: SeriesTable::new(columns),
+        }
+    }
+
+    /// True when the interval has passed since the last row.
+    pub fn is_due(&self, world: &World) -> bool {
+        world.time + 0.5 * world.dt >= self.next_time
+    }
+
+    /// Records a row if it is due (or `force`).
+    pub fn sample(&mut self, world: &World, force: bool) -> Result<(), IoError> {
+        if !force && !self.is_due(world) {
+            return Ok(());
+        }
+        self.next_time = world.time + self.interval;
+        let mut row = vec![world.time, world.step as Real];
+        let p = &world.particles;
+        let vector = |row: &mut Vec<Real>, v: Vector| row.extend_from_slice(v.as_slice());
+        for probe in &self.probes {
+            match probe {
+                Probe::KineticEnergy => row.push(p.kinetic_energy()),
+                Probe::Contacts => row.push(world.contact_count() as Real),
+                Probe::WallForce(name) => {
+                    let force = world
+                        .walls
+                        .iter()
+                        .find(|w| &w.name == name)
+                        .map_or(Vector::zeros(), |w| w.force);
+                    vector(&mut row, force);
+                }
+                Probe::ParticlePosition(i) => vector(&mut row, p.position[*i as usize]),
+                Probe::ParticleVelocity(i) => vector(&mut row, p.velocity[*i as usize]),
+                Probe::ParticleSpin(i) => vector(&mut row, p.spin[*i as usize]),
+            }
+        }
+        self.table.push_row(&row)
+    }
+}

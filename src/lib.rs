@@ -1,0 +1,1 @@
+//! Workspace-wide tests and benchmarks of grainbond live in `tests/` and `benches/`.

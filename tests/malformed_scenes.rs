@@ -1,0 +1,73 @@
+//! Pins the rejection of malformed scenes (issue: engine core, test 9): each error names the
+//! file and the offending field, and nothing panics.
+
+use grainbond_scene::Scene;
+
+const GOOD: &str = r#"Scene(
+    name: "two beads",
+    materials: { "glass": (density: 2600.0) },
+    particles: [Explicit([(position: (0.0, 0.0, 0.0), radius: 0.002, material: "glass")])],
+    time_step: Fixed(1e-6),
+    stages: [Run((duration: 0.01))],
+)"#;
+
+fn error_of(text: &str) -> String {
+    Scene::from_ron(text, "bad.ron")
+        .expect_err("the scene must be refused")
+        .to_string()
+}
+
+#[test]
+fn the_reference_scene_is_valid() {
+    Scene::from_ron(GOOD, "good.ron").unwrap();
+}
+
+#[test]
+fn unknown_field_is_named() {
+    let message = error_of(&GOOD.replace("radius: 0.002,", "radius: 0.002, colour: 3,"));
+    assert!(
+        message.starts_with("bad.ron:") && message.contains("colour"),
+        "{message}"
+    );
+}
+
+#[test]
+fn negative_radius_is_named() {
+    let message = error_of(&GOOD.replace("radius: 0.002", "radius: -0.002"));
+    assert!(
+        message.contains("particles[0][0].radius") && message.contains("positive"),
+        "{message}"
+    );
+}
+
+#[test]
+fn missing_material_is_named() {
+    let message = error_of(&GOOD.replace("material: \"glass\"", "material: \"steel\""));
+    assert!(
+        message.contains("particles[0][0].material") && message.contains("steel"),
+        "{message}"
+    );
+    let message = error_of(&GOOD.replace("materials: { \"glass\": (density: 2600.0) },", ""));
+    assert!(message.contains("materials"), "{message}");
+}
+
+#[test]
+fn zero_time_step_is_named() {
+    let message = error_of(&GOOD.replace("Fixed(1e-6)", "Fixed(0.0)"));
+    assert!(
+        message.contains("time_step") && message.contains("positive"),
+        "{message}"
+    );
+}
+
+#[test]
+fn bad_material_constant_is_named() {
+    let message = error_of(&GOOD.replace(
+        "(density: 2600.0)",
+        "(density: 2600.0, contact: (mu_s: -1.0))",
+    ));
+    assert!(
+        message.contains("materials.glass.contact") && message.contains("mu_s"),
+        "{message}"
+    );
+}
