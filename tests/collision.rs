@@ -29,8 +29,7 @@ fn head_on(e: f64, law: &str, dt: f64) -> (f64, f64) {
     )"#
     );
     let mut w = world(&text);
-    let overlap =
-        |w: &grainbond::World| 2.0 * A - (w.particles.position[1] - w.particles.position[0]).norm();
+    let overlap = |w: &grainbond::World| 2.0 * A - (w.particles.position[1] - w.particles.position[0]).norm();
     let (mut start, mut end) = (None, None);
     let mut previous = overlap(&w);
     while end.is_none() {
@@ -64,14 +63,8 @@ fn linear_law_gives_requested_restitution_and_duration() {
         let (_, _, omega) = oscillator(e);
         let t_c = PI / omega;
         let (measured_e, duration) = head_on(e, "Linear", t_c / 50.0);
-        assert!(
-            (measured_e / e - 1.0).abs() < 5e-3,
-            "e = {e}: measured {measured_e}"
-        );
-        assert!(
-            (duration / t_c - 1.0).abs() < 1e-2,
-            "e = {e}: duration {duration} vs {t_c}"
-        );
+        assert!((measured_e / e - 1.0).abs() < 5e-3, "e = {e}: measured {measured_e}");
+        assert!((duration / t_c - 1.0).abs() < 1e-2, "e = {e}: duration {duration} vs {t_c}");
     }
 }
 
@@ -86,19 +79,12 @@ fn repulsive_only_law_matches_the_force_free_release() {
         let (eta, omega0, omega) = oscillator(e);
         let phase = PI - (2.0 * eta * omega).atan2(omega0 * omega0 - 2.0 * eta * eta);
         let t_star = phase / omega;
-        let release =
-            (-eta * t_star).exp() * ((omega * t_star).cos() - eta / omega * (omega * t_star).sin());
+        let release = (-eta * t_star).exp() * ((omega * t_star).cos() - eta / omega * (omega * t_star).sin());
         let expected_e = -release;
         let t_c = PI / omega;
         let (measured_e, _) = head_on(e, "RepulsiveOnly", t_c / 400.0);
-        assert!(
-            (measured_e / expected_e - 1.0).abs() < 5e-3,
-            "e = {e}: measured {measured_e}, analytic {expected_e}"
-        );
-        assert!(
-            measured_e >= e * 0.999,
-            "cutting the attraction can only raise the rebound"
-        );
+        assert!((measured_e / expected_e - 1.0).abs() < 5e-3, "e = {e}: measured {measured_e}, analytic {expected_e}");
+        assert!(measured_e >= e * 0.999, "cutting the attraction can only raise the rebound");
     }
 }
 
@@ -150,8 +136,5 @@ fn elastic_bounces_conserve_energy_and_converge() {
     let coarse = bounce_energy_error(1.0 / 50.0);
     let fine = bounce_energy_error(1.0 / 100.0);
     assert!(coarse < 1e-3, "energy error {coarse} after 1000 collisions");
-    assert!(
-        fine <= 0.5 * coarse,
-        "halving dt took the error from {coarse} to {fine}"
-    );
+    assert!(fine <= 0.5 * coarse, "halving dt took the error from {coarse} to {fine}");
 }

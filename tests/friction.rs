@@ -13,11 +13,7 @@ const A: f64 = 2e-3;
 const G: f64 = 9.81;
 
 /// A bead resting on a floor (at its static overlap) with the given initial motion.
-fn bead_on_floor(
-    contact: &str,
-    velocity: (f64, f64, f64),
-    spin: (f64, f64, f64),
-) -> grainbond::World {
+fn bead_on_floor(contact: &str, velocity: (f64, f64, f64), spin: (f64, f64, f64)) -> grainbond::World {
     let k = 5.1e7 * 4.0 * A;
     let z = A - bead_mass(A) * G / k;
     world(&format!(
@@ -52,16 +48,9 @@ fn sliding_sphere_starts_rolling_at_five_sevenths() {
     let now = slip(&w);
     let t_roll = w.time - w.dt * now / (now - previous);
     let expected_t = 2.0 * v0 / (7.0 * mu * G);
-    assert!(
-        (t_roll / expected_t - 1.0).abs() < 1e-2,
-        "rolls at {t_roll} s, expected {expected_t} s"
-    );
+    assert!((t_roll / expected_t - 1.0).abs() < 1e-2, "rolls at {t_roll} s, expected {expected_t} s");
     let v = w.particles.velocity[0].x;
-    assert!(
-        (v / (5.0 / 7.0 * v0) - 1.0).abs() < 1e-2,
-        "rolls at {v} m/s, expected {}",
-        5.0 / 7.0 * v0
-    );
+    assert!((v / (5.0 / 7.0 * v0) - 1.0).abs() < 1e-2, "rolls at {v} m/s, expected {}", 5.0 / 7.0 * v0);
 }
 
 #[test]
@@ -83,10 +72,7 @@ fn rolling_resistance_decelerates_at_five_sevenths_mu_r_g() {
     }
     let deceleration = -slope(&t, &v);
     let expected = 5.0 / 7.0 * mu_r * G;
-    assert!(
-        (deceleration / expected - 1.0).abs() < 1e-2,
-        "decelerates at {deceleration}, expected {expected}"
-    );
+    assert!((deceleration / expected - 1.0).abs() < 1e-2, "decelerates at {deceleration}, expected {expected}");
 }
 
 #[test]
@@ -107,8 +93,5 @@ fn torsion_resistance_decays_spin_at_five_mu_o_g_over_two_a() {
     }
     let decay = -slope(&t, &spin);
     let expected = 5.0 * mu_o * G / (2.0 * A);
-    assert!(
-        (decay / expected - 1.0).abs() < 1e-2,
-        "spin decays at {decay}, expected {expected}"
-    );
+    assert!((decay / expected - 1.0).abs() < 1e-2, "spin decays at {decay}, expected {expected}");
 }

@@ -12,9 +12,7 @@ const GOOD: &str = r#"Scene(
 )"#;
 
 fn error_of(text: &str) -> String {
-    Scene::from_ron(text, "bad.ron")
-        .expect_err("the scene must be refused")
-        .to_string()
+    Scene::from_ron(text, "bad.ron").expect_err("the scene must be refused").to_string()
 }
 
 #[test]
@@ -25,28 +23,19 @@ fn the_reference_scene_is_valid() {
 #[test]
 fn unknown_field_is_named() {
     let message = error_of(&GOOD.replace("radius: 0.002,", "radius: 0.002, colour: 3,"));
-    assert!(
-        message.starts_with("bad.ron:") && message.contains("colour"),
-        "{message}"
-    );
+    assert!(message.starts_with("bad.ron:") && message.contains("colour"), "{message}");
 }
 
 #[test]
 fn negative_radius_is_named() {
     let message = error_of(&GOOD.replace("radius: 0.002", "radius: -0.002"));
-    assert!(
-        message.contains("particles[0][0].radius") && message.contains("positive"),
-        "{message}"
-    );
+    assert!(message.contains("particles[0][0].radius") && message.contains("positive"), "{message}");
 }
 
 #[test]
 fn missing_material_is_named() {
     let message = error_of(&GOOD.replace("material: \"glass\"", "material: \"steel\""));
-    assert!(
-        message.contains("particles[0][0].material") && message.contains("steel"),
-        "{message}"
-    );
+    assert!(message.contains("particles[0][0].material") && message.contains("steel"), "{message}");
     let message = error_of(&GOOD.replace("materials: { \"glass\": (density: 2600.0) },", ""));
     assert!(message.contains("materials"), "{message}");
 }
@@ -54,20 +43,11 @@ fn missing_material_is_named() {
 #[test]
 fn zero_time_step_is_named() {
     let message = error_of(&GOOD.replace("Fixed(1e-6)", "Fixed(0.0)"));
-    assert!(
-        message.contains("time_step") && message.contains("positive"),
-        "{message}"
-    );
+    assert!(message.contains("time_step") && message.contains("positive"), "{message}");
 }
 
 #[test]
 fn bad_material_constant_is_named() {
-    let message = error_of(&GOOD.replace(
-        "(density: 2600.0)",
-        "(density: 2600.0, contact: (mu_s: -1.0))",
-    ));
-    assert!(
-        message.contains("materials.glass.contact") && message.contains("mu_s"),
-        "{message}"
-    );
+    let message = error_of(&GOOD.replace("(density: 2600.0)", "(density: 2600.0, contact: (mu_s: -1.0))"));
+    assert!(message.contains("materials.glass.contact") && message.contains("mu_s"), "{message}");
 }

@@ -37,11 +37,7 @@ fn settled_packing_rests_its_weight_on_the_walls() {
     // (torsion resistance stops beads spinning in place about a contact normal).
     while w.particles.kinetic_energy() > 1e-7 * weight * 0.004 || w.time < 0.1 {
         w.step();
-        assert!(
-            w.time < 1.0,
-            "did not settle: kinetic energy {}",
-            w.particles.kinetic_energy()
-        );
+        assert!(w.time < 1.0, "did not settle: kinetic energy {}", w.particles.kinetic_energy());
     }
     // Average over 10 ms, so that residual vibrations cancel.
     let (mut total, mut lateral, mut samples) = (0.0, 0.0, 0.0);
@@ -50,20 +46,10 @@ fn settled_packing_rests_its_weight_on_the_walls() {
         w.step();
         // The walls receive the weight: a downward force.
         total -= w.walls.iter().map(|wall| wall.force.z).sum::<f64>();
-        lateral += w
-            .walls
-            .iter()
-            .map(|wall| wall.force.x + wall.force.y)
-            .sum::<f64>();
+        lateral += w.walls.iter().map(|wall| wall.force.x + wall.force.y).sum::<f64>();
         samples += 1.0;
     }
     let (total, lateral) = (total / samples, lateral / samples);
-    assert!(
-        (total / weight - 1.0).abs() < 1e-3,
-        "walls carry {total} N of the {weight} N weight"
-    );
-    assert!(
-        lateral.abs() < 1e-3 * weight,
-        "lateral wall forces do not cancel: {lateral} N"
-    );
+    assert!((total / weight - 1.0).abs() < 1e-3, "walls carry {total} N of the {weight} N weight");
+    assert!(lateral.abs() < 1e-3 * weight, "lateral wall forces do not cancel: {lateral} N");
 }

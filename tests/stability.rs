@@ -31,20 +31,12 @@ fn a_step_above_critical_is_refused_with_both_values() {
     let critical = World::build(&scene).unwrap().stability().critical;
     let m = 2600.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.002f64.powi(3);
     let expected = 2.0 / (2.0 * 5.1e7 * 4e-3 / m).sqrt();
-    assert!(
-        (critical / expected - 1.0).abs() < 1e-12,
-        "critical step {critical}, expected {expected}"
-    );
+    assert!((critical / expected - 1.0).abs() < 1e-12, "critical step {critical}, expected {expected}");
     match World::from_scene(&scene) {
-        Err(RunError::UnstableTimeStep {
-            dt, critical: c, ..
-        }) => {
+        Err(RunError::UnstableTimeStep { dt, critical: c, .. }) => {
             assert!((dt / (2.0 * c) - 1.0).abs() < 1e-12);
             let message = World::from_scene(&scene).unwrap_err().to_string();
-            assert!(
-                message.contains(&format!("{dt:e}")) && message.contains(&format!("{c:e}")),
-                "{message}"
-            );
+            assert!(message.contains(&format!("{dt:e}")) && message.contains(&format!("{c:e}")), "{message}");
         }
         other => panic!("expected a refusal, got {other:?}"),
     }
@@ -59,16 +51,10 @@ fn the_watchdog_stops_an_unstable_run_before_any_nan() {
     assert!(error.to_string().contains("unstable"), "{error}");
     let series = std::fs::read_to_string(dir.path().join("series.csv")).unwrap();
     let summary = std::fs::read_to_string(dir.path().join("summary.json")).unwrap();
-    assert!(
-        series.lines().count() > 2,
-        "the series up to the stop is written"
-    );
+    assert!(series.lines().count() > 2, "the series up to the stop is written");
     for text in [&series, &summary] {
         let lower = text.to_lowercase();
-        assert!(
-            !lower.contains("nan") && !lower.contains("inf"),
-            "non-finite value written"
-        );
+        assert!(!lower.contains("nan") && !lower.contains("inf"), "non-finite value written");
     }
     assert!(summary.contains("unstable"));
 }

@@ -35,38 +35,21 @@ pub fn frictional_contact(
 ) -> ContactForces {
     let n = geometry.normal;
     let f_n = normal_force(geometry.overlap, kinematics.normal_speed, params);
-    let f_t = tangential_spring(params, f_n).update(
-        &mut history.tangential,
-        &n,
-        &kinematics.tangential,
-        dt,
-    );
+    let f_t = tangential_spring(params, f_n).update(&mut history.tangential, &n, &kinematics.tangential, dt);
     let mut torque_i = -geometry.corrected_radius_i * n.cross(&f_t);
-    let mut torque_j = if geometry.is_wall() {
-        Vector::zeros()
-    } else {
-        -geometry.corrected_radius_j * n.cross(&f_t)
-    };
+    let mut torque_j = if geometry.is_wall() { Vector::zeros() } else { -geometry.corrected_radius_j * n.cross(&f_t) };
     // Rolling and torsion resistance are optional: a material with mu = 0 skips them.
     if params.mu_r > 0.0 {
-        let f_r =
-            rolling_spring(params, f_n).update(&mut history.rolling, &n, &kinematics.rolling, dt);
+        let f_r = rolling_spring(params, f_n).update(&mut history.rolling, &n, &kinematics.rolling, dt);
         let moment = geometry.reduced_radius * n.cross(&f_r);
         torque_i += moment;
         torque_j -= moment;
     }
     if params.mu_o > 0.0 {
-        let f_o =
-            torsion_spring(params, f_n).update(&mut history.torsion, &n, &kinematics.torsion, dt);
+        let f_o = torsion_spring(params, f_n).update(&mut history.torsion, &n, &kinematics.torsion, dt);
         let moment = geometry.reduced_radius * f_o;
         torque_i += moment;
         torque_j -= moment;
     }
-    ContactForces {
-        force_i: f_n * n + f_t,
-        torque_i,
-        torque_j,
-        normal: f_n,
-        tangential: f_t,
-    }
+    ContactForces { force_i: f_n * n + f_t, torque_i, torque_j, normal: f_n, tangential: f_t }
 }

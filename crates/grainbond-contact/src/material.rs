@@ -135,33 +135,26 @@ impl ContactMaterial {
         ];
         for (name, value) in non_negative {
             if !(value >= 0.0 && value.is_finite()) {
-                return Err(format!(
-                    "`{name}` must be finite and non-negative (got {value})"
-                ));
+                return Err(format!("`{name}` must be finite and non-negative (got {value})"));
             }
         }
         if self.k_n <= 0.0 {
             return Err(format!("`k_n` must be positive (got {})", self.k_n));
         }
         match self.normal_damping {
-            NormalDamping::Restitution(e) if !(e > 0.0 && e <= 1.0) => Err(format!(
-                "`normal_damping`: restitution must lie in (0, 1] (got {e})"
-            )),
-            NormalDamping::Coefficient(g) if !(g >= 0.0 && g.is_finite()) => Err(format!(
-                "`normal_damping`: coefficient must be non-negative (got {g})"
-            )),
+            NormalDamping::Restitution(e) if !(e > 0.0 && e <= 1.0) => {
+                Err(format!("`normal_damping`: restitution must lie in (0, 1] (got {e})"))
+            }
+            NormalDamping::Coefficient(g) if !(g >= 0.0 && g.is_finite()) => {
+                Err(format!("`normal_damping`: coefficient must be non-negative (got {g})"))
+            }
             _ => Ok(()),
         }
     }
 
     /// The constants of a pair of radii `a_i`, `a_j` (`None` for a wall) and reduced mass
     /// `m_ij` (`m_i` against a wall).
-    pub fn pair_parameters(
-        &self,
-        a_i: Real,
-        a_j: Option<Real>,
-        reduced_mass: Real,
-    ) -> PairParameters {
+    pub fn pair_parameters(&self, a_i: Real, a_j: Option<Real>, reduced_mass: Real) -> PairParameters {
         let k = |constant| pair_stiffness(constant, self.stiffness, a_i, a_j);
         let k_n = k(self.k_n);
         let gamma_n = match self.normal_damping {

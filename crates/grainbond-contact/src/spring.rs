@@ -30,11 +30,7 @@ pub fn rotate_spring(xi: &mut Vector, n: &Vector, axis: SpringAxis) {
         SpringAxis::Normal => along * n,
     };
     let projected_length = projected.norm();
-    *xi = if projected_length > 0.0 {
-        projected * (length / projected_length)
-    } else {
-        Vector::zeros()
-    };
+    *xi = if projected_length > 0.0 { projected * (length / projected_length) } else { Vector::zeros() };
 }
 
 /// One spring's constants for one pair.
@@ -66,11 +62,7 @@ impl SpringLaw {
             return trial;
         }
         let force = trial * (f_slide / magnitude);
-        *xi = if self.stiffness > 0.0 {
-            -(force + self.damping * v) / self.stiffness
-        } else {
-            Vector::zeros()
-        };
+        *xi = if self.stiffness > 0.0 { -(force + self.damping * v) / self.stiffness } else { Vector::zeros() };
         force
     }
 }

@@ -75,13 +75,9 @@ impl PairGeometry {
     /// bodies. For a wall pass its translation velocity as `v_j` and zero `w_j`.
     pub fn kinematics(&self, v_i: Vector, w_i: Vector, v_j: Vector, w_j: Vector) -> PairKinematics {
         let n = self.normal;
-        let spin_contribution_j = if self.is_wall() {
-            Vector::zeros()
-        } else {
-            self.corrected_radius_j * n.cross(&w_j)
-        };
-        let contact_velocity =
-            v_i - v_j + self.corrected_radius_i * n.cross(&w_i) + spin_contribution_j;
+        let spin_contribution_j =
+            if self.is_wall() { Vector::zeros() } else { self.corrected_radius_j * n.cross(&w_j) };
+        let contact_velocity = v_i - v_j + self.corrected_radius_i * n.cross(&w_i) + spin_contribution_j;
         let normal_speed = contact_velocity.dot(&n);
         let relative_spin = w_i - w_j;
         PairKinematics {

@@ -13,10 +13,5 @@ pub fn sphere_sphere(x_i: Vector, a_i: Real, x_j: Vector, a_j: Real) -> Option<P
     if distance <= 0.0 {
         return None;
     }
-    Some(PairGeometry::between_spheres(
-        d / distance,
-        distance,
-        a_i,
-        a_j,
-    ))
+    Some(PairGeometry::between_spheres(d / distance, distance, a_i, a_j))
 }

@@ -102,20 +102,13 @@ impl Wall {
     pub fn validate(&self) -> Result<(), String> {
         let unit = |v: &Vector, name: &str| {
             if (v.norm() - 1.0).abs() > 1e-9 {
-                Err(format!(
-                    "`{name}` must be a unit vector (its length is {})",
-                    v.norm()
-                ))
+                Err(format!("`{name}` must be a unit vector (its length is {})", v.norm()))
             } else {
                 Ok(())
             }
         };
         let finite = |v: &Vector, name: &str| {
-            if v.iter().all(|c| c.is_finite()) {
-                Ok(())
-            } else {
-                Err(format!("`{name}` must be finite"))
-            }
+            if v.iter().all(|c| c.is_finite()) { Ok(()) } else { Err(format!("`{name}` must be finite")) }
         };
         match self {
             Wall::Plane(p) => {
@@ -129,9 +122,9 @@ impl Wall {
                     return Err(format!("`radius` must be positive (got {})", c.radius));
                 }
                 match c.extent {
-                    Some((lo, hi)) if !(lo < hi && lo.is_finite() && hi.is_finite()) => Err(
-                        format!("`extent` must be (min, max) with min < max (got ({lo}, {hi}))"),
-                    ),
+                    Some((lo, hi)) if !(lo < hi && lo.is_finite() && hi.is_finite()) => {
+                        Err(format!("`extent` must be (min, max) with min < max (got ({lo}, {hi}))"))
+                    }
                     _ => Ok(()),
                 }
             }
@@ -139,16 +132,10 @@ impl Wall {
                 finite(&c.origin, "origin")?;
                 unit(&c.axis, "axis")?;
                 if !(c.s0 < c.s1 && c.s0.is_finite() && c.s1.is_finite()) {
-                    return Err(format!(
-                        "`s0` must be below `s1` (got {} and {})",
-                        c.s0, c.s1
-                    ));
+                    return Err(format!("`s0` must be below `s1` (got {} and {})", c.s0, c.s1));
                 }
                 if !(c.r0 >= 0.0 && c.r1 >= 0.0 && c.r0.max(c.r1) > 0.0) {
-                    return Err(format!(
-                        "`r0`, `r1` must be non-negative, not both zero (got {} and {})",
-                        c.r0, c.r1
-                    ));
+                    return Err(format!("`r0`, `r1` must be non-negative, not both zero (got {} and {})", c.r0, c.r1));
                 }
                 Ok(())
             }

@@ -45,10 +45,7 @@ impl From<io::Error> for Abort {
 /// assert!(failed.is_err());
 /// assert_eq!(std::fs::read_to_string(&path).unwrap(), "hello\n");
 /// ```
-pub fn write_atomically(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
-) -> Result<(), IoError> {
+pub fn write_atomically(path: &Path, write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> Result<(), IoError> {
     write_atomically_with(path, |w| write(w).map_err(Abort::Io))
 }
 
@@ -57,10 +54,7 @@ pub(crate) fn write_atomically_with(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> Result<(), Abort>,
 ) -> Result<(), IoError> {
-    let io_error = |source| IoError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
+    let io_error = |source| IoError::Io { path: path.to_path_buf(), source };
     let file_name = path.file_name().ok_or_else(|| IoError::Invalid {
         path: path.to_path_buf(),
         reason: "the path does not name a file".to_owned(),
@@ -71,19 +65,14 @@ pub(crate) fn write_atomically_with(
     };
 
     let (file, temp) = create_temp(directory, file_name).map_err(io_error)?;
-    let guard = TempGuard {
-        path: temp,
-        armed: true,
-    };
+    let guard = TempGuard { path: temp, armed: true };
     let mut writer = BufWriter::new(file);
     match write(&mut writer) {
         Ok(()) => {}
         Err(Abort::Io(source)) => return Err(io_error(source)),
         Err(Abort::Rejected(error)) => return Err(error),
     }
-    let file = writer
-        .into_inner()
-        .map_err(|error| io_error(error.into_error()))?;
+    let file = writer.into_inner().map_err(|error| io_error(error.into_error()))?;
     file.sync_all().map_err(io_error)?;
     drop(file);
     guard.persist(path).map_err(io_error)?;

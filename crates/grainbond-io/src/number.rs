@@ -12,10 +12,25 @@ use crate::IoError;
 /// correctly by spreadsheets, NumPy and VTK. Callers check finiteness first.
 pub(crate) fn format_f64(value: f64) -> String {
     let magnitude = value.abs();
-    if magnitude == 0.0 || (1e-4..1e15).contains(&magnitude) {
-        format!("{value}")
+    if magnitude == 0.0 || (1e-4..1e15).contains(&magnitude) { format!("{value}") } else { format!("{value:e}") }
+}
+
+/// Formats `value` rounded to `digits` significant digits, without trailing zeros, for
+/// human-facing labels (`12.35`, `0.001234`, `3`, `2.5e6`). Non-finite values print as
+/// `NaN`, `inf`, `-inf`.
+pub(crate) fn format_significant(value: f64, digits: usize) -> String {
+    if !value.is_finite() {
+        return format!("{value}");
+    }
+    let digits = digits.max(1);
+    let rounded: f64 = format!("{value:.*e}", digits - 1).parse().unwrap_or(value);
+    let magnitude = rounded.abs();
+    if magnitude == 0.0 {
+        "0".to_owned()
+    } else if (1e-3..1e6).contains(&magnitude) {
+        format!("{rounded}")
     } else {
-        format!("{value:e}")
+        format!("{rounded:e}")
     }
 }
 
@@ -27,18 +42,13 @@ pub(crate) fn check_finite(
 ) -> Result<(), IoError> {
     match values.into_iter().enumerate().find(|(_, v)| !v.is_finite()) {
         None => Ok(()),
-        Some((index, value)) => Err(IoError::NonFinite {
-            path: path.to_path_buf(),
-            what: what(),
-            index,
-            value,
-        }),
+        Some((index, value)) => Err(IoError::NonFinite { path: path.to_path_buf(), what: what(), index, value }),
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::format_f64;
+    use super::{format_f64, format_significant};
 
     #[test]
     fn formatted_values_round_trip_bitwise() {
@@ -72,5 +82,16 @@ mod tests {
         assert_eq!(format_f64(-3.0), "-3");
         assert_eq!(format_f64(1.5e-7), "1.5e-7");
         assert_eq!(format_f64(1e300), "1e300");
+    }
+
+    #[test]
+    fn significant_digits_for_labels() {
+        assert_eq!(format_significant(12.3456, 4), "12.35");
+        assert_eq!(format_significant(0.001_234_56, 4), "0.001235");
+        assert_eq!(format_significant(3.0, 4), "3");
+        assert_eq!(format_significant(-0.0, 4), "0");
+        assert_eq!(format_significant(2_500_000.0, 4), "2.5e6");
+        assert_eq!(format_significant(0.1 + 0.2, 10), "0.3");
+        assert_eq!(format_significant(f64::NAN, 4), "NaN");
     }
 }

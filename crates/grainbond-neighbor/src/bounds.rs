@@ -9,12 +9,7 @@ use nalgebra::Vector3;
 /// be laid over such a set.
 pub(crate) fn bounding_box(positions: &[Vector3<f64>]) -> Option<(Vector3<f64>, Vector3<f64>)> {
     let first = *positions.first()?;
-    let (lo, hi) = positions
-        .iter()
-        .fold((first, first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
-    assert!(
-        (hi - lo).iter().all(|e| e.is_finite()),
-        "positions must be finite and span less than f64::MAX"
-    );
+    let (lo, hi) = positions.iter().fold((first, first), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    assert!((hi - lo).iter().all(|e| e.is_finite()), "positions must be finite and span less than f64::MAX");
     Some((lo, hi))
 }

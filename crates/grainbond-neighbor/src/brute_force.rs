@@ -12,16 +12,9 @@ use nalgebra::Vector3;
 /// # Panics
 /// If `radii.len() != positions.len()` or there are more than `u32::MAX`
 /// particles.
-pub fn brute_force_pairs(
-    positions: &[Vector3<f64>],
-    radii: &[f64],
-    cutoff_gap: f64,
-) -> Vec<[u32; 2]> {
+pub fn brute_force_pairs(positions: &[Vector3<f64>], radii: &[f64], cutoff_gap: f64) -> Vec<[u32; 2]> {
     assert_eq!(positions.len(), radii.len(), "one radius per position");
-    assert!(
-        u32::try_from(positions.len()).is_ok(),
-        "particle indices must fit in u32"
-    );
+    assert!(u32::try_from(positions.len()).is_ok(), "particle indices must fit in u32");
     let mut pairs = Vec::new();
     for (i, (x_i, &a_i)) in positions.iter().zip(radii).enumerate() {
         for (j, (x_j, &a_j)) in positions.iter().zip(radii).enumerate().skip(i + 1) {

@@ -10,13 +10,7 @@ use nalgebra::Vector3;
 /// this crate calls this one function with the lower index first, so they
 /// agree bit for bit even for pairs sitting exactly on the cutoff.
 #[inline]
-pub fn within_cutoff(
-    x_i: &Vector3<f64>,
-    x_j: &Vector3<f64>,
-    a_i: f64,
-    a_j: f64,
-    cutoff_gap: f64,
-) -> bool {
+pub fn within_cutoff(x_i: &Vector3<f64>, x_j: &Vector3<f64>, a_i: f64, a_j: f64, cutoff_gap: f64) -> bool {
     let reach = a_i + a_j + cutoff_gap;
     reach > 0.0 && (x_i - x_j).norm_squared() < reach * reach
 }

@@ -87,18 +87,9 @@ impl LinkedCells {
     /// If `radii.len() != positions.len()`, there are more than `u32::MAX`
     /// particles, `cutoff_gap` or a radius is not finite, or a position is
     /// not finite.
-    pub fn find_pairs(
-        &mut self,
-        positions: &[Vector3<f64>],
-        radii: &[f64],
-        cutoff_gap: f64,
-        out: &mut Vec<[u32; 2]>,
-    ) {
+    pub fn find_pairs(&mut self, positions: &[Vector3<f64>], radii: &[f64], cutoff_gap: f64, out: &mut Vec<[u32; 2]>) {
         assert_eq!(positions.len(), radii.len(), "one radius per position");
-        assert!(
-            u32::try_from(positions.len()).is_ok(),
-            "particle indices must fit in u32"
-        );
+        assert!(u32::try_from(positions.len()).is_ok(), "particle indices must fit in u32");
         assert!(cutoff_gap.is_finite(), "cutoff_gap must be finite");
         assert!(radii.iter().all(|a| a.is_finite()), "radii must be finite");
         out.clear();
@@ -152,11 +143,7 @@ impl LinkedCells {
             self.slot_of[i] = *slot;
         }
         self.sorted_spheres.clear();
-        self.sorted_spheres.extend(
-            self.sorted
-                .iter()
-                .map(|&j| (positions[j as usize], radii[j as usize])),
-        );
+        self.sorted_spheres.extend(self.sorted.iter().map(|&j| (positions[j as usize], radii[j as usize])));
     }
 
     /// Finds, cell by cell, the partners `j > i` of every particle `i`.
@@ -184,9 +171,7 @@ impl LinkedCells {
                         self.block_start.push(self.found.len());
                         let (i, (x_i, a_i)) = (self.sorted[k], &self.sorted_spheres[k]);
                         for &(start, end) in &rows[..n_rows] {
-                            let partners = self.sorted[start..end]
-                                .iter()
-                                .zip(&self.sorted_spheres[start..end]);
+                            let partners = self.sorted[start..end].iter().zip(&self.sorted_spheres[start..end]);
                             for (&j, (x_j, a_j)) in partners {
                                 if j > i && within_cutoff(x_i, x_j, *a_i, *a_j, cutoff_gap) {
                                     self.found.push([i, j]);
@@ -256,11 +241,6 @@ fn grid_shape(extent: Vector3<f64>, min_cell: f64, max_cells: f64) -> (f64, [usi
 ///
 /// # Panics
 /// As [`LinkedCells::find_pairs`].
-pub fn linked_cell_pairs(
-    positions: &[Vector3<f64>],
-    radii: &[f64],
-    cutoff_gap: f64,
-    out: &mut Vec<[u32; 2]>,
-) {
+pub fn linked_cell_pairs(positions: &[Vector3<f64>], radii: &[f64], cutoff_gap: f64, out: &mut Vec<[u32; 2]>) {
     LinkedCells::new().find_pairs(positions, radii, cutoff_gap, out);
 }

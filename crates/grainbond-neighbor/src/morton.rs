@@ -24,14 +24,8 @@ const BITS: u32 = 21;
 /// If `cell` is not positive and finite, there are more than `u32::MAX`
 /// particles, or a position is not finite.
 pub fn morton_order(positions: &[Vector3<f64>], cell: f64) -> Vec<u32> {
-    assert!(
-        cell.is_finite() && cell > 0.0,
-        "cell must be positive and finite"
-    );
-    assert!(
-        u32::try_from(positions.len()).is_ok(),
-        "particle indices must fit in u32"
-    );
+    assert!(cell.is_finite() && cell > 0.0, "cell must be positive and finite");
+    assert!(u32::try_from(positions.len()).is_ok(), "particle indices must fit in u32");
     let Some((lo, hi)) = bounding_box(positions) else {
         return Vec::new();
     };

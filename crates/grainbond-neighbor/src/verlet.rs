@@ -42,18 +42,8 @@ impl VerletList {
     /// # Panics
     /// If `skin` is negative or not finite.
     pub fn new(skin: f64) -> Self {
-        assert!(
-            skin.is_finite() && skin >= 0.0,
-            "skin must be finite and non-negative"
-        );
-        Self {
-            skin,
-            pairs: Vec::new(),
-            reference: Vec::new(),
-            stale: true,
-            rebuilds: 0,
-            cells: LinkedCells::new(),
-        }
+        assert!(skin.is_finite() && skin >= 0.0, "skin must be finite and non-negative");
+        Self { skin, pairs: Vec::new(), reference: Vec::new(), stale: true, rebuilds: 0, cells: LinkedCells::new() }
     }
 
     /// Rebuilds the list if needed and returns whether it did.
@@ -69,13 +59,9 @@ impl VerletList {
         let trigger = 0.25 * self.skin * self.skin;
         let rebuild = self.stale
             || positions.len() != self.reference.len()
-            || positions
-                .iter()
-                .zip(&self.reference)
-                .any(|(x, x0)| (x - x0).norm_squared() > trigger);
+            || positions.iter().zip(&self.reference).any(|(x, x0)| (x - x0).norm_squared() > trigger);
         if rebuild {
-            self.cells
-                .find_pairs(positions, radii, self.skin, &mut self.pairs);
+            self.cells.find_pairs(positions, radii, self.skin, &mut self.pairs);
             self.reference.clear();
             self.reference.extend_from_slice(positions);
             self.stale = false;

@@ -6,9 +6,7 @@
 mod common;
 
 use common::{assert_sorted_pairs, lattice, random_spheres};
-use grainbond_neighbor::{
-    LinkedCells, MAX_CELLS_PER_PARTICLE, brute_force_pairs, linked_cell_pairs,
-};
+use grainbond_neighbor::{LinkedCells, MAX_CELLS_PER_PARTICLE, brute_force_pairs, linked_cell_pairs};
 use nalgebra::Vector3;
 
 #[test]
@@ -41,11 +39,7 @@ fn all_particles_in_one_cell() {
 #[test]
 fn particles_far_apart_keep_the_grid_small() {
     let radii = [1e-3, 1e-3, 1e-3];
-    let positions = [
-        Vector3::new(0.0, 0.0, 0.0),
-        Vector3::new(1.5e-3, 0.0, 0.0),
-        Vector3::new(1e12, -1e12, 1e12),
-    ];
+    let positions = [Vector3::new(0.0, 0.0, 0.0), Vector3::new(1.5e-3, 0.0, 0.0), Vector3::new(1e12, -1e12, 1e12)];
     let mut cells = LinkedCells::new();
     let mut pairs = Vec::new();
     cells.find_pairs(&positions, &radii, 0.0, &mut pairs);
@@ -65,11 +59,7 @@ fn cell_count_is_capped_per_particle() {
     cells.find_pairs(&positions, &radii, 0.0, &mut pairs);
     assert!(cells.cell_count() <= MAX_CELLS_PER_PARTICLE * positions.len());
     // The cap should not make the grid much coarser than it has to be.
-    assert!(
-        cells.cell_count() > positions.len() / 2,
-        "{} cells",
-        cells.cell_count()
-    );
+    assert!(cells.cell_count() > positions.len() / 2, "{} cells", cells.cell_count());
 }
 
 #[test]
@@ -131,11 +121,7 @@ fn lattice_pair_count() {
     linked_cell_pairs(&positions, &radii, 0.4e-3, &mut pairs);
     assert_eq!(pairs.len(), 3 * n * n * (n - 1));
     assert_sorted_pairs(&pairs);
-    assert!(
-        pairs
-            .iter()
-            .all(|&[i, j]| [1, n, n * n].contains(&((j - i) as usize)))
-    );
+    assert!(pairs.iter().all(|&[i, j]| [1, n, n * n].contains(&((j - i) as usize))));
 }
 
 #[test]

@@ -26,10 +26,7 @@ fn random_boxes_match_brute_force() {
                     let expected = brute_force_pairs(&positions, &radii, gap);
                     let mut pairs = Vec::new();
                     linked_cell_pairs(&positions, &radii, gap, &mut pairs);
-                    assert_eq!(
-                        pairs, expected,
-                        "seed {seed}, phi {phi}, aspect {aspect:?}, gap {gap}"
-                    );
+                    assert_eq!(pairs, expected, "seed {seed}, phi {phi}, aspect {aspect:?}, gap {gap}");
                     assert_sorted_pairs(&pairs);
                     total_pairs += pairs.len();
                 }
@@ -47,12 +44,7 @@ fn far_apart_clusters_match_brute_force() {
     let mut rng = rng(7);
     let mut positions = Vec::new();
     let mut radii = Vec::new();
-    for centre in [
-        [0.0, 0.0, 0.0],
-        [10.0, 0.0, 0.0],
-        [0.0, -10.0, 10.0],
-        [10.0, 10.0, 10.0],
-    ] {
+    for centre in [[0.0, 0.0, 0.0], [10.0, 0.0, 0.0], [0.0, -10.0, 10.0], [10.0, 10.0, 10.0]] {
         for _ in 0..200 {
             let offset = Vector3::from_fn(|_, _| rng.random_range(-0.02..0.02));
             positions.push(Vector3::from(centre) + offset);
@@ -63,11 +55,7 @@ fn far_apart_clusters_match_brute_force() {
     let mut pairs = Vec::new();
     for gap in GAPS {
         cells.find_pairs(&positions, &radii, gap, &mut pairs);
-        assert_eq!(
-            pairs,
-            brute_force_pairs(&positions, &radii, gap),
-            "gap {gap}"
-        );
+        assert_eq!(pairs, brute_force_pairs(&positions, &radii, gap), "gap {gap}");
         assert!(!pairs.is_empty());
         assert!(cells.cell_count() <= 2 * positions.len());
         assert!(cells.cell_size() > 50.0 * (6.0 * R + gap));

@@ -32,10 +32,7 @@ fn ties_are_broken_by_index() {
     let mut positions = vec![Vector3::new(0.3, 0.2, 0.1); 5];
     positions.extend((0..5).map(|i| Vector3::new(0.1 * i as f64, 0.0, 0.0)));
     // One cell holds everything: the order is the identity.
-    assert_eq!(
-        morton_order(&positions, 10.0),
-        (0..10).collect::<Vec<u32>>()
-    );
+    assert_eq!(morton_order(&positions, 10.0), (0..10).collect::<Vec<u32>>());
 }
 
 #[test]
@@ -56,10 +53,7 @@ fn huge_extent_enlarges_the_cell() {
     let positions: Vec<_> = xs.iter().map(|&x| Vector3::new(x, 0.0, 0.0)).collect();
     let order = morton_order(&positions, 1e-6);
     let visited: Vec<f64> = order.iter().map(|&i| xs[i as usize]).collect();
-    assert!(
-        visited.windows(2).all(|w| w[0] < w[1]),
-        "not monotone along x"
-    );
+    assert!(visited.windows(2).all(|w| w[0] < w[1]), "not monotone along x");
 }
 
 #[test]
@@ -92,26 +86,14 @@ fn lattice_neighbours_end_up_close() {
     }
     // (mean |rank difference|, fraction of pairs under 64 ranks apart)
     let spread = |rank: &dyn Fn(usize) -> usize| {
-        let gaps: Vec<usize> = neighbour_pairs
-            .iter()
-            .map(|&(p, q)| rank(p).abs_diff(rank(q)))
-            .collect();
+        let gaps: Vec<usize> = neighbour_pairs.iter().map(|&(p, q)| rank(p).abs_diff(rank(q))).collect();
         let close = gaps.iter().filter(|&&g| g < 64).count();
         let len = gaps.len() as f64;
         (gaps.iter().sum::<usize>() as f64 / len, close as f64 / len)
     };
     let (morton_mean, morton_close) = spread(&|p| rank[p]);
     let (shuffled_mean, shuffled_close) = spread(&|p| p);
-    assert!(
-        morton_close > 0.6,
-        "Morton: only {morton_close} of neighbours close"
-    );
-    assert!(
-        shuffled_close < 0.05,
-        "shuffled: {shuffled_close} of neighbours close"
-    );
-    assert!(
-        morton_mean * 10.0 < shuffled_mean,
-        "mean rank gap {morton_mean} vs {shuffled_mean}"
-    );
+    assert!(morton_close > 0.6, "Morton: only {morton_close} of neighbours close");
+    assert!(shuffled_close < 0.05, "shuffled: {shuffled_close} of neighbours close");
+    assert!(morton_mean * 10.0 < shuffled_mean, "mean rank gap {morton_mean} vs {shuffled_mean}");
 }

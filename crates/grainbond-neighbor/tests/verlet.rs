@@ -21,9 +21,8 @@ fn overlapping_pairs_stay_listed_and_rebuilds_follow_displacements() {
     let (mut positions, radii) = random_spheres(42, 400, R, 0.3, [1.0; 3]);
     let mut rng = rng(43);
     // A common drift per particle plus noise, so pairs really approach.
-    let drift: Vec<Vector3<f64>> = (0..positions.len())
-        .map(|_| Vector3::from_fn(|_, _| rng.random_range(-0.5 * step..0.5 * step)))
-        .collect();
+    let drift: Vec<Vector3<f64>> =
+        (0..positions.len()).map(|_| Vector3::from_fn(|_, _| rng.random_range(-0.5 * step..0.5 * step))).collect();
 
     let mut verlet = VerletList::new(skin);
     assert_eq!(verlet.skin(), skin);
@@ -33,31 +32,21 @@ fn overlapping_pairs_stay_listed_and_rebuilds_follow_displacements() {
     for t in 0..2000 {
         let expected = match &reference {
             None => true,
-            Some(x0) => positions
-                .iter()
-                .zip(x0)
-                .any(|(x, x0)| (x - x0).norm_squared() > 0.25 * skin * skin),
+            Some(x0) => positions.iter().zip(x0).any(|(x, x0)| (x - x0).norm_squared() > 0.25 * skin * skin),
         };
         let rebuilt = verlet.update(&positions, &radii);
         assert_eq!(rebuilt, expected, "step {t}");
         if rebuilt {
             expected_rebuilds += 1;
             reference = Some(positions.clone());
-            assert_eq!(
-                verlet.pairs(),
-                brute_force_pairs(&positions, &radii, skin),
-                "step {t}"
-            );
+            assert_eq!(verlet.pairs(), brute_force_pairs(&positions, &radii, skin), "step {t}");
         }
         assert_eq!(verlet.rebuild_count(), expected_rebuilds);
 
         let overlapping = brute_force_pairs(&positions, &radii, 0.0);
         overlaps_seen += overlapping.len();
         for pair in &overlapping {
-            assert!(
-                verlet.pairs().binary_search(pair).is_ok(),
-                "step {t}: overlapping {pair:?} missing"
-            );
+            assert!(verlet.pairs().binary_search(pair).is_ok(), "step {t}: overlapping {pair:?} missing");
         }
 
         for (x, v) in positions.iter_mut().zip(&drift) {
@@ -65,15 +54,9 @@ fn overlapping_pairs_stay_listed_and_rebuilds_follow_displacements() {
         }
     }
     assert_sorted_pairs(verlet.pairs());
-    assert!(
-        overlaps_seen > 10_000,
-        "{overlaps_seen} overlaps: test too dilute"
-    );
+    assert!(overlaps_seen > 10_000, "{overlaps_seen} overlaps: test too dilute");
     // The criterion must have been exercised both ways.
-    assert!(
-        (10..1000).contains(&expected_rebuilds),
-        "{expected_rebuilds} rebuilds"
-    );
+    assert!((10..1000).contains(&expected_rebuilds), "{expected_rebuilds} rebuilds");
 }
 
 #[test]
@@ -94,10 +77,7 @@ fn rebuild_triggers() {
     assert!(verlet.update(&moved, &radii), "forced");
     assert!(!verlet.update(&moved, &radii));
 
-    assert!(
-        verlet.update(&moved[..99], &radii[..99]),
-        "particle count changed"
-    );
+    assert!(verlet.update(&moved[..99], &radii[..99]), "particle count changed");
     assert!(verlet.pairs().iter().all(|&[_, j]| j < 99));
     assert_eq!(verlet.rebuild_count(), 4);
 }

@@ -28,54 +28,33 @@ pub fn lattice(spec: &LatticeSpec) -> Vec<(Vector, Real)> {
 /// Random non-overlapping spheres entirely inside an axis-aligned box.
 pub fn random_in_box(spec: &RandomBoxSpec) -> Result<Vec<(Vector, Real)>, String> {
     let extent = spec.max - spec.min;
-    insert(
-        spec.count,
-        spec.diameters,
-        spec.seed,
-        spec.min,
-        spec.max,
-        |rng, radius| {
-            let inner = extent - Vector::repeat(2.0 * radius);
-            if inner.min() < 0.0 {
-                return None;
-            }
-            Some(
-                spec.min
-                    + Vector::repeat(radius)
-                    + inner.component_mul(&Vector::new(rng.random(), rng.random(), rng.random())),
-            )
-        },
-    )
+    insert(spec.count, spec.diameters, spec.seed, spec.min, spec.max, |rng, radius| {
+        let inner = extent - Vector::repeat(2.0 * radius);
+        if inner.min() < 0.0 {
+            return None;
+        }
+        Some(
+            spec.min
+                + Vector::repeat(radius)
+                + inner.component_mul(&Vector::new(rng.random(), rng.random(), rng.random())),
+        )
+    })
 }
 
 /// Random non-overlapping spheres entirely inside an upright cylinder.
 pub fn random_in_cylinder(spec: &RandomCylinderSpec) -> Result<Vec<(Vector, Real)>, String> {
     let lo = spec.base - Vector::new(spec.radius, spec.radius, 0.0);
     let hi = spec.base + Vector::new(spec.radius, spec.radius, spec.height);
-    insert(
-        spec.count,
-        spec.diameters,
-        spec.seed,
-        lo,
-        hi,
-        |rng, radius| {
-            let (ring, height) = (spec.radius - radius, spec.height - 2.0 * radius);
-            if ring < 0.0 || height < 0.0 {
-                return None;
-            }
-            // Uniform in the disc: radius from the square root of a uniform number.
-            let r = ring * rng.random::<Real>().sqrt();
-            let phi = std::f64::consts::TAU * rng.random::<Real>();
-            Some(
-                spec.base
-                    + Vector::new(
-                        r * phi.cos(),
-                        r * phi.sin(),
-                        radius + height * rng.random::<Real>(),
-                    ),
-            )
-        },
-    )
+    insert(spec.count, spec.diameters, spec.seed, lo, hi, |rng, radius| {
+        let (ring, height) = (spec.radius - radius, spec.height - 2.0 * radius);
+        if ring < 0.0 || height < 0.0 {
+            return None;
+        }
+        // Uniform in the disc: radius from the square root of a uniform number.
+        let r = ring * rng.random::<Real>().sqrt();
+        let phi = std::f64::consts::TAU * rng.random::<Real>();
+        Some(spec.base + Vector::new(r * phi.cos(), r * phi.sin(), radius + height * rng.random::<Real>()))
+    })
 }
 
 /// Sequential random insertion of `count` spheres, using `propose(rng, radius)` for
@@ -94,11 +73,7 @@ fn insert(
     let mut grid: Vec<Vec<u32>> = vec![Vec::new(); dims.x * dims.y * dims.z];
     let cell_of = |x: &Vector| {
         let c = ((x - lo) / cell).map(|d| d.max(0.0) as usize);
-        [
-            c.x.min(dims.x - 1),
-            c.y.min(dims.y - 1),
-            c.z.min(dims.z - 1),
-        ]
+        [c.x.min(dims.x - 1), c.y.min(dims.y - 1), c.z.min(dims.z - 1)]
     };
     let mut placed: Vec<(Vector, Real)> = Vec::with_capacity(count as usize);
     for n in 0..count {
@@ -110,10 +85,7 @@ fn insert(
         let mut accepted = None;
         for _ in 0..ATTEMPTS_PER_SPHERE {
             let Some(x) = propose(&mut rng, radius) else {
-                return Err(format!(
-                    "a sphere of diameter {} does not fit in the region",
-                    2.0 * radius
-                ));
+                return Err(format!("a sphere of diameter {} does not fit in the region", 2.0 * radius));
             };
             let c = cell_of(&x);
             let free = (c[0].saturating_sub(1)..=(c[0] + 1).min(dims.x - 1)).all(|i| {
@@ -132,9 +104,7 @@ fn insert(
             }
         }
         let Some(x) = accepted else {
-            return Err(format!(
-                "placed only {n} of {count} spheres: the region is too full for random insertion"
-            ));
+            return Err(format!("placed only {n} of {count} spheres: the region is too full for random insertion"));
         };
         let c = cell_of(&x);
         grid[c[0] + dims.x * (c[1] + dims.y * c[2])].push(n);

@@ -40,21 +40,12 @@ impl Scene {
         self.materials
             .keys()
             .position(|k| k == name)
-            .ok_or_else(|| {
-                format!(
-                    "{field}: unknown material `{name}` (known: {})",
-                    self.material_names().join(", ")
-                )
-            })
+            .ok_or_else(|| format!("{field}: unknown material `{name}` (known: {})", self.material_names().join(", ")))
     }
 
     /// Generates every particle of the scene, in source order.
     pub fn build_particles(&self) -> Result<Vec<ParticleInit>, SceneError> {
-        let invalid = |field: String, reason: String| SceneError::Invalid {
-            file: self.name.clone(),
-            field,
-            reason,
-        };
+        let invalid = |field: String, reason: String| SceneError::Invalid { file: self.name.clone(), field, reason };
         let mut out = Vec::new();
         for (s, source) in self.particles.iter().enumerate() {
             let at_rest = |material: usize| {
@@ -71,9 +62,7 @@ impl Scene {
                 ParticleSource::Explicit(list) => {
                     for (k, p) in list.iter().enumerate() {
                         let field = format!("particles[{s}][{k}].material");
-                        let material = self
-                            .material_index(&p.material, &field)
-                            .map_err(|r| invalid(field, r))?;
+                        let material = self.material_index(&p.material, &field).map_err(|r| invalid(field, r))?;
                         out.push(ParticleInit {
                             position: p.position,
                             radius: p.radius,
@@ -86,27 +75,19 @@ impl Scene {
                 }
                 ParticleSource::Lattice(spec) => {
                     let field = format!("particles[{s}].material");
-                    let material = self
-                        .material_index(&spec.material, &field)
-                        .map_err(|r| invalid(field, r))?;
+                    let material = self.material_index(&spec.material, &field).map_err(|r| invalid(field, r))?;
                     out.extend(lattice(spec).into_iter().map(at_rest(material)));
                 }
                 ParticleSource::RandomBox(spec) => {
                     let field = format!("particles[{s}].material");
-                    let material = self
-                        .material_index(&spec.material, &field)
-                        .map_err(|r| invalid(field, r))?;
-                    let spheres =
-                        random_in_box(spec).map_err(|r| invalid(format!("particles[{s}]"), r))?;
+                    let material = self.material_index(&spec.material, &field).map_err(|r| invalid(field, r))?;
+                    let spheres = random_in_box(spec).map_err(|r| invalid(format!("particles[{s}]"), r))?;
                     out.extend(spheres.into_iter().map(at_rest(material)));
                 }
                 ParticleSource::RandomCylinder(spec) => {
                     let field = format!("particles[{s}].material");
-                    let material = self
-                        .material_index(&spec.material, &field)
-                        .map_err(|r| invalid(field, r))?;
-                    let spheres = random_in_cylinder(spec)
-                        .map_err(|r| invalid(format!("particles[{s}]"), r))?;
+                    let material = self.material_index(&spec.material, &field).map_err(|r| invalid(field, r))?;
+                    let spheres = random_in_cylinder(spec).map_err(|r| invalid(format!("particles[{s}]"), r))?;
                     out.extend(spheres.into_iter().map(at_rest(material)));
                 }
             }

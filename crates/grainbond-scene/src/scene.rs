@@ -1,5 +1,6 @@
 //! The scene file format.
 
+use grainbond_bond::BondMaterial;
 use grainbond_contact::ContactMaterial;
 use grainbond_geom::Wall;
 use grainbond_geom::math::{Real, Vector};
@@ -42,6 +43,29 @@ pub struct Scene {
     pub record: Record,
     /// The stages, run in order.
     pub stages: Vec<Stage>,
+    /// Output files beyond `series.csv` and `summary.json`.
+    #[serde(default)]
+    pub output: OutputSettings,
+}
+
+/// Output files beyond the series and the summary.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSettings {
+    /// Simulated time between ParaView snapshots (s); `None` writes none.
+    pub vtk_interval: Option<Real>,
+    /// Simulated time between checkpoints (s); `None` writes only the final one.
+    pub checkpoint_interval: Option<Real>,
+    /// Write a checkpoint at the end of the run.
+    pub final_checkpoint: bool,
+    /// Write the force-displacement plot of each load stage (`force.svg`, `force.png`).
+    pub plot: bool,
+}
+
+impl Default for OutputSettings {
+    fn default() -> Self {
+        Self { vtk_interval: None, checkpoint_interval: None, final_checkpoint: true, plot: true }
+    }
 }
 
 fn default_gravity() -> Vector {
@@ -61,6 +85,10 @@ pub struct Material {
     /// Frictional contact properties (defaults: the paper's Table 1).
     #[serde(default)]
     pub contact: ContactMaterial,
+    /// Solid-bond properties, for a `Bond` stage that names this material; the stiffness
+    /// reading is the contact's.
+    #[serde(default)]
+    pub bond: Option<BondMaterial>,
 }
 
 /// One source of particles.
@@ -235,10 +263,7 @@ pub struct Record {
 
 impl Default for Record {
     fn default() -> Self {
-        Self {
-            interval: 1e-3,
-            probes: vec![Probe::KineticEnergy],
-        }
+        Self { interval: 1e-3, probes: vec![Probe::KineticEnergy] }
     }
 }
 
@@ -257,13 +282,32 @@ pub enum Probe {
     ParticleVelocity(u32),
     /// Angular velocity of one particle (rad/s; x, y, z columns).
     ParticleSpin(u32),
+    /// Pulling force of a group: minus the interaction forces on it plus its weight, the
+    /// force that keeps its prescribed motion (N; x, y, z columns).
+    GroupForce(String),
+    /// Mean displacement of a group since it was assigned (m; x, y, z columns).
+    GroupDisplacement(String),
+    /// Intact bonds.
+    BondsIntact,
+    /// Broken bonds.
+    BondsBroken,
 }
 
-/// A stage of the run.
+/// A stage of the run. Stages run in order; each ends on its own condition.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Stage {
     /// Run for a fixed simulated time.
     Run(RunStage),
+    /// Let the particles settle (frictional only) until their kinetic energy is negligible.
+    Settle(SettleStage),
+    /// Activate cohesion: bond every pair whose overlap exceeds `-tolerance` (MODEL.md 4).
+    Bond(BondStage),
+    /// Put particles into a named group and optionally set how the group moves.
+    Assign(AssignStage),
+    /// Take walls out of the run.
+    Remove(RemoveStage),
+    /// Pull (or push) a driven group and measure its force until the end condition.
+    Load(LoadStage),
 }
 
 /// Run for a fixed simulated time.
@@ -272,6 +316,133 @@ pub enum Stage {
 pub struct RunStage {
     /// Simulated time (s).
     pub duration: Real,
+}
+
+/// Settle until the mean kinetic energy of the free particles falls below a threshold.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SettleStage {
+    /// The stage ends once the kinetic energy per free particle is below this (J).
+    pub kinetic_energy_per_particle: Real,
+    /// It runs at least this long (s), so a pour in free fall is not taken as settled.
+    #[serde(default)]
+    pub min_time: Real,
+    /// It ends at this duration (s) in any case, with a warning in the summary.
+    pub max_time: Real,
+}
+
+/// Activate cohesion.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BondStage {
+    /// The material whose `bond` properties the new bonds take.
+    pub material: String,
+    /// Pairs with overlap above `-tolerance` (m) are bonded.
+    #[serde(default)]
+    pub tolerance: Real,
+}
+
+/// Which particles a selection takes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Selection {
+    /// Every particle.
+    All,
+    /// Particles by id.
+    Ids(Vec<u32>),
+    /// Particles whose overlap with a named wall exceeds `-tolerance` (m).
+    TouchingWall {
+        /// The wall's name.
+        wall: String,
+        /// Gap still counted as touching (m).
+        #[serde(default)]
+        tolerance: Real,
+    },
+    /// Particles whose centre lies in a region.
+    Region(Region),
+    /// Particles every one of these selections takes.
+    AllOf(Vec<Selection>),
+}
+
+/// A region of space.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Region {
+    /// An axis-aligned box.
+    Box {
+        /// Lower corner (m).
+        min: Vector,
+        /// Upper corner (m).
+        max: Vector,
+    },
+    /// The half-space on the side `normal` points to.
+    HalfSpace {
+        /// A point on the bounding plane (m).
+        point: Vector,
+        /// Unit normal pointing into the region.
+        normal: Vector,
+    },
+    /// A ball.
+    Ball {
+        /// Centre (m).
+        center: Vector,
+        /// Radius (m).
+        radius: Real,
+    },
+}
+
+/// Make a named group.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AssignStage {
+    /// The group's name (a new group, or one to replace).
+    pub group: String,
+    /// Which particles.
+    pub select: Selection,
+    /// How the group moves from now on; `None` leaves each particle as it was.
+    #[serde(default)]
+    pub motion: Option<MotionSpec>,
+    /// Particles already in one of these groups are left out (e.g. grips that must not overlap).
+    #[serde(default)]
+    pub exclude: Vec<String>,
+}
+
+/// Take walls out of the run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RemoveStage {
+    /// The walls' names.
+    pub walls: Vec<String>,
+}
+
+/// When a load stage ends.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum LoadEnd {
+    /// After the driven group moved this far (m).
+    Displacement(Real),
+    /// After this simulated time (s).
+    Time(Real),
+    /// Once the sample has failed: the force stayed below `drop_fraction` of its peak over
+    /// `confirm_displacement` of further travel; or at `max_displacement` in any case.
+    Failure {
+        /// Fraction of the peak force below which the sample counts as failed.
+        drop_fraction: Real,
+        /// Travel over which the force must stay below it (m).
+        confirm_displacement: Real,
+        /// Travel at which the stage ends in any case (m).
+        max_displacement: Real,
+    },
+}
+
+/// Drive a group and measure its pulling force (MODEL.md section 6).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadStage {
+    /// The driven group whose force is measured.
+    pub group: String,
+    /// When the stage ends.
+    pub until: LoadEnd,
+    /// Diameter of the failure section (m), for `sigma_M = F_M / (pi/4 D^2)`.
+    #[serde(default)]
+    pub section_diameter: Option<Real>,
 }
 
 impl Scene {
@@ -290,10 +461,8 @@ impl Scene {
     /// Reads and checks a scene file.
     pub fn from_file(path: &std::path::Path) -> Result<Scene, crate::SceneError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| crate::SceneError::Read {
-            file: file.clone(),
-            reason: e.to_string(),
-        })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| crate::SceneError::Read { file: file.clone(), reason: e.to_string() })?;
         Self::from_ron(&text, &file)
     }
 

@@ -30,6 +30,14 @@ pub enum RunError {
         /// Largest coordination used.
         coordination: usize,
     },
+    /// A stage cannot be carried out.
+    #[error("{stage}: {reason}")]
+    Stage {
+        /// The stage, as `stages[k] (Kind)`.
+        stage: String,
+        /// Why.
+        reason: String,
+    },
     /// The watchdog stopped the run.
     #[error("run stopped at step {step} (t = {time:e} s): {reason}")]
     Diverged {

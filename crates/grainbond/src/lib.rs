@@ -27,14 +27,17 @@
 
 mod error;
 mod mixing;
+mod output;
 mod pairs;
 mod particles;
 mod record;
 mod run;
+mod traction;
 mod world;
 
 pub use error::RunError;
 pub use particles::Particles;
 pub use record::Recorder;
-pub use run::{RunOutcome, Summary, run_scene};
-pub use world::{StabilityEstimate, World, WorldWall};
+pub use run::{BondSummary, RunOutcome, StageReport, Summary, run_scene};
+pub use traction::{LoadCurve, TractionResult};
+pub use world::{Bonds, Group, StabilityEstimate, World, WorldWall};

@@ -48,29 +48,14 @@ fn main() -> ExitCode {
 
 fn run(path: &std::path::Path, out: &std::path::Path) -> Result<(), String> {
     let scene = Scene::from_file(path).map_err(|e| e.to_string())?;
-    println!(
-        "running {} ({}) into {}",
-        scene.name,
-        path.display(),
-        out.display()
-    );
-    let outcome = run_scene(&scene, Some(out))
-        .map_err(|e| format!("{e} (partial results in {})", out.display()))?;
+    println!("running {} ({}) into {}", scene.name, path.display(), out.display());
+    let outcome = run_scene(&scene, Some(out)).map_err(|e| format!("{e} (partial results in {})", out.display()))?;
     let s = &outcome.summary;
     println!(
         "{} particles, {} steps of {:.3e} s ({:.4e} s simulated) in {:.2} s: {:.3e} particle-steps/s",
-        s.particles,
-        s.steps,
-        s.time_step_s,
-        s.simulated_time_s,
-        s.wall_time_s,
-        s.particle_steps_per_second
+        s.particles, s.steps, s.time_step_s, s.simulated_time_s, s.wall_time_s, s.particle_steps_per_second
     );
-    println!(
-        "wrote {}/series.csv and {}/summary.json",
-        out.display(),
-        out.display()
-    );
+    println!("wrote {}/series.csv and {}/summary.json", out.display(), out.display());
     Ok(())
 }
 
@@ -78,25 +63,16 @@ fn check(path: &std::path::Path) -> Result<(), String> {
     let scene = Scene::from_file(path).map_err(|e| e.to_string())?;
     let world = World::build(&scene).map_err(|e| e.to_string())?;
     let p = &world.particles;
-    let (min, max) = p.mass.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &m| {
-        (lo.min(m), hi.max(m))
-    });
+    let (min, max) = p.mass.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &m| (lo.min(m), hi.max(m)));
     let estimate = world.stability();
     println!("scene           {} ({})", scene.name, path.display());
     println!("particles       {}", p.len());
-    println!(
-        "mass            min {min:.4e} kg, max {max:.4e} kg, total {:.4e} kg",
-        p.mass.iter().sum::<f64>()
-    );
+    println!("mass            min {min:.4e} kg, max {max:.4e} kg, total {:.4e} kg", p.mass.iter().sum::<f64>());
     println!(
         "critical step   {:.4e} s (stiffness {:.4e} N/m, lightest free particle {:.4e} kg, coordination {})",
         estimate.critical, estimate.stiffness, estimate.mass, estimate.coordination
     );
-    println!(
-        "time step       {:.4e} s = {:.3} x critical",
-        world.dt,
-        world.dt / estimate.critical
-    );
+    println!("time step       {:.4e} s = {:.3} x critical", world.dt, world.dt / estimate.critical);
     match world.check_time_step(&scene) {
         Ok(()) => println!("stability       ok (limit {} x critical)", scene.dt_safety),
         Err(e) => println!("stability       REFUSED: {e}"),

@@ -11,12 +11,8 @@ pub fn mix(a: &ContactMaterial, b: &ContactMaterial) -> ContactMaterial {
     }
     let mean = |x: f64, y: f64| 0.5 * (x + y);
     let normal_damping = match (a.normal_damping, b.normal_damping) {
-        (NormalDamping::Restitution(x), NormalDamping::Restitution(y)) => {
-            NormalDamping::Restitution(mean(x, y))
-        }
-        (NormalDamping::Coefficient(x), NormalDamping::Coefficient(y)) => {
-            NormalDamping::Coefficient(mean(x, y))
-        }
+        (NormalDamping::Restitution(x), NormalDamping::Restitution(y)) => NormalDamping::Restitution(mean(x, y)),
+        (NormalDamping::Coefficient(x), NormalDamping::Coefficient(y)) => NormalDamping::Coefficient(mean(x, y)),
         (first, _) => first,
     };
     ContactMaterial {

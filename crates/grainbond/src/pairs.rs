@@ -25,11 +25,7 @@ impl PairList {
                 old += 1;
             }
             let kept = old < self.pairs.len() && self.pairs[old] == *pair;
-            histories.push(if kept {
-                self.histories[old]
-            } else {
-                ContactHistory::default()
-            });
+            histories.push(if kept { self.histories[old] } else { ContactHistory::default() });
         }
         self.pairs.clear();
         self.pairs.extend_from_slice(new_pairs);

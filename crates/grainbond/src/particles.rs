@@ -63,6 +63,11 @@ impl Particles {
         self.position.is_empty()
     }
 
+    /// Number of free particles.
+    pub fn free_count(&self) -> usize {
+        self.motion.iter().filter(|m| **m == Motion::Free).count()
+    }
+
     /// Kinetic energy (translation and rotation) of the free particles (J).
     pub fn kinetic_energy(&self) -> Real {
         (0..self.len())
@@ -71,6 +76,6 @@ impl Particles {
                 0.5 * self.mass[i] * self.velocity[i].norm_squared()
                     + 0.5 / self.inv_inertia[i] * self.spin[i].norm_squared()
             })
-            .sum()
+            .fold(0.0, |total, e| total + e)
     }
 }

@@ -16,11 +16,7 @@ pub struct Recorder {
 }
 
 fn vector_columns(name: &str) -> [String; 3] {
-    [
-        format!("{name}_x"),
-        format!("{name}_y"),
-        format!("{name}_z"),
-    ]
+    [format!("{name}_x"), format!("{name}_y"), format!("{name}_z")]
 }
 
 impl Recorder {
@@ -31,26 +27,17 @@ impl Recorder {
             match probe {
                 Probe::KineticEnergy => columns.push("kinetic_energy_j".into()),
                 Probe::Contacts => columns.push("contacts".into()),
-                Probe::WallForce(wall) => {
-                    columns.extend(vector_columns(&format!("wall_force_n:{wall}")))
-                }
-                Probe::ParticlePosition(i) => {
-                    columns.extend(vector_columns(&format!("position_m:{i}")))
-                }
-                Probe::ParticleVelocity(i) => {
-                    columns.extend(vector_columns(&format!("velocity_m_s:{i}")))
-                }
-                Probe::ParticleSpin(i) => {
-                    columns.extend(vector_columns(&format!("spin_rad_s:{i}")))
-                }
+                Probe::WallForce(wall) => columns.extend(vector_columns(&format!("wall_force_n:{wall}"))),
+                Probe::ParticlePosition(i) => columns.extend(vector_columns(&format!("position_m:{i}"))),
+                Probe::ParticleVelocity(i) => columns.extend(vector_columns(&format!("velocity_m_s:{i}"))),
+                Probe::ParticleSpin(i) => columns.extend(vector_columns(&format!("spin_rad_s:{i}"))),
+                Probe::GroupForce(g) => columns.extend(vector_columns(&format!("force_n:{g}"))),
+                Probe::GroupDisplacement(g) => columns.extend(vector_columns(&format!("displacement_m:{g}"))),
+                Probe::BondsIntact => columns.push("bonds_intact".into()),
+                Probe::BondsBroken => columns.push("bonds_broken".into()),
             }
         }
-        Self {
-            probes: probes.to_vec(),
-            interval,
-            next_time: 0.0,
-            table: SeriesTable::new(columns),
-        }
+        Self { probes: probes.to_vec(), interval, next_time: 0.0, table: SeriesTable::new(columns) }
     }
 
     /// True when the interval has passed since the last row.
@@ -72,16 +59,21 @@ impl Recorder {
                 Probe::KineticEnergy => row.push(p.kinetic_energy()),
                 Probe::Contacts => row.push(world.contact_count() as Real),
                 Probe::WallForce(name) => {
-                    let force = world
-                        .walls
-                        .iter()
-                        .find(|w| &w.name == name)
-                        .map_or(Vector::zeros(), |w| w.force);
+                    let force = world.walls.iter().find(|w| &w.name == name).map_or(Vector::zeros(), |w| w.force);
                     vector(&mut row, force);
                 }
                 Probe::ParticlePosition(i) => vector(&mut row, p.position[*i as usize]),
                 Probe::ParticleVelocity(i) => vector(&mut row, p.velocity[*i as usize]),
                 Probe::ParticleSpin(i) => vector(&mut row, p.spin[*i as usize]),
+                // A group not made yet reads zero.
+                Probe::GroupForce(name) => {
+                    vector(&mut row, world.group(name).map_or(Vector::zeros(), |g| world.group_force(g)))
+                }
+                Probe::GroupDisplacement(name) => {
+                    vector(&mut row, world.group(name).map_or(Vector::zeros(), |g| world.group_displacement(g)))
+                }
+                Probe::BondsIntact => row.push(world.bonds.as_ref().map_or(0, |b| b.store.intact()) as Real),
+                Probe::BondsBroken => row.push(world.bonds.as_ref().map_or(0, |b| b.broken.len()) as Real),
             }
         }
         self.table.push_row(&row)

@@ -4,12 +4,13 @@ use crate::error::RunError;
 use crate::mixing::mix;
 use crate::pairs::PairList;
 use crate::particles::Particles;
-use grainbond_contact::{ContactHistory, ContactMaterial, frictional_contact, pair_stiffness};
+use grainbond_bond::{BondForces, BondMaterial, BondOutcome, BondStore, BrokenBond, bond_single};
+use grainbond_contact::{ContactHistory, ContactMaterial, StiffnessReading, frictional_contact, pair_stiffness};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{Wall, sphere_sphere};
 use grainbond_integrate::{Motion, critical_time_step, drift, kick, predict_velocities};
-use grainbond_neighbor::VerletList;
-use grainbond_scene::{Scene, TimeStep};
+use grainbond_neighbor::{VerletList, linked_cell_pairs};
+use grainbond_scene::{Region, Scene, Selection, TimeStep};
 
 /// A wall taking part in the run.
 #[derive(Clone, Debug)]
@@ -24,6 +25,30 @@ pub struct WorldWall {
     pub velocity: Vector,
     /// Force the particles exerted on it in the last evaluation (N).
     pub force: Vector,
+}
+
+/// A named set of particles.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Group {
+    /// Its name in the scene.
+    pub name: String,
+    /// Member particle ids, increasing.
+    pub members: Vec<u32>,
+    /// Mean position of the members when the group was made (m).
+    pub reference_position: Vector,
+}
+
+/// The bonds of the run and the law they follow.
+#[derive(Clone, Debug)]
+pub struct Bonds {
+    /// Every bond, sorted by pair.
+    pub store: BondStore,
+    /// Their material.
+    pub material: BondMaterial,
+    /// The stiffness reading of that material.
+    pub reading: StiffnessReading,
+    /// Every bond that broke, in order.
+    pub broken: Vec<BrokenBond>,
 }
 
 /// The critical time step estimate and what it was computed from.
@@ -65,6 +90,10 @@ pub struct World {
     predicted_spin: Vec<Vector>,
     /// Touching unbonded pairs (walls included) in the last force evaluation.
     contact_count: usize,
+    /// The bonds, once cohesion is activated.
+    pub bonds: Option<Bonds>,
+    /// Groups in the order they were made.
+    pub groups: Vec<Group>,
 }
 
 impl World {
@@ -80,8 +109,7 @@ impl World {
         let init = scene.build_particles()?;
         let density: Vec<Real> = scene.materials.values().map(|m| m.density).collect();
         let particles = Particles::new(&init, &density);
-        let materials: Vec<&ContactMaterial> =
-            scene.materials.values().map(|m| &m.contact).collect();
+        let materials: Vec<&ContactMaterial> = scene.materials.values().map(|m| &m.contact).collect();
         let material_count = materials.len();
         let contact = (0..material_count * material_count)
             .map(|k| mix(materials[k / material_count], materials[k % material_count]))
@@ -92,9 +120,7 @@ impl World {
             .map(|(name, w)| WorldWall {
                 name: name.clone(),
                 shape: w.shape.clone(),
-                material: scene
-                    .material_index(&w.material, "walls")
-                    .expect("checked by Scene::validate"),
+                material: scene.material_index(&w.material, "walls").expect("checked by Scene::validate"),
                 velocity: w.velocity,
                 force: Vector::zeros(),
             })
@@ -117,6 +143,8 @@ impl World {
             neighbors: VerletList::new(skin),
             pairs: PairList::default(),
             contact_count: 0,
+            bonds: None,
+            groups: Vec::new(),
         };
         world.update_neighbors();
         let estimate = world.stability();
@@ -153,47 +181,50 @@ impl World {
     pub fn stability(&self) -> StabilityEstimate {
         let p = &self.particles;
         let a_max = p.radius.iter().cloned().fold(0.0, Real::max);
-        let stiffness = self
+        let contact_stiffness = self
             .contact
             .iter()
             .map(|m| pair_stiffness(m.k_n.max(m.k_t), m.stiffness, a_max, Some(a_max)))
             .fold(0.0, Real::max);
-        let mass = (0..p.len())
-            .filter(|&i| p.motion[i] == Motion::Free)
-            .map(|i| p.mass[i])
-            .fold(Real::INFINITY, Real::min);
-        let mass = if mass.is_finite() {
-            mass
-        } else {
-            p.mass.iter().cloned().fold(Real::INFINITY, Real::min)
-        };
+        let bond_stiffness = self
+            .bonds
+            .as_ref()
+            .map_or(0.0, |b| pair_stiffness(b.material.k_n.max(b.material.k_s), b.reading, a_max, Some(a_max)));
+        let stiffness = contact_stiffness.max(bond_stiffness);
+        let mass =
+            (0..p.len()).filter(|&i| p.motion[i] == Motion::Free).map(|i| p.mass[i]).fold(Real::INFINITY, Real::min);
+        let mass = if mass.is_finite() { mass } else { p.mass.iter().cloned().fold(Real::INFINITY, Real::min) };
         let coordination = self.coordination().into_iter().max().unwrap_or(0).max(1);
-        StabilityEstimate {
-            critical: critical_time_step(stiffness, mass, coordination),
-            stiffness,
-            mass,
-            coordination,
-        }
+        StabilityEstimate { critical: critical_time_step(stiffness, mass, coordination), stiffness, mass, coordination }
     }
 
-    /// Touching neighbours (particles and walls) of every particle.
+    /// Interacting neighbours (touching particles, intact bonds and walls) of every particle.
     pub fn coordination(&self) -> Vec<usize> {
         let p = &self.particles;
         let mut z = vec![0; p.len()];
+        let bonded = |i: u32, j: u32| {
+            self.bonds.as_ref().is_some_and(|b| b.store.find(i, j).is_some_and(|k| !b.store.is_broken(k)))
+        };
         for &[i, j] in &self.pairs.pairs {
-            let (i, j) = (i as usize, j as usize);
-            if (p.position[i] - p.position[j]).norm() < p.radius[i] + p.radius[j] {
-                z[i] += 1;
-                z[j] += 1;
+            let touching =
+                (p.position[i as usize] - p.position[j as usize]).norm() < p.radius[i as usize] + p.radius[j as usize];
+            if touching && !bonded(i, j) {
+                z[i as usize] += 1;
+                z[j as usize] += 1;
+            }
+        }
+        if let Some(bonds) = &self.bonds {
+            for k in 0..bonds.store.len() {
+                if !bonds.store.is_broken(k) {
+                    let (i, j) = bonds.store.pair(k);
+                    z[i as usize] += 1;
+                    z[j as usize] += 1;
+                }
             }
         }
         for wall in &self.walls {
             for (i, zi) in z.iter_mut().enumerate() {
-                if wall
-                    .shape
-                    .sphere_contact(p.position[i], p.radius[i])
-                    .is_some_and(|c| c.overlap > 0.0)
-                {
+                if wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|c| c.overlap > 0.0) {
                     *zi += 1;
                 }
             }
@@ -216,22 +247,14 @@ impl World {
                 && g.overlap > 0.0
             {
                 let m = &self.contact[p.material[i] * self.material_count + p.material[j]];
-                energy += 0.5
-                    * pair_stiffness(m.k_n, m.stiffness, p.radius[i], Some(p.radius[j]))
-                    * g.overlap.powi(2);
+                energy += 0.5 * pair_stiffness(m.k_n, m.stiffness, p.radius[i], Some(p.radius[j])) * g.overlap.powi(2);
             }
         }
         for wall in &self.walls {
             for i in 0..p.len() {
-                if let Some(g) = wall
-                    .shape
-                    .sphere_contact(p.position[i], p.radius[i])
-                    .filter(|g| g.overlap > 0.0)
-                {
+                if let Some(g) = wall.shape.sphere_contact(p.position[i], p.radius[i]).filter(|g| g.overlap > 0.0) {
                     let m = &self.contact[p.material[i] * self.material_count + wall.material];
-                    energy += 0.5
-                        * pair_stiffness(m.k_n, m.stiffness, p.radius[i], None)
-                        * g.overlap.powi(2);
+                    energy += 0.5 * pair_stiffness(m.k_n, m.stiffness, p.radius[i], None) * g.overlap.powi(2);
                 }
             }
         }
@@ -248,20 +271,13 @@ impl World {
                 _ => -p.force[i].dot(&p.velocity[i]),
             })
             .sum();
-        particles
-            - self
-                .walls
-                .iter()
-                .map(|w| w.force.dot(&w.velocity))
-                .sum::<Real>()
+        particles - self.walls.iter().map(|w| w.force.dot(&w.velocity)).sum::<Real>()
     }
 
     /// True while every position, velocity and spin is finite.
     pub fn state_is_finite(&self) -> bool {
         let p = &self.particles;
-        [&p.position, &p.velocity, &p.spin]
-            .iter()
-            .all(|a| a.iter().all(|v| v.iter().all(|c| c.is_finite())))
+        [&p.position, &p.velocity, &p.spin].iter().all(|a| a.iter().all(|v| v.iter().all(|c| c.is_finite())))
     }
 
     /// Advances the world by one velocity Verlet step.
@@ -283,6 +299,8 @@ impl World {
         for wall in &mut self.walls {
             wall.shape.translate(wall.velocity * self.dt);
         }
+        self.time += self.dt;
+        self.step += 1;
         self.update_neighbors();
         let p = &mut self.particles;
         predict_velocities(
@@ -311,15 +329,10 @@ impl World {
             self.gravity,
             h,
         );
-        self.time += self.dt;
-        self.step += 1;
     }
 
     fn update_neighbors(&mut self) {
-        if self
-            .neighbors
-            .update(&self.particles.position, &self.particles.radius)
-        {
+        if self.neighbors.update(&self.particles.position, &self.particles.radius) {
             self.pairs.rebuild(self.neighbors.pairs());
         }
     }
@@ -334,13 +347,53 @@ impl World {
         let mut contacts = 0;
         let p = &self.particles;
         let (v, w) = (&self.predicted_velocity, &self.predicted_spin);
+        if let Some(bonds) = &mut self.bonds {
+            for k in 0..bonds.store.len() {
+                if bonds.store.is_broken(k) {
+                    continue;
+                }
+                let (i, j) = bonds.store.pair(k);
+                let (i, j) = (i as usize, j as usize);
+                let Some(geometry) = sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j]) else {
+                    continue;
+                };
+                let kinematics = geometry.kinematics(v[i], w[i], v[j], w[j]);
+                let params = bonds.material.pair_parameters(bonds.reading, p.radius[i], p.radius[j]);
+                match bonds.store.interact(k, &geometry, &kinematics, &params, self.dt) {
+                    BondOutcome::Intact(f) => {
+                        force[i] += f.force_i;
+                        force[j] -= f.force_i;
+                        torque[i] += f.torque_i;
+                        torque[j] += f.torque_j;
+                    }
+                    BondOutcome::Broken(breakage) => bonds.broken.push(BrokenBond::new(
+                        self.step,
+                        self.time,
+                        (i as u32, j as u32),
+                        &p.position[i],
+                        &geometry,
+                        &breakage,
+                    )),
+                }
+            }
+        }
+        // Bonded pairs are skipped by a merge of the two sorted lists; a pair whose bond broke
+        // at this step is a contact already, with the fresh springs it kept while bonded.
+        let empty = BondStore::new();
+        let store = self.bonds.as_ref().map_or(&empty, |b| &b.store);
+        let mut next_bond = 0;
         for k in 0..self.pairs.pairs.len() {
             let [i, j] = self.pairs.pairs[k];
-            let (i, j) = (i as usize, j as usize);
+            while next_bond < store.len() && store.pair(next_bond) < (i, j) {
+                next_bond += 1;
+            }
             let history = &mut self.pairs.histories[k];
-            let Some(geometry) =
-                sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j])
-            else {
+            if next_bond < store.len() && store.pair(next_bond) == (i, j) && !store.is_broken(next_bond) {
+                *history = ContactHistory::default();
+                continue;
+            }
+            let (i, j) = (i as usize, j as usize);
+            let Some(geometry) = sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j]) else {
                 continue;
             };
             if geometry.overlap <= 0.0 {
@@ -373,8 +426,11 @@ impl World {
                 };
                 contacts += 1;
                 let kinematics = geometry.kinematics(v[i], w[i], wall.velocity, Vector::zeros());
-                let params = material[p.material[i] * self.material_count + wall.material]
-                    .pair_parameters(p.radius[i], None, p.mass[i]);
+                let params = material[p.material[i] * self.material_count + wall.material].pair_parameters(
+                    p.radius[i],
+                    None,
+                    p.mass[i],
+                );
                 let f = frictional_contact(&geometry, &kinematics, &params, history, self.dt);
                 force[i] += f.force_i;
                 torque[i] += f.torque_i;
@@ -384,5 +440,159 @@ impl World {
         self.contact_count = contacts;
         self.particles.force = force;
         self.particles.torque = torque;
+        if let Some(bonds) = &mut self.bonds {
+            bonds.store.compact();
+        }
+    }
+
+    /// Bonds every pair whose overlap exceeds `-tolerance` now (MODEL.md section 4), with
+    /// `material` read under `reading`; returns the number of bonds. Cohesion is activated once.
+    pub fn activate_bonds(
+        &mut self,
+        material: &BondMaterial,
+        reading: StiffnessReading,
+        tolerance: Real,
+    ) -> Result<usize, String> {
+        if self.bonds.is_some() {
+            return Err("cohesion is already active: bonds are created once".into());
+        }
+        let p = &self.particles;
+        let mut pairs = Vec::new();
+        linked_cell_pairs(&p.position, &p.radius, tolerance, &mut pairs);
+        let overlaps = pairs.iter().map(|&[i, j]| {
+            let (a, b) = (i as usize, j as usize);
+            (i, j, p.radius[a] + p.radius[b] - (p.position[a] - p.position[b]).norm())
+        });
+        let store = material.create_bonds(overlaps)?;
+        let count = store.len();
+        self.bonds = Some(Bonds { store, material: material.clone(), reading, broken: Vec::new() });
+        self.compute_forces();
+        Ok(count)
+    }
+
+    /// The current forces of every intact bond, for output (evaluated without advancing it).
+    pub fn bond_forces(&self) -> Vec<([u32; 2], BondForces)> {
+        let Some(bonds) = &self.bonds else {
+            return Vec::new();
+        };
+        let p = &self.particles;
+        (0..bonds.store.len())
+            .filter(|&k| !bonds.store.is_broken(k))
+            .filter_map(|k| {
+                let (i, j) = bonds.store.pair(k);
+                let (a, b) = (i as usize, j as usize);
+                let geometry = sphere_sphere(p.position[a], p.radius[a], p.position[b], p.radius[b])?;
+                let kinematics = geometry.kinematics(p.velocity[a], p.spin[a], p.velocity[b], p.spin[b]);
+                let params = bonds.material.pair_parameters(bonds.reading, p.radius[a], p.radius[b]);
+                let outcome = bond_single(&geometry, &kinematics, &params, &bonds.store.state(k), 0.0);
+                outcome.forces().map(|f| ([i, j], *f))
+            })
+            .collect()
+    }
+
+    /// The ids of the particles a selection takes.
+    pub fn select(&self, selection: &Selection) -> Result<Vec<u32>, String> {
+        let p = &self.particles;
+        let inside = |x: &Vector, region: &Region| match region {
+            Region::Box { min, max } => (0..3).all(|c| x[c] >= min[c] && x[c] <= max[c]),
+            Region::HalfSpace { point, normal } => (x - point).dot(normal) >= 0.0,
+            Region::Ball { center, radius } => (x - center).norm() <= *radius,
+        };
+        Ok(match selection {
+            Selection::All => (0..p.len() as u32).collect(),
+            Selection::Ids(ids) => {
+                if let Some(bad) = ids.iter().find(|&&i| i as usize >= p.len()) {
+                    return Err(format!("particle {bad} does not exist (there are {})", p.len()));
+                }
+                let mut ids = ids.clone();
+                ids.sort_unstable();
+                ids.dedup();
+                ids
+            }
+            Selection::TouchingWall { wall, tolerance } => {
+                let wall = self
+                    .walls
+                    .iter()
+                    .find(|w| &w.name == wall)
+                    .ok_or_else(|| format!("the wall `{wall}` is not part of the run"))?;
+                (0..p.len() as u32)
+                    .filter(|&i| {
+                        let i = i as usize;
+                        wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|c| c.overlap > -tolerance)
+                    })
+                    .collect()
+            }
+            Selection::Region(region) => {
+                (0..p.len() as u32).filter(|&i| inside(&p.position[i as usize], region)).collect()
+            }
+            Selection::AllOf(parts) => {
+                let mut chosen: Vec<u32> = (0..p.len() as u32).collect();
+                for part in parts {
+                    let taken = self.select(part)?;
+                    chosen.retain(|i| taken.binary_search(i).is_ok());
+                }
+                chosen
+            }
+        })
+    }
+
+    /// Makes (or replaces) the group `name` of `members` (increasing ids).
+    pub fn assign_group(&mut self, name: &str, members: Vec<u32>) {
+        let p = &self.particles;
+        let sum: Vector = members.iter().map(|&i| p.position[i as usize]).sum();
+        let reference_position = if members.is_empty() { Vector::zeros() } else { sum / members.len() as Real };
+        self.groups.retain(|g| g.name != name);
+        self.groups.push(Group { name: name.to_string(), members, reference_position });
+    }
+
+    /// The group called `name`.
+    pub fn group(&self, name: &str) -> Option<&Group> {
+        self.groups.iter().find(|g| g.name == name)
+    }
+
+    /// Sets the motion of particles, e.g. a group's.
+    pub fn set_motion(&mut self, members: &[u32], motion: Motion) {
+        for &i in members {
+            self.particles.motion[i as usize] = motion;
+            if let Some(v) = motion.prescribed_velocity() {
+                self.particles.velocity[i as usize] = v;
+                self.particles.spin[i as usize] = Vector::zeros();
+            }
+        }
+    }
+
+    /// The pulling force of a group (MODEL.md section 6): minus the interaction forces on its
+    /// members, plus their weight, `-sum(F_i) - sum(m_i) g` (N).
+    pub fn group_force(&self, group: &Group) -> Vector {
+        let p = &self.particles;
+        group.members.iter().map(|&i| -p.force[i as usize] - p.mass[i as usize] * self.gravity).sum()
+    }
+
+    /// Mean displacement of a group's members since it was made (m).
+    pub fn group_displacement(&self, group: &Group) -> Vector {
+        if group.members.is_empty() {
+            return Vector::zeros();
+        }
+        let sum: Vector = group.members.iter().map(|&i| self.particles.position[i as usize]).sum();
+        sum / group.members.len() as Real - group.reference_position
+    }
+
+    /// Takes the named walls out of the run.
+    pub fn remove_walls(&mut self, names: &[String]) {
+        let n = self.particles.len();
+        let old = self.walls.len();
+        let keep: Vec<bool> = self.walls.iter().map(|w| !names.contains(&w.name)).collect();
+        let kept = keep.iter().filter(|k| **k).count();
+        let mut histories = Vec::with_capacity(n * kept);
+        for i in 0..n {
+            for (w, keep) in keep.iter().enumerate() {
+                if *keep {
+                    histories.push(self.wall_histories[i * old + w]);
+                }
+            }
+        }
+        self.wall_histories = histories;
+        self.walls.retain(|w| !names.contains(&w.name));
+        self.compute_forces();
     }
 }

@@ -4,21 +4,13 @@ use std::io::{self, Write};
 
 /// Writes `text` as one field, quoted (with inner quotes doubled) only when necessary.
 pub(super) fn write_text_field(w: &mut dyn Write, text: &str) -> io::Result<()> {
-    let needs_quotes = text.contains([',', '"', '\n', '\r'])
-        || text.starts_with([' ', '\t'])
-        || text.ends_with([' ', '\t']);
-    if needs_quotes {
-        write!(w, "\"{}\"", text.replace('"', "\"\""))
-    } else {
-        w.write_all(text.as_bytes())
-    }
+    let needs_quotes =
+        text.contains([',', '"', '\n', '\r']) || text.starts_with([' ', '\t']) || text.ends_with([' ', '\t']);
+    if needs_quotes { write!(w, "\"{}\"", text.replace('"', "\"\"")) } else { w.write_all(text.as_bytes()) }
 }
 
 /// Writes a header line from column names.
-pub(super) fn write_header<'a>(
-    w: &mut dyn Write,
-    names: impl IntoIterator<Item = &'a str>,
-) -> io::Result<()> {
+pub(super) fn write_header<'a>(w: &mut dyn Write, names: impl IntoIterator<Item = &'a str>) -> io::Result<()> {
     for (i, name) in names.into_iter().enumerate() {
         if i > 0 {
             w.write_all(b",")?;

@@ -88,10 +88,7 @@ where
     I::Item: AsRef<[CsvValue]>,
 {
     if header.is_empty() {
-        return Err(IoError::Invalid {
-            path: path.to_path_buf(),
-            reason: "the CSV header has no columns".to_owned(),
-        });
+        return Err(IoError::Invalid { path: path.to_path_buf(), reason: "the CSV header has no columns".to_owned() });
     }
     write_atomically_with(path, |w: &mut dyn Write| {
         write_header(w, header.iter().copied())?;

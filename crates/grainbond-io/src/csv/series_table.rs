@@ -40,10 +40,7 @@ impl SeriesTable {
     /// An empty table with the given column names (they become the header line; include the
     /// units, e.g. `"force_n"` or `"time [s]"`).
     pub fn new<S: Into<String>>(columns: impl IntoIterator<Item = S>) -> Self {
-        SeriesTable {
-            columns: columns.into_iter().map(Into::into).collect(),
-            values: Vec::new(),
-        }
+        SeriesTable { columns: columns.into_iter().map(Into::into).collect(), values: Vec::new() }
     }
 
     /// The column names, in order.
@@ -53,10 +50,7 @@ impl SeriesTable {
 
     /// Number of rows pushed so far.
     pub fn len(&self) -> usize {
-        self.values
-            .len()
-            .checked_div(self.columns.len())
-            .unwrap_or(0)
+        self.values.len().checked_div(self.columns.len()).unwrap_or(0)
     }
 
     /// Whether no row has been pushed yet.
@@ -72,23 +66,15 @@ impl SeriesTable {
     pub fn push_row(&mut self, row: &[f64]) -> Result<(), IoError> {
         let what = || format!("row {} of the series table", self.len());
         if self.columns.is_empty() {
-            return Err(IoError::Rejected {
-                what: what(),
-                reason: "the table has no columns".to_owned(),
-            });
+            return Err(IoError::Rejected { what: what(), reason: "the table has no columns".to_owned() });
         }
         if row.len() != self.columns.len() {
             return Err(IoError::Rejected {
                 what: what(),
-                reason: format!(
-                    "it has {} values but the table has {} columns",
-                    row.len(),
-                    self.columns.len()
-                ),
+                reason: format!("it has {} values but the table has {} columns", row.len(), self.columns.len()),
             });
         }
-        if let Some((column, value)) = self.columns.iter().zip(row).find(|(_, v)| !v.is_finite())
-        {
+        if let Some((column, value)) = self.columns.iter().zip(row).find(|(_, v)| !v.is_finite()) {
             return Err(IoError::Rejected {
                 what: what(),
                 reason: format!("column \"{column}\" has non-finite value {value}"),

@@ -1,0 +1,108 @@
+//! Failure criteria: when the elastic loads of a bond break it (MODEL.md section 4).
+//!
+//! Every criterion maps the elastic loads ([`BondLoads`]) and the bond's [`Thresholds`] to a
+//! yield function `g` (the bond breaks at the first step where `g >= 0`) and the dominant
+//! failure mode. With the ratios
+//!
+//! ```text
+//! r_n = f_n/C_n (signed, tension positive),  r_s = |f_s|/C_s,  r_r = |M_r|/C_r,  r_o = |M_o|/C_o
+//! ```
+//!
+//! - [`Paraboloid`] (the default, Delenne et al. 2004 with torsion):
+//!   `g = r_n + r_s^2 + r_r^2 + r_o^2 - 1`;
+//! - [`LinearSum`] (LAMMPS `bpm/rotational` style): `g = r_n + r_s + r_r + r_o - 1`;
+//! - [`IndependentLimits`]: `g = max(max(r_n, 0), r_s, r_r, r_o) - 1`, each mode against its own
+//!   threshold.
+//!
+//! The dominant mode is the term of `g` that contributes most; for tension only a positive
+//! `r_n` counts, so compression never names a mode.
+
+mod independent;
+mod linear_sum;
+mod paraboloid;
+
+pub use independent::IndependentLimits;
+pub use linear_sum::LinearSum;
+pub use paraboloid::Paraboloid;
+
+use crate::law::BondLoads;
+use crate::thresholds::Thresholds;
+use grainbond_geom::math::Real;
+use serde::{Deserialize, Serialize};
+
+/// The load that contributes most to a bond's failure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum FailureMode {
+    /// Normal force in tension.
+    Tension,
+    /// Shear force.
+    Shear,
+    /// Bending (rolling) moment.
+    Bending,
+    /// Twisting (torsion) moment.
+    Torsion,
+}
+
+impl FailureMode {
+    /// The four modes, in the order the criteria break ties.
+    pub const ALL: [FailureMode; 4] = [Self::Tension, Self::Shear, Self::Bending, Self::Torsion];
+}
+
+/// The verdict of a criterion on one bond at one step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Evaluation {
+    /// The yield function `g` (dimensionless); the bond breaks when `g >= 0`.
+    pub g: Real,
+    /// The mode whose term of `g` is largest (ties go to the earlier mode of
+    /// [`FailureMode::ALL`]).
+    pub mode: FailureMode,
+}
+
+/// A failure criterion: the yield function of a bond's elastic loads.
+pub trait FailureCriterion {
+    /// Evaluates `g` and the dominant mode for `loads` against `thresholds`.
+    fn evaluate(&self, loads: &BondLoads, thresholds: &Thresholds) -> Evaluation;
+}
+
+/// The criterion a scene chooses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Criterion {
+    /// [`Paraboloid`]: `g = f_n/C_n + (|f_s|/C_s)^2 + (|M_r|/C_r)^2 + (|M_o|/C_o)^2 - 1`.
+    #[default]
+    Paraboloid,
+    /// [`LinearSum`]: `g = f_n/C_n + |f_s|/C_s + |M_r|/C_r + |M_o|/C_o - 1`.
+    LinearSum,
+    /// [`IndependentLimits`]: broken when any single mode reaches its own threshold.
+    Independent,
+}
+
+impl FailureCriterion for Criterion {
+    fn evaluate(&self, loads: &BondLoads, thresholds: &Thresholds) -> Evaluation {
+        match self {
+            Self::Paraboloid => Paraboloid.evaluate(loads, thresholds),
+            Self::LinearSum => LinearSum.evaluate(loads, thresholds),
+            Self::Independent => IndependentLimits.evaluate(loads, thresholds),
+        }
+    }
+}
+
+/// The load ratios `[r_n, r_s, r_r, r_o]`, `r_n` signed (tension positive).
+fn ratios(loads: &BondLoads, thresholds: &Thresholds) -> [Real; 4] {
+    [
+        loads.normal / thresholds.c_n,
+        loads.shear / thresholds.c_s,
+        loads.bending / thresholds.c_r,
+        loads.torsion / thresholds.c_o,
+    ]
+}
+
+/// The mode of the largest of `contributions` (tension clipped at zero first).
+fn dominant(contributions: [Real; 4]) -> FailureMode {
+    let mut best = (FailureMode::Tension, contributions[0].max(0.0));
+    for (mode, &term) in FailureMode::ALL.iter().zip(&contributions).skip(1) {
+        if term > best.1 {
+            best = (*mode, term);
+        }
+    }
+    best.0
+}

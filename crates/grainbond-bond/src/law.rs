@@ -1,0 +1,182 @@
+//! The bond law: forces and torques of an intact bond, and the step at which it breaks
+//! (MODEL.md section 4).
+//!
+//! With `n` from `j` to `i`, `delta` the overlap and the relative velocities of
+//! [`PairKinematics`]:
+//!
+//! ```text
+//! f_n = k_n (delta_0 - delta) + gamma_n (v_c . n)        signed, positive in tension
+//! f_s = -k_s xi_s - gamma_s v_t                          shear force on i
+//! f_r = -k_r xi_r - gamma_r v_r                          bending quasi-force
+//! f_o = -k_o xi_o - gamma_o v_o                          torsion quasi-force, along n
+//! force on i   = -f_n n + f_s                            (on j: minus that)
+//! torque on i  = -a'_i n x f_s + a_ij n x f_r + a_ij f_o
+//! torque on j  = -a'_j n x f_s - a_ij n x f_r - a_ij f_o
+//! M_r = a_ij n x f_r,   M_o = a_ij f_o
+//! ```
+//!
+//! The springs are the contact crate's incremental [`SpringLaw`] without a Coulomb limit:
+//! each step `xi` is rotated into the current geometry (the tangent plane for `xi_s`, `xi_r`;
+//! the normal line for `xi_o`, so a held twist keeps its moment) and incremented by `v dt`.
+//!
+//! Each step: update the springs, form the loads, evaluate the criterion on the elastic parts
+//! `f_n^el = k_n (delta_0 - delta)`, `|k_s xi_s|`, `a_ij |k_r xi_r|`, `a_ij |k_o xi_o|`. If
+//! `g >= 0` the bond breaks at this step and its force is not applied
+//! ([`BondOutcome::Broken`]); the caller treats the pair as a frictional contact with fresh
+//! springs from then on.
+
+use crate::criterion::{FailureCriterion, FailureMode};
+use crate::material::BondParameters;
+use crate::state::BondState;
+use grainbond_contact::{SpringAxis, SpringLaw};
+use grainbond_geom::math::{Real, Vector};
+use grainbond_geom::{PairGeometry, PairKinematics};
+use serde::{Deserialize, Serialize};
+
+/// The elastic (spring) loads of a bond, the input of the failure criteria.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct BondLoads {
+    /// Normal force `f_n^el = k_n (delta_0 - delta)` (N), positive in tension.
+    pub normal: Real,
+    /// Shear force magnitude `|k_s xi_s|` (N).
+    pub shear: Real,
+    /// Bending moment magnitude `a_ij |k_r xi_r|` (N m).
+    pub bending: Real,
+    /// Torsion moment magnitude `a_ij |k_o xi_o|` (N m).
+    pub torsion: Real,
+}
+
+/// Forces, torques and loads of an intact bond at one step. The force on `j` is `-force_i`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BondForces {
+    /// Total force on `i`, `-f_n n + f_s` (N).
+    pub force_i: Vector,
+    /// Torque on `i` (N m).
+    pub torque_i: Vector,
+    /// Torque on `j` (N m).
+    pub torque_j: Vector,
+    /// Normal force `f_n` with its damping (N), positive in tension.
+    pub normal: Real,
+    /// Shear force `f_s` on `i` with its damping (N).
+    pub shear: Vector,
+    /// Bending moment `M_r = a_ij n x f_r` on `i` (N m).
+    pub bending: Vector,
+    /// Torsion moment `M_o = a_ij f_o` on `i` (N m).
+    pub torsion: Vector,
+    /// The elastic loads the criterion saw.
+    pub elastic: BondLoads,
+    /// The yield function `g` (negative: the bond holds).
+    pub g: Real,
+}
+
+/// The loads at which a bond broke.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Breakage {
+    /// The elastic loads at the breaking step.
+    pub loads: BondLoads,
+    /// The yield function `g >= 0` at the breaking step.
+    pub g: Real,
+    /// The mode that contributed most to `g`.
+    pub mode: FailureMode,
+}
+
+/// What one step of the bond law gives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BondOutcome {
+    /// The bond holds: apply these forces.
+    Intact(BondForces),
+    /// The bond broke at this step: apply no bond force; the pair is a frictional contact with
+    /// fresh springs from now on.
+    Broken(Breakage),
+}
+
+impl BondOutcome {
+    /// The forces of an intact bond, `None` if it broke.
+    pub fn forces(&self) -> Option<&BondForces> {
+        match self {
+            Self::Intact(forces) => Some(forces),
+            Self::Broken(_) => None,
+        }
+    }
+
+    /// The breakage, `None` if the bond holds.
+    pub fn breakage(&self) -> Option<&Breakage> {
+        match self {
+            Self::Intact(_) => None,
+            Self::Broken(breakage) => Some(breakage),
+        }
+    }
+}
+
+/// An unlimited incremental spring of the bond.
+fn spring(axis: SpringAxis, stiffness: Real, damping: Real) -> SpringLaw {
+    SpringLaw { axis, stiffness, damping, limit: None }
+}
+
+/// Advances the bond `state` of a pair of spheres by one step `dt` and returns its forces, or
+/// the breakage if its criterion says `g >= 0` (see [`crate::law`] for the order).
+pub fn bond_interaction(
+    geometry: &PairGeometry,
+    kinematics: &PairKinematics,
+    params: &BondParameters,
+    state: &mut BondState,
+    dt: Real,
+) -> BondOutcome {
+    let n = geometry.normal;
+    let f_s =
+        spring(SpringAxis::Tangent, params.k_s, params.gamma_s).update(&mut state.xi_s, &n, &kinematics.tangential, dt);
+    let f_r =
+        spring(SpringAxis::Tangent, params.k_r, params.gamma_r).update(&mut state.xi_r, &n, &kinematics.rolling, dt);
+    let f_o =
+        spring(SpringAxis::Normal, params.k_o, params.gamma_o).update(&mut state.xi_o, &n, &kinematics.torsion, dt);
+    let a_ij = geometry.reduced_radius;
+    let elastic_normal = params.k_n * (state.delta_0 - geometry.overlap);
+    let elastic = BondLoads {
+        normal: elastic_normal,
+        shear: params.k_s * state.xi_s.norm(),
+        bending: a_ij * params.k_r * state.xi_r.norm(),
+        torsion: a_ij * params.k_o * state.xi_o.norm(),
+    };
+    let evaluation = params.criterion.evaluate(&elastic, &state.thresholds);
+    if evaluation.g >= 0.0 {
+        return BondOutcome::Broken(Breakage { loads: elastic, g: evaluation.g, mode: evaluation.mode });
+    }
+    let f_n = elastic_normal + params.gamma_n * kinematics.normal_speed;
+    let bending = a_ij * n.cross(&f_r);
+    let torsion = a_ij * f_o;
+    let shear_arm = n.cross(&f_s);
+    BondOutcome::Intact(BondForces {
+        force_i: -f_n * n + f_s,
+        torque_i: -geometry.corrected_radius_i * shear_arm + bending + torsion,
+        torque_j: -geometry.corrected_radius_j * shear_arm - bending - torsion,
+        normal: f_n,
+        shear: f_s,
+        bending,
+        torsion,
+        elastic,
+        g: evaluation.g,
+    })
+}
+
+/// Evaluates one step of the bond law on a copy of `state`, leaving the bond as it was (the
+/// diagnostic of LAMMPS's bond `single()`); `dt = 0` reads the loads of the present springs.
+pub fn bond_single(
+    geometry: &PairGeometry,
+    kinematics: &PairKinematics,
+    params: &BondParameters,
+    state: &BondState,
+    dt: Real,
+) -> BondOutcome {
+    let mut copy = *state;
+    bond_interaction(geometry, kinematics, params, &mut copy, dt)
+}
+
+/// The elastic energy (J) stored in the bond's four springs:
+/// `(k_n (delta_0 - delta)^2 + k_s |xi_s|^2 + k_r |xi_r|^2 + k_o |xi_o|^2) / 2`.
+pub fn bond_energy(geometry: &PairGeometry, params: &BondParameters, state: &BondState) -> Real {
+    let stretch = state.delta_0 - geometry.overlap;
+    0.5 * (params.k_n * stretch * stretch
+        + params.k_s * state.xi_s.norm_squared()
+        + params.k_r * state.xi_r.norm_squared()
+        + params.k_o * state.xi_o.norm_squared())
+}

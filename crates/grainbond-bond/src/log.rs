@@ -1,0 +1,45 @@
+//! The record of one broken bond, for the scene's break log.
+
+use crate::criterion::FailureMode;
+use crate::law::{BondLoads, Breakage};
+use grainbond_geom::PairGeometry;
+use grainbond_geom::math::{Real, Vector};
+use serde::{Deserialize, Serialize};
+
+/// One bond that broke: when, where, how, and under which loads.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BrokenBond {
+    /// The step at which it broke.
+    pub step: u64,
+    /// The simulated time of that step (s).
+    pub time: Real,
+    /// First particle of the pair.
+    pub i: u32,
+    /// Second particle of the pair.
+    pub j: u32,
+    /// The bond's contact point `x_i - a'_i n` (m), its midpoint for equal spheres.
+    pub position: [Real; 3],
+    /// The mode that contributed most to the failure.
+    pub mode: FailureMode,
+    /// The yield function at the break (`g >= 0`).
+    pub g: Real,
+    /// The elastic loads at the break.
+    pub loads: BondLoads,
+}
+
+impl BrokenBond {
+    /// The record of the pair `(i, j)` that broke at `step` and `time` (s) with `breakage`,
+    /// the centre of `i` at `x_i` (m) in the pair's `geometry`.
+    pub fn new(
+        step: u64,
+        time: Real,
+        (i, j): (u32, u32),
+        x_i: &Vector,
+        geometry: &PairGeometry,
+        breakage: &Breakage,
+    ) -> Self {
+        let point = x_i - geometry.corrected_radius_i * geometry.normal;
+        Self { step, time, i, j, position: point.into(), mode: breakage.mode, g: breakage.g, loads: breakage.loads }
+    }
+}

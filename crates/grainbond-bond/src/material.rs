@@ -1,0 +1,168 @@
+//! A bond material and the constants it gives one bonded pair (MODEL.md section 4).
+
+use crate::criterion::Criterion;
+use crate::state::BondState;
+use crate::store::BondStore;
+use crate::strength::StrengthDistribution;
+use crate::thresholds::ThresholdSpec;
+use grainbond_contact::{StiffnessReading, pair_stiffness};
+use grainbond_geom::math::Real;
+use serde::{Deserialize, Serialize};
+
+/// Where a bond's normal force vanishes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum BondReference {
+    /// Stress-free at creation: `delta_0` is the overlap when the bond forms (MODEL.md's law).
+    #[default]
+    Creation,
+    /// Stress-free at touching: `delta_0 = 0`, so a bond created overlapping starts in
+    /// compression.
+    Touching,
+}
+
+impl BondReference {
+    /// The reference overlap `delta_0` (m) of a bond created at `overlap` (m).
+    pub fn delta_0(self, overlap: Real) -> Real {
+        match self {
+            Self::Creation => overlap,
+            Self::Touching => 0.0,
+        }
+    }
+}
+
+/// The solid-bond properties of one material.
+///
+/// Stiffness constants are read with the contact material's [`StiffnessReading`] (one
+/// material, one reading): in N/m^2 for `Scaled` (`k^pair = 4 k a_i a_j/(a_i + a_j)`), in N/m
+/// for `Absolute` (`k^pair = k`). Defaults are the seed paper's Table 1: `k_n = k_s = 5.1e7`,
+/// `k_r = k_o = 0.1 k_n = 5.1e6`, no damping, reference at creation, the paraboloid criterion,
+/// thresholds from `C = 0.42 N` with `d_mean = 4e-3 m`, and the same strength for every bond.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BondMaterial {
+    /// Normal stiffness constant `k_n` (N/m^2 scaled, N/m absolute).
+    pub k_n: Real,
+    /// Shear stiffness constant `k_s` (N/m^2 scaled, N/m absolute).
+    pub k_s: Real,
+    /// Bending stiffness constant `k_r` (N/m^2 scaled, N/m absolute).
+    pub k_r: Real,
+    /// Torsion stiffness constant `k_o` (N/m^2 scaled, N/m absolute).
+    pub k_o: Real,
+    /// Normal damping `gamma_n^b` (N s/m).
+    pub gamma_n: Real,
+    /// Shear damping `gamma_s^b` (N s/m).
+    pub gamma_s: Real,
+    /// Bending damping `gamma_r^b` (N s/m).
+    pub gamma_r: Real,
+    /// Torsion damping `gamma_o^b` (N s/m).
+    pub gamma_o: Real,
+    /// Where the normal force vanishes.
+    pub reference: BondReference,
+    /// The failure criterion.
+    pub criterion: Criterion,
+    /// The thresholds of a bond of mean strength.
+    pub thresholds: ThresholdSpec,
+    /// The bond-to-bond distribution of strength.
+    pub strength: StrengthDistribution,
+    /// Seed of the strength draws (bonds draw in the order they are created).
+    pub strength_seed: u64,
+}
+
+impl Default for BondMaterial {
+    fn default() -> Self {
+        Self {
+            k_n: 5.1e7,
+            k_s: 5.1e7,
+            k_r: 5.1e6,
+            k_o: 5.1e6,
+            gamma_n: 0.0,
+            gamma_s: 0.0,
+            gamma_r: 0.0,
+            gamma_o: 0.0,
+            reference: BondReference::Creation,
+            criterion: Criterion::Paraboloid,
+            thresholds: ThresholdSpec::default(),
+            strength: StrengthDistribution::Constant,
+            strength_seed: 0,
+        }
+    }
+}
+
+/// The resolved constants of one bonded pair: spring constants in N/m, dampings in N s/m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BondParameters {
+    /// Normal spring constant `k_n^b` (N/m).
+    pub k_n: Real,
+    /// Shear spring constant `k_s^b` (N/m).
+    pub k_s: Real,
+    /// Bending spring constant `k_r^b` (N/m).
+    pub k_r: Real,
+    /// Torsion spring constant `k_o^b` (N/m).
+    pub k_o: Real,
+    /// Normal damping `gamma_n^b` (N s/m).
+    pub gamma_n: Real,
+    /// Shear damping `gamma_s^b` (N s/m).
+    pub gamma_s: Real,
+    /// Bending damping `gamma_r^b` (N s/m).
+    pub gamma_r: Real,
+    /// Torsion damping `gamma_o^b` (N s/m).
+    pub gamma_o: Real,
+    /// The failure criterion.
+    pub criterion: Criterion,
+}
+
+impl BondMaterial {
+    /// Checks every constant, naming the first field that is out of range (a nested field as
+    /// `thresholds: ...` or `strength: ...`).
+    pub fn validate(&self) -> Result<(), String> {
+        let non_negative = [
+            ("k_s", self.k_s),
+            ("k_r", self.k_r),
+            ("k_o", self.k_o),
+            ("gamma_n", self.gamma_n),
+            ("gamma_s", self.gamma_s),
+            ("gamma_r", self.gamma_r),
+            ("gamma_o", self.gamma_o),
+        ];
+        if !(self.k_n > 0.0 && self.k_n.is_finite()) {
+            return Err(format!("`k_n` must be positive and finite (got {})", self.k_n));
+        }
+        for (name, value) in non_negative {
+            if !(value >= 0.0 && value.is_finite()) {
+                return Err(format!("`{name}` must be finite and non-negative (got {value})"));
+            }
+        }
+        self.thresholds.validate().map_err(|e| format!("thresholds: {e}"))?;
+        self.strength.validate().map_err(|e| format!("strength: {e}"))
+    }
+
+    /// The constants of a bond between spheres of radii `a_i` and `a_j` (m), the stiffness
+    /// constants read under `reading` (the contact material's).
+    pub fn pair_parameters(&self, reading: StiffnessReading, a_i: Real, a_j: Real) -> BondParameters {
+        let k = |constant| pair_stiffness(constant, reading, a_i, Some(a_j));
+        BondParameters {
+            k_n: k(self.k_n),
+            k_s: k(self.k_s),
+            k_r: k(self.k_r),
+            k_o: k(self.k_o),
+            gamma_n: self.gamma_n,
+            gamma_s: self.gamma_s,
+            gamma_r: self.gamma_r,
+            gamma_o: self.gamma_o,
+            criterion: self.criterion,
+        }
+    }
+
+    /// Bonds every pair `(i, j, overlap)` (sorted by `(i, j)`, `i < j`, `overlap` in m at the
+    /// instant cohesion is activated): `delta_0` from [`reference`](Self::reference), thresholds
+    /// drawn in the given order from [`strength`](Self::strength) with
+    /// [`strength_seed`](Self::strength_seed). Fails on an invalid material or unsorted pairs.
+    pub fn create_bonds(&self, pairs: impl IntoIterator<Item = (u32, u32, Real)>) -> Result<BondStore, String> {
+        self.validate()?;
+        let mean = self.thresholds.thresholds();
+        let mut sampler = self.strength.sampler(self.strength_seed)?;
+        BondStore::from_pairs(pairs.into_iter().map(|(i, j, overlap)| {
+            (i, j, BondState::new(self.reference.delta_0(overlap), mean.scaled(sampler.factor())))
+        }))
+    }
+}

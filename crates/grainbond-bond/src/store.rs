@@ -1,0 +1,298 @@
+//! Storage of all bonds of a scene, built for the force loop.
+//!
+//! A structure of arrays (one column per field) kept sorted by `(i, j)` with `i < j`, the
+//! order of the neighbour lists, so the driver visits bonds and contacts together with one
+//! sorted merge and never looks a bond up in a tree or a hash. A bond that breaks is only
+//! marked (O(1)); marked bonds stay in place, skipped through [`BondStore::is_broken`], until
+//! [`BondStore::compact`] removes them all in one order-keeping pass, which it does once they
+//! make up a sixteenth of the store, so each removal costs O(1) amortised.
+
+use crate::criterion::FailureMode;
+use crate::law::{BondOutcome, bond_interaction};
+use crate::material::BondParameters;
+use crate::state::BondState;
+use crate::thresholds::Thresholds;
+use grainbond_geom::math::{Real, Vector};
+use grainbond_geom::{PairGeometry, PairKinematics};
+use serde::{Deserialize, Serialize, Serializer};
+
+/// How many bonds have broken in each mode since creation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BrokenCounts {
+    /// Bonds broken in tension.
+    pub tension: u64,
+    /// Bonds broken in shear.
+    pub shear: u64,
+    /// Bonds broken in bending.
+    pub bending: u64,
+    /// Bonds broken in torsion.
+    pub torsion: u64,
+}
+
+impl BrokenCounts {
+    /// The count of bonds broken in `mode`.
+    pub fn get(&self, mode: FailureMode) -> u64 {
+        match mode {
+            FailureMode::Tension => self.tension,
+            FailureMode::Shear => self.shear,
+            FailureMode::Bending => self.bending,
+            FailureMode::Torsion => self.torsion,
+        }
+    }
+
+    /// All broken bonds.
+    pub fn total(&self) -> u64 {
+        self.tension + self.shear + self.bending + self.torsion
+    }
+
+    fn record(&mut self, mode: FailureMode) {
+        let count = match mode {
+            FailureMode::Tension => &mut self.tension,
+            FailureMode::Shear => &mut self.shear,
+            FailureMode::Bending => &mut self.bending,
+            FailureMode::Torsion => &mut self.torsion,
+        };
+        *count += 1;
+    }
+}
+
+/// The columns of the store, as they are serialised.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Columns {
+    i: Vec<u32>,
+    j: Vec<u32>,
+    delta_0: Vec<Real>,
+    xi_s: Vec<Vector>,
+    xi_r: Vec<Vector>,
+    xi_o: Vec<Vector>,
+    thresholds: Vec<Thresholds>,
+    broken: Vec<bool>,
+    broken_counts: BrokenCounts,
+}
+
+/// All bonds of a scene (see [`crate::store`] for the layout). Serialises its whole state,
+/// marked bonds and counts included, so a checkpoint restores it exactly; deserialising checks
+/// the order and the column lengths.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(try_from = "Columns")]
+pub struct BondStore {
+    columns: Columns,
+    /// Number of marked (broken, not yet removed) bonds.
+    pending: usize,
+}
+
+impl Serialize for BondStore {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        self.columns.serialize(serializer)
+    }
+}
+
+impl TryFrom<Columns> for BondStore {
+    type Error = String;
+
+    fn try_from(columns: Columns) -> Result<Self, String> {
+        let n = columns.i.len();
+        let lengths = [
+            ("j", columns.j.len()),
+            ("delta_0", columns.delta_0.len()),
+            ("xi_s", columns.xi_s.len()),
+            ("xi_r", columns.xi_r.len()),
+            ("xi_o", columns.xi_o.len()),
+            ("thresholds", columns.thresholds.len()),
+            ("broken", columns.broken.len()),
+        ];
+        if let Some((name, len)) = lengths.iter().find(|(_, len)| *len != n) {
+            return Err(format!("`{name}` has {len} entries, `i` has {n}"));
+        }
+        for k in 0..n {
+            let previous = k.checked_sub(1).map(|p| (columns.i[p], columns.j[p]));
+            check_order(previous, columns.i[k], columns.j[k])?;
+        }
+        let pending = columns.broken.iter().filter(|b| **b).count();
+        Ok(Self { columns, pending })
+    }
+}
+
+/// Checks that `(i, j)` has `i < j` and comes strictly after `previous`.
+fn check_order(previous: Option<(u32, u32)>, i: u32, j: u32) -> Result<(), String> {
+    if i >= j {
+        return Err(format!("bond ({i}, {j}) must have i < j"));
+    }
+    match previous {
+        Some(last) if last >= (i, j) => Err(format!("bond ({i}, {j}) must come after ({}, {})", last.0, last.1)),
+        _ => Ok(()),
+    }
+}
+
+impl BondStore {
+    /// An empty store.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// A store of the bonds `(i, j, state)`, given in strictly increasing `(i, j)` with
+    /// `i < j`; fails on the first pair out of order.
+    pub fn from_pairs(bonds: impl IntoIterator<Item = (u32, u32, BondState)>) -> Result<Self, String> {
+        let mut store = Self::new();
+        for (i, j, state) in bonds {
+            store.push(i, j, state)?;
+        }
+        Ok(store)
+    }
+
+    /// Appends the bond `(i, j)`, which must have `i < j` and come after the last bond.
+    pub fn push(&mut self, i: u32, j: u32, state: BondState) -> Result<(), String> {
+        let c = &mut self.columns;
+        let last = c.i.last().copied().zip(c.j.last().copied());
+        check_order(last, i, j)?;
+        c.i.push(i);
+        c.j.push(j);
+        c.delta_0.push(state.delta_0);
+        c.xi_s.push(state.xi_s);
+        c.xi_r.push(state.xi_r);
+        c.xi_o.push(state.xi_o);
+        c.thresholds.push(state.thresholds);
+        c.broken.push(false);
+        Ok(())
+    }
+
+    /// Number of stored bonds, marked ones included (the range of bond indices `k`).
+    pub fn len(&self) -> usize {
+        self.columns.i.len()
+    }
+
+    /// True when no bond is stored.
+    pub fn is_empty(&self) -> bool {
+        self.columns.i.is_empty()
+    }
+
+    /// Number of intact bonds.
+    pub fn intact(&self) -> usize {
+        self.len() - self.pending
+    }
+
+    /// How many bonds have broken in each mode.
+    pub fn broken_counts(&self) -> BrokenCounts {
+        self.columns.broken_counts
+    }
+
+    /// The first particle of every bond, sorted (with [`j`](Self::j), the sorted pair list).
+    pub fn i(&self) -> &[u32] {
+        &self.columns.i
+    }
+
+    /// The second particle of every bond.
+    pub fn j(&self) -> &[u32] {
+        &self.columns.j
+    }
+
+    /// The pair `(i, j)` of bond `k`.
+    pub fn pair(&self, k: usize) -> (u32, u32) {
+        (self.columns.i[k], self.columns.j[k])
+    }
+
+    /// True when bond `k` has broken and waits for removal: skip it.
+    pub fn is_broken(&self, k: usize) -> bool {
+        self.columns.broken[k]
+    }
+
+    /// The state of bond `k`.
+    pub fn state(&self, k: usize) -> BondState {
+        let c = &self.columns;
+        BondState {
+            delta_0: c.delta_0[k],
+            xi_s: c.xi_s[k],
+            xi_r: c.xi_r[k],
+            xi_o: c.xi_o[k],
+            thresholds: c.thresholds[k],
+        }
+    }
+
+    /// The index of the bond `(i, j)`, marked or not, by binary search: for diagnostics and
+    /// tests, not for the force loop (which merges sorted lists).
+    pub fn find(&self, i: u32, j: u32) -> Option<usize> {
+        let c = &self.columns;
+        let start = c.i.partition_point(|&x| x < i);
+        let end = start + c.i[start..].partition_point(|&x| x == i);
+        c.j[start..end].binary_search(&j).ok().map(|offset| start + offset)
+    }
+
+    /// Advances intact bond `k` by one step of the bond law, stores its springs and, if it
+    /// breaks, marks it broken (see [`bond_interaction`]).
+    pub fn interact(
+        &mut self,
+        k: usize,
+        geometry: &PairGeometry,
+        kinematics: &PairKinematics,
+        params: &BondParameters,
+        dt: Real,
+    ) -> BondOutcome {
+        debug_assert!(!self.is_broken(k), "bond {k} has already broken");
+        let mut state = self.state(k);
+        let outcome = bond_interaction(geometry, kinematics, params, &mut state, dt);
+        match outcome {
+            BondOutcome::Intact(_) => {
+                let c = &mut self.columns;
+                c.xi_s[k] = state.xi_s;
+                c.xi_r[k] = state.xi_r;
+                c.xi_o[k] = state.xi_o;
+            }
+            BondOutcome::Broken(breakage) => self.mark_broken(k, breakage.mode),
+        }
+        outcome
+    }
+
+    /// Marks bond `k` broken in `mode` (O(1)); it stays in place until [`compact`](Self::compact).
+    /// Marking a bond already marked changes nothing.
+    pub fn mark_broken(&mut self, k: usize, mode: FailureMode) {
+        if !self.columns.broken[k] {
+            self.columns.broken[k] = true;
+            self.columns.broken_counts.record(mode);
+            self.pending += 1;
+        }
+    }
+
+    /// Removes the marked bonds in one order-keeping pass once they make up at least a
+    /// sixteenth of the store (call it at the end of every step); returns whether it did.
+    pub fn compact(&mut self) -> bool {
+        if self.pending == 0 || self.pending * 16 < self.len() {
+            return false;
+        }
+        self.compact_all();
+        true
+    }
+
+    /// Removes every marked bond now, in one order-keeping pass.
+    pub fn compact_all(&mut self) {
+        if self.pending == 0 {
+            return;
+        }
+        let c = &mut self.columns;
+        let mut kept = 0;
+        for k in 0..c.i.len() {
+            if c.broken[k] {
+                continue;
+            }
+            c.i[kept] = c.i[k];
+            c.j[kept] = c.j[k];
+            c.delta_0[kept] = c.delta_0[k];
+            c.xi_s[kept] = c.xi_s[k];
+            c.xi_r[kept] = c.xi_r[k];
+            c.xi_o[kept] = c.xi_o[k];
+            c.thresholds[kept] = c.thresholds[k];
+            c.broken[kept] = false;
+            kept += 1;
+        }
+        c.i.truncate(kept);
+        c.j.truncate(kept);
+        c.delta_0.truncate(kept);
+        c.xi_s.truncate(kept);
+        c.xi_r.truncate(kept);
+        c.xi_o.truncate(kept);
+        c.thresholds.truncate(kept);
+        c.broken.truncate(kept);
+        self.pending = 0;
+    }
+}

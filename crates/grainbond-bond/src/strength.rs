@@ -1,0 +1,180 @@
+//! Bond-to-bond variation of strength (MODEL.md section 4; the experiment: mean 421 mN,
+//! standard deviation 225 mN).
+//!
+//! A scene draws each bond's strength `C_b` (N) from a [`StrengthDistribution`] with a fixed
+//! seed; the bond's four thresholds are those of the mean bond scaled by `C_b / C_mean`, with
+//! `C_mean` the distribution's [nominal mean](StrengthDistribution::nominal_mean). Draws are
+//! deterministic: the same seed gives the same strengths in the same order, on every platform
+//! (a [`rand_pcg::Pcg64`] stream, Box-Muller for the normal law, the inverse CDF for Weibull).
+
+use grainbond_geom::math::Real;
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// The distribution of bond strength `C_b` (N).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum StrengthDistribution {
+    /// Every bond has the mean bond's thresholds (`C_b / C_mean = 1`).
+    #[default]
+    Constant,
+    /// A normal law truncated below at `floor`: a draw under the floor is discarded and drawn
+    /// again. The truncation shifts the mean and standard deviation of the draws slightly
+    /// (upward and downward) from `mean` and `std_dev`; `C_mean` stays `mean`.
+    Normal {
+        /// Mean of the untruncated law (N).
+        mean: Real,
+        /// Standard deviation of the untruncated law (N).
+        std_dev: Real,
+        /// The smallest strength drawn (N), positive and below `mean`.
+        floor: Real,
+    },
+    /// The Weibull law `P(C_b <= c) = 1 - exp(-(c/scale)^shape)`, of mean
+    /// `scale Gamma(1 + 1/shape)`.
+    Weibull {
+        /// Scale `lambda` (N).
+        scale: Real,
+        /// Shape (Weibull modulus) `k`, dimensionless.
+        shape: Real,
+    },
+    /// Measured strengths (N), drawn uniformly with replacement.
+    Samples {
+        /// The measured values, each positive and finite.
+        values: Vec<Real>,
+    },
+}
+
+impl StrengthDistribution {
+    /// Checks the parameters, naming the first that is wrong.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = |name: &str, value: Real| {
+            if value > 0.0 && value.is_finite() {
+                Ok(())
+            } else {
+                Err(format!("`{name}` must be positive and finite (got {value})"))
+            }
+        };
+        match self {
+            Self::Constant => Ok(()),
+            Self::Normal { mean, std_dev, floor } => {
+                positive("mean", *mean)?;
+                if !(*std_dev >= 0.0 && std_dev.is_finite()) {
+                    return Err(format!("`std_dev` must be non-negative and finite (got {std_dev})"));
+                }
+                positive("floor", *floor)?;
+                if floor >= mean {
+                    return Err(format!("`floor` must lie below `mean` (got {floor} >= {mean})"));
+                }
+                Ok(())
+            }
+            Self::Weibull { scale, shape } => {
+                positive("scale", *scale)?;
+                positive("shape", *shape)?;
+                // A modulus far below any material's makes Gamma(1 + 1/k) overflow.
+                let mean = scale * gamma(1.0 + 1.0 / shape);
+                if mean.is_finite() {
+                    Ok(())
+                } else {
+                    Err(format!("`shape` is too small (got {shape}): the mean overflows"))
+                }
+            }
+            Self::Samples { values } => {
+                if values.is_empty() {
+                    return Err("`values` must hold at least one strength".to_owned());
+                }
+                match values.iter().position(|v| !(*v > 0.0 && v.is_finite())) {
+                    Some(k) => Err(format!("`values[{k}]` must be positive and finite (got {})", values[k])),
+                    None => Ok(()),
+                }
+            }
+        }
+    }
+
+    /// The nominal mean strength `C_mean` (N) that the drawn strengths are divided by: `mean`
+    /// for the (truncated) normal law, `scale Gamma(1 + 1/shape)` for Weibull, the arithmetic
+    /// mean of the samples; `None` for [`Constant`](Self::Constant).
+    pub fn nominal_mean(&self) -> Option<Real> {
+        match self {
+            Self::Constant => None,
+            Self::Normal { mean, .. } => Some(*mean),
+            Self::Weibull { scale, shape } => Some(scale * gamma(1.0 + 1.0 / shape)),
+            Self::Samples { values } => Some(values.iter().sum::<Real>() / values.len() as Real),
+        }
+    }
+
+    /// A deterministic stream of strengths from `seed`, after checking the parameters.
+    pub fn sampler(&self, seed: u64) -> Result<StrengthSampler<'_>, String> {
+        self.validate()?;
+        Ok(StrengthSampler { distribution: self, mean: self.nominal_mean(), rng: Pcg64::seed_from_u64(seed) })
+    }
+}
+
+/// A seeded stream of bond strengths (see [`StrengthDistribution::sampler`]).
+#[derive(Clone, Debug)]
+pub struct StrengthSampler<'a> {
+    distribution: &'a StrengthDistribution,
+    mean: Option<Real>,
+    rng: Pcg64,
+}
+
+impl StrengthSampler<'_> {
+    /// Draws the next bond's strength `C_b` (N); `None` (and no draw) for a constant strength.
+    pub fn strength(&mut self) -> Option<Real> {
+        let rng = &mut self.rng;
+        match self.distribution {
+            StrengthDistribution::Constant => None,
+            StrengthDistribution::Normal { mean, std_dev, floor } => loop {
+                let value = mean + std_dev * standard_normal(rng);
+                if value >= *floor {
+                    break Some(value);
+                }
+            },
+            StrengthDistribution::Weibull { scale, shape } => {
+                // Inverse CDF; 1 - u lies in (0, 1], so the logarithm is finite.
+                let u: Real = rng.random();
+                Some(scale * (-(1.0 - u).ln()).powf(1.0 / shape))
+            }
+            StrengthDistribution::Samples { values } => Some(values[rng.random_range(0..values.len())]),
+        }
+    }
+
+    /// Draws the next bond's threshold factor `C_b / C_mean` (exactly 1 for a constant strength).
+    pub fn factor(&mut self) -> Real {
+        match (self.strength(), self.mean) {
+            (Some(strength), Some(mean)) => strength / mean,
+            _ => 1.0,
+        }
+    }
+}
+
+/// One standard normal deviate by the Box-Muller transform (the cosine branch only, so each
+/// draw consumes exactly two uniforms).
+fn standard_normal(rng: &mut Pcg64) -> Real {
+    let u1: Real = 1.0 - rng.random::<Real>();
+    let u2: Real = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
+}
+
+/// The Gamma function for `x >= 1` (Lanczos approximation, g = 7, nine terms; relative error
+/// about 1e-15), enough for the Weibull mean `Gamma(1 + 1/k)`.
+fn gamma(x: Real) -> Real {
+    const G: Real = 7.0;
+    const COEFFICIENTS: [Real; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    let z = x - 1.0;
+    let series =
+        COEFFICIENTS[1..].iter().enumerate().fold(COEFFICIENTS[0], |sum, (k, c)| sum + c / (z + (k + 1) as Real));
+    let t = z + G + 0.5;
+    (2.0 * PI).sqrt() * t.powf(z + 0.5) * (-t).exp() * series
+}

@@ -1,0 +1,146 @@
+//! Pins the bond storage: bonds are kept sorted by `(i, j)` with `i < j` (out-of-order,
+//! duplicate or reversed pairs are refused), found by binary search, advanced in place through
+//! the law, marked broken in O(1) and counted by mode, removed lazily in one order-keeping pass,
+//! and serialised (RON, as in a checkpoint) and restored bitwise, with the order checked on load.
+
+use grainbond_bond::{BondMaterial, BondState, BondStore, FailureMode, Thresholds};
+use grainbond_contact::StiffnessReading;
+use grainbond_geom::math::{Real, Vector};
+use grainbond_geom::sphere_sphere;
+use std::f64::consts::PI;
+
+fn thresholds() -> Thresholds {
+    Thresholds::from_strength(0.42, 4e-3)
+}
+
+/// 40 bonds on pairs `(k / 4, k / 4 + 1 + k % 4)`, with distinct springs and overlaps.
+fn sample() -> BondStore {
+    BondStore::from_pairs((0..40_u32).map(|k| {
+        let mut state = BondState::new(1e-6 * k as Real / 7.0, thresholds().scaled(1.0 + k as Real / 3.0));
+        state.xi_s = Vector::new(1e-9 / (k + 1) as Real, -0.1 / 3.0 * 1e-8, 0.0);
+        state.xi_r = Vector::new(0.0, PI * 1e-7, 0.0);
+        state.xi_o = Vector::new(0.0, 0.0, -(k as Real).sqrt() * 1e-9);
+        (k / 4, k / 4 + 1 + k % 4, state)
+    }))
+    .unwrap()
+}
+
+fn pairs(store: &BondStore) -> Vec<(u32, u32)> {
+    (0..store.len()).map(|k| store.pair(k)).collect()
+}
+
+#[test]
+fn bonds_are_sorted_and_out_of_order_pairs_are_refused() {
+    let store = sample();
+    let list = pairs(&store);
+    assert!(list.windows(2).all(|w| w[0] < w[1]) && list.iter().all(|(i, j)| i < j));
+    assert_eq!(store.i().len(), 40);
+    assert_eq!(store.find(3, 6), Some(14));
+    assert_eq!(store.find(3, 8), None);
+    assert_eq!(store.find(99, 100), None);
+
+    let state = BondState::new(0.0, thresholds());
+    let err = BondStore::from_pairs([(0, 2, state), (0, 1, state)]).unwrap_err();
+    assert!(err.contains("(0, 1)") && err.contains("(0, 2)"), "{err}");
+    assert!(BondStore::from_pairs([(0, 1, state), (0, 1, state)]).is_err(), "duplicates");
+    assert!(BondStore::from_pairs([(2, 1, state)]).unwrap_err().contains("i < j"));
+    let mut store = BondStore::new();
+    assert!(store.is_empty());
+    store.push(1, 5, state).unwrap();
+    assert!(store.push(1, 4, state).is_err());
+    store.push(2, 3, state).unwrap();
+    assert_eq!(pairs(&store), [(1, 5), (2, 3)]);
+}
+
+#[test]
+fn broken_bonds_are_counted_by_mode_and_removed_in_order() {
+    let mut store = sample();
+    let original = pairs(&store);
+    let states: Vec<BondState> = (0..store.len()).map(|k| store.state(k)).collect();
+    store.mark_broken(5, FailureMode::Shear);
+    store.mark_broken(17, FailureMode::Tension);
+    store.mark_broken(17, FailureMode::Tension); // already marked: no change
+    assert_eq!(store.intact(), 38);
+    // Two of forty is below a sixteenth: the marked bonds stay in place, flagged.
+    assert!(!store.compact());
+    assert_eq!(store.len(), 40);
+    assert!(store.is_broken(5) && store.is_broken(17) && !store.is_broken(6));
+    store.mark_broken(39, FailureMode::Torsion);
+    store.mark_broken(0, FailureMode::Bending);
+    assert!(store.compact());
+    assert_eq!(store.len(), 36);
+    assert_eq!(store.intact(), 36);
+    let counts = store.broken_counts();
+    assert_eq!((counts.tension, counts.shear, counts.bending, counts.torsion), (1, 1, 1, 1));
+    assert_eq!(counts.get(FailureMode::Shear), 1);
+    assert_eq!(counts.total(), 4);
+    // The survivors, in their original order, with their states untouched.
+    let survivors: Vec<usize> = (0..40).filter(|k| ![0, 5, 17, 39].contains(k)).collect();
+    assert_eq!(pairs(&store), survivors.iter().map(|&k| original[k]).collect::<Vec<_>>());
+    for (k, &old) in survivors.iter().enumerate() {
+        assert_eq!(store.state(k), states[old]);
+        assert!(!store.is_broken(k));
+    }
+    store.mark_broken(0, FailureMode::Shear);
+    store.compact_all();
+    assert_eq!(store.len(), 35);
+    assert_eq!(store.broken_counts().shear, 2);
+}
+
+#[test]
+fn interact_advances_the_springs_and_marks_a_breaking_bond() {
+    let material = BondMaterial::default();
+    let params = material.pair_parameters(StiffnessReading::Scaled, 2e-3, 2e-3);
+    let mut store = material.create_bonds([(0, 1, 1e-6), (0, 2, 1e-6)]).unwrap();
+    // Bond 0 slides 0.1 um in x: its shear spring is stored.
+    let geometry = sphere_sphere(Vector::new(0.0, 0.0, 4e-3 - 1e-6), 2e-3, Vector::zeros(), 2e-3).unwrap();
+    let sliding = geometry.kinematics(Vector::new(1e-3, 0.0, 0.0), Vector::zeros(), Vector::zeros(), Vector::zeros());
+    let outcome = store.interact(0, &geometry, &sliding, &params, 1e-4);
+    assert!(outcome.forces().is_some());
+    assert!((store.state(0).xi_s - Vector::new(1e-7, 0.0, 0.0)).norm() < 1e-20);
+    assert_eq!(store.state(1).xi_s, Vector::zeros());
+    // Bond 1 is pulled 3 um apart: it breaks in tension and is marked.
+    let apart = sphere_sphere(Vector::new(0.0, 0.0, 4e-3 + 2e-6), 2e-3, Vector::zeros(), 2e-3).unwrap();
+    let still = apart.kinematics(Vector::zeros(), Vector::zeros(), Vector::zeros(), Vector::zeros());
+    let outcome = store.interact(1, &apart, &still, &params, 1e-4);
+    assert_eq!(outcome.breakage().map(|b| b.mode), Some(FailureMode::Tension));
+    assert!(store.is_broken(1) && !store.is_broken(0));
+    assert_eq!(store.broken_counts().tension, 1);
+    assert_eq!(store.intact(), 1);
+}
+
+#[test]
+fn serde_round_trip_is_bitwise_and_checks_the_order() {
+    let mut store = sample();
+    store.mark_broken(3, FailureMode::Bending);
+    store.mark_broken(9, FailureMode::Shear);
+    let text = ron::to_string(&store).unwrap();
+    let back: BondStore = ron::from_str(&text).unwrap();
+    assert_eq!(back.len(), store.len());
+    assert_eq!(back.intact(), store.intact());
+    assert_eq!(back.broken_counts(), store.broken_counts());
+    for k in 0..store.len() {
+        let (a, b) = (store.state(k), back.state(k));
+        let bits = |s: &BondState| {
+            let t = s.thresholds;
+            [
+                s.delta_0, s.xi_s.x, s.xi_s.y, s.xi_s.z, s.xi_r.x, s.xi_r.y, s.xi_r.z, s.xi_o.x, s.xi_o.y, s.xi_o.z,
+                t.c_n, t.c_s, t.c_r, t.c_o,
+            ]
+            .map(Real::to_bits)
+        };
+        assert_eq!(bits(&a), bits(&b), "bond {k}");
+        assert_eq!(store.pair(k), back.pair(k));
+        assert_eq!(store.is_broken(k), back.is_broken(k));
+    }
+    assert_eq!(ron::to_string(&back).unwrap(), text);
+
+    // A checkpoint whose pairs are out of order, or whose columns disagree, is refused.
+    let swapped = text.replacen("i:[0,0,0,0,1", "i:[0,0,0,0,0", 1).replacen("j:[1,2,3,4,2", "j:[1,2,3,4,1", 1);
+    assert_ne!(swapped, text, "the edit applies");
+    let err = ron::from_str::<BondStore>(&swapped).unwrap_err().to_string();
+    assert!(err.contains("must come after"), "{err}");
+    let short = text.replacen("j:[1,", "j:[", 1);
+    let err = ron::from_str::<BondStore>(&short).unwrap_err().to_string();
+    assert!(err.contains("`j` has 39 entries"), "{err}");
+}

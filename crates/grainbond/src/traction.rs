@@ -1,0 +1,123 @@
+//! The force-displacement curve of a load stage and the sample strength it gives
+//! (MODEL.md section 6): `F_M` = peak minus residual force, `sigma_M = F_M / (pi/4 D^2)`.
+
+use grainbond_geom::math::Real;
+use grainbond_scene::LoadEnd;
+use serde::Serialize;
+use std::f64::consts::PI;
+
+/// Displacement between two stored points of the curve (m): fine enough for a bond that
+/// breaks after a micron, coarse enough for a millimetre of travel.
+const CURVE_RESOLUTION: Real = 1e-8;
+
+/// The force against displacement of a driven group, and the state of the end condition.
+#[derive(Clone, Debug, Default)]
+pub struct LoadCurve {
+    /// Stored displacements (m), one per `CURVE_RESOLUTION` of travel.
+    pub displacement: Vec<Real>,
+    /// The force along the drive direction at those displacements (N).
+    pub force: Vec<Real>,
+    /// Largest force of any step (N) and the displacement where it occurred (m).
+    pub peak: (Real, Real),
+    /// Displacement where the force last rose above the failure fraction of the peak (m).
+    last_above: Real,
+}
+
+/// The result of a load stage, as `summary.json` reports it.
+#[derive(Clone, Debug, Serialize)]
+pub struct TractionResult {
+    /// The driven group.
+    pub group: String,
+    /// Peak force along the drive direction (N).
+    pub peak_force_n: Real,
+    /// Displacement at the peak (m).
+    pub displacement_at_peak_m: Real,
+    /// Residual force: mean over the last tenth of the travel (N).
+    pub residual_force_n: Real,
+    /// Sample strength `F_M = peak - residual` (N).
+    pub strength_force_n: Real,
+    /// `sigma_M = F_M / (pi/4 D^2)` (kPa), when the stage gives the section diameter.
+    pub sigma_m_kpa: Option<Real>,
+    /// Total travel of the stage (m).
+    pub displacement_m: Real,
+    /// Whether the end condition `Failure` was met (false: stopped at the travel limit).
+    pub failed: bool,
+}
+
+impl LoadCurve {
+    /// Adds one step's force at one displacement.
+    pub fn push(&mut self, displacement: Real, force: Real, drop_fraction: Option<Real>) {
+        if force > self.peak.0 || self.force.is_empty() {
+            self.peak = (force, displacement);
+        }
+        if drop_fraction.is_none_or(|f| force >= f * self.peak.0) {
+            self.last_above = displacement;
+        }
+        let due = self.displacement.last().is_none_or(|&last| (displacement - last).abs() >= CURVE_RESOLUTION);
+        if due {
+            self.displacement.push(displacement);
+            self.force.push(force);
+        }
+    }
+
+    /// True once the stage's end condition holds at `displacement` and `time` into the stage.
+    pub fn finished(&self, until: &LoadEnd, displacement: Real, time: Real) -> bool {
+        match *until {
+            LoadEnd::Displacement(d) => displacement >= d,
+            LoadEnd::Time(t) => time >= t,
+            LoadEnd::Failure { confirm_displacement, max_displacement, .. } => {
+                displacement >= max_displacement
+                    || (self.peak.0 > 0.0 && displacement - self.last_above >= confirm_displacement)
+            }
+        }
+    }
+
+    /// The stage's result.
+    pub fn result(&self, group: &str, section_diameter: Option<Real>, until: &LoadEnd) -> TractionResult {
+        let travel = self.displacement.last().copied().unwrap_or(0.0);
+        let tail: Vec<Real> =
+            self.displacement.iter().zip(&self.force).filter(|(d, _)| **d >= 0.9 * travel).map(|(_, f)| *f).collect();
+        let residual = if tail.is_empty() { 0.0 } else { tail.iter().sum::<Real>() / tail.len() as Real };
+        let strength = self.peak.0 - residual;
+        let failed = match *until {
+            LoadEnd::Failure { max_displacement, .. } => travel < max_displacement,
+            _ => false,
+        };
+        TractionResult {
+            group: group.to_string(),
+            peak_force_n: self.peak.0,
+            displacement_at_peak_m: self.peak.1,
+            residual_force_n: residual,
+            strength_force_n: strength,
+            sigma_m_kpa: section_diameter.map(|d| strength / (PI / 4.0 * d * d) / 1e3),
+            displacement_m: travel,
+            failed,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn peak_residual_and_failure_of_a_triangle_curve() {
+        let until = LoadEnd::Failure { drop_fraction: 0.2, confirm_displacement: 2e-6, max_displacement: 1e-3 };
+        let mut curve = LoadCurve::default();
+        let mut d = 0.0;
+        // Rises to 10 N at 1 um, drops to 1 N at once, stays there.
+        while !curve.finished(&until, d, 0.0) {
+            let f = if d <= 1e-6 { 10.0 * d / 1e-6 } else { 1.0 };
+            curve.push(d, f, Some(0.2));
+            d += 1e-9;
+        }
+        let result = curve.result("top", Some(0.03), &until);
+        assert!((result.peak_force_n - 10.0).abs() < 1e-6);
+        assert!((result.displacement_at_peak_m - 1e-6).abs() < 2e-9);
+        assert!((result.residual_force_n - 1.0).abs() < 1e-12);
+        assert!(result.failed);
+        assert!((result.displacement_m - 3e-6).abs() < 2e-8, "stops 2 um after the drop");
+        let sigma = 9.0 / (PI / 4.0 * 0.03 * 0.03) / 1e3;
+        assert!((result.sigma_m_kpa.unwrap() - sigma).abs() < 1e-9);
+    }
+}
