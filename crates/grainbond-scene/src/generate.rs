@@ -2,7 +2,7 @@
 //! sequential random insertion (each sphere tried at random positions until it overlaps
 //! none already placed), reproducible from a seed.
 
-use crate::scene::{Diameters, LatticeSpec, RandomBoxSpec, RandomCylinderSpec};
+use crate::scene::{Diameters, LatticeSpec, RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec};
 use grainbond_geom::math::{Real, Vector};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -54,6 +54,26 @@ pub fn random_in_cylinder(spec: &RandomCylinderSpec) -> Result<Vec<(Vector, Real
         let r = ring * rng.random::<Real>().sqrt();
         let phi = std::f64::consts::TAU * rng.random::<Real>();
         Some(spec.base + Vector::new(r * phi.cos(), r * phi.sin(), radius + height * rng.random::<Real>()))
+    })
+}
+
+/// Random non-overlapping spheres entirely inside an upright solid of revolution.
+pub fn random_in_axisymmetric(spec: &RandomAxisymmetricSpec) -> Result<Vec<(Vector, Real)>, String> {
+    let r_max = spec.profile.iter().map(|p| p.1).fold(0.0, Real::max);
+    let (z_lo, z_hi) = (spec.profile[0].0, spec.profile[spec.profile.len() - 1].0);
+    let lo = spec.base + Vector::new(-r_max, -r_max, z_lo);
+    let hi = spec.base + Vector::new(r_max, r_max, z_hi);
+    insert(spec.count, spec.diameters, spec.seed, lo, hi, |rng, radius| {
+        // Draw in the enclosing cylinder until the sphere fits the local profile.
+        for _ in 0..ATTEMPTS_PER_SPHERE {
+            let z = z_lo + radius + (z_hi - z_lo - 2.0 * radius) * rng.random::<Real>();
+            let r = (r_max - radius).max(0.0) * rng.random::<Real>().sqrt();
+            let phi = std::f64::consts::TAU * rng.random::<Real>();
+            if spec.min_radius(z - radius, z + radius).is_some_and(|limit| r + radius <= limit) {
+                return Some(spec.base + Vector::new(r * phi.cos(), r * phi.sin(), z));
+            }
+        }
+        None
     })
 }
 

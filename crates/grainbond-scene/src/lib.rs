@@ -25,11 +25,13 @@
 
 mod error;
 mod generate;
+mod hourglass;
 mod particles;
 mod scene;
 mod validate;
 
 pub use error::SceneError;
-pub use generate::{lattice, random_in_box, random_in_cylinder};
+pub use generate::{lattice, random_in_axisymmetric, random_in_box, random_in_cylinder};
+pub use hourglass::HourglassSpec;
 pub use particles::ParticleInit;
 pub use scene::*;

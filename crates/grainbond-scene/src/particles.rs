@@ -1,7 +1,7 @@
 //! Turning a scene's particle sources into particles.
 
 use crate::SceneError;
-use crate::generate::{lattice, random_in_box, random_in_cylinder};
+use crate::generate::{lattice, random_in_axisymmetric, random_in_box, random_in_cylinder};
 use crate::scene::{MotionSpec, ParticleSource, Scene};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_integrate::Motion;
@@ -82,6 +82,12 @@ impl Scene {
                     let field = format!("particles[{s}].material");
                     let material = self.material_index(&spec.material, &field).map_err(|r| invalid(field, r))?;
                     let spheres = random_in_box(spec).map_err(|r| invalid(format!("particles[{s}]"), r))?;
+                    out.extend(spheres.into_iter().map(at_rest(material)));
+                }
+                ParticleSource::RandomAxisymmetric(spec) => {
+                    let field = format!("particles[{s}].material");
+                    let material = self.material_index(&spec.material, &field).map_err(|r| invalid(field, r))?;
+                    let spheres = random_in_axisymmetric(spec).map_err(|r| invalid(format!("particles[{s}]"), r))?;
                     out.extend(spheres.into_iter().map(at_rest(material)));
                 }
                 ParticleSource::RandomCylinder(spec) => {

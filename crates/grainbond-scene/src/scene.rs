@@ -102,6 +102,9 @@ pub enum ParticleSource {
     RandomBox(RandomBoxSpec),
     /// Random non-overlapping spheres in an upright cylinder (axis along z).
     RandomCylinder(RandomCylinderSpec),
+    /// Random non-overlapping spheres in an upright solid of revolution (axis along z) with a
+    /// piecewise-linear radius profile: cones, hourglasses, funnels.
+    RandomAxisymmetric(RandomAxisymmetricSpec),
 }
 
 /// One particle given explicitly.
@@ -206,6 +209,43 @@ pub struct RandomCylinderSpec {
     /// Random seed.
     #[serde(default)]
     pub seed: u64,
+}
+
+/// Random non-overlapping spheres inside an upright solid of revolution.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomAxisymmetricSpec {
+    /// The point of the axis where heights start (m).
+    pub base: Vector,
+    /// The radius profile: `(height above base, radius)` points (m), heights increasing; the
+    /// radius is linear in between.
+    pub profile: Vec<(Real, Real)>,
+    /// Number of spheres.
+    pub count: u32,
+    /// Their diameters.
+    pub diameters: Diameters,
+    /// Material name.
+    pub material: String,
+    /// Random seed.
+    #[serde(default)]
+    pub seed: u64,
+}
+
+impl RandomAxisymmetricSpec {
+    /// The smallest radius of the profile over heights `[lo, hi]`, or `None` outside it.
+    pub fn min_radius(&self, lo: Real, hi: Real) -> Option<Real> {
+        let (first, last) = (self.profile.first()?.0, self.profile.last()?.0);
+        if lo < first || hi > last {
+            return None;
+        }
+        let at = |z: Real| {
+            let k = self.profile.partition_point(|&(h, _)| h <= z).clamp(1, self.profile.len() - 1);
+            let ((z0, r0), (z1, r1)) = (self.profile[k - 1], self.profile[k]);
+            if z1 > z0 { r0 + (r1 - r0) * (z - z0) / (z1 - z0) } else { r0.min(r1) }
+        };
+        let inner = self.profile.iter().filter(|(h, _)| *h > lo && *h < hi).map(|(_, r)| *r);
+        Some(inner.fold(at(lo).min(at(hi)), Real::min))
+    }
 }
 
 /// How a particle moves.
@@ -359,6 +399,8 @@ pub enum Selection {
     },
     /// Particles whose centre lies in a region.
     Region(Region),
+    /// The members of a group made by an earlier stage.
+    Group(String),
     /// Particles every one of these selections takes.
     AllOf(Vec<Selection>),
 }

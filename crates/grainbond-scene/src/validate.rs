@@ -98,6 +98,17 @@ impl Scene {
                     )?;
                     &b.material
                 }
+                ParticleSource::RandomAxisymmetric(a) => {
+                    check_diameters(&a.diameters, &format!("particles[{s}].diameters"))?;
+                    check(
+                        a.profile.len() >= 2
+                            && a.profile.windows(2).all(|w| w[1].0 > w[0].0)
+                            && a.profile.iter().all(|(h, r)| h.is_finite() && *r > 0.0 && r.is_finite()),
+                        format!("particles[{s}].profile"),
+                        "needs at least two (height, radius) points with increasing heights and positive radii",
+                    )?;
+                    &a.material
+                }
                 ParticleSource::RandomCylinder(c) => {
                     check_diameters(&c.diameters, &format!("particles[{s}].diameters"))?;
                     check(
@@ -209,7 +220,7 @@ impl Scene {
                 }
                 Stage::Assign(assign) => {
                     check(!assign.group.is_empty(), at("Assign", ".group"), "needs a name")?;
-                    self.check_selection(&assign.select, &walls, &at("Assign", ".select"))?;
+                    self.check_selection(&assign.select, &walls, &groups, &at("Assign", ".select"))?;
                     for excluded in &assign.exclude {
                         check(
                             groups.iter().any(|(g, _)| g == excluded),
@@ -263,8 +274,19 @@ impl Scene {
         Ok(())
     }
 
-    fn check_selection(&self, selection: &Selection, walls: &[&str], field: &str) -> Result<(), (String, String)> {
+    fn check_selection(
+        &self,
+        selection: &Selection,
+        walls: &[&str],
+        groups: &[(&str, bool)],
+        field: &str,
+    ) -> Result<(), (String, String)> {
         match selection {
+            Selection::Group(group) => check(
+                groups.iter().any(|(g, _)| g == group),
+                field,
+                format!("no earlier stage assigns the group `{group}`"),
+            ),
             Selection::All | Selection::Ids(_) => Ok(()),
             Selection::TouchingWall { wall, tolerance } => {
                 check(walls.contains(&wall.as_str()), field, format!("unknown or removed wall `{wall}`"))?;
@@ -279,7 +301,9 @@ impl Scene {
             Selection::Region(Region::Box { min, max }) => {
                 check((max - min).min() >= 0.0, field, "the box needs max >= min along every axis")
             }
-            Selection::AllOf(parts) => parts.iter().try_for_each(|part| self.check_selection(part, walls, field)),
+            Selection::AllOf(parts) => {
+                parts.iter().try_for_each(|part| self.check_selection(part, walls, groups, field))
+            }
         }
     }
 }

@@ -16,10 +16,12 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run a scene and write series.csv and summary.json into the output folder.
+    /// Run a scene and write its results into the output folder: series.csv, summary.json,
+    /// broken_bonds.csv, force.svg/png of load stages, ParaView files if the scene asks.
+    /// Without a scene, runs the built-in hourglass traction test (data/scenes/hourglass.ron).
     Run {
-        /// The scene file (RON).
-        scene: PathBuf,
+        /// The scene file (RON); omit it for the built-in hourglass traction test.
+        scene: Option<PathBuf>,
         /// Output folder (created if missing).
         #[arg(long, default_value = "out")]
         out: PathBuf,
@@ -34,7 +36,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run { scene, out } => run(&scene, &out),
+        Command::Run { scene, out } => run(scene.as_deref(), &out),
         Command::Check { scene } => check(&scene),
     };
     match result {
@@ -46,16 +48,41 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(path: &std::path::Path, out: &std::path::Path) -> Result<(), String> {
-    let scene = Scene::from_file(path).map_err(|e| e.to_string())?;
-    println!("running {} ({}) into {}", scene.name, path.display(), out.display());
+/// The hourglass traction test the binary carries built in.
+const BUILT_IN_HOURGLASS: &str = include_str!("../../../data/scenes/hourglass.ron");
+
+fn run(path: Option<&std::path::Path>, out: &std::path::Path) -> Result<(), String> {
+    let scene = match path {
+        Some(path) => Scene::from_file(path),
+        None => Scene::from_ron(BUILT_IN_HOURGLASS, "built-in data/scenes/hourglass.ron"),
+    }
+    .map_err(|e| e.to_string())?;
+    let source = path.map_or("the built-in scene data/scenes/hourglass.ron".to_string(), |p| p.display().to_string());
+    println!("running {} ({source}) into {}", scene.name, out.display());
     let outcome = run_scene(&scene, Some(out)).map_err(|e| format!("{e} (partial results in {})", out.display()))?;
     let s = &outcome.summary;
     println!(
         "{} particles, {} steps of {:.3e} s ({:.4e} s simulated) in {:.2} s: {:.3e} particle-steps/s",
         s.particles, s.steps, s.time_step_s, s.simulated_time_s, s.wall_time_s, s.particle_steps_per_second
     );
-    println!("wrote {}/series.csv and {}/summary.json", out.display(), out.display());
+    for t in &s.traction {
+        println!(
+            "traction of `{}`: peak {:.4} N at {:.3e} m, residual {:.4} N, F_M {:.4} N{}",
+            t.group,
+            t.peak_force_n,
+            t.displacement_at_peak_m,
+            t.residual_force_n,
+            t.strength_force_n,
+            t.sigma_m_kpa.map_or(String::new(), |s| format!(", sigma_M {s:.2} kPa"))
+        );
+    }
+    if let Some(b) = &s.bonds {
+        println!("bonds: {} created, {} intact, broken {:?}", b.created, b.intact, b.broken);
+    }
+    for w in &s.warnings {
+        println!("warning: {w}");
+    }
+    println!("wrote the results into {}", out.display());
     Ok(())
 }
 

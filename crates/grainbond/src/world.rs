@@ -8,7 +8,7 @@ use grainbond_bond::{BondForces, BondMaterial, BondOutcome, BondStore, BrokenBon
 use grainbond_contact::{ContactHistory, ContactMaterial, StiffnessReading, frictional_contact, pair_stiffness};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{Wall, sphere_sphere};
-use grainbond_integrate::{Motion, critical_time_step, drift, kick, predict_velocities};
+use grainbond_integrate::{Motion, drift, kick, predict_velocities};
 use grainbond_neighbor::{VerletList, linked_cell_pairs};
 use grainbond_scene::{Region, Scene, Selection, TimeStep};
 
@@ -54,7 +54,7 @@ pub struct Bonds {
 /// The critical time step estimate and what it was computed from.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StabilityEstimate {
-    /// `dt_crit = 2/sqrt(2 k z/m)` (s).
+    /// `dt_crit = 2/omega_max` (s), see [`World::stability`].
     pub critical: Real,
     /// Stiffest pair spring `k` (N/m).
     pub stiffness: Real,
@@ -175,27 +175,76 @@ impl World {
         Ok(())
     }
 
-    /// The critical time step of the current configuration (MODEL.md section 5): the
-    /// stiffest pair spring of any material (normal or tangential), the lightest free
-    /// particle, and the largest number of touching neighbours (walls included) of any particle.
+    /// The critical time step of the current configuration (MODEL.md section 5).
+    ///
+    /// The highest frequency of the spring network is bounded row by row (Gershgorin, on the
+    /// mass-scaled stiffness matrix): `omega^2 <= max_i sum_j k_ij (1/m_i + 1/sqrt(m_i m_j))`
+    /// over the interacting neighbours `j` of each free particle `i` (touching pairs, intact
+    /// bonds, walls and held particles with `1/m_j = 0`), `k_ij` the stiffer of the pair's normal
+    /// and tangential springs. For equal particles this is MODEL.md's `2 k z/m`; with sizes
+    /// and stiffnesses that vary it is tighter than pairing the stiffest spring with the
+    /// lightest particle. A configuration with fewer contacts than it will have (a pour) is
+    /// covered by a floor: one contact of the stiffest spring on the lightest particle.
     pub fn stability(&self) -> StabilityEstimate {
         let p = &self.particles;
         let a_max = p.radius.iter().cloned().fold(0.0, Real::max);
-        let contact_stiffness = self
+        let contact_stiffness =
+            |m: &ContactMaterial, a_i: Real, a_j: Option<Real>| pair_stiffness(m.k_n.max(m.k_t), m.stiffness, a_i, a_j);
+        let bond_stiffness = |b: &Bonds, a_i: Real, a_j: Real| {
+            pair_stiffness(b.material.k_n.max(b.material.k_s), b.reading, a_i, Some(a_j))
+        };
+        let stiffness = self
             .contact
             .iter()
-            .map(|m| pair_stiffness(m.k_n.max(m.k_t), m.stiffness, a_max, Some(a_max)))
+            .map(|m| contact_stiffness(m, a_max, Some(a_max)))
+            .chain(self.bonds.iter().map(|b| bond_stiffness(b, a_max, a_max)))
             .fold(0.0, Real::max);
-        let bond_stiffness = self
-            .bonds
-            .as_ref()
-            .map_or(0.0, |b| pair_stiffness(b.material.k_n.max(b.material.k_s), b.reading, a_max, Some(a_max)));
-        let stiffness = contact_stiffness.max(bond_stiffness);
-        let mass =
-            (0..p.len()).filter(|&i| p.motion[i] == Motion::Free).map(|i| p.mass[i]).fold(Real::INFINITY, Real::min);
+        let free = |i: usize| p.motion[i] == Motion::Free;
+        let mass = (0..p.len()).filter(|&i| free(i)).map(|i| p.mass[i]).fold(Real::INFINITY, Real::min);
         let mass = if mass.is_finite() { mass } else { p.mass.iter().cloned().fold(Real::INFINITY, Real::min) };
+
+        let mut rows = vec![0.0; p.len()];
+        let mut add = |i: usize, j: Option<usize>, k: Real| {
+            let coupling = |a: usize, b: Option<usize>| match b {
+                Some(b) if free(b) => 1.0 / p.mass[a] + 1.0 / (p.mass[a] * p.mass[b]).sqrt(),
+                _ => 1.0 / p.mass[a],
+            };
+            if free(i) {
+                rows[i] += k * coupling(i, j);
+            }
+            if let Some(j) = j.filter(|&j| free(j)) {
+                rows[j] += k * coupling(j, Some(i));
+            }
+        };
+        let bonded = |i: u32, j: u32| {
+            self.bonds.as_ref().is_some_and(|b| b.store.find(i, j).is_some_and(|k| !b.store.is_broken(k)))
+        };
+        for &[i, j] in &self.pairs.pairs {
+            let (a, b) = (i as usize, j as usize);
+            if (p.position[a] - p.position[b]).norm() < p.radius[a] + p.radius[b] && !bonded(i, j) {
+                let m = &self.contact[p.material[a] * self.material_count + p.material[b]];
+                add(a, Some(b), contact_stiffness(m, p.radius[a], Some(p.radius[b])));
+            }
+        }
+        if let Some(bonds) = &self.bonds {
+            for k in (0..bonds.store.len()).filter(|&k| !bonds.store.is_broken(k)) {
+                let (i, j) = bonds.store.pair(k);
+                let (a, b) = (i as usize, j as usize);
+                add(a, Some(b), bond_stiffness(bonds, p.radius[a], p.radius[b]));
+            }
+        }
+        for wall in &self.walls {
+            for i in 0..p.len() {
+                if wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|c| c.overlap > 0.0) {
+                    let m = &self.contact[p.material[i] * self.material_count + wall.material];
+                    add(i, None, contact_stiffness(m, p.radius[i], None));
+                }
+            }
+        }
+        let floor = 2.0 * stiffness / mass;
+        let omega_squared = rows.iter().cloned().fold(floor, Real::max);
         let coordination = self.coordination().into_iter().max().unwrap_or(0).max(1);
-        StabilityEstimate { critical: critical_time_step(stiffness, mass, coordination), stiffness, mass, coordination }
+        StabilityEstimate { critical: 2.0 / omega_squared.sqrt(), stiffness, mass, coordination }
     }
 
     /// Interacting neighbours (touching particles, intact bonds and walls) of every particle.
@@ -521,6 +570,9 @@ impl World {
                         wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|c| c.overlap > -tolerance)
                     })
                     .collect()
+            }
+            Selection::Group(name) => {
+                self.group(name).ok_or_else(|| format!("no group `{name}` exists yet"))?.members.clone()
             }
             Selection::Region(region) => {
                 (0..p.len() as u32).filter(|&i| inside(&p.position[i as usize], region)).collect()

@@ -1,0 +1,222 @@
+//! The hourglass traction test of the seed paper (MODEL.md section 6), as a scene.
+//!
+//! Two truncated cones joined at their narrow ends (the neck) are filled by pouring beads
+//! under gravity with frictional contacts only; once settled, cohesion is activated, the
+//! beads touching the lower cone are held, those touching the upper cone are pulled upward,
+//! the walls are removed, and the pulling force is recorded until the sample has failed.
+
+use crate::scene::{
+    AssignStage, BondStage, Diameters, LoadEnd, LoadStage, Material, MotionSpec, OutputSettings, ParticleSource, Probe,
+    RandomAxisymmetricSpec, Record, RemoveStage, RunStage, Scene, Selection, SettleStage, Stage, TimeStep, WallSpec,
+};
+use grainbond_bond::BondMaterial;
+use grainbond_contact::{ContactMaterial, NormalDamping, StiffnessReading};
+use grainbond_geom::math::{Real, Vector};
+use grainbond_geom::{Cone, Cylinder, Plane, Side, Wall};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+
+/// The parameters of an hourglass traction test. Defaults: the paper's Table 1.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HourglassSpec {
+    /// Neck diameter `D` (m), also the failure section of `sigma_M`.
+    pub neck_diameter: Real,
+    /// Diameter at both ends `D_b` (m).
+    pub base_diameter: Real,
+    /// Height of each cone (m); the device is twice as tall.
+    pub cone_height: Real,
+    /// Bead diameters.
+    pub diameters: Diameters,
+    /// Bead density (kg/m^3).
+    pub density: Real,
+    /// Solid fraction the pour is sized for: the bead count fills the device to it.
+    pub solid_fraction: Real,
+    /// Seed of the pour.
+    pub seed: u64,
+    /// Contact properties (Table 1, with a restitution for the pour to settle).
+    pub contact: ContactMaterial,
+    /// Bond properties (Table 1, `C = 0.42 N`).
+    pub bond: BondMaterial,
+    /// Upward pull velocity of the upper grip (m/s).
+    pub pull_velocity: Real,
+    /// Time step (s).
+    pub time_step: Real,
+    /// A bead within this gap of a cone wall counts as touching it (m).
+    pub grip_tolerance: Real,
+}
+
+impl Default for HourglassSpec {
+    fn default() -> Self {
+        Self {
+            neck_diameter: 0.030,
+            base_diameter: 0.040,
+            cone_height: 0.0405,
+            diameters: Diameters::Uniform(0.0032, 0.0048),
+            density: 2600.0,
+            solid_fraction: 0.6,
+            seed: 1,
+            contact: ContactMaterial {
+                stiffness: StiffnessReading::Scaled,
+                normal_damping: NormalDamping::Restitution(0.3),
+                ..ContactMaterial::default()
+            },
+            bond: BondMaterial::default(),
+            pull_velocity: 1e-2,
+            time_step: 5.6e-6,
+            grip_tolerance: 2e-4,
+        }
+    }
+}
+
+/// Solid fraction of the random insertion before the pour settles: loose enough for random
+/// insertion to place every bead, dense enough that the fall is short.
+const INSERTION_FRACTION: Real = 0.2;
+
+impl HourglassSpec {
+    /// Volume of the two truncated cones (m^3).
+    pub fn device_volume(&self) -> Real {
+        let (r, rb) = (0.5 * self.neck_diameter, 0.5 * self.base_diameter);
+        2.0 * PI * self.cone_height / 3.0 * (rb * rb + rb * r + r * r)
+    }
+
+    /// Mean bead volume (m^3): `pi/6 <d^3>`.
+    pub fn mean_bead_volume(&self) -> Real {
+        let mean_cube = match self.diameters {
+            Diameters::Constant(d) => d.powi(3),
+            Diameters::Uniform(lo, hi) => (hi.powi(4) - lo.powi(4)) / (4.0 * (hi - lo)),
+        };
+        PI / 6.0 * mean_cube
+    }
+
+    /// Number of beads that fill the device at `solid_fraction`.
+    pub fn bead_count(&self) -> u32 {
+        (self.solid_fraction * self.device_volume() / self.mean_bead_volume()).round() as u32
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> Scene {
+        let (r, rb, h) = (0.5 * self.neck_diameter, 0.5 * self.base_diameter, self.cone_height);
+        let count = self.bead_count();
+        // A funnel above the device holds what random insertion cannot fit inside it.
+        let funnel_volume = count as Real * self.mean_bead_volume() / INSERTION_FRACTION - self.device_volume();
+        let funnel_height = (funnel_volume / (PI * rb * rb)).max(self.diameters.max());
+        let axis = Vector::z();
+        let wall = |shape: Wall| WallSpec { shape, material: "glass".into(), velocity: Vector::zeros() };
+        let walls = BTreeMap::from([
+            ("floor".to_string(), wall(Wall::Plane(Plane { point: Vector::zeros(), normal: axis }))),
+            (
+                "lower cone".to_string(),
+                wall(Wall::Cone(Cone {
+                    origin: Vector::zeros(),
+                    axis,
+                    s0: 0.0,
+                    r0: rb,
+                    s1: h,
+                    r1: r,
+                    side: Side::Inside,
+                })),
+            ),
+            (
+                "upper cone".to_string(),
+                wall(Wall::Cone(Cone {
+                    origin: Vector::zeros(),
+                    axis,
+                    s0: h,
+                    r0: r,
+                    s1: 2.0 * h,
+                    r1: rb,
+                    side: Side::Inside,
+                })),
+            ),
+            (
+                "funnel".to_string(),
+                wall(Wall::Cylinder(Cylinder {
+                    origin: Vector::zeros(),
+                    axis,
+                    radius: rb,
+                    extent: Some((2.0 * h, 2.0 * h + funnel_height)),
+                    side: Side::Inside,
+                })),
+            ),
+        ]);
+        let d_mean = self.diameters.mean();
+        let bead_mass = self.density * self.mean_bead_volume();
+        let stages = vec![
+            Stage::Settle(SettleStage {
+                // A ten-thousandth of a bead's weight times its diameter.
+                kinetic_energy_per_particle: 1e-4 * bead_mass * 9.81 * d_mean,
+                min_time: 0.1,
+                max_time: 1.5,
+            }),
+            Stage::Bond(BondStage { material: "glass".into(), tolerance: 0.0 }),
+            Stage::Assign(AssignStage {
+                group: "lower".into(),
+                select: Selection::TouchingWall { wall: "lower cone".into(), tolerance: self.grip_tolerance },
+                motion: Some(MotionSpec::Fixed),
+                exclude: vec![],
+            }),
+            Stage::Assign(AssignStage {
+                group: "upper".into(),
+                select: Selection::TouchingWall { wall: "upper cone".into(), tolerance: self.grip_tolerance },
+                motion: Some(MotionSpec::Fixed),
+                exclude: vec!["lower".into()],
+            }),
+            // Without the walls the beads hang on their bonds: let that settle, grips held.
+            Stage::Remove(RemoveStage { walls: walls.keys().cloned().collect() }),
+            Stage::Run(RunStage { duration: 0.01 }),
+            Stage::Assign(AssignStage {
+                group: "upper".into(),
+                select: Selection::Group("upper".into()),
+                motion: Some(MotionSpec::Driven(self.pull_velocity * axis)),
+                exclude: vec![],
+            }),
+            Stage::Load(LoadStage {
+                group: "upper".into(),
+                until: LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 2e-5, max_displacement: 1e-3 },
+                section_diameter: Some(self.neck_diameter),
+            }),
+        ];
+        Scene {
+            name: format!("hourglass traction, D = {} mm, v = {} m/s", self.neck_diameter * 1e3, self.pull_velocity),
+            description: "The seed paper's hourglass traction test (MODEL.md section 6, Table 1): pour, settle, \
+                          bond, grip, remove the walls, pull until the sample has failed."
+                .into(),
+            materials: BTreeMap::from([(
+                "glass".to_string(),
+                Material { density: self.density, contact: self.contact.clone(), bond: Some(self.bond.clone()) },
+            )]),
+            particles: vec![ParticleSource::RandomAxisymmetric(RandomAxisymmetricSpec {
+                base: Vector::zeros(),
+                profile: vec![(0.0, rb), (h, r), (2.0 * h, rb), (2.0 * h + funnel_height, rb)],
+                count,
+                diameters: self.diameters,
+                material: "glass".into(),
+                seed: self.seed,
+            })],
+            walls,
+            gravity: Vector::new(0.0, 0.0, -9.81),
+            time_step: TimeStep::Fixed(self.time_step),
+            allow_unstable_dt: false,
+            dt_safety: 1.0,
+            neighbor: Default::default(),
+            record: Record {
+                interval: 1e-4,
+                probes: vec![
+                    Probe::GroupForce("upper".into()),
+                    Probe::GroupDisplacement("upper".into()),
+                    Probe::BondsIntact,
+                    Probe::KineticEnergy,
+                ],
+            },
+            stages,
+            output: OutputSettings {
+                vtk_interval: None,
+                checkpoint_interval: None,
+                final_checkpoint: true,
+                plot: true,
+            },
+        }
+    }
+}
