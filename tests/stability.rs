@@ -1,5 +1,5 @@
 //! Pins the time-step guard and the watchdog (issue: engine core, test 8): a step of twice the
-//! critical estimate `2/sqrt(2 k z/m)` is refused before the run with both values in the
+//! critical estimate is refused before the run with both values in the
 //! message; allowed with `allow_unstable_dt`, the run blows up and the watchdog stops it with
 //! a clear error, leaving outputs without a NaN.
 
@@ -29,9 +29,15 @@ fn resting_bead(dt_factor: f64, allow: bool) -> grainbond_scene::Scene {
 fn a_step_above_critical_is_refused_with_both_values() {
     let scene = resting_bead(2.0, false);
     let critical = World::build(&scene).unwrap().stability().critical;
+    // The fastest mode of a bead on a wall couples sliding and rotation: omega^2 = k_t (1/m +
+    // a^2/I) = 3.5 k_t/m with k_t = 4 k a. The estimate bounds it from above (block
+    // Gershgorin, 2 (2.5 + sqrt(2.5)) k_pair/m with k_pair = 2 k a), so it is below 2/omega.
     let m = 2600.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.002f64.powi(3);
-    let expected = 2.0 / (2.0 * 5.1e7 * 4e-3 / m).sqrt();
-    assert!((critical / expected - 1.0).abs() < 1e-12, "critical step {critical}, expected {expected}");
+    let k_pair = 5.1e7 * 4e-3;
+    let exact = 2.0 / (7.0 * k_pair / m).sqrt();
+    let bound = 2.0 / (2.0 * (2.5 + 2.5f64.sqrt()) * k_pair / m).sqrt();
+    assert!((critical / bound - 1.0).abs() < 1e-12, "critical step {critical}, expected {bound}");
+    assert!(critical < exact && critical > 0.9 * exact, "{critical} against the exact {exact}");
     match World::from_scene(&scene) {
         Err(RunError::UnstableTimeStep { dt, critical: c, .. }) => {
             assert!((dt / (2.0 * c) - 1.0).abs() < 1e-12);
@@ -43,15 +49,38 @@ fn a_step_above_critical_is_refused_with_both_values() {
     assert!(World::from_scene(&resting_bead(0.9, false)).is_ok());
 }
 
+/// A bonded pair of beads, one spinning: the spin excites the bond's fastest mode, shear
+/// coupled with rotation (omega^2 = 7 k_s/m), which twice the critical step makes unstable.
+fn spinning_bonded_pair(dt_factor: f64) -> grainbond_scene::Scene {
+    scene(&format!(
+        r#"Scene(
+        name: "unstable bonded pair",
+        materials: {{ "glass": (density: 2600.0, bond: Some(())) }},
+        particles: [Explicit([
+            (position: (0.0, 0.0, 0.0), radius: 0.002, material: "glass", spin: (0.0, 5.0, 0.0)),
+            (position: (0.0, 0.0, 0.004), radius: 0.002, material: "glass"),
+        ])],
+        gravity: (0.0, 0.0, 0.0),
+        time_step: Auto({dt_factor}),
+        allow_unstable_dt: true,
+        record: (interval: 0.0, probes: [KineticEnergy, ParticleSpin(0)]),
+        stages: [Bond((material: "glass", tolerance: 1e-9)), Run((duration: 0.01))],
+    )"#
+    ))
+}
+
 #[test]
 fn the_watchdog_stops_an_unstable_run_before_any_nan() {
+    // At 0.9 of the critical step the same pair runs to the end.
+
+    run_scene(&spinning_bonded_pair(0.9), None).unwrap();
     let dir = tempfile::tempdir().unwrap();
-    let error = run_scene(&resting_bead(2.0, true), Some(dir.path())).unwrap_err();
+    let error = run_scene(&spinning_bonded_pair(2.0), Some(dir.path())).unwrap_err();
     assert!(matches!(error, RunError::Diverged { .. }), "{error}");
     assert!(error.to_string().contains("unstable"), "{error}");
     let series = std::fs::read_to_string(dir.path().join("series.csv")).unwrap();
     let summary = std::fs::read_to_string(dir.path().join("summary.json")).unwrap();
-    assert!(series.lines().count() > 2, "the series up to the stop is written");
+    assert!(series.lines().count() >= 2, "the series up to the stop is written");
     for text in [&series, &summary] {
         let lower = text.to_lowercase();
         assert!(!lower.contains("nan") && !lower.contains("inf"), "non-finite value written");

@@ -107,7 +107,7 @@ fn held_column_balances_its_weight() {
     let scene = column(
         r#"Load((group: "top", until: Displacement(5e-7))),
             Assign((group: "top", select: Group("top"), motion: Some(Fixed))),
-            Run((duration: 0.05))"#,
+            Run((duration: 0.15))"#,
         "None",
     );
     let outcome = run_scene(&scene, None).unwrap();

@@ -1,1 +1,51 @@
-fn main() {}
+//! `cargo xtask`: project chores that need more than `cargo` itself.
+//!
+//! `cargo xtask bench` measures whole-engine throughput on bonded and unbonded lattices, next
+//! to LAMMPS, and writes `target/bench/report.md`, `results.json` and a throughput chart.
+
+mod bench;
+mod case;
+mod lammps;
+mod machine;
+mod report;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Project tasks of the grainbond workspace.
+#[derive(Parser)]
+#[command(name = "xtask", bin_name = "cargo xtask", about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Whole-engine throughput (particle-steps/s) and memory on simple-cubic lattices of 4 mm
+    /// beads, bonded and unbonded, for each thread count, with LAMMPS side by side. Runs every
+    /// case in its own release-built process; writes target/bench/report.md, results.json,
+    /// throughput.svg and throughput.png.
+    Bench(bench::BenchArgs),
+    /// One case of `bench`, in a process of its own so its peak RSS is its own; prints one
+    /// JSON line.
+    #[command(hide = true)]
+    BenchCase(case::CaseArgs),
+}
+
+/// Errors of every task, reported as text.
+pub type Result<T> = std::result::Result<T, Box<dyn std::error::Error + Send + Sync>>;
+
+fn main() -> ExitCode {
+    let result = match Cli::parse().command {
+        Command::Bench(args) => bench::run(&args),
+        Command::BenchCase(args) => case::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -122,13 +122,44 @@ pub fn bond_interaction(
     state: &mut BondState,
     dt: Real,
 ) -> BondOutcome {
+    bond_interaction_over_step(geometry, kinematics, kinematics, params, state, dt)
+}
+
+/// [`bond_interaction`] for an integrator that tells apart the relative motion `drift` that
+/// moved the pair during the step (it stretches the springs) and the relative velocity
+/// `current` at the end of the step (it drives the dashpots), as
+/// [`grainbond_contact::SpringLaw::update`] explains.
+pub fn bond_interaction_over_step(
+    geometry: &PairGeometry,
+    drift: &PairKinematics,
+    current: &PairKinematics,
+    params: &BondParameters,
+    state: &mut BondState,
+    dt: Real,
+) -> BondOutcome {
+    let kinematics = current;
     let n = geometry.normal;
-    let f_s =
-        spring(SpringAxis::Tangent, params.k_s, params.gamma_s).update(&mut state.xi_s, &n, &kinematics.tangential, dt);
-    let f_r =
-        spring(SpringAxis::Tangent, params.k_r, params.gamma_r).update(&mut state.xi_r, &n, &kinematics.rolling, dt);
-    let f_o =
-        spring(SpringAxis::Normal, params.k_o, params.gamma_o).update(&mut state.xi_o, &n, &kinematics.torsion, dt);
+    let f_s = spring(SpringAxis::Tangent, params.k_s, params.gamma_s).update(
+        &mut state.xi_s,
+        &n,
+        &drift.tangential,
+        &current.tangential,
+        dt,
+    );
+    let f_r = spring(SpringAxis::Tangent, params.k_r, params.gamma_r).update(
+        &mut state.xi_r,
+        &n,
+        &drift.rolling,
+        &current.rolling,
+        dt,
+    );
+    let f_o = spring(SpringAxis::Normal, params.k_o, params.gamma_o).update(
+        &mut state.xi_o,
+        &n,
+        &drift.torsion,
+        &current.torsion,
+        dt,
+    );
     let a_ij = geometry.reduced_radius;
     let elastic_normal = params.k_n * (state.delta_0 - geometry.overlap);
     let elastic = BondLoads {

@@ -71,7 +71,10 @@ pub mod strength;
 pub mod thresholds;
 
 pub use criterion::{Criterion, Evaluation, FailureCriterion, FailureMode, IndependentLimits, LinearSum, Paraboloid};
-pub use law::{BondForces, BondLoads, BondOutcome, Breakage, bond_energy, bond_interaction, bond_single};
+pub use law::{
+    BondForces, BondLoads, BondOutcome, Breakage, bond_energy, bond_interaction, bond_interaction_over_step,
+    bond_single,
+};
 pub use log::BrokenBond;
 pub use material::{BondMaterial, BondParameters, BondReference};
 pub use state::BondState;

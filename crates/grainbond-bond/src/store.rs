@@ -8,7 +8,9 @@
 //! make up a sixteenth of the store, so each removal costs O(1) amortised.
 
 use crate::criterion::FailureMode;
-use crate::law::{BondOutcome, bond_interaction};
+#[cfg(doc)]
+use crate::law::bond_interaction;
+use crate::law::{BondOutcome, bond_interaction_over_step};
 use crate::material::BondParameters;
 use crate::state::BondState;
 use crate::thresholds::Thresholds;
@@ -229,9 +231,24 @@ impl BondStore {
         params: &BondParameters,
         dt: Real,
     ) -> BondOutcome {
+        self.interact_over_step(k, geometry, kinematics, kinematics, params, dt)
+    }
+
+    /// [`interact`](Self::interact) with the pair's motion over the step (`drift`, stretches
+    /// the springs) told apart from its velocity at the end (`current`, drives the dashpots),
+    /// see [`bond_interaction_over_step`].
+    pub fn interact_over_step(
+        &mut self,
+        k: usize,
+        geometry: &PairGeometry,
+        drift: &PairKinematics,
+        current: &PairKinematics,
+        params: &BondParameters,
+        dt: Real,
+    ) -> BondOutcome {
         debug_assert!(!self.is_broken(k), "bond {k} has already broken");
         let mut state = self.state(k);
-        let outcome = bond_interaction(geometry, kinematics, params, &mut state, dt);
+        let outcome = bond_interaction_over_step(geometry, drift, current, params, &mut state, dt);
         match outcome {
             BondOutcome::Intact(_) => {
                 let c = &mut self.columns;

@@ -25,7 +25,7 @@ pub struct ContactForces {
 }
 
 /// Advances the springs of a touching pair (`geometry.overlap > 0`) by `dt` and returns its
-/// forces and torques (MODEL.md section 3).
+/// forces and torques (MODEL.md section 3), for one relative motion of the pair over the step.
 pub fn frictional_contact(
     geometry: &PairGeometry,
     kinematics: &PairKinematics,
@@ -33,20 +33,37 @@ pub fn frictional_contact(
     history: &mut ContactHistory,
     dt: Real,
 ) -> ContactForces {
+    frictional_contact_over_step(geometry, kinematics, kinematics, params, history, dt)
+}
+
+/// [`frictional_contact`] for an integrator that tells apart the relative motion `drift`
+/// that moved the pair during the step (it stretches the springs) and the relative velocity
+/// `current` at the end of the step (it drives the dashpots); see [`SpringLaw::update`].
+///
+/// [`SpringLaw::update`]: crate::SpringLaw::update
+pub fn frictional_contact_over_step(
+    geometry: &PairGeometry,
+    drift: &PairKinematics,
+    current: &PairKinematics,
+    params: &PairParameters,
+    history: &mut ContactHistory,
+    dt: Real,
+) -> ContactForces {
     let n = geometry.normal;
-    let f_n = normal_force(geometry.overlap, kinematics.normal_speed, params);
-    let f_t = tangential_spring(params, f_n).update(&mut history.tangential, &n, &kinematics.tangential, dt);
+    let f_n = normal_force(geometry.overlap, current.normal_speed, params);
+    let f_t =
+        tangential_spring(params, f_n).update(&mut history.tangential, &n, &drift.tangential, &current.tangential, dt);
     let mut torque_i = -geometry.corrected_radius_i * n.cross(&f_t);
     let mut torque_j = if geometry.is_wall() { Vector::zeros() } else { -geometry.corrected_radius_j * n.cross(&f_t) };
     // Rolling and torsion resistance are optional: a material with mu = 0 skips them.
     if params.mu_r > 0.0 {
-        let f_r = rolling_spring(params, f_n).update(&mut history.rolling, &n, &kinematics.rolling, dt);
+        let f_r = rolling_spring(params, f_n).update(&mut history.rolling, &n, &drift.rolling, &current.rolling, dt);
         let moment = geometry.reduced_radius * n.cross(&f_r);
         torque_i += moment;
         torque_j -= moment;
     }
     if params.mu_o > 0.0 {
-        let f_o = torsion_spring(params, f_n).update(&mut history.torsion, &n, &kinematics.torsion, dt);
+        let f_o = torsion_spring(params, f_n).update(&mut history.torsion, &n, &drift.torsion, &current.torsion, dt);
         let moment = geometry.reduced_radius * f_o;
         torque_i += moment;
         torque_j -= moment;

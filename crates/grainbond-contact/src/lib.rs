@@ -40,7 +40,7 @@ mod stiffness;
 pub mod tangential;
 pub mod torsion;
 
-pub use frictional::{ContactForces, frictional_contact};
+pub use frictional::{ContactForces, frictional_contact, frictional_contact_over_step};
 pub use history::ContactHistory;
 pub use material::{ContactMaterial, NormalDamping, NormalLaw, PairParameters};
 pub use restitution::{damping_for_restitution, restitution_for_damping};

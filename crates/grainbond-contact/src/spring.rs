@@ -48,11 +48,15 @@ pub struct SpringLaw {
 }
 
 impl SpringLaw {
-    /// Advances the spring `xi` by one step `dt` of relative velocity `v` in the geometry of
-    /// unit normal `n`, and returns its force.
-    pub fn update(&self, xi: &mut Vector, n: &Vector, v: &Vector, dt: Real) -> Vector {
+    /// Advances the spring `xi` by one step `dt` in the geometry of unit normal `n`, and
+    /// returns its force. `drift` is the relative velocity that moved the pair during the step
+    /// (the half-step velocity of velocity Verlet): the spring stretches by `drift dt`, exactly
+    /// as the positions moved, which keeps the scheme's stability limit `omega dt < 2`.
+    /// `current` is the relative velocity at the end of the step, which drives the dashpot.
+    pub fn update(&self, xi: &mut Vector, n: &Vector, drift: &Vector, current: &Vector, dt: Real) -> Vector {
         rotate_spring(xi, n, self.axis);
-        *xi += v * dt;
+        *xi += drift * dt;
+        let v = current;
         let trial = -self.stiffness * *xi - self.damping * v;
         let Some((f_static, f_slide)) = self.limit else {
             return trial;

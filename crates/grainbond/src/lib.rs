@@ -38,6 +38,6 @@ mod world;
 pub use error::RunError;
 pub use particles::Particles;
 pub use record::Recorder;
-pub use run::{BondSummary, RunOutcome, StageReport, Summary, run_scene};
+pub use run::{BondSummary, Checkpoint, RunOutcome, StageReport, Summary, resume, run_scene};
 pub use traction::{LoadCurve, TractionResult};
 pub use world::{Bonds, Group, StabilityEstimate, World, WorldWall};

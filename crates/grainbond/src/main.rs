@@ -1,7 +1,7 @@
 //! The `grainbond` command line.
 
 use clap::{Parser, Subcommand};
-use grainbond::{World, run_scene};
+use grainbond::{Checkpoint, World, resume, run_scene};
 use grainbond_scene::Scene;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -26,6 +26,15 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
+    /// Continue a run from its checkpoint (checkpoint.ron) to bitwise the same results as an
+    /// uninterrupted run; writes into the checkpoint's folder unless --out says otherwise.
+    Resume {
+        /// The checkpoint file.
+        checkpoint: PathBuf,
+        /// Output folder; default: the checkpoint's folder.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Parse and check a scene: particle count, masses, critical and chosen time step.
     Check {
         /// The scene file (RON).
@@ -38,6 +47,10 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run { scene, out } => run(scene.as_deref(), &out),
         Command::Check { scene } => check(&scene),
+        Command::Resume { checkpoint, out } => {
+            let out = out.unwrap_or_else(|| checkpoint.parent().map_or_else(|| PathBuf::from("."), PathBuf::from));
+            resume_run(&checkpoint, &out)
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -60,7 +73,26 @@ fn run(path: Option<&std::path::Path>, out: &std::path::Path) -> Result<(), Stri
     let source = path.map_or("the built-in scene data/scenes/hourglass.ron".to_string(), |p| p.display().to_string());
     println!("running {} ({source}) into {}", scene.name, out.display());
     let outcome = run_scene(&scene, Some(out)).map_err(|e| format!("{e} (partial results in {})", out.display()))?;
-    let s = &outcome.summary;
+    report(&outcome.summary, out);
+    Ok(())
+}
+
+fn resume_run(path: &std::path::Path, out: &std::path::Path) -> Result<(), String> {
+    let checkpoint = Checkpoint::read(path).map_err(|e| e.to_string())?;
+    println!(
+        "resuming {} at step {} (t = {:.4e} s) from {} into {}",
+        checkpoint.scene.name,
+        checkpoint.world.step,
+        checkpoint.world.time,
+        path.display(),
+        out.display()
+    );
+    let outcome = resume(checkpoint, Some(out)).map_err(|e| format!("{e} (partial results in {})", out.display()))?;
+    report(&outcome.summary, out);
+    Ok(())
+}
+
+fn report(s: &grainbond::Summary, out: &std::path::Path) {
     println!(
         "{} particles, {} steps of {:.3e} s ({:.4e} s simulated) in {:.2} s: {:.3e} particle-steps/s",
         s.particles, s.steps, s.time_step_s, s.simulated_time_s, s.wall_time_s, s.particle_steps_per_second
@@ -83,7 +115,6 @@ fn run(path: Option<&std::path::Path>, out: &std::path::Path) -> Result<(), Stri
         println!("warning: {w}");
     }
     println!("wrote the results into {}", out.display());
-    Ok(())
 }
 
 fn check(path: &std::path::Path) -> Result<(), String> {

@@ -17,6 +17,9 @@ pub fn mode_name(mode: FailureMode) -> &'static str {
     }
 }
 
+/// The `(time, file)` entries of a ParaView collection.
+pub type CollectionEntries = Vec<(f64, String)>;
+
 /// ParaView time series of particles (`particles.pvd`) and bonds (`bonds.pvd`).
 #[derive(Debug)]
 pub struct Snapshots {
@@ -35,6 +38,25 @@ impl Snapshots {
             bonds: PvdCollection::create(dir.join("bonds.pvd"))?,
             dir,
         })
+    }
+
+    /// Continues collections in `dir/vtk` that already list these `(time, file)` entries (a
+    /// resumed run); with no entries, starts them afresh.
+    pub fn resume(dir: &Path, particles: &[(f64, String)], bonds: &[(f64, String)]) -> Result<Self, IoError> {
+        let mut snapshots = Self::create(dir)?;
+        for (time, file) in particles {
+            snapshots.particles.add(*time, &snapshots.dir.join(file))?;
+        }
+        for (time, file) in bonds {
+            snapshots.bonds.add(*time, &snapshots.dir.join(file))?;
+        }
+        Ok(snapshots)
+    }
+
+    /// The entries of both collections, for a checkpoint.
+    pub fn entries(&self) -> (CollectionEntries, CollectionEntries) {
+        let list = |c: &PvdCollection| c.entries().map(|(t, f)| (t, f.to_string())).collect();
+        (list(&self.particles), list(&self.bonds))
     }
 
     /// Writes one snapshot: particles (radius, velocity, group, broken-bond count) as vertices,

@@ -7,7 +7,7 @@
 use grainbond_contact::ContactHistory;
 
 /// Sorted candidate pairs `[i, j]` (`i < j`) with one contact history each.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct PairList {
     /// The pairs, sorted and unique.
     pub pairs: Vec<[u32; 2]>,

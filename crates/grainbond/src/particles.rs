@@ -6,7 +6,7 @@ use grainbond_scene::ParticleInit;
 use std::f64::consts::PI;
 
 /// Every particle's state; index `i` of each vector belongs to particle `i`.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Particles {
     /// Centres (m).
     pub position: Vec<Vector>,

@@ -40,6 +40,21 @@ impl Recorder {
         Self { probes: probes.to_vec(), interval, next_time: 0.0, table: SeriesTable::new(columns) }
     }
 
+    /// The time of the next row and every row so far, for a checkpoint.
+    pub fn state(&self) -> (Real, Vec<Vec<Real>>) {
+        (self.next_time, self.table.rows().map(<[Real]>::to_vec).collect())
+    }
+
+    /// A recorder that continues from a checkpoint's [`state`](Self::state).
+    pub fn from_state(probes: &[Probe], interval: Real, next_time: Real, rows: &[Vec<Real>]) -> Result<Self, IoError> {
+        let mut recorder = Self::new(probes, interval);
+        recorder.next_time = next_time;
+        for row in rows {
+            recorder.table.push_row(row)?;
+        }
+        Ok(recorder)
+    }
+
     /// True when the interval has passed since the last row.
     pub fn is_due(&self, world: &World) -> bool {
         world.time + 0.5 * world.dt >= self.next_time

@@ -7,9 +7,10 @@ use crate::traction::{LoadCurve, TractionResult};
 use crate::world::World;
 use grainbond_bond::BrokenCounts;
 use grainbond_geom::math::Real;
+use grainbond_geom::math::Vector;
 use grainbond_io::IoError;
 use grainbond_scene::{LoadEnd, LoadStage, Probe, Scene, SettleStage, Stage};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::time::Instant;
 
@@ -19,7 +20,7 @@ const CHECK_INTERVAL: u64 = 10;
 const RUNAWAY_FACTOR: Real = 10.0;
 
 /// How one stage went.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct StageReport {
     /// `stages[k] (Kind)`.
     pub stage: String,
@@ -91,7 +92,7 @@ pub struct RunOutcome {
 /// Guards against blow-ups: non-finite state, or kinetic energy beyond what the system
 /// received (initial kinetic and elastic energy plus the work of gravity, driven particles
 /// and moving walls).
-#[derive(Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 struct Watchdog {
     budget: Real,
     steps_since_check: u64,
@@ -121,13 +122,35 @@ impl Watchdog {
     }
 }
 
-/// Everything a run keeps besides the world.
-struct Runner<'a> {
-    scene: &'a Scene,
-    recorder: Recorder,
+/// Where the stage in progress stands.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+enum Progress {
+    /// Not started.
+    #[default]
+    Start,
+    /// A run stage, until this time (s).
+    Run { until: Real },
+    /// A settle stage started at this time (s).
+    Settle { start: Real },
+    /// A load stage started at this time (s) with the group's displacement then (m).
+    Load { start: Real, origin: Vector, curve: LoadCurve },
+}
+
+/// Everything of a run but the world, as a checkpoint stores it.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct RunnerState {
+    /// Index of the stage in progress.
+    stage: usize,
+    progress: Progress,
+    /// Step at which the stage in progress began.
+    stage_first_step: u64,
+    recorder_next_time: Real,
+    rows: Vec<Vec<Real>>,
     watchdog: Watchdog,
-    snapshots: Option<Snapshots>,
     next_snapshot: Real,
+    next_checkpoint: Real,
+    particle_snapshots: Vec<(Real, String)>,
+    bond_snapshots: Vec<(Real, String)>,
     reports: Vec<StageReport>,
     curves: Vec<LoadCurve>,
     traction: Vec<TractionResult>,
@@ -135,31 +158,111 @@ struct Runner<'a> {
     bonds_created: usize,
 }
 
+/// A whole run at one instant: `grainbond resume` continues from it to bitwise the same
+/// results as the uninterrupted run. Random draws happen only when particles and bonds are
+/// made, so no generator state is needed.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Checkpoint {
+    /// The file format's version.
+    pub format: u32,
+    /// The scene being run.
+    pub scene: Scene,
+    /// The state of the simulation.
+    pub world: World,
+    runner: RunnerState,
+}
+
+/// The checkpoint format this build writes and reads.
+const CHECKPOINT_FORMAT: u32 = 1;
+
+impl Checkpoint {
+    /// Reads a checkpoint file.
+    pub fn read(path: &Path) -> Result<Checkpoint, RunError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| grainbond_scene::SceneError::Read { file: file.clone(), reason: e.to_string() })?;
+        let checkpoint: Checkpoint = ron::from_str(&text).map_err(|e| grainbond_scene::SceneError::Parse {
+            file: file.clone(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            reason: e.code.to_string(),
+        })?;
+        if checkpoint.format != CHECKPOINT_FORMAT {
+            return Err(grainbond_scene::SceneError::Invalid {
+                file,
+                field: "format".into(),
+                reason: format!("checkpoint format {} is not this build's {CHECKPOINT_FORMAT}", checkpoint.format),
+            }
+            .into());
+        }
+        Ok(checkpoint)
+    }
+}
+
+/// Everything a run keeps besides the world.
+struct Runner<'a> {
+    scene: &'a Scene,
+    out: Option<&'a Path>,
+    recorder: Recorder,
+    snapshots: Option<Snapshots>,
+    state: RunnerState,
+}
+
 impl Runner<'_> {
-    /// One step with the watchdog, the probes and the snapshots.
+    /// One step with the watchdog, the probes, the snapshots and the checkpoints.
     fn step(&mut self, world: &mut World) -> Result<(), RunError> {
         world.step();
-        self.watchdog.steps_since_check += 1;
+        self.state.watchdog.steps_since_check += 1;
         let due = self.recorder.is_due(world);
-        if due || self.watchdog.steps_since_check >= CHECK_INTERVAL {
-            self.watchdog.check(world)?;
+        if due || self.state.watchdog.steps_since_check >= CHECK_INTERVAL {
+            self.state.watchdog.check(world)?;
         }
         if due {
             self.recorder.sample(world, true)?;
         }
-        self.snapshot_if_due(world)
-    }
-
-    fn snapshot_if_due(&mut self, world: &World) -> Result<(), RunError> {
-        if let (Some(snapshots), Some(interval)) = (&mut self.snapshots, self.scene.output.vtk_interval)
-            && world.time + 0.5 * world.dt >= self.next_snapshot
+        self.snapshot_if_due(world)?;
+        if let Some(interval) = self.scene.output.checkpoint_interval
+            && world.time + 0.5 * world.dt >= self.state.next_checkpoint
         {
-            snapshots.write(world)?;
-            self.next_snapshot = world.time + interval;
+            self.state.next_checkpoint = world.time + interval;
+            self.write_checkpoint(world)?;
         }
         Ok(())
     }
 
+    fn snapshot_if_due(&mut self, world: &World) -> Result<(), RunError> {
+        if let (Some(snapshots), Some(interval)) = (&mut self.snapshots, self.scene.output.vtk_interval)
+            && world.time + 0.5 * world.dt >= self.state.next_snapshot
+        {
+            snapshots.write(world)?;
+            self.state.next_snapshot = world.time + interval;
+        }
+        Ok(())
+    }
+
+    /// Writes `checkpoint.ron` into the output folder (atomically).
+    fn write_checkpoint(&mut self, world: &World) -> Result<(), RunError> {
+        let Some(dir) = self.out else {
+            return Ok(());
+        };
+        (self.state.recorder_next_time, self.state.rows) = self.recorder.state();
+        if let Some(snapshots) = &self.snapshots {
+            (self.state.particle_snapshots, self.state.bond_snapshots) = snapshots.entries();
+        }
+        let checkpoint = Checkpoint {
+            format: CHECKPOINT_FORMAT,
+            scene: self.scene.clone(),
+            world: world.clone(),
+            runner: self.state.clone(),
+        };
+        let path = dir.join("checkpoint.ron");
+        let text =
+            ron::to_string(&checkpoint).map_err(|e| IoError::Invalid { path: path.clone(), reason: e.to_string() })?;
+        grainbond_io::write_atomically(&path, |w| w.write_all(text.as_bytes()))?;
+        Ok(())
+    }
+
+    /// Runs (or continues) stage `k`.
     fn run_stage(&mut self, k: usize, stage: &Stage, world: &mut World) -> Result<(), RunError> {
         let kind = match stage {
             Stage::Run(_) => "Run",
@@ -171,11 +274,17 @@ impl Runner<'_> {
         };
         let name = format!("stages[{k}] ({kind})");
         let failed = |reason: String| RunError::Stage { stage: name.clone(), reason };
-        let first_step = world.step;
+        if matches!(self.state.progress, Progress::Start) {
+            self.state.stage_first_step = world.step;
+        }
         let note = match stage {
             Stage::Run(run) => {
-                let until = world.time + run.duration;
-                while world.time + 0.5 * world.dt < until {
+                if matches!(self.state.progress, Progress::Start) {
+                    self.state.progress = Progress::Run { until: world.time + run.duration };
+                }
+                while let Progress::Run { until } = self.state.progress
+                    && world.time + 0.5 * world.dt < until
+                {
                     self.step(world)?;
                 }
                 format!("ran {} s", run.duration)
@@ -186,11 +295,13 @@ impl Runner<'_> {
                 let properties = material.bond.as_ref().expect("checked by Scene::validate");
                 let count =
                     world.activate_bonds(properties, material.contact.stiffness, bond.tolerance).map_err(&failed)?;
-                self.bonds_created = count;
+                self.state.bonds_created = count;
+                // Bonds stiffen the network: an automatic step follows, a fixed one is checked.
+                world.dt = world.time_step_for(self.scene);
                 world.check_time_step(self.scene)?;
                 let z = world.coordination();
                 let mean = z.iter().sum::<usize>() as Real / z.len().max(1) as Real;
-                format!("{count} bonds, mean coordination {mean:.2}")
+                format!("{count} bonds, mean coordination {mean:.2}, time step {:.4e} s", world.dt)
             }
             Stage::Assign(assign) => {
                 let mut members = world.select(&assign.select).map_err(&failed)?;
@@ -211,30 +322,39 @@ impl Runner<'_> {
             }
             Stage::Load(load) => self.load(world, load, &name)?,
         };
-        self.reports.push(StageReport { stage: name, end_time_s: world.time, steps: world.step - first_step, note });
+        let steps = world.step - self.state.stage_first_step;
+        self.state.reports.push(StageReport { stage: name, end_time_s: world.time, steps, note });
+        self.state.progress = Progress::Start;
+        self.state.stage = k + 1;
         Ok(())
     }
 
     fn settle(&mut self, world: &mut World, settle: &SettleStage, name: &str) -> Result<String, RunError> {
-        let start = world.time;
+        if matches!(self.state.progress, Progress::Start) {
+            self.state.progress = Progress::Settle { start: world.time };
+        }
+        let Progress::Settle { start } = self.state.progress else { unreachable!("set above") };
+        let per_particle =
+            |world: &World| world.particles.kinetic_energy() / world.particles.free_count().max(1) as Real;
+        // Check, then step: a run resumed from a checkpoint written after a step makes the
+        // same checks.
         loop {
-            self.step(world)?;
             let elapsed = world.time - start;
             if world.step.is_multiple_of(CHECK_INTERVAL) && elapsed >= settle.min_time {
-                let free = world.particles.free_count().max(1) as Real;
-                let per_particle = world.particles.kinetic_energy() / free;
-                if per_particle < settle.kinetic_energy_per_particle {
-                    return Ok(format!("settled after {elapsed:.4} s ({per_particle:.3e} J per particle)"));
+                let energy = per_particle(world);
+                if energy < settle.kinetic_energy_per_particle {
+                    return Ok(format!("settled after {elapsed:.4} s ({energy:.3e} J per particle)"));
                 }
             }
             if elapsed >= settle.max_time {
-                let per_particle = world.particles.kinetic_energy() / world.particles.free_count().max(1) as Real;
-                self.warnings.push(format!(
-                    "{name}: not settled after max_time = {} s ({per_particle:.3e} J per particle, threshold {:.3e})",
+                let energy = per_particle(world);
+                self.state.warnings.push(format!(
+                    "{name}: not settled after max_time = {} s ({energy:.3e} J per particle, threshold {:.3e})",
                     settle.max_time, settle.kinetic_energy_per_particle
                 ));
-                return Ok(format!("stopped at max_time, {per_particle:.3e} J per particle"));
+                return Ok(format!("stopped at max_time, {energy:.3e} J per particle"));
             }
+            self.step(world)?;
         }
     }
 
@@ -254,16 +374,20 @@ impl Runner<'_> {
             LoadEnd::Failure { drop_fraction, .. } => Some(drop_fraction),
             _ => None,
         };
-        let (start, origin) = (world.time, world.group_displacement(&group));
-        let mut curve = LoadCurve::default();
+        if matches!(self.state.progress, Progress::Start) {
+            let origin = world.group_displacement(&group);
+            self.state.progress = Progress::Load { start: world.time, origin, curve: LoadCurve::default() };
+        }
         loop {
-            let displacement = (world.group_displacement(&group) - origin).dot(&direction);
+            let Progress::Load { start, origin, curve } = &mut self.state.progress else { unreachable!("set above") };
+            let displacement = (world.group_displacement(&group) - *origin).dot(&direction);
             curve.push(displacement, world.group_force(&group).dot(&direction), drop_fraction);
-            if curve.finished(&load.until, displacement, world.time - start) {
+            if curve.finished(&load.until, displacement, world.time - *start) {
                 break;
             }
             self.step(world)?;
         }
+        let Progress::Load { curve, .. } = std::mem::take(&mut self.state.progress) else { unreachable!("set above") };
         let result = curve.result(&load.group, load.section_diameter, &load.until);
         let note = format!(
             "peak {:.4} N at {:.3e} m, residual {:.4} N{}",
@@ -272,43 +396,70 @@ impl Runner<'_> {
             result.residual_force_n,
             result.sigma_m_kpa.map_or(String::new(), |s| format!(", sigma_M {s:.2} kPa"))
         );
-        self.curves.push(curve);
-        self.traction.push(result);
+        self.state.curves.push(curve);
+        self.state.traction.push(result);
         Ok(note)
     }
 }
 
 /// Runs every stage of `scene`; writes its outputs into `out` (if given), also when the
 /// watchdog stops the run: `series.csv`, `summary.json`, `broken_bonds.csv`, the force
-/// plots of load stages and, if asked, ParaView snapshots.
+/// plots of load stages, `checkpoint.ron` and, if asked, ParaView snapshots.
 pub fn run_scene(scene: &Scene, out: Option<&Path>) -> Result<RunOutcome, RunError> {
-    let mut world = World::from_scene(scene)?;
+    let world = World::from_scene(scene)?;
     check_probes(scene, &world)?;
-    let critical = world.stability().critical;
-    if let Some(dir) = out {
-        std::fs::create_dir_all(dir).map_err(|source| IoError::Io { path: dir.to_path_buf(), source })?;
-    }
-    let snapshots = match (out, scene.output.vtk_interval) {
-        (Some(dir), Some(_)) => Some(Snapshots::create(dir)?),
-        _ => None,
-    };
-    let mut runner = Runner {
-        scene,
-        recorder: Recorder::new(&scene.record.probes, scene.record.interval),
+    let state = RunnerState {
+        stage: 0,
+        progress: Progress::Start,
+        stage_first_step: 0,
+        recorder_next_time: 0.0,
+        rows: Vec::new(),
         watchdog: Watchdog::new(&world),
-        snapshots,
         next_snapshot: 0.0,
+        next_checkpoint: scene.output.checkpoint_interval.unwrap_or(Real::INFINITY),
+        particle_snapshots: Vec::new(),
+        bond_snapshots: Vec::new(),
         reports: Vec::new(),
         curves: Vec::new(),
         traction: Vec::new(),
         warnings: Vec::new(),
         bonds_created: 0,
     };
-    runner.recorder.sample(&world, true)?;
-    runner.snapshot_if_due(&world)?;
+    execute(scene, world, state, out, true)
+}
+
+/// Continues the run a checkpoint holds, writing into `out` (if given) as `run_scene` does.
+pub fn resume(checkpoint: Checkpoint, out: Option<&Path>) -> Result<RunOutcome, RunError> {
+    let Checkpoint { scene, mut world, runner, .. } = checkpoint;
+    world.restore();
+    execute(&scene, world, runner, out, false)
+}
+
+fn execute(
+    scene: &Scene,
+    mut world: World,
+    state: RunnerState,
+    out: Option<&Path>,
+    fresh: bool,
+) -> Result<RunOutcome, RunError> {
+    let critical = world.stability().critical;
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).map_err(|source| IoError::Io { path: dir.to_path_buf(), source })?;
+    }
+    let snapshots = match (out, scene.output.vtk_interval) {
+        (Some(dir), Some(_)) => Some(Snapshots::resume(dir, &state.particle_snapshots, &state.bond_snapshots)?),
+        _ => None,
+    };
+    let recorder =
+        Recorder::from_state(&scene.record.probes, scene.record.interval, state.recorder_next_time, &state.rows)?;
+    let mut runner = Runner { scene, out, recorder, snapshots, state };
+    if fresh {
+        runner.recorder.sample(&world, true)?;
+        runner.snapshot_if_due(&world)?;
+    }
     let started = Instant::now();
     let mut result = Ok(());
-    for (k, stage) in scene.stages.iter().enumerate() {
+    for (k, stage) in scene.stages.iter().enumerate().skip(runner.state.stage) {
         result = runner.run_stage(k, stage, &mut world);
         if result.is_err() {
             break;
@@ -316,26 +467,31 @@ pub fn run_scene(scene: &Scene, out: Option<&Path>) -> Result<RunOutcome, RunErr
     }
     if result.is_ok() {
         runner.recorder.sample(&world, true)?;
+        if scene.output.final_checkpoint {
+            runner.write_checkpoint(&world)?;
+        }
     }
     let wall_time = started.elapsed().as_secs_f64();
+    let state = runner.state;
+    let steps = world.step;
     let summary = Summary {
         scene: scene.name.clone(),
         particles: world.particles.len(),
         time_step_s: world.dt,
         critical_time_step_s: critical,
-        steps: world.step,
+        steps,
         simulated_time_s: world.time,
         wall_time_s: wall_time,
-        particle_steps_per_second: world.particles.len() as Real * world.step as Real / wall_time.max(1e-9),
+        particle_steps_per_second: world.particles.len() as Real * steps as Real / wall_time.max(1e-9),
         final_kinetic_energy_j: if result.is_ok() { world.particles.kinetic_energy() } else { 0.0 },
-        stages: runner.reports,
+        stages: state.reports,
         bonds: world.bonds.as_ref().map(|b| BondSummary {
-            created: runner.bonds_created,
+            created: state.bonds_created,
             intact: b.store.intact(),
             broken: b.store.broken_counts(),
         }),
-        traction: runner.traction,
-        warnings: runner.warnings,
+        traction: state.traction,
+        warnings: state.warnings,
         error: result.as_ref().err().map(|e| e.to_string()),
     };
     if let Some(dir) = out {
@@ -345,7 +501,7 @@ pub fn run_scene(scene: &Scene, out: Option<&Path>) -> Result<RunOutcome, RunErr
             write_broken_bonds(&world, &dir.join("broken_bonds.csv"))?;
         }
         if scene.output.plot {
-            for (k, (curve, traction)) in runner.curves.iter().zip(&summary.traction).enumerate() {
+            for (k, (curve, traction)) in state.curves.iter().zip(&summary.traction).enumerate() {
                 let stem = if k == 0 { dir.join("force") } else { dir.join(format!("force_{k}")) };
                 if curve.force.len() >= 2 {
                     write_force_plot(&scene.name, curve, traction, &stem)?;
@@ -354,7 +510,7 @@ pub fn run_scene(scene: &Scene, out: Option<&Path>) -> Result<RunOutcome, RunErr
         }
     }
     result?;
-    Ok(RunOutcome { summary, recorder: runner.recorder, curves: runner.curves, world })
+    Ok(RunOutcome { summary, recorder: runner.recorder, curves: state.curves, world })
 }
 
 fn check_probes(scene: &Scene, world: &World) -> Result<(), RunError> {

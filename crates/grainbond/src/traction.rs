@@ -3,7 +3,7 @@
 
 use grainbond_geom::math::Real;
 use grainbond_scene::LoadEnd;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Displacement between two stored points of the curve (m): fine enough for a bond that
@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 const CURVE_RESOLUTION: Real = 1e-8;
 
 /// The force against displacement of a driven group, and the state of the end condition.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct LoadCurve {
     /// Stored displacements (m), one per `CURVE_RESOLUTION` of travel.
     pub displacement: Vec<Real>,
@@ -24,7 +24,7 @@ pub struct LoadCurve {
 }
 
 /// The result of a load stage, as `summary.json` reports it.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct TractionResult {
     /// The driven group.
     pub group: String,

@@ -5,15 +5,18 @@ use crate::mixing::mix;
 use crate::pairs::PairList;
 use crate::particles::Particles;
 use grainbond_bond::{BondForces, BondMaterial, BondOutcome, BondStore, BrokenBond, bond_single};
-use grainbond_contact::{ContactHistory, ContactMaterial, StiffnessReading, frictional_contact, pair_stiffness};
+use grainbond_contact::{
+    ContactHistory, ContactMaterial, StiffnessReading, frictional_contact_over_step, pair_stiffness,
+};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{Wall, sphere_sphere};
 use grainbond_integrate::{Motion, drift, kick, predict_velocities};
 use grainbond_neighbor::{VerletList, linked_cell_pairs};
 use grainbond_scene::{Region, Scene, Selection, TimeStep};
+use serde::{Deserialize, Serialize};
 
 /// A wall taking part in the run.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct WorldWall {
     /// Its name in the scene.
     pub name: String,
@@ -28,7 +31,7 @@ pub struct WorldWall {
 }
 
 /// A named set of particles.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Group {
     /// Its name in the scene.
     pub name: String,
@@ -39,7 +42,7 @@ pub struct Group {
 }
 
 /// The bonds of the run and the law they follow.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Bonds {
     /// Every bond, sorted by pair.
     pub store: BondStore,
@@ -64,8 +67,89 @@ pub struct StabilityEstimate {
     pub coordination: usize,
 }
 
-/// The simulated system.
-#[derive(Clone, Debug)]
+/// The pair spring constants that set a pair's highest frequencies (N/m).
+#[derive(Clone, Copy, Debug, Default)]
+struct Springs {
+    normal: Real,
+    tangential: Real,
+    /// The stiffer of the rolling and torsion springs (zero when switched off).
+    rolling: Real,
+}
+
+impl Springs {
+    fn max(self, other: Springs) -> Springs {
+        Springs {
+            normal: self.normal.max(other.normal),
+            tangential: self.tangential.max(other.tangential),
+            rolling: self.rolling.max(other.rolling),
+        }
+    }
+}
+
+/// Block Gershgorin row sums of the mass-scaled stiffness matrix `M^-1/2 K M^-1/2`, per free
+/// particle, for its translation and its rotation (`omega^2` is at most the largest).
+///
+/// A pair spring couples: translation to translation through `max(k_n, k_t)`; translation to
+/// rotation through `k_t` with the lever `a` (the force acts at the contact point);
+/// rotation to rotation through `k_t a_i a_j` and the rolling or torsion spring `k_r a_ij^2`.
+/// Each coupling enters a row scaled by `1/sqrt(mass_row mass_column)`; held particles and
+/// walls have no degrees of freedom, so their columns drop out.
+struct StabilityRows {
+    translation: Vec<Real>,
+    rotation: Vec<Real>,
+}
+
+impl StabilityRows {
+    fn new(n: usize) -> Self {
+        Self { translation: vec![0.0; n], rotation: vec![0.0; n] }
+    }
+
+    fn max(&self) -> Real {
+        self.translation.iter().chain(&self.rotation).cloned().fold(0.0, Real::max)
+    }
+
+    /// Adds a pair of particles `i` and `j` (or `i` against a wall) with springs `k`.
+    fn add(&mut self, p: &Particles, i: usize, j: Option<usize>, k: &Springs) {
+        let free = |i: usize| p.motion[i] == Motion::Free;
+        let mut row = |a: usize, b: Option<usize>| {
+            let (m, inertia, r) = (p.mass[a], 1.0 / p.inv_inertia[a], p.radius[a]);
+            let reduced = b.map_or(r, |b| r * p.radius[b] / (r + p.radius[b]));
+            let moment = k.rolling * reduced * reduced;
+            let mut translation = k.normal.max(k.tangential) / m + k.tangential * r / (m * inertia).sqrt();
+            let mut rotation = (k.tangential * r * r + moment) / inertia + k.tangential * r / (inertia * m).sqrt();
+            if let Some(b) = b.filter(|&b| free(b)) {
+                let (m_b, inertia_b, r_b) = (p.mass[b], 1.0 / p.inv_inertia[b], p.radius[b]);
+                translation +=
+                    k.normal.max(k.tangential) / (m * m_b).sqrt() + k.tangential * r_b / (m * inertia_b).sqrt();
+                rotation += (k.tangential * r * r_b + moment) / (inertia * inertia_b).sqrt()
+                    + k.tangential * r / (inertia * m_b).sqrt();
+            }
+            self.translation[a] += translation;
+            self.rotation[a] += rotation;
+        };
+        if free(i) {
+            row(i, j);
+        }
+        if let Some(j) = j.filter(|&j| free(j)) {
+            row(j, Some(i));
+        }
+    }
+
+    /// Adds one pair between two copies of particle `i`, both free: the floor estimate.
+    fn add_floor(&mut self, p: &Particles, i: usize, k: &Springs) {
+        let (m, inertia, r) = (p.mass[i], 1.0 / p.inv_inertia[i], p.radius[i]);
+        let moment = k.rolling * 0.25 * r * r;
+        self.translation[i] += 2.0 * k.normal.max(k.tangential) / m + 2.0 * k.tangential * r / (m * inertia).sqrt();
+        self.rotation[i] +=
+            2.0 * (k.tangential * r * r + moment) / inertia + 2.0 * k.tangential * r / (inertia * m).sqrt();
+    }
+}
+
+/// The simulated system. It serialises completely but for its neighbour list and scratch
+/// arrays, which [`World::restore`] rebuilds: forces come only from touching pairs, bonds and
+/// walls, visited in sorted order whatever the list's candidate set, so a restored world steps
+/// on to bitwise the same states.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct World {
     /// Particle state.
     pub particles: Particles,
@@ -82,12 +166,17 @@ pub struct World {
     /// Contact materials of every material pair, `contact[a * n + b]`.
     contact: Vec<ContactMaterial>,
     material_count: usize,
+    #[serde(skip, default = "unbuilt_neighbor_list")]
     neighbors: VerletList,
     pairs: PairList,
     /// Contact histories against walls, `wall_histories[i * walls + w]`.
     wall_histories: Vec<ContactHistory>,
+    #[serde(skip)]
     predicted_velocity: Vec<Vector>,
+    #[serde(skip)]
     predicted_spin: Vec<Vector>,
+    /// The Verlet skin (m).
+    skin: Real,
     /// Touching unbonded pairs (walls included) in the last force evaluation.
     contact_count: usize,
     /// The bonds, once cohesion is activated.
@@ -96,7 +185,20 @@ pub struct World {
     pub groups: Vec<Group>,
 }
 
+fn unbuilt_neighbor_list() -> VerletList {
+    VerletList::new(0.0)
+}
+
 impl World {
+    /// Rebuilds what a deserialised world does not carry: the neighbour list (the contact
+    /// histories are kept by pair) and the scratch arrays.
+    pub fn restore(&mut self) {
+        self.neighbors = VerletList::new(self.skin);
+        self.predicted_velocity = self.particles.velocity.clone();
+        self.predicted_spin = self.particles.spin.clone();
+        self.update_neighbors();
+    }
+
     /// Builds the world of a scene and checks its time step against the stability limit.
     pub fn from_scene(scene: &Scene) -> Result<World, RunError> {
         let world = Self::build(scene)?;
@@ -141,19 +243,25 @@ impl World {
             contact,
             material_count,
             neighbors: VerletList::new(skin),
+            skin,
             pairs: PairList::default(),
             contact_count: 0,
             bonds: None,
             groups: Vec::new(),
         };
         world.update_neighbors();
-        let estimate = world.stability();
-        world.dt = match scene.time_step {
-            TimeStep::Fixed(dt) => dt,
-            TimeStep::Auto(fraction) => fraction * estimate.critical,
-        };
-        world.compute_forces();
+        world.dt = world.time_step_for(scene);
+        world.compute_forces(0.0);
         Ok(world)
+    }
+
+    /// The time step the scene asks for in the current configuration: `Fixed(dt)`, or
+    /// `Auto(f)` = `f` times the critical step now.
+    pub fn time_step_for(&self, scene: &Scene) -> Real {
+        match scene.time_step {
+            TimeStep::Fixed(dt) => dt,
+            TimeStep::Auto(fraction) => fraction * self.stability().critical,
+        }
     }
 
     /// Refuses a time step above `dt_safety` times the critical estimate, unless the scene
@@ -177,45 +285,46 @@ impl World {
 
     /// The critical time step of the current configuration (MODEL.md section 5).
     ///
-    /// The highest frequency of the spring network is bounded row by row (Gershgorin, on the
-    /// mass-scaled stiffness matrix): `omega^2 <= max_i sum_j k_ij (1/m_i + 1/sqrt(m_i m_j))`
-    /// over the interacting neighbours `j` of each free particle `i` (touching pairs, intact
-    /// bonds, walls and held particles with `1/m_j = 0`), `k_ij` the stiffer of the pair's normal
-    /// and tangential springs. For equal particles this is MODEL.md's `2 k z/m`; with sizes
-    /// and stiffnesses that vary it is tighter than pairing the stiffest spring with the
-    /// lightest particle. A configuration with fewer contacts than it will have (a pour) is
-    /// covered by a floor: one contact of the stiffest spring on the lightest particle.
+    /// The highest frequency of the linearised network is bounded by block Gershgorin discs of
+    /// the mass-scaled stiffness matrix, over the translation and the rotation of every free
+    /// particle (see [`stability_rows`]): the tangential spring acts at the contact point, so
+    /// it couples each sphere's rotation (inertia `2/5 m a^2`) with a lever `a`, which makes the
+    /// rotational mode the fastest (for one pair of equal spheres, `omega^2 = 7 k_t/m` against
+    /// `2 k_n/m` for the normal mode). For equal spheres and normal springs only, the bound is
+    /// MODEL.md's `2 k z/m`. A configuration with fewer contacts than it will have (a pour) is
+    /// covered by a floor: one contact of the stiffest springs between two lightest particles.
     pub fn stability(&self) -> StabilityEstimate {
         let p = &self.particles;
         let a_max = p.radius.iter().cloned().fold(0.0, Real::max);
-        let contact_stiffness =
-            |m: &ContactMaterial, a_i: Real, a_j: Option<Real>| pair_stiffness(m.k_n.max(m.k_t), m.stiffness, a_i, a_j);
-        let bond_stiffness = |b: &Bonds, a_i: Real, a_j: Real| {
-            pair_stiffness(b.material.k_n.max(b.material.k_s), b.reading, a_i, Some(a_j))
+        let contact_springs = |m: &ContactMaterial, a_i: Real, a_j: Option<Real>| {
+            let k = |c| pair_stiffness(c, m.stiffness, a_i, a_j);
+            let moment = |c, mu: Real| if mu > 0.0 { k(c) } else { 0.0 };
+            Springs {
+                normal: k(m.k_n),
+                tangential: k(m.k_t),
+                rolling: moment(m.k_r, m.mu_r).max(moment(m.k_o, m.mu_o)),
+            }
+        };
+        let bond_springs = |b: &Bonds, a_i: Real, a_j: Real| {
+            let k = |c| pair_stiffness(c, b.reading, a_i, Some(a_j));
+            Springs {
+                normal: k(b.material.k_n),
+                tangential: k(b.material.k_s),
+                rolling: k(b.material.k_r).max(k(b.material.k_o)),
+            }
         };
         let stiffness = self
             .contact
             .iter()
-            .map(|m| contact_stiffness(m, a_max, Some(a_max)))
-            .chain(self.bonds.iter().map(|b| bond_stiffness(b, a_max, a_max)))
-            .fold(0.0, Real::max);
+            .map(|m| contact_springs(m, a_max, Some(a_max)))
+            .chain(self.bonds.iter().map(|b| bond_springs(b, a_max, a_max)))
+            .fold(Springs::default(), Springs::max);
         let free = |i: usize| p.motion[i] == Motion::Free;
-        let mass = (0..p.len()).filter(|&i| free(i)).map(|i| p.mass[i]).fold(Real::INFINITY, Real::min);
-        let mass = if mass.is_finite() { mass } else { p.mass.iter().cloned().fold(Real::INFINITY, Real::min) };
+        let lightest = (0..p.len()).filter(|&i| free(i)).min_by(|&a, &b| p.mass[a].total_cmp(&p.mass[b]));
+        let lightest = lightest.unwrap_or(0);
+        let mass = p.mass.get(lightest).copied().unwrap_or(1.0);
 
-        let mut rows = vec![0.0; p.len()];
-        let mut add = |i: usize, j: Option<usize>, k: Real| {
-            let coupling = |a: usize, b: Option<usize>| match b {
-                Some(b) if free(b) => 1.0 / p.mass[a] + 1.0 / (p.mass[a] * p.mass[b]).sqrt(),
-                _ => 1.0 / p.mass[a],
-            };
-            if free(i) {
-                rows[i] += k * coupling(i, j);
-            }
-            if let Some(j) = j.filter(|&j| free(j)) {
-                rows[j] += k * coupling(j, Some(i));
-            }
-        };
+        let mut rows = StabilityRows::new(p.len());
         let bonded = |i: u32, j: u32| {
             self.bonds.as_ref().is_some_and(|b| b.store.find(i, j).is_some_and(|k| !b.store.is_broken(k)))
         };
@@ -223,28 +332,34 @@ impl World {
             let (a, b) = (i as usize, j as usize);
             if (p.position[a] - p.position[b]).norm() < p.radius[a] + p.radius[b] && !bonded(i, j) {
                 let m = &self.contact[p.material[a] * self.material_count + p.material[b]];
-                add(a, Some(b), contact_stiffness(m, p.radius[a], Some(p.radius[b])));
+                rows.add(p, a, Some(b), &contact_springs(m, p.radius[a], Some(p.radius[b])));
             }
         }
         if let Some(bonds) = &self.bonds {
             for k in (0..bonds.store.len()).filter(|&k| !bonds.store.is_broken(k)) {
                 let (i, j) = bonds.store.pair(k);
                 let (a, b) = (i as usize, j as usize);
-                add(a, Some(b), bond_stiffness(bonds, p.radius[a], p.radius[b]));
+                rows.add(p, a, Some(b), &bond_springs(bonds, p.radius[a], p.radius[b]));
             }
         }
         for wall in &self.walls {
             for i in 0..p.len() {
                 if wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|c| c.overlap > 0.0) {
                     let m = &self.contact[p.material[i] * self.material_count + wall.material];
-                    add(i, None, contact_stiffness(m, p.radius[i], None));
+                    rows.add(p, i, None, &contact_springs(m, p.radius[i], None));
                 }
             }
         }
-        let floor = 2.0 * stiffness / mass;
-        let omega_squared = rows.iter().cloned().fold(floor, Real::max);
+        let omega_squared = if p.is_empty() {
+            0.0
+        } else {
+            let mut floor = StabilityRows::new(p.len());
+            floor.add_floor(p, lightest, &stiffness);
+            rows.max().max(floor.max())
+        };
         let coordination = self.coordination().into_iter().max().unwrap_or(0).max(1);
-        StabilityEstimate { critical: 2.0 / omega_squared.sqrt(), stiffness, mass, coordination }
+        let critical = if omega_squared > 0.0 { 2.0 / omega_squared.sqrt() } else { Real::INFINITY };
+        StabilityEstimate { critical, stiffness: stiffness.normal.max(stiffness.tangential), mass, coordination }
     }
 
     /// Interacting neighbours (touching particles, intact bonds and walls) of every particle.
@@ -365,7 +480,7 @@ impl World {
             self.gravity,
             h,
         );
-        self.compute_forces();
+        self.compute_forces(self.dt);
         let p = &mut self.particles;
         kick(
             &mut p.velocity,
@@ -386,8 +501,10 @@ impl World {
         }
     }
 
-    /// Evaluates every interaction at the current positions and predicted velocities.
-    fn compute_forces(&mut self) {
+    /// Evaluates every interaction at the current positions and predicted velocities,
+    /// stretching the incremental springs by the motion over `dt` (zero to re-evaluate the
+    /// forces of the present state, e.g. after bonding, without advancing the springs).
+    fn compute_forces(&mut self, dt: Real) {
         let n = self.particles.len();
         let mut force = std::mem::take(&mut self.particles.force);
         let mut torque = std::mem::take(&mut self.particles.torque);
@@ -406,9 +523,10 @@ impl World {
                 let Some(geometry) = sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j]) else {
                     continue;
                 };
-                let kinematics = geometry.kinematics(v[i], w[i], v[j], w[j]);
+                let drift = geometry.kinematics(p.velocity[i], p.spin[i], p.velocity[j], p.spin[j]);
+                let current = geometry.kinematics(v[i], w[i], v[j], w[j]);
                 let params = bonds.material.pair_parameters(bonds.reading, p.radius[i], p.radius[j]);
-                match bonds.store.interact(k, &geometry, &kinematics, &params, self.dt) {
+                match bonds.store.interact_over_step(k, &geometry, &drift, &current, &params, dt) {
                     BondOutcome::Intact(f) => {
                         force[i] += f.force_i;
                         force[j] -= f.force_i;
@@ -450,11 +568,12 @@ impl World {
                 continue;
             }
             contacts += 1;
-            let kinematics = geometry.kinematics(v[i], w[i], v[j], w[j]);
+            let drift = geometry.kinematics(p.velocity[i], p.spin[i], p.velocity[j], p.spin[j]);
+            let current = geometry.kinematics(v[i], w[i], v[j], w[j]);
             let reduced_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
             let material = &self.contact[p.material[i] * self.material_count + p.material[j]];
             let params = material.pair_parameters(p.radius[i], Some(p.radius[j]), reduced_mass);
-            let f = frictional_contact(&geometry, &kinematics, &params, history, self.dt);
+            let f = frictional_contact_over_step(&geometry, &drift, &current, &params, history, dt);
             force[i] += f.force_i;
             force[j] -= f.force_i;
             torque[i] += f.torque_i;
@@ -474,13 +593,14 @@ impl World {
                     }
                 };
                 contacts += 1;
-                let kinematics = geometry.kinematics(v[i], w[i], wall.velocity, Vector::zeros());
+                let drift = geometry.kinematics(p.velocity[i], p.spin[i], wall.velocity, Vector::zeros());
+                let current = geometry.kinematics(v[i], w[i], wall.velocity, Vector::zeros());
                 let params = material[p.material[i] * self.material_count + wall.material].pair_parameters(
                     p.radius[i],
                     None,
                     p.mass[i],
                 );
-                let f = frictional_contact(&geometry, &kinematics, &params, history, self.dt);
+                let f = frictional_contact_over_step(&geometry, &drift, &current, &params, history, dt);
                 force[i] += f.force_i;
                 torque[i] += f.torque_i;
                 wall.force -= f.force_i;
@@ -515,7 +635,7 @@ impl World {
         let store = material.create_bonds(overlaps)?;
         let count = store.len();
         self.bonds = Some(Bonds { store, material: material.clone(), reading, broken: Vec::new() });
-        self.compute_forces();
+        self.compute_forces(0.0);
         Ok(count)
     }
 
@@ -645,6 +765,6 @@ impl World {
         }
         self.wall_histories = histories;
         self.walls.retain(|w| !names.contains(&w.name));
-        self.compute_forces();
+        self.compute_forces(0.0);
     }
 }

@@ -1,0 +1,181 @@
+//! `cargo xtask bench`: every case in a child process of a release build, LAMMPS beside it,
+//! then the report.
+//!
+//! `cargo xtask` is a dev build (the alias runs `cargo run -p xtask`), but figures must come
+//! from optimised code with no debug assertions: a dev-built `bench` first builds
+//! `xtask` with `--release` and runs the cases with that binary; a release-built one
+//! (`cargo run --release -p xtask -- bench`) runs them with itself.
+
+use crate::Result;
+use crate::case::{Case, CaseResult};
+use crate::lammps::{self, LammpsResult};
+use crate::machine::{Layout, Machine, cargo};
+use crate::report::{self, Results};
+use clap::Args;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Options of `cargo xtask bench`.
+#[derive(Args, Clone, Debug)]
+pub struct BenchArgs {
+    /// Lattice sizes (about this many particles each), comma-separated; default 1000, 10000,
+    /// 100000.
+    #[arg(long, value_delimiter = ',')]
+    sizes: Option<Vec<u32>>,
+    /// Add the million-particle lattice to the default sizes (a few more minutes, ~1 GiB).
+    #[arg(long, conflicts_with = "sizes")]
+    full: bool,
+    /// Rayon pool sizes to run every case with, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,2", value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    threads: Vec<usize>,
+    /// Untimed steps before each measurement.
+    #[arg(long, default_value_t = 20)]
+    warmup: u64,
+    /// Least wall time of the timed steps of each case, grainbond and LAMMPS (s).
+    #[arg(long, default_value_t = 2.0)]
+    seconds: f64,
+    /// Skip the LAMMPS runs.
+    #[arg(long)]
+    no_lammps: bool,
+    /// Lattice sizes LAMMPS runs, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "10000,100000")]
+    lammps_sizes: Vec<u32>,
+    /// The LAMMPS runner; default `../shared/peers/lammps/run.sh` beside the workspace.
+    #[arg(long)]
+    lammps_script: Option<PathBuf>,
+}
+
+/// Default lattice sizes, and the one `--full` adds.
+const DEFAULT_SIZES: [u32; 3] = [1_000, 10_000, 100_000];
+const FULL_SIZE: u32 = 1_000_000;
+
+/// A near-cubic lattice of about `n` spheres: `s x s x round(n / s^2)` with `s = round(n^(1/3))`
+/// (1000 -> 10x10x10, 10000 -> 22x22x21, 100000 -> 46x46x47, as in the LAMMPS examples).
+fn lattice_counts(n: u32) -> [u32; 3] {
+    let side = (f64::from(n).cbrt().round() as u32).max(1);
+    let layers = ((f64::from(n) / f64::from(side * side)).round() as u32).max(1);
+    [side, side, layers]
+}
+
+/// Runs the benchmark and writes the report.
+pub fn run(args: &BenchArgs) -> Result<()> {
+    if !(args.seconds > 0.0 && args.seconds.is_finite()) {
+        return Err(format!("--seconds must be positive (got {})", args.seconds).into());
+    }
+    let layout = Layout::from_cargo()?;
+    let machine = Machine::describe(&layout.workspace);
+    let exe = case_binary(&layout)?;
+    let mut sizes = args.sizes.clone().unwrap_or_else(|| DEFAULT_SIZES.to_vec());
+    if args.full {
+        sizes.push(FULL_SIZE);
+    }
+    let mut cases = Vec::new();
+    let mut failures = Vec::new();
+    for &n in &sizes {
+        for case in [Case::Bonded, Case::Unbonded] {
+            for &threads in &args.threads {
+                let counts = lattice_counts(n);
+                match run_case(&exe, case, counts, threads, args) {
+                    Ok(result) => {
+                        eprintln!(
+                            "  {:>8} {:>9} particles, {threads} thread(s): {:.3e} particle-steps/s",
+                            case.name(),
+                            result.particles,
+                            result.particle_steps_per_s
+                        );
+                        cases.push(result);
+                    }
+                    Err(e) => failures.push(format!("{} {counts:?}, {threads} thread(s): {e}", case.name())),
+                }
+            }
+        }
+    }
+    let (lammps, lammps_note) = run_lammps(args, &layout.workspace);
+    let out = layout.target.join("bench");
+    std::fs::create_dir_all(&out)?;
+    let results = Results {
+        machine,
+        dt_s: crate::case::DT,
+        warmup_steps: args.warmup,
+        min_seconds: args.seconds,
+        cases,
+        lammps,
+        lammps_note,
+        failures,
+    };
+    report::write(&results, &out)?;
+    eprintln!("wrote {}", out.join("report.md").display());
+    if !results.failures.is_empty() {
+        return Err(format!("{} case(s) failed: {}", results.failures.len(), results.failures.join("; ")).into());
+    }
+    Ok(())
+}
+
+/// The binary that runs the cases: this one if it is a release build, else a fresh release
+/// build of xtask.
+fn case_binary(layout: &Layout) -> Result<PathBuf> {
+    if !cfg!(debug_assertions) {
+        return Ok(std::env::current_exe()?);
+    }
+    eprintln!("building xtask --release for the measurements");
+    let status =
+        Command::new(cargo()).args(["build", "--release", "-p", "xtask"]).current_dir(&layout.workspace).status()?;
+    if !status.success() {
+        return Err(format!("cargo build --release -p xtask failed ({status})").into());
+    }
+    Ok(layout.target.join("release").join(format!("xtask{}", std::env::consts::EXE_SUFFIX)))
+}
+
+fn run_case(exe: &Path, case: Case, counts: [u32; 3], threads: usize, args: &BenchArgs) -> Result<CaseResult> {
+    let output = Command::new(exe)
+        .arg("bench-case")
+        .args(["--case", case.name()])
+        .arg("--counts")
+        .args(counts.map(|c| c.to_string()))
+        .args(["--threads", &threads.to_string()])
+        .args(["--warmup", &args.warmup.to_string()])
+        .args(["--seconds", &args.seconds.to_string()])
+        .output()?;
+    if !output.status.success() {
+        return Err(format!("{} ({})", String::from_utf8_lossy(&output.stderr).trim(), output.status).into());
+    }
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let line = stdout.lines().last().ok_or("bench-case printed nothing")?;
+    Ok(serde_json::from_str(line)?)
+}
+
+/// The LAMMPS figures, or why there are none.
+fn run_lammps(args: &BenchArgs, workspace: &Path) -> (Vec<LammpsResult>, Option<String>) {
+    if args.no_lammps {
+        return (Vec::new(), Some("skipped (--no-lammps)".into()));
+    }
+    let script = args.lammps_script.clone().unwrap_or_else(|| workspace.join("../shared/peers/lammps/run.sh"));
+    if !script.is_file() {
+        return (Vec::new(), Some(format!("not run: {} does not exist", script.display())));
+    }
+    let mut results = Vec::new();
+    let mut errors = Vec::new();
+    for &n in &args.lammps_sizes {
+        for case in [Case::Bonded, Case::Unbonded] {
+            match lammps::measure(&script, case, lattice_counts(n), args.seconds) {
+                Ok(result) => results.push(result),
+                Err(e) => errors.push(format!("{} N~{n}: {e}", case.name())),
+            }
+        }
+    }
+    let note = (!errors.is_empty()).then(|| format!("some runs failed: {}", errors.join("; ")));
+    (results, note)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lattice_counts;
+
+    #[test]
+    fn lattice_counts_match_the_lammps_examples() {
+        assert_eq!(lattice_counts(1_000), [10, 10, 10]);
+        assert_eq!(lattice_counts(10_000), [22, 22, 21]);
+        assert_eq!(lattice_counts(100_000), [46, 46, 47]);
+        assert_eq!(lattice_counts(1_000_000), [100, 100, 100]);
+    }
+}

@@ -1,0 +1,193 @@
+//! One benchmark case, run in its own process (`xtask bench-case`): build the lattice scene,
+//! apply its setup stages, warm up, time steps, and print the result as one JSON line.
+
+use crate::Result;
+use clap::{Args, ValueEnum};
+use grainbond::run_scene;
+use grainbond_scene::Scene;
+use serde::{Deserialize, Serialize};
+use std::time::{Duration, Instant};
+
+/// Bead radius (m): 4 mm beads in contact on a simple-cubic lattice.
+pub const RADIUS: f64 = 0.002;
+/// Time step (s), as in the LAMMPS input `lattice.in`.
+pub const DT: f64 = 1e-7;
+/// The fewest timed steps, for very large lattices whose step takes longer than the target.
+const MIN_TIMED_STEPS: u64 = 10;
+
+/// Which interactions the lattice has.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Case {
+    /// Every nearest-neighbour pair bonded (3 bonds a particle).
+    Bonded,
+    /// Frictional contacts only.
+    Unbonded,
+}
+
+impl Case {
+    /// Name in tables and legends.
+    pub fn name(self) -> &'static str {
+        match self {
+            Case::Bonded => "bonded",
+            Case::Unbonded => "unbonded",
+        }
+    }
+}
+
+/// What one case runs.
+#[derive(Args, Clone, Debug)]
+pub struct CaseArgs {
+    /// Bonded or unbonded lattice.
+    #[arg(long, value_enum)]
+    pub case: Case,
+    /// Lattice spheres along x, y and z.
+    #[arg(long, num_args = 3, value_names = ["NX", "NY", "NZ"])]
+    pub counts: Vec<u32>,
+    /// Size of the rayon pool the case runs in.
+    #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
+    pub threads: usize,
+    /// Untimed steps before the measurement.
+    #[arg(long)]
+    pub warmup: u64,
+    /// Timed steps continue until at least this wall time (s).
+    #[arg(long)]
+    pub seconds: f64,
+}
+
+/// What one case measured.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CaseResult {
+    /// Bonded or unbonded.
+    pub case: Case,
+    /// Size of the rayon pool.
+    pub threads: usize,
+    /// Lattice spheres along x, y and z.
+    pub counts: [u32; 3],
+    /// Particles.
+    pub particles: usize,
+    /// Bonds created by the Bond stage.
+    pub bonds: usize,
+    /// Intact bonds at the end of the timed steps.
+    pub bonds_intact: usize,
+    /// Touching unbonded pairs at the end.
+    pub contacts: usize,
+    /// Time step (s).
+    pub dt_s: f64,
+    /// Scene parsing, world building and setup stages (s).
+    pub setup_s: f64,
+    /// Untimed warm-up steps.
+    pub warmup_steps: u64,
+    /// Timed steps.
+    pub steps: u64,
+    /// Wall time of the timed steps (s).
+    pub wall_s: f64,
+    /// `particles * steps / wall_s`.
+    pub particle_steps_per_s: f64,
+    /// Resident memory of the process before the case started (bytes).
+    pub start_rss_bytes: u64,
+    /// Peak resident memory of the process, `VmHWM` (bytes).
+    pub peak_rss_bytes: u64,
+}
+
+/// The lattice scene of a case: touching 4 mm glass beads, the seed's Table 1 material
+/// (scaled stiffness, mu = 0.3), gravity on, the bottom layer fixed.
+pub fn scene(case: Case, (nx, ny, nz): (u32, u32, u32)) -> Result<Scene> {
+    let diameter = 2.0 * RADIUS;
+    let bond_stage = match case {
+        Case::Bonded => "Bond((material: \"glass\", tolerance: 1e-9)),",
+        Case::Unbonded => "",
+    };
+    let text = format!(
+        r#"Scene(
+    name: "{case} lattice {nx}x{ny}x{nz}",
+    materials: {{
+        "glass": (
+            density: 2600.0,
+            contact: (stiffness: Scaled, k_n: 5.1e7, k_t: 5.1e7, k_r: 5.1e6, k_o: 5.1e6, mu_s: 0.3, mu_d: 0.3),
+            bond: Some((
+                k_n: 5.1e7, k_s: 5.1e7, k_r: 5.1e6, k_o: 5.1e6,
+                criterion: Paraboloid,
+                thresholds: FromStrength(strength: 0.42, d_mean: {diameter}),
+            )),
+        ),
+    }},
+    particles: [Lattice((origin: (0.0, 0.0, 0.0), spacing: {diameter}, counts: ({nx}, {ny}, {nz}), radius: {RADIUS}, material: "glass"))],
+    gravity: (0.0, 0.0, -9.81),
+    time_step: Fixed({DT:e}),
+    stages: [
+        {bond_stage}
+        Assign((group: "bottom", select: Region(Box(min: (-1.0, -1.0, -1.0), max: (1e9, 1e9, {RADIUS}))), motion: Some(Fixed))),
+    ],
+    output: (final_checkpoint: false, plot: false),
+)"#,
+        case = case.name()
+    );
+    Ok(Scene::from_ron(&text, "xtask bench lattice")?)
+}
+
+/// Runs the case in a rayon pool of the requested size and prints its [`CaseResult`].
+pub fn run(args: &CaseArgs) -> Result<()> {
+    let &[nx, ny, nz] = args.counts.as_slice() else {
+        return Err("--counts takes three numbers".into());
+    };
+    let start_rss_bytes = status_bytes("VmRSS")?;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(args.threads).build()?;
+    let mut result = pool.install(|| measure(args, (nx, ny, nz)))?;
+    result.start_rss_bytes = start_rss_bytes;
+    result.peak_rss_bytes = status_bytes("VmHWM")?;
+    println!("{}", serde_json::to_string(&result)?);
+    Ok(())
+}
+
+fn measure(args: &CaseArgs, counts: (u32, u32, u32)) -> Result<CaseResult> {
+    let setup = Instant::now();
+    let scene = scene(args.case, counts)?;
+    // The Bond and Assign stages are instantaneous: run_scene applies them and steps nothing.
+    let mut world = run_scene(&scene, None)?.world;
+    let setup_s = setup.elapsed().as_secs_f64();
+    let bonds = world.bonds.as_ref().map_or(0, |b| b.store.len());
+    for _ in 0..args.warmup {
+        world.step();
+    }
+    let target = Duration::from_secs_f64(args.seconds);
+    let started = Instant::now();
+    let mut steps = 0;
+    while steps < MIN_TIMED_STEPS || started.elapsed() < target {
+        world.step();
+        steps += 1;
+    }
+    let wall_s = started.elapsed().as_secs_f64();
+    if !world.state_is_finite() {
+        return Err(format!("the {} lattice blew up: non-finite state after {steps} steps", args.case.name()).into());
+    }
+    let particles = world.particles.len();
+    Ok(CaseResult {
+        case: args.case,
+        threads: args.threads,
+        counts: [counts.0, counts.1, counts.2],
+        particles,
+        bonds,
+        bonds_intact: world.bonds.as_ref().map_or(0, |b| b.store.intact()),
+        contacts: world.contact_count(),
+        dt_s: world.dt,
+        setup_s,
+        warmup_steps: args.warmup,
+        steps,
+        wall_s,
+        particle_steps_per_s: particles as f64 * steps as f64 / wall_s,
+        start_rss_bytes: 0,
+        peak_rss_bytes: 0,
+    })
+}
+
+/// A `kB` field of `/proc/self/status` (`VmRSS`, `VmHWM`), in bytes.
+fn status_bytes(field: &str) -> Result<u64> {
+    let status = std::fs::read_to_string("/proc/self/status")?;
+    let line = status
+        .lines()
+        .find_map(|line| line.strip_prefix(field)?.strip_prefix(':'))
+        .ok_or_else(|| format!("no {field} in /proc/self/status"))?;
+    let kib: u64 = line.trim().trim_end_matches("kB").trim().parse()?;
+    Ok(kib * 1024)
+}

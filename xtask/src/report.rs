@@ -1,0 +1,235 @@
+//! The benchmark report: `report.md`, `results.json` and the throughput chart.
+
+use crate::Result;
+use crate::case::{Case, CaseResult, RADIUS};
+use crate::lammps::LammpsResult;
+use crate::machine::Machine;
+use grainbond_io::{Chart, Series, SeriesStyle, write_json, write_svg_and_png};
+use serde::Serialize;
+use std::fmt::Write;
+use std::path::Path;
+
+/// Everything a benchmark run measured, as written to `results.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct Results {
+    /// Where and when.
+    pub machine: Machine,
+    /// Time step of every case (s).
+    pub dt_s: f64,
+    /// Untimed steps before each measurement.
+    pub warmup_steps: u64,
+    /// Least timed wall time of each case (s).
+    pub min_seconds: f64,
+    /// The grainbond cases.
+    pub cases: Vec<CaseResult>,
+    /// The LAMMPS runs.
+    pub lammps: Vec<LammpsResult>,
+    /// Why LAMMPS figures are missing, if some are.
+    pub lammps_note: Option<String>,
+    /// Cases that failed, with their errors.
+    pub failures: Vec<String>,
+}
+
+impl Results {
+    fn lammps_for(&self, case: Case, counts: [u32; 3]) -> Option<&LammpsResult> {
+        self.lammps.iter().find(|l| l.case == case && l.counts == counts)
+    }
+
+    fn single_thread(&self, r: &CaseResult) -> Option<&CaseResult> {
+        self.cases.iter().find(|c| c.case == r.case && c.counts == r.counts && c.threads == 1)
+    }
+}
+
+/// Writes `report.md`, `results.json`, `throughput.svg` and `throughput.png` into `out`.
+pub fn write(results: &Results, out: &Path) -> Result<()> {
+    write_json(&out.join("results.json"), results)?;
+    if !results.cases.is_empty() {
+        write_svg_and_png(&chart(results), &out.join("throughput"))?;
+    }
+    let path = out.join("report.md");
+    std::fs::write(&path, markdown(results)).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    Ok(())
+}
+
+fn chart(results: &Results) -> Chart {
+    let mut chart = Chart::new(
+        "Throughput on a simple-cubic lattice of 4 mm beads",
+        "particles N",
+        "throughput (particle-steps/s)",
+    );
+    chart.x_log = true;
+    let mut threads: Vec<usize> = results.cases.iter().map(|c| c.threads).collect();
+    threads.sort_unstable();
+    threads.dedup();
+    for case in [Case::Bonded, Case::Unbonded] {
+        for &t in &threads {
+            let mut points: Vec<(f64, f64)> = results
+                .cases
+                .iter()
+                .filter(|c| c.case == case && c.threads == t)
+                .map(|c| (c.particles as f64, c.particle_steps_per_s))
+                .collect();
+            points.sort_by(|a, b| a.0.total_cmp(&b.0));
+            if !points.is_empty() {
+                let name = format!("grainbond {}, {t} thread{}", case.name(), if t == 1 { "" } else { "s" });
+                chart.series.push(Series::new(name, points, SeriesStyle::LineAndPoints));
+            }
+        }
+        let mut points: Vec<(f64, f64)> = results
+            .lammps
+            .iter()
+            .filter(|l| l.case == case)
+            .map(|l| (l.particles as f64, l.particle_steps_per_s))
+            .collect();
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if !points.is_empty() {
+            chart.series.push(Series::new(
+                format!("LAMMPS {}, 1 rank", case.name()),
+                points,
+                SeriesStyle::LineAndPoints,
+            ));
+        }
+    }
+    chart
+}
+
+fn mib(bytes: u64) -> f64 {
+    bytes as f64 / (1024.0 * 1024.0)
+}
+
+fn markdown(r: &Results) -> String {
+    let m = &r.machine;
+    let mut s = String::new();
+    let _ = writeln!(s, "# grainbond throughput benchmark\n");
+    let _ = writeln!(s, "- date: {} (UTC)", m.date_utc);
+    let _ = writeln!(s, "- commit: `{}`", m.commit);
+    let _ = writeln!(s, "- machine: {} CPU(s) (nproc), `{}`", m.nproc, m.cpu_model);
+    let _ = writeln!(s, "- load average at start: {} (other work on the machine lowers every figure)", m.load_average);
+    let _ = writeln!(
+        s,
+        "- scene: simple-cubic lattice of touching beads (diameter {} m, density 2600 kg/m^3), gravity on, bottom \
+         layer fixed; `bonded`: every nearest-neighbour pair bonded (Bond stage, tolerance 1e-9 m); `unbonded`: \
+         frictional contacts only",
+        2.0 * RADIUS
+    );
+    let _ = writeln!(
+        s,
+        "- material: seed Table 1, `Scaled` stiffness (k_n = k_t = 5.1e7 N/m^2 -> 2.04e5 N/m a pair, k_r = k_o = 0.1 \
+         k_n, mu = 0.3, C = 0.42 N); dt = {:e} s as in LAMMPS's lattice.in",
+        r.dt_s
+    );
+    let _ = writeln!(
+        s,
+        "- method: release build, each case in its own process inside a rayon pool of the given size; {} untimed \
+         warm-up steps, then steps until at least {} s of wall time; throughput = N x steps / wall time",
+        r.warmup_steps, r.min_seconds
+    );
+    let _ = writeln!(s, "\n## Throughput\n");
+    let _ = writeln!(
+        s,
+        "| case | threads | N | bonds | steps | wall (s) | particle-steps/s | vs 1 thread | LAMMPS (1 rank) | \
+         grainbond / LAMMPS |"
+    );
+    let _ = writeln!(s, "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+    for c in &r.cases {
+        let speedup = r
+            .single_thread(c)
+            .map_or("".into(), |one| format!("{:.2}x", c.particle_steps_per_s / one.particle_steps_per_s));
+        let (lammps, ratio) = r.lammps_for(c.case, c.counts).map_or(("".into(), "".into()), |l| {
+            (
+                format!("{:.3e}", l.particle_steps_per_s),
+                format!("{:.2}", c.particle_steps_per_s / l.particle_steps_per_s),
+            )
+        });
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {:.2} | {:.3e} | {speedup} | {lammps} | {ratio} |",
+            c.case.name(),
+            c.threads,
+            c.particles,
+            c.bonds,
+            c.steps,
+            c.wall_s,
+            c.particle_steps_per_s
+        );
+    }
+    let broken: Vec<String> = r
+        .cases
+        .iter()
+        .filter(|c| c.bonds_intact < c.bonds)
+        .map(|c| format!("{} of {} bonds broke at N = {}", c.bonds - c.bonds_intact, c.bonds, c.particles))
+        .collect();
+    if !broken.is_empty() {
+        let _ = writeln!(s, "\nBonds broke during the run: {}.", broken.join("; "));
+    }
+    let _ = writeln!(s, "\n![throughput](throughput.svg)\n");
+    memory_section(r, &mut s);
+    lammps_section(r, &mut s);
+    if !r.failures.is_empty() {
+        let _ = writeln!(s, "\n## Failed cases\n");
+        for f in &r.failures {
+            let _ = writeln!(s, "- {f}");
+        }
+    }
+    s
+}
+
+fn memory_section(r: &Results, s: &mut String) {
+    let _ = writeln!(s, "## Memory\n");
+    let _ = writeln!(
+        s,
+        "Peak resident set (`VmHWM`) of each case's process, setup transients included. Per particle: the unbonded \
+         peak less the process's resident set before the case started, over N. Per bond: the bonded peak less the \
+         unbonded peak at the same N, over the bonds.\n"
+    );
+    let _ =
+        writeln!(s, "| N | threads | bonds | peak unbonded (MiB) | peak bonded (MiB) | bytes/particle | bytes/bond |");
+    let _ = writeln!(s, "| ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+    let threads = r.cases.iter().map(|c| c.threads).min().unwrap_or(1);
+    for u in r.cases.iter().filter(|c| c.case == Case::Unbonded && c.threads == threads) {
+        let Some(b) = r.cases.iter().find(|c| c.case == Case::Bonded && c.threads == threads && c.counts == u.counts)
+        else {
+            continue;
+        };
+        let per_particle = (u.peak_rss_bytes as f64 - u.start_rss_bytes as f64) / u.particles as f64;
+        let per_bond = (b.peak_rss_bytes as f64 - u.peak_rss_bytes as f64) / b.bonds.max(1) as f64;
+        let _ = writeln!(
+            s,
+            "| {} | {threads} | {} | {:.1} | {:.1} | {per_particle:.0} | {per_bond:.0} |",
+            u.particles,
+            b.bonds,
+            mib(u.peak_rss_bytes),
+            mib(b.peak_rss_bytes)
+        );
+    }
+}
+
+fn lammps_section(r: &Results, s: &mut String) {
+    let _ = writeln!(s, "\n## LAMMPS\n");
+    let _ = writeln!(
+        s,
+        "`../shared/peers/lammps/run.sh NX NY NZ BONDED STEPS` (LAMMPS 22Jul2025 from PyPI, one MPI rank, \
+         gran/hooke/history with k_n = 5.1e7 N/m, bpm/rotational bonds, dt = 1e-7 s); throughput from its `Loop \
+         time` (setup excluded), steps chosen for at least {} s of it.\n",
+        r.min_seconds
+    );
+    if let Some(note) = &r.lammps_note {
+        let _ = writeln!(s, "LAMMPS {note}.\n");
+    }
+    if r.lammps.is_empty() {
+        return;
+    }
+    let _ = writeln!(s, "| case | N | steps | loop (s) | particle-steps/s |");
+    let _ = writeln!(s, "| --- | ---: | ---: | ---: | ---: |");
+    for l in &r.lammps {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:.2} | {:.3e} |",
+            l.case.name(),
+            l.particles,
+            l.steps,
+            l.loop_s,
+            l.particle_steps_per_s
+        );
+    }
+}
