@@ -199,7 +199,10 @@ impl HourglassSpec {
             gravity: Vector::new(0.0, 0.0, -9.81),
             time_step: TimeStep::Fixed(self.time_step),
             allow_unstable_dt: false,
-            dt_safety: 1.0,
+            // Table 1's step is 1.24 times the engine's conservative (block Gershgorin) bound
+            // once the sample is bonded; the bound over-estimates the fastest mode of a
+            // random packing, and the run is stable at this step (docs/decisions.md).
+            dt_safety: 1.3,
             neighbor: Default::default(),
             record: Record {
                 interval: 1e-4,
