@@ -261,6 +261,49 @@ impl BondStore {
         outcome
     }
 
+    /// Advances every intact bond by one step, in parallel (rayon) and deterministically:
+    /// `motion(i, j)` gives the pair's geometry, its motion over the step (`drift`), its
+    /// velocity at the end (`current`) and its constants, or `None` to skip it. `out[k]` gets
+    /// bond `k`'s outcome (`None` for a bond skipped or broken before). Bonds that break are
+    /// marked afterwards, in index order, so the counts do not depend on the thread count.
+    pub fn interact_all<F>(&mut self, motion: F, dt: Real, out: &mut Vec<Option<BondOutcome>>)
+    where
+        F: Fn(u32, u32) -> Option<(PairGeometry, PairKinematics, PairKinematics, BondParameters)> + Sync,
+    {
+        use rayon::prelude::*;
+        let c = &mut self.columns;
+        out.clear();
+        out.resize(c.i.len(), None);
+        let (i, j, delta_0, thresholds, broken) = (&c.i, &c.j, &c.delta_0, &c.thresholds, &c.broken);
+        c.xi_s
+            .par_iter_mut()
+            .zip(c.xi_r.par_iter_mut())
+            .zip(c.xi_o.par_iter_mut())
+            .zip(out.par_iter_mut())
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(k, (((xi_s, xi_r), xi_o), out))| {
+                if broken[k] {
+                    return;
+                }
+                let Some((geometry, drift, current, params)) = motion(i[k], j[k]) else {
+                    return;
+                };
+                let mut state =
+                    BondState { delta_0: delta_0[k], xi_s: *xi_s, xi_r: *xi_r, xi_o: *xi_o, thresholds: thresholds[k] };
+                let outcome = bond_interaction_over_step(&geometry, &drift, &current, &params, &mut state, dt);
+                if matches!(outcome, BondOutcome::Intact(_)) {
+                    (*xi_s, *xi_r, *xi_o) = (state.xi_s, state.xi_r, state.xi_o);
+                }
+                *out = Some(outcome);
+            });
+        for (k, outcome) in out.iter().enumerate() {
+            if let Some(BondOutcome::Broken(breakage)) = outcome {
+                self.mark_broken(k, breakage.mode);
+            }
+        }
+    }
+
     /// Marks bond `k` broken in `mode` (O(1)); it stays in place until [`compact`](Self::compact).
     /// Marking a bond already marked changes nothing.
     pub fn mark_broken(&mut self, k: usize, mode: FailureMode) {

@@ -13,6 +13,7 @@ use grainbond_geom::{Wall, sphere_sphere};
 use grainbond_integrate::{Motion, drift, kick, predict_velocities};
 use grainbond_neighbor::{VerletList, linked_cell_pairs};
 use grainbond_scene::{Region, Scene, Selection, TimeStep};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// A wall taking part in the run.
@@ -65,6 +66,70 @@ pub struct StabilityEstimate {
     pub mass: Real,
     /// Largest coordination `z` (at least 1).
     pub coordination: usize,
+}
+
+/// Below this many items a parallel loop runs on one thread: splitting costs more.
+const PARALLEL_GRAIN: usize = 2048;
+
+/// The forces of one pair interaction (a contact or a wall contact), before the gather.
+#[derive(Clone, Copy, Debug, Default)]
+struct PairOutput {
+    touching: bool,
+    force_i: Vector,
+    torque_i: Vector,
+    torque_j: Vector,
+}
+
+/// For every particle, the interactions it takes part in, in index order: a compressed
+/// sparse row table of `(interaction index, true if the particle is its first)`.
+#[derive(Clone, Debug, Default)]
+struct Csr {
+    offsets: Vec<u32>,
+    entries: Vec<(u32, bool)>,
+}
+
+impl Csr {
+    /// The table of `n` particles for the interactions `(first[k], second[k])`.
+    fn build(&mut self, n: usize, first: &[u32], second: &[u32]) {
+        self.offsets.clear();
+        self.offsets.resize(n + 1, 0);
+        for (&i, &j) in first.iter().zip(second) {
+            self.offsets[i as usize + 1] += 1;
+            self.offsets[j as usize + 1] += 1;
+        }
+        for k in 0..n {
+            self.offsets[k + 1] += self.offsets[k];
+        }
+        self.entries.clear();
+        self.entries.resize(self.offsets[n] as usize, (0, false));
+        let mut cursor: Vec<u32> = self.offsets[..n].to_vec();
+        for (k, (&i, &j)) in first.iter().zip(second).enumerate() {
+            for (particle, is_first) in [(i, true), (j, false)] {
+                let slot = &mut cursor[particle as usize];
+                self.entries[*slot as usize] = (k as u32, is_first);
+                *slot += 1;
+            }
+        }
+    }
+
+    /// The interactions of particle `i`.
+    fn of(&self, i: usize) -> &[(u32, bool)] {
+        match (self.offsets.get(i), self.offsets.get(i + 1)) {
+            (Some(&start), Some(&end)) => &self.entries[start as usize..end as usize],
+            _ => &[],
+        }
+    }
+}
+
+/// Work arrays of the force evaluation, rebuilt rather than stored in checkpoints.
+#[derive(Clone, Debug, Default)]
+struct Scratch {
+    bond_out: Vec<Option<BondOutcome>>,
+    pair_out: Vec<PairOutput>,
+    pair_bonded: Vec<bool>,
+    wall_out: Vec<PairOutput>,
+    pair_csr: Csr,
+    bond_csr: Csr,
 }
 
 /// The pair spring constants that set a pair's highest frequencies (N/m).
@@ -177,6 +242,8 @@ pub struct World {
     predicted_spin: Vec<Vector>,
     /// The Verlet skin (m).
     skin: Real,
+    #[serde(skip)]
+    scratch: Scratch,
     /// Touching unbonded pairs (walls included) in the last force evaluation.
     contact_count: usize,
     /// The bonds, once cohesion is activated.
@@ -197,6 +264,7 @@ impl World {
         self.predicted_velocity = self.particles.velocity.clone();
         self.predicted_spin = self.particles.spin.clone();
         self.update_neighbors();
+        self.rebuild_bond_table();
     }
 
     /// Builds the world of a scene and checks its time step against the stability limit.
@@ -244,6 +312,7 @@ impl World {
             material_count,
             neighbors: VerletList::new(skin),
             skin,
+            scratch: Scratch::default(),
             pairs: PairList::default(),
             contact_count: 0,
             bonds: None,
@@ -498,119 +567,174 @@ impl World {
     fn update_neighbors(&mut self) {
         if self.neighbors.update(&self.particles.position, &self.particles.radius) {
             self.pairs.rebuild(self.neighbors.pairs());
+            let (first, second): (Vec<u32>, Vec<u32>) = self.pairs.pairs.iter().map(|&[i, j]| (i, j)).unzip();
+            self.scratch.pair_csr.build(self.particles.len(), &first, &second);
+        }
+    }
+
+    fn rebuild_bond_table(&mut self) {
+        if let Some(bonds) = &self.bonds {
+            self.scratch.bond_csr.build(self.particles.len(), bonds.store.i(), bonds.store.j());
         }
     }
 
     /// Evaluates every interaction at the current positions and predicted velocities,
     /// stretching the incremental springs by the motion over `dt` (zero to re-evaluate the
     /// forces of the present state, e.g. after bonding, without advancing the springs).
+    ///
+    /// Bitwise the same for any number of threads: bonds, pairs and wall contacts are
+    /// evaluated in parallel, each into its own slot; then every particle sums its slots in
+    /// a fixed order (its bonds, its pairs, its walls, each by index), and the forces on walls
+    /// are summed over particles in index order.
     fn compute_forces(&mut self, dt: Real) {
-        let n = self.particles.len();
-        let mut force = std::mem::take(&mut self.particles.force);
-        let mut torque = std::mem::take(&mut self.particles.torque);
-        force.iter_mut().for_each(|f| *f = Vector::zeros());
-        torque.iter_mut().for_each(|t| *t = Vector::zeros());
-        let mut contacts = 0;
         let p = &self.particles;
         let (v, w) = (&self.predicted_velocity, &self.predicted_spin);
+        let scratch = &mut self.scratch;
+        let both = |i: usize, j: usize, g: &grainbond_geom::PairGeometry| {
+            (g.kinematics(p.velocity[i], p.spin[i], p.velocity[j], p.spin[j]), g.kinematics(v[i], w[i], v[j], w[j]))
+        };
         if let Some(bonds) = &mut self.bonds {
-            for k in 0..bonds.store.len() {
-                if bonds.store.is_broken(k) {
-                    continue;
-                }
-                let (i, j) = bonds.store.pair(k);
+            let (material, reading) = (&bonds.material, bonds.reading);
+            let motion = |i: u32, j: u32| {
                 let (i, j) = (i as usize, j as usize);
-                let Some(geometry) = sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j]) else {
-                    continue;
-                };
-                let drift = geometry.kinematics(p.velocity[i], p.spin[i], p.velocity[j], p.spin[j]);
-                let current = geometry.kinematics(v[i], w[i], v[j], w[j]);
-                let params = bonds.material.pair_parameters(bonds.reading, p.radius[i], p.radius[j]);
-                match bonds.store.interact_over_step(k, &geometry, &drift, &current, &params, dt) {
-                    BondOutcome::Intact(f) => {
-                        force[i] += f.force_i;
-                        force[j] -= f.force_i;
-                        torque[i] += f.torque_i;
-                        torque[j] += f.torque_j;
-                    }
-                    BondOutcome::Broken(breakage) => bonds.broken.push(BrokenBond::new(
+                let geometry = sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j])?;
+                let (drift, current) = both(i, j, &geometry);
+                Some((geometry, drift, current, material.pair_parameters(reading, p.radius[i], p.radius[j])))
+            };
+            bonds.store.interact_all(motion, dt, &mut scratch.bond_out);
+            for (k, outcome) in scratch.bond_out.iter().enumerate() {
+                if let Some(BondOutcome::Broken(breakage)) = outcome {
+                    let (i, j) = bonds.store.pair(k);
+                    let (a, b) = (i as usize, j as usize);
+                    let geometry = sphere_sphere(p.position[a], p.radius[a], p.position[b], p.radius[b])
+                        .expect("a bond that broke had a geometry");
+                    bonds.broken.push(BrokenBond::new(
                         self.step,
                         self.time,
-                        (i as u32, j as u32),
-                        &p.position[i],
+                        (i, j),
+                        &p.position[a],
                         &geometry,
-                        &breakage,
-                    )),
+                        breakage,
+                    ));
                 }
             }
         }
-        // Bonded pairs are skipped by a merge of the two sorted lists; a pair whose bond broke
+
+        // Bonded pairs are skipped (a sorted merge of the two lists); a pair whose bond broke
         // at this step is a contact already, with the fresh springs it kept while bonded.
         let empty = BondStore::new();
         let store = self.bonds.as_ref().map_or(&empty, |b| &b.store);
+        scratch.pair_bonded.clear();
         let mut next_bond = 0;
-        for k in 0..self.pairs.pairs.len() {
-            let [i, j] = self.pairs.pairs[k];
+        for &[i, j] in &self.pairs.pairs {
             while next_bond < store.len() && store.pair(next_bond) < (i, j) {
                 next_bond += 1;
             }
-            let history = &mut self.pairs.histories[k];
-            if next_bond < store.len() && store.pair(next_bond) == (i, j) && !store.is_broken(next_bond) {
-                *history = ContactHistory::default();
-                continue;
-            }
-            let (i, j) = (i as usize, j as usize);
-            let Some(geometry) = sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j]) else {
-                continue;
-            };
-            if geometry.overlap <= 0.0 {
-                *history = ContactHistory::default();
-                continue;
-            }
-            contacts += 1;
-            let drift = geometry.kinematics(p.velocity[i], p.spin[i], p.velocity[j], p.spin[j]);
-            let current = geometry.kinematics(v[i], w[i], v[j], w[j]);
-            let reduced_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-            let material = &self.contact[p.material[i] * self.material_count + p.material[j]];
-            let params = material.pair_parameters(p.radius[i], Some(p.radius[j]), reduced_mass);
-            let f = frictional_contact_over_step(&geometry, &drift, &current, &params, history, dt);
-            force[i] += f.force_i;
-            force[j] -= f.force_i;
-            torque[i] += f.torque_i;
-            torque[j] += f.torque_j;
+            scratch
+                .pair_bonded
+                .push(next_bond < store.len() && store.pair(next_bond) == (i, j) && !store.is_broken(next_bond));
         }
-        let wall_count = self.walls.len();
-        for (w_index, wall) in self.walls.iter_mut().enumerate() {
-            wall.force = Vector::zeros();
-            let material = &self.contact;
-            for i in 0..n {
-                let history = &mut self.wall_histories[i * wall_count + w_index];
-                let geometry = match wall.shape.sphere_contact(p.position[i], p.radius[i]) {
-                    Some(g) if g.overlap > 0.0 => g,
+        let (contact, material_count) = (&self.contact, self.material_count);
+        scratch.pair_out.resize(self.pairs.pairs.len(), PairOutput::default());
+        self.pairs
+            .pairs
+            .par_iter()
+            .zip(self.pairs.histories.par_iter_mut())
+            .zip(scratch.pair_out.par_iter_mut())
+            .zip(scratch.pair_bonded.par_iter())
+            .with_min_len(PARALLEL_GRAIN)
+            .for_each(|(((&[i, j], history), out), &bonded)| {
+                *out = PairOutput::default();
+                let (i, j) = (i as usize, j as usize);
+                let geometry = match sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j]) {
+                    Some(g) if g.overlap > 0.0 && !bonded => g,
                     _ => {
                         *history = ContactHistory::default();
-                        continue;
+                        return;
                     }
                 };
-                contacts += 1;
-                let drift = geometry.kinematics(p.velocity[i], p.spin[i], wall.velocity, Vector::zeros());
-                let current = geometry.kinematics(v[i], w[i], wall.velocity, Vector::zeros());
-                let params = material[p.material[i] * self.material_count + wall.material].pair_parameters(
-                    p.radius[i],
-                    None,
-                    p.mass[i],
-                );
+                let (drift, current) = both(i, j, &geometry);
+                let reduced_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+                let material = &contact[p.material[i] * material_count + p.material[j]];
+                let params = material.pair_parameters(p.radius[i], Some(p.radius[j]), reduced_mass);
                 let f = frictional_contact_over_step(&geometry, &drift, &current, &params, history, dt);
-                force[i] += f.force_i;
-                torque[i] += f.torque_i;
-                wall.force -= f.force_i;
-            }
+                *out = PairOutput { touching: true, force_i: f.force_i, torque_i: f.torque_i, torque_j: f.torque_j };
+            });
+
+        let walls = &self.walls;
+        let wall_count = walls.len();
+        scratch.wall_out.resize(p.len() * wall_count, PairOutput::default());
+        if wall_count > 0 {
+            self.wall_histories
+                .par_chunks_mut(wall_count)
+                .zip(scratch.wall_out.par_chunks_mut(wall_count))
+                .enumerate()
+                .with_min_len(PARALLEL_GRAIN / 4)
+                .for_each(|(i, (histories, outs))| {
+                    for ((wall, history), out) in walls.iter().zip(histories).zip(outs) {
+                        *out = PairOutput::default();
+                        let geometry = match wall.shape.sphere_contact(p.position[i], p.radius[i]) {
+                            Some(g) if g.overlap > 0.0 => g,
+                            _ => {
+                                *history = ContactHistory::default();
+                                continue;
+                            }
+                        };
+                        let drift = geometry.kinematics(p.velocity[i], p.spin[i], wall.velocity, Vector::zeros());
+                        let current = geometry.kinematics(v[i], w[i], wall.velocity, Vector::zeros());
+                        let params = contact[p.material[i] * material_count + wall.material].pair_parameters(
+                            p.radius[i],
+                            None,
+                            p.mass[i],
+                        );
+                        let f = frictional_contact_over_step(&geometry, &drift, &current, &params, history, dt);
+                        *out = PairOutput {
+                            touching: true,
+                            force_i: f.force_i,
+                            torque_i: f.torque_i,
+                            torque_j: Vector::zeros(),
+                        };
+                    }
+                });
         }
-        self.contact_count = contacts;
+
+        let mut force = std::mem::take(&mut self.particles.force);
+        let mut torque = std::mem::take(&mut self.particles.torque);
+        let (bond_out, pair_out, wall_out) = (&scratch.bond_out, &scratch.pair_out, &scratch.wall_out);
+        let (bond_csr, pair_csr) = (&scratch.bond_csr, &scratch.pair_csr);
+        force.par_iter_mut().zip(torque.par_iter_mut()).enumerate().with_min_len(PARALLEL_GRAIN).for_each(
+            |(i, (f, t))| {
+                let (mut sum_f, mut sum_t) = (Vector::zeros(), Vector::zeros());
+                for &(k, first) in bond_csr.of(i) {
+                    if let Some(BondOutcome::Intact(b)) = &bond_out[k as usize] {
+                        sum_f += if first { b.force_i } else { -b.force_i };
+                        sum_t += if first { b.torque_i } else { b.torque_j };
+                    }
+                }
+                for &(k, first) in pair_csr.of(i) {
+                    let out = &pair_out[k as usize];
+                    if out.touching {
+                        sum_f += if first { out.force_i } else { -out.force_i };
+                        sum_t += if first { out.torque_i } else { out.torque_j };
+                    }
+                }
+                for out in &wall_out[i * wall_count..(i + 1) * wall_count] {
+                    sum_f += out.force_i;
+                    sum_t += out.torque_i;
+                }
+                (*f, *t) = (sum_f, sum_t);
+            },
+        );
         self.particles.force = force;
         self.particles.torque = torque;
-        if let Some(bonds) = &mut self.bonds {
-            bonds.store.compact();
+        for (w_index, wall) in self.walls.iter_mut().enumerate() {
+            wall.force = -(0..self.particles.len()).map(|i| wall_out[i * wall_count + w_index].force_i).sum::<Vector>();
+        }
+        self.contact_count = pair_out.iter().chain(wall_out).filter(|o| o.touching).count();
+        if let Some(bonds) = &mut self.bonds
+            && bonds.store.compact()
+        {
+            scratch.bond_csr.build(self.particles.len(), bonds.store.i(), bonds.store.j());
         }
     }
 
@@ -635,6 +759,7 @@ impl World {
         let store = material.create_bonds(overlaps)?;
         let count = store.len();
         self.bonds = Some(Bonds { store, material: material.clone(), reading, broken: Vec::new() });
+        self.rebuild_bond_table();
         self.compute_forces(0.0);
         Ok(count)
     }
