@@ -1,10 +1,15 @@
 //! Velocity Verlet kernels over structure-of-arrays particle state.
 //!
 //! Each kernel reads and writes only the slices it takes; all slices have one entry per
-//! particle.
+//! particle. Kernels run in parallel (rayon) over particles: each entry depends on its own
+//! particle only, so results are the same for any thread count.
 
 use crate::motion::Motion;
 use grainbond_geom::math::{Real, Vector};
+use rayon::prelude::*;
+
+/// Below this many particles a kernel runs on one thread: splitting costs more.
+const PARALLEL_GRAIN: usize = 4096;
 
 /// Half kick: `v += (F/m + g) h`, `w += T/I h` for free particles; prescribed velocity and
 /// zero spin for fixed and driven ones. Reads `force`, `torque`, `inv_mass`, `inv_inertia`,
@@ -21,25 +26,23 @@ pub fn kick(
     gravity: Vector,
     h: Real,
 ) {
-    for i in 0..velocity.len() {
-        match motion[i].prescribed_velocity() {
+    velocity.par_iter_mut().zip(spin.par_iter_mut()).enumerate().with_min_len(PARALLEL_GRAIN).for_each(
+        |(i, (v, w))| match motion[i].prescribed_velocity() {
             None => {
-                velocity[i] += (force[i] * inv_mass[i] + gravity) * h;
-                spin[i] += torque[i] * (inv_inertia[i] * h);
+                *v += (force[i] * inv_mass[i] + gravity) * h;
+                *w += torque[i] * (inv_inertia[i] * h);
             }
             Some(prescribed) => {
-                velocity[i] = prescribed;
-                spin[i] = Vector::zeros();
+                *v = prescribed;
+                *w = Vector::zeros();
             }
-        }
-    }
+        },
+    );
 }
 
 /// Drift: `x += v dt`. Reads `velocity`; writes `position`.
 pub fn drift(position: &mut [Vector], velocity: &[Vector], dt: Real) {
-    for (x, v) in position.iter_mut().zip(velocity) {
-        *x += v * dt;
-    }
+    position.par_iter_mut().zip(velocity).with_min_len(PARALLEL_GRAIN).for_each(|(x, v)| *x += v * dt);
 }
 
 /// The velocities predicted for the end of the step, `v + (F_old/m + g) h` and `w + T_old/I h`
