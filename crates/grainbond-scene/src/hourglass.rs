@@ -185,7 +185,12 @@ impl HourglassSpec {
                 .into(),
             materials: BTreeMap::from([(
                 "glass".to_string(),
-                Material { density: self.density, contact: self.contact.clone(), bond: Some(self.bond.clone()) },
+                Material {
+                    density: self.density,
+                    contact: self.contact.clone(),
+                    bond: Some(self.bond.clone()),
+                    bond_strength_file: None,
+                },
             )]),
             particles: vec![ParticleSource::RandomAxisymmetric(RandomAxisymmetricSpec {
                 base: Vector::zeros(),

@@ -89,6 +89,11 @@ pub struct Material {
     /// reading is the contact's.
     #[serde(default)]
     pub bond: Option<BondMaterial>,
+    /// A file of measured bond strengths (N), one number per line (`#` starts a comment),
+    /// relative to the scene file: the bonds draw their strength from these values
+    /// (`StrengthDistribution::Samples`), replacing `bond.strength` when the scene is read.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bond_strength_file: Option<String>,
 }
 
 /// One source of particles.
@@ -488,16 +493,61 @@ pub struct LoadStage {
 }
 
 impl Scene {
-    /// Reads a scene from RON text; `file` names it in errors.
+    /// Reads a scene from RON text; `file` names it in errors, and data files it names are
+    /// read relative to the current directory.
     pub fn from_ron(text: &str, file: &str) -> Result<Scene, crate::SceneError> {
-        let scene: Scene = ron::from_str(text).map_err(|e| crate::SceneError::Parse {
+        Self::from_ron_in(text, file, std::path::Path::new("."))
+    }
+
+    /// Reads a scene from RON text whose data files lie relative to `base`.
+    pub fn from_ron_in(text: &str, file: &str, base: &std::path::Path) -> Result<Scene, crate::SceneError> {
+        let mut scene: Scene = ron::from_str(text).map_err(|e| crate::SceneError::Parse {
             file: file.to_string(),
             line: e.span.start.line,
             column: e.span.start.col,
             reason: e.code.to_string(),
         })?;
         scene.validate(file)?;
+        scene.load_strength_files(file, base)?;
         Ok(scene)
+    }
+
+    /// Replaces the strength of every bond material that names a `bond_strength_file` by
+    /// the values of that file.
+    fn load_strength_files(&mut self, file: &str, base: &std::path::Path) -> Result<(), crate::SceneError> {
+        for (name, material) in &mut self.materials {
+            let (Some(path), Some(bond)) = (&material.bond_strength_file, &mut material.bond) else {
+                continue;
+            };
+            let path = base.join(path);
+            let field = format!("materials.{name}.bond_strength_file");
+            let invalid =
+                |reason: String| crate::SceneError::Invalid { file: file.to_string(), field: field.clone(), reason };
+            let text = std::fs::read_to_string(&path).map_err(|e| invalid(format!("{}: {e}", path.display())))?;
+            let mut values = Vec::new();
+            for (k, line) in text.lines().enumerate() {
+                let line = line.split('#').next().unwrap_or("").trim();
+                if line.is_empty() {
+                    continue;
+                }
+                let value: Real = line
+                    .parse()
+                    .map_err(|_| invalid(format!("{}:{}: `{line}` is not a number", path.display(), k + 1)))?;
+                if !(value > 0.0 && value.is_finite()) {
+                    return Err(invalid(format!(
+                        "{}:{}: a strength must be positive (got {value})",
+                        path.display(),
+                        k + 1
+                    )));
+                }
+                values.push(value);
+            }
+            if values.is_empty() {
+                return Err(invalid(format!("{}: no strength values", path.display())));
+            }
+            bond.strength = grainbond_bond::StrengthDistribution::Samples { values };
+        }
+        Ok(())
     }
 
     /// Reads and checks a scene file.
@@ -505,7 +555,7 @@ impl Scene {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path)
             .map_err(|e| crate::SceneError::Read { file: file.clone(), reason: e.to_string() })?;
-        Self::from_ron(&text, &file)
+        Self::from_ron_in(&text, &file, path.parent().unwrap_or(std::path::Path::new(".")))
     }
 
     /// The material names in index order (particles refer to materials by this index).

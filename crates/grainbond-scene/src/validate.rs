@@ -42,6 +42,11 @@ impl Scene {
                 format!("must be positive (got {})", m.density),
             )?;
             m.contact.validate().map_err(|r| (format!("materials.{name}.contact"), r))?;
+            check(
+                m.bond_strength_file.is_none() || m.bond.is_some(),
+                format!("materials.{name}.bond_strength_file"),
+                "needs the material's `bond` properties",
+            )?;
         }
         let first = self.materials.values().next().map(|m| &m.contact);
         for (name, m) in &self.materials {
