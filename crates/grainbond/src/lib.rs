@@ -30,6 +30,7 @@ mod mixing;
 mod output;
 mod pairs;
 mod particles;
+mod progress;
 mod record;
 mod run;
 mod traction;

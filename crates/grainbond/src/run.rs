@@ -203,6 +203,7 @@ impl Checkpoint {
 struct Runner<'a> {
     scene: &'a Scene,
     out: Option<&'a Path>,
+    progress: crate::progress::Progress,
     recorder: Recorder,
     snapshots: Option<Snapshots>,
     state: RunnerState,
@@ -221,6 +222,7 @@ impl Runner<'_> {
             self.recorder.sample(world, true)?;
         }
         self.snapshot_if_due(world)?;
+        self.progress.update(world.time, world.step);
         if let Some(interval) = self.scene.output.checkpoint_interval
             && world.time + 0.5 * world.dt >= self.state.next_checkpoint
         {
@@ -277,6 +279,20 @@ impl Runner<'_> {
         if matches!(self.state.progress, Progress::Start) {
             self.state.stage_first_step = world.step;
         }
+        let latest_end = match stage {
+            Stage::Run(run) => Some(run.duration),
+            Stage::Settle(settle) => Some(settle.max_time),
+            Stage::Load(load) => match load.until {
+                LoadEnd::Time(t) => Some(t),
+                LoadEnd::Displacement(d) | LoadEnd::Failure { max_displacement: d, .. } => world
+                    .group(&load.group)
+                    .and_then(|g| g.members.first())
+                    .and_then(|&i| world.particles.motion[i as usize].prescribed_velocity())
+                    .map(|v| d / v.norm()),
+            },
+            _ => None,
+        };
+        self.progress.start(&name, latest_end.map(|d| (world.time, world.time + d)), world.step);
         let note = match stage {
             Stage::Run(run) => {
                 if matches!(self.state.progress, Progress::Start) {
@@ -322,6 +338,7 @@ impl Runner<'_> {
             }
             Stage::Load(load) => self.load(world, load, &name)?,
         };
+        self.progress.finish();
         let steps = world.step - self.state.stage_first_step;
         self.state.reports.push(StageReport { stage: name, end_time_s: world.time, steps, note });
         self.state.progress = Progress::Start;
@@ -452,7 +469,7 @@ fn execute(
     };
     let recorder =
         Recorder::from_state(&scene.record.probes, scene.record.interval, state.recorder_next_time, &state.rows)?;
-    let mut runner = Runner { scene, out, recorder, snapshots, state };
+    let mut runner = Runner { scene, out, progress: crate::progress::Progress::new(), recorder, snapshots, state };
     if fresh {
         runner.recorder.sample(&world, true)?;
         runner.snapshot_if_due(&world)?;
@@ -465,6 +482,7 @@ fn execute(
             break;
         }
     }
+    runner.progress.finish();
     if result.is_ok() {
         runner.recorder.sample(&world, true)?;
         if scene.output.final_checkpoint {
