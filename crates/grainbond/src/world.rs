@@ -515,53 +515,27 @@ impl World {
 
     /// Advances the world by one velocity Verlet step.
     pub fn step(&mut self) {
-        let h = 0.5 * self.dt;
-        let p = &mut self.particles;
-        kick(
-            &mut p.velocity,
-            &mut p.spin,
-            &p.force,
-            &p.torque,
-            &p.inv_mass,
-            &p.inv_inertia,
-            &p.motion,
-            self.gravity,
-            h,
-        );
-        drift(&mut p.position, &p.velocity, self.dt);
+        self.half_kick();
+        drift(&mut self.particles.position, &self.particles.velocity, self.dt);
         for wall in &mut self.walls {
             wall.shape.translate(wall.velocity * self.dt);
         }
         self.time += self.dt;
         self.step += 1;
         self.update_neighbors();
-        let p = &mut self.particles;
-        predict_velocities(
-            &mut self.predicted_velocity,
-            &mut self.predicted_spin,
-            &p.velocity,
-            &p.spin,
-            &p.force,
-            &p.torque,
-            &p.inv_mass,
-            &p.inv_inertia,
-            &p.motion,
-            self.gravity,
-            h,
-        );
+        let p = &self.particles;
+        let (pv, pw) = (&mut self.predicted_velocity, &mut self.predicted_spin);
+        let (f, t, g, h) = (&p.force, &p.torque, self.gravity, 0.5 * self.dt);
+        predict_velocities(pv, pw, &p.velocity, &p.spin, f, t, &p.inv_mass, &p.inv_inertia, &p.motion, g, h);
         self.compute_forces(self.dt);
+        self.half_kick();
+    }
+
+    /// `v += (F/m + g) dt/2`, `w += T/I dt/2` with the forces of the last evaluation.
+    fn half_kick(&mut self) {
         let p = &mut self.particles;
-        kick(
-            &mut p.velocity,
-            &mut p.spin,
-            &p.force,
-            &p.torque,
-            &p.inv_mass,
-            &p.inv_inertia,
-            &p.motion,
-            self.gravity,
-            h,
-        );
+        let (v, w) = (&mut p.velocity, &mut p.spin);
+        kick(v, w, &p.force, &p.torque, &p.inv_mass, &p.inv_inertia, &p.motion, self.gravity, 0.5 * self.dt);
     }
 
     fn update_neighbors(&mut self) {
