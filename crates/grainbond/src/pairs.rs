@@ -13,12 +13,16 @@ pub struct PairList {
     pub pairs: Vec<[u32; 2]>,
     /// The history of each pair (zero while the pair does not touch).
     pub histories: Vec<ContactHistory>,
+    /// The histories being carried over during a rebuild (kept to rebuild without allocating).
+    #[serde(skip)]
+    carried: Vec<ContactHistory>,
 }
 
 impl PairList {
     /// Replaces the pair list by `new_pairs` (sorted), keeping the history of every pair in both.
     pub fn rebuild(&mut self, new_pairs: &[[u32; 2]]) {
-        let mut histories = Vec::with_capacity(new_pairs.len());
+        let mut histories = std::mem::take(&mut self.carried);
+        histories.clear();
         let mut old = 0;
         for pair in new_pairs {
             while old < self.pairs.len() && self.pairs[old] < *pair {
@@ -29,7 +33,7 @@ impl PairList {
         }
         self.pairs.clear();
         self.pairs.extend_from_slice(new_pairs);
-        self.histories = histories;
+        self.carried = std::mem::replace(&mut self.histories, histories);
     }
 }
 

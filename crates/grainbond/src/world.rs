@@ -86,14 +86,16 @@ struct PairOutput {
 struct Csr {
     offsets: Vec<u32>,
     entries: Vec<(u32, bool)>,
+    /// Fill position of each particle while building (kept to build without allocating).
+    cursor: Vec<u32>,
 }
 
 impl Csr {
-    /// The table of `n` particles for the interactions `(first[k], second[k])`.
-    fn build(&mut self, n: usize, first: &[u32], second: &[u32]) {
+    /// The table of `n` particles for the interactions `pairs` (`(first, second)` each).
+    fn build(&mut self, n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) {
         self.offsets.clear();
         self.offsets.resize(n + 1, 0);
-        for (&i, &j) in first.iter().zip(second) {
+        for (i, j) in pairs.clone() {
             self.offsets[i as usize + 1] += 1;
             self.offsets[j as usize + 1] += 1;
         }
@@ -102,10 +104,11 @@ impl Csr {
         }
         self.entries.clear();
         self.entries.resize(self.offsets[n] as usize, (0, false));
-        let mut cursor: Vec<u32> = self.offsets[..n].to_vec();
-        for (k, (&i, &j)) in first.iter().zip(second).enumerate() {
+        self.cursor.clear();
+        self.cursor.extend_from_slice(&self.offsets[..n]);
+        for (k, (i, j)) in pairs.enumerate() {
             for (particle, is_first) in [(i, true), (j, false)] {
-                let slot = &mut cursor[particle as usize];
+                let slot = &mut self.cursor[particle as usize];
                 self.entries[*slot as usize] = (k as u32, is_first);
                 *slot += 1;
             }
@@ -541,14 +544,14 @@ impl World {
     fn update_neighbors(&mut self) {
         if self.neighbors.update(&self.particles.position, &self.particles.radius) {
             self.pairs.rebuild(self.neighbors.pairs());
-            let (first, second): (Vec<u32>, Vec<u32>) = self.pairs.pairs.iter().map(|&[i, j]| (i, j)).unzip();
-            self.scratch.pair_csr.build(self.particles.len(), &first, &second);
+            self.scratch.pair_csr.build(self.particles.len(), self.pairs.pairs.iter().map(|&[i, j]| (i, j)));
         }
     }
 
     fn rebuild_bond_table(&mut self) {
         if let Some(bonds) = &self.bonds {
-            self.scratch.bond_csr.build(self.particles.len(), bonds.store.i(), bonds.store.j());
+            let pairs = bonds.store.i().iter().copied().zip(bonds.store.j().iter().copied());
+            self.scratch.bond_csr.build(self.particles.len(), pairs);
         }
     }
 
@@ -708,7 +711,7 @@ impl World {
         if let Some(bonds) = &mut self.bonds
             && bonds.store.compact()
         {
-            scratch.bond_csr.build(self.particles.len(), bonds.store.i(), bonds.store.j());
+            self.rebuild_bond_table();
         }
     }
 
