@@ -1,4 +1,4 @@
-//! Pins a small traction test end to end (issue: stages and outputs): a bonded column of 160
+//! Pins a small traction test end to end (issue: stages and outputs): a bonded column of 300
 //! beads between two plates, bottom layer held, top layer pulled, plates removed.
 //! - the peak pulling force is positive and the sample fails;
 //! - every bond that broke is in broken_bonds.csv, and the summary counts match the log;
@@ -21,10 +21,10 @@ fn column(stages: &str, vtk: &str) -> Scene {
             contact: (normal_damping: Restitution(0.3)),
             bond: Some((gamma_n: 0.2, gamma_s: 0.2, thresholds: FromStrength(strength: 0.42, d_mean: 0.004))),
         ) }},
-        particles: [Lattice((origin: (0.002, 0.002, 0.002), spacing: 0.004, counts: (4, 4, 10), radius: 0.002, material: "glass"))],
+        particles: [Lattice((origin: (0.002, 0.002, 0.002), spacing: 0.004, counts: (5, 5, 12), radius: 0.002, material: "glass"))],
         walls: {{
             "bottom": (shape: Plane((point: (0.0, 0.0, 0.0), normal: (0.0, 0.0, 1.0))), material: "glass"),
-            "top": (shape: Plane((point: (0.0, 0.0, 0.04), normal: (0.0, 0.0, -1.0))), material: "glass"),
+            "top": (shape: Plane((point: (0.0, 0.0, 0.048), normal: (0.0, 0.0, -1.0))), material: "glass"),
         }},
         time_step: Auto(0.3),
         record: (interval: 1e-4, probes: [GroupForce("top"), GroupForce("bottom"), BondsBroken]),
@@ -52,15 +52,15 @@ fn pulled_column_fails_and_logs_every_broken_bond() {
     assert!(traction.peak_force_n > 0.1, "peak {} N", traction.peak_force_n);
     assert!(traction.failed, "the column did not fail within 100 um");
     let bonds = outcome.summary.bonds.as_ref().unwrap();
-    // 160 beads on a 4 x 4 x 10 lattice: 3 * 4 * 4 * 10 - 4 * 10 - 4 * 10 - 16 nearest-neighbour pairs.
-    assert_eq!(bonds.created, 3 * 160 - 40 - 40 - 16);
+    // 300 beads on a 5 x 5 x 12 lattice: 3 * 300 - 5 * 12 - 5 * 12 - 25 nearest-neighbour pairs.
+    assert_eq!(bonds.created, 3 * 300 - 60 - 60 - 25);
     let log = std::fs::read_to_string(dir.path().join("broken_bonds.csv")).unwrap();
     let logged = log.lines().count() - 1;
     assert!(logged > 0);
     assert_eq!(logged as u64, bonds.broken.total());
     assert_eq!(bonds.created - bonds.intact, logged);
 
-    check_vtk(dir.path(), 160);
+    check_vtk(dir.path(), 300);
 }
 
 /// Reads every .vtu of the run with roxmltree and checks the VTK XML structure.
