@@ -72,17 +72,20 @@ impl LoadCurve {
         }
     }
 
-    /// The stage's result.
+    /// The stage's result. The residual force is the mean after the failure (over the travel
+    /// since the force last stood above the failure fraction of the peak) when the stage ended
+    /// on failure, else the mean over the last tenth of the travel.
     pub fn result(&self, group: &str, section_diameter: Option<Real>, until: &LoadEnd) -> TractionResult {
         let travel = self.displacement.last().copied().unwrap_or(0.0);
-        let tail: Vec<Real> =
-            self.displacement.iter().zip(&self.force).filter(|(d, _)| **d >= 0.9 * travel).map(|(_, f)| *f).collect();
-        let residual = if tail.is_empty() { 0.0 } else { tail.iter().sum::<Real>() / tail.len() as Real };
-        let strength = self.peak.0 - residual;
         let failed = match *until {
             LoadEnd::Failure { max_displacement, .. } => travel < max_displacement,
             _ => false,
         };
+        let from = if failed { self.last_above } else { 0.9 * travel };
+        let tail: Vec<Real> =
+            self.displacement.iter().zip(&self.force).filter(|(d, _)| **d > from).map(|(_, f)| *f).collect();
+        let residual = if tail.is_empty() { 0.0 } else { tail.iter().sum::<Real>() / tail.len() as Real };
+        let strength = self.peak.0 - residual;
         TractionResult {
             group: group.to_string(),
             peak_force_n: self.peak.0,
@@ -102,7 +105,9 @@ mod tests {
 
     #[test]
     fn peak_residual_and_failure_of_a_triangle_curve() {
-        let until = LoadEnd::Failure { drop_fraction: 0.2, confirm_displacement: 2e-6, max_displacement: 1e-3 };
+        // A confirmation window much shorter than the travel before the drop: the residual
+        // must come from after the drop only.
+        let until = LoadEnd::Failure { drop_fraction: 0.2, confirm_displacement: 0.05e-6, max_displacement: 1e-3 };
         let mut curve = LoadCurve::default();
         let mut d = 0.0;
         // Rises to 10 N at 1 um, drops to 1 N at once, stays there.
@@ -116,7 +121,7 @@ mod tests {
         assert!((result.displacement_at_peak_m - 1e-6).abs() < 2e-9);
         assert!((result.residual_force_n - 1.0).abs() < 1e-12);
         assert!(result.failed);
-        assert!((result.displacement_m - 3e-6).abs() < 2e-8, "stops 2 um after the drop");
+        assert!((result.displacement_m - 1.05e-6).abs() < 2e-8, "stops 0.05 um after the drop");
         let sigma = 9.0 / (PI / 4.0 * 0.03 * 0.03) / 1e3;
         assert!((result.sigma_m_kpa.unwrap() - sigma).abs() < 1e-9);
     }
