@@ -113,7 +113,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
 
 /// The binary that runs the cases: this one if it is a release build, else a fresh release
 /// build of xtask.
-fn case_binary(layout: &Layout) -> Result<PathBuf> {
+pub(crate) fn case_binary(layout: &Layout) -> Result<PathBuf> {
     if !cfg!(debug_assertions) {
         return Ok(std::env::current_exe()?);
     }

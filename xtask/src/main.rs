@@ -2,12 +2,15 @@
 //!
 //! `cargo xtask bench` measures whole-engine throughput on bonded and unbonded lattices, next
 //! to LAMMPS, and writes `target/bench/report.md`, `results.json` and a throughput chart.
+//! `cargo xtask validate` checks the physics against analytic solutions, MODEL.md and the seed
+//! paper's data, and writes `target/validate/report.md`, `results.json` and figures.
 
 mod bench;
 mod case;
 mod lammps;
 mod machine;
 mod report;
+mod validate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -31,6 +34,12 @@ enum Command {
     /// JSON line.
     #[command(hide = true)]
     BenchCase(case::CaseArgs),
+    /// Validation against analytic solutions, MODEL.md and the seed paper's data, in a release
+    /// build: contact laws, one bond, the hourglass against pull rate, the absolute stiffness
+    /// reading, the time step, the strength scatter and the failure criteria. Prints a verdict
+    /// per check, writes target/validate/report.md, results.json and figures, and fails if a
+    /// check fails a tolerance. `cargo xtask validate CHECK` runs one check.
+    Validate(validate::ValidateArgs),
 }
 
 /// Errors of every task, reported as text.
@@ -40,6 +49,7 @@ fn main() -> ExitCode {
     let result = match Cli::parse().command {
         Command::Bench(args) => bench::run(&args),
         Command::BenchCase(args) => case::run(&args),
+        Command::Validate(args) => validate::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

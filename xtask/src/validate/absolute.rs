@@ -1,0 +1,211 @@
+//! `absolute-reading`: the literal reading of Table 1's stiffness, k = 5.1e7 N/m for every pair
+//! (MODEL.md section 4, "Stiffness"): its critical step against Table 1's dt, the engine's
+//! refusal of that dt, and the hourglass pulled at a stable step beside the scaled reading.
+
+use super::Context;
+use super::hourglass::{
+    self, PULL_HEADER, bookkeeping_test, describe, pull, pull_row, pull_scene, sigma, with_load_end,
+};
+use super::math::bead_mass;
+use super::result::{Findings, Table, Test, quantity};
+use crate::Result;
+use grainbond::{RunError, World, run_scene};
+use grainbond_contact::{ContactMaterial, StiffnessReading, pair_stiffness};
+use grainbond_geom::math::Vector;
+use grainbond_scene::{HourglassSpec, LoadEnd, TimeStep};
+use serde_json::json;
+
+/// The pull rate of the comparison (m/s).
+const RATE: f64 = 1e-3;
+/// Largest travel of the compared pulls in the quick profile (m); `--full` keeps the scene's 1 mm.
+const QUICK_TRAVEL: f64 = 5e-5;
+
+pub fn run(ctx: &Context) -> Result<Findings> {
+    let scaled = HourglassSpec::default();
+    let absolute = HourglassSpec {
+        contact: ContactMaterial { stiffness: StiffnessReading::Absolute, ..scaled.contact.clone() },
+        ..scaled.clone()
+    };
+    let packing = hourglass::packing(ctx, &scaled)?;
+    let mut tests = Vec::new();
+    let mut steps = Table::new(
+        "Critical time steps of the settled hourglass packing (pour seed 1) under each reading",
+        &[
+            "reading",
+            "k_n of a 4 mm pair (N/m)",
+            "MODEL.md 5: 2/sqrt(2k/m), 4 mm pair",
+            "engine bound, unbonded",
+            "engine bound, bonded",
+            "Table 1's dt / bonded bound",
+        ],
+    );
+    let m = bead_mass(2e-3);
+    let k_scaled = pair_stiffness(5.1e7, StiffnessReading::Scaled, 2e-3, Some(2e-3));
+    let mut critical = Vec::new();
+    for (name, spec) in [("scaled", &scaled), ("absolute", &absolute)] {
+        let scene = pull_scene(spec, &packing)?;
+        let mut world = World::build(&scene)?;
+        let unbonded = world.stability().critical;
+        world.activate_bonds(&spec.bond, spec.contact.stiffness, 0.0)?;
+        let bonded = world.stability().critical;
+        let k = pair_stiffness(spec.contact.k_n, spec.contact.stiffness, 2e-3, Some(2e-3));
+        steps.row(vec![
+            name.into(),
+            quantity(k, ""),
+            quantity(2.0 / (2.0 * k / m).sqrt(), "s"),
+            quantity(unbonded, "s"),
+            quantity(bonded, "s"),
+            format!("{:.2}", spec.time_step / bonded),
+        ]);
+        critical.push((name, unbonded, bonded));
+    }
+    let (_, _, scaled_bonded) = critical[0];
+    let (_, _, absolute_bonded) = critical[1];
+    tests.push(Test::holds(
+        "Table 1's dt under the scaled reading",
+        "within the scene's dt_safety 1.3 of the bonded bound (docs/decisions.md)",
+        "dt <= 1.3 dt_crit",
+        format!("dt = {:.2} dt_crit", scaled.time_step / scaled_bonded),
+        scaled.time_step <= 1.3 * scaled_bonded,
+    ));
+    tests.push(Test::holds(
+        "Table 1's dt under the absolute reading",
+        "MODEL.md 4: about three times above the critical step",
+        "dt > dt_crit",
+        format!("dt = {:.1} dt_crit (bonded bound)", absolute.time_step / absolute_bonded),
+        absolute.time_step > absolute_bonded,
+    ));
+    ctx.progress("the absolute reading at Table 1's dt (must be refused)");
+    let refusal = run_scene(&pull_scene(&absolute, &packing)?, None);
+    let (refused, message) = match &refusal {
+        Err(e @ RunError::UnstableTimeStep { .. }) => (true, e.to_string()),
+        Err(e) => (false, format!("another error: {e}")),
+        Ok(_) => (false, "it ran".into()),
+    };
+    tests.push(Test::holds(
+        "the engine refuses Table 1's dt under the absolute reading",
+        "MODEL.md 5: refuse dt above dt_safety x dt_crit unless allow_unstable_dt",
+        "RunError::UnstableTimeStep",
+        if refused { "refused".to_string() } else { message.clone() },
+        refused,
+    ));
+
+    // Both readings pulled from the same packing, as settled and at rest. A grip that starts at v
+    // loads the bond to a free bead by up to v sqrt(k m) at once: with the absolute stiffness
+    // that reaches C from 6 mm/s, so the comparison is made at 1e-3 m/s.
+    let until = if ctx.full {
+        None
+    } else {
+        Some(LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 2e-5, max_displacement: QUICK_TRAVEL })
+    };
+    let mut pulls = Table::new(
+        format!(
+            "Pulls at {RATE:e} m/s from the same packing{}; v sqrt(k m)/C is the force a grip starting at v puts \
+             at once on the bond to a free 4 mm bead, relative to C",
+            if ctx.full {
+                String::new()
+            } else {
+                format!(", load stage ended at {} um of travel at most", QUICK_TRAVEL * 1e6)
+            }
+        ),
+        &[&["reading", "packing"][..], &PULL_HEADER[1..], &["dt (s)", "grip step v dt / (C/k)", "v sqrt(k m)/C"]]
+            .concat(),
+    );
+    let mut at_rest = (*packing).clone();
+    for p in &mut at_rest.particles {
+        p.velocity = Vector::zeros();
+        p.spin = Vector::zeros();
+    }
+    let mut compared = Vec::new();
+    let mut all = Vec::new();
+    for (state, packing) in [("as settled", &*packing), ("at rest", &at_rest)] {
+        let mut sigmas = Vec::new();
+        for (name, spec, k) in [("scaled", &scaled, k_scaled), ("absolute", &absolute, 5.1e7)] {
+            let spec = HourglassSpec { pull_velocity: RATE, ..spec.clone() };
+            let mut scene = pull_scene(&spec, packing)?;
+            if let Some(until) = &until {
+                scene = with_load_end(scene, until.clone());
+            }
+            if name == "absolute" {
+                scene.time_step = TimeStep::Auto(0.5);
+                scene.dt_safety = 1.0;
+                ctx.progress(format!("absolute reading, packing {state}, half its critical step (about two minutes)"));
+            }
+            let label = format!("{name}-{}-v{RATE:e}", state.replace(' ', "-"));
+            let p = pull(ctx, &label, &scene)?;
+            all.push((label, p.clone()));
+            let mut row =
+                vec![if name == "scaled" { "scaled, Table 1's dt".into() } else { "absolute, Auto(0.5)".into() }];
+            row.extend(pull_row(state.into(), &p)?);
+            row.push(quantity(p.time_step_s, ""));
+            row.push(format!("{:.3}", RATE * p.time_step_s / (0.42 / k)));
+            row.push(format!("{:.2}", RATE * (k * m).sqrt() / 0.42));
+            pulls.row(row);
+            sigmas.push(sigma(&p)?);
+            compared.push(json!({"reading": name, "packing": state, "v_m_s": RATE, "time_step_s": p.time_step_s,
+                "traction": p.traction, "broken": p.broken, "broken_before_load": p.broken_before_load}));
+        }
+        tests.push(Test::compare(
+            format!("sigma_M, absolute reading at dt = Auto(0.5), packing {state}"),
+            format!("the scaled reading, same packing, rate ({RATE:e} m/s) and load end"),
+            sigmas[0],
+            sigmas[1],
+            "kPa",
+        ));
+    }
+    let (s_scaled, s_absolute) = (tests[tests.len() - 1].expected.clone(), tests[tests.len() - 1].measured.clone());
+    tests.extend(bookkeeping_test(&all));
+    let summary = format!(
+        "Table 1's dt is {:.1} x the absolute reading's critical step ({}); at {RATE:e} m/s from the packing at \
+         rest sigma_M {s_absolute} (absolute, Auto(0.5)) against {s_scaled} (scaled)",
+        absolute.time_step / absolute_bonded,
+        if refused { "refused" } else { "NOT refused" },
+    );
+    Ok(Findings {
+        title: "The absolute stiffness reading".into(),
+        summary,
+        method: format!(
+            "{} The absolute reading takes k_n = k_s = 5.1e7 N/m and k_r = k_o = 5.1e6 N/m for every pair and bond. \
+             Both readings start from the same settled packing (the scaled pour; the pour is frictional and only \
+             fixes the positions, and every bond is stress-free at creation). The critical steps are the engine's \
+             bound (`World::stability`) before and after bonding; the refused run is the absolute scene at Table \
+             1's dt. The compared pulls run at {RATE:e} m/s{}, once from the packing as settled (with the pour's \
+             residual velocities and spins, as the hourglass scene bonds it) and once from the same positions at \
+             rest.",
+            describe(&scaled),
+            if ctx.full {
+                " to the scene's own end".to_string()
+            } else {
+                format!(" and end at {} um of travel at most (the scene's 1 mm with --full)", QUICK_TRAVEL * 1e6)
+            }
+        ),
+        tests,
+        tables: vec![steps, pulls],
+        figures: Vec::new(),
+        notes: vec![
+            format!("The refusal: {message}"),
+            format!(
+                "Under the absolute reading a bond breaks after C/k = {:.1} nm of stretch, and a grip starting at \
+                 v loads a bond to a free bead by v sqrt(k m) at once, C already at {:.1} mm/s (scaled: {:.0} mm/s). \
+                 The same holds for the relative motion the pour leaves: from the packing as settled most bonds \
+                 of the absolute reading break in the relaxation, before the pull (column 'of these before the \
+                 pull').",
+                0.42 / 5.1e7 * 1e9,
+                0.42 / (5.1e7 * m).sqrt() * 1e3,
+                0.42 / (k_scaled * m).sqrt() * 1e3
+            ),
+            "Multiplying every stiffness by lambda at equal masses leaves the forces unchanged when \
+             displacements shrink by lambda and times by sqrt(lambda). The absolute reading is the scaled one \
+             with lambda = 1/(4 a_ij) per pair (250 for two 4 mm beads, 210 to 310 over the polydisperse \
+             pairs), so pulled at v it behaves roughly like the scaled reading at sqrt(lambda) v, about 16 v, \
+             and its travel counts about 250 times: at 1e-3 m/s compare hourglass-rate between 1e-2 and 3e-2 \
+             m/s, and read the bonds broken over 50 um as those broken over about 12 mm of scaled travel."
+                .into(),
+        ],
+        data: json!({
+            "critical_steps_s": critical.iter().map(|(n, u, b)| json!({"reading": n, "unbonded": u, "bonded": b})).collect::<Vec<_>>(),
+            "refused": refused,
+            "pulls": compared,
+        }),
+    })
+}

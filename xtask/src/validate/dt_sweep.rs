@@ -1,0 +1,291 @@
+//! `dt-sweep`: velocity Verlet's energy error against the time step, from 0.02 to 1.5 times the
+//! engine's critical step (MODEL.md section 5), for a spinning bonded pair and a small bonded
+//! lattice; where the integration really becomes unstable; and the guard that refuses a step
+//! above the critical one.
+
+use super::Context;
+use super::math::bead_mass;
+use super::result::{Findings, Table, Test, Verdict};
+use crate::Result;
+use grainbond::{RunError, World, run_scene};
+use grainbond_bond::bond_energy;
+use grainbond_geom::sphere_sphere;
+use grainbond_io::{Chart, HLine, Series, SeriesStyle};
+use grainbond_scene::{Scene, Stage};
+use rand::{Rng, SeedableRng};
+use serde_json::json;
+use std::f64::consts::PI;
+
+/// A relative energy error above this (or a non-finite state) counts as diverged.
+const DIVERGED: f64 = 1e3;
+const A: f64 = 2e-3;
+/// Pair spring of two 4 mm beads under the scaled reading (N/m).
+const K: f64 = 5.1e7 * 2.0 * A;
+
+/// A test system: its particles (RON entries).
+struct System {
+    name: &'static str,
+    particles: String,
+}
+
+fn bead(x: [f64; 3], v: [f64; 3], w: [f64; 3]) -> String {
+    format!(
+        "(position: ({:e}, {:e}, {:e}), radius: {A}, material: \"glass\", velocity: ({:e}, {:e}, {:e}), spin: ({:e}, {:e}, {:e})),",
+        x[0], x[1], x[2], v[0], v[1], v[2], w[0], w[1], w[2]
+    )
+}
+
+fn systems() -> Vec<System> {
+    // One bead spinning at 5 rad/s about an axis across the bond excites the fastest mode of the
+    // pair, shear coupled with rotation (omega^2 = 7 k_s/m), as in tests/stability.rs.
+    let pair = bead([0.0; 3], [0.0; 3], [0.0, 5.0, 0.0]) + &bead([0.0, 0.0, 2.0 * A], [0.0; 3], [0.0; 3]);
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
+    let mut lattice = String::new();
+    for k in 0..27 {
+        let x = [(k % 3) as f64, ((k / 3) % 3) as f64, (k / 9) as f64].map(|c| 2.0 * A * c);
+        let mut random = |scale: f64| [0; 3].map(|_| scale * (2.0 * rng.random::<f64>() - 1.0));
+        let (v, w) = (random(1e-3), random(0.5));
+        lattice += &bead(x, v, w);
+    }
+    vec![
+        System { name: "spinning bonded pair", particles: pair },
+        System { name: "bonded 3x3x3 lattice, random velocities and spins", particles: lattice },
+    ]
+}
+
+/// The system's scene: Table 1's glass and bond, no gravity, no damping, bonded at once.
+fn scene(system: &System, dt: f64, allow: bool, duration: f64) -> Result<Scene> {
+    let text = format!(
+        r#"Scene(
+    name: "dt sweep: {}",
+    materials: {{ "glass": (density: 2600.0, bond: Some(())) }},
+    particles: [Explicit([{}])],
+    gravity: (0.0, 0.0, 0.0),
+    time_step: Fixed({dt:e}),
+    allow_unstable_dt: {allow},
+    record: (interval: 1.0, probes: [KineticEnergy]),
+    stages: [Bond((material: "glass", tolerance: 1e-9)), Run((duration: {duration:e}))],
+    output: (final_checkpoint: false, plot: false),
+)"#,
+        system.name, system.particles
+    );
+    Ok(Scene::from_ron(&text, "validate dt sweep")?)
+}
+
+/// The world of a scene, bonded as its Bond stage would.
+fn bonded_world(scene: &Scene) -> Result<World> {
+    let mut world = World::build(scene)?;
+    let Some(Stage::Bond(stage)) = scene.stages.first() else { return Err("the scene has no Bond stage".into()) };
+    let material = &scene.materials[&stage.material];
+    let bond = material.bond.as_ref().ok_or("no bond material")?;
+    world.activate_bonds(bond, material.contact.stiffness, stage.tolerance)?;
+    Ok(world)
+}
+
+/// Kinetic energy plus the elastic energy of the four springs of every intact bond (J). No
+/// unbonded contact forms while the systems stay stable (`energy_error` checks it), and
+/// `World::elastic_energy` is not used: it counts every overlapping pair, bonded ones included.
+fn energy(world: &World) -> Result<f64> {
+    let p = &world.particles;
+    let mut e = p.kinetic_energy();
+    if let Some(b) = &world.bonds {
+        for k in (0..b.store.len()).filter(|&k| !b.store.is_broken(k)) {
+            let (i, j) = b.store.pair(k);
+            let (i, j) = (i as usize, j as usize);
+            let g = sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j]).ok_or("coincident beads")?;
+            let params = b.material.pair_parameters(b.reading, p.radius[i], p.radius[j]);
+            e += bond_energy(&g, &params, &b.store.state(k));
+        }
+    }
+    Ok(e)
+}
+
+/// Steps the bonded system at `fraction` of `critical` for `duration`: the largest relative
+/// energy error, or `None` if it diverged (non-finite state, an energy error above
+/// `DIVERGED`, or a broken bond: the loads start over two hundred times below the thresholds, so
+/// only a runaway breaks one).
+fn energy_error(system: &System, fraction: f64, critical: f64, duration: f64) -> Result<Option<f64>> {
+    let mut world = bonded_world(&scene(system, fraction * critical, true, duration)?)?;
+    let e0 = energy(&world)?;
+    let mut worst: f64 = 0.0;
+    while world.time < duration {
+        world.step();
+        let broken = world.bonds.as_ref().is_some_and(|b| !b.broken.is_empty());
+        let error = (energy(&world)? / e0 - 1.0).abs();
+        if broken || !error.is_finite() || !world.state_is_finite() || error > DIVERGED {
+            return Ok(None);
+        }
+        if world.contact_count() > 0 {
+            return Err(format!("{}: an unbonded contact formed at dt = {fraction} dt_crit", system.name).into());
+        }
+        worst = worst.max(error);
+    }
+    Ok(Some(worst))
+}
+
+/// The smallest unstable fraction between a stable `lo` and an unstable `hi`, by bisection.
+fn onset(system: &System, (mut lo, mut hi): (f64, f64), critical: f64, duration: f64, steps: usize) -> Result<f64> {
+    for _ in 0..steps {
+        let mid = 0.5 * (lo + hi);
+        if energy_error(system, mid, critical, duration)?.is_some() { lo = mid } else { hi = mid }
+    }
+    Ok(0.5 * (lo + hi))
+}
+
+pub fn run(ctx: &Context) -> Result<Findings> {
+    let grid: Vec<f64> = if ctx.full {
+        (1..=75).map(|k| 0.02 * k as f64).collect()
+    } else {
+        vec![0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.3, 1.4, 1.5]
+    };
+    let (periods, bisections) = if ctx.full { (1000.0, 20) } else { (200.0, 12) };
+    let m = bead_mass(A);
+    let omega = (7.0 * K / m).sqrt();
+    let duration = periods * 2.0 * PI / omega;
+    let mut tests = Vec::new();
+    let mut table = Table::new(
+        format!(
+            "Largest relative energy error over {periods} periods of the pair's fastest mode ({duration:.2e} s), \
+             and the watchdog's verdict on the same run (`run_scene`, allow_unstable_dt)"
+        ),
+        &["system", "dt / dt_crit", "dt (s)", "energy error", "watchdog"],
+    );
+    let mut chart = Chart::new(
+        "Velocity Verlet: energy error against the time step",
+        "dt / dt_crit (engine's bound)",
+        "largest relative energy error",
+    );
+    chart.y_log = true;
+    chart.hlines.push(HLine::new(format!("diverged (drawn at {DIVERGED:e})"), DIVERGED));
+    let mut data = Vec::new();
+    for system in systems() {
+        let critical = bonded_world(&scene(&system, 1e-9, false, duration)?)?.stability().critical;
+        ctx.progress(format!("{}: dt_crit = {critical:.4e} s", system.name));
+        let (mut stable, mut diverged) = (Vec::new(), Vec::new());
+        let mut all_below_critical_stable = true;
+        let (mut missed, mut false_alarms) = (0, 0);
+        let mut rows = Vec::new();
+        for &f in &grid {
+            let error = energy_error(&system, f, critical, duration)?;
+            let watchdog = match run_scene(&scene(&system, f * critical, true, duration)?, None) {
+                Ok(_) => false,
+                Err(RunError::Diverged { .. }) => true,
+                Err(e) => return Err(e.into()),
+            };
+            match error {
+                Some(e) => {
+                    stable.push((f, e.max(1e-16)));
+                    false_alarms += usize::from(watchdog);
+                }
+                None => {
+                    diverged.push((f, DIVERGED));
+                    all_below_critical_stable &= f > 1.0;
+                    missed += usize::from(!watchdog);
+                }
+            }
+            table.row(vec![
+                system.name.into(),
+                format!("{f:.2}"),
+                format!("{:.3e}", f * critical),
+                error.map_or("diverged".into(), |e| format!("{e:.3e}")),
+                if watchdog { "stopped (Diverged)".into() } else { "ran to the end".into() },
+            ]);
+            rows.push(json!({"fraction": f, "energy_error": error, "watchdog_stopped": watchdog}));
+        }
+        // Where it really becomes unstable: bisect between the last stable and the first diverged
+        // fraction, doubling past the grid if nothing diverged on it.
+        let mut hi = diverged.first().map_or(2.0 * grid[grid.len() - 1], |d| d.0);
+        while energy_error(&system, hi, critical, duration)?.is_some() && hi < 16.0 {
+            hi *= 2.0;
+        }
+        let lo = stable.iter().map(|s| s.0).filter(|&f| f < hi).fold(0.0, f64::max);
+        let onset = onset(&system, (lo, hi), critical, duration, bisections)?;
+        ctx.progress(format!("{}: unstable from {onset:.4} dt_crit", system.name));
+        tests.push(Test::holds(
+            format!("{}: stable at every dt <= dt_crit", system.name),
+            "MODEL.md 5: the estimate must not lie above the stability limit",
+            "no divergence for dt/dt_crit <= 1",
+            if all_below_critical_stable { "none diverged".to_string() } else { "diverged below dt_crit".into() },
+            all_below_critical_stable,
+        ));
+        tests.push(Test::holds(
+            format!("{}: the watchdog stops every diverging run", system.name),
+            "MODEL.md 5: stop with a clear error on runaway energy",
+            "0 missed",
+            format!("{missed} missed of {} diverging", diverged.len()),
+            missed == 0,
+        ));
+        tests.push(Test::info(
+            format!("{}: watchdog stops of runs that stayed bounded", system.name),
+            "kinetic energy above 10 x the energy received",
+            "0",
+            format!("{false_alarms}"),
+        ));
+        if system.name.starts_with("spinning") {
+            tests.push(Test::relative(
+                "spinning bonded pair: onset of instability",
+                "omega dt = 2 for omega^2 = 7 k_s/m (shear coupled with rotation)",
+                2.0 / omega / critical,
+                onset,
+                "dt_crit",
+                0.01,
+            ));
+        } else {
+            tests.push(Test::info(
+                format!("{}: onset of instability", system.name),
+                "the engine's bound is a Gershgorin bound: conservative",
+                "> 1 dt_crit",
+                format!("{onset:.3} dt_crit"),
+            ));
+        }
+        for (fraction, allowed) in [(1.01, false), (0.99, true)] {
+            let outcome = run_scene(&scene(&system, fraction * critical, false, duration)?, None);
+            let (ok, what) = match (&outcome, allowed) {
+                (Err(RunError::UnstableTimeStep { .. }), false) => (true, "refused".to_string()),
+                (Ok(_), true) => (true, "ran".into()),
+                (Err(e), _) => (false, format!("error: {e}")),
+                (Ok(_), false) => (false, "ran".into()),
+            };
+            tests.push(Test::holds(
+                format!("{}: dt = {fraction} dt_crit without allow_unstable_dt", system.name),
+                "MODEL.md 5: refuse dt > safety x dt_crit (safety 1)",
+                if allowed { "runs" } else { "refused" },
+                what,
+                ok,
+            ));
+        }
+        chart.series.push(Series::new(format!("{}: stable", system.name), stable, SeriesStyle::LineAndPoints));
+        if !diverged.is_empty() {
+            chart.series.push(Series::new(format!("{}: diverged", system.name), diverged, SeriesStyle::Points));
+        }
+        data.push(json!({"system": system.name, "critical_s": critical, "onset_fraction": onset, "runs": rows}));
+    }
+    let figure = ctx.figure(
+        &chart,
+        "dt_sweep_energy",
+        "Largest relative energy error against dt / dt_crit; diverged runs drawn on the top line",
+    )?;
+    let passed = tests.iter().filter(|t| t.verdict == Verdict::Pass).count();
+    let judged = tests.iter().filter(|t| t.verdict != Verdict::Info).count();
+    Ok(Findings {
+        title: "Time step: energy error, stability limit and the step guard".into(),
+        summary: format!("{passed} of {judged} time-step tests hold"),
+        method: format!(
+            "Two undamped bonded systems of 4 mm glass beads (Table 1's bond, scaled stiffness, no gravity): a \
+             pair with one bead spinning at 5 rad/s across the bond, which excites the fastest mode (shear \
+             coupled with rotation, omega^2 = 7 k_s/m), and a 3x3x3 lattice with random velocities (up to 1 mm/s) \
+             and spins (up to 0.5 rad/s). Each is stepped with `World::step` at dt from 0.02 to 1.5 times the \
+             engine's critical step after bonding (`World::stability`) with allow_unstable_dt, for {periods} \
+             periods of the pair mode; the energy is kinetic (translation and rotation) plus the elastic energy \
+             of the four springs of every bond. A broken bond, a relative error above {DIVERGED:e} or a non-finite \
+             state counts as diverged; the onset is then bisected to {bisections} halvings. The same runs through `run_scene` \
+             show whether the watchdog stops them, and dt = 1.01 and 0.99 dt_crit without allow_unstable_dt \
+             whether the guard refuses and accepts."
+        ),
+        tests,
+        tables: vec![table],
+        figures: vec![figure],
+        notes: Vec::new(),
+        data: json!(data),
+    })
+}

@@ -1,0 +1,92 @@
+//! Small numerical helpers of the checks.
+
+use std::f64::consts::PI;
+
+/// Mass of a glass bead (2600 kg/m^3) of radius `a` (m).
+pub fn bead_mass(a: f64) -> f64 {
+    2600.0 * 4.0 / 3.0 * PI * a.powi(3)
+}
+
+/// Least-squares slope of `y` against `x`.
+pub fn slope(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
+    sxy / sxx
+}
+
+/// Mean and (sample) standard deviation.
+pub fn mean_sd(values: &[f64]) -> (f64, f64) {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    (mean, var.sqrt())
+}
+
+/// The complementary error function (Numerical Recipes' `erfcc`, relative error below 1.2e-7).
+pub fn erfc(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let poly = [
+        -1.265_512_23,
+        1.000_023_68,
+        0.374_091_96,
+        0.096_784_18,
+        -0.186_288_06,
+        0.278_868_07,
+        -1.135_203_98,
+        1.488_515_87,
+        -0.822_152_23,
+        0.170_872_77,
+    ];
+    let series = poly.iter().rev().fold(0.0, |acc, c| c + t * acc);
+    let ans = t * (-z * z + series).exp();
+    if x >= 0.0 { ans } else { 2.0 - ans }
+}
+
+/// The standard normal density.
+pub fn normal_pdf(x: f64) -> f64 {
+    (-0.5 * x * x).exp() / (2.0 * PI).sqrt()
+}
+
+/// The standard normal distribution function.
+pub fn normal_cdf(x: f64) -> f64 {
+    0.5 * erfc(-x / std::f64::consts::SQRT_2)
+}
+
+/// Mean and standard deviation of the normal law `N(mean, sd)` truncated below at `floor`.
+pub fn truncated_normal_moments(mean: f64, sd: f64, floor: f64) -> (f64, f64) {
+    let alpha = (floor - mean) / sd;
+    let lambda = normal_pdf(alpha) / (1.0 - normal_cdf(alpha));
+    let var = sd * sd * (1.0 + alpha * lambda - lambda * lambda);
+    (mean + sd * lambda, var.sqrt())
+}
+
+/// `count` values from `lo` to `hi`, evenly spaced on a log scale.
+pub fn log_space(lo: f64, hi: f64, count: usize) -> Vec<f64> {
+    let (a, b) = (lo.ln(), hi.ln());
+    (0..count).map(|k| (a + (b - a) * k as f64 / (count - 1).max(1) as f64).exp()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn normal_cdf_matches_tabulated_values() {
+        assert!((normal_cdf(0.0) - 0.5).abs() < 1e-7);
+        assert!((normal_cdf(1.0) - 0.841_344_746).abs() < 1e-7);
+        assert!((normal_cdf(-1.959_963_985) - 0.025).abs() < 1e-7);
+    }
+
+    #[test]
+    fn truncation_far_below_changes_nothing() {
+        let (m, s) = truncated_normal_moments(1.0, 0.1, 0.0);
+        assert!((m - 1.0).abs() < 1e-12 && (s - 0.1).abs() < 1e-12);
+        // Truncated at the mean: the half-normal, mean sd sqrt(2/pi), variance sd^2 (1 - 2/pi).
+        let (m, s) = truncated_normal_moments(0.0, 1.0, 0.0);
+        assert!((m - (2.0 / std::f64::consts::PI).sqrt()).abs() < 1e-6);
+        assert!((s - (1.0 - 2.0 / std::f64::consts::PI).sqrt()).abs() < 1e-6);
+    }
+}
