@@ -12,13 +12,13 @@ use crate::Result;
 use grainbond::{RunError, World, run_scene};
 use grainbond_contact::{ContactMaterial, StiffnessReading, pair_stiffness};
 use grainbond_geom::math::Vector;
-use grainbond_scene::{HourglassSpec, LoadEnd, TimeStep};
+use grainbond_scene::{HourglassSpec, LoadEnd, Scene, Stage, TimeStep};
 use serde_json::json;
 
 /// The pull rate of the comparison (m/s).
 const RATE: f64 = 1e-3;
 /// Largest travel of the compared pulls in the quick profile (m); `--full` keeps the scene's 1 mm.
-const QUICK_TRAVEL: f64 = 5e-5;
+const QUICK_TRAVEL: f64 = 3e-5;
 
 pub fn run(ctx: &Context) -> Result<Findings> {
     let scaled = HourglassSpec::default();
@@ -90,9 +90,43 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         refused,
     ));
 
-    // Both readings pulled from the same packing, as settled and at rest. A grip that starts at v
-    // loads the bond to a free bead by up to v sqrt(k m) at once: with the absolute stiffness
-    // that reaches C from 6 mm/s, so the comparison is made at 1e-3 m/s.
+    // The absolute scene at a stable step: Auto(0.5) of the bound after bonding.
+    let stable = |mut scene: Scene| {
+        scene.time_step = TimeStep::Auto(0.5);
+        scene.dt_safety = 1.0;
+        scene
+    };
+    // The packing as the scene bonds it, with the pour's residual velocities and spins: bonds,
+    // grips, walls removed and the 10 ms of relaxation, no pull.
+    let mut relaxation = Table::new(
+        "The settled packing bonded as the scene bonds it (with the pour's residual velocities and spins), \
+         through the 10 ms of relaxation after the walls are removed, without the pull",
+        &["reading", "dt (s)", "bonds", "broken in the relaxation", "steps", "wall (s)"],
+    );
+    let mut relaxed = Vec::new();
+    for (name, spec) in [("scaled", &scaled), ("absolute", &absolute)] {
+        let mut scene = pull_scene(spec, &packing)?;
+        let relax = scene.stages.iter().position(|s| matches!(s, Stage::Run(_))).ok_or("no relaxation stage")?;
+        scene.stages.truncate(relax + 1);
+        if name == "absolute" {
+            scene = stable(scene);
+        }
+        ctx.progress(format!("{name} reading: bonding the packing as settled, 10 ms of relaxation"));
+        let outcome = run_scene(&scene, None)?;
+        let bonds = outcome.summary.bonds.as_ref().ok_or("no bonds")?;
+        relaxation.row(vec![
+            name.into(),
+            quantity(outcome.summary.time_step_s, ""),
+            format!("{}", bonds.created),
+            format!("{}", bonds.broken.total()),
+            format!("{}", outcome.summary.steps),
+            format!("{:.0}", outcome.summary.wall_time_s),
+        ]);
+        relaxed.push(json!({"reading": name, "created": bonds.created, "broken": bonds.broken}));
+    }
+    // Both readings pulled from the same positions at rest. A grip that starts at v loads the
+    // bond to a free bead by up to v sqrt(k m) at once: with the absolute stiffness that reaches
+    // C from 6 mm/s, so the comparison is made at 1e-3 m/s.
     let until = if ctx.full {
         None
     } else {
@@ -100,16 +134,15 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     };
     let mut pulls = Table::new(
         format!(
-            "Pulls at {RATE:e} m/s from the same packing{}; v sqrt(k m)/C is the force a grip starting at v puts \
-             at once on the bond to a free 4 mm bead, relative to C",
+            "Pulls at {RATE:e} m/s from the packing at rest{}; v sqrt(k m)/C is the force a grip starting at v \
+             puts at once on the bond to a free 4 mm bead, relative to C",
             if ctx.full {
                 String::new()
             } else {
                 format!(", load stage ended at {} um of travel at most", QUICK_TRAVEL * 1e6)
             }
         ),
-        &[&["reading", "packing"][..], &PULL_HEADER[1..], &["dt (s)", "grip step v dt / (C/k)", "v sqrt(k m)/C"]]
-            .concat(),
+        &[&["reading"][..], &PULL_HEADER[..], &["dt (s)", "grip step v dt / (C/k)", "v sqrt(k m)/C"]].concat(),
     );
     let mut at_rest = (*packing).clone();
     for p in &mut at_rest.particles {
@@ -118,41 +151,37 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     }
     let mut compared = Vec::new();
     let mut all = Vec::new();
-    for (state, packing) in [("as settled", &*packing), ("at rest", &at_rest)] {
-        let mut sigmas = Vec::new();
-        for (name, spec, k) in [("scaled", &scaled, k_scaled), ("absolute", &absolute, 5.1e7)] {
-            let spec = HourglassSpec { pull_velocity: RATE, ..spec.clone() };
-            let mut scene = pull_scene(&spec, packing)?;
-            if let Some(until) = &until {
-                scene = with_load_end(scene, until.clone());
-            }
-            if name == "absolute" {
-                scene.time_step = TimeStep::Auto(0.5);
-                scene.dt_safety = 1.0;
-                ctx.progress(format!("absolute reading, packing {state}, half its critical step (about two minutes)"));
-            }
-            let label = format!("{name}-{}-v{RATE:e}", state.replace(' ', "-"));
-            let p = pull(ctx, &label, &scene)?;
-            all.push((label, p.clone()));
-            let mut row =
-                vec![if name == "scaled" { "scaled, Table 1's dt".into() } else { "absolute, Auto(0.5)".into() }];
-            row.extend(pull_row(state.into(), &p)?);
-            row.push(quantity(p.time_step_s, ""));
-            row.push(format!("{:.3}", RATE * p.time_step_s / (0.42 / k)));
-            row.push(format!("{:.2}", RATE * (k * m).sqrt() / 0.42));
-            pulls.row(row);
-            sigmas.push(sigma(&p)?);
-            compared.push(json!({"reading": name, "packing": state, "v_m_s": RATE, "time_step_s": p.time_step_s,
-                "traction": p.traction, "broken": p.broken, "broken_before_load": p.broken_before_load}));
+    let mut sigmas = Vec::new();
+    for (name, spec, k) in [("scaled", &scaled, k_scaled), ("absolute", &absolute, 5.1e7)] {
+        let spec = HourglassSpec { pull_velocity: RATE, ..spec.clone() };
+        let mut scene = pull_scene(&spec, &at_rest)?;
+        if let Some(until) = &until {
+            scene = with_load_end(scene, until.clone());
         }
-        tests.push(Test::compare(
-            format!("sigma_M, absolute reading at dt = Auto(0.5), packing {state}"),
-            format!("the scaled reading, same packing, rate ({RATE:e} m/s) and load end"),
-            sigmas[0],
-            sigmas[1],
-            "kPa",
-        ));
+        if name == "absolute" {
+            scene = stable(scene);
+            ctx.progress("absolute reading at half its critical step (a few minutes)");
+        }
+        let label = format!("{name}-at-rest-v{RATE:e}");
+        let p = pull(ctx, &label, &scene)?;
+        let mut row = vec![if name == "scaled" { "scaled, Table 1's dt".into() } else { "absolute, Auto(0.5)".into() }];
+        row.extend(pull_row(label.clone(), &p)?);
+        row.push(quantity(p.time_step_s, ""));
+        row.push(format!("{:.3}", RATE * p.time_step_s / (0.42 / k)));
+        row.push(format!("{:.2}", RATE * (k * m).sqrt() / 0.42));
+        pulls.row(row);
+        sigmas.push(sigma(&p)?);
+        compared.push(json!({"reading": name, "v_m_s": RATE, "time_step_s": p.time_step_s,
+            "traction": p.traction, "broken": p.broken}));
+        all.push((label, p));
     }
+    tests.push(Test::compare(
+        "sigma_M, absolute reading at dt = Auto(0.5)",
+        format!("the scaled reading, same positions at rest, rate ({RATE:e} m/s) and load end"),
+        sigmas[0],
+        sigmas[1],
+        "kPa",
+    ));
     let (s_scaled, s_absolute) = (tests[tests.len() - 1].expected.clone(), tests[tests.len() - 1].measured.clone());
     tests.extend(bookkeeping_test(&all));
     let summary = format!(
@@ -169,9 +198,9 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              Both readings start from the same settled packing (the scaled pour; the pour is frictional and only \
              fixes the positions, and every bond is stress-free at creation). The critical steps are the engine's \
              bound (`World::stability`) before and after bonding; the refused run is the absolute scene at Table \
-             1's dt. The compared pulls run at {RATE:e} m/s{}, once from the packing as settled (with the pour's \
-             residual velocities and spins, as the hourglass scene bonds it) and once from the same positions at \
-             rest.",
+             1's dt. The packing as settled (with the pour's residual velocities and spins, as the scene bonds \
+             it) is run through the relaxation under both readings; the compared pulls start from the same \
+             positions at rest and run at {RATE:e} m/s{}.",
             describe(&scaled),
             if ctx.full {
                 " to the scene's own end".to_string()
@@ -180,16 +209,15 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             }
         ),
         tests,
-        tables: vec![steps, pulls],
+        tables: vec![steps, relaxation, pulls],
         figures: Vec::new(),
         notes: vec![
             format!("The refusal: {message}"),
             format!(
                 "Under the absolute reading a bond breaks after C/k = {:.1} nm of stretch, and a grip starting at \
                  v loads a bond to a free bead by v sqrt(k m) at once, C already at {:.1} mm/s (scaled: {:.0} mm/s). \
-                 The same holds for the relative motion the pour leaves: from the packing as settled most bonds \
-                 of the absolute reading break in the relaxation, before the pull (column 'of these before the \
-                 pull').",
+                 The same holds for the relative motion the pour leaves: bonded as settled, most bonds of the \
+                 absolute reading break in the relaxation, before any pull.",
                 0.42 / 5.1e7 * 1e9,
                 0.42 / (5.1e7 * m).sqrt() * 1e3,
                 0.42 / (k_scaled * m).sqrt() * 1e3
@@ -199,12 +227,13 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              with lambda = 1/(4 a_ij) per pair (250 for two 4 mm beads, 210 to 310 over the polydisperse \
              pairs), so pulled at v it behaves roughly like the scaled reading at sqrt(lambda) v, about 16 v, \
              and its travel counts about 250 times: at 1e-3 m/s compare hourglass-rate between 1e-2 and 3e-2 \
-             m/s, and read the bonds broken over 50 um as those broken over about 12 mm of scaled travel."
+             m/s, and read the bonds it breaks in the pull as those of a scaled pull about 250 times longer."
                 .into(),
         ],
         data: json!({
             "critical_steps_s": critical.iter().map(|(n, u, b)| json!({"reading": n, "unbonded": u, "bonded": b})).collect::<Vec<_>>(),
             "refused": refused,
+            "relaxation": relaxed,
             "pulls": compared,
         }),
     })

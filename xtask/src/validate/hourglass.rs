@@ -50,6 +50,10 @@ pub struct Packing {
 /// Settled packings by a hash of their pour scene, shared by the checks of one invocation.
 pub type Packings = RefCell<BTreeMap<u64, Rc<Packing>>>;
 
+/// Version of the stored `Pull` record: raise it when what `pull_from` derives changes, so that
+/// older records are not reused.
+const PULL_RECORD: u32 = 2;
+
 /// What one pull gave.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Pull {
@@ -69,8 +73,9 @@ pub struct Pull {
     pub wall_s: f64,
     /// The force-displacement curve over the first `CURVE_KEEP` of travel (m, N).
     pub curve: Vec<(f64, f64)>,
-    /// The load stage ended at its travel limit (within the curve's 10 nm resolution), not on
-    /// a confirmed failure.
+    /// The load stage ended at its travel limit (within the curve's 10 nm resolution) with the
+    /// force above the drop fraction of its peak inside the confirmation window: not on a
+    /// confirmed failure.
     pub at_travel_limit: bool,
     /// Taken from an earlier invocation.
     #[serde(skip)]
@@ -174,12 +179,28 @@ pub fn quiet_output() -> OutputSettings {
 
 fn pull_from(outcome: &RunOutcome, scene: &Scene) -> Result<Pull> {
     let traction = outcome.summary.traction.first().ok_or("the pull has no load stage result")?.clone();
-    let limit = scene.stages.iter().find_map(|s| match s {
-        Stage::Load(LoadStage { until: LoadEnd::Failure { max_displacement, .. }, .. }) => Some(*max_displacement),
+    let end = scene.stages.iter().find_map(|s| match s {
+        Stage::Load(LoadStage {
+            until: LoadEnd::Failure { drop_fraction, confirm_displacement, max_displacement },
+            ..
+        }) => Some((*drop_fraction, *confirm_displacement, *max_displacement)),
         _ => None,
     });
     let bonds = outcome.summary.bonds.as_ref().ok_or("the pull created no bonds")?;
     let curve = outcome.curves.first().ok_or("no load curve")?;
+    // Stopped at the travel limit: there, and the force was still above the drop fraction of the
+    // peak within the confirmation window.
+    let at_travel_limit = end.is_some_and(|(drop, confirm, max)| {
+        let travel = traction.displacement_m;
+        let last_above = curve
+            .displacement
+            .iter()
+            .zip(&curve.force)
+            .rev()
+            .find(|(_, f)| **f >= drop * traction.peak_force_n)
+            .map_or(0.0, |(d, _)| *d);
+        travel >= max - 2e-8 && travel - last_above < confirm
+    });
     // The load stage starts where the stage before it ended.
     let stages = &outcome.summary.stages;
     let load = stages.iter().position(|r| r.stage.ends_with("(Load)")).ok_or("no load stage report")?;
@@ -200,7 +221,7 @@ fn pull_from(outcome: &RunOutcome, scene: &Scene) -> Result<Pull> {
             .take_while(|(d, _)| **d <= CURVE_KEEP)
             .map(|(d, f)| (*d, *f))
             .collect(),
-        at_travel_limit: limit.is_some_and(|max| traction.displacement_m >= max - 2e-8),
+        at_travel_limit,
         traction,
         reused: false,
     })
@@ -208,7 +229,8 @@ fn pull_from(outcome: &RunOutcome, scene: &Scene) -> Result<Pull> {
 
 /// The engine's `TractionResult::failed` is `travel < max_displacement` with the travel of the
 /// last stored curve point, which can lie up to 10 nm short of the limit; a stage stopped at its
-/// limit then reads as failed and its residual as the mean over an empty tail (0 N). A failing
+/// limit then reads as failed, and its residual is taken after the last force above the drop
+/// fraction (an empty tail reads 0 N) instead of over the last tenth of the travel. A failing
 /// test lists the pulls where that happened; `None` when none did.
 pub fn bookkeeping_test(pulls: &[(String, Pull)]) -> Option<Test> {
     let wrong: Vec<&str> =
@@ -219,8 +241,9 @@ pub fn bookkeeping_test(pulls: &[(String, Pull)]) -> Option<Test> {
             "`LoadEnd::Failure`: failure confirmed only when the force stayed low (crates/grainbond/src/traction.rs)",
             "0 pulls",
             format!(
-                "{} of {}: {} (failed = travel < max_displacement on the last stored curve point, 10 nm short \
-                 of the limit; residual taken as 0 N)",
+                "{} of {}: {} (failed = travel < max_displacement on the last stored curve point, up to 10 nm \
+                 short of the limit; the residual is then taken after the last force above the drop fraction, \
+                 0 N for an empty tail, instead of over the last tenth of the travel)",
                 wrong.len(),
                 pulls.len(),
                 wrong.join(", ")
@@ -234,7 +257,7 @@ pub fn bookkeeping_test(pulls: &[(String, Pull)]) -> Option<Test> {
 /// it from its checkpoint, whichever the folder holds for this engine state and scene.
 pub fn pull(ctx: &Context, label: &str, scene: &Scene) -> Result<Pull> {
     let dir = ctx.out.join("runs").join(ctx.check_name()).join(label);
-    let key = ctx.engine_key.as_deref().map(|k| cache::run_key(k, scene)).transpose()?;
+    let key = ctx.engine_key.as_deref().map(|k| cache::run_key(k, &(PULL_RECORD, scene))).transpose()?;
     let record = dir.join("pull.json");
     let checkpoint = dir.join("checkpoint.ron");
     let valid = key.as_deref().is_some_and(|k| !ctx.fresh && cache::matches(&dir, k));
