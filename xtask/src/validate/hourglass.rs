@@ -35,8 +35,8 @@ const CURVE_KEEP: f64 = 5e-5;
 const SLOW: f64 = 1e-3;
 const SLOW_END: LoadEnd = LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 2e-5, max_displacement: 1e-4 };
 /// The experiment's expected sample strength and the paper's largest simulated one (kPa).
-pub const EXPERIMENT_KPA: f64 = 30.0;
-pub const PAPER_MAX_KPA: f64 = 35.0;
+const EXPERIMENT_KPA: f64 = 30.0;
+const PAPER_MAX_KPA: f64 = 35.0;
 
 /// A settled packing: the particles after the pour, and how the pour went.
 #[derive(Clone, Debug, Serialize, Deserialize)]
