@@ -21,6 +21,8 @@ pub struct LoadCurve {
     pub peak: (Real, Real),
     /// Displacement where the force last rose above the failure fraction of the peak (m).
     last_above: Real,
+    /// Displacement of the latest push, stored or not (m).
+    travel: Real,
 }
 
 /// The result of a load stage, as `summary.json` reports it.
@@ -50,6 +52,7 @@ impl LoadCurve {
         if force > self.peak.0 || self.force.is_empty() {
             self.peak = (force, displacement);
         }
+        self.travel = displacement;
         if drop_fraction.is_none_or(|f| force >= f * self.peak.0) {
             self.last_above = displacement;
         }
@@ -76,7 +79,8 @@ impl LoadCurve {
     /// since the force last stood above the failure fraction of the peak) when the stage ended
     /// on failure, else the mean over the last tenth of the travel.
     pub fn result(&self, group: &str, section_diameter: Option<Real>, until: &LoadEnd) -> TractionResult {
-        let travel = self.displacement.last().copied().unwrap_or(0.0);
+        // The stage's true travel, not the last stored point, which may lie short of it.
+        let travel = self.travel;
         let failed = match *until {
             LoadEnd::Failure { max_displacement, .. } => travel < max_displacement,
             _ => false,
