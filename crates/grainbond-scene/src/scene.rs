@@ -467,10 +467,12 @@ pub enum LoadEnd {
     Displacement(Real),
     /// After this simulated time (s).
     Time(Real),
-    /// Once the sample has failed: the force stayed below `drop_fraction` of its peak over
-    /// `confirm_displacement` of further travel; or at `max_displacement` in any case.
+    /// Once the sample has failed: the force's rise above its value at the first step (the
+    /// load the grip carries at rest, e.g. the weight hanging on it) stayed below
+    /// `drop_fraction` of the peak's rise over `confirm_displacement` of further travel; or at
+    /// `max_displacement` in any case.
     Failure {
-        /// Fraction of the peak force below which the sample counts as failed.
+        /// Fraction of the peak's rise below which the sample counts as failed.
         drop_fraction: Real,
         /// Travel over which the force must stay below it (m).
         confirm_displacement: Real,

@@ -19,6 +19,10 @@ pub struct LoadCurve {
     pub force: Vec<Real>,
     /// Largest force of any step (N) and the displacement where it occurred (m).
     pub peak: (Real, Real),
+    /// Force of the first step (N): what the grip carries before the sample is loaded, e.g.
+    /// the weight of the grains hanging on it, which it carries again once the sample parted.
+    #[serde(default)]
+    baseline: Real,
     /// Displacement where the force last rose above the failure fraction of the peak (m).
     last_above: Real,
     /// Displacement of the latest push, stored or not (m).
@@ -49,11 +53,15 @@ pub struct TractionResult {
 impl LoadCurve {
     /// Adds one step's force at one displacement.
     pub fn push(&mut self, displacement: Real, force: Real, drop_fraction: Option<Real>) {
+        if self.force.is_empty() {
+            self.baseline = force;
+        }
         if force > self.peak.0 || self.force.is_empty() {
             self.peak = (force, displacement);
         }
         self.travel = displacement;
-        if drop_fraction.is_none_or(|f| force >= f * self.peak.0) {
+        let (rise, peak_rise) = (force - self.baseline, self.peak.0 - self.baseline);
+        if drop_fraction.is_none_or(|f| rise >= f * peak_rise) {
             self.last_above = displacement;
         }
         let due = self.displacement.last().is_none_or(|&last| (displacement - last).abs() >= CURVE_RESOLUTION);
@@ -70,7 +78,7 @@ impl LoadCurve {
             LoadEnd::Time(t) => time >= t,
             LoadEnd::Failure { confirm_displacement, max_displacement, .. } => {
                 displacement >= max_displacement
-                    || (self.peak.0 > 0.0 && displacement - self.last_above >= confirm_displacement)
+                    || (self.peak.0 > self.baseline && displacement - self.last_above >= confirm_displacement)
             }
         }
     }
@@ -128,5 +136,24 @@ mod tests {
         assert!((result.displacement_m - 1.05e-6).abs() < 2e-8, "stops 0.05 um after the drop");
         let sigma = 9.0 / (PI / 4.0 * 0.03 * 0.03) / 1e3;
         assert!((result.sigma_m_kpa.unwrap() - sigma).abs() < 1e-9);
+    }
+
+    #[test]
+    fn failure_is_judged_above_the_load_at_rest() {
+        // The grip carries 1 N at rest and again after the drop (the weight hanging on it):
+        // 2.5 N is above a fifth of the 10 N peak, but its rise of 1.5 N is below a fifth of
+        // the peak's rise of 9 N, so the sample has failed.
+        let until = LoadEnd::Failure { drop_fraction: 0.2, confirm_displacement: 0.05e-6, max_displacement: 1e-3 };
+        let mut curve = LoadCurve::default();
+        let mut d = 0.0;
+        while !curve.finished(&until, d, 0.0) {
+            let f = if d <= 1e-6 { 1.0 + 9.0 * d / 1e-6 } else { 2.5 };
+            curve.push(d, f, Some(0.2));
+            d += 1e-9;
+        }
+        let result = curve.result("top", None, &until);
+        assert!(result.failed);
+        assert!((result.residual_force_n - 2.5).abs() < 1e-12);
+        assert!((result.strength_force_n - 7.5).abs() < 1e-6);
     }
 }
