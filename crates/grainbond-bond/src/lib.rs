@@ -78,6 +78,6 @@ pub use law::{
 pub use log::BrokenBond;
 pub use material::{BondMaterial, BondParameters, BondReference};
 pub use state::BondState;
-pub use store::{BondStore, BrokenCounts};
+pub use store::{BondContribution, BondStore, BrokenCounts};
 pub use strength::{StrengthDistribution, StrengthSampler};
 pub use thresholds::{ThresholdSpec, Thresholds};

@@ -5,7 +5,7 @@ use crate::state::BondState;
 use crate::store::BondStore;
 use crate::strength::StrengthDistribution;
 use crate::thresholds::ThresholdSpec;
-use grainbond_contact::{StiffnessReading, pair_stiffness};
+use grainbond_contact::StiffnessReading;
 use grainbond_geom::math::Real;
 use serde::{Deserialize, Serialize};
 
@@ -138,13 +138,14 @@ impl BondMaterial {
 
     /// The constants of a bond between spheres of radii `a_i` and `a_j` (m), the stiffness
     /// constants read under `reading` (the contact material's).
+    #[inline]
     pub fn pair_parameters(&self, reading: StiffnessReading, a_i: Real, a_j: Real) -> BondParameters {
-        let k = |constant| pair_stiffness(constant, reading, a_i, Some(a_j));
+        let factor = reading.pair_factor(a_i, Some(a_j));
         BondParameters {
-            k_n: k(self.k_n),
-            k_s: k(self.k_s),
-            k_r: k(self.k_r),
-            k_o: k(self.k_o),
+            k_n: self.k_n * factor,
+            k_s: self.k_s * factor,
+            k_r: self.k_r * factor,
+            k_o: self.k_o * factor,
             gamma_n: self.gamma_n,
             gamma_s: self.gamma_s,
             gamma_r: self.gamma_r,

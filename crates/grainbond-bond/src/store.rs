@@ -10,13 +10,36 @@
 use crate::criterion::FailureMode;
 #[cfg(doc)]
 use crate::law::bond_interaction;
-use crate::law::{BondOutcome, bond_interaction_over_step};
+use crate::law::{BondOutcome, Breakage, bond_interaction_over_step};
 use crate::material::BondParameters;
 use crate::state::BondState;
 use crate::thresholds::Thresholds;
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{PairGeometry, PairKinematics};
 use serde::{Deserialize, Serialize, Serializer};
+
+/// Below this many bonds the parallel loop of [`BondStore::interact_all`] runs on one thread.
+const PARALLEL_GRAIN: usize = 1024;
+
+/// What one bond gave at the last step of [`BondStore::interact_all`]: the slot the force
+/// loop gathers from, one per bond, so it holds only what is applied (80 bytes).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum BondContribution {
+    /// Broken before, or skipped: nothing to apply.
+    #[default]
+    None,
+    /// The bond holds: the force on `i` (on `j` its opposite) and the torques on both (N, N m).
+    Intact {
+        /// Force on `i`.
+        force_i: Vector,
+        /// Torque on `i`.
+        torque_i: Vector,
+        /// Torque on `j`.
+        torque_j: Vector,
+    },
+    /// The bond broke at this step: nothing to apply, and the loads it broke at.
+    Broken(Breakage),
+}
 
 /// How many bonds have broken in each mode since creation.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -264,44 +287,56 @@ impl BondStore {
     /// Advances every intact bond by one step, in parallel (rayon) and deterministically:
     /// `motion(i, j)` gives the pair's geometry, its motion over the step (`drift`), its
     /// velocity at the end (`current`) and its constants, or `None` to skip it. `out[k]` gets
-    /// bond `k`'s outcome (`None` for a bond skipped or broken before). Bonds that break are
-    /// marked afterwards, in index order, so the counts do not depend on the thread count.
-    pub fn interact_all<F>(&mut self, motion: F, dt: Real, out: &mut Vec<Option<BondOutcome>>)
+    /// bond `k`'s [`BondContribution`]. Bonds that break are marked afterwards, in index
+    /// order, so the counts do not depend on the thread count; returns how many broke.
+    pub fn interact_all<F>(&mut self, motion: F, dt: Real, out: &mut Vec<BondContribution>) -> usize
     where
         F: Fn(u32, u32) -> Option<(PairGeometry, PairKinematics, PairKinematics, BondParameters)> + Sync,
     {
         use rayon::prelude::*;
         let c = &mut self.columns;
-        out.clear();
-        out.resize(c.i.len(), None);
+        out.resize(c.i.len(), BondContribution::None);
         let (i, j, delta_0, thresholds, broken) = (&c.i, &c.j, &c.delta_0, &c.thresholds, &c.broken);
-        c.xi_s
+        let broke: usize = c
+            .xi_s
             .par_iter_mut()
             .zip(c.xi_r.par_iter_mut())
             .zip(c.xi_o.par_iter_mut())
             .zip(out.par_iter_mut())
             .enumerate()
-            .with_min_len(1024)
-            .for_each(|(k, (((xi_s, xi_r), xi_o), out))| {
+            .with_min_len(PARALLEL_GRAIN)
+            .map(|(k, (((xi_s, xi_r), xi_o), out))| {
+                *out = BondContribution::None;
                 if broken[k] {
-                    return;
+                    return 0;
                 }
                 let Some((geometry, drift, current, params)) = motion(i[k], j[k]) else {
-                    return;
+                    return 0;
                 };
                 let mut state =
                     BondState { delta_0: delta_0[k], xi_s: *xi_s, xi_r: *xi_r, xi_o: *xi_o, thresholds: thresholds[k] };
-                let outcome = bond_interaction_over_step(&geometry, &drift, &current, &params, &mut state, dt);
-                if matches!(outcome, BondOutcome::Intact(_)) {
-                    (*xi_s, *xi_r, *xi_o) = (state.xi_s, state.xi_r, state.xi_o);
+                match bond_interaction_over_step(&geometry, &drift, &current, &params, &mut state, dt) {
+                    BondOutcome::Intact(f) => {
+                        (*xi_s, *xi_r, *xi_o) = (state.xi_s, state.xi_r, state.xi_o);
+                        *out =
+                            BondContribution::Intact { force_i: f.force_i, torque_i: f.torque_i, torque_j: f.torque_j };
+                        0
+                    }
+                    BondOutcome::Broken(breakage) => {
+                        *out = BondContribution::Broken(breakage);
+                        1
+                    }
                 }
-                *out = Some(outcome);
-            });
-        for (k, outcome) in out.iter().enumerate() {
-            if let Some(BondOutcome::Broken(breakage)) = outcome {
-                self.mark_broken(k, breakage.mode);
+            })
+            .sum();
+        if broke > 0 {
+            for (k, contribution) in out.iter().enumerate() {
+                if let BondContribution::Broken(breakage) = contribution {
+                    self.mark_broken(k, breakage.mode);
+                }
             }
         }
+        broke
     }
 
     /// Marks bond `k` broken in `mode` (O(1)); it stays in place until [`compact`](Self::compact).

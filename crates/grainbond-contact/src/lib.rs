@@ -42,7 +42,7 @@ pub mod torsion;
 
 pub use frictional::{ContactForces, frictional_contact, frictional_contact_over_step};
 pub use history::ContactHistory;
-pub use material::{ContactMaterial, NormalDamping, NormalLaw, PairParameters};
-pub use restitution::{damping_for_restitution, restitution_for_damping};
+pub use material::{ContactMaterial, NormalDamping, NormalLaw, PairParameters, PreparedMaterial};
+pub use restitution::{damping_for_restitution, restitution_damping_factor, restitution_for_damping};
 pub use spring::{SpringAxis, SpringLaw, rotate_spring};
 pub use stiffness::{StiffnessReading, pair_stiffness};

@@ -1,7 +1,7 @@
 //! A contact material and the parameters it gives one pair.
 
-use crate::restitution::damping_for_restitution;
-use crate::stiffness::{StiffnessReading, pair_stiffness};
+use crate::restitution::restitution_damping_factor;
+use crate::stiffness::StiffnessReading;
 use grainbond_geom::math::Real;
 use serde::{Deserialize, Serialize};
 
@@ -153,28 +153,69 @@ impl ContactMaterial {
     }
 
     /// The constants of a pair of radii `a_i`, `a_j` (`None` for a wall) and reduced mass
-    /// `m_ij` (`m_i` against a wall).
+    /// `m_ij` (`m_i` against a wall). A force loop should use [`PreparedMaterial`].
     pub fn pair_parameters(&self, a_i: Real, a_j: Option<Real>, reduced_mass: Real) -> PairParameters {
-        let k = |constant| pair_stiffness(constant, self.stiffness, a_i, a_j);
-        let k_n = k(self.k_n);
-        let gamma_n = match self.normal_damping {
-            NormalDamping::Restitution(e) => damping_for_restitution(e, k_n, reduced_mass),
-            NormalDamping::Coefficient(gamma) => gamma,
+        PreparedMaterial::new(self.clone()).pair_parameters(a_i, a_j, reduced_mass)
+    }
+}
+
+/// A contact material made ready for the force loop: [`ContactMaterial::pair_parameters`]
+/// without the logarithm, division and square root that a restitution costs at every pair and
+/// step (`e` enters `gamma_n` only through [`restitution_damping_factor`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PreparedMaterial {
+    material: ContactMaterial,
+    damping: PreparedDamping,
+}
+
+/// The normal damping of a [`PreparedMaterial`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+enum PreparedDamping {
+    /// From a restitution: `gamma_n / sqrt(m_ij k_n)`.
+    Factor(Real),
+    /// A damping coefficient `gamma_n` (N s/m).
+    Coefficient(Real),
+}
+
+impl PreparedMaterial {
+    /// Prepares `material`.
+    pub fn new(material: ContactMaterial) -> Self {
+        let damping = match material.normal_damping {
+            NormalDamping::Restitution(e) => PreparedDamping::Factor(restitution_damping_factor(e)),
+            NormalDamping::Coefficient(gamma) => PreparedDamping::Coefficient(gamma),
+        };
+        Self { material, damping }
+    }
+
+    /// The material it was prepared from.
+    pub fn material(&self) -> &ContactMaterial {
+        &self.material
+    }
+
+    /// [`ContactMaterial::pair_parameters`].
+    #[inline]
+    pub fn pair_parameters(&self, a_i: Real, a_j: Option<Real>, reduced_mass: Real) -> PairParameters {
+        let m = &self.material;
+        let factor = m.stiffness.pair_factor(a_i, a_j);
+        let k_n = m.k_n * factor;
+        let gamma_n = match self.damping {
+            PreparedDamping::Factor(c) => c * (reduced_mass * k_n).sqrt(),
+            PreparedDamping::Coefficient(gamma) => gamma,
         };
         PairParameters {
             k_n,
-            k_t: k(self.k_t),
-            k_r: k(self.k_r),
-            k_o: k(self.k_o),
+            k_t: m.k_t * factor,
+            k_r: m.k_r * factor,
+            k_o: m.k_o * factor,
             gamma_n,
-            gamma_t: self.gamma_t,
-            gamma_r: self.gamma_r,
-            gamma_o: self.gamma_o,
-            normal_law: self.normal_law,
-            mu_s: self.mu_s,
-            mu_d: self.mu_d,
-            mu_r: self.mu_r,
-            mu_o: self.mu_o,
+            gamma_t: m.gamma_t,
+            gamma_r: m.gamma_r,
+            gamma_o: m.gamma_o,
+            normal_law: m.normal_law,
+            mu_s: m.mu_s,
+            mu_d: m.mu_d,
+            mu_r: m.mu_r,
+            mu_o: m.mu_o,
         }
     }
 }

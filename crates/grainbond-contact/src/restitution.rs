@@ -7,8 +7,14 @@ use std::f64::consts::PI;
 /// spring-dashpot of stiffness `k_n` between bodies of reduced mass `m_ij` the restitution `e`
 /// (in `(0, 1]`).
 pub fn damping_for_restitution(e: Real, k_n: Real, reduced_mass: Real) -> Real {
+    restitution_damping_factor(e) * (reduced_mass * k_n).sqrt()
+}
+
+/// The part of [`damping_for_restitution`] that depends on `e` alone,
+/// `-2 ln(e) / sqrt(pi^2 + ln(e)^2)`: `gamma_n` is this times `sqrt(m_ij k_n)`.
+pub fn restitution_damping_factor(e: Real) -> Real {
     let ln_e = e.ln();
-    -2.0 * ln_e * (reduced_mass * k_n / (PI * PI + ln_e * ln_e)).sqrt()
+    -2.0 * ln_e / (PI * PI + ln_e * ln_e).sqrt()
 }
 
 /// The inverse of [`damping_for_restitution`]: the restitution of the linear law,

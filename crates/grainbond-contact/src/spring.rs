@@ -19,18 +19,28 @@ pub enum SpringAxis {
 
 /// Rotates `xi` into the current geometry with unit normal `n`, keeping its length: for a
 /// tangent spring project out the normal part, for a torsion spring project onto `n`.
+#[inline]
 pub fn rotate_spring(xi: &mut Vector, n: &Vector, axis: SpringAxis) {
-    let length = xi.norm();
-    if length == 0.0 {
+    let length_squared = xi.norm_squared();
+    if length_squared == 0.0 {
         return;
     }
     let along = xi.dot(n);
-    let projected = match axis {
-        SpringAxis::Tangent => *xi - along * n,
-        SpringAxis::Normal => along * n,
+    // One square root a spring: the length ratio is taken of the squared lengths, and the
+    // normal part `along n` has the length |along|.
+    *xi = match axis {
+        SpringAxis::Tangent => {
+            let projected = *xi - along * n;
+            let projected_squared = projected.norm_squared();
+            if projected_squared > 0.0 {
+                projected * (length_squared / projected_squared).sqrt()
+            } else {
+                Vector::zeros()
+            }
+        }
+        SpringAxis::Normal if along != 0.0 => n * (along.signum() * length_squared.sqrt()),
+        SpringAxis::Normal => Vector::zeros(),
     };
-    let projected_length = projected.norm();
-    *xi = if projected_length > 0.0 { projected * (length / projected_length) } else { Vector::zeros() };
 }
 
 /// One spring's constants for one pair.
@@ -53,6 +63,7 @@ impl SpringLaw {
     /// (the half-step velocity of velocity Verlet): the spring stretches by `drift dt`, exactly
     /// as the positions moved, which keeps the scheme's stability limit `omega dt < 2`.
     /// `current` is the relative velocity at the end of the step, which drives the dashpot.
+    #[inline]
     pub fn update(&self, xi: &mut Vector, n: &Vector, drift: &Vector, current: &Vector, dt: Real) -> Vector {
         rotate_spring(xi, n, self.axis);
         *xi += drift * dt;

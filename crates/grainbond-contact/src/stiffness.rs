@@ -20,12 +20,23 @@ pub enum StiffnessReading {
 
 /// The spring constant (N/m) of a pair of radii `a_i` and `a_j` (`None` for a wall) from the
 /// material constant `k` under `reading`.
+#[inline]
 pub fn pair_stiffness(k: Real, reading: StiffnessReading, a_i: Real, a_j: Option<Real>) -> Real {
-    match reading {
-        StiffnessReading::Absolute => k,
-        StiffnessReading::Scaled => match a_j {
-            Some(a_j) => 4.0 * k * a_i * a_j / (a_i + a_j),
-            None => 4.0 * k * a_i,
-        },
+    k * reading.pair_factor(a_i, a_j)
+}
+
+impl StiffnessReading {
+    /// What a material constant is multiplied by to give the spring constant of a pair of
+    /// radii `a_i` and `a_j` (`None` for a wall): `4 a_i a_j/(a_i + a_j)` (or `4 a_i`) when
+    /// scaled, 1 when absolute. One factor serves all four springs of a pair.
+    #[inline]
+    pub fn pair_factor(self, a_i: Real, a_j: Option<Real>) -> Real {
+        match self {
+            StiffnessReading::Absolute => 1.0,
+            StiffnessReading::Scaled => match a_j {
+                Some(a_j) => 4.0 * a_i * a_j / (a_i + a_j),
+                None => 4.0 * a_i,
+            },
+        }
     }
 }

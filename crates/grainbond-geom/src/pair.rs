@@ -37,6 +37,7 @@ pub struct PairKinematics {
 impl PairGeometry {
     /// Geometry of two spheres of radii `a_i`, `a_j` whose centres are `distance` apart
     /// along the unit `normal` (from `j` to `i`).
+    #[inline]
     pub fn between_spheres(normal: Vector, distance: Real, a_i: Real, a_j: Real) -> Self {
         let overlap = a_i + a_j - distance;
         let corrected_i = a_i - 0.5 * overlap;
@@ -53,6 +54,7 @@ impl PairGeometry {
 
     /// Geometry of a sphere of radius `a_i` against a wall (a body of infinite radius), the
     /// wall surface being `distance` from the centre along the unit `normal` (wall to sphere).
+    #[inline]
     pub fn against_wall(normal: Vector, distance: Real, a_i: Real) -> Self {
         let overlap = a_i - distance;
         let corrected_i = a_i - 0.5 * overlap;
@@ -67,12 +69,14 @@ impl PairGeometry {
     }
 
     /// True for a wall pair (the `j` side has infinite radius).
+    #[inline]
     pub fn is_wall(&self) -> bool {
         self.corrected_radius_j.is_infinite()
     }
 
     /// Relative kinematics from the velocities `v` and angular velocities `w` of both
     /// bodies. For a wall pass its translation velocity as `v_j` and zero `w_j`.
+    #[inline]
     pub fn kinematics(&self, v_i: Vector, w_i: Vector, v_j: Vector, w_j: Vector) -> PairKinematics {
         let n = self.normal;
         let spin_contribution_j =

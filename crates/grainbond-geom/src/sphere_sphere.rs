@@ -7,6 +7,7 @@ use crate::pair::PairGeometry;
 ///
 /// Returns `None` only when the centres coincide, where no normal is defined. The pair is
 /// returned whether or not it overlaps: bonds act across gaps too; callers test `overlap`.
+#[inline]
 pub fn sphere_sphere(x_i: Vector, a_i: Real, x_j: Vector, a_j: Real) -> Option<PairGeometry> {
     let d = x_i - x_j;
     let distance = d.norm();

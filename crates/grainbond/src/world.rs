@@ -2,11 +2,11 @@
 
 use crate::error::RunError;
 use crate::mixing::mix;
-use crate::pairs::PairList;
+use crate::pairs::{PairList, unbonded};
 use crate::particles::Particles;
-use grainbond_bond::{BondForces, BondMaterial, BondOutcome, BondStore, BrokenBond, bond_single};
+use grainbond_bond::{BondContribution, BondForces, BondMaterial, BondStore, BrokenBond, bond_single};
 use grainbond_contact::{
-    ContactHistory, ContactMaterial, StiffnessReading, frictional_contact_over_step, pair_stiffness,
+    ContactHistory, ContactMaterial, PreparedMaterial, StiffnessReading, frictional_contact_over_step, pair_stiffness,
 };
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{Wall, sphere_sphere};
@@ -71,13 +71,20 @@ pub struct StabilityEstimate {
 /// Below this many items a parallel loop runs on one thread: splitting costs more.
 const PARALLEL_GRAIN: usize = 2048;
 
-/// The forces of one pair interaction (a contact or a wall contact), before the gather.
+/// The forces of one pair interaction (a contact or a wall contact), before the gather: zero
+/// when the pair does not touch (adding zeros leaves every sum bitwise as it was).
 #[derive(Clone, Copy, Debug, Default)]
 struct PairOutput {
-    touching: bool,
     force_i: Vector,
     torque_i: Vector,
     torque_j: Vector,
+}
+
+/// Clears the history of a pair that does not touch, writing only when it holds something.
+fn forget(history: &mut ContactHistory) {
+    if *history != ContactHistory::default() {
+        *history = ContactHistory::default();
+    }
 }
 
 /// For every particle, the interactions it takes part in, in index order: a compressed
@@ -127,9 +134,8 @@ impl Csr {
 /// Work arrays of the force evaluation, rebuilt rather than stored in checkpoints.
 #[derive(Clone, Debug, Default)]
 struct Scratch {
-    bond_out: Vec<Option<BondOutcome>>,
+    bond_out: Vec<BondContribution>,
     pair_out: Vec<PairOutput>,
-    pair_bonded: Vec<bool>,
     wall_out: Vec<PairOutput>,
     pair_csr: Csr,
     bond_csr: Csr,
@@ -232,10 +238,11 @@ pub struct World {
     /// Steps taken.
     pub step: u64,
     /// Contact materials of every material pair, `contact[a * n + b]`.
-    contact: Vec<ContactMaterial>,
+    contact: Vec<PreparedMaterial>,
     material_count: usize,
     #[serde(skip, default = "unbuilt_neighbor_list")]
     neighbors: VerletList,
+    /// Candidate contact pairs (intact bonds left out) and their histories.
     pairs: PairList,
     /// Contact histories against walls, `wall_histories[i * walls + w]`.
     wall_histories: Vec<ContactHistory>,
@@ -285,7 +292,7 @@ impl World {
         let materials: Vec<&ContactMaterial> = scene.materials.values().map(|m| &m.contact).collect();
         let material_count = materials.len();
         let contact = (0..material_count * material_count)
-            .map(|k| mix(materials[k / material_count], materials[k % material_count]))
+            .map(|k| PreparedMaterial::new(mix(materials[k / material_count], materials[k % material_count])))
             .collect();
         let walls: Vec<WorldWall> = scene
             .walls
@@ -388,7 +395,7 @@ impl World {
         let stiffness = self
             .contact
             .iter()
-            .map(|m| contact_springs(m, a_max, Some(a_max)))
+            .map(|m| contact_springs(m.material(), a_max, Some(a_max)))
             .chain(self.bonds.iter().map(|b| bond_springs(b, a_max, a_max)))
             .fold(Springs::default(), Springs::max);
         let free = |i: usize| p.motion[i] == Motion::Free;
@@ -397,13 +404,10 @@ impl World {
         let mass = p.mass.get(lightest).copied().unwrap_or(1.0);
 
         let mut rows = StabilityRows::new(p.len());
-        let bonded = |i: u32, j: u32| {
-            self.bonds.as_ref().is_some_and(|b| b.store.find(i, j).is_some_and(|k| !b.store.is_broken(k)))
-        };
         for &[i, j] in &self.pairs.pairs {
             let (a, b) = (i as usize, j as usize);
-            if (p.position[a] - p.position[b]).norm() < p.radius[a] + p.radius[b] && !bonded(i, j) {
-                let m = &self.contact[p.material[a] * self.material_count + p.material[b]];
+            if (p.position[a] - p.position[b]).norm() < p.radius[a] + p.radius[b] {
+                let m = self.contact[p.material[a] * self.material_count + p.material[b]].material();
                 rows.add(p, a, Some(b), &contact_springs(m, p.radius[a], Some(p.radius[b])));
             }
         }
@@ -417,7 +421,7 @@ impl World {
         for wall in &self.walls {
             for i in 0..p.len() {
                 if wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|c| c.overlap > 0.0) {
-                    let m = &self.contact[p.material[i] * self.material_count + wall.material];
+                    let m = self.contact[p.material[i] * self.material_count + wall.material].material();
                     rows.add(p, i, None, &contact_springs(m, p.radius[i], None));
                 }
             }
@@ -438,13 +442,10 @@ impl World {
     pub fn coordination(&self) -> Vec<usize> {
         let p = &self.particles;
         let mut z = vec![0; p.len()];
-        let bonded = |i: u32, j: u32| {
-            self.bonds.as_ref().is_some_and(|b| b.store.find(i, j).is_some_and(|k| !b.store.is_broken(k)))
-        };
         for &[i, j] in &self.pairs.pairs {
             let touching =
                 (p.position[i as usize] - p.position[j as usize]).norm() < p.radius[i as usize] + p.radius[j as usize];
-            if touching && !bonded(i, j) {
+            if touching {
                 z[i as usize] += 1;
                 z[j as usize] += 1;
             }
@@ -473,7 +474,7 @@ impl World {
         self.contact_count
     }
 
-    /// Elastic energy stored in the normal springs of touching pairs and wall contacts (J).
+    /// Elastic energy stored in the normal springs of touching unbonded pairs and wall contacts (J).
     pub fn elastic_energy(&self) -> Real {
         let p = &self.particles;
         let mut energy = 0.0;
@@ -482,14 +483,14 @@ impl World {
             if let Some(g) = sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j])
                 && g.overlap > 0.0
             {
-                let m = &self.contact[p.material[i] * self.material_count + p.material[j]];
+                let m = self.contact[p.material[i] * self.material_count + p.material[j]].material();
                 energy += 0.5 * pair_stiffness(m.k_n, m.stiffness, p.radius[i], Some(p.radius[j])) * g.overlap.powi(2);
             }
         }
         for wall in &self.walls {
             for i in 0..p.len() {
                 if let Some(g) = wall.shape.sphere_contact(p.position[i], p.radius[i]).filter(|g| g.overlap > 0.0) {
-                    let m = &self.contact[p.material[i] * self.material_count + wall.material];
+                    let m = self.contact[p.material[i] * self.material_count + wall.material].material();
                     energy += 0.5 * pair_stiffness(m.k_n, m.stiffness, p.radius[i], None) * g.overlap.powi(2);
                 }
             }
@@ -543,9 +544,14 @@ impl World {
 
     fn update_neighbors(&mut self) {
         if self.neighbors.update(&self.particles.position, &self.particles.radius) {
-            self.pairs.rebuild(self.neighbors.pairs());
-            self.scratch.pair_csr.build(self.particles.len(), self.pairs.pairs.iter().map(|&[i, j]| (i, j)));
+            self.refresh_pairs();
         }
+    }
+
+    /// Rebuilds the pair list from the neighbour list's candidates less the intact bonds.
+    fn refresh_pairs(&mut self) {
+        self.pairs.rebuild(unbonded(self.neighbors.pairs(), self.bonds.as_ref().map(|b| &b.store)));
+        self.scratch.pair_csr.build(self.particles.len(), self.pairs.pairs.iter().map(|&[i, j]| (i, j)));
     }
 
     fn rebuild_bond_table(&mut self) {
@@ -570,6 +576,7 @@ impl World {
         let both = |i: usize, j: usize, g: &grainbond_geom::PairGeometry| {
             (g.kinematics(p.velocity[i], p.spin[i], p.velocity[j], p.spin[j]), g.kinematics(v[i], w[i], v[j], w[j]))
         };
+        let mut broke_now = false;
         if let Some(bonds) = &mut self.bonds {
             let (material, reading) = (&bonds.material, bonds.reading);
             let motion = |i: u32, j: u32| {
@@ -578,56 +585,55 @@ impl World {
                 let (drift, current) = both(i, j, &geometry);
                 Some((geometry, drift, current, material.pair_parameters(reading, p.radius[i], p.radius[j])))
             };
-            bonds.store.interact_all(motion, dt, &mut scratch.bond_out);
-            for (k, outcome) in scratch.bond_out.iter().enumerate() {
-                if let Some(BondOutcome::Broken(breakage)) = outcome {
-                    let (i, j) = bonds.store.pair(k);
-                    let (a, b) = (i as usize, j as usize);
-                    let geometry = sphere_sphere(p.position[a], p.radius[a], p.position[b], p.radius[b])
-                        .expect("a bond that broke had a geometry");
-                    bonds.broken.push(BrokenBond::new(
-                        self.step,
-                        self.time,
-                        (i, j),
-                        &p.position[a],
-                        &geometry,
-                        breakage,
-                    ));
+            let broke = bonds.store.interact_all(motion, dt, &mut scratch.bond_out);
+            if broke > 0 {
+                for (k, contribution) in scratch.bond_out.iter().enumerate() {
+                    if let BondContribution::Broken(breakage) = contribution {
+                        let (i, j) = bonds.store.pair(k);
+                        let (a, b) = (i as usize, j as usize);
+                        let geometry = sphere_sphere(p.position[a], p.radius[a], p.position[b], p.radius[b])
+                            .expect("a bond that broke had a geometry");
+                        bonds.broken.push(BrokenBond::new(
+                            self.step,
+                            self.time,
+                            (i, j),
+                            &p.position[a],
+                            &geometry,
+                            breakage,
+                        ));
+                    }
                 }
+                broke_now = true;
             }
+        }
+        if broke_now {
+            // A pair whose bond broke at this step is a contact already, with fresh springs.
+            self.refresh_pairs();
         }
 
-        // Bonded pairs are skipped (a sorted merge of the two lists); a pair whose bond broke
-        // at this step is a contact already, with the fresh springs it kept while bonded.
-        let empty = BondStore::new();
-        let store = self.bonds.as_ref().map_or(&empty, |b| &b.store);
-        scratch.pair_bonded.clear();
-        let mut next_bond = 0;
-        for &[i, j] in &self.pairs.pairs {
-            while next_bond < store.len() && store.pair(next_bond) < (i, j) {
-                next_bond += 1;
-            }
-            scratch
-                .pair_bonded
-                .push(next_bond < store.len() && store.pair(next_bond) == (i, j) && !store.is_broken(next_bond));
-        }
+        let p = &self.particles;
+        let (v, w) = (&self.predicted_velocity, &self.predicted_spin);
+        let both = |i: usize, j: usize, g: &grainbond_geom::PairGeometry| {
+            (g.kinematics(p.velocity[i], p.spin[i], p.velocity[j], p.spin[j]), g.kinematics(v[i], w[i], v[j], w[j]))
+        };
+        let scratch = &mut self.scratch;
         let (contact, material_count) = (&self.contact, self.material_count);
         scratch.pair_out.resize(self.pairs.pairs.len(), PairOutput::default());
-        self.pairs
+        let touching_pairs: usize = self
+            .pairs
             .pairs
             .par_iter()
             .zip(self.pairs.histories.par_iter_mut())
             .zip(scratch.pair_out.par_iter_mut())
-            .zip(scratch.pair_bonded.par_iter())
             .with_min_len(PARALLEL_GRAIN)
-            .for_each(|(((&[i, j], history), out), &bonded)| {
+            .map(|((&[i, j], history), out)| {
                 *out = PairOutput::default();
                 let (i, j) = (i as usize, j as usize);
                 let geometry = match sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j]) {
-                    Some(g) if g.overlap > 0.0 && !bonded => g,
+                    Some(g) if g.overlap > 0.0 => g,
                     _ => {
-                        *history = ContactHistory::default();
-                        return;
+                        forget(history);
+                        return 0;
                     }
                 };
                 let (drift, current) = both(i, j, &geometry);
@@ -635,25 +641,30 @@ impl World {
                 let material = &contact[p.material[i] * material_count + p.material[j]];
                 let params = material.pair_parameters(p.radius[i], Some(p.radius[j]), reduced_mass);
                 let f = frictional_contact_over_step(&geometry, &drift, &current, &params, history, dt);
-                *out = PairOutput { touching: true, force_i: f.force_i, torque_i: f.torque_i, torque_j: f.torque_j };
-            });
+                *out = PairOutput { force_i: f.force_i, torque_i: f.torque_i, torque_j: f.torque_j };
+                1
+            })
+            .sum();
 
         let walls = &self.walls;
         let wall_count = walls.len();
         scratch.wall_out.resize(p.len() * wall_count, PairOutput::default());
-        if wall_count > 0 {
+        let touching_walls: usize = if wall_count == 0 {
+            0
+        } else {
             self.wall_histories
                 .par_chunks_mut(wall_count)
                 .zip(scratch.wall_out.par_chunks_mut(wall_count))
                 .enumerate()
                 .with_min_len(PARALLEL_GRAIN / 4)
-                .for_each(|(i, (histories, outs))| {
+                .map(|(i, (histories, outs))| {
+                    let mut touching = 0;
                     for ((wall, history), out) in walls.iter().zip(histories).zip(outs) {
                         *out = PairOutput::default();
                         let geometry = match wall.shape.sphere_contact(p.position[i], p.radius[i]) {
                             Some(g) if g.overlap > 0.0 => g,
                             _ => {
-                                *history = ContactHistory::default();
+                                forget(history);
                                 continue;
                             }
                         };
@@ -665,15 +676,13 @@ impl World {
                             p.mass[i],
                         );
                         let f = frictional_contact_over_step(&geometry, &drift, &current, &params, history, dt);
-                        *out = PairOutput {
-                            touching: true,
-                            force_i: f.force_i,
-                            torque_i: f.torque_i,
-                            torque_j: Vector::zeros(),
-                        };
+                        *out = PairOutput { force_i: f.force_i, torque_i: f.torque_i, torque_j: Vector::zeros() };
+                        touching += 1;
                     }
-                });
-        }
+                    touching
+                })
+                .sum()
+        };
 
         let mut force = std::mem::take(&mut self.particles.force);
         let mut torque = std::mem::take(&mut self.particles.torque);
@@ -683,17 +692,15 @@ impl World {
             |(i, (f, t))| {
                 let (mut sum_f, mut sum_t) = (Vector::zeros(), Vector::zeros());
                 for &(k, first) in bond_csr.of(i) {
-                    if let Some(BondOutcome::Intact(b)) = &bond_out[k as usize] {
-                        sum_f += if first { b.force_i } else { -b.force_i };
-                        sum_t += if first { b.torque_i } else { b.torque_j };
+                    if let BondContribution::Intact { force_i, torque_i, torque_j } = &bond_out[k as usize] {
+                        sum_f += if first { *force_i } else { -force_i };
+                        sum_t += if first { *torque_i } else { *torque_j };
                     }
                 }
                 for &(k, first) in pair_csr.of(i) {
                     let out = &pair_out[k as usize];
-                    if out.touching {
-                        sum_f += if first { out.force_i } else { -out.force_i };
-                        sum_t += if first { out.torque_i } else { out.torque_j };
-                    }
+                    sum_f += if first { out.force_i } else { -out.force_i };
+                    sum_t += if first { out.torque_i } else { out.torque_j };
                 }
                 for out in &wall_out[i * wall_count..(i + 1) * wall_count] {
                     sum_f += out.force_i;
@@ -707,7 +714,7 @@ impl World {
         for (w_index, wall) in self.walls.iter_mut().enumerate() {
             wall.force = -(0..self.particles.len()).map(|i| wall_out[i * wall_count + w_index].force_i).sum::<Vector>();
         }
-        self.contact_count = pair_out.iter().chain(wall_out).filter(|o| o.touching).count();
+        self.contact_count = touching_pairs + touching_walls;
         if let Some(bonds) = &mut self.bonds
             && bonds.store.compact()
         {
@@ -737,6 +744,7 @@ impl World {
         let count = store.len();
         self.bonds = Some(Bonds { store, material: material.clone(), reading, broken: Vec::new() });
         self.rebuild_bond_table();
+        self.refresh_pairs();
         self.compute_forces(0.0);
         Ok(count)
     }

@@ -77,6 +77,7 @@ pub enum Criterion {
 }
 
 impl FailureCriterion for Criterion {
+    #[inline]
     fn evaluate(&self, loads: &BondLoads, thresholds: &Thresholds) -> Evaluation {
         match self {
             Self::Paraboloid => Paraboloid.evaluate(loads, thresholds),

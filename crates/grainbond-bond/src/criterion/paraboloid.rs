@@ -14,6 +14,7 @@ use grainbond_geom::math::Real;
 pub struct Paraboloid;
 
 impl FailureCriterion for Paraboloid {
+    #[inline]
     fn evaluate(&self, loads: &BondLoads, thresholds: &Thresholds) -> Evaluation {
         let [r_n, r_s, r_r, r_o] = ratios(loads, thresholds);
         let terms = [r_n, r_s * r_s, r_r * r_r, r_o * r_o];
