@@ -19,7 +19,7 @@ use grainbond_geom::{PairGeometry, PairKinematics};
 use serde::{Deserialize, Serialize, Serializer};
 
 /// Below this many bonds the parallel loop of [`BondStore::interact_all`] runs on one thread.
-const PARALLEL_GRAIN: usize = 1024;
+const PARALLEL_GRAIN: usize = 512;
 
 /// What one bond gave at the last step of [`BondStore::interact_all`]: the slot the force
 /// loop gathers from, one per bond, so it holds only what is applied (80 bytes).

@@ -16,28 +16,27 @@ pub struct PairList {
     pub pairs: Vec<[u32; 2]>,
     /// The history of each pair (zero while the pair does not touch).
     pub histories: Vec<ContactHistory>,
-    /// The pairs and histories being carried over during a rebuild (kept to rebuild without
-    /// allocating).
-    #[serde(skip)]
-    spare: (Vec<[u32; 2]>, Vec<ContactHistory>),
 }
 
 impl PairList {
     /// Replaces the pair list by `new_pairs` (sorted), keeping the history of every pair in both.
+    ///
+    /// The new list is allocated afresh rather than kept in spare buffers: a rebuild happens
+    /// once in many steps, while spares would hold 80 bytes a pair all the time (a third of
+    /// an unbonded particle's memory).
     pub fn rebuild(&mut self, new_pairs: impl IntoIterator<Item = [u32; 2]>) {
-        let (mut pairs, mut histories) = std::mem::take(&mut self.spare);
-        pairs.clear();
-        histories.clear();
+        let mut pairs: Vec<[u32; 2]> = new_pairs.into_iter().collect();
+        pairs.shrink_to_fit();
+        let mut histories = Vec::with_capacity(pairs.len());
         let mut old = 0;
-        for pair in new_pairs {
-            while old < self.pairs.len() && self.pairs[old] < pair {
+        for pair in &pairs {
+            while old < self.pairs.len() && self.pairs[old] < *pair {
                 old += 1;
             }
-            let kept = old < self.pairs.len() && self.pairs[old] == pair;
+            let kept = old < self.pairs.len() && self.pairs[old] == *pair;
             histories.push(if kept { self.histories[old] } else { ContactHistory::default() });
-            pairs.push(pair);
         }
-        self.spare = (std::mem::replace(&mut self.pairs, pairs), std::mem::replace(&mut self.histories, histories));
+        (self.pairs, self.histories) = (pairs, histories);
     }
 }
 

@@ -35,22 +35,20 @@ pub struct Particles {
 impl Particles {
     /// Particles from their initial states and the density of each material.
     pub fn new(init: &[ParticleInit], density: &[Real]) -> Self {
-        let mut p = Particles::default();
-        for q in init {
-            let mass = density[q.material] * 4.0 / 3.0 * PI * q.radius.powi(3);
-            p.position.push(q.position);
-            p.velocity.push(q.velocity);
-            p.spin.push(q.spin);
-            p.force.push(Vector::zeros());
-            p.torque.push(Vector::zeros());
-            p.radius.push(q.radius);
-            p.mass.push(mass);
-            p.inv_mass.push(1.0 / mass);
-            p.inv_inertia.push(1.0 / (0.4 * mass * q.radius * q.radius));
-            p.material.push(q.material);
-            p.motion.push(q.motion);
+        let mass: Vec<Real> = init.iter().map(|q| density[q.material] * 4.0 / 3.0 * PI * q.radius.powi(3)).collect();
+        Particles {
+            position: init.iter().map(|q| q.position).collect(),
+            velocity: init.iter().map(|q| q.velocity).collect(),
+            spin: init.iter().map(|q| q.spin).collect(),
+            force: vec![Vector::zeros(); init.len()],
+            torque: vec![Vector::zeros(); init.len()],
+            radius: init.iter().map(|q| q.radius).collect(),
+            inv_mass: mass.iter().map(|m| 1.0 / m).collect(),
+            inv_inertia: init.iter().zip(&mass).map(|(q, m)| 1.0 / (0.4 * m * q.radius * q.radius)).collect(),
+            mass,
+            material: init.iter().map(|q| q.material).collect(),
+            motion: init.iter().map(|q| q.motion).collect(),
         }
-        p
     }
 
     /// Number of particles.

@@ -69,7 +69,7 @@ pub struct StabilityEstimate {
 }
 
 /// Below this many items a parallel loop runs on one thread: splitting costs more.
-const PARALLEL_GRAIN: usize = 2048;
+const PARALLEL_GRAIN: usize = 512;
 
 /// The forces of one pair interaction (a contact or a wall contact), before the gather: zero
 /// when the pair does not touch (adding zeros leaves every sum bitwise as it was).
@@ -88,14 +88,18 @@ fn forget(history: &mut ContactHistory) {
 }
 
 /// For every particle, the interactions it takes part in, in index order: a compressed
-/// sparse row table of `(interaction index, true if the particle is its first)`.
+/// sparse row table of interaction indices, the top bit set where the particle is the pair's
+/// first (4 bytes an entry, read once per interaction and step).
 #[derive(Clone, Debug, Default)]
 struct Csr {
     offsets: Vec<u32>,
-    entries: Vec<(u32, bool)>,
+    entries: Vec<u32>,
     /// Fill position of each particle while building (kept to build without allocating).
     cursor: Vec<u32>,
 }
+
+/// The flag bit of a [`Csr`] entry: the particle is the first of the pair.
+const FIRST: u32 = 1 << 31;
 
 impl Csr {
     /// The table of `n` particles for the interactions `pairs` (`(first, second)` each).
@@ -110,24 +114,26 @@ impl Csr {
             self.offsets[k + 1] += self.offsets[k];
         }
         self.entries.clear();
-        self.entries.resize(self.offsets[n] as usize, (0, false));
+        self.entries.resize(self.offsets[n] as usize, 0);
         self.cursor.clear();
         self.cursor.extend_from_slice(&self.offsets[..n]);
         for (k, (i, j)) in pairs.enumerate() {
-            for (particle, is_first) in [(i, true), (j, false)] {
+            assert!(k < FIRST as usize, "more interactions than a CSR entry can index");
+            for (particle, flag) in [(i, FIRST), (j, 0)] {
                 let slot = &mut self.cursor[particle as usize];
-                self.entries[*slot as usize] = (k as u32, is_first);
+                self.entries[*slot as usize] = k as u32 | flag;
                 *slot += 1;
             }
         }
     }
 
-    /// The interactions of particle `i`.
-    fn of(&self, i: usize) -> &[(u32, bool)] {
-        match (self.offsets.get(i), self.offsets.get(i + 1)) {
+    /// The interactions of particle `i`: `(index, true if i is the first)`.
+    fn of(&self, i: usize) -> impl Iterator<Item = (usize, bool)> + '_ {
+        let range = match (self.offsets.get(i), self.offsets.get(i + 1)) {
             (Some(&start), Some(&end)) => &self.entries[start as usize..end as usize],
             _ => &[],
-        }
+        };
+        range.iter().map(|&entry| ((entry & !FIRST) as usize, entry & FIRST != 0))
     }
 }
 
@@ -691,14 +697,14 @@ impl World {
         force.par_iter_mut().zip(torque.par_iter_mut()).enumerate().with_min_len(PARALLEL_GRAIN).for_each(
             |(i, (f, t))| {
                 let (mut sum_f, mut sum_t) = (Vector::zeros(), Vector::zeros());
-                for &(k, first) in bond_csr.of(i) {
-                    if let BondContribution::Intact { force_i, torque_i, torque_j } = &bond_out[k as usize] {
+                for (k, first) in bond_csr.of(i) {
+                    if let BondContribution::Intact { force_i, torque_i, torque_j } = &bond_out[k] {
                         sum_f += if first { *force_i } else { -force_i };
                         sum_t += if first { *torque_i } else { *torque_j };
                     }
                 }
-                for &(k, first) in pair_csr.of(i) {
-                    let out = &pair_out[k as usize];
+                for (k, first) in pair_csr.of(i) {
+                    let out = &pair_out[k];
                     sum_f += if first { out.force_i } else { -out.force_i };
                     sum_t += if first { out.torque_i } else { out.torque_j };
                 }
