@@ -8,6 +8,7 @@
 
 use crate::Result;
 use crate::case::{Case, CaseResult};
+use crate::hourglass_case::HourglassResult;
 use crate::lammps::{self, LammpsResult};
 use crate::machine::{Layout, Machine, cargo};
 use crate::report::{self, Results};
@@ -37,6 +38,9 @@ pub struct BenchArgs {
     /// Skip the LAMMPS runs.
     #[arg(long)]
     no_lammps: bool,
+    /// Skip the hourglass case (its pour takes about half a minute a thread count).
+    #[arg(long)]
+    no_hourglass: bool,
     /// Lattice sizes LAMMPS runs, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "10000,100000")]
     lammps_sizes: Vec<u32>,
@@ -90,6 +94,21 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             }
         }
     }
+    let mut hourglass = Vec::new();
+    if !args.no_hourglass {
+        for &threads in &args.threads {
+            match run_hourglass(&exe, threads, args) {
+                Ok(result) => {
+                    eprintln!(
+                        "  hourglass {} particles, {threads} thread(s): packing {:.0} steps/s, traction {:.0} steps/s",
+                        result.particles, result.packing_steps_per_s, result.traction_steps_per_s
+                    );
+                    hourglass.push(result);
+                }
+                Err(e) => failures.push(format!("hourglass, {threads} thread(s): {e}")),
+            }
+        }
+    }
     let (lammps, lammps_note) = run_lammps(args, &layout.workspace);
     let out = layout.target.join("bench");
     std::fs::create_dir_all(&out)?;
@@ -99,6 +118,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         warmup_steps: args.warmup,
         min_seconds: args.seconds,
         cases,
+        hourglass,
         lammps,
         lammps_note,
         failures,
@@ -127,20 +147,35 @@ pub(crate) fn case_binary(layout: &Layout) -> Result<PathBuf> {
 }
 
 fn run_case(exe: &Path, case: Case, counts: [u32; 3], threads: usize, args: &BenchArgs) -> Result<CaseResult> {
-    let output = Command::new(exe)
+    let mut command = Command::new(exe);
+    command
         .arg("bench-case")
         .args(["--case", case.name()])
         .arg("--counts")
         .args(counts.map(|c| c.to_string()))
         .args(["--threads", &threads.to_string()])
         .args(["--warmup", &args.warmup.to_string()])
-        .args(["--seconds", &args.seconds.to_string()])
-        .output()?;
+        .args(["--seconds", &args.seconds.to_string()]);
+    last_json_line(command)
+}
+
+fn run_hourglass(exe: &Path, threads: usize, args: &BenchArgs) -> Result<HourglassResult> {
+    let mut command = Command::new(exe);
+    command
+        .arg("bench-hourglass")
+        .args(["--threads", &threads.to_string()])
+        .args(["--seconds", &args.seconds.to_string()]);
+    last_json_line(command)
+}
+
+/// Runs a case process and reads the JSON line it prints last.
+fn last_json_line<T: serde::de::DeserializeOwned>(mut command: Command) -> Result<T> {
+    let output = command.output()?;
     if !output.status.success() {
         return Err(format!("{} ({})", String::from_utf8_lossy(&output.stderr).trim(), output.status).into());
     }
     let stdout = String::from_utf8_lossy(&output.stdout);
-    let line = stdout.lines().last().ok_or("bench-case printed nothing")?;
+    let line = stdout.lines().last().ok_or("the case printed nothing")?;
     Ok(serde_json::from_str(line)?)
 }
 

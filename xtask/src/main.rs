@@ -7,6 +7,7 @@
 
 mod bench;
 mod case;
+mod hourglass_case;
 mod lammps;
 mod machine;
 mod report;
@@ -34,6 +35,10 @@ enum Command {
     /// JSON line.
     #[command(hide = true)]
     BenchCase(case::CaseArgs),
+    /// The hourglass case of `bench` (the built-in sample's packing and traction stage), in a
+    /// process of its own; prints one JSON line.
+    #[command(hide = true)]
+    BenchHourglass(hourglass_case::HourglassArgs),
     /// Validation against analytic solutions, MODEL.md and the seed paper's data, in a release
     /// build: contact laws, one bond, the hourglass against pull rate, the absolute stiffness
     /// reading, the time step, the strength scatter and the failure criteria. Prints a verdict
@@ -49,6 +54,7 @@ fn main() -> ExitCode {
     let result = match Cli::parse().command {
         Command::Bench(args) => bench::run(&args),
         Command::BenchCase(args) => case::run(&args),
+        Command::BenchHourglass(args) => hourglass_case::run(&args),
         Command::Validate(args) => validate::run(&args),
     };
     match result {

@@ -2,6 +2,7 @@
 
 use crate::Result;
 use crate::case::{Case, CaseResult, RADIUS};
+use crate::hourglass_case::{HourglassResult, SLOW_PULL, SLOW_TRAVEL};
 use crate::lammps::LammpsResult;
 use crate::machine::Machine;
 use grainbond_io::{Chart, Series, SeriesStyle, write_json, write_svg_and_png};
@@ -22,6 +23,8 @@ pub struct Results {
     pub min_seconds: f64,
     /// The grainbond cases.
     pub cases: Vec<CaseResult>,
+    /// The hourglass case, per thread count.
+    pub hourglass: Vec<HourglassResult>,
     /// The LAMMPS runs.
     pub lammps: Vec<LammpsResult>,
     /// Why LAMMPS figures are missing, if some are.
@@ -163,6 +166,7 @@ fn markdown(r: &Results) -> String {
         let _ = writeln!(s, "\nBonds broke during the run: {}.", broken.join("; "));
     }
     let _ = writeln!(s, "\n![throughput](throughput.svg)\n");
+    hourglass_section(r, &mut s);
     memory_section(r, &mut s);
     lammps_section(r, &mut s);
     if !r.failures.is_empty() {
@@ -172,6 +176,43 @@ fn markdown(r: &Results) -> String {
         }
     }
     s
+}
+
+fn hourglass_section(r: &Results, s: &mut String) {
+    if r.hourglass.is_empty() {
+        return;
+    }
+    let _ = writeln!(s, "## Hourglass\n");
+    let _ = writeln!(
+        s,
+        "The built-in sample (`HourglassSpec::default()`: poured, settled, bonded, grips assigned, walls removed, \
+         10 ms hold; setup timed apart), then steps per second of the bonded packing held by both grips and of the \
+         traction stage at the built-in pull rate. The last column estimates the traction stage at {:e} m/s over {} um \
+         of travel from the measured rate (a step costs the same at any pull rate).\n",
+        SLOW_PULL,
+        SLOW_TRAVEL * 1e6
+    );
+    let _ = writeln!(
+        s,
+        "| threads | N | bonds | dt (s) | setup (s) | packing (steps/s) | traction (steps/s) | at {:e} m/s (s, estimate) |",
+        SLOW_PULL
+    );
+    let _ = writeln!(s, "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+    for h in &r.hourglass {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:e} | {:.1} | {:.0} | {:.0} | {:.0} |",
+            h.threads,
+            h.particles,
+            h.bonds,
+            h.dt_s,
+            h.setup_s,
+            h.packing_steps_per_s,
+            h.traction_steps_per_s,
+            h.slow_pull_estimate_s
+        );
+    }
+    let _ = writeln!(s);
 }
 
 fn memory_section(r: &Results, s: &mut String) {

@@ -80,6 +80,14 @@ struct PairOutput {
     torque_j: Vector,
 }
 
+/// True when particles `i` and `j` are certainly apart, by squared distances: most candidate
+/// pairs are, and the test spares them the square root and divisions of their geometry. The
+/// margin leaves every pair near contact to the exact test of [`sphere_sphere`].
+fn clearly_apart(p: &Particles, i: usize, j: usize) -> bool {
+    let reach = p.radius[i] + p.radius[j];
+    (p.position[i] - p.position[j]).norm_squared() > reach * reach * (1.0 + 1e-9)
+}
+
 /// Clears the history of a pair that does not touch, writing only when it holds something.
 fn forget(history: &mut ContactHistory) {
     if *history != ContactHistory::default() {
@@ -635,7 +643,12 @@ impl World {
             .map(|((&[i, j], history), out)| {
                 *out = PairOutput::default();
                 let (i, j) = (i as usize, j as usize);
-                let geometry = match sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j]) {
+                let geometry = if clearly_apart(p, i, j) {
+                    None
+                } else {
+                    sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j])
+                };
+                let geometry = match geometry {
                     Some(g) if g.overlap > 0.0 => g,
                     _ => {
                         forget(history);
