@@ -6,7 +6,7 @@
 //! ```text
 //! v += (F/m + g) dt/2,  w += T/I dt/2      (half kick, `kick`)
 //! x += v dt                                 (drift, `drift`)
-//! F, T = forces(x, v + (F_old/m + g) dt/2)  (forces at predicted velocities, `predict_velocities`)
+//! F, T = forces(x, v + (F_old/m + g) dt/2)  (forces at predicted velocities, `kick_drift_predict`)
 //! v += (F/m + g) dt/2,  w += T/I dt/2      (half kick)
 //! ```
 //!
@@ -45,4 +45,4 @@ mod verlet;
 
 pub use critical::critical_time_step;
 pub use motion::Motion;
-pub use verlet::{drift, kick, predict_velocities};
+pub use verlet::{drift, kick, kick_drift_predict};

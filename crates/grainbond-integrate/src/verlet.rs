@@ -27,17 +27,34 @@ pub fn kick(
     h: Real,
 ) {
     velocity.par_iter_mut().zip(spin.par_iter_mut()).enumerate().with_min_len(PARALLEL_GRAIN).for_each(
-        |(i, (v, w))| match motion[i].prescribed_velocity() {
-            None => {
-                *v += (force[i] * inv_mass[i] + gravity) * h;
-                *w += torque[i] * (inv_inertia[i] * h);
-            }
-            Some(prescribed) => {
-                *v = prescribed;
-                *w = Vector::zeros();
-            }
-        },
+        |(i, (v, w))| kick_one(v, w, &force[i], &torque[i], inv_mass[i], inv_inertia[i], &motion[i], gravity, h),
     );
+}
+
+/// The half kick of one particle (see [`kick`]).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn kick_one(
+    v: &mut Vector,
+    w: &mut Vector,
+    force: &Vector,
+    torque: &Vector,
+    inv_mass: Real,
+    inv_inertia: Real,
+    motion: &Motion,
+    gravity: Vector,
+    h: Real,
+) {
+    match motion.prescribed_velocity() {
+        None => {
+            *v += (force * inv_mass + gravity) * h;
+            *w += torque * (inv_inertia * h);
+        }
+        Some(prescribed) => {
+            *v = prescribed;
+            *w = Vector::zeros();
+        }
+    }
 }
 
 /// Drift: `x += v dt`. Reads `velocity`; writes `position`.
@@ -45,25 +62,40 @@ pub fn drift(position: &mut [Vector], velocity: &[Vector], dt: Real) {
     position.par_iter_mut().zip(velocity).with_min_len(PARALLEL_GRAIN).for_each(|(x, v)| *x += v * dt);
 }
 
-/// The velocities predicted for the end of the step, `v + (F_old/m + g) h` and `w + T_old/I h`
-/// (prescribed ones unchanged), at which the next forces are evaluated. Reads `velocity`,
-/// `spin`, the previous `force` and `torque`, `inv_mass`, `inv_inertia`, `motion`; writes
-/// `predicted_velocity`, `predicted_spin`.
+/// The opening of a step in one pass over the particles: the half [`kick`] with the forces of
+/// the last evaluation, the [`drift`] by `dt`, and the velocities predicted for the end of
+/// the step, `v + (F_old/m + g) dt/2` and `w + T_old/I dt/2` (prescribed ones unchanged), at
+/// which the next forces are evaluated. The same arithmetic as the three kernels one after
+/// the other, bitwise. Writes `position`, `velocity`, `spin`, `predicted_velocity`,
+/// `predicted_spin`.
 #[allow(clippy::too_many_arguments)]
-pub fn predict_velocities(
+pub fn kick_drift_predict(
+    position: &mut [Vector],
+    velocity: &mut [Vector],
+    spin: &mut [Vector],
     predicted_velocity: &mut [Vector],
     predicted_spin: &mut [Vector],
-    velocity: &[Vector],
-    spin: &[Vector],
     force: &[Vector],
     torque: &[Vector],
     inv_mass: &[Real],
     inv_inertia: &[Real],
     motion: &[Motion],
     gravity: Vector,
-    h: Real,
+    dt: Real,
 ) {
-    predicted_velocity.copy_from_slice(velocity);
-    predicted_spin.copy_from_slice(spin);
-    kick(predicted_velocity, predicted_spin, force, torque, inv_mass, inv_inertia, motion, gravity, h);
+    let h = 0.5 * dt;
+    position
+        .par_iter_mut()
+        .zip(velocity.par_iter_mut())
+        .zip(spin.par_iter_mut())
+        .zip(predicted_velocity.par_iter_mut().zip(predicted_spin.par_iter_mut()))
+        .enumerate()
+        .with_min_len(PARALLEL_GRAIN)
+        .for_each(|(i, (((x, v), w), (pv, pw)))| {
+            let (f, t, m, inertia, motion) = (&force[i], &torque[i], inv_mass[i], inv_inertia[i], &motion[i]);
+            kick_one(v, w, f, t, m, inertia, motion, gravity, h);
+            *x += *v * dt;
+            (*pv, *pw) = (*v, *w);
+            kick_one(pv, pw, f, t, m, inertia, motion, gravity, h);
+        });
 }

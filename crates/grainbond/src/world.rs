@@ -10,7 +10,7 @@ use grainbond_contact::{
 };
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{Wall, sphere_sphere};
-use grainbond_integrate::{Motion, drift, kick, predict_velocities};
+use grainbond_integrate::{Motion, kick, kick_drift_predict};
 use grainbond_neighbor::{VerletList, linked_cell_pairs};
 use grainbond_scene::{Region, Scene, Selection, TimeStep};
 use rayon::prelude::*;
@@ -533,18 +533,17 @@ impl World {
 
     /// Advances the world by one velocity Verlet step.
     pub fn step(&mut self) {
-        self.half_kick();
-        drift(&mut self.particles.position, &self.particles.velocity, self.dt);
+        let p = &mut self.particles;
+        let (pv, pw) = (&mut self.predicted_velocity, &mut self.predicted_spin);
+        let (x, v, w) = (&mut p.position, &mut p.velocity, &mut p.spin);
+        let (f, t, g, dt) = (&p.force, &p.torque, self.gravity, self.dt);
+        kick_drift_predict(x, v, w, pv, pw, f, t, &p.inv_mass, &p.inv_inertia, &p.motion, g, dt);
         for wall in &mut self.walls {
             wall.shape.translate(wall.velocity * self.dt);
         }
         self.time += self.dt;
         self.step += 1;
         self.update_neighbors();
-        let p = &self.particles;
-        let (pv, pw) = (&mut self.predicted_velocity, &mut self.predicted_spin);
-        let (f, t, g, h) = (&p.force, &p.torque, self.gravity, 0.5 * self.dt);
-        predict_velocities(pv, pw, &p.velocity, &p.spin, f, t, &p.inv_mass, &p.inv_inertia, &p.motion, g, h);
         self.compute_forces(self.dt);
         self.half_kick();
     }
