@@ -1,9 +1,11 @@
 //! Packing generators: a simple-cubic lattice and random non-overlapping spheres placed by
 //! sequential random insertion (each sphere tried at random positions until it overlaps
-//! none already placed), reproducible from a seed.
+//! none already placed), reproducible from a seed. Random packings are returned in the Morton
+//! (Z-curve) order of their centres, so particles close in space get close indices.
 
 use crate::scene::{Diameters, LatticeSpec, RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec};
 use grainbond_geom::math::{Real, Vector};
+use grainbond_neighbor::morton_order;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -130,5 +132,39 @@ fn insert(
         grid[c[0] + dims.x * (c[1] + dims.y * c[2])].push(n);
         placed.push((x, radius));
     }
-    Ok(placed)
+    // Insertion order is random in space; Morton order of the centres keeps neighbours in
+    // space near in memory, which the force loops of a large packing need.
+    let centres: Vec<Vector> = placed.iter().map(|p| p.0).collect();
+    Ok(morton_order(&centres, cell).into_iter().map(|k| placed[k as usize]).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn random_packings_keep_neighbours_close_in_index() {
+        let spec = RandomBoxSpec {
+            min: Vector::zeros(),
+            max: Vector::repeat(0.08),
+            count: 3000,
+            diameters: Diameters::Uniform(0.0032, 0.0048),
+            material: "glass".into(),
+            seed: 7,
+        };
+        let spheres = random_in_box(&spec).unwrap();
+        let (mut gaps, mut pairs) = (0usize, 0usize);
+        for i in 0..spheres.len() {
+            for j in i + 1..spheres.len() {
+                if (spheres[i].0 - spheres[j].0).norm() < 0.006 {
+                    gaps += j - i;
+                    pairs += 1;
+                }
+            }
+        }
+        // In insertion (random) order the mean index gap of close pairs would be about N/3.
+        let mean_gap = gaps as f64 / pairs as f64;
+        assert!(pairs > 1000, "{pairs} close pairs");
+        assert!(mean_gap < spheres.len() as f64 / 15.0, "mean index gap {mean_gap} of close pairs");
+    }
 }
