@@ -36,5 +36,5 @@ mod wall;
 pub use pair::{PairGeometry, PairKinematics};
 pub use sphere_axisymmetric::{sphere_cone, sphere_cylinder};
 pub use sphere_plane::sphere_plane;
-pub use sphere_sphere::sphere_sphere;
+pub use sphere_sphere::{sphere_sphere, touching_spheres};
 pub use wall::{Cone, Cylinder, Plane, Side, Wall, WallContact};

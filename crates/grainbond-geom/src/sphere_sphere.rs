@@ -16,3 +16,37 @@ pub fn sphere_sphere(x_i: Vector, a_i: Real, x_j: Vector, a_j: Real) -> Option<P
     }
     Some(PairGeometry::between_spheres(d / distance, distance, a_i, a_j))
 }
+
+/// [`sphere_sphere`] of a pair that overlaps (`a_i + a_j - |d| > 0`), `None` for any other.
+/// The overlap is tested before the normal and the radii are formed, which most candidate
+/// pairs of a neighbour list never need.
+#[inline]
+pub fn touching_spheres(x_i: Vector, a_i: Real, x_j: Vector, a_j: Real) -> Option<PairGeometry> {
+    let d = x_i - x_j;
+    let distance = d.norm();
+    if a_i + a_j - distance > 0.0 && distance > 0.0 {
+        Some(PairGeometry::between_spheres(d / distance, distance, a_i, a_j))
+    } else {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn touching_spheres_is_sphere_sphere_for_overlapping_pairs_only() {
+        let (a_i, a_j) = (2e-3, 1.5e-3);
+        let x_j = Vector::new(0.1, -0.2, 0.3);
+        let direction = Vector::new(1.0, 2.0, -2.0) / 3.0;
+        for gap in [-1e-5, -1e-12, 0.0, 1e-12, 1e-5] {
+            let x_i = x_j + direction * (a_i + a_j + gap);
+            let general = sphere_sphere(x_i, a_i, x_j, a_j).unwrap();
+            let touching = touching_spheres(x_i, a_i, x_j, a_j);
+            assert_eq!(touching, (general.overlap > 0.0).then_some(general), "gap {gap}");
+            assert!((general.normal - direction).norm() < 1e-12);
+        }
+        assert_eq!(touching_spheres(x_j, a_i, x_j, a_j), None, "coincident centres have no normal");
+    }
+}

@@ -9,7 +9,7 @@ use grainbond_contact::{
     ContactHistory, ContactMaterial, PreparedMaterial, StiffnessReading, frictional_contact_over_step, pair_stiffness,
 };
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{Wall, sphere_sphere};
+use grainbond_geom::{Wall, sphere_sphere, touching_spheres};
 use grainbond_integrate::{Motion, kick, kick_drift_predict};
 use grainbond_neighbor::{VerletList, linked_cell_pairs};
 use grainbond_scene::{Region, Scene, Selection, TimeStep};
@@ -78,14 +78,6 @@ struct PairOutput {
     force_i: Vector,
     torque_i: Vector,
     torque_j: Vector,
-}
-
-/// True when particles `i` and `j` are certainly apart, by squared distances: most candidate
-/// pairs are, and the test spares them the square root and divisions of their geometry. The
-/// margin leaves every pair near contact to the exact test of [`sphere_sphere`].
-fn clearly_apart(p: &Particles, i: usize, j: usize) -> bool {
-    let reach = p.radius[i] + p.radius[j];
-    (p.position[i] - p.position[j]).norm_squared() > reach * reach * (1.0 + 1e-9)
 }
 
 /// Clears the history of a pair that does not touch, writing only when it holds something.
@@ -642,14 +634,9 @@ impl World {
             .map(|((&[i, j], history), out)| {
                 *out = PairOutput::default();
                 let (i, j) = (i as usize, j as usize);
-                let geometry = if clearly_apart(p, i, j) {
-                    None
-                } else {
-                    sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j])
-                };
-                let geometry = match geometry {
-                    Some(g) if g.overlap > 0.0 => g,
-                    _ => {
+                let geometry = match touching_spheres(p.position[i], p.radius[i], p.position[j], p.radius[j]) {
+                    Some(g) => g,
+                    None => {
                         forget(history);
                         return 0;
                     }
