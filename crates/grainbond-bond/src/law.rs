@@ -129,7 +129,7 @@ pub fn bond_interaction(
 /// moved the pair during the step (it stretches the springs) and the relative velocity
 /// `current` at the end of the step (it drives the dashpots), as
 /// [`grainbond_contact::SpringLaw::update`] explains.
-#[inline]
+#[inline(always)]
 pub fn bond_interaction_over_step(
     geometry: &PairGeometry,
     drift: &PairKinematics,

@@ -41,7 +41,7 @@ pub fn frictional_contact(
 /// `current` at the end of the step (it drives the dashpots); see [`SpringLaw::update`].
 ///
 /// [`SpringLaw::update`]: crate::SpringLaw::update
-#[inline]
+#[inline(always)]
 pub fn frictional_contact_over_step(
     geometry: &PairGeometry,
     drift: &PairKinematics,

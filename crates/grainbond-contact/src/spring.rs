@@ -19,7 +19,7 @@ pub enum SpringAxis {
 
 /// Rotates `xi` into the current geometry with unit normal `n`, keeping its length: for a
 /// tangent spring project out the normal part, for a torsion spring project onto `n`.
-#[inline]
+#[inline(always)]
 pub fn rotate_spring(xi: &mut Vector, n: &Vector, axis: SpringAxis) {
     let length_squared = xi.norm_squared();
     if length_squared == 0.0 {
@@ -63,7 +63,7 @@ impl SpringLaw {
     /// (the half-step velocity of velocity Verlet): the spring stretches by `drift dt`, exactly
     /// as the positions moved, which keeps the scheme's stability limit `omega dt < 2`.
     /// `current` is the relative velocity at the end of the step, which drives the dashpot.
-    #[inline]
+    #[inline(always)]
     pub fn update(&self, xi: &mut Vector, n: &Vector, drift: &Vector, current: &Vector, dt: Real) -> Vector {
         rotate_spring(xi, n, self.axis);
         *xi += drift * dt;

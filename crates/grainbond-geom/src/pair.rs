@@ -37,7 +37,7 @@ pub struct PairKinematics {
 impl PairGeometry {
     /// Geometry of two spheres of radii `a_i`, `a_j` whose centres are `distance` apart
     /// along the unit `normal` (from `j` to `i`).
-    #[inline]
+    #[inline(always)]
     pub fn between_spheres(normal: Vector, distance: Real, a_i: Real, a_j: Real) -> Self {
         let overlap = a_i + a_j - distance;
         let corrected_i = a_i - 0.5 * overlap;
@@ -76,7 +76,7 @@ impl PairGeometry {
 
     /// Relative kinematics from the velocities `v` and angular velocities `w` of both
     /// bodies. For a wall pass its translation velocity as `v_j` and zero `w_j`.
-    #[inline]
+    #[inline(always)]
     pub fn kinematics(&self, v_i: Vector, w_i: Vector, v_j: Vector, w_j: Vector) -> PairKinematics {
         let n = self.normal;
         let spin_contribution_j =

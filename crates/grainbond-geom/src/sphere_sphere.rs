@@ -7,7 +7,7 @@ use crate::pair::PairGeometry;
 ///
 /// Returns `None` only when the centres coincide, where no normal is defined. The pair is
 /// returned whether or not it overlaps: bonds act across gaps too; callers test `overlap`.
-#[inline]
+#[inline(always)]
 pub fn sphere_sphere(x_i: Vector, a_i: Real, x_j: Vector, a_j: Real) -> Option<PairGeometry> {
     let d = x_i - x_j;
     let distance = d.norm();
@@ -20,7 +20,7 @@ pub fn sphere_sphere(x_i: Vector, a_i: Real, x_j: Vector, a_j: Real) -> Option<P
 /// [`sphere_sphere`] of a pair that overlaps (`a_i + a_j - |d| > 0`), `None` for any other.
 /// The overlap is tested before the normal and the radii are formed, which most candidate
 /// pairs of a neighbour list never need.
-#[inline]
+#[inline(always)]
 pub fn touching_spheres(x_i: Vector, a_i: Real, x_j: Vector, a_j: Real) -> Option<PairGeometry> {
     let d = x_i - x_j;
     let distance = d.norm();
