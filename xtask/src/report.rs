@@ -215,32 +215,44 @@ fn hourglass_section(r: &Results, s: &mut String) {
     let _ = writeln!(s);
 }
 
+/// The memory target of the performance issue: bytes a particle and a bond at N = 1e6.
+const MEMORY_TARGET: (f64, f64) = (500.0, 200.0);
+
 fn memory_section(r: &Results, s: &mut String) {
     let _ = writeln!(s, "## Memory\n");
     let _ = writeln!(
         s,
-        "Peak resident set (`VmHWM`) of each case's process, setup transients included. Per particle: the unbonded \
-         peak less the process's resident set before the case started, over N. Per bond: the bonded peak less the \
-         unbonded peak at the same N, over the bonds.\n"
+        "Peak resident set (`VmHWM`) of each case's process, setup transients included, less the process's \
+         resident set before the case started. Unbonded: over N, the bytes of a particle with its ~3 contacts. \
+         Bonded: the bonded lattice holds no contact pairs (intact bonds are left out of the pair list), so its \
+         bytes are those of a particle and its ~3 bonds; the last column compares them with the target of {} bytes \
+         a particle plus {} a bond.\n",
+        MEMORY_TARGET.0, MEMORY_TARGET.1
     );
-    let _ =
-        writeln!(s, "| N | threads | bonds | peak unbonded (MiB) | peak bonded (MiB) | bytes/particle | bytes/bond |");
-    let _ = writeln!(s, "| ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+    let _ = writeln!(
+        s,
+        "| N | threads | bonds | peak unbonded (MiB) | peak bonded (MiB) | unbonded bytes/particle | bonded bytes/particle \
+         | bonded / target |"
+    );
+    let _ = writeln!(s, "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     let threads = r.cases.iter().map(|c| c.threads).min().unwrap_or(1);
     for u in r.cases.iter().filter(|c| c.case == Case::Unbonded && c.threads == threads) {
         let Some(b) = r.cases.iter().find(|c| c.case == Case::Bonded && c.threads == threads && c.counts == u.counts)
         else {
             continue;
         };
-        let per_particle = (u.peak_rss_bytes as f64 - u.start_rss_bytes as f64) / u.particles as f64;
-        let per_bond = (b.peak_rss_bytes as f64 - u.peak_rss_bytes as f64) / b.bonds.max(1) as f64;
+        let used = |c: &CaseResult| c.peak_rss_bytes as f64 - c.start_rss_bytes as f64;
+        let target = MEMORY_TARGET.0 * b.particles as f64 + MEMORY_TARGET.1 * b.bonds as f64;
         let _ = writeln!(
             s,
-            "| {} | {threads} | {} | {:.1} | {:.1} | {per_particle:.0} | {per_bond:.0} |",
+            "| {} | {threads} | {} | {:.1} | {:.1} | {:.0} | {:.0} | {:.2} |",
             u.particles,
             b.bonds,
             mib(u.peak_rss_bytes),
-            mib(b.peak_rss_bytes)
+            mib(b.peak_rss_bytes),
+            used(u) / u.particles as f64,
+            used(b) / b.particles as f64,
+            used(b) / target
         );
     }
 }

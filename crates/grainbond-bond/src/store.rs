@@ -160,11 +160,27 @@ impl BondStore {
     /// A store of the bonds `(i, j, state)`, given in strictly increasing `(i, j)` with
     /// `i < j`; fails on the first pair out of order.
     pub fn from_pairs(bonds: impl IntoIterator<Item = (u32, u32, BondState)>) -> Result<Self, String> {
+        let bonds = bonds.into_iter();
         let mut store = Self::new();
+        store.reserve(bonds.size_hint().0);
         for (i, j, state) in bonds {
             store.push(i, j, state)?;
         }
         Ok(store)
+    }
+
+    /// Room for `additional` more bonds in every column (a store built at once is then exactly
+    /// as large as it needs).
+    pub fn reserve(&mut self, additional: usize) {
+        let c = &mut self.columns;
+        c.i.reserve_exact(additional);
+        c.j.reserve_exact(additional);
+        c.delta_0.reserve_exact(additional);
+        c.xi_s.reserve_exact(additional);
+        c.xi_r.reserve_exact(additional);
+        c.xi_o.reserve_exact(additional);
+        c.thresholds.reserve_exact(additional);
+        c.broken.reserve_exact(additional);
     }
 
     /// Appends the bond `(i, j)`, which must have `i < j` and come after the last bond.

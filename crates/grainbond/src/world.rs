@@ -80,6 +80,15 @@ struct PairOutput {
     torque_j: Vector,
 }
 
+/// Resizes a work array to `len`, giving memory back when it would keep more than twice what it
+/// needs (after bonding, a sample's contact pairs become bonds and its pair arrays shrink).
+fn resize_to_fit<T: Clone>(array: &mut Vec<T>, len: usize, value: T) {
+    array.resize(len, value);
+    if array.capacity() > 2 * len {
+        array.shrink_to_fit();
+    }
+}
+
 /// Clears the history of a pair that does not touch, writing only when it holds something.
 fn forget(history: &mut ContactHistory) {
     if *history != ContactHistory::default() {
@@ -114,7 +123,7 @@ impl Csr {
             self.offsets[k + 1] += self.offsets[k];
         }
         self.entries.clear();
-        self.entries.resize(self.offsets[n] as usize, 0);
+        resize_to_fit(&mut self.entries, self.offsets[n] as usize, 0);
         self.cursor.clear();
         self.cursor.extend_from_slice(&self.offsets[..n]);
         for (k, (i, j)) in pairs.enumerate() {
@@ -295,6 +304,7 @@ impl World {
         let init = scene.build_particles()?;
         let density: Vec<Real> = scene.materials.values().map(|m| m.density).collect();
         let particles = Particles::new(&init, &density);
+        drop(init); // before the neighbour list and pair tables: it would add to the peak
         let materials: Vec<&ContactMaterial> = scene.materials.values().map(|m| &m.contact).collect();
         let material_count = materials.len();
         let contact = (0..material_count * material_count)
@@ -623,7 +633,7 @@ impl World {
         };
         let scratch = &mut self.scratch;
         let (contact, material_count) = (&self.contact, self.material_count);
-        scratch.pair_out.resize(self.pairs.pairs.len(), PairOutput::default());
+        resize_to_fit(&mut scratch.pair_out, self.pairs.pairs.len(), PairOutput::default());
         let touching_pairs: usize = self
             .pairs
             .pairs
@@ -653,7 +663,7 @@ impl World {
 
         let walls = &self.walls;
         let wall_count = walls.len();
-        scratch.wall_out.resize(p.len() * wall_count, PairOutput::default());
+        resize_to_fit(&mut scratch.wall_out, p.len() * wall_count, PairOutput::default());
         let touching_walls: usize = if wall_count == 0 {
             0
         } else {
@@ -738,6 +748,9 @@ impl World {
         if self.bonds.is_some() {
             return Err("cohesion is already active: bonds are created once".into());
         }
+        // The work arrays are rebuilt below for the bonded state; dropping the contact-sized
+        // ones first keeps them from adding to the memory peak of bonding.
+        self.scratch = Scratch::default();
         let p = &self.particles;
         let mut pairs = Vec::new();
         linked_cell_pairs(&p.position, &p.radius, tolerance, &mut pairs);
