@@ -7,7 +7,8 @@
 
 use crate::scene::{
     AssignStage, BondStage, Diameters, LoadEnd, LoadStage, Material, MotionSpec, OutputSettings, ParticleSource, Probe,
-    RandomAxisymmetricSpec, Record, RemoveStage, RunStage, Scene, Selection, SettleStage, Stage, TimeStep, WallSpec,
+    RandomAxisymmetricSpec, Record, Region, RemoveStage, RunStage, Scene, Selection, SettleStage, Stage, TimeStep,
+    WallSpec,
 };
 use grainbond_bond::BondMaterial;
 use grainbond_contact::{ContactMaterial, NormalDamping, StiffnessReading};
@@ -45,6 +46,10 @@ pub struct HourglassSpec {
     pub time_step: Real,
     /// A bead within this gap of a cone wall counts as touching it (m).
     pub grip_tolerance: Real,
+    /// Beads whose centres lie within this distance of the neck plane belong to neither grip
+    /// (m). Zero is the paper's grips, which meet at the neck wall; one mean diameter keeps
+    /// every fixed bead out of reach of every driven one.
+    pub grip_clearance: Real,
 }
 
 impl Default for HourglassSpec {
@@ -66,6 +71,7 @@ impl Default for HourglassSpec {
             pull_velocity: 1e-2,
             time_step: 5.6e-6,
             grip_tolerance: 2e-4,
+            grip_clearance: 0.0,
         }
     }
 }
@@ -73,6 +79,9 @@ impl Default for HourglassSpec {
 /// Solid fraction of the random insertion before the pour settles: loose enough for random
 /// insertion to place every bead, dense enough that the fall is short.
 const INSERTION_FRACTION: Real = 0.2;
+
+/// The group of the beads kept out of the grips by `grip_clearance`.
+const NECK_GROUP: &str = "neck";
 
 impl HourglassSpec {
     /// Volume of the two truncated cones (m^3).
@@ -93,6 +102,38 @@ impl HourglassSpec {
     /// Number of beads that fill the device at `solid_fraction`.
     pub fn bead_count(&self) -> u32 {
         (self.solid_fraction * self.device_volume() / self.mean_bead_volume()).round() as u32
+    }
+
+    /// Checks the parameters a scene cannot check once built: the device's proportions and
+    /// the grip clearance, which must leave beads to grip in both cones.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = [
+            ("neck_diameter", self.neck_diameter),
+            ("base_diameter", self.base_diameter),
+            ("cone_height", self.cone_height),
+            ("density", self.density),
+            ("solid_fraction", self.solid_fraction),
+            ("pull_velocity", self.pull_velocity),
+            ("time_step", self.time_step),
+        ];
+        for (name, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(format!("hourglass: {name} must be positive and finite, got {value}"));
+            }
+        }
+        if !(self.grip_tolerance.is_finite() && self.grip_tolerance >= 0.0) {
+            return Err(format!("hourglass: grip_tolerance must be zero or positive, got {}", self.grip_tolerance));
+        }
+        if !(self.grip_clearance.is_finite() && self.grip_clearance >= 0.0) {
+            return Err(format!("hourglass: grip_clearance must be zero or positive, got {}", self.grip_clearance));
+        }
+        if self.grip_clearance >= self.cone_height {
+            return Err(format!(
+                "hourglass: grip_clearance {} m leaves no bead to grip in cones {} m high",
+                self.grip_clearance, self.cone_height
+            ));
+        }
+        Ok(())
     }
 
     /// The scene.
@@ -143,7 +184,23 @@ impl HourglassSpec {
         ]);
         let d_mean = self.diameters.mean();
         let bead_mass = self.density * self.mean_bead_volume();
-        let stages = vec![
+        // Grips kept clear of the neck: the beads near the neck plane are set aside first.
+        let (neck_stage, grip_exclude) = if self.grip_clearance > 0.0 {
+            let (c, wide) = (self.grip_clearance, rb + self.diameters.max());
+            let stage = Stage::Assign(AssignStage {
+                group: NECK_GROUP.into(),
+                select: Selection::Region(Region::Box {
+                    min: Vector::new(-wide, -wide, h - c),
+                    max: Vector::new(wide, wide, h + c),
+                }),
+                motion: None,
+                exclude: vec![],
+            });
+            (Some(stage), vec![NECK_GROUP.to_string()])
+        } else {
+            (None, vec![])
+        };
+        let mut stages = vec![
             Stage::Settle(SettleStage {
                 // A ten-thousandth of a bead's weight times its diameter.
                 kinetic_energy_per_particle: 1e-4 * bead_mass * 9.81 * d_mean,
@@ -151,17 +208,20 @@ impl HourglassSpec {
                 max_time: 1.5,
             }),
             Stage::Bond(BondStage { material: "glass".into(), tolerance: 0.0 }),
+        ];
+        stages.extend(neck_stage);
+        stages.extend([
             Stage::Assign(AssignStage {
                 group: "lower".into(),
                 select: Selection::TouchingWall { wall: "lower cone".into(), tolerance: self.grip_tolerance },
                 motion: Some(MotionSpec::Fixed),
-                exclude: vec![],
+                exclude: grip_exclude.clone(),
             }),
             Stage::Assign(AssignStage {
                 group: "upper".into(),
                 select: Selection::TouchingWall { wall: "upper cone".into(), tolerance: self.grip_tolerance },
                 motion: Some(MotionSpec::Fixed),
-                exclude: vec!["lower".into()],
+                exclude: [&["lower".to_string()][..], &grip_exclude[..]].concat(),
             }),
             // Without the walls the beads hang on their bonds: let that settle, grips held.
             Stage::Remove(RemoveStage { walls: walls.keys().cloned().collect() }),
@@ -177,7 +237,7 @@ impl HourglassSpec {
                 until: LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 2e-5, max_displacement: 1e-3 },
                 section_diameter: Some(self.neck_diameter),
             }),
-        ];
+        ]);
         Scene {
             name: format!("hourglass traction, D = {} mm, v = {} m/s", self.neck_diameter * 1e3, self.pull_velocity),
             description: "The seed paper's hourglass traction test (MODEL.md section 6, Table 1): pour, settle, \

@@ -3,22 +3,18 @@
 //! refusal of that dt, and the hourglass pulled at a stable step beside the scaled reading.
 
 use super::Context;
-use super::hourglass::{
-    self, PULL_HEADER, bookkeeping_test, describe, pull, pull_row, pull_scene, sigma, with_load_end,
-};
+use super::hourglass::{self, PULL_HEADER, bookkeeping_test, describe, pull, pull_row, pull_scene, sigma};
 use super::math::bead_mass;
 use super::result::{Findings, Table, Test, quantity};
 use crate::Result;
 use grainbond::{RunError, World, run_scene};
 use grainbond_contact::{ContactMaterial, StiffnessReading, pair_stiffness};
 use grainbond_geom::math::Vector;
-use grainbond_scene::{HourglassSpec, LoadEnd, Scene, Stage, TimeStep};
+use grainbond_scene::{HourglassSpec, Scene, Stage, TimeStep};
 use serde_json::json;
 
 /// The pull rate of the comparison (m/s).
 const RATE: f64 = 1e-3;
-/// Largest travel of the compared pulls in the quick profile (m); `--full` keeps the scene's 1 mm.
-const QUICK_TRAVEL: f64 = 3e-5;
 
 pub fn run(ctx: &Context) -> Result<Findings> {
     let scaled = HourglassSpec::default();
@@ -43,7 +39,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let k_scaled = pair_stiffness(5.1e7, StiffnessReading::Scaled, 2e-3, Some(2e-3));
     let mut critical = Vec::new();
     for (name, spec) in [("scaled", &scaled), ("absolute", &absolute)] {
-        let scene = pull_scene(spec, &packing)?;
+        let scene = pull_scene(ctx, spec, &packing)?;
         let mut world = World::build(&scene)?;
         let unbonded = world.stability().critical;
         world.activate_bonds(&spec.bond, spec.contact.stiffness, 0.0)?;
@@ -76,7 +72,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         absolute.time_step > absolute_bonded,
     ));
     ctx.progress("the absolute reading at Table 1's dt (must be refused)");
-    let refusal = run_scene(&pull_scene(&absolute, &packing)?, None);
+    let refusal = run_scene(&pull_scene(ctx, &absolute, &packing)?, None);
     let (refused, message) = match &refusal {
         Err(e @ RunError::UnstableTimeStep { .. }) => (true, e.to_string()),
         Err(e) => (false, format!("another error: {e}")),
@@ -105,7 +101,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     );
     let mut relaxed = Vec::new();
     for (name, spec) in [("scaled", &scaled), ("absolute", &absolute)] {
-        let mut scene = pull_scene(spec, &packing)?;
+        let mut scene = pull_scene(ctx, spec, &packing)?;
         let relax = scene.stages.iter().position(|s| matches!(s, Stage::Run(_))).ok_or("no relaxation stage")?;
         scene.stages.truncate(relax + 1);
         if name == "absolute" {
@@ -127,20 +123,12 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     // Both readings pulled from the same positions at rest. A grip that starts at v loads the
     // bond to a free bead by up to v sqrt(k m) at once: with the absolute stiffness that reaches
     // C from 6 mm/s, so the comparison is made at 1e-3 m/s.
-    let until = if ctx.full {
-        None
-    } else {
-        Some(LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 2e-5, max_displacement: QUICK_TRAVEL })
-    };
     let mut pulls = Table::new(
         format!(
-            "Pulls at {RATE:e} m/s from the packing at rest{}; v sqrt(k m)/C is the force a grip starting at v \
-             puts at once on the bond to a free 4 mm bead, relative to C",
-            if ctx.full {
-                String::new()
-            } else {
-                format!(", load stage ended at {} um of travel at most", QUICK_TRAVEL * 1e6)
-            }
+            "Pulls at {RATE:e} m/s from the packing at rest, load stage ended at {} um of travel at most; v \
+             sqrt(k m)/C is the force a grip starting at v puts at once on the bond to a free 4 mm bead, relative \
+             to C",
+            hourglass::max_travel(ctx.full) * 1e6
         ),
         &[&["reading"][..], &PULL_HEADER[..], &["dt (s)", "grip step v dt / (C/k)", "v sqrt(k m)/C"]].concat(),
     );
@@ -154,10 +142,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let mut sigmas = Vec::new();
     for (name, spec, k) in [("scaled", &scaled, k_scaled), ("absolute", &absolute, 5.1e7)] {
         let spec = HourglassSpec { pull_velocity: RATE, ..spec.clone() };
-        let mut scene = pull_scene(&spec, &at_rest)?;
-        if let Some(until) = &until {
-            scene = with_load_end(scene, until.clone());
-        }
+        let mut scene = pull_scene(ctx, &spec, &at_rest)?;
         if name == "absolute" {
             scene = stable(scene);
             ctx.progress("absolute reading at half its critical step (a few minutes)");
@@ -200,13 +185,8 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              bound (`World::stability`) before and after bonding; the refused run is the absolute scene at Table \
              1's dt. The packing as settled (with the pour's residual velocities and spins, as the scene bonds \
              it) is run through the relaxation under both readings; the compared pulls start from the same \
-             positions at rest and run at {RATE:e} m/s{}.",
-            describe(&scaled),
-            if ctx.full {
-                " to the scene's own end".to_string()
-            } else {
-                format!(" and end at {} um of travel at most (the scene's 1 mm with --full)", QUICK_TRAVEL * 1e6)
-            }
+             positions at rest and run at {RATE:e} m/s.",
+            describe(ctx, &scaled),
         ),
         tests,
         tables: vec![steps, relaxation, pulls],

@@ -14,7 +14,7 @@ use super::result::{Findings, Table, Test};
 use crate::Result;
 use grainbond::{Checkpoint, RunOutcome, TractionResult, resume, run_scene};
 use grainbond_bond::BrokenCounts;
-use grainbond_io::{Chart, HLine, Series, SeriesStyle};
+use grainbond_io::{Chart, HLine, PvdCollection, Series, SeriesStyle};
 use grainbond_scene::{
     HourglassSpec, LoadEnd, LoadStage, MotionSpec, OutputSettings, ParticleSource, ParticleSpec, Probe, Record, Scene,
     Stage,
@@ -23,20 +23,38 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::cell::RefCell;
 use std::collections::BTreeMap;
+use std::path::Path;
 use std::rc::Rc;
 
 /// Simulated time between checkpoints of a pull (s): about ten seconds of wall time.
 const CHECKPOINT_INTERVAL: f64 = 0.02;
 /// Travel of the force-displacement curve kept for the figures (m).
-const CURVE_KEEP: f64 = 5e-5;
-/// Pulls slower than this (m/s) end at `SLOW_END`'s 0.1 mm of travel instead of 1 mm: the peak
-/// comes within a few microns, slow pulls do not confirm the failure before the travel limit,
-/// and 1 mm at 1e-5 m/s would take over four hours a seed.
-const SLOW: f64 = 1e-3;
-const SLOW_END: LoadEnd = LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 2e-5, max_displacement: 1e-4 };
+const CURVE_KEEP: f64 = 1e-4;
+/// The pull rate the checks take as quasi-static (m/s): hourglass-rate finds sigma_M within a
+/// few per cent of it at 3e-3 m/s and at every slower rate.
+pub const QUASI_STATIC: f64 = 1e-3;
 /// The experiment's expected sample strength and the paper's largest simulated one (kPa).
-const EXPERIMENT_KPA: f64 = 30.0;
-const PAPER_MAX_KPA: f64 = 35.0;
+pub const EXPERIMENT_KPA: f64 = 30.0;
+pub const PAPER_MAX_KPA: f64 = 35.0;
+/// Simulated time between the ParaView snapshots of the Figure 6 pull (s): a micron of travel
+/// at the quasi-static rate.
+const FIGURE6_INTERVAL: f64 = 1e-3;
+
+/// How the validation's pulls end, whatever their rate: failure confirmed when the force has
+/// stayed below a tenth of its peak (above the load at rest) over 20 um of travel, as in the
+/// scene, but at most 30 um of travel (100 um with `--full`) instead of 1 mm. The peak comes
+/// within 2 um at every rate; after it a slow pull sheds its last bonds over tens of microns
+/// (at 1e-3 m/s the force falls below the tenth only after about 80 um), and 1 mm at 1e-5
+/// m/s would take 18 million steps a seed. One end for every rate keeps the residual (the
+/// mean after the confirmed failure, else over the last tenth of the travel) comparable.
+pub fn load_end(full: bool) -> LoadEnd {
+    LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 2e-5, max_displacement: max_travel(full) }
+}
+
+/// The travel limit of [`load_end`] (m).
+pub fn max_travel(full: bool) -> f64 {
+    if full { 1e-4 } else { 3e-5 }
+}
 
 /// A settled packing: the particles after the pour, and how the pour went.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -52,7 +70,7 @@ pub type Packings = RefCell<BTreeMap<u64, Rc<Packing>>>;
 
 /// Version of the stored `Pull` record: raise it when what `pull_from` derives changes, so that
 /// older records are not reused.
-const PULL_RECORD: u32 = 2;
+const PULL_RECORD: u32 = 3;
 
 /// What one pull gave.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -77,6 +95,14 @@ pub struct Pull {
     /// force above the drop fraction of its peak inside the confirmation window: not on a
     /// confirmed failure.
     pub at_travel_limit: bool,
+    /// Beads in the run.
+    pub particles: usize,
+    /// Simulated time at which the load stage began (s).
+    pub load_start_s: f64,
+    /// Heights (m) of the contact points of the bonds that broke in the load stage.
+    pub broken_z: Vec<f64>,
+    /// Of those, the bonds that joined a held bead to a driven one.
+    pub broken_between_grips: usize,
     /// Taken from an earlier invocation.
     #[serde(skip)]
     pub reused: bool,
@@ -85,6 +111,7 @@ pub struct Pull {
 /// The settled packing of `spec`'s pour, poured once per invocation and kept on disk (by pour
 /// seed) for the same engine state and pour scene.
 pub fn packing(ctx: &Context, spec: &HourglassSpec) -> Result<Rc<Packing>> {
+    spec.validate()?;
     let mut pour = spec.scene();
     if !matches!(pour.stages.first(), Some(Stage::Settle(_))) {
         return Err("HourglassSpec::scene() no longer starts with its Settle stage".into());
@@ -144,9 +171,11 @@ pub fn packing(ctx: &Context, spec: &HourglassSpec) -> Result<Rc<Packing>> {
     Ok(packing)
 }
 
-/// `spec`'s scene without its pour, starting from `packing`, checkpointed.
-pub fn pull_scene(spec: &HourglassSpec, packing: &Packing) -> Result<Scene> {
-    let mut scene = spec.scene();
+/// `spec`'s scene without its pour, starting from `packing`, checkpointed, its load stage
+/// ending on [`load_end`] of the profile.
+pub fn pull_scene(ctx: &Context, spec: &HourglassSpec, packing: &Packing) -> Result<Scene> {
+    spec.validate()?;
+    let mut scene = with_load_end(spec.scene(), load_end(ctx.full));
     if !matches!(scene.stages.first(), Some(Stage::Settle(_))) {
         return Err("HourglassSpec::scene() no longer starts with its Settle stage".into());
     }
@@ -188,8 +217,9 @@ fn pull_from(outcome: &RunOutcome, scene: &Scene) -> Result<Pull> {
     });
     let bonds = outcome.summary.bonds.as_ref().ok_or("the pull created no bonds")?;
     let curve = outcome.curves.first().ok_or("no load curve")?;
-    // Stopped at the travel limit: there, and the force was still above the drop fraction of the
-    // peak within the confirmation window.
+    // Stopped at the travel limit: there, and the force's rise above its value at the first step
+    // was still above the drop fraction of the peak's rise within the confirmation window.
+    let baseline = curve.force.first().copied().unwrap_or(0.0);
     let at_travel_limit = end.is_some_and(|(drop, confirm, max)| {
         let travel = traction.displacement_m;
         let last_above = curve
@@ -197,7 +227,7 @@ fn pull_from(outcome: &RunOutcome, scene: &Scene) -> Result<Pull> {
             .iter()
             .zip(&curve.force)
             .rev()
-            .find(|(_, f)| **f >= drop * traction.peak_force_n)
+            .find(|(_, f)| **f - baseline >= drop * (traction.peak_force_n - baseline))
             .map_or(0.0, |(d, _)| *d);
         travel >= max - 2e-8 && travel - last_above < confirm
     });
@@ -205,9 +235,21 @@ fn pull_from(outcome: &RunOutcome, scene: &Scene) -> Result<Pull> {
     let stages = &outcome.summary.stages;
     let load = stages.iter().position(|r| r.stage.ends_with("(Load)")).ok_or("no load stage report")?;
     let load_start = if load == 0 { 0.0 } else { stages[load - 1].end_time_s };
-    let broken_before_load =
-        outcome.world.bonds.as_ref().map_or(0, |b| b.broken.iter().filter(|x| x.time <= load_start).count());
+    let world = &outcome.world;
+    let broken = world.bonds.as_ref().map_or(&[][..], |b| &b.broken[..]);
+    let broken_before_load = broken.iter().filter(|x| x.time <= load_start).count();
+    let in_load: Vec<_> = broken.iter().filter(|x| x.time > load_start).collect();
+    let mut grip = vec![0u8; world.particles.len()];
+    for (name, mark) in [("lower", 1), ("upper", 2)] {
+        for &i in world.group(name).map_or(&[][..], |g| &g.members[..]) {
+            grip[i as usize] = mark;
+        }
+    }
     Ok(Pull {
+        particles: world.particles.len(),
+        load_start_s: load_start,
+        broken_z: in_load.iter().map(|b| b.position[2]).collect(),
+        broken_between_grips: in_load.iter().filter(|b| grip[b.i as usize] * grip[b.j as usize] == 2).count(),
         bonds_created: bonds.created,
         broken: bonds.broken,
         broken_before_load,
@@ -347,29 +389,103 @@ pub const PULL_HEADER: [&str; 13] = [
 ];
 
 /// The method paragraph shared by the hourglass checks.
-pub fn describe(spec: &HourglassSpec) -> String {
+pub fn describe(ctx: &Context, spec: &HourglassSpec) -> String {
     format!(
         "`HourglassSpec::default()` (MODEL.md 6, Table 1, scaled stiffness): {} beads of 3.2-4.8 mm poured into \
          the two cones (neck D = {} mm, ends {} mm, each cone {} mm) until settled, bonded (C = 0.42 N), beads \
          within {} mm of the lower cone held, of the upper one driven, walls removed, 10 ms of relaxation, then the \
-         pull until the force stays below 10 % of its peak over 20 um of travel or 1 mm is reached; sigma_M = \
-         (peak - residual)/(pi/4 D^2), dt = {:e} s. One pour per seed is reused for every pull (module \
-         documentation of `xtask/src/validate/hourglass.rs`).",
+         pull until the force's rise above its value at rest stays below 10 % of the peak's over 20 um of travel, \
+         or {} um of travel at most (the scene's 1 mm would take hours at the slow rates; see `load_end` in \
+         xtask/src/validate/hourglass.rs); sigma_M = (peak - residual)/(pi/4 D^2), dt = {:e} s. One pour per \
+         seed is reused for every pull (module documentation of `xtask/src/validate/hourglass.rs`).",
         spec.bead_count(),
         spec.neck_diameter * 1e3,
         spec.base_diameter * 1e3,
         spec.cone_height * 1e3,
         spec.grip_tolerance * 1e3,
+        max_travel(ctx.full) * 1e6,
         spec.time_step
     )
 }
 
-pub fn run(ctx: &Context) -> Result<Findings> {
-    let (seeds, rates): (Vec<u64>, Vec<f64>) = if ctx.full {
-        (vec![1, 2, 3], vec![1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 3e-5, 1e-5])
-    } else {
-        (vec![1], vec![1e-1, 3e-2, 1e-2, 3e-3, 1e-3])
+/// The frames of a ParaView collection file (`.pvd`): `(time, file)` in order.
+fn pvd_frames(path: &Path) -> Result<Vec<(f64, String)>> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let attribute = |line: &str, name: &str| -> Option<String> {
+        let start = line.find(&format!("{name}=\""))? + name.len() + 2;
+        Some(line[start..].split('"').next()?.to_string())
     };
+    text.lines()
+        .filter(|l| l.contains("<DataSet"))
+        .map(|l| {
+            let time = attribute(l, "timestep").and_then(|t| t.parse().ok());
+            match (time, attribute(l, "file")) {
+                (Some(t), Some(f)) => Ok((t, f)),
+                _ => Err(format!("{}: unreadable DataSet entry `{}`", path.display(), l.trim()).into()),
+            }
+        })
+        .collect()
+}
+
+/// The `NumberOfCells` of a VTU file: the bonds of a bond snapshot.
+pub fn vtu_cells(path: &Path) -> Result<usize> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let start = text.find("NumberOfCells=\"").ok_or_else(|| format!("{}: no NumberOfCells", path.display()))? + 15;
+    Ok(text[start..].split('"').next().and_then(|n| n.parse().ok()).ok_or("unreadable NumberOfCells")?)
+}
+
+/// The paper's Figure 6 for ParaView: from the snapshots of a pull in `run_dir/vtk`, the bond
+/// and particle frames just before the peak force and at the end of the pull (after the
+/// failure), copied to `out/figure6` with a collection `figure6.pvd` of the two. Returns the
+/// times and the intact bonds of both frames.
+fn export_figure6(out: &Path, run_dir: &Path, peak_time: f64) -> Result<[(f64, usize); 2]> {
+    let vtk = run_dir.join("vtk");
+    let frames = pvd_frames(&vtk.join("bonds.pvd"))?;
+    let before = frames.iter().rev().find(|(t, _)| *t <= peak_time).ok_or("no snapshot before the peak")?;
+    let after = frames.last().ok_or("no snapshot")?;
+    let dir = out.join("figure6");
+    if dir.exists() {
+        std::fs::remove_dir_all(&dir)?;
+    }
+    std::fs::create_dir_all(&dir)?;
+    let mut bonds = PvdCollection::create(dir.join("figure6_bonds.pvd"))?;
+    let mut particles = PvdCollection::create(dir.join("figure6_particles.pvd"))?;
+    let mut counts = [(0.0, 0); 2];
+    for (k, ((time, file), name)) in [before, after].into_iter().zip(["before_failure", "after_failure"]).enumerate() {
+        let bond_file = dir.join(format!("bonds_{name}.vtu"));
+        std::fs::copy(vtk.join(file), &bond_file)?;
+        let particle_file = dir.join(format!("particles_{name}.vtu"));
+        std::fs::copy(vtk.join(file.replacen("bonds_", "particles_", 1)), &particle_file)?;
+        bonds.add(*time, &bond_file)?;
+        particles.add(*time, &particle_file)?;
+        counts[k] = (*time, vtu_cells(&bond_file)?);
+    }
+    Ok(counts)
+}
+
+/// The pull rates of `hourglass-rate` (m/s): seven over three decades quick, nine over four with
+/// `--full`.
+fn rates(full: bool) -> Vec<f64> {
+    if full {
+        vec![1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 3e-5, 1e-5]
+    } else {
+        vec![1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4]
+    }
+}
+
+/// Reads the quasi-static limit from sigma_M against rate (slowest first): the slowest rate's
+/// value, and whether the two slowest differ by less than `tolerance` (relative).
+pub fn plateau(means: &[(f64, f64)], tolerance: f64) -> Option<(f64, f64, bool)> {
+    let mut sorted = means.to_vec();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (slowest, next) = (sorted.first()?, sorted.get(1)?);
+    let change = slowest.1 / next.1 - 1.0;
+    Some((slowest.1, change, change.abs() < tolerance))
+}
+
+pub fn run(ctx: &Context) -> Result<Findings> {
+    let seeds: Vec<u64> = if ctx.full { vec![1, 2, 3] } else { vec![1] };
+    let rates = rates(ctx.full);
     let base = HourglassSpec::default();
     let k_bond = 5.1e7 * 2.0 * 0.5 * base.diameters.mean();
     let bond_stretch = 0.42 / k_bond;
@@ -377,10 +493,12 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let mut tests = Vec::new();
     let mut runs = Table::new("Every pull", &PULL_HEADER);
     let mut by_rate: BTreeMap<u64, Vec<f64>> = BTreeMap::new();
+    let curve_rates = [rates[0], QUASI_STATIC, rates[rates.len() - 1]];
     let mut curves = Vec::new();
     let mut data = Vec::new();
     let mut seed_points: Vec<Vec<(f64, f64)>> = Vec::new();
     let mut all = Vec::new();
+    let mut figure6 = None;
     for &seed in &seeds {
         let spec = HourglassSpec { seed, ..base.clone() };
         let packing = packing(ctx, &spec)?;
@@ -388,24 +506,32 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         for &v in &rates {
             let spec = HourglassSpec { pull_velocity: v, ..spec.clone() };
             let label = format!("seed{seed}-{}", rate_label(v));
-            let mut scene = pull_scene(&spec, &packing)?;
-            if v < SLOW {
-                scene = with_load_end(scene, SLOW_END);
+            let mut scene = pull_scene(ctx, &spec, &packing)?;
+            let snapshots = seed == seeds[0] && v == QUASI_STATIC;
+            if snapshots {
+                // The paper's Figure 6: bond forces before and after the failure, for ParaView.
+                scene.output.vtk_interval = Some(FIGURE6_INTERVAL);
             }
             let p = pull(ctx, &label, &scene)?;
+            if snapshots {
+                let load_start = p.load_start_s;
+                let peak_time = load_start + p.traction.displacement_at_peak_m / v;
+                let dir = ctx.out.join("runs").join(ctx.check_name()).join(&label);
+                figure6 = Some((export_figure6(&ctx.out, &dir, peak_time)?, peak_time, p.bonds_created));
+            }
             all.push((label, p.clone()));
             let s = sigma(&p)?;
             runs.row(pull_row(format!("seed {seed}, v = {v:e} m/s"), &p)?);
             by_rate.entry(v.to_bits()).or_default().push(s);
             points.push((v, s));
-            if seed == seeds[0] && [1e-1, 1e-2, 1e-3].contains(&v) {
+            if seed == seeds[0] && curve_rates.contains(&v) {
                 curves.push((v, p.curve.clone()));
             }
             data.push(json!({"seed": seed, "v_m_s": v, "sigma_m_kpa": s, "traction": p.traction,
                 "bonds_created": p.bonds_created, "broken": p.broken, "steps": p.steps}));
             if seed == 1 && v == 1e-2 {
                 // The reuse of the packing against the built-in scene run whole.
-                let mut whole = spec.scene();
+                let mut whole = with_load_end(spec.scene(), load_end(ctx.full));
                 whole.output = quiet_output();
                 let reference = pull(ctx, "builtin-seed1-v1e-2", &whole)?;
                 all.push(("builtin-seed1-v1e-2".into(), reference.clone()));
@@ -436,6 +562,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         &[
             "v (m/s)",
             "seeds",
+            "sigma_M by seed (kPa)",
             "sigma_M mean (kPa)",
             "sd (kPa)",
             "/ 30 kPa (experiment)",
@@ -451,6 +578,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         summary.row(vec![
             format!("{v:e}"),
             format!("{}", values.len()),
+            values.iter().map(|s| format!("{s:.2}")).collect::<Vec<_>>().join(", "),
             format!("{m:.2}"),
             if values.len() > 1 { format!("{sd:.2}") } else { "-".into() },
             format!("{:.2}", m / EXPERIMENT_KPA),
@@ -458,28 +586,31 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             format!("{:.3}", v * (k_bond * bead_mass).sqrt() / 0.42),
         ]);
     }
-    // Slowest first.
-    means.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let (slowest, next) = (means[0], means[1]);
-    let change = slowest.1 / next.1 - 1.0;
-    let plateau = change.abs() < 0.1;
+    let slowest_rate = rates.iter().cloned().fold(f64::INFINITY, f64::min);
+    let (slowest, change, reached) = plateau(&means, 0.1).ok_or("fewer than two rates")?;
     tests.push(Test::info(
         "quasi-static plateau",
         "sigma_M changing by less than 10 % between the two slowest rates",
         "< 10 %",
         format!(
-            "{:+.1} % from {:e} to {:e} m/s: {}",
+            "{:+.1} % to {slowest_rate:e} m/s: {}; quasi-static sigma_M {slowest:.2} kPa",
             100.0 * change,
-            next.0,
-            slowest.0,
-            if plateau { "plateau reached" } else { "no plateau yet" }
+            if reached { "plateau reached" } else { "no plateau yet" }
         ),
     ));
+    let quasi = means.iter().find(|(v, _)| *v == QUASI_STATIC).map(|m| m.1).ok_or("no quasi-static rate")?;
     tests.push(Test::compare(
-        format!("sigma_M at the slowest rate, {:e} m/s", slowest.0),
+        format!("sigma_M at the rate the other checks take as quasi-static, {QUASI_STATIC:e} m/s"),
+        format!("sigma_M at the slowest rate, {slowest_rate:e} m/s"),
+        slowest,
+        quasi,
+        "kPa",
+    ));
+    tests.push(Test::compare(
+        format!("sigma_M at the slowest rate, {slowest_rate:e} m/s"),
         "experiment, small device, d = 4 mm, 1 % paraffin: about 30 kPa (MODEL.md 7)",
         EXPERIMENT_KPA,
-        slowest.1,
+        slowest,
         "kPa",
     ));
     let fastest = means.iter().cloned().fold((0.0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
@@ -489,6 +620,28 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         PAPER_MAX_KPA,
         fastest.1,
         "kPa",
+    ));
+    let ((t_before, n_before), (t_after, n_after), peak_time, created) = match figure6 {
+        Some(([before, after], peak, created)) => (before, after, peak, created),
+        None => return Err("no Figure 6 pull".into()),
+    };
+    let figure6_dir = ctx.out.join("figure6");
+    let files = ["figure6_bonds.pvd", "bonds_before_failure.vtu", "bonds_after_failure.vtu"];
+    let missing: Vec<&str> = files.iter().filter(|f| !figure6_dir.join(f).is_file()).copied().collect();
+    tests.push(Test::holds(
+        "Figure 6 for ParaView: bond normal forces before and after the failure",
+        format!(
+            "snapshots of the pull of seed {} at {QUASI_STATIC:e} m/s, the last before the peak (t = {peak_time:.4} s) \
+             and the last of the pull",
+            seeds[0]
+        ),
+        "both frames written, fewer intact bonds after",
+        format!(
+            "{}: {n_before} of {created} bonds intact at t = {t_before:.4} s, {n_after} at t = {t_after:.4} s{}",
+            figure6_dir.display(),
+            if missing.is_empty() { String::new() } else { format!("; missing {}", missing.join(", ")) }
+        ),
+        missing.is_empty() && n_after < n_before,
     ));
 
     let mut chart =
@@ -526,31 +679,39 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let curve_figure = ctx.figure(
         &chart,
         "hourglass_force_curves",
-        "Pulling force against grip travel over the first 50 um at three pull rates (pour seed 1)",
+        format!(
+            "Pulling force against grip travel at three pull rates, pour seed {} (cf. the paper's Figure 5)",
+            seeds[0]
+        ),
     )?;
 
-    let slow_note = if ctx.full {
-        " Pulls slower than 1e-3 m/s end at 0.1 mm of travel (100 times the travel at the peak) instead of 1 mm, \
-         which would take over four hours a seed at 1e-5 m/s."
+    let profile_note = if ctx.full {
+        String::new()
     } else {
-        " `--full` adds 3e-4 to 1e-5 m/s (ending at 0.1 mm of travel) and pour seeds 2 and 3: about an hour a \
-         seed, checkpointed and resumable."
+        " `--full` adds 3e-5 and 1e-5 m/s, pour seeds 2 and 3 and 100 um of travel: a few hours, checkpointed and \
+         resumable."
+            .to_string()
     };
     Ok(Findings {
         title: "Hourglass traction test against pull rate".into(),
         summary: format!(
-            "sigma_M {:.1} kPa at {:e} m/s to {:.1} kPa at {:e} m/s; {:.2} of the experiment's 30 kPa at the slowest rate",
+            "sigma_M {:.1} kPa at {:e} m/s to {slowest:.1} kPa at {slowest_rate:e} m/s ({}); {:.2} of the \
+             experiment's 30 kPa at the slowest rate",
             fastest.1,
             fastest.0,
-            slowest.1,
-            slowest.0,
-            slowest.1 / EXPERIMENT_KPA
+            if reached { "plateau" } else { "no plateau" },
+            slowest / EXPERIMENT_KPA
         ),
         method: format!(
-            "{} Rates {:?} m/s, pour seeds {seeds:?}.{slow_note} No tolerance against the experiment: the paper \
-             reports the rate dependence without a converged value; the report says how far each rate is from 30 kPa.",
-            describe(&base),
-            rates
+            "{} Rates {rates:?} m/s, pour seeds {seeds:?}.{profile_note} No tolerance against the experiment: the \
+             paper reports the rate dependence without a converged value; the report says how far each rate is \
+             from 30 kPa. Figure 6 (bond normal forces, positive in tension, before and after the failure) is \
+             written for ParaView as {}/figure6_bonds.pvd (bonds_before_failure.vtu, bonds_after_failure.vtu; \
+             the particles beside them), from snapshots every {FIGURE6_INTERVAL} s of the pull of seed {} at \
+             {QUASI_STATIC:e} m/s.",
+            describe(ctx, &base),
+            figure6_dir.display(),
+            seeds[0]
         ),
         tests,
         tables: vec![summary, runs],
@@ -565,6 +726,13 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              that alone reaches C at 0.1 m/s, one reason the strength rises so steeply at the fastest rates."
                 .into(),
         ],
-        data: json!({"runs": data, "means": means.iter().map(|(v, s)| json!({"v_m_s": v, "sigma_m_kpa": s})).collect::<Vec<_>>()}),
+        data: json!({
+            "runs": data,
+            "means": means.iter().map(|(v, s)| json!({"v_m_s": v, "sigma_m_kpa": s})).collect::<Vec<_>>(),
+            "quasi_static_kpa": slowest,
+            "plateau": reached,
+            "figure6": {"dir": figure6_dir, "before": {"time_s": t_before, "bonds": n_before},
+                        "after": {"time_s": t_after, "bonds": n_after}},
+        }),
     })
 }
