@@ -69,9 +69,33 @@ pub fn log_space(lo: f64, hi: f64, count: usize) -> Vec<f64> {
     (0..count).map(|k| (a + (b - a) * k as f64 / (count - 1).max(1) as f64).exp()).collect()
 }
 
+/// Counts of `values` in `bins` bins of `width` from `lo`, and the counts below and above them.
+pub fn histogram(values: &[f64], lo: f64, width: f64, bins: usize) -> (Vec<usize>, usize, usize) {
+    let mut counts = vec![0; bins];
+    let (mut below, mut above) = (0, 0);
+    for &v in values {
+        let k = ((v - lo) / width).floor();
+        if k < 0.0 {
+            below += 1;
+        } else if k >= bins as f64 {
+            above += 1;
+        } else {
+            counts[k as usize] += 1;
+        }
+    }
+    (counts, below, above)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn histogram_counts_each_value_once() {
+        let (counts, below, above) = histogram(&[-3.0, -1.0, -0.5, 0.0, 0.25, 1.99, 2.0, 7.0], -1.0, 1.0, 3);
+        assert_eq!(counts, vec![2, 2, 1]);
+        assert_eq!((below, above), (1, 2));
+    }
 
     #[test]
     fn normal_cdf_matches_tabulated_values() {

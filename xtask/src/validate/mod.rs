@@ -11,15 +11,19 @@
 
 mod absolute;
 mod cache;
+mod calibration;
 mod contact;
 mod criterion;
 mod dt_sweep;
+mod grips;
 mod hourglass;
 mod math;
 mod report;
 mod result;
+mod rumpf;
 mod scatter;
 mod single_bond;
+mod speed;
 
 use crate::Result;
 use crate::machine::{Layout, Machine};
@@ -58,10 +62,18 @@ pub enum CheckName {
     AbsoluteReading,
     /// Energy error of velocity Verlet against the time step, and the step guard.
     DtSweep,
+    /// sigma_M error and wall time against the time step and the neighbour skin.
+    SpeedAccuracy,
     /// sigma_M with a constant bond strength and with the measured scatter.
     StrengthScatter,
+    /// sigma_M against Rumpf's estimate from the packing's solid fraction and coordination.
+    Rumpf,
     /// sigma_M and failure modes under the three failure criteria.
     Criterion,
+    /// The paper's grips against grips clear of the neck: sigma_M and where bonds break.
+    Grips,
+    /// Is sigma_M with C = 0.42 N inside the experiments' range; the C that gives 30 kPa.
+    Calibration,
 }
 
 impl CheckName {
@@ -77,8 +89,12 @@ impl CheckName {
             CheckName::HourglassRate => hourglass::run(ctx),
             CheckName::AbsoluteReading => absolute::run(ctx),
             CheckName::DtSweep => dt_sweep::run(ctx),
+            CheckName::SpeedAccuracy => speed::run(ctx),
             CheckName::StrengthScatter => scatter::run(ctx),
+            CheckName::Rumpf => rumpf::run(ctx),
             CheckName::Criterion => criterion::run(ctx),
+            CheckName::Grips => grips::run(ctx),
+            CheckName::Calibration => calibration::run(ctx),
         }
     }
 }

@@ -1,0 +1,224 @@
+//! `calibration`: is the quasi-static sigma_M of the hourglass with C = 0.42 N inside the
+//! experiments' range, and if not, which bond strength C brings it to 30 kPa: a bracketing
+//! search (regula falsi, Illinois variant) over full hourglass runs (bond, grips, relaxation,
+//! pull) from the same settled packing, every threshold scaled with C
+//! (`ThresholdSpec::FromStrength`).
+
+use super::Context;
+use super::hourglass::{
+    EXPERIMENT_KPA, PAPER_MAX_KPA, PULL_HEADER, QUASI_STATIC, bookkeeping_test, describe, packing, pull, pull_row,
+    pull_scene, sigma,
+};
+use super::result::{Findings, Table, Test};
+use crate::Result;
+use grainbond_bond::ThresholdSpec;
+use grainbond_scene::HourglassSpec;
+use serde_json::json;
+
+/// The single-bond measurement (MODEL.md 7): mean and standard deviation (N).
+const MEASURED_MEAN: f64 = 0.421;
+const MEASURED_SD: f64 = 0.225;
+/// The experiments' range (kPa): about 30 kPa with a large spread; read here as 30 kPa within
+/// the paper's largest simulated value, 35 kPa, on either side: 25 to 35 kPa.
+const RANGE_KPA: (f64, f64) = (2.0 * EXPERIMENT_KPA - PAPER_MAX_KPA, PAPER_MAX_KPA);
+/// Most evaluations of the search.
+const MAX_EVALUATIONS: usize = 10;
+
+/// Solves `f(x) = target` for an increasing or decreasing `f`, starting from `x0` with
+/// `f(x0) = f0` and a first guess `x1`: steps outward by secants until the target is bracketed,
+/// then narrows the bracket by regula falsi (Illinois: the end that stays has its offset halved),
+/// until `|f(x)/target - 1| <= tolerance`. Every evaluation `(x, f(x))` is returned in order;
+/// the last one is the answer. Errors if `f` fails, if `max` evaluations do not reach the
+/// tolerance, or if the secant goes nowhere (a flat or non-positive `f`).
+pub fn solve(
+    mut f: impl FnMut(f64) -> Result<f64>,
+    (x0, f0): (f64, f64),
+    x1: f64,
+    target: f64,
+    tolerance: f64,
+    max: usize,
+) -> Result<Vec<(f64, f64)>> {
+    let done = |y: f64| (y / target - 1.0).abs() <= tolerance;
+    let mut evaluations = vec![(x0, f0)];
+    if done(f0) {
+        return Ok(evaluations);
+    }
+    let (mut a, mut b) = ((x0, f0), (x1, f(x1)?));
+    evaluations.push(b);
+    // Outward secant steps until a and b bracket the target.
+    while !done(b.1) && (a.1 - target) * (b.1 - target) > 0.0 {
+        if evaluations.len() >= max {
+            return Err(format!("no bracket of {target} after {max} evaluations: {evaluations:?}").into());
+        }
+        let x = b.0 + (target - b.1) * (b.0 - a.0) / (b.1 - a.1);
+        if !(x.is_finite() && x > 0.0) {
+            return Err(format!("the secant leaves the positive axis: {evaluations:?}").into());
+        }
+        (a, b) = (b, (x, f(x)?));
+        evaluations.push(b);
+    }
+    let mut kept = 0;
+    while !done(b.1) {
+        if evaluations.len() >= max {
+            return Err(format!("not within {tolerance} of {target} after {max} evaluations: {evaluations:?}").into());
+        }
+        let (fa, fb) = (a.1 - target, b.1 - target);
+        let x = b.0 - fb * (b.0 - a.0) / (fb - fa);
+        let c = (x, f(x)?);
+        evaluations.push(c);
+        if (c.1 - target) * fb < 0.0 {
+            a = b;
+            kept = 0;
+        } else {
+            kept += 1;
+            if kept > 1 {
+                // Illinois: the end that stayed twice has its offset halved.
+                a.1 = target + 0.5 * (a.1 - target);
+            }
+        }
+        b = c;
+    }
+    Ok(evaluations)
+}
+
+pub fn run(ctx: &Context) -> Result<Findings> {
+    let tolerance = if ctx.full { 0.01 } else { 0.03 };
+    let base = HourglassSpec { pull_velocity: QUASI_STATIC, ..HourglassSpec::default() };
+    let d_mean = base.diameters.mean();
+    let ThresholdSpec::FromStrength { strength: c0, .. } = base.bond.thresholds else {
+        return Err("HourglassSpec::default() no longer derives its thresholds from one strength".into());
+    };
+    let packing = packing(ctx, &base)?;
+    let mut runs = Table::new(
+        format!("Every pull (pour seed 1, {QUASI_STATIC:e} m/s)"),
+        &[&["C (N)"][..], &PULL_HEADER[..]].concat(),
+    );
+    let mut all = Vec::new();
+    let mut evaluate = |c: f64| -> Result<f64> {
+        let mut spec = base.clone();
+        spec.bond.thresholds = ThresholdSpec::FromStrength { strength: c, d_mean };
+        let label = format!("C{:.0}mN", c * 1e3);
+        ctx.progress(format!("C = {c:.4} N"));
+        let p = pull(ctx, &format!("C{c:e}"), &pull_scene(ctx, &spec, &packing)?)?;
+        let mut row = vec![format!("{c:.4}")];
+        row.extend(pull_row(label.clone(), &p)?);
+        runs.row(row);
+        let s = sigma(&p)?;
+        all.push((label, p));
+        Ok(s)
+    };
+    let s0 = evaluate(c0)?;
+    let inside = (RANGE_KPA.0..=RANGE_KPA.1).contains(&s0);
+    let mut tests = vec![Test::info(
+        format!("quasi-static sigma_M with C = {c0} N"),
+        format!(
+            "the experiments' range: about 30 kPa, read as {} to {} kPa (the paper's simulations reached 35 kPa)",
+            RANGE_KPA.0, RANGE_KPA.1
+        ),
+        format!("{} to {} kPa", RANGE_KPA.0, RANGE_KPA.1),
+        format!("{s0:.2} kPa: {}", if inside { "inside" } else { "outside" }),
+    )];
+    let evaluations = if inside {
+        vec![(c0, s0)]
+    } else {
+        // sigma_M grows about as C: the first guess scales C by the missing factor.
+        solve(&mut evaluate, (c0, s0), c0 * EXPERIMENT_KPA / s0, EXPERIMENT_KPA, tolerance, MAX_EVALUATIONS)?
+    };
+    let (c, s) = *evaluations.last().ok_or("no evaluation")?;
+    tests.extend(bookkeeping_test(&all));
+    tests.push(Test::relative(
+        "sigma_M at the calibrated C",
+        format!("the experiment's {EXPERIMENT_KPA} kPa, the search's tolerance"),
+        EXPERIMENT_KPA,
+        s,
+        "kPa",
+        tolerance,
+    ));
+    tests.push(Test::compare(
+        "calibrated bond strength C",
+        format!("single paraffin bond, measured: {MEASURED_MEAN} +/- {MEASURED_SD} N (MODEL.md 7)"),
+        MEASURED_MEAN,
+        c,
+        "N",
+    ));
+    let mut search = Table::new(
+        "The search: each row a full hourglass run",
+        &["evaluation", "C (N)", "sigma_M (kPa)", "sigma_M / 30 kPa"],
+    );
+    for (k, (c, s)) in evaluations.iter().enumerate() {
+        search.row(vec![
+            format!("{}", k + 1),
+            format!("{c:.4}"),
+            format!("{s:.2}"),
+            format!("{:.3}", s / EXPERIMENT_KPA),
+        ]);
+    }
+    Ok(Findings {
+        title: "Calibration of the bond strength against the experiment".into(),
+        summary: format!(
+            "with C = {c0} N sigma_M = {s0:.2} kPa ({} the experiments' {}-{} kPa); C = {c:.3} N gives {s:.2} kPa, \
+             {:.1} times the measured {MEASURED_MEAN} N ({:+.1} sd)",
+            if inside { "inside" } else { "outside" },
+            RANGE_KPA.0,
+            RANGE_KPA.1,
+            c / MEASURED_MEAN,
+            (c - MEASURED_MEAN) / MEASURED_SD
+        ),
+        method: format!(
+            "{} Pulled at {QUASI_STATIC:e} m/s (quasi-static, see hourglass-rate) from pour seed 1, each run with \
+             every bond at strength C and its thresholds from it (C_n = C, C_s = C/2, C_r = C_o = 2 d_mean C, \
+             MODEL.md 4); stiffness and everything else unchanged. The root of sigma_M(C) = {EXPERIMENT_KPA} kPa \
+             is found by secant steps until bracketed, then regula falsi (Illinois), to within {} %.",
+            describe(ctx, &base),
+            100.0 * tolerance
+        ),
+        tests,
+        tables: vec![search, runs],
+        figures: Vec::new(),
+        notes: vec![
+            "Every force of the model but gravity scales with C when the thresholds do and the stiffness does not: \
+             the bonds stretch C/k before breaking, so the peak travel grows with C while the weight hanging on \
+             the grip does not. sigma_M is therefore close to, not exactly, proportional to C."
+                .into(),
+        ],
+        data: json!({
+            "c_n": c0, "sigma_m_kpa": s0, "inside": inside, "range_kpa": RANGE_KPA,
+            "calibrated_c_n": c, "calibrated_sigma_m_kpa": s,
+            "evaluations": evaluations.iter().map(|(c, s)| json!({"c_n": c, "sigma_m_kpa": s})).collect::<Vec<_>>(),
+        }),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solve_finds_the_root_of_a_line_at_once() {
+        // sigma = 14 C + 0.1: the secant from (0.42, 5.98) is exact in one step.
+        let f = |c: f64| Ok(14.0 * c + 0.1);
+        let evaluations = solve(f, (0.42, f(0.42).unwrap()), 0.42 * 30.0 / 5.98, 30.0, 1e-9, 10).unwrap();
+        let (c, s) = *evaluations.last().unwrap();
+        assert!((c - 29.9 / 14.0).abs() < 1e-9 && (s - 30.0).abs() < 1e-8);
+        assert!(evaluations.len() <= 3, "{evaluations:?}");
+    }
+
+    #[test]
+    fn solve_brackets_and_narrows_a_curved_function() {
+        // A saturating response, first guess far short of the root: outward secants, then
+        // regula falsi, to the analytic root of 40 (1 - exp(-x)) = 30, x = ln 4.
+        let f = |x: f64| Ok(40.0 * (1.0 - (-x).exp()));
+        let evaluations = solve(f, (0.1, f(0.1).unwrap()), 0.2, 30.0, 1e-6, 40).unwrap();
+        let (x, _) = *evaluations.last().unwrap();
+        assert!((x - 4f64.ln()).abs() < 1e-5, "{evaluations:?}");
+    }
+
+    #[test]
+    fn solve_reports_a_flat_function() {
+        let f = |_: f64| Ok(5.0);
+        assert!(solve(f, (1.0, 5.0), 2.0, 30.0, 0.01, 10).is_err());
+        // Too few evaluations allowed.
+        let g = |x: f64| Ok(x.powi(3));
+        assert!(solve(g, (1.0, 1.0), 1.1, 30.0, 1e-9, 3).is_err());
+    }
+}
