@@ -3,18 +3,23 @@
 //! refusal of that dt, and the hourglass pulled at a stable step beside the scaled reading.
 
 use super::Context;
-use super::hourglass::{self, PULL_HEADER, bookkeeping_test, describe, pull, pull_row, pull_scene, sigma};
+use super::hourglass::{
+    self, PULL_HEADER, bookkeeping_test, describe, pull, pull_row, pull_scene, sigma, with_load_end,
+};
 use super::math::bead_mass;
 use super::result::{Findings, Table, Test, quantity};
 use crate::Result;
 use grainbond::{RunError, World, run_scene};
 use grainbond_contact::{ContactMaterial, StiffnessReading, pair_stiffness};
 use grainbond_geom::math::Vector;
-use grainbond_scene::{HourglassSpec, Scene, Stage, TimeStep};
+use grainbond_scene::{HourglassSpec, LoadEnd, Scene, Stage, TimeStep};
 use serde_json::json;
 
 /// The pull rate of the comparison (m/s).
 const RATE: f64 = 1e-3;
+/// Largest travel of the compared pulls in the quick profile (m): the absolute reading's step
+/// is 40 times shorter than Table 1's; `--full` keeps the other checks' limit.
+const QUICK_TRAVEL: f64 = 3e-5;
 
 pub fn run(ctx: &Context) -> Result<Findings> {
     let scaled = HourglassSpec::default();
@@ -39,7 +44,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let k_scaled = pair_stiffness(5.1e7, StiffnessReading::Scaled, 2e-3, Some(2e-3));
     let mut critical = Vec::new();
     for (name, spec) in [("scaled", &scaled), ("absolute", &absolute)] {
-        let scene = pull_scene(ctx, spec, &packing)?;
+        let scene = pull_scene(spec, &packing)?;
         let mut world = World::build(&scene)?;
         let unbonded = world.stability().critical;
         world.activate_bonds(&spec.bond, spec.contact.stiffness, 0.0)?;
@@ -72,7 +77,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         absolute.time_step > absolute_bonded,
     ));
     ctx.progress("the absolute reading at Table 1's dt (must be refused)");
-    let refusal = run_scene(&pull_scene(ctx, &absolute, &packing)?, None);
+    let refusal = run_scene(&pull_scene(&absolute, &packing)?, None);
     let (refused, message) = match &refusal {
         Err(e @ RunError::UnstableTimeStep { .. }) => (true, e.to_string()),
         Err(e) => (false, format!("another error: {e}")),
@@ -101,7 +106,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     );
     let mut relaxed = Vec::new();
     for (name, spec) in [("scaled", &scaled), ("absolute", &absolute)] {
-        let mut scene = pull_scene(ctx, spec, &packing)?;
+        let mut scene = pull_scene(spec, &packing)?;
         let relax = scene.stages.iter().position(|s| matches!(s, Stage::Run(_))).ok_or("no relaxation stage")?;
         scene.stages.truncate(relax + 1);
         if name == "absolute" {
@@ -123,12 +128,14 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     // Both readings pulled from the same positions at rest. A grip that starts at v loads the
     // bond to a free bead by up to v sqrt(k m) at once: with the absolute stiffness that reaches
     // C from 6 mm/s, so the comparison is made at 1e-3 m/s.
+    let travel = if ctx.full { hourglass::max_travel(RATE) } else { QUICK_TRAVEL };
+    let until = LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 2e-5, max_displacement: travel };
     let mut pulls = Table::new(
         format!(
             "Pulls at {RATE:e} m/s from the packing at rest, load stage ended at {} um of travel at most; v \
              sqrt(k m)/C is the force a grip starting at v puts at once on the bond to a free 4 mm bead, relative \
              to C",
-            hourglass::max_travel(ctx.full) * 1e6
+            travel * 1e6
         ),
         &[&["reading"][..], &PULL_HEADER[..], &["dt (s)", "grip step v dt / (C/k)", "v sqrt(k m)/C"]].concat(),
     );
@@ -142,7 +149,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let mut sigmas = Vec::new();
     for (name, spec, k) in [("scaled", &scaled, k_scaled), ("absolute", &absolute, 5.1e7)] {
         let spec = HourglassSpec { pull_velocity: RATE, ..spec.clone() };
-        let mut scene = pull_scene(ctx, &spec, &at_rest)?;
+        let mut scene = with_load_end(pull_scene(&spec, &at_rest)?, until.clone());
         if name == "absolute" {
             scene = stable(scene);
             ctx.progress("absolute reading at half its critical step (a few minutes)");
@@ -186,7 +193,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              1's dt. The packing as settled (with the pour's residual velocities and spins, as the scene bonds \
              it) is run through the relaxation under both readings; the compared pulls start from the same \
              positions at rest and run at {RATE:e} m/s.",
-            describe(ctx, &scaled),
+            describe(&scaled),
         ),
         tests,
         tables: vec![steps, relaxation, pulls],

@@ -99,7 +99,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         spec.bond.thresholds = ThresholdSpec::FromStrength { strength: c, d_mean };
         let label = format!("C{:.0}mN", c * 1e3);
         ctx.progress(format!("C = {c:.4} N"));
-        let p = pull(ctx, &format!("C{c:e}"), &pull_scene(ctx, &spec, &packing)?)?;
+        let p = pull(ctx, &format!("C{c:e}"), &pull_scene(&spec, &packing)?)?;
         let mut row = vec![format!("{c:.4}")];
         row.extend(pull_row(label.clone(), &p)?);
         runs.row(row);
@@ -169,7 +169,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              every bond at strength C and its thresholds from it (C_n = C, C_s = C/2, C_r = C_o = 2 d_mean C, \
              MODEL.md 4); stiffness and everything else unchanged. The root of sigma_M(C) = {EXPERIMENT_KPA} kPa \
              is found by secant steps until bracketed, then regula falsi (Illinois), to within {} %.",
-            describe(ctx, &base),
+            describe(&base),
             100.0 * tolerance
         ),
         tests,

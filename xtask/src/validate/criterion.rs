@@ -36,7 +36,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             let mut spec = HourglassSpec { pull_velocity: v, ..base.clone() };
             spec.bond.criterion = criterion;
             let label = format!("{criterion:?}-{}", rate_label(v));
-            let p = pull(ctx, &label, &pull_scene(ctx, &spec, &packing)?)?;
+            let p = pull(ctx, &label, &pull_scene(&spec, &packing)?)?;
             all.push((label, p.clone()));
             let s = sigma(&p)?;
             let b = &p.broken;
@@ -90,7 +90,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             "{} The bond's criterion is the paraboloid g = f_n/C_n + (f_s/C_s)^2 + (M_r/C_r)^2 + (M_o/C_o)^2 - 1, \
              the linear sum g = f_n/C_n + f_s/C_s + M_r/C_r + M_o/C_o - 1, or independent limits (any one ratio \
              reaching 1); everything else the same. Rates {rates:?} m/s.",
-            describe(ctx, &base)
+            describe(&base)
         ),
         tests,
         tables: vec![shares, runs],

@@ -51,7 +51,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         for (k, (name, clearance)) in choices.iter().enumerate() {
             let spec = HourglassSpec { grip_clearance: *clearance, ..spec.clone() };
             let label = format!("seed{seed}-clearance{:.0}um", clearance * 1e6);
-            let p = pull(ctx, &label, &pull_scene(ctx, &spec, &packing)?)?;
+            let p = pull(ctx, &label, &pull_scene(&spec, &packing)?)?;
             let heights: Vec<f64> = p.broken_z.iter().map(|z| z - neck).collect();
             let (bins, below, above) = histogram(&heights, lo, width, 2 * BINS_EACH_SIDE);
             for (c, b) in counts[k].iter_mut().zip(&bins) {
@@ -142,7 +142,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              to the held grip) and with `grip_clearance: {} mm`: beads whose centres lie within one mean diameter \
              of the neck plane belong to neither grip, so no held bead is bonded to a driven one. The built-in \
              scene keeps the paper's grips (docs/decisions.md, \"Hourglass grips\").",
-            describe(ctx, &base),
+            describe(&base),
             base.grip_tolerance * 1e3,
             d * 1e3
         ),

@@ -40,20 +40,20 @@ pub const PAPER_MAX_KPA: f64 = 35.0;
 /// at the quasi-static rate.
 const FIGURE6_INTERVAL: f64 = 1e-3;
 
-/// How the validation's pulls end, whatever their rate: failure confirmed when the force has
-/// stayed below a tenth of its peak (above the load at rest) over 20 um of travel, as in the
-/// scene, but at most 30 um of travel (100 um with `--full`) instead of 1 mm. The peak comes
-/// within 2 um at every rate; after it a slow pull sheds its last bonds over tens of microns
-/// (at 1e-3 m/s the force falls below the tenth only after about 80 um), and 1 mm at 1e-5
-/// m/s would take 18 million steps a seed. One end for every rate keeps the residual (the
-/// mean after the confirmed failure, else over the last tenth of the travel) comparable.
-pub fn load_end(full: bool) -> LoadEnd {
-    LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 2e-5, max_displacement: max_travel(full) }
+/// How the validation's pulls at `v` (m/s) end: failure confirmed when the force's rise above
+/// its value at rest has stayed below a tenth of the peak's over 20 um of travel, as in the
+/// scene, with the travel limited to [`max_travel`].
+pub fn load_end(v: f64) -> LoadEnd {
+    LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 2e-5, max_displacement: max_travel(v) }
 }
 
-/// The travel limit of [`load_end`] (m).
-pub fn max_travel(full: bool) -> f64 {
-    if full { 1e-4 } else { 3e-5 }
+/// The travel limit of a pull at `v` (m): the scene's 1 mm where 0.1 s of pulling reaches it,
+/// else the travel of 0.1 s, but never less than 100 um. The peak comes within 2 um at every
+/// rate; after it, fast pulls ring for hundreds of microns (at 3e-2 m/s the failure is
+/// confirmed after 160 um), slow ones shed their last bonds over tens of microns (at 1e-3 m/s
+/// after about 100 um). 1 mm at 1e-5 m/s would take 18 million steps a seed.
+pub fn max_travel(v: f64) -> f64 {
+    (v * 0.1).clamp(1e-4, 1e-3)
 }
 
 /// A settled packing: the particles after the pour, and how the pour went.
@@ -172,10 +172,10 @@ pub fn packing(ctx: &Context, spec: &HourglassSpec) -> Result<Rc<Packing>> {
 }
 
 /// `spec`'s scene without its pour, starting from `packing`, checkpointed, its load stage
-/// ending on [`load_end`] of the profile.
-pub fn pull_scene(ctx: &Context, spec: &HourglassSpec, packing: &Packing) -> Result<Scene> {
+/// ending on [`load_end`] of its rate.
+pub fn pull_scene(spec: &HourglassSpec, packing: &Packing) -> Result<Scene> {
     spec.validate()?;
-    let mut scene = with_load_end(spec.scene(), load_end(ctx.full));
+    let mut scene = with_load_end(spec.scene(), load_end(spec.pull_velocity));
     if !matches!(scene.stages.first(), Some(Stage::Settle(_))) {
         return Err("HourglassSpec::scene() no longer starts with its Settle stage".into());
     }
@@ -389,21 +389,20 @@ pub const PULL_HEADER: [&str; 13] = [
 ];
 
 /// The method paragraph shared by the hourglass checks.
-pub fn describe(ctx: &Context, spec: &HourglassSpec) -> String {
+pub fn describe(spec: &HourglassSpec) -> String {
     format!(
         "`HourglassSpec::default()` (MODEL.md 6, Table 1, scaled stiffness): {} beads of 3.2-4.8 mm poured into \
          the two cones (neck D = {} mm, ends {} mm, each cone {} mm) until settled, bonded (C = 0.42 N), beads \
          within {} mm of the lower cone held, of the upper one driven, walls removed, 10 ms of relaxation, then the \
          pull until the force's rise above its value at rest stays below 10 % of the peak's over 20 um of travel, \
-         or {} um of travel at most (the scene's 1 mm would take hours at the slow rates; see `load_end` in \
-         xtask/src/validate/hourglass.rs); sigma_M = (peak - residual)/(pi/4 D^2), dt = {:e} s. One pour per \
+         or at most the travel of 0.1 s of pulling, between 100 um and the scene's 1 mm (1 mm would take hours \
+         at the slow rates; see `max_travel` in xtask/src/validate/hourglass.rs); sigma_M = (peak - residual)/(pi/4 D^2), dt = {:e} s. One pour per \
          seed is reused for every pull (module documentation of `xtask/src/validate/hourglass.rs`).",
         spec.bead_count(),
         spec.neck_diameter * 1e3,
         spec.base_diameter * 1e3,
         spec.cone_height * 1e3,
         spec.grip_tolerance * 1e3,
-        max_travel(ctx.full) * 1e6,
         spec.time_step
     )
 }
@@ -506,7 +505,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         for &v in &rates {
             let spec = HourglassSpec { pull_velocity: v, ..spec.clone() };
             let label = format!("seed{seed}-{}", rate_label(v));
-            let mut scene = pull_scene(ctx, &spec, &packing)?;
+            let mut scene = pull_scene(&spec, &packing)?;
             let snapshots = seed == seeds[0] && v == QUASI_STATIC;
             if snapshots {
                 // The paper's Figure 6: bond forces before and after the failure, for ParaView.
@@ -531,7 +530,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
                 "bonds_created": p.bonds_created, "broken": p.broken, "steps": p.steps}));
             if seed == 1 && v == 1e-2 {
                 // The reuse of the packing against the built-in scene run whole.
-                let mut whole = with_load_end(spec.scene(), load_end(ctx.full));
+                let mut whole = with_load_end(spec.scene(), load_end(v));
                 whole.output = quiet_output();
                 let reference = pull(ctx, "builtin-seed1-v1e-2", &whole)?;
                 all.push(("builtin-seed1-v1e-2".into(), reference.clone()));
@@ -688,9 +687,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let profile_note = if ctx.full {
         String::new()
     } else {
-        " `--full` adds 3e-5 and 1e-5 m/s, pour seeds 2 and 3 and 100 um of travel: a few hours, checkpointed and \
-         resumable."
-            .to_string()
+        " `--full` adds 3e-5 and 1e-5 m/s and pour seeds 2 and 3: a few hours, checkpointed and resumable.".to_string()
     };
     Ok(Findings {
         title: "Hourglass traction test against pull rate".into(),
@@ -709,7 +706,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              written for ParaView as {}/figure6_bonds.pvd (bonds_before_failure.vtu, bonds_after_failure.vtu; \
              the particles beside them), from snapshots every {FIGURE6_INTERVAL} s of the pull of seed {} at \
              {QUASI_STATIC:e} m/s.",
-            describe(ctx, &base),
+            describe(&base),
             figure6_dir.display(),
             seeds[0]
         ),

@@ -85,7 +85,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         let spec = HourglassSpec { seed, ..base.clone() };
         let packing = packing(ctx, &spec)?;
         let label = format!("seed{seed}-v{QUASI_STATIC:e}");
-        let p = pull(ctx, &label, &pull_scene(ctx, &spec, &packing)?)?;
+        let p = pull(ctx, &label, &pull_scene(&spec, &packing)?)?;
         let phi_neck = solid_fraction(&spec, &packing.particles, h - d, h + d);
         // The free surface of the pour lies near the top: the device's fraction is read below it.
         let phi_device = solid_fraction(&spec, &packing.particles, 0.0, 1.5 * h);
@@ -135,7 +135,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              assumes every cut bond fails at once in pure tension; the ratio says how far the hourglass is from \
              that (bonds loaded in shear, the neck's stress concentration, failure progressing bond by bond).",
             d * 1e3,
-            describe(ctx, &base)
+            describe(&base)
         ),
         tests,
         tables: vec![table, runs],

@@ -40,7 +40,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         spec.bond.thresholds = thresholds;
         spec.bond.strength = StrengthDistribution::Constant;
         let label = format!("constant-{}", rate_label(v));
-        let constant = pull(ctx, &label, &pull_scene(ctx, &spec, &packing)?)?;
+        let constant = pull(ctx, &label, &pull_scene(&spec, &packing)?)?;
         all.push((label, constant.clone()));
         let s_constant = sigma(&constant)?;
         let mut row = vec![format!("constant {MEAN} N"), format!("{:.0}", MEAN * 1e3), "0".into()];
@@ -58,7 +58,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             spec.bond.strength = StrengthDistribution::Normal { mean: MEAN, std_dev: SD, floor: FLOOR };
             spec.bond.strength_seed = seed;
             let label = format!("normal-seed{seed}-{}", rate_label(v));
-            let p = pull(ctx, &label, &pull_scene(ctx, &spec, &packing)?)?;
+            let p = pull(ctx, &label, &pull_scene(&spec, &packing)?)?;
             all.push((label, p.clone()));
             let mut sampler = spec.bond.strength.sampler(seed)?;
             let drawn: Vec<f64> = (0..p.bonds_created).filter_map(|_| sampler.strength()).collect();
@@ -108,7 +108,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             "{} Here every bond has C = {MEAN} N (the measured mean), or draws its C from the normal law of the \
              single-bond experiment (mean {MEAN} N, sd {SD} N) truncated at {FLOOR} N, each bond's four \
              thresholds scaled by C_b/{MEAN}. Same packing, same pull; rates {rates:?} m/s, strength seeds {seeds:?}.",
-            describe(ctx, &base)
+            describe(&base)
         ),
         tests,
         tables: vec![table],

@@ -43,7 +43,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let mut results = Vec::new();
     let mut all = Vec::new();
     for setting in &settings {
-        let mut scene = pull_scene(ctx, &spec, &packing)?;
+        let mut scene = pull_scene(&spec, &packing)?;
         if let Some(f) = setting.fraction {
             scene.time_step = TimeStep::Auto(f);
         }
@@ -148,7 +148,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              the largest diameter). Error: sigma_M against the run at {smallest} dt_crit with the default skin; \
              wall time: the stepping of the whole pull as it ran (runs reused from an earlier invocation keep \
              their time; the machine's load varies).",
-            describe(ctx, &spec),
+            describe(&spec),
             spec.time_step,
             skins.iter().map(|s| format!("{:.2}", s.unwrap_or(0.1) * d_max * 1e3)).collect::<Vec<_>>().join(", ")
         ),
