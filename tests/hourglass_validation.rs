@@ -10,6 +10,7 @@
 //! - the bonded coordination of the lattice is that of its nearest-neighbour pairs (rumpf).
 
 use grainbond::{RunOutcome, run_scene};
+use grainbond_bond::BondMaterial;
 use grainbond_geom::math::Vector;
 use grainbond_scene::{Diameters, HourglassSpec, LoadEnd, MotionSpec, ParticleSource, ParticleSpec, Scene, Stage};
 
@@ -23,9 +24,14 @@ fn spec() -> HourglassSpec {
         diameters: Diameters::Constant(2.0 * A),
         // A 1 mm bead's critical step is half a 2 mm bead's: below Table 1's 5.6e-6 s.
         time_step: 1e-6,
-        // The lattice beads stand off the cone walls by up to a spacing.
-        grip_tolerance: 2.0 * A,
+        // The lattice beads stand off the cone walls: 0.17 mm at the neck layer's corners, 0.62 mm
+        // one layer away; 1.2 mm grips those, and not the layer above the neck into the lower
+        // grip (1.32 mm off the lower cone's rim).
+        grip_tolerance: 1.2e-3,
         pull_velocity: 1e-2,
+        // Table 1's bonds are undamped: the few beads left hanging on a grip of so small a
+        // sample ring at +-1 N after the failure, longer than the test should run.
+        bond: BondMaterial { gamma_n: 0.2, gamma_s: 0.2, ..BondMaterial::default() },
         ..HourglassSpec::default()
     }
 }
@@ -70,7 +76,7 @@ fn scene(spec: &HourglassSpec) -> Scene {
         match stage {
             Stage::Bond(bond) => bond.tolerance = 1e-9,
             Stage::Load(load) => {
-                load.until = LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 5e-6, max_displacement: 3e-5 }
+                load.until = LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 5e-6, max_displacement: 1e-4 }
             }
             _ => {}
         }
@@ -114,10 +120,18 @@ fn the_tiny_hourglass_pulls_apart_and_its_curve_is_pinned() {
     let spec = spec();
     let outcome = run_scene(&scene(&spec), None).unwrap();
     let t = &outcome.summary.traction[0];
-    assert!(t.failed, "the tiny hourglass did not fail within 30 um: {t:?}");
-    // The neck cross-section of the lattice: every bond across the neck breaks at about C
-    // in tension, so the peak lies near (bonds across the neck) x C.
-    assert!(t.peak_force_n > 0.42, "peak {} N", t.peak_force_n);
+    assert!(t.failed, "the tiny hourglass did not fail within 100 um: {t:?}");
+    // The paper's grips hold the neck layer's corner beads and drive those of the layer above,
+    // bonded to them straight across: those bonds are stretched by the grip's travel itself and
+    // break first, at C/k^b of travel (MODEL.md 4: k^b = 4 k_n a a/(a + a) for two 1 mm beads).
+    let k_bond = 4.0 * 5.1e7 * A * A / (2.0 * A);
+    let stretch = 0.42 / k_bond;
+    assert!(
+        (t.displacement_at_peak_m / stretch - 1.0).abs() < 0.01,
+        "peak at {} m, C/k = {stretch} m",
+        t.displacement_at_peak_m
+    );
+    assert!(t.peak_force_n > 4.0 * 0.42, "peak {} N: the four corner bonds at least", t.peak_force_n);
     insta::assert_snapshot!("tiny_hourglass_force_curve", curve_text(&outcome));
 }
 

@@ -42,3 +42,43 @@ fn the_pour_fills_the_device_with_over_a_thousand_beads() {
         assert!((1.6e-3..=2.4e-3).contains(&p.radius));
     }
 }
+
+#[test]
+fn grips_clear_of_the_neck_set_the_neck_beads_aside() {
+    use grainbond_scene::{Selection, Stage};
+    // The default (the paper's grips) has no such stage: the built-in scene is unchanged.
+    let paper = HourglassSpec::default().scene();
+    assert!(!paper.stages.iter().any(|s| matches!(s, Stage::Assign(a) if a.group == "neck")));
+    let spec = HourglassSpec { grip_clearance: 4e-3, ..HourglassSpec::default() };
+    spec.validate().unwrap();
+    let scene = spec.scene();
+    let assigns: Vec<_> =
+        scene.stages.iter().filter_map(|s| if let Stage::Assign(a) = s { Some(a) } else { None }).collect();
+    let neck = assigns.iter().position(|a| a.group == "neck").expect("a neck group");
+    let lower = assigns.iter().position(|a| a.group == "lower").unwrap();
+    assert!(neck < lower, "the neck beads are set aside before the grips are made");
+    assert!(assigns[neck].motion.is_none());
+    let Selection::Region(grainbond_scene::Region::Box { min, max }) = &assigns[neck].select else { panic!("a box") };
+    assert!((min.z - (0.0405 - 4e-3)).abs() < 1e-15 && (max.z - (0.0405 + 4e-3)).abs() < 1e-15);
+    assert!(min.x < -0.02 && max.x > 0.02, "the box spans the device");
+    for grip in ["lower", "upper"] {
+        assert!(assigns.iter().any(|a| a.group == grip && a.exclude.contains(&"neck".to_string())), "{grip}");
+    }
+}
+
+#[test]
+fn bad_hourglass_parameters_are_refused_with_their_name() {
+    let bad = [
+        (HourglassSpec { grip_clearance: -1e-3, ..HourglassSpec::default() }, "grip_clearance"),
+        (HourglassSpec { grip_clearance: f64::NAN, ..HourglassSpec::default() }, "grip_clearance"),
+        (HourglassSpec { grip_clearance: 0.05, ..HourglassSpec::default() }, "grip_clearance"),
+        (HourglassSpec { grip_tolerance: -1.0, ..HourglassSpec::default() }, "grip_tolerance"),
+        (HourglassSpec { neck_diameter: 0.0, ..HourglassSpec::default() }, "neck_diameter"),
+        (HourglassSpec { pull_velocity: f64::INFINITY, ..HourglassSpec::default() }, "pull_velocity"),
+    ];
+    for (spec, field) in bad {
+        let error = spec.validate().unwrap_err();
+        assert!(error.contains(field), "{error}");
+    }
+    HourglassSpec::default().validate().unwrap();
+}

@@ -3,16 +3,23 @@
 //! search (regula falsi, Illinois variant) over full hourglass runs (bond, grips, relaxation,
 //! pull) from the same settled packing, every threshold scaled with C
 //! (`ThresholdSpec::FromStrength`).
+//!
+//! A bond of strength C breaks after C/k of stretch, and a pull at v loads it in C/(k v): a
+//! pull at C is the pull at C0 = 0.42 N seen in units of C/C0 when its rate and its travels
+//! (the failure's confirmation window and the travel limit) are scaled by C/C0, so every
+//! evaluation runs at the same dimensionless rate (v sqrt(k m)/C, the grip's step per bond
+//! stretch v dt k/C) as the quasi-static pull at C0, in the same number of steps. Only gravity
+//! does not scale: the weight hanging on the grip stays what it was.
 
 use super::Context;
 use super::hourglass::{
-    EXPERIMENT_KPA, PAPER_MAX_KPA, PULL_HEADER, QUASI_STATIC, bookkeeping_test, describe, packing, pull, pull_row,
-    pull_scene, sigma,
+    EXPERIMENT_KPA, PAPER_MAX_KPA, PULL_HEADER, QUASI_STATIC, bookkeeping_test, describe, load_end, packing, pull_row,
+    pull_scene, shared_pull, sigma, with_load_end,
 };
 use super::result::{Findings, Table, Test};
 use crate::Result;
 use grainbond_bond::ThresholdSpec;
-use grainbond_scene::HourglassSpec;
+use grainbond_scene::{HourglassSpec, LoadEnd};
 use serde_json::json;
 
 /// The single-bond measurement (MODEL.md 7): mean and standard deviation (N).
@@ -96,10 +103,26 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let mut all = Vec::new();
     let mut evaluate = |c: f64| -> Result<f64> {
         let mut spec = base.clone();
-        spec.bond.thresholds = ThresholdSpec::FromStrength { strength: c, d_mean };
+        let mut scene = pull_scene(&spec, &packing)?;
+        if c != c0 {
+            // The same pull in units of the bond: rate and travels scaled with C (module docs).
+            let scale = c / c0;
+            spec.bond.thresholds = ThresholdSpec::FromStrength { strength: c, d_mean };
+            spec.pull_velocity = QUASI_STATIC * scale;
+            let LoadEnd::Failure { drop_fraction, confirm_displacement, max_displacement } = load_end(QUASI_STATIC)
+            else {
+                return Err("the pulls no longer end on failure".into());
+            };
+            let until = LoadEnd::Failure {
+                drop_fraction,
+                confirm_displacement: confirm_displacement * scale,
+                max_displacement: max_displacement * scale,
+            };
+            scene = with_load_end(pull_scene(&spec, &packing)?, until);
+        }
         let label = format!("C{:.0}mN", c * 1e3);
-        ctx.progress(format!("C = {c:.4} N"));
-        let p = pull(ctx, &format!("C{c:e}"), &pull_scene(&spec, &packing)?)?;
+        ctx.progress(format!("C = {c:.4} N, v = {:e} m/s", spec.pull_velocity));
+        let p = shared_pull(ctx, &label, &scene)?;
         let mut row = vec![format!("{c:.4}")];
         row.extend(pull_row(label.clone(), &p)?);
         runs.row(row);
@@ -165,9 +188,12 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             (c - MEASURED_MEAN) / MEASURED_SD
         ),
         method: format!(
-            "{} Pulled at {QUASI_STATIC:e} m/s (quasi-static, see hourglass-rate) from pour seed 1, each run with \
-             every bond at strength C and its thresholds from it (C_n = C, C_s = C/2, C_r = C_o = 2 d_mean C, \
-             MODEL.md 4); stiffness and everything else unchanged. The root of sigma_M(C) = {EXPERIMENT_KPA} kPa \
+            "{} From pour seed 1, each run with every bond at strength C and its thresholds from it (C_n = C, \
+             C_s = C/2, C_r = C_o = 2 d_mean C, MODEL.md 4), stiffness unchanged, pulled at {QUASI_STATIC:e} m/s \
+             x C/0.42 N with the failure's confirmation window (20 um) and travel limit scaled by C/0.42 N as \
+             well: a bond breaks after C/k of stretch, so this is the quasi-static pull at 0.42 N (see \
+             hourglass-rate) at the same dimensionless rate and in the same number of steps; only the weight \
+             hanging on the grip does not scale. The root of sigma_M(C) = {EXPERIMENT_KPA} kPa \
              is found by secant steps until bracketed, then regula falsi (Illinois), to within {} %.",
             describe(&base),
             100.0 * tolerance

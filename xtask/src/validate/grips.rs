@@ -4,7 +4,7 @@
 
 use super::Context;
 use super::hourglass::{
-    PULL_HEADER, QUASI_STATIC, bookkeeping_test, describe, packing, pull, pull_row, pull_scene, sigma,
+    PULL_HEADER, QUASI_STATIC, bookkeeping_test, describe, packing, pull_row, pull_scene, shared_pull, sigma,
 };
 use super::math::{histogram, mean_sd};
 use super::result::{Findings, Table, Test};
@@ -50,8 +50,8 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         let packing = packing(ctx, &spec)?;
         for (k, (name, clearance)) in choices.iter().enumerate() {
             let spec = HourglassSpec { grip_clearance: *clearance, ..spec.clone() };
-            let label = format!("seed{seed}-clearance{:.0}um", clearance * 1e6);
-            let p = pull(ctx, &label, &pull_scene(&spec, &packing)?)?;
+            let label = format!("seed{seed}-v{QUASI_STATIC:e}-clearance{:.0}um", clearance * 1e6);
+            let p = shared_pull(ctx, &label, &pull_scene(&spec, &packing)?)?;
             let heights: Vec<f64> = p.broken_z.iter().map(|z| z - neck).collect();
             let (bins, below, above) = histogram(&heights, lo, width, 2 * BINS_EACH_SIDE);
             for (c, b) in counts[k].iter_mut().zip(&bins) {

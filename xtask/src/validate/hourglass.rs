@@ -48,12 +48,13 @@ pub fn load_end(v: f64) -> LoadEnd {
 }
 
 /// The travel limit of a pull at `v` (m): the scene's 1 mm where 0.1 s of pulling reaches it,
-/// else the travel of 0.1 s, but never less than 100 um. The peak comes within 2 um at every
+/// else the travel of 0.1 s, but never less than 150 um. The peak comes within 2 um at every
 /// rate; after it, fast pulls ring for hundreds of microns (at 3e-2 m/s the failure is
-/// confirmed after 160 um), slow ones shed their last bonds over tens of microns (at 1e-3 m/s
-/// after about 100 um). 1 mm at 1e-5 m/s would take 18 million steps a seed.
+/// confirmed after 160 um), slow ones shed their last bonds over tens of microns (pour seed 1
+/// at 1e-3 m/s: the last at 83 um, confirmed at 103 um; at 1e-4 m/s confirmed at 47 um). 1 mm
+/// at 1e-5 m/s would take 18 million steps a seed.
 pub fn max_travel(v: f64) -> f64 {
-    (v * 0.1).clamp(1e-4, 1e-3)
+    (v * 0.1).clamp(1.5e-4, 1e-3)
 }
 
 /// A settled packing: the particles after the pour, and how the pour went.
@@ -112,7 +113,17 @@ pub struct Pull {
 /// seed) for the same engine state and pour scene.
 pub fn packing(ctx: &Context, spec: &HourglassSpec) -> Result<Rc<Packing>> {
     spec.validate()?;
-    let mut pour = spec.scene();
+    // What only acts after the pour (the bonds, the grips, the pull) is left at its default, so
+    // that every pull of one pour seed shares one packing.
+    let defaults = HourglassSpec::default();
+    let pour_spec = HourglassSpec {
+        bond: defaults.bond,
+        pull_velocity: defaults.pull_velocity,
+        grip_tolerance: defaults.grip_tolerance,
+        grip_clearance: defaults.grip_clearance,
+        ..spec.clone()
+    };
+    let mut pour = pour_spec.scene();
     if !matches!(pour.stages.first(), Some(Stage::Settle(_))) {
         return Err("HourglassSpec::scene() no longer starts with its Settle stage".into());
     }
@@ -298,11 +309,24 @@ pub fn bookkeeping_test(pulls: &[(String, Pull)]) -> Option<Test> {
 /// Runs `scene` in `runs/<check>/<label>`, or takes its finished result from there, or resumes
 /// it from its checkpoint, whichever the folder holds for this engine state and scene.
 pub fn pull(ctx: &Context, label: &str, scene: &Scene) -> Result<Pull> {
-    let dir = ctx.out.join("runs").join(ctx.check_name()).join(label);
+    pull_in(ctx, &ctx.out.join("runs").join(ctx.check_name()).join(label), label, scene)
+}
+
+/// Like [`pull`], in `runs/shared/<hash of the scene>`: checks that pull the same scene (the
+/// quasi-static pull of a packing) run it once; `label` names it in the progress lines.
+pub fn shared_pull(ctx: &Context, label: &str, scene: &Scene) -> Result<Pull> {
+    let name = format!("{:016x}", cache::fnv1a(&serde_json::to_vec(scene)?));
+    pull_in(ctx, &ctx.out.join("runs").join("shared").join(&name), label, scene)
+}
+
+/// Runs `scene` in `dir` or takes its result from there (see [`pull`]); with `--fresh`, only a
+/// result made in this invocation is taken.
+fn pull_in(ctx: &Context, dir: &Path, label: &str, scene: &Scene) -> Result<Pull> {
     let key = ctx.engine_key.as_deref().map(|k| cache::run_key(k, &(PULL_RECORD, scene))).transpose()?;
     let record = dir.join("pull.json");
     let checkpoint = dir.join("checkpoint.ron");
-    let valid = key.as_deref().is_some_and(|k| !ctx.fresh && cache::matches(&dir, k));
+    let fresh_enough = !ctx.fresh || ctx.ran.borrow().contains(dir);
+    let valid = key.as_deref().is_some_and(|k| fresh_enough && cache::matches(dir, k));
     if valid
         && let Some(mut p) = std::fs::read_to_string(&record).ok().and_then(|t| serde_json::from_str::<Pull>(&t).ok())
     {
@@ -313,14 +337,15 @@ pub fn pull(ctx: &Context, label: &str, scene: &Scene) -> Result<Pull> {
     let outcome = if valid && checkpoint.is_file() {
         let c = Checkpoint::read(&checkpoint)?;
         ctx.progress(format!("{label}: resuming from its checkpoint at t = {:.4} s", c.world.time));
-        resume(c, Some(&dir))?
+        resume(c, Some(dir))?
     } else {
         ctx.progress(format!("{label}: running"));
-        cache::claim(&dir, key.as_deref())?;
-        run_scene(scene, Some(&dir))?
+        cache::claim(dir, key.as_deref())?;
+        run_scene(scene, Some(dir))?
     };
     let p = pull_from(&outcome, scene)?;
     grainbond_io::write_json(&record, &p)?;
+    ctx.ran.borrow_mut().insert(dir.to_path_buf());
     if checkpoint.is_file() {
         std::fs::remove_file(&checkpoint)?;
     }
@@ -395,7 +420,7 @@ pub fn describe(spec: &HourglassSpec) -> String {
          the two cones (neck D = {} mm, ends {} mm, each cone {} mm) until settled, bonded (C = 0.42 N), beads \
          within {} mm of the lower cone held, of the upper one driven, walls removed, 10 ms of relaxation, then the \
          pull until the force's rise above its value at rest stays below 10 % of the peak's over 20 um of travel, \
-         or at most the travel of 0.1 s of pulling, between 100 um and the scene's 1 mm (1 mm would take hours \
+         or at most the travel of 0.1 s of pulling, between 150 um and the scene's 1 mm (1 mm would take hours \
          at the slow rates; see `max_travel` in xtask/src/validate/hourglass.rs); sigma_M = (peak - residual)/(pi/4 D^2), dt = {:e} s. One pour per \
          seed is reused for every pull (module documentation of `xtask/src/validate/hourglass.rs`).",
         spec.bead_count(),
@@ -511,7 +536,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
                 // The paper's Figure 6: bond forces before and after the failure, for ParaView.
                 scene.output.vtk_interval = Some(FIGURE6_INTERVAL);
             }
-            let p = pull(ctx, &label, &scene)?;
+            let p = if snapshots { pull(ctx, &label, &scene)? } else { shared_pull(ctx, &label, &scene)? };
             if snapshots {
                 let load_start = p.load_start_s;
                 let peak_time = load_start + p.traction.displacement_at_peak_m / v;
@@ -732,4 +757,60 @@ pub fn run(ctx: &Context) -> Result<Findings> {
                         "after": {"time_s": t_after, "bonds": n_after}},
         }),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use grainbond_io::{DataValues, VtuFile};
+
+    #[test]
+    fn the_plateau_is_read_from_the_two_slowest_rates() {
+        let means = [(1e-1, 70.0), (1e-4, 6.1), (1e-3, 6.0), (1e-2, 11.0)];
+        let (slowest, change, reached) = plateau(&means, 0.1).unwrap();
+        assert_eq!(slowest, 6.1);
+        assert!((change - (6.1 / 6.0 - 1.0)).abs() < 1e-15 && reached);
+        assert!(!plateau(&[(1e-3, 6.0), (1e-2, 11.0)], 0.1).unwrap().2);
+        assert!(plateau(&[(1e-3, 6.0)], 0.1).is_none());
+    }
+
+    #[test]
+    fn the_travel_limit_is_a_tenth_of_a_second_of_pulling_within_bounds() {
+        assert_eq!(max_travel(1e-1), 1e-3);
+        assert!((max_travel(3e-3) - 3e-4).abs() < 1e-18);
+        assert_eq!(max_travel(1e-3), 1.5e-4);
+        assert_eq!(max_travel(1e-5), 1.5e-4);
+    }
+
+    #[test]
+    fn figure6_takes_the_frame_before_the_peak_and_the_last() {
+        let run = std::env::temp_dir().join(format!("grainbond-figure6-{}", std::process::id()));
+        let vtk = run.join("vtk");
+        std::fs::create_dir_all(&vtk).unwrap();
+        let points = [[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 2.0]];
+        let mut bonds = PvdCollection::create(vtk.join("bonds.pvd")).unwrap();
+        for (k, lines) in [&[[0u32, 1], [1, 2]][..], &[[0, 1], [1, 2]], &[[1, 2]]].iter().enumerate() {
+            let forces: Vec<f64> = lines.iter().map(|_| 0.1).collect();
+            for name in ["bonds", "particles"] {
+                let file = vtk.join(format!("{name}_{k:05}.vtu"));
+                VtuFile::new(&points)
+                    .lines(lines)
+                    .cell_data("normal_force_n", DataValues::F64(&forces))
+                    .write(&file)
+                    .unwrap();
+                if name == "bonds" {
+                    bonds.add(k as f64 * 1e-3, &file).unwrap();
+                }
+            }
+        }
+        let out = run.join("out");
+        let [(t_before, n_before), (t_after, n_after)] = export_figure6(&out, &run, 1.5e-3).unwrap();
+        assert_eq!((t_before, n_before, t_after, n_after), (1e-3, 2, 2e-3, 1));
+        let frames = pvd_frames(&out.join("figure6").join("figure6_bonds.pvd")).unwrap();
+        assert_eq!(frames, vec![(1e-3, "bonds_before_failure.vtu".into()), (2e-3, "bonds_after_failure.vtu".into())]);
+        assert!(out.join("figure6").join("particles_after_failure.vtu").is_file());
+        // No frame before the peak: an error, not a panic.
+        assert!(export_figure6(&out, &run, -1.0).is_err());
+        std::fs::remove_dir_all(&run).unwrap();
+    }
 }

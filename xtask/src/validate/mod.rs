@@ -114,6 +114,8 @@ pub struct Context {
     check: std::cell::RefCell<String>,
     /// Settled hourglass packings by pour seed.
     packings: hourglass::Packings,
+    /// Run folders written by this invocation (reused even with `--fresh`).
+    ran: std::cell::RefCell<std::collections::BTreeSet<PathBuf>>,
 }
 
 impl Context {
@@ -173,6 +175,7 @@ pub fn run(args: &ValidateArgs) -> Result<()> {
         engine_key: cache::engine_key(&layout.workspace),
         check: Default::default(),
         packings: Default::default(),
+        ran: Default::default(),
     };
     eprintln!(
         "validating ({} profile, commit {}, load average {}): {}",

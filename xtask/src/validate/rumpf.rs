@@ -8,7 +8,7 @@
 
 use super::Context;
 use super::hourglass::{
-    PULL_HEADER, QUASI_STATIC, bookkeeping_test, describe, packing, pull, pull_row, pull_scene, sigma,
+    PULL_HEADER, QUASI_STATIC, bookkeeping_test, describe, packing, pull_row, pull_scene, shared_pull, sigma,
 };
 use super::math::mean_sd;
 use super::result::{Findings, Table, Test};
@@ -85,7 +85,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         let spec = HourglassSpec { seed, ..base.clone() };
         let packing = packing(ctx, &spec)?;
         let label = format!("seed{seed}-v{QUASI_STATIC:e}");
-        let p = pull(ctx, &label, &pull_scene(&spec, &packing)?)?;
+        let p = shared_pull(ctx, &label, &pull_scene(&spec, &packing)?)?;
         let phi_neck = solid_fraction(&spec, &packing.particles, h - d, h + d);
         // The free surface of the pour lies near the top: the device's fraction is read below it.
         let phi_device = solid_fraction(&spec, &packing.particles, 0.0, 1.5 * h);
@@ -160,7 +160,7 @@ mod tests {
 
     #[test]
     fn sphere_slab_volumes_are_caps() {
-        let a = 2e-3;
+        let a: f64 = 2e-3;
         let ball = 4.0 / 3.0 * PI * a.powi(3);
         assert!((sphere_volume_between(0.0, a, -1.0, 1.0) / ball - 1.0).abs() < 1e-12);
         assert!((sphere_volume_between(0.0, a, 0.0, 1.0) / ball - 0.5).abs() < 1e-12);

@@ -32,7 +32,7 @@ impl Setting {
 pub fn run(ctx: &Context) -> Result<Findings> {
     let fractions: Vec<f64> = if ctx.full { vec![0.5, 0.2, 0.1, 0.05, 0.02] } else { vec![0.5, 0.2, 0.1] };
     // The engine's default skin is a tenth of the largest diameter.
-    let skins: Vec<Option<f64>> = if ctx.full { vec![Some(0.025), None, Some(0.4)] } else { vec![None, Some(0.4)] };
+    let skins: Vec<Option<f64>> = if ctx.full { vec![None, Some(0.025), Some(0.4)] } else { vec![None, Some(0.4)] };
     let spec = HourglassSpec { pull_velocity: RATE, ..HourglassSpec::default() };
     let d_max = spec.diameters.max();
     let packing = packing(ctx, &spec)?;
@@ -104,13 +104,14 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     // Forces come only from touching pairs, bonds and walls whatever the candidate list holds
     // (docs/decisions.md, "Checkpoints"): the skin changes the cost, never the result.
     for &f in &fractions {
-        let same: Vec<f64> = results.iter().filter(|(s, _, _)| s.fraction == Some(f)).map(|r| r.1).collect();
-        for s in &same[1..] {
+        let mut same = results.iter().filter(|(s, _, _)| s.fraction == Some(f)).map(|r| r.1);
+        let Some(first) = same.next() else { continue };
+        for s in same {
             tests.push(Test::relative(
                 format!("sigma_M at {f} dt_crit with another skin"),
                 "the default skin at the same step: the neighbour list only proposes candidates",
-                same[0],
-                *s,
+                first,
+                s,
                 "kPa",
                 1e-9,
             ));
