@@ -103,8 +103,9 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let mut all = Vec::new();
     let mut evaluate = |c: f64| -> Result<f64> {
         let mut spec = base.clone();
-        let mut scene = pull_scene(&spec, &packing)?;
-        if c != c0 {
+        let scene = if c == c0 {
+            pull_scene(&spec, &packing)?
+        } else {
             // The same pull in units of the bond: rate and travels scaled with C (module docs).
             let scale = c / c0;
             spec.bond.thresholds = ThresholdSpec::FromStrength { strength: c, d_mean };
@@ -118,8 +119,8 @@ pub fn run(ctx: &Context) -> Result<Findings> {
                 confirm_displacement: confirm_displacement * scale,
                 max_displacement: max_displacement * scale,
             };
-            scene = with_load_end(pull_scene(&spec, &packing)?, until);
-        }
+            with_load_end(pull_scene(&spec, &packing)?, until)
+        };
         let label = format!("C{:.0}mN", c * 1e3);
         ctx.progress(format!("C = {c:.4} N, v = {:e} m/s", spec.pull_velocity));
         let p = shared_pull(ctx, &label, &scene)?;
@@ -205,6 +206,11 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             "Every force of the model but gravity scales with C when the thresholds do and the stiffness does not: \
              the bonds stretch C/k before breaking, so the peak travel grows with C while the weight hanging on \
              the grip does not. sigma_M is therefore close to, not exactly, proportional to C."
+                .into(),
+            "The peak force grows in proportion to C; the residual (the mean force after the failure is \
+             confirmed) depends on which fragments still hang on the grip at that moment and varies from run to \
+             run by about 1 N, some 2 kPa of sigma_M: sigma_M(C) is rough at that level, which bounds how \
+             closely one packing calibrates C."
                 .into(),
         ],
         data: json!({
