@@ -19,7 +19,7 @@ const BIN_DIAMETERS: f64 = 0.5;
 const BINS_EACH_SIDE: usize = 8;
 
 pub fn run(ctx: &Context) -> Result<Findings> {
-    let seeds: Vec<u64> = if ctx.full { vec![1, 2, 3] } else { vec![1] };
+    let seeds: Vec<u64> = vec![1, 2, 3];
     let base = HourglassSpec { pull_velocity: QUASI_STATIC, ..HourglassSpec::default() };
     let d = base.diameters.mean();
     let neck = base.cone_height;

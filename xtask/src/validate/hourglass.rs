@@ -508,7 +508,7 @@ pub fn plateau(means: &[(f64, f64)], tolerance: f64) -> Option<(f64, f64, bool)>
 }
 
 pub fn run(ctx: &Context) -> Result<Findings> {
-    let seeds: Vec<u64> = if ctx.full { vec![1, 2, 3] } else { vec![1, 2] };
+    let seeds: Vec<u64> = vec![1, 2, 3];
     let rates = rates(ctx.full);
     let base = HourglassSpec::default();
     let k_bond = 5.1e7 * 2.0 * 0.5 * base.diameters.mean();
@@ -712,7 +712,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let profile_note = if ctx.full {
         String::new()
     } else {
-        " `--full` adds 3e-5 and 1e-5 m/s and pour seed 3: a few hours, checkpointed and resumable.".to_string()
+        " `--full` adds 3e-5 and 1e-5 m/s: a few hours, checkpointed and resumable.".to_string()
     };
     Ok(Findings {
         title: "Hourglass traction test against pull rate".into(),

@@ -53,7 +53,7 @@ pub fn solid_fraction(spec: &HourglassSpec, particles: &[ParticleSpec], z0: f64,
 }
 
 pub fn run(ctx: &Context) -> Result<Findings> {
-    let seeds: Vec<u64> = if ctx.full { vec![1, 2, 3] } else { vec![1] };
+    let seeds: Vec<u64> = vec![1, 2, 3];
     let base = HourglassSpec { pull_velocity: QUASI_STATIC, ..HourglassSpec::default() };
     let d = base.diameters.mean();
     let c = base.bond.thresholds.thresholds().c_n;
