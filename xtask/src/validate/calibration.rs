@@ -1,7 +1,7 @@
 //! `calibration`: is the quasi-static sigma_M of the hourglass with C = 0.42 N inside the
 //! experiments' range, and if not, which bond strength C brings it to 30 kPa: a bracketing
 //! search (regula falsi, Illinois variant) over full hourglass runs (bond, grips, relaxation,
-//! pull) from the same settled packing, every threshold scaled with C
+//! pull) from the same three settled packings, every threshold scaled with C
 //! (`ThresholdSpec::FromStrength`).
 //!
 //! A bond of strength C breaks after C/k of stretch, and a pull at v loads it in C/(k v): a
@@ -95,41 +95,47 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let ThresholdSpec::FromStrength { strength: c0, .. } = base.bond.thresholds else {
         return Err("HourglassSpec::default() no longer derives its thresholds from one strength".into());
     };
-    let packing = packing(ctx, &base)?;
+    let seeds = [1, 2, 3];
+    let packings =
+        seeds.iter().map(|&seed| packing(ctx, &HourglassSpec { seed, ..base.clone() })).collect::<Result<Vec<_>>>()?;
     let mut runs = Table::new(
-        format!("Every pull (pour seed 1, {QUASI_STATIC:e} m/s)"),
-        &[&["C (N)"][..], &PULL_HEADER[..]].concat(),
+        format!("Every pull ({QUASI_STATIC:e} m/s x C/0.42 N)"),
+        &[&["C (N)", "pour seed"][..], &PULL_HEADER[..]].concat(),
     );
     let mut all = Vec::new();
+    // sigma_M at C, the mean over the pour seeds.
     let mut evaluate = |c: f64| -> Result<f64> {
-        let mut spec = base.clone();
-        let scene = if c == c0 {
-            pull_scene(&spec, &packing)?
-        } else {
-            // The same pull in units of the bond: rate and travels scaled with C (module docs).
-            let scale = c / c0;
-            spec.bond.thresholds = ThresholdSpec::FromStrength { strength: c, d_mean };
-            spec.pull_velocity = QUASI_STATIC * scale;
-            let LoadEnd::Failure { drop_fraction, confirm_displacement, max_displacement } = load_end(QUASI_STATIC)
-            else {
-                return Err("the pulls no longer end on failure".into());
+        let mut sum = 0.0;
+        for (seed, packing) in seeds.iter().zip(&packings) {
+            let mut spec = HourglassSpec { seed: *seed, ..base.clone() };
+            let scene = if c == c0 {
+                pull_scene(&spec, packing)?
+            } else {
+                // The same pull in units of the bond: rate and travels scaled with C (module docs).
+                let scale = c / c0;
+                spec.bond.thresholds = ThresholdSpec::FromStrength { strength: c, d_mean };
+                spec.pull_velocity = QUASI_STATIC * scale;
+                let LoadEnd::Failure { drop_fraction, confirm_displacement, max_displacement } = load_end(QUASI_STATIC)
+                else {
+                    return Err("the pulls no longer end on failure".into());
+                };
+                let until = LoadEnd::Failure {
+                    drop_fraction,
+                    confirm_displacement: confirm_displacement * scale,
+                    max_displacement: max_displacement * scale,
+                };
+                with_load_end(pull_scene(&spec, packing)?, until)
             };
-            let until = LoadEnd::Failure {
-                drop_fraction,
-                confirm_displacement: confirm_displacement * scale,
-                max_displacement: max_displacement * scale,
-            };
-            with_load_end(pull_scene(&spec, &packing)?, until)
-        };
-        let label = format!("C{:.0}mN", c * 1e3);
-        ctx.progress(format!("C = {c:.4} N, v = {:e} m/s", spec.pull_velocity));
-        let p = shared_pull(ctx, &label, &scene)?;
-        let mut row = vec![format!("{c:.4}")];
-        row.extend(pull_row(label.clone(), &p)?);
-        runs.row(row);
-        let s = sigma(&p)?;
-        all.push((label, p));
-        Ok(s)
+            let label = format!("C{:.0}mN-seed{seed}", c * 1e3);
+            ctx.progress(format!("C = {c:.4} N, pour seed {seed}, v = {:e} m/s", spec.pull_velocity));
+            let p = shared_pull(ctx, &label, &scene)?;
+            let mut row = vec![format!("{c:.4}"), format!("{seed}")];
+            row.extend(pull_row(label.clone(), &p)?);
+            runs.row(row);
+            sum += sigma(&p)?;
+            all.push((label, p));
+        }
+        Ok(sum / seeds.len() as f64)
     };
     let s0 = evaluate(c0)?;
     let inside = (RANGE_KPA.0..=RANGE_KPA.1).contains(&s0);
@@ -189,7 +195,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             (c - MEASURED_MEAN) / MEASURED_SD
         ),
         method: format!(
-            "{} From pour seed 1, each run with every bond at strength C and its thresholds from it (C_n = C, \
+            "{} sigma_M is the mean over pour seeds {seeds:?}, each run with every bond at strength C and its thresholds from it (C_n = C, \
              C_s = C/2, C_r = C_o = 2 d_mean C, MODEL.md 4), stiffness unchanged, pulled at {QUASI_STATIC:e} m/s \
              x C/0.42 N with the failure's confirmation window (20 um) and travel limit scaled by C/0.42 N as \
              well: a bond breaks after C/k of stretch, so this is the quasi-static pull at 0.42 N (see \
@@ -210,7 +216,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             "The peak force grows in proportion to C; the residual (the mean force after the failure is \
              confirmed) depends on which fragments still hang on the grip at that moment and varies from run to \
              run by about 1 N, some 2 kPa of sigma_M: sigma_M(C) is rough at that level, which bounds how \
-             closely one packing calibrates C."
+             closely C can be calibrated on three packings."
                 .into(),
         ],
         data: json!({
