@@ -111,15 +111,15 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         "broken bonds per bin",
     );
     for (k, (name, _)) in choices.iter().enumerate() {
-        let points = (0..2 * BINS_EACH_SIDE).map(|b| ((lo + (b as f64 + 0.5) * width) * 1e3, counts[k][b] as f64));
+        let points = counts[k].iter().enumerate().map(|(b, n)| ((lo + (b as f64 + 0.5) * width) * 1e3, *n as f64));
         chart.series.push(Series::new(*name, points.collect(), SeriesStyle::LineAndPoints));
     }
-    for b in 0..2 * BINS_EACH_SIDE {
+    for (b, (paper, clear)) in counts[0].iter().zip(&counts[1]).enumerate() {
         let from = lo + b as f64 * width;
         table.row(vec![
             format!("{:+.0} to {:+.0}", from * 1e3, (from + width) * 1e3),
-            format!("{}", counts[0][b]),
-            format!("{}", counts[1][b]),
+            format!("{paper}"),
+            format!("{clear}"),
         ]);
     }
     table.row(vec!["farther".into(), format!("{}", outside[0]), format!("{}", outside[1])]);
