@@ -30,8 +30,8 @@ use std::rc::Rc;
 const CHECKPOINT_INTERVAL: f64 = 0.02;
 /// Travel of the force-displacement curve kept for the figures (m).
 const CURVE_KEEP: f64 = 1e-4;
-/// The pull rate the checks take as quasi-static (m/s): hourglass-rate finds sigma_M within a
-/// few per cent of it at 3e-3 m/s and at every slower rate.
+/// The pull rate the checks take as quasi-static (m/s): hourglass-rate finds sigma_M (mean over
+/// the pour seeds) within 5 % of it at 3e-3 m/s and at every slower rate.
 pub const QUASI_STATIC: f64 = 1e-3;
 /// The experiment's expected sample strength and the paper's largest simulated one (kPa).
 pub const EXPERIMENT_KPA: f64 = 30.0;
@@ -49,10 +49,10 @@ pub fn load_end(v: f64) -> LoadEnd {
 
 /// The travel limit of a pull at `v` (m): the scene's 1 mm where 0.1 s of pulling reaches it,
 /// else the travel of 0.1 s, but never less than 150 um. The peak comes within 2 um at every
-/// rate; after it, fast pulls ring for hundreds of microns (at 3e-2 m/s the failure is
-/// confirmed after 160 um), slow ones shed their last bonds over tens of microns (pour seed 1
-/// at 1e-3 m/s: the last at 83 um, confirmed at 103 um; at 1e-4 m/s confirmed at 47 um). 1 mm
-/// at 1e-5 m/s would take 18 million steps a seed.
+/// rate; after it, fast pulls ring for a long travel (at 3e-2 m/s the failure is confirmed after
+/// 61 to 335 um over pour seeds 1-3), slow ones shed their last bonds over tens of microns (at
+/// 1e-3 m/s confirmed after 81 to 113 um). 1 mm at 1e-5 m/s would take 18 million steps a seed
+/// (docs/decisions.md).
 pub fn max_travel(v: f64) -> f64 {
     (v * 0.1).clamp(1.5e-4, 1e-3)
 }
@@ -712,7 +712,9 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let profile_note = if ctx.full {
         String::new()
     } else {
-        " `--full` adds 3e-5 and 1e-5 m/s: a few hours, checkpointed and resumable.".to_string()
+        " `--full` adds 3e-5 and 1e-5 m/s: about an hour more (some 1.4 million steps a seed at 1e-5 m/s), \
+         checkpointed and resumable."
+            .to_string()
     };
     Ok(Findings {
         title: "Hourglass traction test against pull rate".into(),
