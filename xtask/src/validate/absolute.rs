@@ -17,7 +17,8 @@ use serde_json::json;
 
 /// The pull rate of the comparison (m/s).
 const RATE: f64 = 1e-3;
-/// Largest travel of the compared pulls in the quick profile (m); `--full` keeps the scene's 1 mm.
+/// Largest travel of the compared pulls in the quick profile (m): the absolute reading's step
+/// is 40 times shorter than Table 1's; `--full` keeps the other checks' limit.
 const QUICK_TRAVEL: f64 = 3e-5;
 
 pub fn run(ctx: &Context) -> Result<Findings> {
@@ -127,20 +128,14 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     // Both readings pulled from the same positions at rest. A grip that starts at v loads the
     // bond to a free bead by up to v sqrt(k m) at once: with the absolute stiffness that reaches
     // C from 6 mm/s, so the comparison is made at 1e-3 m/s.
-    let until = if ctx.full {
-        None
-    } else {
-        Some(LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 2e-5, max_displacement: QUICK_TRAVEL })
-    };
+    let travel = if ctx.full { hourglass::max_travel(RATE) } else { QUICK_TRAVEL };
+    let until = LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 2e-5, max_displacement: travel };
     let mut pulls = Table::new(
         format!(
-            "Pulls at {RATE:e} m/s from the packing at rest{}; v sqrt(k m)/C is the force a grip starting at v \
-             puts at once on the bond to a free 4 mm bead, relative to C",
-            if ctx.full {
-                String::new()
-            } else {
-                format!(", load stage ended at {} um of travel at most", QUICK_TRAVEL * 1e6)
-            }
+            "Pulls at {RATE:e} m/s from the packing at rest, load stage ended at {} um of travel at most; v \
+             sqrt(k m)/C is the force a grip starting at v puts at once on the bond to a free 4 mm bead, relative \
+             to C",
+            travel * 1e6
         ),
         &[&["reading"][..], &PULL_HEADER[..], &["dt (s)", "grip step v dt / (C/k)", "v sqrt(k m)/C"]].concat(),
     );
@@ -154,10 +149,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let mut sigmas = Vec::new();
     for (name, spec, k) in [("scaled", &scaled, k_scaled), ("absolute", &absolute, 5.1e7)] {
         let spec = HourglassSpec { pull_velocity: RATE, ..spec.clone() };
-        let mut scene = pull_scene(&spec, &at_rest)?;
-        if let Some(until) = &until {
-            scene = with_load_end(scene, until.clone());
-        }
+        let mut scene = with_load_end(pull_scene(&spec, &at_rest)?, until.clone());
         if name == "absolute" {
             scene = stable(scene);
             ctx.progress("absolute reading at half its critical step (a few minutes)");
@@ -200,13 +192,8 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              bound (`World::stability`) before and after bonding; the refused run is the absolute scene at Table \
              1's dt. The packing as settled (with the pour's residual velocities and spins, as the scene bonds \
              it) is run through the relaxation under both readings; the compared pulls start from the same \
-             positions at rest and run at {RATE:e} m/s{}.",
+             positions at rest and run at {RATE:e} m/s.",
             describe(&scaled),
-            if ctx.full {
-                " to the scene's own end".to_string()
-            } else {
-                format!(" and end at {} um of travel at most (the scene's 1 mm with --full)", QUICK_TRAVEL * 1e6)
-            }
         ),
         tests,
         tables: vec![steps, relaxation, pulls],
