@@ -9,7 +9,7 @@ use grainbond_contact::{
     ContactHistory, ContactMaterial, PreparedMaterial, StiffnessReading, frictional_contact_over_step, pair_stiffness,
 };
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{Wall, sphere_sphere, touching_spheres};
+use grainbond_geom::{PairGeometry, PairKinematics, Wall, sphere_sphere, touching_spheres};
 use grainbond_integrate::{Motion, kick, kick_drift_predict};
 use grainbond_neighbor::{VerletList, linked_cell_pairs};
 use grainbond_scene::{Region, Scene, Selection, TimeStep};
@@ -78,6 +78,24 @@ struct PairOutput {
     force_i: Vector,
     torque_i: Vector,
     torque_j: Vector,
+}
+
+/// The relative motion of the pair `(i, j)` of `geometry` during the step (half-step
+/// velocities, which stretch the springs) and at its end (the `predicted` velocities and
+/// spins, which drive the dashpots).
+#[inline]
+fn motion_over_step(
+    p: &Particles,
+    predicted: (&[Vector], &[Vector]),
+    i: usize,
+    j: usize,
+    geometry: &PairGeometry,
+) -> (PairKinematics, PairKinematics) {
+    let (v, w) = predicted;
+    (
+        geometry.kinematics(p.velocity[i], p.spin[i], p.velocity[j], p.spin[j]),
+        geometry.kinematics(v[i], w[i], v[j], w[j]),
+    )
 }
 
 /// Resizes a work array to `len`, giving memory back when it would keep more than twice what it
@@ -586,18 +604,15 @@ impl World {
     /// are summed over particles in index order.
     fn compute_forces(&mut self, dt: Real) {
         let p = &self.particles;
-        let (v, w) = (&self.predicted_velocity, &self.predicted_spin);
+        let predicted = (self.predicted_velocity.as_slice(), self.predicted_spin.as_slice());
         let scratch = &mut self.scratch;
-        let both = |i: usize, j: usize, g: &grainbond_geom::PairGeometry| {
-            (g.kinematics(p.velocity[i], p.spin[i], p.velocity[j], p.spin[j]), g.kinematics(v[i], w[i], v[j], w[j]))
-        };
         let mut broke_now = false;
         if let Some(bonds) = &mut self.bonds {
             let (material, reading) = (&bonds.material, bonds.reading);
             let motion = |i: u32, j: u32| {
                 let (i, j) = (i as usize, j as usize);
                 let geometry = sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j])?;
-                let (drift, current) = both(i, j, &geometry);
+                let (drift, current) = motion_over_step(p, predicted, i, j, &geometry);
                 Some((geometry, drift, current, material.pair_parameters(reading, p.radius[i], p.radius[j])))
             };
             let broke = bonds.store.interact_all(motion, dt, &mut scratch.bond_out);
@@ -627,10 +642,8 @@ impl World {
         }
 
         let p = &self.particles;
-        let (v, w) = (&self.predicted_velocity, &self.predicted_spin);
-        let both = |i: usize, j: usize, g: &grainbond_geom::PairGeometry| {
-            (g.kinematics(p.velocity[i], p.spin[i], p.velocity[j], p.spin[j]), g.kinematics(v[i], w[i], v[j], w[j]))
-        };
+        let predicted = (self.predicted_velocity.as_slice(), self.predicted_spin.as_slice());
+        let (v, w) = predicted;
         let scratch = &mut self.scratch;
         let (contact, material_count) = (&self.contact, self.material_count);
         resize_to_fit(&mut scratch.pair_out, self.pairs.pairs.len(), PairOutput::default());
@@ -651,7 +664,7 @@ impl World {
                         return 0;
                     }
                 };
-                let (drift, current) = both(i, j, &geometry);
+                let (drift, current) = motion_over_step(p, predicted, i, j, &geometry);
                 let reduced_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
                 let material = &contact[p.material[i] * material_count + p.material[j]];
                 let params = material.pair_parameters(p.radius[i], Some(p.radius[j]), reduced_mass);
