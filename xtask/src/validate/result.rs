@@ -65,16 +65,7 @@ impl Test {
         tolerance: f64,
     ) -> Self {
         let error = measured / expected - 1.0;
-        let verdict = if error.abs() <= tolerance { Verdict::Pass } else { Verdict::Fail };
-        Self {
-            quantity: quantity_name.into(),
-            reference: reference.into(),
-            expected: quantity(expected, unit),
-            measured: quantity(measured, unit),
-            error: error.is_finite().then_some(error),
-            tolerance: Some(tolerance),
-            verdict,
-        }
+        Self::numeric(quantity_name, reference, (expected, measured), unit, error, Some(tolerance))
     }
 
     /// `measured` against `expected` within `tolerance` times `scale` (for quantities that may be
@@ -88,16 +79,7 @@ impl Test {
         tolerance: f64,
     ) -> Self {
         let error = (measured - expected) / scale;
-        let verdict = if error.abs() <= tolerance { Verdict::Pass } else { Verdict::Fail };
-        Self {
-            quantity: quantity_name.into(),
-            reference: reference.into(),
-            expected: quantity(expected, unit),
-            measured: quantity(measured, unit),
-            error: error.is_finite().then_some(error),
-            tolerance: Some(tolerance),
-            verdict,
-        }
+        Self::numeric(quantity_name, reference, (expected, measured), unit, error, Some(tolerance))
     }
 
     /// `measured` beside `expected`, reported without a tolerance.
@@ -109,14 +91,32 @@ impl Test {
         unit: &str,
     ) -> Self {
         let error = measured / expected - 1.0;
+        Self::numeric(quantity_name, reference, (expected, measured), unit, error, None)
+    }
+
+    /// A numeric quantity with its `error`: passes when `|error| <= tolerance`, informs only
+    /// without a tolerance.
+    fn numeric(
+        quantity_name: impl Into<String>,
+        reference: impl Into<String>,
+        (expected, measured): (f64, f64),
+        unit: &str,
+        error: f64,
+        tolerance: Option<f64>,
+    ) -> Self {
+        let verdict = match tolerance {
+            Some(t) if error.abs() <= t => Verdict::Pass,
+            Some(_) => Verdict::Fail,
+            None => Verdict::Info,
+        };
         Self {
             quantity: quantity_name.into(),
             reference: reference.into(),
             expected: quantity(expected, unit),
             measured: quantity(measured, unit),
             error: error.is_finite().then_some(error),
-            tolerance: None,
-            verdict: Verdict::Info,
+            tolerance,
+            verdict,
         }
     }
 
