@@ -5,56 +5,13 @@
 
 mod common;
 
-use common::{bead_mass, world};
-use grainbond_contact::damping_for_restitution;
+use common::world;
+use grainbond_suite::contact_cases::{self, A, bead_mass, oscillator};
 use std::f64::consts::PI;
 
-const A: f64 = 2e-3;
-const K_PAIR: f64 = 5.1e7 * 4.0 * A * A / (2.0 * A);
-
-/// Two beads meeting head-on at relative speed `2 v`; returns (restitution, contact time).
+/// Two beads meeting head-on: (restitution, contact time), see `contact_cases::head_on`.
 fn head_on(e: f64, law: &str, dt: f64) -> (f64, f64) {
-    let v = 0.05;
-    let text = format!(
-        r#"Scene(
-        name: "head-on",
-        materials: {{ "glass": (density: 2600.0, contact: (normal_damping: Restitution({e}), normal_law: {law}, mu_s: 0.0, mu_d: 0.0)) }},
-        particles: [Explicit([
-            (position: (0.0, 0.0, 0.0), radius: {A}, material: "glass", velocity: (0.0, 0.0, {v})),
-            (position: (0.0, 0.0, 0.00401), radius: {A}, material: "glass", velocity: (0.0, 0.0, -{v})),
-        ])],
-        gravity: (0.0, 0.0, 0.0),
-        time_step: Fixed({dt}),
-        stages: [Run((duration: 1.0))],
-    )"#
-    );
-    let mut w = world(&text);
-    let overlap = |w: &grainbond::World| 2.0 * A - (w.particles.position[1] - w.particles.position[0]).norm();
-    let (mut start, mut end) = (None, None);
-    let mut previous = overlap(&w);
-    while end.is_none() {
-        w.step();
-        let now = overlap(&w);
-        // Crossing times by linear interpolation between steps.
-        let crossing = w.time - w.dt * now / (now - previous);
-        if previous <= 0.0 && now > 0.0 {
-            start = Some(crossing);
-        } else if previous > 0.0 && now <= 0.0 {
-            end = Some(crossing);
-        }
-        previous = now;
-        assert!(w.time < 0.1, "the beads never separated");
-    }
-    let relative = w.particles.velocity[1].z - w.particles.velocity[0].z;
-    (relative / (2.0 * v), end.unwrap() - start.unwrap())
-}
-
-fn oscillator(e: f64) -> (f64, f64, f64) {
-    let m = 0.5 * bead_mass(A);
-    let gamma = damping_for_restitution(e, K_PAIR, m);
-    let eta = gamma / (2.0 * m);
-    let omega0 = (K_PAIR / m).sqrt();
-    (eta, omega0, (omega0 * omega0 - eta * eta).sqrt())
+    contact_cases::head_on(e, law, dt).unwrap_or_else(|err| panic!("{err}"))
 }
 
 #[test]
@@ -76,11 +33,8 @@ fn linear_law_gives_requested_restitution_and_duration() {
 #[test]
 fn repulsive_only_law_matches_the_force_free_release() {
     for e in [0.1, 0.5, 0.9] {
-        let (eta, omega0, omega) = oscillator(e);
-        let phase = PI - (2.0 * eta * omega).atan2(omega0 * omega0 - 2.0 * eta * eta);
-        let t_star = phase / omega;
-        let release = (-eta * t_star).exp() * ((omega * t_star).cos() - eta / omega * (omega * t_star).sin());
-        let expected_e = -release;
+        let (_, _, omega) = oscillator(e);
+        let expected_e = contact_cases::repulsive_only_restitution(e);
         let t_c = PI / omega;
         let (measured_e, _) = head_on(e, "RepulsiveOnly", t_c / 400.0);
         assert!((measured_e / expected_e - 1.0).abs() < 5e-3, "e = {e}: measured {measured_e}, analytic {expected_e}");

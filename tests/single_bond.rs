@@ -3,10 +3,9 @@
 //! the bond breaks in tension, and the strength F_M (peak minus residual, as the experiment
 //! measures it) equals C_n = 0.42 N within 0.5 %; afterwards only the bead's weight remains.
 
-mod common;
-
 use grainbond::run_scene;
 use grainbond_scene::Scene;
+use grainbond_suite::contact_cases;
 
 #[test]
 fn single_bond_scene_breaks_at_its_strength() {
@@ -15,7 +14,7 @@ fn single_bond_scene_breaks_at_its_strength() {
     let outcome = run_scene(&scene, Some(dir.path())).unwrap();
     let traction = &outcome.summary.traction[0];
     assert!((traction.strength_force_n / 0.42 - 1.0).abs() < 5e-3, "F_M = {} N", traction.strength_force_n);
-    let weight = common::bead_mass(2e-3) * 9.81;
+    let weight = contact_cases::bead_mass(2e-3) * 9.81;
     assert!((traction.residual_force_n / weight - 1.0).abs() < 1e-9, "residual {} N", traction.residual_force_n);
     let bonds = outcome.summary.bonds.as_ref().unwrap();
     assert_eq!((bonds.created, bonds.intact, bonds.broken.tension, bonds.broken.total()), (1, 0, 1, 1));
@@ -31,7 +30,7 @@ fn single_bond_scene_breaks_at_its_strength() {
         .collect();
     let (x, y): (Vec<f64>, Vec<f64>) = rising.into_iter().unzip();
     let k_bond = 4.0 * 5.1e7 * 2e-3 * 2e-3 / 4e-3;
-    let slope = common::slope(&x, &y);
+    let slope = contact_cases::slope(&x, &y);
     assert!((slope / k_bond - 1.0).abs() < 1e-6, "slope {slope} N/m, expected {k_bond}");
 
     let log = std::fs::read_to_string(dir.path().join("broken_bonds.csv")).unwrap();

@@ -2,19 +2,7 @@
 
 use std::f64::consts::PI;
 
-/// Mass of a glass bead (2600 kg/m^3) of radius `a` (m).
-pub fn bead_mass(a: f64) -> f64 {
-    2600.0 * 4.0 / 3.0 * PI * a.powi(3)
-}
-
-/// Least-squares slope of `y` against `x`.
-pub fn slope(x: &[f64], y: &[f64]) -> f64 {
-    let n = x.len() as f64;
-    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
-    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let sxx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
-    sxy / sxx
-}
+pub use grainbond_suite::contact_cases::bead_mass;
 
 /// Mean and (sample) standard deviation.
 pub fn mean_sd(values: &[f64]) -> (f64, f64) {
