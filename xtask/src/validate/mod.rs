@@ -193,7 +193,7 @@ pub fn run(args: &ValidateArgs) -> Result<()> {
         let t0 = Instant::now();
         let findings = check.run(&ctx).unwrap_or_else(|e| Findings::error(&name, &e.to_string()));
         let result = CheckResult::stamp(&name, findings, &ctx, &machine, t0.elapsed().as_secs_f64());
-        println!("{} {name}: {} ({:.0} s)", result.verdict.label(), result.summary, result.wall_s);
+        println!("{} {name}: {} ({:.0} s)", result.verdict.label(), result.findings.summary, result.wall_s);
         results.push(result);
     }
     let wall_s = started.elapsed().as_secs_f64();
@@ -224,18 +224,11 @@ impl CheckResult {
         CheckResult {
             name: name.to_string(),
             verdict: findings.verdict(),
-            title: findings.title,
             profile: ctx.profile().to_string(),
             commit: machine.commit.clone(),
             date_utc: machine.date_utc.clone(),
             wall_s,
-            summary: findings.summary,
-            method: findings.method,
-            tests: findings.tests,
-            tables: findings.tables,
-            figures: findings.figures,
-            notes: findings.notes,
-            data: findings.data,
+            findings,
         }
     }
 }

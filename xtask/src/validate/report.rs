@@ -117,7 +117,7 @@ fn markdown(r: &Results) -> String {
         summary.row(vec![
             format!("[{}](#{})", c.name, c.name),
             c.verdict.label().into(),
-            c.summary.clone(),
+            c.findings.summary.clone(),
             c.profile.clone(),
             format!("`{}`", c.commit),
             c.date_utc.clone(),
@@ -126,18 +126,18 @@ fn markdown(r: &Results) -> String {
     }
     table(&mut s, &summary);
     for c in &r.checks {
-        let _ = writeln!(s, "<a id=\"{}\"></a>\n## {}: {} ({})\n", c.name, c.name, c.title, c.verdict.label());
+        let _ = writeln!(s, "<a id=\"{}\"></a>\n## {}: {} ({})\n", c.name, c.name, c.findings.title, c.verdict.label());
         let _ = writeln!(
             s,
             "*{} profile, commit `{}`, {} (UTC), {:.0} s.* {}\n",
-            c.profile, c.commit, c.date_utc, c.wall_s, c.summary
+            c.profile, c.commit, c.date_utc, c.wall_s, c.findings.summary
         );
-        if !c.method.is_empty() {
-            let _ = writeln!(s, "{}\n", c.method);
+        if !c.findings.method.is_empty() {
+            let _ = writeln!(s, "{}\n", c.findings.method);
         }
         let mut tests =
             Table::new("", &["quantity", "reference", "expected", "measured", "error", "tolerance", "verdict"]);
-        for t in &c.tests {
+        for t in &c.findings.tests {
             tests.row(vec![
                 t.quantity.clone(),
                 t.reference.clone(),
@@ -149,20 +149,20 @@ fn markdown(r: &Results) -> String {
             ]);
         }
         table(&mut s, &tests);
-        for t in &c.tables {
+        for t in &c.findings.tables {
             table(&mut s, t);
         }
-        for f in &c.figures {
+        for f in &c.findings.figures {
             let _ = writeln!(
                 s,
                 "![{}](figures/{}.svg)\n\n*{}* ([PNG](figures/{}.png))\n",
                 f.caption, f.stem, f.caption, f.stem
             );
         }
-        for n in &c.notes {
+        for n in &c.findings.notes {
             let _ = writeln!(s, "- {n}");
         }
-        if !c.notes.is_empty() {
+        if !c.findings.notes.is_empty() {
             let _ = writeln!(s);
         }
     }

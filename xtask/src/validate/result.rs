@@ -195,8 +195,6 @@ pub struct Figure {
 pub struct CheckResult {
     /// The check's command-line name.
     pub name: String,
-    /// A title for the report.
-    pub title: String,
     /// `quick` or `full`.
     pub profile: String,
     /// Commit of the engine the check ran on.
@@ -207,23 +205,13 @@ pub struct CheckResult {
     pub wall_s: f64,
     /// The verdict: FAIL if any test failed, PASS if all with a tolerance passed, else INFO.
     pub verdict: Verdict,
-    /// One line for the console.
-    pub summary: String,
-    /// What the check does and what it is compared with (markdown).
-    pub method: String,
-    /// The tests.
-    pub tests: Vec<Test>,
-    /// Further tables.
-    pub tables: Vec<Table>,
-    /// The figures.
-    pub figures: Vec<Figure>,
-    /// Remarks (markdown), e.g. what the engine's API does not allow.
-    pub notes: Vec<String>,
-    /// The raw numbers.
-    pub data: serde_json::Value,
+    /// What the check found.
+    #[serde(flatten)]
+    pub findings: Findings,
 }
 
 /// What a check returns before the driver stamps it with time and commit.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Findings {
     /// A title for the report.
     pub title: String,
