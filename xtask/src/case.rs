@@ -101,17 +101,7 @@ pub fn scene(case: Case, (nx, ny, nz): (u32, u32, u32)) -> Result<Scene> {
     let text = format!(
         r#"Scene(
     name: "{case} lattice {nx}x{ny}x{nz}",
-    materials: {{
-        "glass": (
-            density: 2600.0,
-            contact: (stiffness: Scaled, k_n: 5.1e7, k_t: 5.1e7, k_r: 5.1e6, k_o: 5.1e6, mu_s: 0.3, mu_d: 0.3),
-            bond: Some((
-                k_n: 5.1e7, k_s: 5.1e7, k_r: 5.1e6, k_o: 5.1e6,
-                criterion: Paraboloid,
-                thresholds: FromStrength(strength: 0.42, d_mean: {diameter}),
-            )),
-        ),
-    }},
+    materials: {{ {glass} }},
     particles: [Lattice((origin: (0.0, 0.0, 0.0), spacing: {diameter}, counts: ({nx}, {ny}, {nz}), radius: {RADIUS}, material: "glass"))],
     gravity: (0.0, 0.0, -9.81),
     time_step: Fixed({DT:e}),
@@ -121,9 +111,26 @@ pub fn scene(case: Case, (nx, ny, nz): (u32, u32, u32)) -> Result<Scene> {
     ],
     output: (final_checkpoint: false, plot: false),
 )"#,
-        case = case.name()
+        case = case.name(),
+        glass = table1_glass(0.42, diameter),
     );
     Ok(Scene::from_ron(&text, "xtask bench lattice")?)
+}
+
+/// The material entry `"glass": (...)` of the seed's Table 1 (scaled stiffness, mu = 0.3, the
+/// paraboloid bond with thresholds from `strength` C and `d_mean`), for scene texts.
+pub fn table1_glass(strength: f64, d_mean: f64) -> String {
+    format!(
+        r#""glass": (
+            density: 2600.0,
+            contact: (stiffness: Scaled, k_n: 5.1e7, k_t: 5.1e7, k_r: 5.1e6, k_o: 5.1e6, mu_s: 0.3, mu_d: 0.3),
+            bond: Some((
+                k_n: 5.1e7, k_s: 5.1e7, k_r: 5.1e6, k_o: 5.1e6,
+                criterion: Paraboloid,
+                thresholds: FromStrength(strength: {strength}, d_mean: {d_mean}),
+            )),
+        )"#
+    )
 }
 
 /// Runs the case in a rayon pool of the requested size and prints its [`CaseResult`].

@@ -30,20 +30,11 @@ const PAPER_DT: f64 = 5.6e-6;
 /// A scene of beads (RON particle entries) of the paper's glass with a Table 1 bond.
 fn scene(name: &str, particles: &str, gravity: bool, dt: f64, stages: &str) -> Result<Scene> {
     let g = if gravity { -9.81 } else { 0.0 };
+    let glass = crate::case::table1_glass(C, D_MEAN);
     let text = format!(
         r#"Scene(
     name: "{name}",
-    materials: {{
-        "glass": (
-            density: 2600.0,
-            contact: (stiffness: Scaled, k_n: 5.1e7, k_t: 5.1e7, k_r: 5.1e6, k_o: 5.1e6, mu_s: 0.3, mu_d: 0.3),
-            bond: Some((
-                k_n: 5.1e7, k_s: 5.1e7, k_r: 5.1e6, k_o: 5.1e6,
-                criterion: Paraboloid,
-                thresholds: FromStrength(strength: {C}, d_mean: {D_MEAN}),
-            )),
-        ),
-    }},
+    materials: {{ {glass} }},
     particles: [Explicit([{particles}])],
     gravity: (0.0, 0.0, {g}),
     time_step: Fixed({dt:e}),
@@ -163,6 +154,17 @@ fn chain(v: f64) -> Result<(bool, f64, f64, f64)> {
     }
 }
 
+/// The test that bond `name` broke in `mode`, by the broken-bond log.
+fn mode_test(name: &str, mode: FailureMode, logged: Option<FailureMode>) -> Test {
+    Test::holds(
+        format!("{name}: failure mode"),
+        "broken-bond log",
+        format!("{mode:?}").to_lowercase(),
+        mode_name(logged),
+        logged == Some(mode),
+    )
+}
+
 fn mode_name(mode: Option<FailureMode>) -> String {
     mode.map_or("none".into(), |m| format!("{m:?}").to_lowercase())
 }
@@ -200,13 +202,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             "m",
             TOLERANCE,
         ));
-        tests.push(Test::holds(
-            format!("{name}: failure mode"),
-            "broken-bond log",
-            format!("{mode:?}").to_lowercase(),
-            mode_name(logged),
-            logged == Some(mode),
-        ));
+        tests.push(mode_test(name, mode, logged));
         modes.row(vec![
             name.into(),
             format!(
@@ -252,13 +248,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             "rad",
             TOLERANCE,
         ));
-        tests.push(Test::holds(
-            format!("{name}: failure mode"),
-            "broken-bond log",
-            format!("{mode:?}").to_lowercase(),
-            mode_name(logged),
-            logged == Some(mode),
-        ));
+        tests.push(mode_test(name, mode, logged));
         modes.row(vec![
             name.into(),
             format!(
