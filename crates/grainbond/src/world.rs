@@ -514,9 +514,7 @@ impl World {
         let mut energy = 0.0;
         for &[i, j] in &self.pairs.pairs {
             let (i, j) = (i as usize, j as usize);
-            if let Some(g) = sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j])
-                && g.overlap > 0.0
-            {
+            if let Some(g) = touching_spheres(p.position[i], p.radius[i], p.position[j], p.radius[j]) {
                 let m = self.contact[p.material[i] * self.material_count + p.material[j]].material();
                 energy += 0.5 * pair_stiffness(m.k_n, m.stiffness, p.radius[i], Some(p.radius[j])) * g.overlap.powi(2);
             }
