@@ -128,15 +128,8 @@ impl Test {
         measured: impl Into<String>,
         ok: bool,
     ) -> Self {
-        Self {
-            quantity: quantity_name.into(),
-            reference: reference.into(),
-            expected: expected.into(),
-            measured: measured.into(),
-            error: None,
-            tolerance: None,
-            verdict: if ok { Verdict::Pass } else { Verdict::Fail },
-        }
+        let verdict = if ok { Verdict::Pass } else { Verdict::Fail };
+        Self::text(quantity_name, reference, expected, measured, verdict)
     }
 
     /// A reported value without a reference to pass or fail against.
@@ -146,6 +139,17 @@ impl Test {
         expected: impl Into<String>,
         measured: impl Into<String>,
     ) -> Self {
+        Self::text(quantity_name, reference, expected, measured, Verdict::Info)
+    }
+
+    /// A quantity given as text, with no numeric error.
+    fn text(
+        quantity_name: impl Into<String>,
+        reference: impl Into<String>,
+        expected: impl Into<String>,
+        measured: impl Into<String>,
+        verdict: Verdict,
+    ) -> Self {
         Self {
             quantity: quantity_name.into(),
             reference: reference.into(),
@@ -153,7 +157,7 @@ impl Test {
             measured: measured.into(),
             error: None,
             tolerance: None,
-            verdict: Verdict::Info,
+            verdict,
         }
     }
 }
