@@ -47,8 +47,8 @@ pub struct HourglassResult {
 }
 
 /// The experiment's pull rate of the performance target (m/s) and the travel of a pull to
-/// failure at it (m): the sample parts within about ten microns and the stage stops 20 um
-/// after (`cargo xtask validate hourglass-rate`).
+/// failure at it (m): the built-in sample peaks after 6 um and its load stage, ended on
+/// `failure_end`, stops after 29 um (`grainbond run` of the built-in scene at 1e-5 m/s).
 pub const SLOW_PULL: f64 = 1e-5;
 pub const SLOW_TRAVEL: f64 = 3e-5;
 

@@ -18,6 +18,16 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
+/// When the pull of an hourglass test ends, at most after `max_displacement` (m): once the
+/// force's rise above its value at rest has stayed below a quarter of the peak's over 10 um of
+/// travel. After the neck has parted the grip still drags grains past the fixed ones at the
+/// neck wall and through bonded chains that swing open: the force settles a little above the
+/// load at rest (about a tenth of the peak's rise), so a tenth would confirm the failure only
+/// by chance, after 40 to 150 um of travel (docs/decisions.md).
+pub fn failure_end(max_displacement: Real) -> LoadEnd {
+    LoadEnd::Failure { drop_fraction: 0.25, confirm_displacement: 1e-5, max_displacement }
+}
+
 /// The parameters of an hourglass traction test. Defaults: the paper's Table 1.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -234,7 +244,7 @@ impl HourglassSpec {
             }),
             Stage::Load(LoadStage {
                 group: "upper".into(),
-                until: LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 2e-5, max_displacement: 1e-3 },
+                until: failure_end(1e-3),
                 section_diameter: Some(self.neck_diameter),
             }),
         ]);

@@ -32,6 +32,6 @@ mod validate;
 
 pub use error::SceneError;
 pub use generate::{lattice, random_in_axisymmetric, random_in_box, random_in_cylinder};
-pub use hourglass::HourglassSpec;
+pub use hourglass::{HourglassSpec, failure_end};
 pub use particles::ParticleInit;
 pub use scene::*;

@@ -12,7 +12,7 @@ use crate::Result;
 use grainbond::{RunError, World, run_scene};
 use grainbond_contact::{ContactMaterial, StiffnessReading, pair_stiffness};
 use grainbond_geom::math::Vector;
-use grainbond_scene::{HourglassSpec, LoadEnd, Scene, Stage, TimeStep};
+use grainbond_scene::{HourglassSpec, Scene, Stage, TimeStep, failure_end};
 use serde_json::json;
 
 /// The pull rate of the comparison (m/s).
@@ -129,7 +129,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     // bond to a free bead by up to v sqrt(k m) at once: with the absolute stiffness that reaches
     // C from 6 mm/s, so the comparison is made at 1e-3 m/s.
     let travel = if ctx.full { hourglass::max_travel(RATE) } else { QUICK_TRAVEL };
-    let until = LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 2e-5, max_displacement: travel };
+    let until = failure_end(travel);
     let mut pulls = Table::new(
         format!(
             "Pulls at {RATE:e} m/s from the packing at rest, load stage ended at {} um of travel at most; v \

@@ -17,7 +17,7 @@ use grainbond_bond::BrokenCounts;
 use grainbond_io::{Chart, HLine, PvdCollection, Series, SeriesStyle};
 use grainbond_scene::{
     HourglassSpec, LoadEnd, LoadStage, MotionSpec, OutputSettings, ParticleSource, ParticleSpec, Probe, Record, Scene,
-    Stage,
+    Stage, failure_end,
 };
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -40,11 +40,10 @@ pub const PAPER_MAX_KPA: f64 = 35.0;
 /// at the quasi-static rate.
 const FIGURE6_INTERVAL: f64 = 1e-3;
 
-/// How the validation's pulls at `v` (m/s) end: failure confirmed when the force's rise above
-/// its value at rest has stayed below a tenth of the peak's over 20 um of travel, as in the
-/// scene, with the travel limited to [`max_travel`].
+/// How the validation's pulls at `v` (m/s) end: on the scene's failure (`failure_end`), with the
+/// travel limited to [`max_travel`].
 pub fn load_end(v: f64) -> LoadEnd {
-    LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 2e-5, max_displacement: max_travel(v) }
+    failure_end(max_travel(v))
 }
 
 /// The travel limit of a pull at `v` (m): the scene's 1 mm where 0.1 s of pulling reaches it,
@@ -419,7 +418,7 @@ pub fn describe(spec: &HourglassSpec) -> String {
         "`HourglassSpec::default()` (MODEL.md 6, Table 1, scaled stiffness): {} beads of 3.2-4.8 mm poured into \
          the two cones (neck D = {} mm, ends {} mm, each cone {} mm) until settled, bonded (C = 0.42 N), beads \
          within {} mm of the lower cone held, of the upper one driven, walls removed, 10 ms of relaxation, then the \
-         pull until the force's rise above its value at rest stays below 10 % of the peak's over 20 um of travel, \
+         pull until the force's rise above its value at rest stays below 25 % of the peak's over 10 um of travel, \
          or at most the travel of 0.1 s of pulling, between 150 um and the scene's 1 mm (1 mm would take hours \
          at the slow rates; see `max_travel` in xtask/src/validate/hourglass.rs); sigma_M = (peak - residual)/(pi/4 D^2), dt = {:e} s. One pour per \
          seed is reused for every pull (module documentation of `xtask/src/validate/hourglass.rs`).",
