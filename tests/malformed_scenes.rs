@@ -52,6 +52,13 @@ fn bad_material_constant_is_named() {
     assert!(message.contains("materials.glass.contact") && message.contains("mu_s"), "{message}");
 }
 
+#[test]
+fn inverted_domain_is_named() {
+    let domain = "domain: Some(Box(min: (0.0, 0.0, 1.0), max: (1.0, 1.0, 0.0))),\n    time_step";
+    let message = error_of(&GOOD.replace("time_step", domain));
+    assert!(message.contains("domain") && message.contains("max >= min"), "{message}");
+}
+
 const STAGED: &str = r#"Scene(
     name: "staged",
     materials: { "glass": (density: 2600.0, bond: Some(())) },

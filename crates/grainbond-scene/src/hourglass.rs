@@ -271,6 +271,13 @@ impl HourglassSpec {
                 seed: self.seed,
             })],
             walls,
+            // The device and its funnel with a margin of two and a half of the largest beads:
+            // grains that fall off the sample once the walls are gone leave it.
+            domain: Some({
+                let margin = 2.5 * self.diameters.max();
+                let (side, top) = (rb + margin, 2.0 * h + funnel_height + margin);
+                Region::Box { min: Vector::new(-side, -side, -margin), max: Vector::new(side, side, top) }
+            }),
             gravity: Vector::new(0.0, 0.0, -9.81),
             time_step: TimeStep::Fixed(self.time_step),
             allow_unstable_dt: false,

@@ -38,6 +38,13 @@ pub struct Scene {
     /// Neighbour search settings.
     #[serde(default)]
     pub neighbor: NeighborSettings,
+    /// Where the experiment takes place: a free particle whose centre has left this region
+    /// is lost to it and held where it left (checked at each neighbour-list rebuild, so at
+    /// most half a skin beyond), e.g. a fragment falling off an hourglass whose walls are
+    /// gone, which would otherwise fall on for ever and force a rebuild every few steps.
+    /// `None`: no bound.
+    #[serde(default)]
+    pub domain: Option<Region>,
     /// What to record in `series.csv`.
     #[serde(default)]
     pub record: Record,
@@ -434,6 +441,17 @@ pub enum Region {
         /// Radius (m).
         radius: Real,
     },
+}
+
+impl Region {
+    /// True if `x` lies in the region (its boundary included).
+    pub fn contains(&self, x: &Vector) -> bool {
+        match self {
+            Region::Box { min, max } => (0..3).all(|c| x[c] >= min[c] && x[c] <= max[c]),
+            Region::HalfSpace { point, normal } => (x - point).dot(normal) >= 0.0,
+            Region::Ball { center, radius } => (x - center).norm() <= *radius,
+        }
+    }
 }
 
 /// Make a named group.

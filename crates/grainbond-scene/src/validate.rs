@@ -153,6 +153,9 @@ impl Scene {
         if let Some(skin) = self.neighbor.skin {
             check(positive(skin), "neighbor.skin", format!("must be positive (got {skin})"))?;
         }
+        if let Some(domain) = &self.domain {
+            check_region(domain, "domain".into())?;
+        }
         check(
             self.record.interval >= 0.0 && self.record.interval.is_finite(),
             "record.interval",
@@ -297,18 +300,21 @@ impl Scene {
                 check(walls.contains(&wall.as_str()), field, format!("unknown or removed wall `{wall}`"))?;
                 check(*tolerance >= 0.0 && tolerance.is_finite(), field, "the tolerance must be zero or positive")
             }
-            Selection::Region(Region::Ball { radius, .. }) => {
-                check(positive(*radius), field, "the radius must be positive")
-            }
-            Selection::Region(Region::HalfSpace { normal, .. }) => {
-                check((normal.norm() - 1.0).abs() < 1e-9, field, "the normal must be a unit vector")
-            }
-            Selection::Region(Region::Box { min, max }) => {
-                check((max - min).min() >= 0.0, field, "the box needs max >= min along every axis")
-            }
+            Selection::Region(region) => check_region(region, field.to_string()),
             Selection::AllOf(parts) => {
                 parts.iter().try_for_each(|part| self.check_selection(part, walls, groups, field))
             }
         }
+    }
+}
+
+/// A region's own constraints, reported against `field`.
+fn check_region(region: &Region, field: String) -> Result<(), (String, String)> {
+    match region {
+        Region::Ball { radius, .. } => check(positive(*radius), field, "the radius must be positive"),
+        Region::HalfSpace { normal, .. } => {
+            check((normal.norm() - 1.0).abs() < 1e-9, field, "the normal must be a unit vector")
+        }
+        Region::Box { min, max } => check((max - min).min() >= 0.0, field, "the box needs max >= min along every axis"),
     }
 }

@@ -70,6 +70,8 @@ pub struct Summary {
     pub bonds: Option<BondSummary>,
     /// The result of each load stage.
     pub traction: Vec<TractionResult>,
+    /// Free particles held because they left the scene's domain.
+    pub particles_lost: usize,
     /// Things the user should know (a settle stage that hit its time limit, ...).
     pub warnings: Vec<String>,
     /// Why the run stopped early, if it did.
@@ -522,6 +524,7 @@ fn execute_in_pool(
             broken: b.store.broken_counts(),
         }),
         traction: state.traction,
+        particles_lost: world.lost.len(),
         warnings: state.warnings,
         error: result.as_ref().err().map(|e| e.to_string()),
     };

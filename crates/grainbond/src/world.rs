@@ -293,6 +293,12 @@ pub struct World {
     pub bonds: Option<Bonds>,
     /// Groups in the order they were made.
     pub groups: Vec<Group>,
+    /// The scene's domain: free particles that leave it are held (`Scene::domain`).
+    #[serde(default)]
+    domain: Option<Region>,
+    /// Particles held because they left the domain, in the order they left.
+    #[serde(default)]
+    pub lost: Vec<u32>,
 }
 
 fn unbuilt_neighbor_list() -> VerletList {
@@ -361,6 +367,8 @@ impl World {
             contact_count: 0,
             bonds: None,
             groups: Vec::new(),
+            domain: scene.domain.clone(),
+            lost: Vec::new(),
         };
         world.update_neighbors();
         world.dt = world.time_step_for(scene);
@@ -575,7 +583,26 @@ impl World {
 
     fn update_neighbors(&mut self) {
         if self.neighbors.update(&self.particles.position, &self.particles.radius) {
+            self.hold_lost_particles();
             self.refresh_pairs();
+        }
+    }
+
+    /// Holds the free particles that have left the domain, at rest where they are. Checked at
+    /// rebuilds only: between two, nothing moves more than half a skin.
+    fn hold_lost_particles(&mut self) {
+        let Some(domain) = &self.domain else { return };
+        let p = &mut self.particles;
+        for i in 0..p.len() {
+            if p.motion[i] == Motion::Free && !domain.contains(&p.position[i]) {
+                p.motion[i] = Motion::Fixed;
+                for v in
+                    [&mut p.velocity[i], &mut p.spin[i], &mut self.predicted_velocity[i], &mut self.predicted_spin[i]]
+                {
+                    *v = Vector::zeros();
+                }
+                self.lost.push(i as u32);
+            }
         }
     }
 
@@ -801,11 +828,6 @@ impl World {
     /// The ids of the particles a selection takes.
     pub fn select(&self, selection: &Selection) -> Result<Vec<u32>, String> {
         let p = &self.particles;
-        let inside = |x: &Vector, region: &Region| match region {
-            Region::Box { min, max } => (0..3).all(|c| x[c] >= min[c] && x[c] <= max[c]),
-            Region::HalfSpace { point, normal } => (x - point).dot(normal) >= 0.0,
-            Region::Ball { center, radius } => (x - center).norm() <= *radius,
-        };
         Ok(match selection {
             Selection::All => (0..p.len() as u32).collect(),
             Selection::Ids(ids) => {
@@ -834,7 +856,7 @@ impl World {
                 self.group(name).ok_or_else(|| format!("no group `{name}` exists yet"))?.members.clone()
             }
             Selection::Region(region) => {
-                (0..p.len() as u32).filter(|&i| inside(&p.position[i as usize], region)).collect()
+                (0..p.len() as u32).filter(|&i| region.contains(&p.position[i as usize])).collect()
             }
             Selection::AllOf(parts) => {
                 let mut chosen: Vec<u32> = (0..p.len() as u32).collect();

@@ -9,22 +9,24 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |hash, &b| (hash ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }
 
-/// The engine's source state: `HEAD` plus a hash of the uncommitted changes to the engine
-/// (`crates/`, the manifests, `data/`), untracked files included. `None` without git.
+/// The engine's source state: the committed trees of the engine (`crates/`, the manifests,
+/// `data/`, by git object id, so a commit elsewhere keeps finished runs valid) plus a hash of
+/// their uncommitted changes, untracked files included. `None` without git.
 pub fn engine_key(workspace: &Path) -> Option<String> {
     let git = |args: &[&str]| {
         let output = Command::new("git").args(args).current_dir(workspace).output().ok()?;
         output.status.success().then_some(output.stdout)
     };
-    let head = String::from_utf8(git(&["rev-parse", "HEAD"])?).ok()?.trim().to_string();
     let paths = ["crates", "Cargo.toml", "Cargo.lock", "data"];
+    let objects: Vec<String> = paths.iter().map(|p| format!("HEAD:{p}")).collect();
+    let trees = git(&[&["rev-parse"][..], &objects.iter().map(String::as_str).collect::<Vec<_>>()[..]].concat())?;
     let mut changes = git(&[&["diff", "HEAD", "--"][..], &paths[..]].concat())?;
     let untracked = git(&[&["ls-files", "--others", "--exclude-standard", "--"][..], &paths[..]].concat())?;
     for file in String::from_utf8_lossy(&untracked).lines() {
         changes.extend_from_slice(file.as_bytes());
         changes.extend(std::fs::read(workspace.join(file)).unwrap_or_default());
     }
-    Some(format!("{head}-{:016x}", fnv1a(&changes)))
+    Some(format!("{:016x}-{:016x}", fnv1a(&trees), fnv1a(&changes)))
 }
 
 /// The key of one run: the engine state and a hash of what it runs (serialised as JSON).
