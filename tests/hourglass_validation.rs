@@ -76,7 +76,12 @@ fn scene(spec: &HourglassSpec) -> Scene {
         match stage {
             Stage::Bond(bond) => bond.tolerance = 1e-9,
             Stage::Load(load) => {
-                load.until = LoadEnd::Failure { drop_fraction: 0.1, confirm_displacement: 5e-6, max_displacement: 1e-4 }
+                load.until = LoadEnd::Failure {
+                    drop_fraction: 0.1,
+                    confirm_displacement: 5e-6,
+                    confirm_time: 0.0,
+                    max_displacement: 1e-4,
+                }
             }
             _ => {}
         }

@@ -487,13 +487,17 @@ pub enum LoadEnd {
     Time(Real),
     /// Once the sample has failed: the force's rise above its value at the first step (the
     /// load the grip carries at rest, e.g. the weight hanging on it) stayed below
-    /// `drop_fraction` of the peak's rise over `confirm_displacement` of further travel; or at
-    /// `max_displacement` in any case.
+    /// `drop_fraction` of the peak's rise over `confirm_displacement` of further travel and
+    /// `confirm_time` of simulated time; or at `max_displacement` in any case.
     Failure {
         /// Fraction of the peak's rise below which the sample counts as failed.
         drop_fraction: Real,
         /// Travel over which the force must stay below it (m).
         confirm_displacement: Real,
+        /// Time over which it must stay below it too (s): fast pulls leave the parted pieces
+        /// ringing for longer than the pull takes to cover `confirm_displacement`.
+        #[serde(default)]
+        confirm_time: Real,
         /// Travel at which the stage ends in any case (m).
         max_displacement: Real,
     },

@@ -265,14 +265,20 @@ impl Scene {
                     let ok = match load.until {
                         LoadEnd::Displacement(d) => positive(d),
                         LoadEnd::Time(t) => positive(t),
-                        LoadEnd::Failure { drop_fraction, confirm_displacement, max_displacement } => {
+                        LoadEnd::Failure { drop_fraction, confirm_displacement, confirm_time, max_displacement } => {
                             drop_fraction > 0.0
                                 && drop_fraction < 1.0
                                 && positive(confirm_displacement)
+                                && confirm_time >= 0.0
+                                && confirm_time.is_finite()
                                 && positive(max_displacement)
                         }
                     };
-                    check(ok, at("Load", ".until"), "needs positive values (drop_fraction in (0, 1))")?;
+                    check(
+                        ok,
+                        at("Load", ".until"),
+                        "needs positive values (drop_fraction in (0, 1), confirm_time zero or positive)",
+                    )?;
                     if let Some(d) = load.section_diameter {
                         check(positive(d), at("Load", ".section_diameter"), "must be positive")?;
                     }

@@ -400,8 +400,9 @@ impl Runner<'_> {
         loop {
             let Progress::Load { start, origin, curve } = &mut self.state.progress else { unreachable!("set above") };
             let displacement = (world.group_displacement(&group) - *origin).dot(&direction);
-            curve.push(displacement, world.group_force(&group).dot(&direction), drop_fraction);
-            if curve.finished(&load.until, displacement, world.time - *start) {
+            let time = world.time - *start;
+            curve.push(displacement, time, world.group_force(&group).dot(&direction), drop_fraction);
+            if curve.finished(&load.until, displacement, time) {
                 break;
             }
             self.step(world)?;

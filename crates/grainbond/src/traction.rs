@@ -25,6 +25,9 @@ pub struct LoadCurve {
     baseline: Real,
     /// Displacement where the force last rose above the failure fraction of the peak (m).
     last_above: Real,
+    /// Time into the stage when it did (s).
+    #[serde(default)]
+    last_above_time: Real,
     /// Displacement of the latest push, stored or not (m).
     travel: Real,
 }
@@ -51,8 +54,8 @@ pub struct TractionResult {
 }
 
 impl LoadCurve {
-    /// Adds one step's force at one displacement.
-    pub fn push(&mut self, displacement: Real, force: Real, drop_fraction: Option<Real>) {
+    /// Adds one step's force at one displacement, `time` into the stage.
+    pub fn push(&mut self, displacement: Real, time: Real, force: Real, drop_fraction: Option<Real>) {
         if self.force.is_empty() {
             self.baseline = force;
         }
@@ -62,7 +65,7 @@ impl LoadCurve {
         self.travel = displacement;
         let (rise, peak_rise) = (force - self.baseline, self.peak.0 - self.baseline);
         if drop_fraction.is_none_or(|f| rise >= f * peak_rise) {
-            self.last_above = displacement;
+            (self.last_above, self.last_above_time) = (displacement, time);
         }
         let due = self.displacement.last().is_none_or(|&last| (displacement - last).abs() >= CURVE_RESOLUTION);
         if due {
@@ -76,9 +79,11 @@ impl LoadCurve {
         match *until {
             LoadEnd::Displacement(d) => displacement >= d,
             LoadEnd::Time(t) => time >= t,
-            LoadEnd::Failure { confirm_displacement, max_displacement, .. } => {
+            LoadEnd::Failure { confirm_displacement, confirm_time, max_displacement, .. } => {
                 displacement >= max_displacement
-                    || (self.peak.0 > self.baseline && displacement - self.last_above >= confirm_displacement)
+                    || (self.peak.0 > self.baseline
+                        && displacement - self.last_above >= confirm_displacement
+                        && time - self.last_above_time >= confirm_time)
             }
         }
     }
@@ -119,16 +124,13 @@ mod tests {
     fn peak_residual_and_failure_of_a_triangle_curve() {
         // A confirmation window much shorter than the travel before the drop: the residual
         // must come from after the drop only.
-        let until = LoadEnd::Failure { drop_fraction: 0.2, confirm_displacement: 0.05e-6, max_displacement: 1e-3 };
-        let mut curve = LoadCurve::default();
-        let mut d = 0.0;
-        // Rises to 10 N at 1 um, drops to 1 N at once, stays there.
-        while !curve.finished(&until, d, 0.0) {
-            let f = if d <= 1e-6 { 10.0 * d / 1e-6 } else { 1.0 };
-            curve.push(d, f, Some(0.2));
-            d += 1e-9;
-        }
-        let result = curve.result("top", Some(0.03), &until);
+        let until = LoadEnd::Failure {
+            drop_fraction: 0.2,
+            confirm_displacement: 0.05e-6,
+            confirm_time: 0.0,
+            max_displacement: 1e-3,
+        };
+        let result = triangle_pull(&until, 1e-2);
         assert!((result.peak_force_n - 10.0).abs() < 1e-6);
         assert!((result.displacement_at_peak_m - 1e-6).abs() < 2e-9);
         assert!((result.residual_force_n - 1.0).abs() < 1e-12);
@@ -138,17 +140,50 @@ mod tests {
         assert!((result.sigma_m_kpa.unwrap() - sigma).abs() < 1e-9);
     }
 
+    /// Pulls at `v` (m/s) on a curve that rises to 10 N at 1 um, drops to 1 N at once and
+    /// stays there, until `until` holds.
+    fn triangle_pull(until: &LoadEnd, v: Real) -> TractionResult {
+        let mut curve = LoadCurve::default();
+        let mut d = 0.0;
+        while !curve.finished(until, d, d / v) {
+            let f = if d <= 1e-6 { 10.0 * d / 1e-6 } else { 1.0 };
+            curve.push(d, d / v, f, Some(0.2));
+            d += 1e-9;
+        }
+        curve.result("top", Some(0.03), until)
+    }
+
+    #[test]
+    fn the_confirmation_lasts_its_time_as_well_as_its_travel() {
+        // At 1 cm/s, 0.1 ms of confirmation is 1 um of travel, twenty times the window's.
+        let until = LoadEnd::Failure {
+            drop_fraction: 0.2,
+            confirm_displacement: 0.05e-6,
+            confirm_time: 1e-4,
+            max_displacement: 1e-3,
+        };
+        let result = triangle_pull(&until, 1e-2);
+        assert!(result.failed);
+        assert!((result.displacement_m - 2e-6).abs() < 2e-8, "stops 1 um after the drop: {}", result.displacement_m);
+        assert!((result.residual_force_n - 1.0).abs() < 1e-12);
+    }
+
     #[test]
     fn failure_is_judged_above_the_load_at_rest() {
         // The grip carries 1 N at rest and again after the drop (the weight hanging on it):
         // 2.5 N is above a fifth of the 10 N peak, but its rise of 1.5 N is below a fifth of
         // the peak's rise of 9 N, so the sample has failed.
-        let until = LoadEnd::Failure { drop_fraction: 0.2, confirm_displacement: 0.05e-6, max_displacement: 1e-3 };
+        let until = LoadEnd::Failure {
+            drop_fraction: 0.2,
+            confirm_displacement: 0.05e-6,
+            confirm_time: 0.0,
+            max_displacement: 1e-3,
+        };
         let mut curve = LoadCurve::default();
         let mut d = 0.0;
         while !curve.finished(&until, d, 0.0) {
             let f = if d <= 1e-6 { 1.0 + 9.0 * d / 1e-6 } else { 2.5 };
-            curve.push(d, f, Some(0.2));
+            curve.push(d, 0.0, f, Some(0.2));
             d += 1e-9;
         }
         let result = curve.result("top", None, &until);

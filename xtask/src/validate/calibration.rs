@@ -115,13 +115,15 @@ pub fn run(ctx: &Context) -> Result<Findings> {
                 let scale = c / c0;
                 spec.bond.thresholds = ThresholdSpec::FromStrength { strength: c, d_mean };
                 spec.pull_velocity = QUASI_STATIC * scale;
-                let LoadEnd::Failure { drop_fraction, confirm_displacement, max_displacement } = load_end(QUASI_STATIC)
+                let LoadEnd::Failure { drop_fraction, confirm_displacement, confirm_time, max_displacement } =
+                    load_end(QUASI_STATIC)
                 else {
                     return Err("the pulls no longer end on failure".into());
                 };
                 let until = LoadEnd::Failure {
                     drop_fraction,
                     confirm_displacement: confirm_displacement * scale,
+                    confirm_time,
                     max_displacement: max_displacement * scale,
                 };
                 with_load_end(pull_scene(&spec, packing)?, until)

@@ -220,17 +220,23 @@ fn pull_from(outcome: &RunOutcome, scene: &Scene) -> Result<Pull> {
     let traction = outcome.summary.traction.first().ok_or("the pull has no load stage result")?.clone();
     let end = scene.stages.iter().find_map(|s| match s {
         Stage::Load(LoadStage {
-            until: LoadEnd::Failure { drop_fraction, confirm_displacement, max_displacement },
+            until: LoadEnd::Failure { drop_fraction, confirm_displacement, confirm_time, max_displacement },
             ..
-        }) => Some((*drop_fraction, *confirm_displacement, *max_displacement)),
+        }) => Some((*drop_fraction, *confirm_displacement, *confirm_time, *max_displacement)),
         _ => None,
     });
     let bonds = outcome.summary.bonds.as_ref().ok_or("the pull created no bonds")?;
     let curve = outcome.curves.first().ok_or("no load curve")?;
+    // The load stage starts where the stage before it ended.
+    let stages = &outcome.summary.stages;
+    let load = stages.iter().position(|r| r.stage.ends_with("(Load)")).ok_or("no load stage report")?;
+    let load_start = if load == 0 { 0.0 } else { stages[load - 1].end_time_s };
+    let speed = traction.displacement_m / (stages[load].end_time_s - load_start).max(f64::MIN_POSITIVE);
     // Stopped at the travel limit: there, and the force's rise above its value at the first step
-    // was still above the drop fraction of the peak's rise within the confirmation window.
+    // was still above the drop fraction of the peak's rise within the confirmation window (its
+    // travel, or the travel of its time at the pull's constant speed, whichever is longer).
     let baseline = curve.force.first().copied().unwrap_or(0.0);
-    let at_travel_limit = end.is_some_and(|(drop, confirm, max)| {
+    let at_travel_limit = end.is_some_and(|(drop, confirm, confirm_time, max)| {
         let travel = traction.displacement_m;
         let last_above = curve
             .displacement
@@ -239,12 +245,8 @@ fn pull_from(outcome: &RunOutcome, scene: &Scene) -> Result<Pull> {
             .rev()
             .find(|(_, f)| **f - baseline >= drop * (traction.peak_force_n - baseline))
             .map_or(0.0, |(d, _)| *d);
-        travel >= max - 2e-8 && travel - last_above < confirm
+        travel >= max - 2e-8 && travel - last_above < confirm.max(confirm_time * speed)
     });
-    // The load stage starts where the stage before it ended.
-    let stages = &outcome.summary.stages;
-    let load = stages.iter().position(|r| r.stage.ends_with("(Load)")).ok_or("no load stage report")?;
-    let load_start = if load == 0 { 0.0 } else { stages[load - 1].end_time_s };
     let world = &outcome.world;
     let broken = world.bonds.as_ref().map_or(&[][..], |b| &b.broken[..]);
     let broken_before_load = broken.iter().filter(|x| x.time <= load_start).count();
