@@ -199,7 +199,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         method: format!(
             "{} sigma_M is the mean over pour seeds {seeds:?}, each run with every bond at strength C and its thresholds from it (C_n = C, \
              C_s = C/2, C_r = C_o = 2 d_mean C, MODEL.md 4), stiffness unchanged, pulled at {QUASI_STATIC:e} m/s \
-             x C/0.42 N with the failure's confirmation window (10 um) and travel limit scaled by C/0.42 N as \
+             x C/0.42 N with the failure's confirmation travel (10 um) and travel limit scaled by C/0.42 N as \
              well: a bond breaks after C/k of stretch, so this is the quasi-static pull at 0.42 N (see \
              hourglass-rate) at the same dimensionless rate and in the same number of steps; only the weight \
              hanging on the grip does not scale. The root of sigma_M(C) = {EXPERIMENT_KPA} kPa \

@@ -47,11 +47,10 @@ pub fn load_end(v: f64) -> LoadEnd {
 }
 
 /// The travel limit of a pull at `v` (m): the scene's 1 mm where 0.1 s of pulling reaches it,
-/// else the travel of 0.1 s, but never less than 150 um. The peak comes within 2 um at every
-/// rate; after it, fast pulls ring for a long travel (at 3e-2 m/s the failure is confirmed after
-/// 61 to 335 um over pour seeds 1-3), slow ones shed their last bonds over tens of microns (at
-/// 1e-3 m/s confirmed after 81 to 113 um). 1 mm at 1e-5 m/s would take 18 million steps a seed
-/// (docs/decisions.md).
+/// else the travel of 0.1 s, but never less than 150 um. The peak comes within 7 um at every
+/// rate; the quick profile at commit 3ebbec9 confirmed every failure after 19 to 330 um (the
+/// fast pulls ring for the 3 ms of the confirmation, 330 um at 0.1 m/s). 1 mm at 1e-5 m/s would
+/// take 18 million steps a seed (docs/decisions.md).
 pub fn max_travel(v: f64) -> f64 {
     (v * 0.1).clamp(1.5e-4, 1e-3)
 }
@@ -420,7 +419,7 @@ pub fn describe(spec: &HourglassSpec) -> String {
         "`HourglassSpec::default()` (MODEL.md 6, Table 1, scaled stiffness): {} beads of 3.2-4.8 mm poured into \
          the two cones (neck D = {} mm, ends {} mm, each cone {} mm) until settled, bonded (C = 0.42 N), beads \
          within {} mm of the lower cone held, of the upper one driven, walls removed, 10 ms of relaxation, then the \
-         pull until the force's rise above its value at rest stays below 25 % of the peak's over 10 um of travel, \
+         pull until the force's rise above its value at rest stays below 25 % of the peak's over 10 um of travel and 3 ms, \
          or at most the travel of 0.1 s of pulling, between 150 um and the scene's 1 mm (1 mm would take hours \
          at the slow rates; see `max_travel` in xtask/src/validate/hourglass.rs); sigma_M = (peak - residual)/(pi/4 D^2), dt = {:e} s. One pour per \
          seed is reused for every pull (module documentation of `xtask/src/validate/hourglass.rs`).",
@@ -713,8 +712,8 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let profile_note = if ctx.full {
         String::new()
     } else {
-        " `--full` adds 3e-5 and 1e-5 m/s: about an hour more (some 1.4 million steps a seed at 1e-5 m/s), \
-         checkpointed and resumable."
+        " `--full` adds 3e-5 and 1e-5 m/s: about 5 minutes more on 2 cores (0.34 to 0.53 million steps, 75 to \
+         115 s, a seed at 1e-5 m/s at commit 3ebbec9), checkpointed and resumable."
             .to_string()
     };
     Ok(Findings {
