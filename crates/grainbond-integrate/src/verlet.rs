@@ -9,7 +9,7 @@ use grainbond_geom::math::{Real, Vector};
 use rayon::prelude::*;
 
 /// Below this many particles a kernel runs on one thread: splitting costs more.
-const PARALLEL_GRAIN: usize = 1024;
+const PARALLEL_GRAIN: usize = 512;
 
 /// Half kick: `v += (F/m + g) h`, `w += T/I h` for free particles; prescribed velocity and
 /// zero spin for fixed and driven ones. Reads `force`, `torque`, `inv_mass`, `inv_inertia`,
