@@ -457,7 +457,8 @@ pub fn resume(checkpoint: Checkpoint, out: Option<&Path>) -> Result<RunOutcome, 
 
 /// Runs the stages on a thread of rayon's pool: from there each parallel loop of a step starts
 /// with a cheap fork, while from outside the pool every one of them is queued into it and
-/// waited for through a lock (the 1,351-bead hourglass stepped 3 times slower on 2 cores).
+/// waited for through a lock (the 1,351-bead hourglass on 2 cores: pour 12.6 s against 10.2 s,
+/// 71,600 steps of pull 14.1 s against 11.7 s).
 fn execute(
     scene: &Scene,
     world: World,
