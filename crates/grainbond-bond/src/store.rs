@@ -82,6 +82,22 @@ impl BrokenCounts {
     }
 }
 
+/// Runs `$op` once for every per-bond column of the [`Columns`] `$c`, bound to `$column`
+/// (`&mut Vec<_>`): the one list of them for whole-store operations (reserve, compaction), so
+/// a column added to the struct is added to those in one place.
+macro_rules! each_column {
+    ($c:expr, |$column:ident| $op:expr) => {
+        each_column!(@ $c, $column, $op, i j delta_0 xi_s xi_r xi_o thresholds broken)
+    };
+    (@ $c:expr, $column:ident, $op:expr, $($field:ident)*) => {{
+        let c: &mut Columns = $c;
+        $({
+            let $column = &mut c.$field;
+            $op;
+        })*
+    }};
+}
+
 /// The columns of the store, as they are serialised.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -172,15 +188,7 @@ impl BondStore {
     /// Room for `additional` more bonds in every column (a store built at once is then exactly
     /// as large as it needs).
     pub fn reserve(&mut self, additional: usize) {
-        let c = &mut self.columns;
-        c.i.reserve_exact(additional);
-        c.j.reserve_exact(additional);
-        c.delta_0.reserve_exact(additional);
-        c.xi_s.reserve_exact(additional);
-        c.xi_r.reserve_exact(additional);
-        c.xi_o.reserve_exact(additional);
-        c.thresholds.reserve_exact(additional);
-        c.broken.reserve_exact(additional);
+        each_column!(&mut self.columns, |column| column.reserve_exact(additional));
     }
 
     /// Appends the bond `(i, j)`, which must have `i < j` and come after the last bond.
@@ -383,27 +391,13 @@ impl BondStore {
         let c = &mut self.columns;
         let mut kept = 0;
         for k in 0..c.i.len() {
-            if c.broken[k] {
-                continue;
+            // A kept bond is intact: its `broken` entry copies as `false`.
+            if !c.broken[k] {
+                each_column!(c, |column| column[kept] = column[k]);
+                kept += 1;
             }
-            c.i[kept] = c.i[k];
-            c.j[kept] = c.j[k];
-            c.delta_0[kept] = c.delta_0[k];
-            c.xi_s[kept] = c.xi_s[k];
-            c.xi_r[kept] = c.xi_r[k];
-            c.xi_o[kept] = c.xi_o[k];
-            c.thresholds[kept] = c.thresholds[k];
-            c.broken[kept] = false;
-            kept += 1;
         }
-        c.i.truncate(kept);
-        c.j.truncate(kept);
-        c.delta_0.truncate(kept);
-        c.xi_s.truncate(kept);
-        c.xi_r.truncate(kept);
-        c.xi_o.truncate(kept);
-        c.thresholds.truncate(kept);
-        c.broken.truncate(kept);
+        each_column!(c, |column| column.truncate(kept));
         self.pending = 0;
     }
 }

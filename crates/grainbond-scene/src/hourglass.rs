@@ -21,10 +21,10 @@ use std::f64::consts::PI;
 /// When the pull of an hourglass test ends, at most after `max_displacement` (m): once the
 /// force's rise above its value at rest has stayed below a quarter of the peak's over 10 um of
 /// travel and 3 ms (fast pulls leave the parted pieces ringing for milliseconds, longer than
-/// 10 um takes above 3 mm/s). After the neck has parted the grip still drags grains past the fixed ones at the
-/// neck wall and through bonded chains that swing open: the force settles a little above the
-/// load at rest (about a tenth of the peak's rise), so a tenth would confirm the failure only
-/// by chance, after 40 to 150 um of travel (docs/decisions.md).
+/// 10 um takes above 3 mm/s). After the neck has parted the grip still drags grains past the
+/// fixed ones at the neck wall and through bonded chains that swing open: the force settles a
+/// little above the load at rest (about a tenth of the peak's rise), so a tenth would confirm
+/// the failure only by chance, after 40 to 150 um of travel (docs/decisions.md).
 pub fn failure_end(max_displacement: Real) -> LoadEnd {
     LoadEnd::Failure { drop_fraction: 0.25, confirm_displacement: 1e-5, confirm_time: 3e-3, max_displacement }
 }
