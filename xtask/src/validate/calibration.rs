@@ -13,8 +13,8 @@
 
 use super::Context;
 use super::hourglass::{
-    EXPERIMENT_KPA, PAPER_MAX_KPA, PULL_HEADER, QUASI_STATIC, bookkeeping_test, describe, load_end, packing, pull_row,
-    pull_scene, shared_pull, sigma, with_load_end,
+    EXPERIMENT_KPA, PAPER_MAX_KPA, POUR_SEEDS, PULL_HEADER, QUASI_STATIC, bookkeeping_test, describe, load_end,
+    packing, pull_row, pull_scene, shared_pull, sigma, with_load_end,
 };
 use super::result::{Findings, Table, Test};
 use crate::Result;
@@ -95,7 +95,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let ThresholdSpec::FromStrength { strength: c0, .. } = base.bond.thresholds else {
         return Err("HourglassSpec::default() no longer derives its thresholds from one strength".into());
     };
-    let seeds = [1, 2, 3];
+    let seeds = POUR_SEEDS;
     let packings =
         seeds.iter().map(|&seed| packing(ctx, &HourglassSpec { seed, ..base.clone() })).collect::<Result<Vec<_>>>()?;
     let mut runs = Table::new(

@@ -4,7 +4,8 @@
 
 use super::Context;
 use super::hourglass::{
-    PULL_HEADER, QUASI_STATIC, bookkeeping_test, describe, packing, pull_row, pull_scene, shared_pull, sigma,
+    POUR_SEEDS, PULL_HEADER, QUASI_STATIC, bookkeeping_test, describe, packing, pull_row, pull_scene, shared_pull,
+    sigma,
 };
 use super::math::{histogram, mean_sd};
 use super::result::{Findings, Table, Test};
@@ -19,7 +20,7 @@ const BIN_DIAMETERS: f64 = 0.5;
 const BINS_EACH_SIDE: usize = 8;
 
 pub fn run(ctx: &Context) -> Result<Findings> {
-    let seeds: Vec<u64> = vec![1, 2, 3];
+    let seeds = POUR_SEEDS;
     let base = HourglassSpec { pull_velocity: QUASI_STATIC, ..HourglassSpec::default() };
     let d = base.diameters.mean();
     let neck = base.cone_height;

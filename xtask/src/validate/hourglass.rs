@@ -33,6 +33,8 @@ const CURVE_KEEP: f64 = 1e-4;
 /// The pull rate the checks take as quasi-static (m/s): hourglass-rate finds sigma_M (mean over
 /// the pour seeds) within 5 % of it at 3e-3 m/s and at every slower rate.
 pub const QUASI_STATIC: f64 = 1e-3;
+/// The pour seeds of every hourglass check: the checks compare and share the same packings.
+pub const POUR_SEEDS: [u64; 3] = [1, 2, 3];
 /// The experiment's expected sample strength and the paper's largest simulated one (kPa).
 pub const EXPERIMENT_KPA: f64 = 30.0;
 pub const PAPER_MAX_KPA: f64 = 35.0;
@@ -508,7 +510,7 @@ pub fn plateau(means: &[(f64, f64)], tolerance: f64) -> Option<(f64, f64, bool)>
 }
 
 pub fn run(ctx: &Context) -> Result<Findings> {
-    let seeds: Vec<u64> = vec![1, 2, 3];
+    let seeds = POUR_SEEDS;
     let rates = rates(ctx.full);
     let base = HourglassSpec::default();
     let k_bond = 5.1e7 * 2.0 * 0.5 * base.diameters.mean();

@@ -8,7 +8,8 @@
 
 use super::Context;
 use super::hourglass::{
-    PULL_HEADER, QUASI_STATIC, bookkeeping_test, describe, packing, pull_row, pull_scene, shared_pull, sigma,
+    POUR_SEEDS, PULL_HEADER, QUASI_STATIC, bookkeeping_test, describe, packing, pull_row, pull_scene, shared_pull,
+    sigma,
 };
 use super::math::mean_sd;
 use super::result::{Findings, Table, Test};
@@ -53,7 +54,7 @@ pub fn solid_fraction(spec: &HourglassSpec, particles: &[ParticleSpec], z0: f64,
 }
 
 pub fn run(ctx: &Context) -> Result<Findings> {
-    let seeds: Vec<u64> = vec![1, 2, 3];
+    let seeds = POUR_SEEDS;
     let base = HourglassSpec { pull_velocity: QUASI_STATIC, ..HourglassSpec::default() };
     let d = base.diameters.mean();
     let c = base.bond.thresholds.thresholds().c_n;
