@@ -138,7 +138,27 @@ pub fn bond_interaction_over_step(
     state: &mut BondState,
     dt: Real,
 ) -> BondOutcome {
-    let kinematics = current;
+    let (forces, mode) = bond_step(geometry, drift, current, params, state, dt);
+    if forces.g >= 0.0 {
+        BondOutcome::Broken(Breakage { loads: forces.elastic, g: forces.g, mode })
+    } else {
+        BondOutcome::Intact(forces)
+    }
+}
+
+/// One step of the bond law with its verdict left to the caller: the forces as if the bond
+/// held, whose `g >= 0` says it broke, and the dominant mode of `g`. A plain struct rather
+/// than [`BondOutcome`], so that a force loop which reads a few of its fields keeps the rest
+/// in registers or drops them (the compiler splits a struct, not an enum's payload).
+#[inline(always)]
+pub(crate) fn bond_step(
+    geometry: &PairGeometry,
+    drift: &PairKinematics,
+    current: &PairKinematics,
+    params: &BondParameters,
+    state: &mut BondState,
+    dt: Real,
+) -> (BondForces, FailureMode) {
     let n = geometry.normal;
     let f_s = spring(SpringAxis::Tangent, params.k_s, params.gamma_s).update(
         &mut state.xi_s,
@@ -170,14 +190,11 @@ pub fn bond_interaction_over_step(
         torsion: a_ij * params.k_o * state.xi_o.norm(),
     };
     let evaluation = params.criterion.evaluate(&elastic, &state.thresholds);
-    if evaluation.g >= 0.0 {
-        return BondOutcome::Broken(Breakage { loads: elastic, g: evaluation.g, mode: evaluation.mode });
-    }
-    let f_n = elastic_normal + params.gamma_n * kinematics.normal_speed;
+    let f_n = elastic_normal + params.gamma_n * current.normal_speed;
     let bending = a_ij * n.cross(&f_r);
     let torsion = a_ij * f_o;
     let shear_arm = n.cross(&f_s);
-    BondOutcome::Intact(BondForces {
+    let forces = BondForces {
         force_i: -f_n * n + f_s,
         torque_i: -geometry.corrected_radius_i * shear_arm + bending + torsion,
         torque_j: -geometry.corrected_radius_j * shear_arm - bending - torsion,
@@ -187,7 +204,8 @@ pub fn bond_interaction_over_step(
         torsion,
         elastic,
         g: evaluation.g,
-    })
+    };
+    (forces, evaluation.mode)
 }
 
 /// Evaluates one step of the bond law on a copy of `state`, leaving the bond as it was (the

@@ -62,6 +62,8 @@
 #![warn(missing_docs)]
 
 pub mod criterion;
+mod kernel;
+mod lanes;
 pub mod law;
 pub mod log;
 pub mod material;

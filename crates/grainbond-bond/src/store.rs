@@ -8,18 +8,24 @@
 //! make up a sixteenth of the store, so each removal costs O(1) amortised.
 
 use crate::criterion::FailureMode;
+use crate::kernel::{Block, Pass, advance_block};
 #[cfg(doc)]
 use crate::law::bond_interaction;
 use crate::law::{BondOutcome, Breakage, bond_interaction_over_step};
+use crate::material::BondMaterial;
 use crate::material::BondParameters;
 use crate::state::BondState;
 use crate::thresholds::Thresholds;
+use grainbond_contact::StiffnessReading;
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{PairGeometry, PairKinematics};
+use grainbond_geom::{Bodies, PairGeometry, PairKinematics};
 use serde::{Deserialize, Serialize, Serializer};
 
 /// Below this many bonds the parallel loop of [`BondStore::interact_all`] runs on one thread.
 const PARALLEL_GRAIN: usize = 512;
+
+/// Bonds a task of [`BondStore::interact_all`] takes at a time (a multiple of the lanes).
+const BLOCK: usize = 64;
 
 /// What one bond gave at the last step of [`BondStore::interact_all`]: the slot the force
 /// loop gathers from, one per bond, so it holds only what is applied (80 bytes).
@@ -308,49 +314,46 @@ impl BondStore {
         outcome
     }
 
-    /// Advances every intact bond by one step, in parallel (rayon) and deterministically:
-    /// `motion(i, j)` gives the pair's geometry, its motion over the step (`drift`), its
-    /// velocity at the end (`current`) and its constants, or `None` to skip it. `out[k]` gets
-    /// bond `k`'s [`BondContribution`]. Bonds that break are marked afterwards, in index
-    /// order, so the counts do not depend on the thread count; returns how many broke.
-    pub fn interact_all<F>(&mut self, motion: F, dt: Real, out: &mut Vec<BondContribution>) -> usize
-    where
-        F: Fn(u32, u32) -> Option<(PairGeometry, PairKinematics, PairKinematics, BondParameters)> + Sync,
-    {
+    /// Advances every intact bond by one step of the law of `material` (read under `reading`),
+    /// in parallel (rayon) and deterministically, in blocks of [`crate::kernel`]: `bodies` gives
+    /// the pairs' positions, radii and motion over the step. `out[k]` gets bond `k`'s
+    /// [`BondContribution`] (nothing for a pair whose centres coincide). Bonds that break are
+    /// marked afterwards, in index order, so the counts do not depend on the thread count;
+    /// returns how many broke.
+    pub fn interact_all(
+        &mut self,
+        bodies: &Bodies,
+        material: &BondMaterial,
+        reading: StiffnessReading,
+        dt: Real,
+        out: &mut Vec<BondContribution>,
+    ) -> usize {
         use rayon::prelude::*;
         let c = &mut self.columns;
         out.resize(c.i.len(), BondContribution::None);
-        let (i, j, delta_0, thresholds, broken) = (&c.i, &c.j, &c.delta_0, &c.thresholds, &c.broken);
+        let pass = Pass { bodies: *bodies, material, reading, dt };
         let broke: usize = c
             .xi_s
-            .par_iter_mut()
-            .zip(c.xi_r.par_iter_mut())
-            .zip(c.xi_o.par_iter_mut())
-            .zip(out.par_iter_mut())
+            .par_chunks_mut(BLOCK)
+            .zip(c.xi_r.par_chunks_mut(BLOCK))
+            .zip(c.xi_o.par_chunks_mut(BLOCK))
+            .zip(out.par_chunks_mut(BLOCK))
             .enumerate()
-            .with_min_len(PARALLEL_GRAIN)
-            .map(|(k, (((xi_s, xi_r), xi_o), out))| {
-                *out = BondContribution::None;
-                if broken[k] {
-                    return 0;
-                }
-                let Some((geometry, drift, current, params)) = motion(i[k], j[k]) else {
-                    return 0;
+            .with_min_len(PARALLEL_GRAIN / BLOCK)
+            .map(|(b, (((xi_s, xi_r), xi_o), out))| {
+                let range = b * BLOCK..b * BLOCK + out.len();
+                let block = Block {
+                    i: &c.i[range.clone()],
+                    j: &c.j[range.clone()],
+                    delta_0: &c.delta_0[range.clone()],
+                    thresholds: &c.thresholds[range.clone()],
+                    broken: &c.broken[range],
+                    xi_s,
+                    xi_r,
+                    xi_o,
+                    out,
                 };
-                let mut state =
-                    BondState { delta_0: delta_0[k], xi_s: *xi_s, xi_r: *xi_r, xi_o: *xi_o, thresholds: thresholds[k] };
-                match bond_interaction_over_step(&geometry, &drift, &current, &params, &mut state, dt) {
-                    BondOutcome::Intact(f) => {
-                        (*xi_s, *xi_r, *xi_o) = (state.xi_s, state.xi_r, state.xi_o);
-                        *out =
-                            BondContribution::Intact { force_i: f.force_i, torque_i: f.torque_i, torque_j: f.torque_j };
-                        0
-                    }
-                    BondOutcome::Broken(breakage) => {
-                        *out = BondContribution::Broken(breakage);
-                        1
-                    }
-                }
+                advance_block(&pass, block)
             })
             .sum();
         if broke > 0 {

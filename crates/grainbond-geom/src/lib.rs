@@ -26,6 +26,7 @@
 //! assert_eq!(kin.normal_speed, -1.0);
 //! ```
 
+mod bodies;
 pub mod math;
 mod pair;
 mod sphere_axisymmetric;
@@ -33,6 +34,7 @@ mod sphere_plane;
 mod sphere_sphere;
 mod wall;
 
+pub use bodies::Bodies;
 pub use pair::{PairGeometry, PairKinematics};
 pub use sphere_axisymmetric::{sphere_cone, sphere_cylinder};
 pub use sphere_plane::sphere_plane;

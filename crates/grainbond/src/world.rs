@@ -9,7 +9,7 @@ use grainbond_contact::{
     ContactHistory, ContactMaterial, PreparedMaterial, StiffnessReading, frictional_contact_over_step, pair_stiffness,
 };
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{PairGeometry, PairKinematics, Wall, sphere_sphere, touching_spheres};
+use grainbond_geom::{Bodies, PairGeometry, PairKinematics, Wall, sphere_sphere, touching_spheres};
 use grainbond_integrate::{Motion, kick, kick_drift_predict};
 use grainbond_neighbor::{VerletList, linked_cell_pairs};
 use grainbond_scene::{Region, Scene, Selection, TimeStep};
@@ -83,7 +83,7 @@ struct PairOutput {
 /// The relative motion of the pair `(i, j)` of `geometry` during the step (half-step
 /// velocities, which stretch the springs) and at its end (the `predicted` velocities and
 /// spins, which drive the dashpots).
-#[inline]
+#[inline(always)]
 fn motion_over_step(
     p: &Particles,
     predicted: (&[Vector], &[Vector]),
@@ -633,14 +633,15 @@ impl World {
         let scratch = &mut self.scratch;
         let mut broke_now = false;
         if let Some(bonds) = &mut self.bonds {
-            let (material, reading) = (&bonds.material, bonds.reading);
-            let motion = |i: u32, j: u32| {
-                let (i, j) = (i as usize, j as usize);
-                let geometry = sphere_sphere(p.position[i], p.radius[i], p.position[j], p.radius[j])?;
-                let (drift, current) = motion_over_step(p, predicted, i, j, &geometry);
-                Some((geometry, drift, current, material.pair_parameters(reading, p.radius[i], p.radius[j])))
+            let bodies = Bodies {
+                position: &p.position,
+                radius: &p.radius,
+                drift_velocity: &p.velocity,
+                drift_spin: &p.spin,
+                velocity: predicted.0,
+                spin: predicted.1,
             };
-            let broke = bonds.store.interact_all(motion, dt, &mut scratch.bond_out);
+            let broke = bonds.store.interact_all(&bodies, &bonds.material, bonds.reading, dt, &mut scratch.bond_out);
             if broke > 0 {
                 for (k, contribution) in scratch.bond_out.iter().enumerate() {
                     if let BondContribution::Broken(breakage) = contribution {

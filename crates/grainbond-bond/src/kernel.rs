@@ -1,0 +1,373 @@
+//! The bond pass of a time step over a block of a [`BondStore`](crate::BondStore): every intact
+//! bond advanced by one step of the law, four bonds at a time.
+//!
+//! Four bonds in a row that are all intact go through the lanes of [`crate::lanes`]: the
+//! geometry of MODEL.md section 2, the kinematics, the three springs and the loads of
+//! [`bond_step`], spelled lane by lane with the very operations of the scalar code in the
+//! same order, so each lane's result is bitwise the scalar one (a test holds them to it).
+//! The failure criterion then runs per bond, as in the scalar law. The rest (a marked bond in
+//! the four, coincident centres, the last few bonds of a block) go one at a time through the
+//! scalar law.
+//!
+//! On x86-64 processors with AVX2 (detected at run time) the block is compiled for it, four
+//! lanes an instruction; elsewhere two (SSE2) or whatever the target offers. Results do not
+//! depend on which: no operation is fused or reordered.
+
+use crate::criterion::{FailureCriterion, FailureMode};
+use crate::lanes::{F, LANES, V};
+use crate::law::{BondLoads, Breakage, bond_step};
+use crate::material::{BondMaterial, BondParameters};
+use crate::state::BondState;
+use crate::store::BondContribution;
+use crate::thresholds::Thresholds;
+use grainbond_contact::StiffnessReading;
+use grainbond_geom::math::{Real, Vector};
+use grainbond_geom::{Bodies, sphere_sphere};
+
+/// What the law of every bond of a pass reads: the bodies, the material and the step.
+#[derive(Clone, Copy)]
+pub(crate) struct Pass<'a> {
+    pub bodies: Bodies<'a>,
+    pub material: &'a BondMaterial,
+    pub reading: StiffnessReading,
+    pub dt: Real,
+}
+
+/// A run of consecutive bonds of the store: their constant columns, their springs and their
+/// output slots.
+pub(crate) struct Block<'a> {
+    pub i: &'a [u32],
+    pub j: &'a [u32],
+    pub delta_0: &'a [Real],
+    pub thresholds: &'a [Thresholds],
+    pub broken: &'a [bool],
+    pub xi_s: &'a mut [Vector],
+    pub xi_r: &'a mut [Vector],
+    pub xi_o: &'a mut [Vector],
+    pub out: &'a mut [BondContribution],
+}
+
+/// Advances every intact bond of `block` by one step; returns how many broke (their slots say
+/// [`BondContribution::Broken`], their springs are left as they were).
+pub(crate) fn advance_block(pass: &Pass, block: Block) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2, checked just above.
+        return unsafe { advance_block_avx2(pass, block) };
+    }
+    advance_block_any(pass, block)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn advance_block_avx2(pass: &Pass, block: Block) -> usize {
+    advance_block_any(pass, block)
+}
+
+#[inline(always)]
+fn advance_block_any(pass: &Pass, mut block: Block) -> usize {
+    let len = block.out.len();
+    let mut broke = 0;
+    let mut k = 0;
+    while k < len {
+        if k + LANES <= len
+            && !block.broken[k..k + LANES].contains(&true)
+            && let Some(count) = advance_lanes(pass, &mut block, k)
+        {
+            broke += count;
+            k += LANES;
+        } else {
+            broke += advance_one(pass, &mut block, k);
+            k += 1;
+        }
+    }
+    broke
+}
+
+/// Stores the outcome of one step of bond `k`: its springs and forces if `g < 0`, else its
+/// breakage; returns 1 if it broke.
+#[inline(always)]
+fn settle(
+    block: &mut Block,
+    k: usize,
+    springs: [Vector; 3],
+    forces: [Vector; 3],
+    loads: BondLoads,
+    (g, mode): (Real, FailureMode),
+) -> usize {
+    if g >= 0.0 {
+        block.out[k] = BondContribution::Broken(Breakage { loads, g, mode });
+        return 1;
+    }
+    [block.xi_s[k], block.xi_r[k], block.xi_o[k]] = springs;
+    let [force_i, torque_i, torque_j] = forces;
+    block.out[k] = BondContribution::Intact { force_i, torque_i, torque_j };
+    0
+}
+
+/// Bond `k` through the scalar law.
+#[inline(always)]
+fn advance_one(pass: &Pass, block: &mut Block, k: usize) -> usize {
+    block.out[k] = BondContribution::None;
+    if block.broken[k] {
+        return 0;
+    }
+    let b = &pass.bodies;
+    let (i, j) = (block.i[k] as usize, block.j[k] as usize);
+    let Some(geometry) = sphere_sphere(b.position[i], b.radius[i], b.position[j], b.radius[j]) else {
+        return 0;
+    };
+    let drift = geometry.kinematics(b.drift_velocity[i], b.drift_spin[i], b.drift_velocity[j], b.drift_spin[j]);
+    let current = geometry.kinematics(b.velocity[i], b.spin[i], b.velocity[j], b.spin[j]);
+    let params = pass.material.pair_parameters(pass.reading, b.radius[i], b.radius[j]);
+    let mut state = BondState {
+        delta_0: block.delta_0[k],
+        xi_s: block.xi_s[k],
+        xi_r: block.xi_r[k],
+        xi_o: block.xi_o[k],
+        thresholds: block.thresholds[k],
+    };
+    let (f, mode) = bond_step(&geometry, &drift, &current, &params, &mut state, pass.dt);
+    settle(block, k, [state.xi_s, state.xi_r, state.xi_o], [f.force_i, f.torque_i, f.torque_j], f.elastic, (f.g, mode))
+}
+
+/// The relative motion of a pair in the lanes: `v_c . n`, `v_t`, `v_r`, `v_o` (see
+/// [`grainbond_geom::PairGeometry::kinematics`]).
+struct LaneKinematics {
+    normal_speed: F,
+    tangential: V,
+    rolling: V,
+    torsion: V,
+}
+
+/// An incremental spring of the bond in the lanes ([`grainbond_contact::SpringLaw::update`]
+/// without a limit): rotated into the geometry, stretched by `drift dt`; returns the spring and
+/// its force `-k xi - gamma v`.
+#[inline(always)]
+fn lane_spring(xi: V, rotated: V, drift: V, current: V, k: F, gamma: F, dt: F) -> (V, V) {
+    let unchanged = xi.norm_squared().eq(0.0);
+    let xi = V::select(unchanged, xi, rotated) + drift.scale(dt);
+    let force = xi.scale(-k) - current.scale(gamma);
+    (xi, force)
+}
+
+/// A tangent-plane spring `xi` rotated into the plane of `n`, keeping its length
+/// ([`grainbond_contact::rotate_spring`]).
+#[inline(always)]
+fn rotate_tangent(xi: &V, n: &V) -> V {
+    let projected = *xi - n.scale(xi.dot(n));
+    let projected_squared = projected.norm_squared();
+    let ratio = (xi.norm_squared() / projected_squared).sqrt();
+    V::select(projected_squared.gt(0.0), projected.scale(ratio), V::zeros())
+}
+
+/// A torsion spring `xi` rotated onto the line of `n`, keeping its length.
+#[inline(always)]
+fn rotate_normal(xi: &V, n: &V) -> V {
+    let along = xi.dot(n);
+    let rotated = n.scale(along.signum() * xi.norm_squared().sqrt());
+    V::select(along.eq(0.0), V::zeros(), rotated)
+}
+
+/// Bonds `k .. k + LANES` (all intact) in the lanes; `None`, having changed nothing, when a
+/// pair's centres coincide (the scalar law then skips it).
+#[inline(always)]
+fn advance_lanes(pass: &Pass, block: &mut Block, k: usize) -> Option<usize> {
+    let b = &pass.bodies;
+    let i: [usize; LANES] = std::array::from_fn(|l| block.i[k + l] as usize);
+    let j: [usize; LANES] = std::array::from_fn(|l| block.j[k + l] as usize);
+    let a_i = F::from_fn(|l| b.radius[i[l]]);
+    let a_j = F::from_fn(|l| b.radius[j[l]]);
+    let d = V::gather(b.position, &i) - V::gather(b.position, &j);
+    let distance = d.norm_squared().sqrt();
+    if distance.0.iter().any(|&x| x <= 0.0) {
+        return None;
+    }
+    // The geometry (PairGeometry::between_spheres).
+    let n = d.divide(distance);
+    let overlap = a_i + a_j - distance;
+    let half = F::splat(0.5);
+    let corrected_i = a_i - half * overlap;
+    let corrected_j = a_j - half * overlap;
+    let reduced_corrected = corrected_i * corrected_j / (corrected_i + corrected_j);
+    let reduced = a_i * a_j / (a_i + a_j);
+    let kinematics = |v: &[Vector], w: &[Vector]| {
+        let (w_i, w_j) = (V::gather(w, &i), V::gather(w, &j));
+        let spin_j = n.cross(&w_j).scale(corrected_j);
+        let contact = V::gather(v, &i) - V::gather(v, &j) + n.cross(&w_i).scale(corrected_i) + spin_j;
+        let normal_speed = contact.dot(&n);
+        let relative_spin = w_i - w_j;
+        LaneKinematics {
+            normal_speed,
+            tangential: contact - n.scale(normal_speed),
+            rolling: n.cross(&relative_spin).scale(-reduced_corrected),
+            torsion: n.scale(reduced * n.dot(&relative_spin)),
+        }
+    };
+    let drift = kinematics(b.drift_velocity, b.drift_spin);
+    let current = kinematics(b.velocity, b.spin);
+    let params: [BondParameters; LANES] =
+        std::array::from_fn(|l| pass.material.pair_parameters(pass.reading, a_i.0[l], a_j.0[l]));
+    let constant = |f: fn(&BondParameters) -> Real| F::from_fn(|l| f(&params[l]));
+    let (k_n, k_s, k_r, k_o) = (constant(|p| p.k_n), constant(|p| p.k_s), constant(|p| p.k_r), constant(|p| p.k_o));
+    let m = pass.material;
+    let dt = F::splat(pass.dt);
+
+    // The law (bond_step).
+    let springs: [&[Vector]; 3] = [block.xi_s, block.xi_r, block.xi_o];
+    let [xi_s, xi_r, xi_o] = springs.map(|column| V::load(column[k..k + LANES].try_into().expect("LANES bonds")));
+    let (xi_s, f_s) = lane_spring(
+        xi_s,
+        rotate_tangent(&xi_s, &n),
+        drift.tangential,
+        current.tangential,
+        k_s,
+        F::splat(m.gamma_s),
+        dt,
+    );
+    let (xi_r, f_r) =
+        lane_spring(xi_r, rotate_tangent(&xi_r, &n), drift.rolling, current.rolling, k_r, F::splat(m.gamma_r), dt);
+    let (xi_o, f_o) =
+        lane_spring(xi_o, rotate_normal(&xi_o, &n), drift.torsion, current.torsion, k_o, F::splat(m.gamma_o), dt);
+    let delta_0 = F::from_fn(|l| block.delta_0[k + l]);
+    let elastic_normal = k_n * (delta_0 - overlap);
+    let shear = k_s * xi_s.norm_squared().sqrt();
+    let bending = reduced * k_r * xi_r.norm_squared().sqrt();
+    let torsion = reduced * k_o * xi_o.norm_squared().sqrt();
+    let f_n = elastic_normal + F::splat(m.gamma_n) * current.normal_speed;
+    let bending_moment = n.cross(&f_r).scale(reduced);
+    let torsion_moment = f_o.scale(reduced);
+    let shear_arm = n.cross(&f_s);
+    let force_i = n.scale(-f_n) + f_s;
+    let torque_i = shear_arm.scale(-corrected_i) + bending_moment + torsion_moment;
+    let torque_j = shear_arm.scale(-corrected_j) - bending_moment - torsion_moment;
+
+    let mut broke = 0;
+    for l in 0..LANES {
+        let loads =
+            BondLoads { normal: elastic_normal.0[l], shear: shear.0[l], bending: bending.0[l], torsion: torsion.0[l] };
+        let evaluation = m.criterion.evaluate(&loads, &block.thresholds[k + l]);
+        broke += settle(
+            block,
+            k + l,
+            [xi_s.lane(l), xi_r.lane(l), xi_o.lane(l)],
+            [force_i.lane(l), torque_i.lane(l), torque_j.lane(l)],
+            loads,
+            (evaluation.g, evaluation.mode),
+        );
+    }
+    Some(broke)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::criterion::Criterion;
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    /// A random vector with components of magnitude about `scale`, some exactly zero.
+    fn vector(rng: &mut Pcg64, scale: Real) -> Vector {
+        match rng.random_range(0..8) {
+            0 => Vector::zeros(),
+            1 => Vector::new(0.0, 0.0, scale * rng.random_range(-1.0..1.0)),
+            2 => Vector::new(1e-170, -1e-170, 0.0), // its squared length underflows to zero
+            _ => Vector::from_fn(|_, _| scale * rng.random_range(-1.0..1.0)),
+        }
+    }
+
+    /// Every bit of a slot: `Debug` writes `-0.0` and `NaN` apart and every other value in full.
+    fn bits(slots: &[BondContribution]) -> Vec<String> {
+        slots.iter().map(|s| format!("{s:?}")).collect()
+    }
+
+    /// The lanes give bitwise what the scalar law gives, bond by bond, on both the detected
+    /// and the portable build of the block, for every criterion and stiffness reading, with
+    /// bonds that hold, break, were marked before, and have zero, underflowing and large springs.
+    #[test]
+    fn the_lanes_are_the_scalar_law_to_the_bit() {
+        let mut rng = Pcg64::seed_from_u64(7);
+        let n = 200;
+        let position: Vec<Vector> = (0..n).map(|i| Vector::new(i as Real * 3.9e-3, 0.0, 0.0)).collect();
+        let mut position = position;
+        for x in &mut position {
+            *x += vector(&mut rng, 2e-4);
+        }
+        position[11] = position[10]; // coincident centres: no normal, the bond is skipped
+        let radius: Vec<Real> = (0..n).map(|_| rng.random_range(1.5e-3..2.5e-3)).collect();
+        let motion = |rng: &mut Pcg64, scale| (0..n).map(|_| vector(rng, scale)).collect::<Vec<_>>();
+        let (drift_velocity, drift_spin) = (motion(&mut rng, 1e-2), motion(&mut rng, 5.0));
+        let (velocity, spin) = (motion(&mut rng, 1e-2), motion(&mut rng, 5.0));
+        let bodies = Bodies {
+            position: &position,
+            radius: &radius,
+            drift_velocity: &drift_velocity,
+            drift_spin: &drift_spin,
+            velocity: &velocity,
+            spin: &spin,
+        };
+        let bonds = 150;
+        let i: Vec<u32> = (0..bonds).map(|k| (k % (n - 1)) as u32).collect();
+        let j: Vec<u32> = i.iter().map(|&i| i + 1).collect();
+        let delta_0: Vec<Real> = (0..bonds).map(|_| rng.random_range(-1e-4..1e-4)).collect();
+        // Strengths from far below to far above the loads: some bonds break, most hold.
+        let thresholds: Vec<Thresholds> =
+            (0..bonds).map(|_| Thresholds::from_strength(10f64.powf(rng.random_range(-1.0..4.0)), 4e-3)).collect();
+        let broken: Vec<bool> = (0..bonds).map(|_| rng.random_bool(0.05)).collect();
+        let springs = |rng: &mut Pcg64| (0..bonds).map(|_| vector(rng, 1e-5)).collect::<Vec<_>>();
+        let initial = [springs(&mut rng), springs(&mut rng), springs(&mut rng)];
+        let mut checked = (0, 0);
+        for criterion in [Criterion::Paraboloid, Criterion::LinearSum, Criterion::Independent] {
+            for reading in [StiffnessReading::Scaled, StiffnessReading::Absolute] {
+                let material = BondMaterial {
+                    criterion,
+                    gamma_n: 0.3,
+                    gamma_s: 0.2,
+                    gamma_r: 1e-3,
+                    gamma_o: 2e-3,
+                    ..Default::default()
+                };
+                let pass = Pass { bodies, material: &material, reading, dt: 1e-6 };
+                let run = |advance: &dyn Fn(&mut Block) -> usize| {
+                    let [mut xi_s, mut xi_r, mut xi_o] = initial.clone();
+                    let mut out = vec![BondContribution::None; bonds];
+                    let mut block = Block {
+                        i: &i,
+                        j: &j,
+                        delta_0: &delta_0,
+                        thresholds: &thresholds,
+                        broken: &broken,
+                        xi_s: &mut xi_s,
+                        xi_r: &mut xi_r,
+                        xi_o: &mut xi_o,
+                        out: &mut out,
+                    };
+                    let broke = advance(&mut block);
+                    (broke, bits(&out), format!("{xi_s:?} {xi_r:?} {xi_o:?}"))
+                };
+                let scalar = run(&|block| (0..bonds).map(|k| advance_one(&pass, block, k)).sum());
+                let lanes = run(&|block| advance_block(&pass, reborrow(block)));
+                let portable = run(&|block| advance_block_any(&pass, reborrow(block)));
+                assert_eq!(lanes, scalar, "{criterion:?} {reading:?}");
+                assert_eq!(portable, scalar, "{criterion:?} {reading:?}");
+                checked.0 += scalar.0;
+                checked.1 += scalar.1.iter().filter(|s| s.starts_with("Intact")).count();
+            }
+        }
+        assert!(checked.0 > 100 && checked.1 > 300, "the test must see bonds hold and break: {checked:?}");
+    }
+
+    fn reborrow<'a>(block: &'a mut Block) -> Block<'a> {
+        Block {
+            i: block.i,
+            j: block.j,
+            delta_0: block.delta_0,
+            thresholds: block.thresholds,
+            broken: block.broken,
+            xi_s: block.xi_s,
+            xi_r: block.xi_r,
+            xi_o: block.xi_o,
+            out: block.out,
+        }
+    }
+}
