@@ -45,11 +45,13 @@ pub(crate) struct Block<'a> {
     pub xi_r: &'a mut [Vector],
     pub xi_o: &'a mut [Vector],
     pub out: &'a mut [BondContribution],
+    /// The bonds that broke, `(k, breakage)` in order, `k` within the block.
+    pub broke: Vec<(usize, Breakage)>,
 }
 
-/// Advances every intact bond of `block` by one step; returns how many broke (their slots say
-/// [`BondContribution::Broken`], their springs are left as they were).
-pub(crate) fn advance_block(pass: &Pass, block: Block) -> usize {
+/// Advances every intact bond of `block` by one step; returns those that broke (their slots are
+/// zero, their springs are left as they were).
+pub(crate) fn advance_block(pass: &Pass, block: Block) -> Vec<(usize, Breakage)> {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the processor has AVX2, checked just above.
@@ -60,62 +62,68 @@ pub(crate) fn advance_block(pass: &Pass, block: Block) -> usize {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn advance_block_avx2(pass: &Pass, block: Block) -> usize {
+fn advance_block_avx2(pass: &Pass, block: Block) -> Vec<(usize, Breakage)> {
     advance_block_any(pass, block)
 }
 
 #[inline(always)]
-fn advance_block_any(pass: &Pass, mut block: Block) -> usize {
+fn advance_block_any(pass: &Pass, mut block: Block) -> Vec<(usize, Breakage)> {
+    // Every body array cut to the same length: one bounds check an index serves them all.
+    let b = &pass.bodies;
+    let n = b.position.len();
+    let bodies = Bodies {
+        position: b.position,
+        radius: &b.radius[..n],
+        drift_velocity: &b.drift_velocity[..n],
+        drift_spin: &b.drift_spin[..n],
+        velocity: &b.velocity[..n],
+        spin: &b.spin[..n],
+    };
+    let pass = &Pass { bodies, ..*pass };
     let len = block.out.len();
-    let mut broke = 0;
     let mut k = 0;
     while k < len {
-        if k + LANES <= len
-            && !block.broken[k..k + LANES].contains(&true)
-            && let Some(count) = advance_lanes(pass, &mut block, k)
-        {
-            broke += count;
+        if k + LANES <= len && !block.broken[k..k + LANES].contains(&true) && advance_lanes(pass, &mut block, k) {
             k += LANES;
         } else {
-            broke += advance_one(pass, &mut block, k);
+            advance_one(pass, &mut block, k);
             k += 1;
         }
     }
-    broke
+    block.broke
 }
 
 /// Stores the outcome of one step of bond `k`: its springs and forces if `g < 0`, else its
-/// breakage; returns 1 if it broke.
+/// breakage.
 #[inline(always)]
 fn settle(
     block: &mut Block,
     k: usize,
     springs: [Vector; 3],
-    forces: [Vector; 3],
+    [force_i, torque_i, torque_j]: [Vector; 3],
     loads: BondLoads,
     (g, mode): (Real, FailureMode),
-) -> usize {
+) {
     if g >= 0.0 {
-        block.out[k] = BondContribution::Broken(Breakage { loads, g, mode });
-        return 1;
+        block.out[k] = BondContribution::default();
+        block.broke.push((k, Breakage { loads, g, mode }));
+    } else {
+        [block.xi_s[k], block.xi_r[k], block.xi_o[k]] = springs;
+        block.out[k] = BondContribution { force_i, torque_i, torque_j };
     }
-    [block.xi_s[k], block.xi_r[k], block.xi_o[k]] = springs;
-    let [force_i, torque_i, torque_j] = forces;
-    block.out[k] = BondContribution::Intact { force_i, torque_i, torque_j };
-    0
 }
 
 /// Bond `k` through the scalar law.
 #[inline(always)]
-fn advance_one(pass: &Pass, block: &mut Block, k: usize) -> usize {
-    block.out[k] = BondContribution::None;
+fn advance_one(pass: &Pass, block: &mut Block, k: usize) {
+    block.out[k] = BondContribution::default();
     if block.broken[k] {
-        return 0;
+        return;
     }
     let b = &pass.bodies;
     let (i, j) = (block.i[k] as usize, block.j[k] as usize);
     let Some(geometry) = sphere_sphere(b.position[i], b.radius[i], b.position[j], b.radius[j]) else {
-        return 0;
+        return;
     };
     let drift = geometry.kinematics(b.drift_velocity[i], b.drift_spin[i], b.drift_velocity[j], b.drift_spin[j]);
     let current = geometry.kinematics(b.velocity[i], b.spin[i], b.velocity[j], b.spin[j]);
@@ -138,6 +146,34 @@ struct LaneKinematics {
     tangential: V,
     rolling: V,
     torsion: V,
+}
+
+/// The geometry of a pair in the lanes: `n`, `a'_i`, `a'_j`, `a'_ij`, `a_ij` (see
+/// [`grainbond_geom::PairGeometry`]).
+struct LaneGeometry {
+    n: V,
+    corrected_i: F,
+    corrected_j: F,
+    reduced_corrected: F,
+    reduced: F,
+}
+
+/// The relative motion of the pairs `(i[l], j[l])` from the velocities `v` and spins `w`
+/// ([`grainbond_geom::PairGeometry::kinematics`]).
+#[inline(always)]
+fn lane_kinematics(g: &LaneGeometry, [i, j]: [&[usize; LANES]; 2], v: &[Vector], w: &[Vector]) -> LaneKinematics {
+    let n = &g.n;
+    let (w_i, w_j) = (V::gather(w, i), V::gather(w, j));
+    let spin_j = n.cross(&w_j).scale(g.corrected_j);
+    let contact = V::gather(v, i) - V::gather(v, j) + n.cross(&w_i).scale(g.corrected_i) + spin_j;
+    let normal_speed = contact.dot(n);
+    let relative_spin = w_i - w_j;
+    LaneKinematics {
+        normal_speed,
+        tangential: contact - n.scale(normal_speed),
+        rolling: n.cross(&relative_spin).scale(-g.reduced_corrected),
+        torsion: n.scale(g.reduced * n.dot(&relative_spin)),
+    }
 }
 
 /// An incremental spring of the bond in the lanes ([`grainbond_contact::SpringLaw::update`]
@@ -169,19 +205,22 @@ fn rotate_normal(xi: &V, n: &V) -> V {
     V::select(along.eq(0.0), V::zeros(), rotated)
 }
 
-/// Bonds `k .. k + LANES` (all intact) in the lanes; `None`, having changed nothing, when a
-/// pair's centres coincide (the scalar law then skips it).
+/// Bonds `k .. k + LANES` (all intact) in the lanes; false, having changed nothing, when a
+/// pair's centres coincide (the scalar law then skips it) or an index is out of range.
 #[inline(always)]
-fn advance_lanes(pass: &Pass, block: &mut Block, k: usize) -> Option<usize> {
+fn advance_lanes(pass: &Pass, block: &mut Block, k: usize) -> bool {
     let b = &pass.bodies;
     let i: [usize; LANES] = std::array::from_fn(|l| block.i[k + l] as usize);
     let j: [usize; LANES] = std::array::from_fn(|l| block.j[k + l] as usize);
+    if i.iter().chain(&j).any(|&index| index >= b.position.len()) {
+        return false; // the scalar law reports it
+    }
     let a_i = F::from_fn(|l| b.radius[i[l]]);
     let a_j = F::from_fn(|l| b.radius[j[l]]);
     let d = V::gather(b.position, &i) - V::gather(b.position, &j);
     let distance = d.norm_squared().sqrt();
     if distance.0.iter().any(|&x| x <= 0.0) {
-        return None;
+        return false;
     }
     // The geometry (PairGeometry::between_spheres).
     let n = d.divide(distance);
@@ -191,25 +230,15 @@ fn advance_lanes(pass: &Pass, block: &mut Block, k: usize) -> Option<usize> {
     let corrected_j = a_j - half * overlap;
     let reduced_corrected = corrected_i * corrected_j / (corrected_i + corrected_j);
     let reduced = a_i * a_j / (a_i + a_j);
-    let kinematics = |v: &[Vector], w: &[Vector]| {
-        let (w_i, w_j) = (V::gather(w, &i), V::gather(w, &j));
-        let spin_j = n.cross(&w_j).scale(corrected_j);
-        let contact = V::gather(v, &i) - V::gather(v, &j) + n.cross(&w_i).scale(corrected_i) + spin_j;
-        let normal_speed = contact.dot(&n);
-        let relative_spin = w_i - w_j;
-        LaneKinematics {
-            normal_speed,
-            tangential: contact - n.scale(normal_speed),
-            rolling: n.cross(&relative_spin).scale(-reduced_corrected),
-            torsion: n.scale(reduced * n.dot(&relative_spin)),
-        }
-    };
-    let drift = kinematics(b.drift_velocity, b.drift_spin);
-    let current = kinematics(b.velocity, b.spin);
+    let geometry = LaneGeometry { n, corrected_i, corrected_j, reduced_corrected, reduced };
+    let drift = lane_kinematics(&geometry, [&i, &j], b.drift_velocity, b.drift_spin);
+    let current = lane_kinematics(&geometry, [&i, &j], b.velocity, b.spin);
     let params: [BondParameters; LANES] =
         std::array::from_fn(|l| pass.material.pair_parameters(pass.reading, a_i.0[l], a_j.0[l]));
-    let constant = |f: fn(&BondParameters) -> Real| F::from_fn(|l| f(&params[l]));
-    let (k_n, k_s, k_r, k_o) = (constant(|p| p.k_n), constant(|p| p.k_s), constant(|p| p.k_r), constant(|p| p.k_o));
+    let k_n = F::from_fn(|l| params[l].k_n);
+    let k_s = F::from_fn(|l| params[l].k_s);
+    let k_r = F::from_fn(|l| params[l].k_r);
+    let k_o = F::from_fn(|l| params[l].k_o);
     let m = pass.material;
     let dt = F::splat(pass.dt);
 
@@ -242,12 +271,11 @@ fn advance_lanes(pass: &Pass, block: &mut Block, k: usize) -> Option<usize> {
     let torque_i = shear_arm.scale(-corrected_i) + bending_moment + torsion_moment;
     let torque_j = shear_arm.scale(-corrected_j) - bending_moment - torsion_moment;
 
-    let mut broke = 0;
     for l in 0..LANES {
         let loads =
             BondLoads { normal: elastic_normal.0[l], shear: shear.0[l], bending: bending.0[l], torsion: torsion.0[l] };
         let evaluation = m.criterion.evaluate(&loads, &block.thresholds[k + l]);
-        broke += settle(
+        settle(
             block,
             k + l,
             [xi_s.lane(l), xi_r.lane(l), xi_o.lane(l)],
@@ -256,7 +284,7 @@ fn advance_lanes(pass: &Pass, block: &mut Block, k: usize) -> Option<usize> {
             (evaluation.g, evaluation.mode),
         );
     }
-    Some(broke)
+    true
 }
 
 #[cfg(test)]
@@ -276,10 +304,8 @@ mod tests {
         }
     }
 
-    /// Every bit of a slot: `Debug` writes `-0.0` and `NaN` apart and every other value in full.
-    fn bits(slots: &[BondContribution]) -> Vec<String> {
-        slots.iter().map(|s| format!("{s:?}")).collect()
-    }
+    // Results are compared through `Debug`, which writes `-0.0` and `NaN` apart and every
+    // other value in full: every bit counts.
 
     /// The lanes give bitwise what the scalar law gives, bond by bond, on both the detected
     /// and the portable build of the block, for every criterion and stiffness reading, with
@@ -328,10 +354,10 @@ mod tests {
                     ..Default::default()
                 };
                 let pass = Pass { bodies, material: &material, reading, dt: 1e-6 };
-                let run = |advance: &dyn Fn(&mut Block) -> usize| {
+                let run = |advance: &dyn Fn(Block) -> Vec<(usize, Breakage)>| {
                     let [mut xi_s, mut xi_r, mut xi_o] = initial.clone();
-                    let mut out = vec![BondContribution::None; bonds];
-                    let mut block = Block {
+                    let mut out = vec![BondContribution::default(); bonds];
+                    let block = Block {
                         i: &i,
                         j: &j,
                         delta_0: &delta_0,
@@ -341,33 +367,24 @@ mod tests {
                         xi_r: &mut xi_r,
                         xi_o: &mut xi_o,
                         out: &mut out,
+                        broke: Vec::new(),
                     };
-                    let broke = advance(&mut block);
-                    (broke, bits(&out), format!("{xi_s:?} {xi_r:?} {xi_o:?}"))
+                    let broke = advance(block);
+                    let held = out.iter().filter(|s| **s != BondContribution::default()).count();
+                    (format!("{broke:?}"), held, format!("{out:?} {xi_s:?} {xi_r:?} {xi_o:?}"), broke.len())
                 };
-                let scalar = run(&|block| (0..bonds).map(|k| advance_one(&pass, block, k)).sum());
-                let lanes = run(&|block| advance_block(&pass, reborrow(block)));
-                let portable = run(&|block| advance_block_any(&pass, reborrow(block)));
+                let scalar = run(&|mut block| {
+                    (0..bonds).for_each(|k| advance_one(&pass, &mut block, k));
+                    block.broke
+                });
+                let lanes = run(&|block| advance_block(&pass, block));
+                let portable = run(&|block| advance_block_any(&pass, block));
                 assert_eq!(lanes, scalar, "{criterion:?} {reading:?}");
                 assert_eq!(portable, scalar, "{criterion:?} {reading:?}");
-                checked.0 += scalar.0;
-                checked.1 += scalar.1.iter().filter(|s| s.starts_with("Intact")).count();
+                checked.0 += scalar.3;
+                checked.1 += scalar.1;
             }
         }
         assert!(checked.0 > 100 && checked.1 > 300, "the test must see bonds hold and break: {checked:?}");
-    }
-
-    fn reborrow<'a>(block: &'a mut Block) -> Block<'a> {
-        Block {
-            i: block.i,
-            j: block.j,
-            delta_0: block.delta_0,
-            thresholds: block.thresholds,
-            broken: block.broken,
-            xi_s: block.xi_s,
-            xi_r: block.xi_r,
-            xi_o: block.xi_o,
-            out: block.out,
-        }
     }
 }

@@ -28,23 +28,17 @@ const PARALLEL_GRAIN: usize = 512;
 const BLOCK: usize = 64;
 
 /// What one bond gave at the last step of [`BondStore::interact_all`]: the slot the force
-/// loop gathers from, one per bond, so it holds only what is applied (80 bytes).
+/// loop gathers from, one per bond, so it holds only what is applied (72 bytes). Zero for a
+/// bond that is broken, broke at this step, or was skipped: adding it leaves every sum bitwise
+/// as it was.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub enum BondContribution {
-    /// Broken before, or skipped: nothing to apply.
-    #[default]
-    None,
-    /// The bond holds: the force on `i` (on `j` its opposite) and the torques on both (N, N m).
-    Intact {
-        /// Force on `i`.
-        force_i: Vector,
-        /// Torque on `i`.
-        torque_i: Vector,
-        /// Torque on `j`.
-        torque_j: Vector,
-    },
-    /// The bond broke at this step: nothing to apply, and the loads it broke at.
-    Broken(Breakage),
+pub struct BondContribution {
+    /// Force on `i` (N); on `j` its opposite.
+    pub force_i: Vector,
+    /// Torque on `i` (N m).
+    pub torque_i: Vector,
+    /// Torque on `j` (N m).
+    pub torque_j: Vector,
 }
 
 /// How many bonds have broken in each mode since creation.
@@ -317,9 +311,9 @@ impl BondStore {
     /// Advances every intact bond by one step of the law of `material` (read under `reading`),
     /// in parallel (rayon) and deterministically, in blocks of [`crate::kernel`]: `bodies` gives
     /// the pairs' positions, radii and motion over the step. `out[k]` gets bond `k`'s
-    /// [`BondContribution`] (nothing for a pair whose centres coincide). Bonds that break are
-    /// marked afterwards, in index order, so the counts do not depend on the thread count;
-    /// returns how many broke.
+    /// [`BondContribution`]. Returns the bonds that broke at this step, `(k, breakage)` in index
+    /// order, and marks them, so the log and the counts do not depend on the thread count (the
+    /// list allocates only on a step where a bond breaks).
     pub fn interact_all(
         &mut self,
         bodies: &Bodies,
@@ -327,12 +321,12 @@ impl BondStore {
         reading: StiffnessReading,
         dt: Real,
         out: &mut Vec<BondContribution>,
-    ) -> usize {
+    ) -> Vec<(usize, Breakage)> {
         use rayon::prelude::*;
         let c = &mut self.columns;
-        out.resize(c.i.len(), BondContribution::None);
+        out.resize(c.i.len(), BondContribution::default());
         let pass = Pass { bodies: *bodies, material, reading, dt };
-        let broke: usize = c
+        let broke: Vec<(usize, Breakage)> = c
             .xi_s
             .par_chunks_mut(BLOCK)
             .zip(c.xi_r.par_chunks_mut(BLOCK))
@@ -341,7 +335,8 @@ impl BondStore {
             .enumerate()
             .with_min_len(PARALLEL_GRAIN / BLOCK)
             .map(|(b, (((xi_s, xi_r), xi_o), out))| {
-                let range = b * BLOCK..b * BLOCK + out.len();
+                let start = b * BLOCK;
+                let range = start..start + out.len();
                 let block = Block {
                     i: &c.i[range.clone()],
                     j: &c.j[range.clone()],
@@ -352,16 +347,18 @@ impl BondStore {
                     xi_r,
                     xi_o,
                     out,
+                    broke: Vec::new(),
                 };
-                advance_block(&pass, block)
+                let mut broke = advance_block(&pass, block);
+                broke.iter_mut().for_each(|(k, _)| *k += start);
+                broke
             })
-            .sum();
-        if broke > 0 {
-            for (k, contribution) in out.iter().enumerate() {
-                if let BondContribution::Broken(breakage) = contribution {
-                    self.mark_broken(k, breakage.mode);
-                }
-            }
+            .reduce(Vec::new, |mut first, second| {
+                first.extend(second);
+                first
+            });
+        for (k, breakage) in &broke {
+            self.mark_broken(*k, breakage.mode);
         }
         broke
     }

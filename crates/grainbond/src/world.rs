@@ -642,25 +642,14 @@ impl World {
                 spin: predicted.1,
             };
             let broke = bonds.store.interact_all(&bodies, &bonds.material, bonds.reading, dt, &mut scratch.bond_out);
-            if broke > 0 {
-                for (k, contribution) in scratch.bond_out.iter().enumerate() {
-                    if let BondContribution::Broken(breakage) = contribution {
-                        let (i, j) = bonds.store.pair(k);
-                        let (a, b) = (i as usize, j as usize);
-                        let geometry = sphere_sphere(p.position[a], p.radius[a], p.position[b], p.radius[b])
-                            .expect("a bond that broke had a geometry");
-                        bonds.broken.push(BrokenBond::new(
-                            self.step,
-                            self.time,
-                            (i, j),
-                            &p.position[a],
-                            &geometry,
-                            breakage,
-                        ));
-                    }
-                }
-                broke_now = true;
+            for (k, breakage) in &broke {
+                let (i, j) = bonds.store.pair(*k);
+                let (a, b) = (i as usize, j as usize);
+                let geometry = sphere_sphere(p.position[a], p.radius[a], p.position[b], p.radius[b])
+                    .expect("a bond that broke had a geometry");
+                bonds.broken.push(BrokenBond::new(self.step, self.time, (i, j), &p.position[a], &geometry, breakage));
             }
+            broke_now = !broke.is_empty();
         }
         if broke_now {
             // A pair whose bond broke at this step is a contact already, with fresh springs.
@@ -746,10 +735,9 @@ impl World {
             |(i, (f, t))| {
                 let (mut sum_f, mut sum_t) = (Vector::zeros(), Vector::zeros());
                 for (k, first) in bond_csr.of(i) {
-                    if let BondContribution::Intact { force_i, torque_i, torque_j } = &bond_out[k] {
-                        sum_f += if first { *force_i } else { -force_i };
-                        sum_t += if first { *torque_i } else { *torque_j };
-                    }
+                    let out = &bond_out[k];
+                    sum_f += if first { out.force_i } else { -out.force_i };
+                    sum_t += if first { out.torque_i } else { out.torque_j };
                 }
                 for (k, first) in pair_csr.of(i) {
                     let out = &pair_out[k];
