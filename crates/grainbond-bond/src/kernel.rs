@@ -1,10 +1,11 @@
 //! The bond pass of a time step over a block of a [`BondStore`](crate::BondStore): every intact
 //! bond advanced by one step of the law, four bonds at a time.
 //!
-//! Four bonds in a row that are all intact go through the lanes of [`crate::lanes`]: the
-//! geometry of MODEL.md section 2, the kinematics, the three springs and the loads of
-//! [`bond_step`], spelled lane by lane with the very operations of the scalar code in the
-//! same order, so each lane's result is bitwise the scalar one (a test holds them to it).
+//! Four bonds in a row that are all intact go through the lanes of [`grainbond_geom::lanes`]: the
+//! geometry and kinematics of MODEL.md section 2 and the springs of
+//! [`grainbond_contact::SpringLawLanes`], then the loads of [`bond_step`] spelled lane by lane
+//! with the very operations of the scalar code in the same order, so each lane's result is
+//! bitwise the scalar one (a test holds them to it).
 //! The failure criterion then runs per bond, as in the scalar law. The rest (a marked bond in
 //! the four, coincident centres, the last few bonds of a block) go one at a time through the
 //! scalar law.
@@ -14,15 +15,15 @@
 //! depend on which: no operation is fused or reordered.
 
 use crate::criterion::{FailureCriterion, FailureMode};
-use crate::lanes::{F, LANES, V};
 use crate::law::{BondLoads, Breakage, bond_step};
 use crate::material::{BondMaterial, BondParameters};
 use crate::state::BondState;
-use crate::store::BondContribution;
 use crate::thresholds::Thresholds;
 use grainbond_contact::StiffnessReading;
+use grainbond_contact::{SpringAxis, SpringLawLanes};
+use grainbond_geom::lanes::{F, LANES, PairGeometryLanes, V};
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{Bodies, sphere_sphere};
+use grainbond_geom::{Bodies, PairForces, sphere_sphere};
 
 /// What the law of every bond of a pass reads: the bodies, the material and the step.
 #[derive(Clone, Copy)]
@@ -44,7 +45,7 @@ pub(crate) struct Block<'a> {
     pub xi_s: &'a mut [Vector],
     pub xi_r: &'a mut [Vector],
     pub xi_o: &'a mut [Vector],
-    pub out: &'a mut [BondContribution],
+    pub out: &'a mut [PairForces],
     /// The bonds that broke, `(k, breakage)` in order, `k` within the block.
     pub broke: Vec<(usize, Breakage)>,
 }
@@ -105,18 +106,18 @@ fn settle(
     (g, mode): (Real, FailureMode),
 ) {
     if g >= 0.0 {
-        block.out[k] = BondContribution::default();
+        block.out[k] = PairForces::default();
         block.broke.push((k, Breakage { loads, g, mode }));
     } else {
         [block.xi_s[k], block.xi_r[k], block.xi_o[k]] = springs;
-        block.out[k] = BondContribution { force_i, torque_i, torque_j };
+        block.out[k] = PairForces { force_i, torque_i, torque_j };
     }
 }
 
 /// Bond `k` through the scalar law.
 #[inline(always)]
 fn advance_one(pass: &Pass, block: &mut Block, k: usize) {
-    block.out[k] = BondContribution::default();
+    block.out[k] = PairForces::default();
     if block.broken[k] {
         return;
     }
@@ -139,72 +140,6 @@ fn advance_one(pass: &Pass, block: &mut Block, k: usize) {
     settle(block, k, [state.xi_s, state.xi_r, state.xi_o], [f.force_i, f.torque_i, f.torque_j], f.elastic, (f.g, mode))
 }
 
-/// The relative motion of a pair in the lanes: `v_c . n`, `v_t`, `v_r`, `v_o` (see
-/// [`grainbond_geom::PairGeometry::kinematics`]).
-struct LaneKinematics {
-    normal_speed: F,
-    tangential: V,
-    rolling: V,
-    torsion: V,
-}
-
-/// The geometry of a pair in the lanes: `n`, `a'_i`, `a'_j`, `a'_ij`, `a_ij` (see
-/// [`grainbond_geom::PairGeometry`]).
-struct LaneGeometry {
-    n: V,
-    corrected_i: F,
-    corrected_j: F,
-    reduced_corrected: F,
-    reduced: F,
-}
-
-/// The relative motion of the pairs `(i[l], j[l])` from the velocities `v` and spins `w`
-/// ([`grainbond_geom::PairGeometry::kinematics`]).
-#[inline(always)]
-fn lane_kinematics(g: &LaneGeometry, [i, j]: [&[usize; LANES]; 2], v: &[Vector], w: &[Vector]) -> LaneKinematics {
-    let n = &g.n;
-    let (w_i, w_j) = (V::gather(w, i), V::gather(w, j));
-    let spin_j = n.cross(&w_j).scale(g.corrected_j);
-    let contact = V::gather(v, i) - V::gather(v, j) + n.cross(&w_i).scale(g.corrected_i) + spin_j;
-    let normal_speed = contact.dot(n);
-    let relative_spin = w_i - w_j;
-    LaneKinematics {
-        normal_speed,
-        tangential: contact - n.scale(normal_speed),
-        rolling: n.cross(&relative_spin).scale(-g.reduced_corrected),
-        torsion: n.scale(g.reduced * n.dot(&relative_spin)),
-    }
-}
-
-/// An incremental spring of the bond in the lanes ([`grainbond_contact::SpringLaw::update`]
-/// without a limit): rotated into the geometry, stretched by `drift dt`; returns the spring and
-/// its force `-k xi - gamma v`.
-#[inline(always)]
-fn lane_spring(xi: V, rotated: V, drift: V, current: V, k: F, gamma: F, dt: F) -> (V, V) {
-    let unchanged = xi.norm_squared().eq(0.0);
-    let xi = V::select(unchanged, xi, rotated) + drift.scale(dt);
-    let force = xi.scale(-k) - current.scale(gamma);
-    (xi, force)
-}
-
-/// A tangent-plane spring `xi` rotated into the plane of `n`, keeping its length
-/// ([`grainbond_contact::rotate_spring`]).
-#[inline(always)]
-fn rotate_tangent(xi: &V, n: &V) -> V {
-    let projected = *xi - n.scale(xi.dot(n));
-    let projected_squared = projected.norm_squared();
-    let ratio = (xi.norm_squared() / projected_squared).sqrt();
-    V::select(projected_squared.gt(0.0), projected.scale(ratio), V::zeros())
-}
-
-/// A torsion spring `xi` rotated onto the line of `n`, keeping its length.
-#[inline(always)]
-fn rotate_normal(xi: &V, n: &V) -> V {
-    let along = xi.dot(n);
-    let rotated = n.scale(along.signum() * xi.norm_squared().sqrt());
-    V::select(along.eq(0.0), V::zeros(), rotated)
-}
-
 /// Bonds `k .. k + LANES` (all intact) in the lanes; false, having changed nothing, when a
 /// pair's centres coincide (the scalar law then skips it) or an index is out of range.
 #[inline(always)]
@@ -222,17 +157,12 @@ fn advance_lanes(pass: &Pass, block: &mut Block, k: usize) -> bool {
     if distance.0.iter().any(|&x| x <= 0.0) {
         return false;
     }
-    // The geometry (PairGeometry::between_spheres).
-    let n = d.divide(distance);
-    let overlap = a_i + a_j - distance;
-    let half = F::splat(0.5);
-    let corrected_i = a_i - half * overlap;
-    let corrected_j = a_j - half * overlap;
-    let reduced_corrected = corrected_i * corrected_j / (corrected_i + corrected_j);
-    let reduced = a_i * a_j / (a_i + a_j);
-    let geometry = LaneGeometry { n, corrected_i, corrected_j, reduced_corrected, reduced };
-    let drift = lane_kinematics(&geometry, [&i, &j], b.drift_velocity, b.drift_spin);
-    let current = lane_kinematics(&geometry, [&i, &j], b.velocity, b.spin);
+    let g = PairGeometryLanes::between_spheres(&d, distance, a_i, a_j);
+    let kinematics = |v: &[Vector], w: &[Vector]| {
+        g.kinematics(V::gather(v, &i), V::gather(w, &i), V::gather(v, &j), V::gather(w, &j))
+    };
+    let drift = kinematics(b.drift_velocity, b.drift_spin);
+    let current = kinematics(b.velocity, b.spin);
     let params: [BondParameters; LANES] =
         std::array::from_fn(|l| pass.material.pair_parameters(pass.reading, a_i.0[l], a_j.0[l]));
     let k_n = F::from_fn(|l| params[l].k_n);
@@ -244,20 +174,16 @@ fn advance_lanes(pass: &Pass, block: &mut Block, k: usize) -> bool {
 
     // The law (bond_step).
     let springs: [&[Vector]; 3] = [block.xi_s, block.xi_r, block.xi_o];
-    let [xi_s, xi_r, xi_o] = springs.map(|column| V::load(column[k..k + LANES].try_into().expect("LANES bonds")));
-    let (xi_s, f_s) = lane_spring(
-        xi_s,
-        rotate_tangent(&xi_s, &n),
-        drift.tangential,
-        current.tangential,
-        k_s,
-        F::splat(m.gamma_s),
-        dt,
-    );
-    let (xi_r, f_r) =
-        lane_spring(xi_r, rotate_tangent(&xi_r, &n), drift.rolling, current.rolling, k_r, F::splat(m.gamma_r), dt);
-    let (xi_o, f_o) =
-        lane_spring(xi_o, rotate_normal(&xi_o, &n), drift.torsion, current.torsion, k_o, F::splat(m.gamma_o), dt);
+    let [mut xi_s, mut xi_r, mut xi_o] =
+        springs.map(|column| V::load(column[k..k + LANES].try_into().expect("LANES bonds")));
+    let spring = |axis, stiffness, damping| SpringLawLanes { axis, stiffness, damping: F::splat(damping), limit: None };
+    let n = g.normal;
+    let f_s =
+        spring(SpringAxis::Tangent, k_s, m.gamma_s).update(&mut xi_s, &n, &drift.tangential, &current.tangential, dt);
+    let f_r = spring(SpringAxis::Tangent, k_r, m.gamma_r).update(&mut xi_r, &n, &drift.rolling, &current.rolling, dt);
+    let f_o = spring(SpringAxis::Normal, k_o, m.gamma_o).update(&mut xi_o, &n, &drift.torsion, &current.torsion, dt);
+    let (overlap, reduced) = (g.overlap, g.reduced_radius);
+    let (corrected_i, corrected_j) = (g.corrected_radius_i, g.corrected_radius_j);
     let delta_0 = F::from_fn(|l| block.delta_0[k + l]);
     let elastic_normal = k_n * (delta_0 - overlap);
     let shear = k_s * xi_s.norm_squared().sqrt();
@@ -356,7 +282,7 @@ mod tests {
                 let pass = Pass { bodies, material: &material, reading, dt: 1e-6 };
                 let run = |advance: &dyn Fn(Block) -> Vec<(usize, Breakage)>| {
                     let [mut xi_s, mut xi_r, mut xi_o] = initial.clone();
-                    let mut out = vec![BondContribution::default(); bonds];
+                    let mut out = vec![PairForces::default(); bonds];
                     let block = Block {
                         i: &i,
                         j: &j,
@@ -370,7 +296,7 @@ mod tests {
                         broke: Vec::new(),
                     };
                     let broke = advance(block);
-                    let held = out.iter().filter(|s| **s != BondContribution::default()).count();
+                    let held = out.iter().filter(|s| **s != PairForces::default()).count();
                     (format!("{broke:?}"), held, format!("{out:?} {xi_s:?} {xi_r:?} {xi_o:?}"), broke.len())
                 };
                 let scalar = run(&|mut block| {

@@ -63,7 +63,6 @@
 
 pub mod criterion;
 mod kernel;
-mod lanes;
 pub mod law;
 pub mod log;
 pub mod material;
@@ -80,6 +79,6 @@ pub use law::{
 pub use log::BrokenBond;
 pub use material::{BondMaterial, BondParameters, BondReference};
 pub use state::BondState;
-pub use store::{BondContribution, BondStore, BrokenCounts};
+pub use store::{BondStore, BrokenCounts};
 pub use strength::{StrengthDistribution, StrengthSampler};
 pub use thresholds::{ThresholdSpec, Thresholds};

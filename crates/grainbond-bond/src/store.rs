@@ -18,7 +18,7 @@ use crate::state::BondState;
 use crate::thresholds::Thresholds;
 use grainbond_contact::StiffnessReading;
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{Bodies, PairGeometry, PairKinematics};
+use grainbond_geom::{Bodies, PairForces, PairGeometry, PairKinematics};
 use serde::{Deserialize, Serialize, Serializer};
 
 /// Below this many bonds the parallel loop of [`BondStore::interact_all`] runs on one thread.
@@ -26,20 +26,6 @@ const PARALLEL_GRAIN: usize = 512;
 
 /// Bonds a task of [`BondStore::interact_all`] takes at a time (a multiple of the lanes).
 const BLOCK: usize = 64;
-
-/// What one bond gave at the last step of [`BondStore::interact_all`]: the slot the force
-/// loop gathers from, one per bond, so it holds only what is applied (72 bytes). Zero for a
-/// bond that is broken, broke at this step, or was skipped: adding it leaves every sum bitwise
-/// as it was.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct BondContribution {
-    /// Force on `i` (N); on `j` its opposite.
-    pub force_i: Vector,
-    /// Torque on `i` (N m).
-    pub torque_i: Vector,
-    /// Torque on `j` (N m).
-    pub torque_j: Vector,
-}
 
 /// How many bonds have broken in each mode since creation.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -311,7 +297,7 @@ impl BondStore {
     /// Advances every intact bond by one step of the law of `material` (read under `reading`),
     /// in parallel (rayon) and deterministically, in blocks of [`crate::kernel`]: `bodies` gives
     /// the pairs' positions, radii and motion over the step. `out[k]` gets bond `k`'s
-    /// [`BondContribution`]. Returns the bonds that broke at this step, `(k, breakage)` in index
+    /// [`PairForces`]. Returns the bonds that broke at this step, `(k, breakage)` in index
     /// order, and marks them, so the log and the counts do not depend on the thread count (the
     /// list allocates only on a step where a bond breaks).
     pub fn interact_all(
@@ -320,11 +306,11 @@ impl BondStore {
         material: &BondMaterial,
         reading: StiffnessReading,
         dt: Real,
-        out: &mut Vec<BondContribution>,
+        out: &mut Vec<PairForces>,
     ) -> Vec<(usize, Breakage)> {
         use rayon::prelude::*;
         let c = &mut self.columns;
-        out.resize(c.i.len(), BondContribution::default());
+        out.resize(c.i.len(), PairForces::default());
         let pass = Pass { bodies: *bodies, material, reading, dt };
         let broke: Vec<(usize, Breakage)> = c
             .xi_s

@@ -6,6 +6,7 @@
 //! `f_max` is given and `|f| > f_max`, the spring slides: `f = f_slide t` with `t = f/|f|`,
 //! and `xi = -(f + gamma v)/k`.
 
+use grainbond_geom::lanes::{F, Mask, V};
 use grainbond_geom::math::{Real, Vector};
 
 /// Which subspace a spring lives in.
@@ -79,5 +80,54 @@ impl SpringLaw {
         let force = trial * (f_slide / magnitude);
         *xi = if self.stiffness > 0.0 { -(force + self.damping * v) / self.stiffness } else { Vector::zeros() };
         force
+    }
+}
+
+/// [`rotate_spring`] in every lane (same operations, so bitwise the same per lane).
+#[inline(always)]
+pub fn rotate_spring_lanes(xi: &V, n: &V, axis: SpringAxis) -> V {
+    let length_squared = xi.norm_squared();
+    let along = xi.dot(n);
+    let rotated = match axis {
+        SpringAxis::Tangent => {
+            let projected = *xi - n.scale(along);
+            let projected_squared = projected.norm_squared();
+            let ratio = (length_squared / projected_squared).sqrt();
+            V::select(projected_squared.gt(0.0), projected.scale(ratio), V::zeros())
+        }
+        SpringAxis::Normal => V::select(along.eq(0.0), V::zeros(), n.scale(along.signum() * length_squared.sqrt())),
+    };
+    V::select(length_squared.eq(0.0), *xi, rotated)
+}
+
+/// [`SpringLaw`] with its constants in every lane.
+#[derive(Clone, Copy, Debug)]
+pub struct SpringLawLanes {
+    /// The subspace the springs live in.
+    pub axis: SpringAxis,
+    /// Spring constants `k`.
+    pub stiffness: F,
+    /// Viscous dampings `gamma`.
+    pub damping: F,
+    /// `(f_static, f_slide)`, or `None` for unlimited springs.
+    pub limit: Option<(F, F)>,
+}
+
+impl SpringLawLanes {
+    /// [`SpringLaw::update`] in every lane.
+    #[inline(always)]
+    pub fn update(&self, xi: &mut V, n: &V, drift: &V, current: &V, dt: F) -> V {
+        *xi = rotate_spring_lanes(xi, n, self.axis) + drift.scale(dt);
+        let trial = xi.scale(-self.stiffness) - current.scale(self.damping);
+        let Some((f_static, f_slide)) = self.limit else {
+            return trial;
+        };
+        let magnitude = trial.norm_squared().sqrt();
+        let sticks: Mask = std::array::from_fn(|l| magnitude.0[l] <= f_static.0[l]);
+        let force = trial.scale(f_slide / magnitude);
+        let stiff = self.stiffness.gt(0.0);
+        let slid = V::select(stiff, (-(force + current.scale(self.damping))).divide(self.stiffness), V::zeros());
+        *xi = V::select(sticks, *xi, slid);
+        V::select(sticks, trial, force)
     }
 }

@@ -27,6 +27,7 @@
 //! ```
 
 mod bodies;
+pub mod lanes;
 pub mod math;
 mod pair;
 mod sphere_axisymmetric;
@@ -35,7 +36,7 @@ mod sphere_sphere;
 mod wall;
 
 pub use bodies::Bodies;
-pub use pair::{PairGeometry, PairKinematics};
+pub use pair::{PairForces, PairGeometry, PairKinematics};
 pub use sphere_axisymmetric::{sphere_cone, sphere_cylinder};
 pub use sphere_plane::sphere_plane;
 pub use sphere_sphere::{sphere_sphere, touching_spheres};

@@ -19,6 +19,20 @@ pub struct PairGeometry {
     pub reduced_radius: Real,
 }
 
+/// What one pair interaction (a contact, a bond, a wall contact) applies, as a force loop
+/// stores it for the gather: the force on `i` (on `j` its opposite) and the torques on both.
+/// Zero for a pair that gives nothing (apart, broken): adding zeros leaves every sum bitwise
+/// as it was.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PairForces {
+    /// Force on `i` (N).
+    pub force_i: Vector,
+    /// Torque on `i` (N m).
+    pub torque_i: Vector,
+    /// Torque on `j` (N m); unused against a wall.
+    pub torque_j: Vector,
+}
+
 /// Relative velocities of `i` against `j` at the contact point (MODEL.md section 2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PairKinematics {

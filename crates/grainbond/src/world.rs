@@ -4,12 +4,12 @@ use crate::error::RunError;
 use crate::mixing::mix;
 use crate::pairs::{PairList, unbonded};
 use crate::particles::Particles;
-use grainbond_bond::{BondContribution, BondForces, BondMaterial, BondStore, BrokenBond, bond_single};
+use grainbond_bond::{BondForces, BondMaterial, BondStore, BrokenBond, bond_single};
 use grainbond_contact::{
     ContactHistory, ContactMaterial, PreparedMaterial, StiffnessReading, frictional_contact_over_step, pair_stiffness,
 };
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{Bodies, PairGeometry, PairKinematics, Wall, sphere_sphere, touching_spheres};
+use grainbond_geom::{Bodies, PairForces, PairGeometry, PairKinematics, Wall, sphere_sphere, touching_spheres};
 use grainbond_integrate::{Motion, kick, kick_drift_predict};
 use grainbond_neighbor::{VerletList, linked_cell_pairs};
 use grainbond_scene::{Region, Scene, Selection, TimeStep};
@@ -70,15 +70,6 @@ pub struct StabilityEstimate {
 
 /// Below this many items a parallel loop runs on one thread: splitting costs more.
 const PARALLEL_GRAIN: usize = 512;
-
-/// The forces of one pair interaction (a contact or a wall contact), before the gather: zero
-/// when the pair does not touch (adding zeros leaves every sum bitwise as it was).
-#[derive(Clone, Copy, Debug, Default)]
-struct PairOutput {
-    force_i: Vector,
-    torque_i: Vector,
-    torque_j: Vector,
-}
 
 /// The relative motion of the pair `(i, j)` of `geometry` during the step (half-step
 /// velocities, which stretch the springs) and at its end (the `predicted` velocities and
@@ -167,9 +158,9 @@ impl Csr {
 /// Work arrays of the force evaluation, rebuilt rather than stored in checkpoints.
 #[derive(Clone, Debug, Default)]
 struct Scratch {
-    bond_out: Vec<BondContribution>,
-    pair_out: Vec<PairOutput>,
-    wall_out: Vec<PairOutput>,
+    bond_out: Vec<PairForces>,
+    pair_out: Vec<PairForces>,
+    wall_out: Vec<PairForces>,
     pair_csr: Csr,
     bond_csr: Csr,
 }
@@ -661,7 +652,7 @@ impl World {
         let (v, w) = predicted;
         let scratch = &mut self.scratch;
         let (contact, material_count) = (&self.contact, self.material_count);
-        resize_to_fit(&mut scratch.pair_out, self.pairs.pairs.len(), PairOutput::default());
+        resize_to_fit(&mut scratch.pair_out, self.pairs.pairs.len(), PairForces::default());
         let touching_pairs: usize = self
             .pairs
             .pairs
@@ -670,7 +661,7 @@ impl World {
             .zip(scratch.pair_out.par_iter_mut())
             .with_min_len(PARALLEL_GRAIN)
             .map(|((&[i, j], history), out)| {
-                *out = PairOutput::default();
+                *out = PairForces::default();
                 let (i, j) = (i as usize, j as usize);
                 let geometry = match touching_spheres(p.position[i], p.radius[i], p.position[j], p.radius[j]) {
                     Some(g) => g,
@@ -684,14 +675,14 @@ impl World {
                 let material = &contact[p.material[i] * material_count + p.material[j]];
                 let params = material.pair_parameters(p.radius[i], Some(p.radius[j]), reduced_mass);
                 let f = frictional_contact_over_step(&geometry, &drift, &current, &params, history, dt);
-                *out = PairOutput { force_i: f.force_i, torque_i: f.torque_i, torque_j: f.torque_j };
+                *out = PairForces { force_i: f.force_i, torque_i: f.torque_i, torque_j: f.torque_j };
                 1
             })
             .sum();
 
         let walls = &self.walls;
         let wall_count = walls.len();
-        resize_to_fit(&mut scratch.wall_out, p.len() * wall_count, PairOutput::default());
+        resize_to_fit(&mut scratch.wall_out, p.len() * wall_count, PairForces::default());
         let touching_walls: usize = if wall_count == 0 {
             0
         } else {
@@ -703,7 +694,7 @@ impl World {
                 .map(|(i, (histories, outs))| {
                     let mut touching = 0;
                     for ((wall, history), out) in walls.iter().zip(histories).zip(outs) {
-                        *out = PairOutput::default();
+                        *out = PairForces::default();
                         let geometry = match wall.shape.sphere_contact(p.position[i], p.radius[i]) {
                             Some(g) if g.overlap > 0.0 => g,
                             _ => {
@@ -719,7 +710,7 @@ impl World {
                             p.mass[i],
                         );
                         let f = frictional_contact_over_step(&geometry, &drift, &current, &params, history, dt);
-                        *out = PairOutput { force_i: f.force_i, torque_i: f.torque_i, torque_j: Vector::zeros() };
+                        *out = PairForces { force_i: f.force_i, torque_i: f.torque_i, torque_j: Vector::zeros() };
                         touching += 1;
                     }
                     touching
