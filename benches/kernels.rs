@@ -1,4 +1,5 @@
-//! Kernel benchmarks: one frictional contact, one bond, and a linked-cell neighbour build.
+//! Kernel benchmarks: one frictional contact, one bond, a bond store's pass, and a linked-cell
+//! neighbour build.
 //!
 //! `cargo bench --bench kernels`; the whole-engine throughput is `cargo xtask bench`.
 
@@ -6,7 +7,7 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use grainbond_bond::{BondMaterial, BondState, bond_interaction};
 use grainbond_contact::{ContactHistory, ContactMaterial, StiffnessReading, frictional_contact};
 use grainbond_geom::math::Vector;
-use grainbond_geom::sphere_sphere;
+use grainbond_geom::{Bodies, sphere_sphere};
 use grainbond_neighbor::LinkedCells;
 use grainbond_scene::{LatticeSpec, lattice};
 use std::hint::black_box;
@@ -70,6 +71,29 @@ fn bond(c: &mut Criterion) {
             let mut state: BondState = created;
             bond_interaction(black_box(&geometry), black_box(&kinematics), &params, &mut state, DT)
         })
+    });
+    // The store's pass over a chain of bonds, as the World runs it every step (four bonds at a
+    // time in the lanes, in parallel blocks). The pair stands still (no spring grows, nothing
+    // breaks), so every iteration times the same work.
+    let bonds = 4096;
+    let position: Vec<Vector> = (0..=bonds).map(|k| Vector::new(k as f64 * (2.0 * RADIUS - 1e-6), 0.0, 0.0)).collect();
+    let radius = vec![RADIUS; bonds + 1];
+    let still = vec![Vector::zeros(); bonds + 1];
+    let spin: Vec<Vector> = (0..=bonds).map(|k| Vector::new(0.0, 0.1 * k as f64, 0.0)).collect();
+    let bodies = Bodies {
+        position: &position,
+        radius: &radius,
+        drift_velocity: &still,
+        drift_spin: &still,
+        velocity: &still,
+        spin: &spin,
+    };
+    let pairs = (0..bonds as u32).map(|k| (k, k + 1, 1e-6));
+    let mut store = material.create_bonds(pairs).expect("valid default material");
+    let mut out = Vec::new();
+    group.throughput(Throughput::Elements(bonds as u64));
+    group.bench_function(BenchmarkId::new("store_pass", bonds), |b| {
+        b.iter(|| store.interact_all(black_box(&bodies), &material, StiffnessReading::Scaled, DT, &mut out).len())
     });
     group.finish();
 }

@@ -140,6 +140,12 @@ fn advance_one(pass: &Pass, block: &mut Block, k: usize) {
     settle(block, k, [state.xi_s, state.xi_r, state.xi_o], [f.force_i, f.torque_i, f.torque_j], f.elastic, (f.g, mode))
 }
 
+/// A bond spring in the lanes: no Coulomb limit.
+#[inline(always)]
+fn unlimited(axis: SpringAxis, stiffness: F, damping: Real) -> SpringLawLanes {
+    SpringLawLanes { axis, stiffness, damping: F::splat(damping) }
+}
+
 /// Bonds `k .. k + LANES` (all intact) in the lanes; false, having changed nothing, when a
 /// pair's centres coincide (the scalar law then skips it) or an index is out of range.
 #[inline(always)]
@@ -158,11 +164,19 @@ fn advance_lanes(pass: &Pass, block: &mut Block, k: usize) -> bool {
         return false;
     }
     let g = PairGeometryLanes::between_spheres(&d, distance, a_i, a_j);
-    let kinematics = |v: &[Vector], w: &[Vector]| {
-        g.kinematics(V::gather(v, &i), V::gather(w, &i), V::gather(v, &j), V::gather(w, &j))
-    };
-    let drift = kinematics(b.drift_velocity, b.drift_spin);
-    let current = kinematics(b.velocity, b.spin);
+    // (Called outright: a closure here is compiled out of line, without the block's AVX2.)
+    let drift = g.kinematics(
+        V::gather(b.drift_velocity, &i),
+        V::gather(b.drift_spin, &i),
+        V::gather(b.drift_velocity, &j),
+        V::gather(b.drift_spin, &j),
+    );
+    let current = g.kinematics(
+        V::gather(b.velocity, &i),
+        V::gather(b.spin, &i),
+        V::gather(b.velocity, &j),
+        V::gather(b.spin, &j),
+    );
     let params: [BondParameters; LANES] =
         std::array::from_fn(|l| pass.material.pair_parameters(pass.reading, a_i.0[l], a_j.0[l]));
     let k_n = F::from_fn(|l| params[l].k_n);
@@ -176,12 +190,17 @@ fn advance_lanes(pass: &Pass, block: &mut Block, k: usize) -> bool {
     let springs: [&[Vector]; 3] = [block.xi_s, block.xi_r, block.xi_o];
     let [mut xi_s, mut xi_r, mut xi_o] =
         springs.map(|column| V::load(column[k..k + LANES].try_into().expect("LANES bonds")));
-    let spring = |axis, stiffness, damping| SpringLawLanes { axis, stiffness, damping: F::splat(damping), limit: None };
     let n = g.normal;
-    let f_s =
-        spring(SpringAxis::Tangent, k_s, m.gamma_s).update(&mut xi_s, &n, &drift.tangential, &current.tangential, dt);
-    let f_r = spring(SpringAxis::Tangent, k_r, m.gamma_r).update(&mut xi_r, &n, &drift.rolling, &current.rolling, dt);
-    let f_o = spring(SpringAxis::Normal, k_o, m.gamma_o).update(&mut xi_o, &n, &drift.torsion, &current.torsion, dt);
+    let f_s = unlimited(SpringAxis::Tangent, k_s, m.gamma_s).update(
+        &mut xi_s,
+        &n,
+        &drift.tangential,
+        &current.tangential,
+        dt,
+    );
+    let f_r =
+        unlimited(SpringAxis::Tangent, k_r, m.gamma_r).update(&mut xi_r, &n, &drift.rolling, &current.rolling, dt);
+    let f_o = unlimited(SpringAxis::Normal, k_o, m.gamma_o).update(&mut xi_o, &n, &drift.torsion, &current.torsion, dt);
     let (overlap, reduced) = (g.overlap, g.reduced_radius);
     let (corrected_i, corrected_j) = (g.corrected_radius_i, g.corrected_radius_j);
     let delta_0 = F::from_fn(|l| block.delta_0[k + l]);

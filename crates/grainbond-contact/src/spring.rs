@@ -6,7 +6,7 @@
 //! `f_max` is given and `|f| > f_max`, the spring slides: `f = f_slide t` with `t = f/|f|`,
 //! and `xi = -(f + gamma v)/k`.
 
-use grainbond_geom::lanes::{F, Mask, V};
+use grainbond_geom::lanes::{F, V};
 use grainbond_geom::math::{Real, Vector};
 
 /// Which subspace a spring lives in.
@@ -100,7 +100,7 @@ pub fn rotate_spring_lanes(xi: &V, n: &V, axis: SpringAxis) -> V {
     V::select(length_squared.eq(0.0), *xi, rotated)
 }
 
-/// [`SpringLaw`] with its constants in every lane.
+/// An unlimited [`SpringLaw`] (a bond's: no Coulomb limit) with its constants in every lane.
 #[derive(Clone, Copy, Debug)]
 pub struct SpringLawLanes {
     /// The subspace the springs live in.
@@ -109,25 +109,13 @@ pub struct SpringLawLanes {
     pub stiffness: F,
     /// Viscous dampings `gamma`.
     pub damping: F,
-    /// `(f_static, f_slide)`, or `None` for unlimited springs.
-    pub limit: Option<(F, F)>,
 }
 
 impl SpringLawLanes {
-    /// [`SpringLaw::update`] in every lane.
+    /// [`SpringLaw::update`] of an unlimited spring in every lane.
     #[inline(always)]
     pub fn update(&self, xi: &mut V, n: &V, drift: &V, current: &V, dt: F) -> V {
         *xi = rotate_spring_lanes(xi, n, self.axis) + drift.scale(dt);
-        let trial = xi.scale(-self.stiffness) - current.scale(self.damping);
-        let Some((f_static, f_slide)) = self.limit else {
-            return trial;
-        };
-        let magnitude = trial.norm_squared().sqrt();
-        let sticks: Mask = std::array::from_fn(|l| magnitude.0[l] <= f_static.0[l]);
-        let force = trial.scale(f_slide / magnitude);
-        let stiff = self.stiffness.gt(0.0);
-        let slid = V::select(stiff, (-(force + current.scale(self.damping))).divide(self.stiffness), V::zeros());
-        *xi = V::select(sticks, *xi, slid);
-        V::select(sticks, trial, force)
+        xi.scale(-self.stiffness) - current.scale(self.damping)
     }
 }
