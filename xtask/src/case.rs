@@ -12,8 +12,10 @@ use std::time::{Duration, Instant};
 pub const RADIUS: f64 = 0.002;
 /// Time step (s), as in the LAMMPS input `lattice.in`.
 pub const DT: f64 = 1e-7;
-/// The fewest timed steps, for very large lattices whose step takes longer than the target.
-const MIN_TIMED_STEPS: u64 = 10;
+/// The fewest timed steps: a million-particle step takes a fifth of a second, and a dozen of
+/// them gave a 2-thread ratio of 1.68x where three runs of 30-60 steps gave 2.08x on average
+/// (same binary, shared machine).
+pub const MIN_TIMED_STEPS: u64 = 30;
 
 /// Which interactions the lattice has.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]

@@ -124,8 +124,10 @@ fn markdown(r: &Results) -> String {
     let _ = writeln!(
         s,
         "- method: release build, each case in its own process inside a rayon pool of the given size; {} untimed \
-         warm-up steps, then steps until at least {} s of wall time; throughput = N x steps / wall time",
-        r.warmup_steps, r.min_seconds
+         warm-up steps, then steps until at least {} s of wall time and {} steps; throughput = N x steps / wall time",
+        r.warmup_steps,
+        r.min_seconds,
+        crate::case::MIN_TIMED_STEPS
     );
     let _ = writeln!(s, "\n## Throughput\n");
     let _ = writeln!(
