@@ -147,9 +147,8 @@ pub fn bond_interaction_over_step(
 }
 
 /// One step of the bond law with its verdict left to the caller: the forces as if the bond
-/// held, whose `g >= 0` says it broke, and the dominant mode of `g`. A plain struct rather
-/// than [`BondOutcome`], so that a force loop which reads a few of its fields keeps the rest
-/// in registers or drops them (the compiler splits a struct, not an enum's payload).
+/// held, whose `g >= 0` says it broke, and the dominant mode of `g` (the store's kernel keeps
+/// either the forces or the breakage, in its own slots).
 #[inline(always)]
 pub(crate) fn bond_step(
     geometry: &PairGeometry,
