@@ -295,7 +295,8 @@ impl BondStore {
     }
 
     /// Advances every intact bond by one step of the law of `material` (read under `reading`),
-    /// in parallel (rayon) and deterministically, in blocks of [`crate::kernel`]: `bodies` gives
+    /// in parallel (rayon) and deterministically, in blocks of 64 bonds, four at a time where
+    /// they are intact (bitwise the scalar law, AVX2 when the processor has it): `bodies` gives
     /// the pairs' positions, radii and motion over the step. `out[k]` gets bond `k`'s
     /// [`PairForces`]. Returns the bonds that broke at this step, `(k, breakage)` in index
     /// order, and marks them, so the log and the counts do not depend on the thread count (the

@@ -399,7 +399,7 @@ impl World {
     ///
     /// The highest frequency of the linearised network is bounded by block Gershgorin discs of
     /// the mass-scaled stiffness matrix, over the translation and the rotation of every free
-    /// particle (see [`stability_rows`]): the tangential spring acts at the contact point, so
+    /// particle (see `StabilityRows`): the tangential spring acts at the contact point, so
     /// it couples each sphere's rotation (inertia `2/5 m a^2`) with a lever `a`, which makes the
     /// rotational mode the fastest (for one pair of equal spheres, `omega^2 = 7 k_t/m` against
     /// `2 k_n/m` for the normal mode). For equal spheres and normal springs only, the bound is
