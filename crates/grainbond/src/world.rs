@@ -145,13 +145,18 @@ impl Csr {
         }
     }
 
-    /// The interactions of particle `i`: `(index, true if i is the first)`.
-    fn of(&self, i: usize) -> impl Iterator<Item = (usize, bool)> + '_ {
+    /// What each interaction of particle `i` applies to it, `(force, torque)` from its slot in
+    /// `slots`, in index order: the slot's force on the first of the pair, its opposite on the
+    /// second, and each one's own torque.
+    fn shares_of<'a>(&'a self, i: usize, slots: &'a [PairForces]) -> impl Iterator<Item = (Vector, Vector)> + 'a {
         let range = match (self.offsets.get(i), self.offsets.get(i + 1)) {
             (Some(&start), Some(&end)) => &self.entries[start as usize..end as usize],
             _ => &[],
         };
-        range.iter().map(|&entry| ((entry & !FIRST) as usize, entry & FIRST != 0))
+        range.iter().map(|&entry| {
+            let out = &slots[(entry & !FIRST) as usize];
+            if entry & FIRST != 0 { (out.force_i, out.torque_i) } else { (-out.force_i, out.torque_j) }
+        })
     }
 }
 
@@ -725,15 +730,9 @@ impl World {
         force.par_iter_mut().zip(torque.par_iter_mut()).enumerate().with_min_len(PARALLEL_GRAIN).for_each(
             |(i, (f, t))| {
                 let (mut sum_f, mut sum_t) = (Vector::zeros(), Vector::zeros());
-                for (k, first) in bond_csr.of(i) {
-                    let out = &bond_out[k];
-                    sum_f += if first { out.force_i } else { -out.force_i };
-                    sum_t += if first { out.torque_i } else { out.torque_j };
-                }
-                for (k, first) in pair_csr.of(i) {
-                    let out = &pair_out[k];
-                    sum_f += if first { out.force_i } else { -out.force_i };
-                    sum_t += if first { out.torque_i } else { out.torque_j };
+                for (force, torque) in bond_csr.shares_of(i, bond_out).chain(pair_csr.shares_of(i, pair_out)) {
+                    sum_f += force;
+                    sum_t += torque;
                 }
                 for out in &wall_out[i * wall_count..(i + 1) * wall_count] {
                     sum_f += out.force_i;
