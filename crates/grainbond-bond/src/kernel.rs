@@ -258,8 +258,7 @@ mod tests {
     fn the_lanes_are_the_scalar_law_to_the_bit() {
         let mut rng = Pcg64::seed_from_u64(7);
         let n = 200;
-        let position: Vec<Vector> = (0..n).map(|i| Vector::new(i as Real * 3.9e-3, 0.0, 0.0)).collect();
-        let mut position = position;
+        let mut position: Vec<Vector> = (0..n).map(|i| Vector::new(i as Real * 3.9e-3, 0.0, 0.0)).collect();
         for x in &mut position {
             *x += vector(&mut rng, 2e-4);
         }

@@ -12,8 +12,7 @@ use crate::kernel::{Block, Pass, advance_block};
 #[cfg(doc)]
 use crate::law::bond_interaction;
 use crate::law::{BondOutcome, Breakage, bond_interaction_over_step};
-use crate::material::BondMaterial;
-use crate::material::BondParameters;
+use crate::material::{BondMaterial, BondParameters};
 use crate::state::BondState;
 use crate::thresholds::Thresholds;
 use grainbond_contact::StiffnessReading;
