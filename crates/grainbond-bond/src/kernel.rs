@@ -16,22 +16,14 @@
 
 use crate::criterion::{FailureCriterion, FailureMode};
 use crate::law::{BondLoads, Breakage, bond_step};
-use crate::material::{BondMaterial, BondParameters};
+use crate::material::BondParameters;
 use crate::state::BondState;
+use crate::store::{BondPass as Pass, Select};
 use crate::thresholds::Thresholds;
-use grainbond_contact::{SpringAxis, SpringLawLanes, StiffnessReading};
+use grainbond_contact::{SpringAxis, SpringLawLanes};
 use grainbond_geom::lanes::{F, LANES, PairGeometryLanes, V};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{Bodies, PairForces, sphere_sphere};
-
-/// What the law of every bond of a pass reads: the bodies, the material and the step.
-#[derive(Clone, Copy)]
-pub(crate) struct Pass<'a> {
-    pub bodies: Bodies<'a>,
-    pub material: &'a BondMaterial,
-    pub reading: StiffnessReading,
-    pub dt: Real,
-}
 
 /// A run of consecutive bonds of the store: their constant columns, their springs and their
 /// output slots.
@@ -41,6 +33,8 @@ pub(crate) struct Block<'a> {
     pub delta_0: &'a [Real],
     pub thresholds: &'a [Thresholds],
     pub broken: &'a [bool],
+    /// Which intact bonds the pass advances; the others are left alone.
+    pub select: Select,
     pub xi_s: &'a mut [Vector],
     pub xi_r: &'a mut [Vector],
     pub xi_o: &'a mut [Vector],
@@ -49,8 +43,9 @@ pub(crate) struct Block<'a> {
     pub broke: Vec<(usize, Breakage)>,
 }
 
-/// Advances every intact bond of `block` by one step; returns those that broke (their slots are
-/// zero, their springs are left as they were).
+/// Advances every intact bond of `block` that its selection takes by one step; returns those
+/// that broke (their slots are zero, their springs are left as they were). The slots of the
+/// bonds it does not take are zero.
 pub(crate) fn advance_block(pass: &Pass, block: Block) -> Vec<(usize, Breakage)> {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
@@ -83,7 +78,12 @@ fn advance_block_any(pass: &Pass, mut block: Block) -> Vec<(usize, Breakage)> {
     let len = block.out.len();
     let mut k = 0;
     while k < len {
-        if k + LANES <= len && !block.broken[k..k + LANES].contains(&true) && advance_lanes(pass, &mut block, k) {
+        // Four intact bonds go through the lanes if the pass takes any of them (the others'
+        // lanes are dropped: cheaper than the scalar law for the rest).
+        let lanes = k + LANES <= len
+            && !block.broken[k..k + LANES].contains(&true)
+            && (k..k + LANES).any(|m| block.select.takes(block.j[m]));
+        if lanes && advance_lanes(pass, &mut block, k) {
             k += LANES;
         } else {
             advance_one(pass, &mut block, k);
@@ -113,11 +113,17 @@ fn settle(
     }
 }
 
+/// Whether the pass advances bond `k` of the block: intact and selected.
+#[inline(always)]
+fn takes(block: &Block, k: usize) -> bool {
+    !block.broken[k] && block.select.takes(block.j[k])
+}
+
 /// Bond `k` through the scalar law.
 #[inline(always)]
 fn advance_one(pass: &Pass, block: &mut Block, k: usize) {
     block.out[k] = PairForces::default();
-    if block.broken[k] {
+    if !takes(block, k) {
         return;
     }
     let b = &pass.bodies;
@@ -216,6 +222,10 @@ fn advance_lanes(pass: &Pass, block: &mut Block, k: usize) -> bool {
     let torque_j = shear_arm.scale(-corrected_j) - bending_moment - torsion_moment;
 
     for l in 0..LANES {
+        if !block.select.takes(block.j[k + l]) {
+            block.out[k + l] = PairForces::default();
+            continue;
+        }
         let loads =
             BondLoads { normal: elastic_normal.0[l], shear: shear.0[l], bending: bending.0[l], torsion: torsion.0[l] };
         let evaluation = m.criterion.evaluate(&loads, &block.thresholds[k + l]);
@@ -235,6 +245,8 @@ fn advance_lanes(pass: &Pass, block: &mut Block, k: usize) -> bool {
 mod tests {
     use super::*;
     use crate::criterion::Criterion;
+    use crate::material::BondMaterial;
+    use grainbond_contact::StiffnessReading;
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
 
@@ -297,7 +309,7 @@ mod tests {
                     ..Default::default()
                 };
                 let pass = Pass { bodies, material: &material, reading, dt: 1e-6 };
-                let run = |advance: &dyn Fn(Block) -> Vec<(usize, Breakage)>| {
+                let run = |select: Select, advance: &dyn Fn(Block) -> Vec<(usize, Breakage)>| {
                     let [mut xi_s, mut xi_r, mut xi_o] = initial.clone();
                     let mut out = vec![PairForces::default(); bonds];
                     let block = Block {
@@ -306,6 +318,7 @@ mod tests {
                         delta_0: &delta_0,
                         thresholds: &thresholds,
                         broken: &broken,
+                        select,
                         xi_s: &mut xi_s,
                         xi_r: &mut xi_r,
                         xi_o: &mut xi_o,
@@ -313,19 +326,48 @@ mod tests {
                         broke: Vec::new(),
                     };
                     let broke = advance(block);
-                    let held = out.iter().filter(|s| **s != PairForces::default()).count();
-                    (format!("{broke:?}"), held, format!("{out:?} {xi_s:?} {xi_r:?} {xi_o:?}"), broke.len())
+                    let per_bond: Vec<String> =
+                        (0..bonds).map(|k| format!("{:?} {:?} {:?} {:?}", out[k], xi_s[k], xi_r[k], xi_o[k])).collect();
+                    (broke, per_bond)
                 };
-                let scalar = run(&|mut block| {
-                    (0..bonds).for_each(|k| advance_one(&pass, &mut block, k));
-                    block.broke
-                });
-                let lanes = run(&|block| advance_block(&pass, block));
-                let portable = run(&|block| advance_block_any(&pass, block));
-                assert_eq!(lanes, scalar, "{criterion:?} {reading:?}");
-                assert_eq!(portable, scalar, "{criterion:?} {reading:?}");
-                checked.0 += scalar.3;
-                checked.1 += scalar.1;
+                let scalar = |select| {
+                    run(select, &|mut block| {
+                        (0..bonds).for_each(|k| advance_one(&pass, &mut block, k));
+                        block.broke
+                    })
+                };
+                let all = scalar(Select::All);
+                // A split at the second particle 100 advances each bond once, as the whole pass.
+                let limit = 100;
+                let (below, from) = (scalar(Select::Below(limit)), scalar(Select::From(limit)));
+                for k in 0..bonds {
+                    let part = if j[k] < limit { &below } else { &from };
+                    assert_eq!(part.1[k], all.1[k], "bond {k}");
+                }
+                let mut broke_in_parts: Vec<_> = below.0.iter().chain(&from.0).collect();
+                broke_in_parts.sort_by_key(|(k, _)| *k);
+                assert_eq!(format!("{broke_in_parts:?}"), format!("{:?}", all.0.iter().collect::<Vec<_>>()));
+                let none = scalar(Select::Below(0));
+                assert!(none.0.is_empty());
+                for k in 0..bonds {
+                    let left = format!(
+                        "{:?} {:?} {:?} {:?}",
+                        PairForces::default(),
+                        initial[0][k],
+                        initial[1][k],
+                        initial[2][k]
+                    );
+                    assert_eq!(none.1[k], left, "bond {k} is not selected and stays as it was");
+                }
+                for select in [Select::All, Select::Below(limit), Select::From(limit)] {
+                    let scalar = format!("{:?}", scalar(select));
+                    let lanes = format!("{:?}", run(select, &|block| advance_block(&pass, block)));
+                    let portable = format!("{:?}", run(select, &|block| advance_block_any(&pass, block)));
+                    assert_eq!(lanes, scalar, "{criterion:?} {reading:?} {select:?}");
+                    assert_eq!(portable, scalar, "{criterion:?} {reading:?} {select:?}");
+                }
+                checked.0 += all.0.len();
+                checked.1 += (0..bonds).filter(|&k| !broken[k] && !all.0.iter().any(|(b, _)| *b == k)).count();
             }
         }
         assert!(checked.0 > 100 && checked.1 > 300, "the test must see bonds hold and break: {checked:?}");

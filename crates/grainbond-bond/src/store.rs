@@ -8,7 +8,7 @@
 //! make up a sixteenth of the store, so each removal costs O(1) amortised.
 
 use crate::criterion::FailureMode;
-use crate::kernel::{Block, Pass, advance_block};
+use crate::kernel::{Block, advance_block};
 #[cfg(doc)]
 use crate::law::bond_interaction;
 use crate::law::{BondOutcome, Breakage, bond_interaction_over_step};
@@ -19,12 +19,10 @@ use grainbond_contact::StiffnessReading;
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{Bodies, PairForces, PairGeometry, PairKinematics};
 use serde::{Deserialize, Serialize, Serializer};
+use std::ops::Range;
 
 /// Below this many bonds the parallel loop of [`BondStore::interact_all`] runs on one thread.
 const PARALLEL_GRAIN: usize = 512;
-
-/// Bonds a task of [`BondStore::interact_all`] takes at a time (a multiple of the lanes).
-const BLOCK: usize = 64;
 
 /// How many bonds have broken in each mode since creation.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -294,12 +292,13 @@ impl BondStore {
     }
 
     /// Advances every intact bond by one step of the law of `material` (read under `reading`),
-    /// in parallel (rayon) and deterministically, in blocks of 64 bonds, four at a time where
-    /// they are intact (bitwise the scalar law, AVX2 when the processor has it): `bodies` gives
-    /// the pairs' positions, radii and motion over the step. `out[k]` gets bond `k`'s
-    /// [`PairForces`]. Returns the bonds that broke at this step, `(k, breakage)` in index
-    /// order, and marks them, so the log and the counts do not depend on the thread count (the
-    /// list allocates only on a step where a bond breaks).
+    /// in parallel (rayon) and deterministically, four at a time where they are intact
+    /// (bitwise the scalar law, AVX2 when the processor has it): `bodies` gives the pairs'
+    /// positions, radii and motion over the step. `out[k]` gets bond `k`'s [`PairForces`].
+    /// Returns the bonds that broke at this step, `(k, breakage)` in index order, and marks
+    /// them, so the log and the counts do not depend on the thread count (the list allocates
+    /// only on a step where a bond breaks). A driver that sums forces as it goes advances
+    /// parts of the store through [`BondStore::slice_mut`] instead.
     pub fn interact_all(
         &mut self,
         bodies: &Bodies,
@@ -308,45 +307,31 @@ impl BondStore {
         dt: Real,
         out: &mut Vec<PairForces>,
     ) -> Vec<(usize, Breakage)> {
-        use rayon::prelude::*;
-        let c = &mut self.columns;
-        out.resize(c.i.len(), PairForces::default());
-        let pass = Pass { bodies: *bodies, material, reading, dt };
-        let broke: Vec<(usize, Breakage)> = c
-            .xi_s
-            .par_chunks_mut(BLOCK)
-            .zip(c.xi_r.par_chunks_mut(BLOCK))
-            .zip(c.xi_o.par_chunks_mut(BLOCK))
-            .zip(out.par_chunks_mut(BLOCK))
-            .enumerate()
-            .with_min_len(PARALLEL_GRAIN / BLOCK)
-            .map(|(b, (((xi_s, xi_r), xi_o), out))| {
-                let start = b * BLOCK;
-                let range = start..start + out.len();
-                let block = Block {
-                    i: &c.i[range.clone()],
-                    j: &c.j[range.clone()],
-                    delta_0: &c.delta_0[range.clone()],
-                    thresholds: &c.thresholds[range.clone()],
-                    broken: &c.broken[range],
-                    xi_s,
-                    xi_r,
-                    xi_o,
-                    out,
-                    broke: Vec::new(),
-                };
-                let mut broke = advance_block(&pass, block);
-                broke.iter_mut().for_each(|(k, _)| *k += start);
-                broke
-            })
-            .reduce(Vec::new, |mut first, second| {
-                first.extend(second);
-                first
-            });
+        out.resize(self.len(), PairForces::default());
+        let pass = BondPass { bodies: *bodies, material, reading, dt };
+        let broke = advance_in_parallel(self.slice_mut(), &pass, out);
         for (k, breakage) in &broke {
             self.mark_broken(*k, breakage.mode);
         }
         broke
+    }
+
+    /// All bonds, lent for a pass that advances them part by part ([`BondSlice`]). A bond that
+    /// breaks in such a pass is reported, not marked: the caller marks it with
+    /// [`BondStore::mark_broken`] once the pass is over.
+    pub fn slice_mut(&mut self) -> BondSlice<'_> {
+        let c = &mut self.columns;
+        BondSlice {
+            start: 0,
+            i: &c.i,
+            j: &c.j,
+            delta_0: &c.delta_0,
+            thresholds: &c.thresholds,
+            broken: &c.broken,
+            xi_s: &mut c.xi_s,
+            xi_r: &mut c.xi_r,
+            xi_o: &mut c.xi_o,
+        }
     }
 
     /// Marks bond `k` broken in `mode` (O(1)); it stays in place until [`compact`](Self::compact).
@@ -386,4 +371,173 @@ impl BondStore {
         each_column!(c, |column| column.truncate(kept));
         self.pending = 0;
     }
+}
+
+/// What the law of every bond of a pass reads: the bodies, the material and the step.
+#[derive(Clone, Copy)]
+pub struct BondPass<'a> {
+    /// Positions, radii and the motion over the step of every body.
+    pub bodies: Bodies<'a>,
+    /// The material of every bond.
+    pub material: &'a BondMaterial,
+    /// How its stiffness constants are read.
+    pub reading: StiffnessReading,
+    /// The step (s); zero evaluates the forces without advancing the springs.
+    pub dt: Real,
+}
+
+/// Which intact bonds a pass over a [`BondSlice`] advances, by their second particle `j`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Select {
+    /// Every bond.
+    All,
+    /// The bonds with `j` below the bound.
+    Below(u32),
+    /// The bonds with `j` at the bound or above.
+    From(u32),
+}
+
+impl Select {
+    /// Whether a bond whose second particle is `j` is taken.
+    #[inline(always)]
+    pub fn takes(self, j: u32) -> bool {
+        match self {
+            Select::All => true,
+            Select::Below(bound) => j < bound,
+            Select::From(bound) => j >= bound,
+        }
+    }
+}
+
+/// A run of consecutive bonds of a [`BondStore`], lent to advance them: disjoint runs
+/// ([`BondSlice::split_at`]) advance on different threads, each part in any order of calls,
+/// with bitwise the results of [`BondStore::interact_all`]. Indices are the store's.
+///
+/// ```
+/// use grainbond_bond::{BondMaterial, BondPass, BondState, BondStore, Select, Thresholds};
+/// use grainbond_contact::StiffnessReading;
+/// use grainbond_geom::math::Vector;
+/// use grainbond_geom::{Bodies, PairForces};
+///
+/// // A chain of three beads, 4 mm apart, its two bonds stretched by 1 um.
+/// let position: Vec<Vector> = (0..3).map(|i| Vector::new(i as f64 * 4.001e-3, 0.0, 0.0)).collect();
+/// let radius = [2e-3; 3];
+/// let still = [Vector::zeros(); 3];
+/// let bodies = Bodies {
+///     position: &position, radius: &radius,
+///     drift_velocity: &still, drift_spin: &still, velocity: &still, spin: &still,
+/// };
+/// let thresholds = Thresholds { c_n: 1.0, c_s: 1.0, c_r: 1.0, c_o: 1.0 };
+/// let mut store = BondStore::from_pairs([(0, 1, BondState::new(0.0, thresholds)), (1, 2, BondState::new(0.0, thresholds))]).unwrap();
+/// let material = BondMaterial::default();
+/// let pass = BondPass { bodies, material: &material, reading: StiffnessReading::Scaled, dt: 1e-7 };
+/// let (mut first, mut second) = store.slice_mut().split_at(1);
+/// let mut out = [PairForces::default(); 1];
+/// assert!(first.advance(0..1, Select::All, &pass, &mut out).is_empty());
+/// assert!(out[0].force_i.x > 0.0, "the stretched bond pulls bead 0 towards bead 1");
+/// assert!(second.advance(1..2, Select::Below(2), &pass, &mut out).is_empty());
+/// assert_eq!(out[0], PairForces::default(), "bond (1, 2) is not selected");
+/// ```
+pub struct BondSlice<'a> {
+    start: usize,
+    i: &'a [u32],
+    j: &'a [u32],
+    delta_0: &'a [Real],
+    thresholds: &'a [Thresholds],
+    broken: &'a [bool],
+    xi_s: &'a mut [Vector],
+    xi_r: &'a mut [Vector],
+    xi_o: &'a mut [Vector],
+}
+
+impl<'a> BondSlice<'a> {
+    /// The store index of its first bond.
+    pub fn start(&self) -> usize {
+        self.start
+    }
+
+    /// Its bonds' indices in the store.
+    pub fn range(&self) -> Range<usize> {
+        self.start..self.start + self.i.len()
+    }
+
+    /// The pair `(i, j)` of bond `k` (a store index within [`BondSlice::range`]).
+    #[inline(always)]
+    pub fn pair(&self, k: usize) -> (u32, u32) {
+        (self.i[k - self.start], self.j[k - self.start])
+    }
+
+    /// Cuts it before bond `k` (a store index within [`BondSlice::range`] or its end).
+    pub fn split_at(self, k: usize) -> (BondSlice<'a>, BondSlice<'a>) {
+        let at = k - self.start;
+        let (i, i_after) = self.i.split_at(at);
+        let (j, j_after) = self.j.split_at(at);
+        let (delta_0, delta_0_after) = self.delta_0.split_at(at);
+        let (thresholds, thresholds_after) = self.thresholds.split_at(at);
+        let (broken, broken_after) = self.broken.split_at(at);
+        let (xi_s, xi_s_after) = self.xi_s.split_at_mut(at);
+        let (xi_r, xi_r_after) = self.xi_r.split_at_mut(at);
+        let (xi_o, xi_o_after) = self.xi_o.split_at_mut(at);
+        (
+            BondSlice { start: self.start, i, j, delta_0, thresholds, broken, xi_s, xi_r, xi_o },
+            BondSlice {
+                start: k,
+                i: i_after,
+                j: j_after,
+                delta_0: delta_0_after,
+                thresholds: thresholds_after,
+                broken: broken_after,
+                xi_s: xi_s_after,
+                xi_r: xi_r_after,
+                xi_o: xi_o_after,
+            },
+        )
+    }
+
+    /// Advances by one step every intact bond of `bonds` (store indices within the slice) that
+    /// `select` takes, writing bond `bonds.start + m`'s forces into `out[m]` (zero for the bonds
+    /// it does not advance). Returns the bonds that broke, `(k, breakage)` in index order; the
+    /// caller marks them ([`BondStore::mark_broken`]).
+    pub fn advance(
+        &mut self,
+        bonds: Range<usize>,
+        select: Select,
+        pass: &BondPass,
+        out: &mut [PairForces],
+    ) -> Vec<(usize, Breakage)> {
+        assert_eq!(out.len(), bonds.len(), "one output slot a bond");
+        let local = bonds.start - self.start..bonds.end - self.start;
+        let block = Block {
+            i: &self.i[local.clone()],
+            j: &self.j[local.clone()],
+            delta_0: &self.delta_0[local.clone()],
+            thresholds: &self.thresholds[local.clone()],
+            broken: &self.broken[local.clone()],
+            select,
+            xi_s: &mut self.xi_s[local.clone()],
+            xi_r: &mut self.xi_r[local.clone()],
+            xi_o: &mut self.xi_o[local],
+            out,
+            broke: Vec::new(),
+        };
+        let mut broke = advance_block(pass, block);
+        broke.iter_mut().for_each(|(k, _)| *k += bonds.start);
+        broke
+    }
+}
+
+/// Advances every bond of `slice` into `out` (its slots), halving the work across rayon's
+/// threads down to [`PARALLEL_GRAIN`] bonds; the breakages come back in index order.
+fn advance_in_parallel(mut slice: BondSlice, pass: &BondPass, out: &mut [PairForces]) -> Vec<(usize, Breakage)> {
+    if slice.i.len() <= PARALLEL_GRAIN {
+        return slice.advance(slice.range(), Select::All, pass, out);
+    }
+    let half = slice.i.len() / 2;
+    let at = slice.start + half;
+    let (first, second) = slice.split_at(at);
+    let (out_first, out_second) = out.split_at_mut(half);
+    let (mut broke, broke_second) =
+        rayon::join(|| advance_in_parallel(first, pass, out_first), || advance_in_parallel(second, pass, out_second));
+    broke.extend(broke_second);
+    broke
 }

@@ -25,6 +25,7 @@
 //! assert!((highest_after_bounce - 0.004).abs() < 1e-5);
 //! ```
 
+mod blocks;
 mod error;
 mod mixing;
 mod output;

@@ -1,15 +1,18 @@
 //! The World: particle state, walls, the pair list with contact histories, and the clock.
 
+use crate::blocks::{Layout, in_blocks};
 use crate::error::RunError;
 use crate::mixing::mix;
 use crate::pairs::{PairList, unbonded};
 use crate::particles::Particles;
-use grainbond_bond::{BondForces, BondMaterial, BondStore, BrokenBond, bond_single};
+use grainbond_bond::{
+    BondForces, BondMaterial, BondPass, BondSlice, BondStore, Breakage, BrokenBond, Select, bond_single,
+};
 use grainbond_contact::{
     ContactHistory, ContactMaterial, PreparedMaterial, StiffnessReading, frictional_contact_over_step, pair_stiffness,
 };
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{Bodies, PairForces, PairGeometry, PairKinematics, Wall, sphere_sphere, touching_spheres};
+use grainbond_geom::{Bodies, PairForces, Wall, sphere_sphere, touching_spheres};
 use grainbond_integrate::{Motion, kick, kick_drift_predict};
 use grainbond_neighbor::{VerletList, linked_cell_pairs};
 use grainbond_scene::{Region, Scene, Selection, TimeStep};
@@ -71,22 +74,42 @@ pub struct StabilityEstimate {
 /// Below this many items a parallel loop runs on one thread: splitting costs more.
 const PARALLEL_GRAIN: usize = 512;
 
-/// The relative motion of the pair `(i, j)` of `geometry` during the step (half-step
-/// velocities, which stretch the springs) and at its end (the `predicted` velocities and
-/// spins, which drive the dashpots).
-#[inline(always)]
-fn motion_over_step(
-    p: &Particles,
-    predicted: (&[Vector], &[Vector]),
-    i: usize,
-    j: usize,
-    geometry: &PairGeometry,
-) -> (PairKinematics, PairKinematics) {
-    let (v, w) = predicted;
-    (
-        geometry.kinematics(p.velocity[i], p.spin[i], p.velocity[j], p.spin[j]),
-        geometry.kinematics(v[i], w[i], v[j], w[j]),
-    )
+/// Bonds a round of the bond pass evaluates at a time into a buffer it then sums (a multiple
+/// of the four lanes).
+const BOND_CHUNK: usize = 64;
+
+/// What the contact law of every pair of a pass reads.
+struct Contacts<'a> {
+    particles: &'a Particles,
+    /// The velocities and spins predicted at the end of the step.
+    predicted: (&'a [Vector], &'a [Vector]),
+    /// Contact materials of every material pair, `contact[a * material_count + b]`.
+    contact: &'a [PreparedMaterial],
+    material_count: usize,
+    dt: Real,
+}
+
+impl Contacts<'_> {
+    /// The forces of the pair `[i, j]` advanced by the step with its `history`, or `None` (and
+    /// the history cleared) where the two do not touch. The springs stretch by the relative
+    /// motion at half-step velocities; the dashpots take the predicted ones.
+    #[inline(always)]
+    fn evaluate(&self, [i, j]: [u32; 2], history: &mut ContactHistory) -> Option<PairForces> {
+        let p = self.particles;
+        let (i, j) = (i as usize, j as usize);
+        let Some(geometry) = touching_spheres(p.position[i], p.radius[i], p.position[j], p.radius[j]) else {
+            forget(history);
+            return None;
+        };
+        let (v, w) = self.predicted;
+        let drift = geometry.kinematics(p.velocity[i], p.spin[i], p.velocity[j], p.spin[j]);
+        let current = geometry.kinematics(v[i], w[i], v[j], w[j]);
+        let reduced_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+        let material = &self.contact[p.material[i] * self.material_count + p.material[j]];
+        let params = material.pair_parameters(p.radius[i], Some(p.radius[j]), reduced_mass);
+        let f = frictional_contact_over_step(&geometry, &drift, &current, &params, history, self.dt);
+        Some(PairForces { force_i: f.force_i, torque_i: f.torque_i, torque_j: f.torque_j })
+    }
 }
 
 /// Resizes a work array to `len`, giving memory back when it would keep more than twice what it
@@ -105,69 +128,12 @@ fn forget(history: &mut ContactHistory) {
     }
 }
 
-/// For every particle, the interactions it takes part in, in index order: a compressed
-/// sparse row table of interaction indices, the top bit set where the particle is the pair's
-/// first (4 bytes an entry, read once per interaction and step).
-#[derive(Clone, Debug, Default)]
-struct Csr {
-    offsets: Vec<u32>,
-    entries: Vec<u32>,
-    /// Fill position of each particle while building (kept to build without allocating).
-    cursor: Vec<u32>,
-}
-
-/// The flag bit of a [`Csr`] entry: the particle is the first of the pair.
-const FIRST: u32 = 1 << 31;
-
-impl Csr {
-    /// The table of `n` particles for the interactions `pairs` (`(first, second)` each).
-    fn build(&mut self, n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) {
-        self.offsets.clear();
-        self.offsets.resize(n + 1, 0);
-        for (i, j) in pairs.clone() {
-            self.offsets[i as usize + 1] += 1;
-            self.offsets[j as usize + 1] += 1;
-        }
-        for k in 0..n {
-            self.offsets[k + 1] += self.offsets[k];
-        }
-        self.entries.clear();
-        resize_to_fit(&mut self.entries, self.offsets[n] as usize, 0);
-        self.cursor.clear();
-        self.cursor.extend_from_slice(&self.offsets[..n]);
-        for (k, (i, j)) in pairs.enumerate() {
-            assert!(k < FIRST as usize, "more interactions than a CSR entry can index");
-            for (particle, flag) in [(i, FIRST), (j, 0)] {
-                let slot = &mut self.cursor[particle as usize];
-                self.entries[*slot as usize] = k as u32 | flag;
-                *slot += 1;
-            }
-        }
-    }
-
-    /// What each interaction of particle `i` applies to it, `(force, torque)` from its slot in
-    /// `slots`, in index order: the slot's force on the first of the pair, its opposite on the
-    /// second, and each one's own torque.
-    fn shares_of<'a>(&'a self, i: usize, slots: &'a [PairForces]) -> impl Iterator<Item = (Vector, Vector)> + 'a {
-        let range = match (self.offsets.get(i), self.offsets.get(i + 1)) {
-            (Some(&start), Some(&end)) => &self.entries[start as usize..end as usize],
-            _ => &[],
-        };
-        range.iter().map(|&entry| {
-            let out = &slots[(entry & !FIRST) as usize];
-            if entry & FIRST != 0 { (out.force_i, out.torque_i) } else { (-out.force_i, out.torque_j) }
-        })
-    }
-}
-
 /// Work arrays of the force evaluation, rebuilt rather than stored in checkpoints.
 #[derive(Clone, Debug, Default)]
 struct Scratch {
-    bond_out: Vec<PairForces>,
-    pair_out: Vec<PairForces>,
+    bond_blocks: Layout,
+    pair_blocks: Layout,
     wall_out: Vec<PairForces>,
-    pair_csr: Csr,
-    bond_csr: Csr,
 }
 
 /// The pair spring constants that set a pair's highest frequencies (N/m).
@@ -605,13 +571,13 @@ impl World {
     /// Rebuilds the pair list from the neighbour list's candidates less the intact bonds.
     fn refresh_pairs(&mut self) {
         self.pairs.rebuild(unbonded(self.neighbors.pairs(), self.bonds.as_ref().map(|b| &b.store)));
-        self.scratch.pair_csr.build(self.particles.len(), self.pairs.pairs.iter().map(|&[i, j]| (i, j)));
+        self.scratch.pair_blocks.build(self.particles.len(), self.pairs.pairs.iter().map(|&[i, j]| (i, j)));
     }
 
     fn rebuild_bond_table(&mut self) {
         if let Some(bonds) = &self.bonds {
             let pairs = bonds.store.i().iter().copied().zip(bonds.store.j().iter().copied());
-            self.scratch.bond_csr.build(self.particles.len(), pairs);
+            self.scratch.bond_blocks.build(self.particles.len(), pairs);
         }
     }
 
@@ -619,130 +585,22 @@ impl World {
     /// stretching the incremental springs by the motion over `dt` (zero to re-evaluate the
     /// forces of the present state, e.g. after bonding, without advancing the springs).
     ///
-    /// Bitwise the same for any number of threads: bonds, pairs and wall contacts are
-    /// evaluated in parallel, each into its own slot; then every particle sums its slots in
-    /// a fixed order (its bonds, its pairs, its walls, each by index), and the forces on walls
-    /// are summed over particles in index order.
+    /// Bitwise the same for any number of threads: every particle sums its interactions in a
+    /// fixed order (its bonds, its pairs, its walls, each by index) whatever runs where (see
+    /// the `blocks` module), and the forces on walls are summed over particles in index order.
     fn compute_forces(&mut self, dt: Real) {
-        let p = &self.particles;
-        let predicted = (self.predicted_velocity.as_slice(), self.predicted_spin.as_slice());
-        let scratch = &mut self.scratch;
-        let mut broke_now = false;
-        if let Some(bonds) = &mut self.bonds {
-            let bodies = Bodies {
-                position: &p.position,
-                radius: &p.radius,
-                drift_velocity: &p.velocity,
-                drift_spin: &p.spin,
-                velocity: predicted.0,
-                spin: predicted.1,
-            };
-            let broke = bonds.store.interact_all(&bodies, &bonds.material, bonds.reading, dt, &mut scratch.bond_out);
-            for (k, breakage) in &broke {
-                let (i, j) = bonds.store.pair(*k);
-                let (a, b) = (i as usize, j as usize);
-                let geometry = sphere_sphere(p.position[a], p.radius[a], p.position[b], p.radius[b])
-                    .expect("a bond that broke had a geometry");
-                bonds.broken.push(BrokenBond::new(self.step, self.time, (i, j), &p.position[a], &geometry, breakage));
-            }
-            broke_now = !broke.is_empty();
-        }
-        if broke_now {
+        let mut force = std::mem::take(&mut self.particles.force);
+        let mut torque = std::mem::take(&mut self.particles.torque);
+        let bonded = self.bonds.is_some();
+        if self.sum_bond_forces(&mut force, &mut torque, dt) {
             // A pair whose bond broke at this step is a contact already, with fresh springs.
             self.refresh_pairs();
         }
-
-        let p = &self.particles;
-        let predicted = (self.predicted_velocity.as_slice(), self.predicted_spin.as_slice());
-        let (v, w) = predicted;
-        let scratch = &mut self.scratch;
-        let (contact, material_count) = (&self.contact, self.material_count);
-        resize_to_fit(&mut scratch.pair_out, self.pairs.pairs.len(), PairForces::default());
-        let touching_pairs: usize = self
-            .pairs
-            .pairs
-            .par_iter()
-            .zip(self.pairs.histories.par_iter_mut())
-            .zip(scratch.pair_out.par_iter_mut())
-            .with_min_len(PARALLEL_GRAIN)
-            .map(|((&[i, j], history), out)| {
-                *out = PairForces::default();
-                let (i, j) = (i as usize, j as usize);
-                let geometry = match touching_spheres(p.position[i], p.radius[i], p.position[j], p.radius[j]) {
-                    Some(g) => g,
-                    None => {
-                        forget(history);
-                        return 0;
-                    }
-                };
-                let (drift, current) = motion_over_step(p, predicted, i, j, &geometry);
-                let reduced_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-                let material = &contact[p.material[i] * material_count + p.material[j]];
-                let params = material.pair_parameters(p.radius[i], Some(p.radius[j]), reduced_mass);
-                let f = frictional_contact_over_step(&geometry, &drift, &current, &params, history, dt);
-                *out = PairForces { force_i: f.force_i, torque_i: f.torque_i, torque_j: f.torque_j };
-                1
-            })
-            .sum();
-
-        let walls = &self.walls;
-        let wall_count = walls.len();
-        resize_to_fit(&mut scratch.wall_out, p.len() * wall_count, PairForces::default());
-        let touching_walls: usize = if wall_count == 0 {
-            0
-        } else {
-            self.wall_histories
-                .par_chunks_mut(wall_count)
-                .zip(scratch.wall_out.par_chunks_mut(wall_count))
-                .enumerate()
-                .with_min_len(PARALLEL_GRAIN / 4)
-                .map(|(i, (histories, outs))| {
-                    let mut touching = 0;
-                    for ((wall, history), out) in walls.iter().zip(histories).zip(outs) {
-                        *out = PairForces::default();
-                        let geometry = match wall.shape.sphere_contact(p.position[i], p.radius[i]) {
-                            Some(g) if g.overlap > 0.0 => g,
-                            _ => {
-                                forget(history);
-                                continue;
-                            }
-                        };
-                        let drift = geometry.kinematics(p.velocity[i], p.spin[i], wall.velocity, Vector::zeros());
-                        let current = geometry.kinematics(v[i], w[i], wall.velocity, Vector::zeros());
-                        let params = contact[p.material[i] * material_count + wall.material].pair_parameters(
-                            p.radius[i],
-                            None,
-                            p.mass[i],
-                        );
-                        let f = frictional_contact_over_step(&geometry, &drift, &current, &params, history, dt);
-                        *out = PairForces { force_i: f.force_i, torque_i: f.torque_i, torque_j: Vector::zeros() };
-                        touching += 1;
-                    }
-                    touching
-                })
-                .sum()
-        };
-
-        let mut force = std::mem::take(&mut self.particles.force);
-        let mut torque = std::mem::take(&mut self.particles.torque);
-        let (bond_out, pair_out, wall_out) = (&scratch.bond_out, &scratch.pair_out, &scratch.wall_out);
-        let (bond_csr, pair_csr) = (&scratch.bond_csr, &scratch.pair_csr);
-        force.par_iter_mut().zip(torque.par_iter_mut()).enumerate().with_min_len(PARALLEL_GRAIN).for_each(
-            |(i, (f, t))| {
-                let (mut sum_f, mut sum_t) = (Vector::zeros(), Vector::zeros());
-                for (force, torque) in bond_csr.shares_of(i, bond_out).chain(pair_csr.shares_of(i, pair_out)) {
-                    sum_f += force;
-                    sum_t += torque;
-                }
-                for out in &wall_out[i * wall_count..(i + 1) * wall_count] {
-                    sum_f += out.force_i;
-                    sum_t += out.torque_i;
-                }
-                (*f, *t) = (sum_f, sum_t);
-            },
-        );
+        let touching_walls = self.evaluate_walls(dt);
+        let touching_pairs = self.sum_contact_forces(&mut force, &mut torque, dt, bonded);
         self.particles.force = force;
         self.particles.torque = torque;
+        let (wall_out, wall_count) = (&self.scratch.wall_out, self.walls.len());
         for (w_index, wall) in self.walls.iter_mut().enumerate() {
             wall.force = -(0..self.particles.len()).map(|i| wall_out[i * wall_count + w_index].force_i).sum::<Vector>();
         }
@@ -752,6 +610,247 @@ impl World {
         {
             self.rebuild_bond_table();
         }
+    }
+
+    /// Sets `force` and `torque` to the sums of every particle's bond forces (zero without
+    /// bonds), advancing the bonds by `dt`; logs and marks the bonds that broke, and says
+    /// whether one did.
+    fn sum_bond_forces(&mut self, force: &mut [Vector], torque: &mut [Vector], dt: Real) -> bool {
+        let Some(bonds) = &mut self.bonds else {
+            force.fill(Vector::zeros());
+            torque.fill(Vector::zeros());
+            return false;
+        };
+        let p = &self.particles;
+        let bodies = Bodies {
+            position: &p.position,
+            radius: &p.radius,
+            drift_velocity: &p.velocity,
+            drift_spin: &p.spin,
+            velocity: &self.predicted_velocity,
+            spin: &self.predicted_spin,
+        };
+        let pass = BondPass { bodies, material: &bonds.material, reading: bonds.reading, dt };
+        let Layout { table, out } = &mut self.scratch.bond_blocks;
+        let blocks = 0..table.blocks();
+        let concatenate = |mut first: Vec<(usize, Breakage)>, second: Vec<(usize, Breakage)>| {
+            first.extend(second);
+            first
+        };
+        // Round 1: the crossing bonds, into their slots.
+        let mut broke = in_blocks(
+            blocks.clone(),
+            (bonds.store.slice_mut(), out.as_mut_slice()),
+            &|(slice, out): (BondSlice, &mut [PairForces]), first, middle| {
+                let (a, b) = slice.split_at(table.start(middle));
+                let (out_a, out_b) = out.split_at_mut(table.crossing_of(middle).start - table.crossing_of(first).start);
+                ((a, out_a), (b, out_b))
+            },
+            &|b, (mut slice, out): (BondSlice, &mut [PairForces])| {
+                let mut broke = Vec::new();
+                for (slot, &k) in out.chunks_exact_mut(1).zip(&table.crossing[table.crossing_of(b)]) {
+                    broke.extend(slice.advance(k as usize..k as usize + 1, Select::All, &pass, slot));
+                }
+                broke
+            },
+            concatenate,
+        );
+
+        // Round 2: every other bond, summed as it goes.
+        let out: &[PairForces] = out;
+        let broke_inside = in_blocks(
+            blocks,
+            (bonds.store.slice_mut(), force, torque),
+            &|(slice, force, torque): (BondSlice, &mut [Vector], &mut [Vector]), first, middle| {
+                let (a, b) = slice.split_at(table.start(middle));
+                let at = table.particles(middle).start - table.particles(first).start;
+                let ((force_a, force_b), (torque_a, torque_b)) = (force.split_at_mut(at), torque.split_at_mut(at));
+                ((a, force_a, torque_a), (b, force_b, torque_b))
+            },
+            &|b, (mut slice, force, torque): (BondSlice, &mut [Vector], &mut [Vector])| {
+                force.fill(Vector::zeros());
+                torque.fill(Vector::zeros());
+                table.add_incoming(b, out, force, torque);
+                let (first, bound) = (table.particles(b).start, table.bound(b));
+                let mut crossing = out[table.crossing_of(b)].iter();
+                let bonds = table.interactions(b);
+                let mut chunk = [PairForces::default(); BOND_CHUNK];
+                let mut broke = Vec::new();
+                for start in bonds.clone().step_by(BOND_CHUNK) {
+                    let range = start..(start + BOND_CHUNK).min(bonds.end);
+                    let chunk = &mut chunk[..range.len()];
+                    broke.extend(slice.advance(range.clone(), Select::Below(bound), &pass, chunk));
+                    for (k, slot) in range.zip(chunk.iter()) {
+                        let (i, j) = slice.pair(k);
+                        let i = i as usize - first;
+                        if j >= bound {
+                            let slot = crossing.next().expect("a slot for every crossing bond");
+                            force[i] += slot.force_i;
+                            torque[i] += slot.torque_i;
+                        } else {
+                            let j = j as usize - first;
+                            force[i] += slot.force_i;
+                            torque[i] += slot.torque_i;
+                            force[j] -= slot.force_i;
+                            torque[j] += slot.torque_j;
+                        }
+                    }
+                }
+                broke
+            },
+            concatenate,
+        );
+        if broke.is_empty() && broke_inside.is_empty() {
+            return false;
+        }
+        broke.extend(broke_inside);
+        broke.sort_by_key(|(k, _)| *k);
+        for (k, breakage) in &broke {
+            bonds.store.mark_broken(*k, breakage.mode);
+            let (i, j) = bonds.store.pair(*k);
+            let (a, b) = (i as usize, j as usize);
+            let geometry = sphere_sphere(p.position[a], p.radius[a], p.position[b], p.radius[b])
+                .expect("a bond that broke had a geometry");
+            bonds.broken.push(BrokenBond::new(self.step, self.time, (i, j), &p.position[a], &geometry, breakage));
+        }
+        true
+    }
+
+    /// Evaluates every particle's wall contacts into their slots; returns how many touch.
+    fn evaluate_walls(&mut self, dt: Real) -> usize {
+        let p = &self.particles;
+        let (v, w) = (&self.predicted_velocity, &self.predicted_spin);
+        let (contact, material_count) = (&self.contact, self.material_count);
+        let walls = &self.walls;
+        let wall_count = walls.len();
+        let wall_out = &mut self.scratch.wall_out;
+        resize_to_fit(wall_out, p.len() * wall_count, PairForces::default());
+        if wall_count == 0 {
+            return 0;
+        }
+        self.wall_histories
+            .par_chunks_mut(wall_count)
+            .zip(wall_out.par_chunks_mut(wall_count))
+            .enumerate()
+            .with_min_len(PARALLEL_GRAIN / 4)
+            .map(|(i, (histories, outs))| {
+                let mut touching = 0;
+                for ((wall, history), out) in walls.iter().zip(histories).zip(outs) {
+                    *out = PairForces::default();
+                    let geometry = match wall.shape.sphere_contact(p.position[i], p.radius[i]) {
+                        Some(g) if g.overlap > 0.0 => g,
+                        _ => {
+                            forget(history);
+                            continue;
+                        }
+                    };
+                    let drift = geometry.kinematics(p.velocity[i], p.spin[i], wall.velocity, Vector::zeros());
+                    let current = geometry.kinematics(v[i], w[i], wall.velocity, Vector::zeros());
+                    let params = contact[p.material[i] * material_count + wall.material].pair_parameters(
+                        p.radius[i],
+                        None,
+                        p.mass[i],
+                    );
+                    let f = frictional_contact_over_step(&geometry, &drift, &current, &params, history, dt);
+                    *out = PairForces { force_i: f.force_i, torque_i: f.torque_i, torque_j: Vector::zeros() };
+                    touching += 1;
+                }
+                touching
+            })
+            .sum()
+    }
+
+    /// Adds every particle's contact forces (pairs, then walls from their slots) to `force` and
+    /// `torque` (which hold its bond sums when `bonded`, and are set from zero otherwise),
+    /// advancing the contact springs by `dt`; returns how many pairs touch.
+    fn sum_contact_forces(&mut self, force: &mut [Vector], torque: &mut [Vector], dt: Real, bonded: bool) -> usize {
+        let contacts = Contacts {
+            particles: &self.particles,
+            predicted: (&self.predicted_velocity, &self.predicted_spin),
+            contact: &self.contact,
+            material_count: self.material_count,
+            dt,
+        };
+        let pairs = &self.pairs.pairs;
+        let Layout { table, out } = &mut self.scratch.pair_blocks;
+        let (wall_out, wall_count) = (&self.scratch.wall_out, self.walls.len());
+        let blocks = 0..table.blocks();
+        let add = |a: usize, b: usize| a + b;
+        // Round 1: the crossing pairs, into their slots.
+        let histories = self.pairs.histories.as_mut_slice();
+        let touching_crossing = in_blocks(
+            blocks.clone(),
+            (&mut *histories, out.as_mut_slice()),
+            &|(histories, out): (&mut [ContactHistory], &mut [PairForces]), first, middle| {
+                let (a, b) = histories.split_at_mut(table.start(middle) - table.start(first));
+                let (out_a, out_b) = out.split_at_mut(table.crossing_of(middle).start - table.crossing_of(first).start);
+                ((a, out_a), (b, out_b))
+            },
+            &|b, (histories, out): (&mut [ContactHistory], &mut [PairForces])| {
+                let start = table.start(b);
+                let mut touching = 0;
+                for (slot, &k) in out.iter_mut().zip(&table.crossing[table.crossing_of(b)]) {
+                    let k = k as usize;
+                    let forces = contacts.evaluate(pairs[k], &mut histories[k - start]);
+                    touching += usize::from(forces.is_some());
+                    *slot = forces.unwrap_or_default();
+                }
+                touching
+            },
+            add,
+        );
+
+        // Round 2: every other pair, summed as it goes, then the walls.
+        let out: &[PairForces] = out;
+        type Work<'w> = (&'w mut [ContactHistory], &'w mut [Vector], &'w mut [Vector]);
+        touching_crossing
+            + in_blocks(
+                blocks,
+                (histories, force, torque),
+                &|(histories, force, torque): Work, first, middle| {
+                    let (a, b) = histories.split_at_mut(table.start(middle) - table.start(first));
+                    let at = table.particles(middle).start - table.particles(first).start;
+                    let ((force_a, force_b), (torque_a, torque_b)) = (force.split_at_mut(at), torque.split_at_mut(at));
+                    ((a, force_a, torque_a), (b, force_b, torque_b))
+                },
+                &|b, (histories, force, torque): Work| {
+                    if !bonded {
+                        force.fill(Vector::zeros());
+                        torque.fill(Vector::zeros());
+                    }
+                    table.add_incoming(b, out, force, torque);
+                    let (first, bound, start) = (table.particles(b).start, table.bound(b), table.start(b));
+                    let mut crossing = out[table.crossing_of(b)].iter();
+                    let mut touching = 0;
+                    for k in table.interactions(b) {
+                        let [i, j] = pairs[k];
+                        let i = i as usize - first;
+                        if j >= bound {
+                            let slot = crossing.next().expect("a slot for every crossing pair");
+                            force[i] += slot.force_i;
+                            torque[i] += slot.torque_i;
+                        } else if let Some(slot) =
+                            contacts.evaluate([i as u32 + first as u32, j], &mut histories[k - start])
+                        {
+                            let j = j as usize - first;
+                            force[i] += slot.force_i;
+                            torque[i] += slot.torque_i;
+                            force[j] -= slot.force_i;
+                            torque[j] += slot.torque_j;
+                            touching += 1;
+                        }
+                    }
+                    for (x, (f, t)) in force.iter_mut().zip(torque.iter_mut()).enumerate() {
+                        let x = first + x;
+                        for slot in &wall_out[x * wall_count..(x + 1) * wall_count] {
+                            *f += slot.force_i;
+                            *t += slot.torque_i;
+                        }
+                    }
+                    touching
+                },
+                add,
+            )
     }
 
     /// Bonds every pair whose overlap exceeds `-tolerance` now (MODEL.md section 4), with
