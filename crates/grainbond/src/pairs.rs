@@ -8,35 +8,142 @@
 
 use grainbond_bond::BondStore;
 use grainbond_contact::ContactHistory;
+use grainbond_geom::math::Vector;
+use serde::{Deserialize, Serialize};
 
-/// Sorted candidate pairs `[i, j]` (`i < j`) with one contact history each.
-#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+/// Sorted candidate pairs `[i, j]` (`i < j`) with the springs of each contact: the tangential
+/// one always, the rolling and torsion ones only where a material resists rolling or torsion
+/// (24 bytes a pair instead of 72 otherwise). Serialised as one [`ContactHistory`] a pair.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(from = "PairListFile", into = "PairListFile")]
 pub struct PairList {
     /// The pairs, sorted and unique.
     pub pairs: Vec<[u32; 2]>,
-    /// The history of each pair (zero while the pair does not touch).
-    pub histories: Vec<ContactHistory>,
+    /// The springs of every pair (zero while the pair does not touch).
+    pub springs: PairSprings,
+}
+
+/// The springs of a [`PairList`], one entry a pair.
+#[derive(Clone, Debug, Default)]
+pub struct PairSprings {
+    tangential: Vec<Vector>,
+    /// `[rolling, torsion]` of every pair, or empty where no material needs them.
+    moments: Vec<[Vector; 2]>,
+}
+
+/// How a [`PairList`] is written: a full history a pair.
+#[derive(Clone, Serialize, Deserialize)]
+struct PairListFile {
+    pairs: Vec<[u32; 2]>,
+    histories: Vec<ContactHistory>,
+}
+
+impl From<PairList> for PairListFile {
+    fn from(list: PairList) -> Self {
+        let histories = (0..list.pairs.len()).map(|k| list.springs.history(k)).collect();
+        PairListFile { pairs: list.pairs, histories }
+    }
+}
+
+impl From<PairListFile> for PairList {
+    /// Keeps the moments if any pair carries one; the next rebuild settles them by material.
+    fn from(file: PairListFile) -> Self {
+        let with_moments = file.histories.iter().any(|h| h.rolling != Vector::zeros() || h.torsion != Vector::zeros());
+        let tangential = file.histories.iter().map(|h| h.tangential).collect();
+        let moments = match with_moments {
+            true => file.histories.iter().map(|h| [h.rolling, h.torsion]).collect(),
+            false => Vec::new(),
+        };
+        PairList { pairs: file.pairs, springs: PairSprings { tangential, moments } }
+    }
+}
+
+impl PairSprings {
+    /// The full history of pair `k`.
+    pub fn history(&self, k: usize) -> ContactHistory {
+        let [rolling, torsion] = self.moments.get(k).copied().unwrap_or_default();
+        ContactHistory { tangential: self.tangential[k], rolling, torsion }
+    }
+
+    /// All springs, lent to a force pass.
+    pub fn as_mut(&mut self) -> SpringsMut<'_> {
+        SpringsMut { tangential: &mut self.tangential, moments: &mut self.moments }
+    }
+}
+
+/// The springs of a run of consecutive pairs, lent to a force pass; indices are within the run.
+pub struct SpringsMut<'a> {
+    tangential: &'a mut [Vector],
+    moments: &'a mut [[Vector; 2]],
+}
+
+impl<'a> SpringsMut<'a> {
+    /// Cuts the run before pair `at`.
+    pub fn split_at(self, at: usize) -> (SpringsMut<'a>, SpringsMut<'a>) {
+        let (tangential, tangential_after) = self.tangential.split_at_mut(at);
+        let (moments, moments_after) = match self.moments.is_empty() {
+            true => (&mut [][..], &mut [][..]),
+            false => self.moments.split_at_mut(at),
+        };
+        (SpringsMut { tangential, moments }, SpringsMut { tangential: tangential_after, moments: moments_after })
+    }
+
+    /// The history of pair `k`, to advance and [`put`](Self::put) back.
+    #[inline(always)]
+    pub fn get(&self, k: usize) -> ContactHistory {
+        let [rolling, torsion] = self.moments.get(k).copied().unwrap_or_default();
+        ContactHistory { tangential: self.tangential[k], rolling, torsion }
+    }
+
+    /// Stores the history of pair `k` (its moments only where the run keeps them).
+    #[inline(always)]
+    pub fn put(&mut self, k: usize, history: &ContactHistory) {
+        self.tangential[k] = history.tangential;
+        if let Some(moments) = self.moments.get_mut(k) {
+            *moments = [history.rolling, history.torsion];
+        }
+    }
+
+    /// Clears the springs of pair `k`, which does not touch, writing only what holds something.
+    #[inline(always)]
+    pub fn forget(&mut self, k: usize) {
+        if self.tangential[k] != Vector::zeros() {
+            self.tangential[k] = Vector::zeros();
+        }
+        if let Some(moments) = self.moments.get_mut(k)
+            && *moments != [Vector::zeros(); 2]
+        {
+            *moments = [Vector::zeros(); 2];
+        }
+    }
 }
 
 impl PairList {
-    /// Replaces the pair list by `new_pairs` (sorted), keeping the history of every pair in both.
+    /// Replaces the pair list by `new_pairs` (sorted), keeping the springs of every pair in
+    /// both; the rolling and torsion springs are kept `with_moments` only (a material of the
+    /// run resists rolling or torsion).
     ///
     /// The new list is allocated afresh rather than kept in spare buffers: a rebuild happens
-    /// once in many steps, while spares would hold 80 bytes a pair all the time (a third of
-    /// an unbonded particle's memory).
-    pub fn rebuild(&mut self, new_pairs: impl IntoIterator<Item = [u32; 2]>) {
+    /// once in many steps, while spares would hold their bytes all the time.
+    pub fn rebuild(&mut self, new_pairs: impl IntoIterator<Item = [u32; 2]>, with_moments: bool) {
         let mut pairs: Vec<[u32; 2]> = new_pairs.into_iter().collect();
         pairs.shrink_to_fit();
-        let mut histories = Vec::with_capacity(pairs.len());
+        let mut tangential = Vec::with_capacity(pairs.len());
+        let mut moments = Vec::with_capacity(if with_moments { pairs.len() } else { 0 });
         let mut old = 0;
         for pair in &pairs {
             while old < self.pairs.len() && self.pairs[old] < *pair {
                 old += 1;
             }
             let kept = old < self.pairs.len() && self.pairs[old] == *pair;
-            histories.push(if kept { self.histories[old] } else { ContactHistory::default() });
+            let history = if kept { self.springs.history(old) } else { ContactHistory::default() };
+            tangential.push(history.tangential);
+            if with_moments {
+                moments.push([history.rolling, history.torsion]);
+            }
         }
-        (self.pairs, self.histories) = (pairs, histories);
+        self.pairs = pairs;
+        self.springs = PairSprings { tangential, moments };
     }
 }
 
@@ -62,14 +169,22 @@ mod tests {
     #[test]
     fn rebuild_keeps_history_by_pair_identity() {
         let mut list = PairList::default();
-        list.rebuild([[0, 1], [0, 2], [1, 3]]);
-        list.histories[1].tangential = Vector::x();
-        list.histories[2].torsion = Vector::z();
-        list.rebuild([[0, 2], [1, 2], [1, 3], [2, 3]]);
-        assert_eq!(list.histories[0].tangential, Vector::x());
-        assert_eq!(list.histories[1], ContactHistory::default());
-        assert_eq!(list.histories[2].torsion, Vector::z());
-        assert_eq!(list.histories[3], ContactHistory::default());
+        list.rebuild([[0, 1], [0, 2], [1, 3]], true);
+        let mut springs = list.springs.as_mut();
+        springs.put(1, &ContactHistory { tangential: Vector::x(), ..Default::default() });
+        springs.put(2, &ContactHistory { torsion: Vector::z(), ..Default::default() });
+        list.rebuild([[0, 2], [1, 2], [1, 3], [2, 3]], true);
+        assert_eq!(list.springs.history(0).tangential, Vector::x());
+        assert_eq!(list.springs.history(1), ContactHistory::default());
+        assert_eq!(list.springs.history(2).torsion, Vector::z());
+        assert_eq!(list.springs.history(3), ContactHistory::default());
+        // Without moments only the tangential springs are kept, and written back.
+        list.rebuild([[0, 2], [1, 3]], false);
+        assert_eq!(list.springs.history(0).tangential, Vector::x());
+        assert_eq!(list.springs.history(1), ContactHistory::default());
+        let file = ron::to_string(&list).unwrap();
+        let back: PairList = ron::from_str(&file).unwrap();
+        assert_eq!(format!("{:?}", back.springs.history(0)), format!("{:?}", list.springs.history(0)));
     }
 
     #[test]

@@ -3,7 +3,7 @@
 use crate::blocks::{Layout, in_blocks};
 use crate::error::RunError;
 use crate::mixing::mix;
-use crate::pairs::{PairList, unbonded};
+use crate::pairs::{PairList, SpringsMut, unbonded};
 use crate::particles::Particles;
 use grainbond_bond::{
     BondForces, BondMaterial, BondPass, BondSlice, BondStore, Breakage, BrokenBond, Select, bond_single,
@@ -90,15 +90,16 @@ struct Contacts<'a> {
 }
 
 impl Contacts<'_> {
-    /// The forces of the pair `[i, j]` advanced by the step with its `history`, or `None` (and
-    /// the history cleared) where the two do not touch. The springs stretch by the relative
-    /// motion at half-step velocities; the dashpots take the predicted ones.
+    /// The forces of the pair `[i, j]` advanced by the step with its springs (`springs`'
+    /// entry `k`), or `None` (and the springs cleared) where the two do not touch. The springs
+    /// stretch by the relative motion at half-step velocities; the dashpots take the predicted
+    /// ones.
     #[inline(always)]
-    fn evaluate(&self, [i, j]: [u32; 2], history: &mut ContactHistory) -> Option<PairForces> {
+    fn evaluate(&self, [i, j]: [u32; 2], springs: &mut SpringsMut, k: usize) -> Option<PairForces> {
         let p = self.particles;
         let (i, j) = (i as usize, j as usize);
         let Some(geometry) = touching_spheres(p.position[i], p.radius[i], p.position[j], p.radius[j]) else {
-            forget(history);
+            springs.forget(k);
             return None;
         };
         let (v, w) = self.predicted;
@@ -107,7 +108,9 @@ impl Contacts<'_> {
         let reduced_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
         let material = &self.contact[p.material[i] * self.material_count + p.material[j]];
         let params = material.pair_parameters(p.radius[i], Some(p.radius[j]), reduced_mass);
-        let f = frictional_contact_over_step(&geometry, &drift, &current, &params, history, self.dt);
+        let mut history = springs.get(k);
+        let f = frictional_contact_over_step(&geometry, &drift, &current, &params, &mut history, self.dt);
+        springs.put(k, &history);
         Some(PairForces { force_i: f.force_i, torque_i: f.torque_i, torque_j: f.torque_j })
     }
 }
@@ -570,7 +573,8 @@ impl World {
 
     /// Rebuilds the pair list from the neighbour list's candidates less the intact bonds.
     fn refresh_pairs(&mut self) {
-        self.pairs.rebuild(unbonded(self.neighbors.pairs(), self.bonds.as_ref().map(|b| &b.store)));
+        let with_moments = self.contact.iter().any(|m| m.material().mu_r > 0.0 || m.material().mu_o > 0.0);
+        self.pairs.rebuild(unbonded(self.neighbors.pairs(), self.bonds.as_ref().map(|b| &b.store)), with_moments);
         self.scratch.pair_blocks.build(self.particles.len(), self.pairs.pairs.iter().map(|&[i, j]| (i, j)));
     }
 
@@ -612,13 +616,11 @@ impl World {
         }
     }
 
-    /// Sets `force` and `torque` to the sums of every particle's bond forces (zero without
-    /// bonds), advancing the bonds by `dt`; logs and marks the bonds that broke, and says
-    /// whether one did.
+    /// Sets `force` and `torque` to the sums of every particle's bond forces (leaves them
+    /// without bonds: the contact pass starts them then), advancing the bonds by `dt`; logs and
+    /// marks the bonds that broke, and says whether one did.
     fn sum_bond_forces(&mut self, force: &mut [Vector], torque: &mut [Vector], dt: Real) -> bool {
         let Some(bonds) = &mut self.bonds else {
-            force.fill(Vector::zeros());
-            torque.fill(Vector::zeros());
             return false;
         };
         let p = &self.particles;
@@ -777,21 +779,20 @@ impl World {
         let blocks = 0..table.blocks();
         let add = |a: usize, b: usize| a + b;
         // Round 1: the crossing pairs, into their slots.
-        let histories = self.pairs.histories.as_mut_slice();
         let touching_crossing = in_blocks(
             blocks.clone(),
-            (&mut *histories, out.as_mut_slice()),
-            &|(histories, out): (&mut [ContactHistory], &mut [PairForces]), first, middle| {
-                let (a, b) = histories.split_at_mut(table.start(middle) - table.start(first));
+            (self.pairs.springs.as_mut(), out.as_mut_slice()),
+            &|(springs, out): (SpringsMut, &mut [PairForces]), first, middle| {
+                let (a, b) = springs.split_at(table.start(middle) - table.start(first));
                 let (out_a, out_b) = out.split_at_mut(table.crossing_of(middle).start - table.crossing_of(first).start);
                 ((a, out_a), (b, out_b))
             },
-            &|b, (histories, out): (&mut [ContactHistory], &mut [PairForces])| {
+            &|b, (mut springs, out): (SpringsMut, &mut [PairForces])| {
                 let start = table.start(b);
                 let mut touching = 0;
                 for (slot, &k) in out.iter_mut().zip(&table.crossing[table.crossing_of(b)]) {
                     let k = k as usize;
-                    let forces = contacts.evaluate(pairs[k], &mut histories[k - start]);
+                    let forces = contacts.evaluate(pairs[k], &mut springs, k - start);
                     touching += usize::from(forces.is_some());
                     *slot = forces.unwrap_or_default();
                 }
@@ -802,18 +803,18 @@ impl World {
 
         // Round 2: every other pair, summed as it goes, then the walls.
         let out: &[PairForces] = out;
-        type Work<'w> = (&'w mut [ContactHistory], &'w mut [Vector], &'w mut [Vector]);
+        type Work<'w> = (SpringsMut<'w>, &'w mut [Vector], &'w mut [Vector]);
         touching_crossing
             + in_blocks(
                 blocks,
-                (histories, force, torque),
-                &|(histories, force, torque): Work, first, middle| {
-                    let (a, b) = histories.split_at_mut(table.start(middle) - table.start(first));
+                (self.pairs.springs.as_mut(), force, torque),
+                &|(springs, force, torque): Work, first, middle| {
+                    let (a, b) = springs.split_at(table.start(middle) - table.start(first));
                     let at = table.particles(middle).start - table.particles(first).start;
                     let ((force_a, force_b), (torque_a, torque_b)) = (force.split_at_mut(at), torque.split_at_mut(at));
                     ((a, force_a, torque_a), (b, force_b, torque_b))
                 },
-                &|b, (histories, force, torque): Work| {
+                &|b, (mut springs, force, torque): Work| {
                     if !bonded {
                         force.fill(Vector::zeros());
                         torque.fill(Vector::zeros());
@@ -830,7 +831,7 @@ impl World {
                             force[i] += slot.force_i;
                             torque[i] += slot.torque_i;
                         } else if let Some(slot) =
-                            contacts.evaluate([i as u32 + first as u32, j], &mut histories[k - start])
+                            contacts.evaluate([i as u32 + first as u32, j], &mut springs, k - start)
                         {
                             let j = j as usize - first;
                             force[i] += slot.force_i;
