@@ -334,6 +334,29 @@ impl BondStore {
         }
     }
 
+    /// Gives every bond the particles' new indices after the particles were reordered:
+    /// particle `x` is now `new_index[x]`. A bond whose two particles swap order is turned
+    /// round: `i` and `j` trade places, which reverses its normal and relative motion, so the
+    /// shear and torsion springs change sign (`xi_s`, `xi_o` follow `v_i - v_j` and
+    /// `n (w_i - w_j) . n`) while the rolling spring (`-a n x (w_i - w_j)`) stays. The store is
+    /// sorted again; broken marks and counts are kept.
+    pub fn renumber(&mut self, new_index: &[u32]) {
+        let c = &mut self.columns;
+        for k in 0..c.i.len() {
+            let (i, j) = (new_index[c.i[k] as usize], new_index[c.j[k] as usize]);
+            if i < j {
+                (c.i[k], c.j[k]) = (i, j);
+            } else {
+                (c.i[k], c.j[k]) = (j, i);
+                c.xi_s[k] = -c.xi_s[k];
+                c.xi_o[k] = -c.xi_o[k];
+            }
+        }
+        let mut order: Vec<usize> = (0..c.i.len()).collect();
+        order.sort_unstable_by_key(|&k| (c.i[k], c.j[k]));
+        each_column!(c, |column| *column = order.iter().map(|&k| column[k]).collect());
+    }
+
     /// Marks bond `k` broken in `mode` (O(1)); it stays in place until [`compact`](Self::compact).
     /// Marking a bond already marked changes nothing.
     pub fn mark_broken(&mut self, k: usize, mode: FailureMode) {

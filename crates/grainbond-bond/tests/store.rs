@@ -144,3 +144,88 @@ fn serde_round_trip_is_bitwise_and_checks_the_order() {
     let err = ron::from_str::<BondStore>(&short).unwrap_err().to_string();
     assert!(err.contains("`j` has 39 entries"), "{err}");
 }
+
+/// Per-particle sums of a pass's slots (force, torque), summed by particle index.
+fn sums(store: &BondStore, out: &[grainbond_geom::PairForces], n: usize) -> Vec<(Vector, Vector)> {
+    let mut sums = vec![(Vector::zeros(), Vector::zeros()); n];
+    for (k, slot) in out.iter().enumerate() {
+        let (i, j) = store.pair(k);
+        sums[i as usize].0 += slot.force_i;
+        sums[i as usize].1 += slot.torque_i;
+        sums[j as usize].0 -= slot.force_i;
+        sums[j as usize].1 += slot.torque_j;
+    }
+    sums
+}
+
+#[test]
+fn renumbered_bonds_act_on_the_same_particles_with_the_same_forces() {
+    use grainbond_geom::{Bodies, PairForces};
+    let n = 14;
+    let wobble =
+        |x: usize, s: Real| Vector::new((x as Real * 1.3).sin(), (x as Real * 2.1).cos(), (x as Real * 0.7).sin()) * s;
+    let position: Vec<Vector> = (0..n).map(|x| Vector::new(x as Real * 3.99e-3, 0.0, 0.0) + wobble(x, 3e-4)).collect();
+    let radius: Vec<Real> = (0..n).map(|x| 2e-3 + 1e-4 * (x % 3) as Real).collect();
+    let velocity: Vec<Vector> = (0..n).map(|x| wobble(x + 5, 1e-2)).collect();
+    let spin: Vec<Vector> = (0..n).map(|x| wobble(x + 9, 3.0)).collect();
+    let material = BondMaterial { gamma_s: 0.1, gamma_r: 1e-4, gamma_o: 1e-4, ..Default::default() };
+    // The sample's bonds, too strong to break over these distances.
+    let strong = sample();
+    let mut before = BondStore::from_pairs((0..strong.len()).map(|k| {
+        let (i, j) = strong.pair(k);
+        (i, j, BondState { thresholds: Thresholds::from_strength(1e9, 4e-3), ..strong.state(k) })
+    }))
+    .unwrap();
+    before.mark_broken(7, FailureMode::Bending);
+    // Reversed order turns every bond round; the rotation by 5 keeps some and turns others.
+    for new_index in [(0..n as u32).rev().collect::<Vec<_>>(), (0..n as u32).map(|x| (x + 5) % n as u32).collect()] {
+        let mut after = before.clone();
+        after.renumber(&new_index);
+        assert_eq!(after.broken_counts(), before.broken_counts());
+        assert_eq!(after.intact(), before.intact());
+        let list = pairs(&after);
+        assert!(list.windows(2).all(|w| w[0] < w[1]) && list.iter().all(|(i, j)| i < j), "sorted again");
+        let permute = |a: &[Vector]| {
+            let mut b = a.to_vec();
+            (0..n).for_each(|x| b[new_index[x] as usize] = a[x]);
+            b
+        };
+        let permute_radius = {
+            let mut b = radius.clone();
+            (0..n).for_each(|x| b[new_index[x] as usize] = radius[x]);
+            b
+        };
+        let [p, v, w] = [&position, &velocity, &spin].map(|a| permute(a));
+        let mut outcomes = Vec::new();
+        for (store, position, radius, velocity, spin) in
+            [(&mut before.clone(), &position, &radius, &velocity, &spin), (&mut after, &p, &permute_radius, &v, &w)]
+        {
+            let bodies = Bodies { position, radius, drift_velocity: velocity, drift_spin: spin, velocity, spin };
+            let mut out: Vec<PairForces> = Vec::new();
+            let broke = store.interact_all(&bodies, &material, StiffnessReading::Scaled, 1e-6, &mut out);
+            assert!(broke.is_empty());
+            outcomes.push((sums(store, &out, n), store.clone()));
+        }
+        let scale = outcomes[0].0.iter().map(|(f, t)| f.norm().max(t.norm() * 1e3)).fold(0.0, Real::max);
+        assert!(scale > 0.0);
+        for x in 0..n {
+            let (f_a, t_a) = outcomes[0].0[x];
+            let (f_b, t_b) = outcomes[1].0[new_index[x] as usize];
+            assert!((f_a - f_b).norm() <= 1e-12 * scale, "force on particle {x}: {f_a} vs {f_b}");
+            assert!((t_a - t_b).norm() * 1e3 <= 1e-12 * scale, "torque on particle {x}: {t_a} vs {t_b}");
+        }
+        let (stepped, renumbered) = (&outcomes[0].1, &outcomes[1].1);
+        for k in 0..stepped.len() {
+            let (i, j) = stepped.pair(k);
+            let (a, b) = (new_index[i as usize], new_index[j as usize]);
+            let m = renumbered.find(a.min(b), a.max(b)).expect("every bond is kept");
+            assert_eq!(renumbered.is_broken(m), stepped.is_broken(k));
+            let (s, r) = (stepped.state(k), renumbered.state(m));
+            let turned = if a < b { 1.0 } else { -1.0 };
+            assert!((s.xi_s - turned * r.xi_s).norm() <= 1e-12 * s.xi_s.norm().max(1e-12), "xi_s of bond {k}");
+            assert!((s.xi_r - r.xi_r).norm() <= 1e-12 * s.xi_r.norm().max(1e-12), "xi_r of bond {k}");
+            assert!((s.xi_o - turned * r.xi_o).norm() <= 1e-12 * s.xi_o.norm().max(1e-12), "xi_o of bond {k}");
+            assert_eq!(s.delta_0, r.delta_0);
+        }
+    }
+}

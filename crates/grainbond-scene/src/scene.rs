@@ -295,12 +295,28 @@ pub enum TimeStep {
 }
 
 /// Neighbour search settings.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NeighborSettings {
     /// Verlet skin (m); default a tenth of the largest diameter.
     #[serde(default)]
     pub skin: Option<Real>,
+    /// Whether the particles are stored again along the Morton curve at a rebuild of the
+    /// neighbour list when they lie scattered in memory (a sample of 4,096 or more whose
+    /// neighbours are far apart in index); default true. Particle ids in selections and
+    /// outputs stay those of the scene either way.
+    #[serde(default = "default_reorder")]
+    pub reorder: bool,
+}
+
+impl Default for NeighborSettings {
+    fn default() -> Self {
+        Self { skin: None, reorder: default_reorder() }
+    }
+}
+
+fn default_reorder() -> bool {
+    true
 }
 
 /// The time series to record.

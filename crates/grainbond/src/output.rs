@@ -59,7 +59,7 @@ impl Snapshots {
         (list(&self.particles), list(&self.bonds))
     }
 
-    /// Writes one snapshot: particles (radius, velocity, group, broken-bond count) as vertices,
+    /// Writes one snapshot: particles (id, radius, velocity, group, broken-bond count) as vertices,
     /// intact bonds as lines with their normal force (positive in tension), shear force and g.
     pub fn write(&mut self, world: &World) -> Result<(), IoError> {
         let p = &world.particles;
@@ -74,10 +74,12 @@ impl Snapshots {
         }
         let mut broken_count = vec![0u32; p.len()];
         let (mut lines, mut normal, mut shear, mut g) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let ids: Vec<u32> = (0..p.len()).map(|slot| world.id(slot)).collect();
         if let Some(bonds) = &world.bonds {
+            let slots = world.slots();
             for b in &bonds.broken {
-                broken_count[b.i as usize] += 1;
-                broken_count[b.j as usize] += 1;
+                broken_count[slots[b.i as usize] as usize] += 1;
+                broken_count[slots[b.j as usize] as usize] += 1;
             }
             for (pair, forces) in world.bond_forces() {
                 lines.push(pair);
@@ -89,6 +91,7 @@ impl Snapshots {
         let file = self.dir.join(format!("particles_{frame:05}.vtu"));
         VtuFile::new(&points)
             .vertex_per_point()
+            .point_data("id", DataValues::U32(&ids))
             .point_data("radius_m", DataValues::F64(&p.radius))
             .point_data("velocity_m_s", DataValues::Vec3(&velocity))
             .point_data("group", DataValues::U32(&group))

@@ -119,6 +119,33 @@ impl<'a> SpringsMut<'a> {
 }
 
 impl PairList {
+    /// Gives every pair the particles' new indices after the particles were reordered
+    /// (particle `x` is now `new_index[x]`), sorted again. A pair whose particles swap order is
+    /// turned round, which reverses its normal and relative motion: the tangential and torsion
+    /// springs change sign, the rolling spring (`-a n x (w_i - w_j)`) stays.
+    pub fn renumber(&mut self, new_index: &[u32]) {
+        let mut renumbered: Vec<([u32; 2], ContactHistory)> = (0..self.pairs.len())
+            .map(|k| {
+                let [i, j] = self.pairs[k].map(|x| new_index[x as usize]);
+                let history = self.springs.history(k);
+                match i < j {
+                    true => ([i, j], history),
+                    false => (
+                        [j, i],
+                        ContactHistory { tangential: -history.tangential, torsion: -history.torsion, ..history },
+                    ),
+                }
+            })
+            .collect();
+        renumbered.sort_unstable_by_key(|(pair, _)| *pair);
+        let with_moments = !self.springs.moments.is_empty();
+        self.pairs = renumbered.iter().map(|(pair, _)| *pair).collect();
+        self.springs.tangential = renumbered.iter().map(|(_, h)| h.tangential).collect();
+        if with_moments {
+            self.springs.moments = renumbered.iter().map(|(_, h)| [h.rolling, h.torsion]).collect();
+        }
+    }
+
     /// Replaces the pair list by `new_pairs` (sorted), keeping the springs of every pair in
     /// both; the rolling and torsion springs are kept `with_moments` only (a material of the
     /// run resists rolling or torsion).
@@ -185,6 +212,45 @@ mod tests {
         let file = ron::to_string(&list).unwrap();
         let back: PairList = ron::from_str(&file).unwrap();
         assert_eq!(format!("{:?}", back.springs.history(0)), format!("{:?}", list.springs.history(0)));
+    }
+
+    #[test]
+    fn a_renumbered_contact_turned_round_gives_the_same_forces() {
+        use grainbond_contact::{ContactMaterial, frictional_contact};
+        use grainbond_geom::sphere_sphere;
+        let x = [Vector::new(1e-3, 2e-4, -3e-4), Vector::new(4.7e-3, -1e-4, 5e-4)];
+        let a = [2e-3, 1.9e-3];
+        let v = [Vector::new(0.01, -0.02, 0.005), Vector::new(-0.01, 0.004, 0.0)];
+        let w = [Vector::new(3.0, -1.0, 2.0), Vector::new(-2.0, 0.5, 4.0)];
+        let material = ContactMaterial { mu_r: 0.1, mu_o: 0.1, ..Default::default() };
+        let history = ContactHistory {
+            tangential: Vector::new(1e-7, -2e-7, 3e-8),
+            rolling: Vector::new(-4e-7, 1e-7, 2e-7),
+            torsion: Vector::new(1e-7, -3e-7, 2e-7),
+        };
+        let forces = |i: usize, j: usize, mut history: ContactHistory| {
+            let geometry = sphere_sphere(x[i], a[i], x[j], a[j]).unwrap();
+            let kinematics = geometry.kinematics(v[i], w[i], v[j], w[j]);
+            let params = material.pair_parameters(a[i], Some(a[j]), 1e-4);
+            let f = frictional_contact(&geometry, &kinematics, &params, &mut history, 1e-6);
+            (f, history)
+        };
+        let mut list = PairList::default();
+        list.rebuild([[0, 1]], true);
+        list.springs.as_mut().put(0, &history);
+        list.renumber(&[1, 0]);
+        assert_eq!(list.pairs, [[0, 1]]);
+        let (straight, stepped) = forces(0, 1, history);
+        let (turned, turned_stepped) = forces(1, 0, list.springs.history(0));
+        let close = |a: Vector, b: Vector| (a - b).norm() <= 1e-12 * a.norm().max(b.norm());
+        assert!(straight.normal > 0.0 && straight.tangential.norm() > 0.0);
+        assert!(close(turned.force_i, -straight.force_i), "{} vs {}", turned.force_i, -straight.force_i);
+        assert!(close(turned.torque_i, straight.torque_j), "{} vs {}", turned.torque_i, straight.torque_j);
+        assert!(close(turned.torque_j, straight.torque_i), "{} vs {}", turned.torque_j, straight.torque_i);
+        assert!(
+            close(turned_stepped.tangential, -stepped.tangential) && close(turned_stepped.torsion, -stepped.torsion)
+        );
+        assert!(close(turned_stepped.rolling, stepped.rolling));
     }
 
     #[test]

@@ -33,6 +33,24 @@ pub struct Particles {
 }
 
 impl Particles {
+    /// Reorders every property: slot `k` takes what slot `order[k]` held.
+    pub fn permute(&mut self, order: &[u32]) {
+        fn take<T: Copy>(column: &mut Vec<T>, order: &[u32]) {
+            *column = order.iter().map(|&old| column[old as usize]).collect();
+        }
+        take(&mut self.position, order);
+        take(&mut self.velocity, order);
+        take(&mut self.spin, order);
+        take(&mut self.force, order);
+        take(&mut self.torque, order);
+        take(&mut self.radius, order);
+        take(&mut self.mass, order);
+        take(&mut self.inv_mass, order);
+        take(&mut self.inv_inertia, order);
+        take(&mut self.material, order);
+        take(&mut self.motion, order);
+    }
+
     /// Particles from their initial states and the density of each material.
     pub fn new(init: &[ParticleInit], density: &[Real]) -> Self {
         let mass: Vec<Real> = init.iter().map(|q| density[q.material] * 4.0 / 3.0 * PI * q.radius.powi(3)).collect();

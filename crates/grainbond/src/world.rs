@@ -14,7 +14,7 @@ use grainbond_contact::{
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{Bodies, PairForces, Wall, sphere_sphere, touching_spheres};
 use grainbond_integrate::{Motion, kick, kick_drift_predict};
-use grainbond_neighbor::{VerletList, linked_cell_pairs};
+use grainbond_neighbor::{VerletList, linked_cell_pairs, morton_order};
 use grainbond_scene::{Region, Scene, Selection, TimeStep};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -73,6 +73,19 @@ pub struct StabilityEstimate {
 
 /// Below this many items a parallel loop runs on one thread: splitting costs more.
 const PARALLEL_GRAIN: usize = 512;
+
+/// The fewest particles whose order [`World::is_scattered`] checks: below it the arrays stay
+/// in the caches whatever the order.
+const REORDER_MIN_PARTICLES: usize = 4096;
+
+/// How scattered, in units of `N^(2/3)`, the mean index distance of candidate pairs may grow
+/// before the particles are reordered (see [`World::is_scattered`]).
+const REORDER_SCATTER: Real = 2.0;
+
+/// The id of the particle in slot `slot`, given the slots' ids (empty: every particle in its own).
+fn id_of(ids: &[u32], slot: usize) -> u32 {
+    ids.get(slot).copied().unwrap_or(slot as u32)
+}
 
 /// Bonds a round of the bond pass evaluates at a time into a buffer it then sums (a multiple
 /// of the four lanes).
@@ -250,6 +263,9 @@ pub struct World {
     predicted_spin: Vec<Vector>,
     /// The Verlet skin (m).
     skin: Real,
+    /// Whether scattered particles are reordered at rebuilds ([`World::is_scattered`]).
+    #[serde(default = "reorder_by_default")]
+    reorder: bool,
     #[serde(skip)]
     scratch: Scratch,
     /// Touching unbonded pairs (walls included) in the last force evaluation.
@@ -261,9 +277,17 @@ pub struct World {
     /// The scene's domain: free particles that leave it are held (`Scene::domain`).
     #[serde(default)]
     domain: Option<Region>,
-    /// Particles held because they left the domain, in the order they left.
+    /// Particles held because they left the domain (their ids), in the order they left.
     #[serde(default)]
     pub lost: Vec<u32>,
+    /// The id (index in the scene) of the particle in each slot, once the particles have been
+    /// reordered along the Morton curve; empty while every particle is in its own slot.
+    #[serde(default)]
+    ids: Vec<u32>,
+}
+
+fn reorder_by_default() -> bool {
+    true
 }
 
 fn unbuilt_neighbor_list() -> VerletList {
@@ -327,6 +351,7 @@ impl World {
             material_count,
             neighbors: VerletList::new(skin),
             skin,
+            reorder: scene.neighbor.reorder,
             scratch: Scratch::default(),
             pairs: PairList::default(),
             contact_count: 0,
@@ -334,6 +359,7 @@ impl World {
             groups: Vec::new(),
             domain: scene.domain.clone(),
             lost: Vec::new(),
+            ids: Vec::new(),
         };
         world.update_neighbors();
         world.dt = world.time_step_for(scene);
@@ -549,8 +575,77 @@ impl World {
     fn update_neighbors(&mut self) {
         if self.neighbors.update(&self.particles.position, &self.particles.radius) {
             self.hold_lost_particles();
+            if self.reorder && self.is_scattered() {
+                self.reorder_along_morton_curve();
+            }
             self.refresh_pairs();
         }
+    }
+
+    /// The id (index in the scene) of the particle in slot `slot`.
+    pub fn id(&self, slot: usize) -> u32 {
+        id_of(&self.ids, slot)
+    }
+
+    /// The slot of every particle id (the inverse of [`World::id`]).
+    pub fn slots(&self) -> Vec<u32> {
+        let mut slots: Vec<u32> = (0..self.particles.len() as u32).collect();
+        for (slot, &id) in self.ids.iter().enumerate() {
+            slots[id as usize] = slot as u32;
+        }
+        slots
+    }
+
+    /// Whether the particles lie so scattered in memory that reordering them pays: a sample
+    /// of at least [`REORDER_MIN_PARTICLES`] whose candidate pairs lie further apart in index,
+    /// on average, than [`REORDER_SCATTER`] times `N^(2/3)` (a lattice stored row by row, or
+    /// along the Morton curve, gives about 0.4; particles in random order `N^(1/3)/3`).
+    fn is_scattered(&self) -> bool {
+        let n = self.particles.len();
+        let pairs = self.neighbors.pairs();
+        if n < REORDER_MIN_PARTICLES || pairs.is_empty() {
+            return false;
+        }
+        let spread: u64 = pairs.iter().map(|&[i, j]| u64::from(j - i)).sum();
+        spread as Real / pairs.len() as Real > REORDER_SCATTER * (n as Real).powf(2.0 / 3.0)
+    }
+
+    /// Stores the particles in the order of the Morton curve (cells of a diameter), carrying
+    /// along everything kept by particle index: state, walls' histories, bonds and contact
+    /// springs (turned round where a pair's order flips), groups; then rebuilds the
+    /// neighbour list for the new indices. Ids ([`World::id`]) stay those of the scene.
+    fn reorder_along_morton_curve(&mut self) {
+        let n = self.particles.len();
+        let diameter = 2.0 * self.particles.radius.iter().cloned().fold(0.0, Real::max);
+        let order = morton_order(&self.particles.position, diameter);
+        if order.iter().enumerate().all(|(slot, &old)| slot == old as usize) {
+            return;
+        }
+        let mut new_index = vec![0u32; n];
+        for (slot, &old) in order.iter().enumerate() {
+            new_index[old as usize] = slot as u32;
+        }
+        self.particles.permute(&order);
+        for column in [&mut self.predicted_velocity, &mut self.predicted_spin] {
+            *column = order.iter().map(|&old| column[old as usize]).collect();
+        }
+        let walls = self.walls.len();
+        self.wall_histories = order
+            .iter()
+            .flat_map(|&old| self.wall_histories[old as usize * walls..(old as usize + 1) * walls].iter().copied())
+            .collect();
+        self.ids = order.iter().map(|&old| id_of(&self.ids, old as usize)).collect();
+        if let Some(bonds) = &mut self.bonds {
+            bonds.store.renumber(&new_index);
+        }
+        self.rebuild_bond_table();
+        self.pairs.renumber(&new_index);
+        for group in &mut self.groups {
+            group.members = group.members.iter().map(|&x| new_index[x as usize]).collect();
+            group.members.sort_unstable();
+        }
+        self.neighbors = VerletList::new(self.skin);
+        self.neighbors.update(&self.particles.position, &self.particles.radius);
     }
 
     /// Holds the free particles that have left the domain, at rest where they are. Checked at
@@ -566,7 +661,7 @@ impl World {
                 {
                     *v = Vector::zeros();
                 }
-                self.lost.push(i as u32);
+                self.lost.push(id_of(&self.ids, i));
             }
         }
     }
@@ -713,7 +808,9 @@ impl World {
             let (a, b) = (i as usize, j as usize);
             let geometry = sphere_sphere(p.position[a], p.radius[a], p.position[b], p.radius[b])
                 .expect("a bond that broke had a geometry");
-            bonds.broken.push(BrokenBond::new(self.step, self.time, (i, j), &p.position[a], &geometry, breakage));
+            let (id_a, id_b) = (id_of(&self.ids, a), id_of(&self.ids, b));
+            let ids = (id_a.min(id_b), id_a.max(id_b));
+            bonds.broken.push(BrokenBond::new(self.step, self.time, ids, &p.position[a], &geometry, breakage));
         }
         true
     }
@@ -913,10 +1010,11 @@ impl World {
                 if let Some(bad) = ids.iter().find(|&&i| i as usize >= p.len()) {
                     return Err(format!("particle {bad} does not exist (there are {})", p.len()));
                 }
-                let mut ids = ids.clone();
-                ids.sort_unstable();
-                ids.dedup();
-                ids
+                let slots = self.slots();
+                let mut chosen: Vec<u32> = ids.iter().map(|&id| slots[id as usize]).collect();
+                chosen.sort_unstable();
+                chosen.dedup();
+                chosen
             }
             Selection::TouchingWall { wall, tolerance } => {
                 let wall = self
