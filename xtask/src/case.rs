@@ -4,7 +4,7 @@
 use crate::Result;
 use clap::{Args, ValueEnum};
 use grainbond::run_scene;
-use grainbond_scene::Scene;
+use grainbond_scene::{MotionSpec, ParticleSource, ParticleSpec, Scene};
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 
@@ -55,6 +55,13 @@ pub struct CaseArgs {
     /// Timed steps continue until at least this wall time (s).
     #[arg(long)]
     pub seconds: f64,
+    /// List the lattice's beads in a scrambled order (slot `k` takes bead `p k mod N`, `p` a
+    /// large prime), as a packing generated in random order would be.
+    #[arg(long)]
+    pub scrambled: bool,
+    /// Keep the beads in the listed order (the scene's `neighbor.reorder: false`).
+    #[arg(long)]
+    pub no_reorder: bool,
 }
 
 /// What one case measured.
@@ -149,9 +156,38 @@ pub fn run(args: &CaseArgs) -> Result<()> {
     Ok(())
 }
 
+/// A prime that divides no lattice size the bench runs: `k -> SCRAMBLE k mod N` permutes.
+const SCRAMBLE: u64 = 1_000_003;
+
+/// `scene` with its beads listed one by one in the scrambled order of [`CaseArgs::scrambled`].
+fn scrambled(scene: &Scene) -> Result<Scene> {
+    let beads = scene.build_particles()?;
+    let n = beads.len() as u64;
+    if n % SCRAMBLE == 0 {
+        return Err(format!("{n} beads cannot be scrambled by {SCRAMBLE}").into());
+    }
+    let material = scene.materials.keys().next().ok_or("the lattice scene has no material")?.clone();
+    let specs = (0..n)
+        .map(|k| &beads[(k * SCRAMBLE % n) as usize])
+        .map(|b| ParticleSpec {
+            position: b.position,
+            radius: b.radius,
+            material: material.clone(),
+            velocity: b.velocity,
+            spin: b.spin,
+            motion: MotionSpec::Free,
+        })
+        .collect();
+    Ok(Scene { particles: vec![ParticleSource::Explicit(specs)], ..scene.clone() })
+}
+
 fn measure(args: &CaseArgs, counts: (u32, u32, u32)) -> Result<CaseResult> {
     let setup = Instant::now();
-    let scene = scene(args.case, counts)?;
+    let mut scene = scene(args.case, counts)?;
+    if args.scrambled {
+        scene = scrambled(&scene)?;
+    }
+    scene.neighbor.reorder = !args.no_reorder;
     // The Bond and Assign stages are instantaneous: run_scene applies them and steps nothing.
     let mut world = run_scene(&scene, None)?.world;
     let setup_s = setup.elapsed().as_secs_f64();
