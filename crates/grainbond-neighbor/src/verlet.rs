@@ -31,8 +31,6 @@ pub struct VerletList {
     stale: bool,
     /// Number of builds so far.
     rebuilds: u64,
-    /// Grid buffers reused across builds.
-    cells: LinkedCells,
 }
 
 impl VerletList {
@@ -43,7 +41,7 @@ impl VerletList {
     /// If `skin` is negative or not finite.
     pub fn new(skin: f64) -> Self {
         assert!(skin.is_finite() && skin >= 0.0, "skin must be finite and non-negative");
-        Self { skin, pairs: Vec::new(), reference: Vec::new(), stale: true, rebuilds: 0, cells: LinkedCells::new() }
+        Self { skin, pairs: Vec::new(), reference: Vec::new(), stale: true, rebuilds: 0 }
     }
 
     /// Rebuilds the list if needed and returns whether it did.
@@ -61,7 +59,9 @@ impl VerletList {
             || positions.len() != self.reference.len()
             || positions.iter().zip(&self.reference).any(|(x, x0)| (x - x0).norm_squared() > trigger);
         if rebuild {
-            self.cells.find_pairs(positions, radii, self.skin, &mut self.pairs);
+            // The grid lives for the build only: kept, its buffers (about 100 bytes a particle)
+            // would outweigh the allocations of a build that comes once in many steps.
+            LinkedCells::new().find_pairs(positions, radii, self.skin, &mut self.pairs);
             self.reference.clear();
             self.reference.extend_from_slice(positions);
             self.stale = false;
