@@ -1,6 +1,11 @@
 //! Verlet (neighbour) list with a skin, rebuilt on a displacement criterion.
 
 use crate::linked_cells::LinkedCells;
+use rayon::prelude::*;
+
+/// Particles a thread checks at least in the displacement test of [`VerletList::update`]
+/// (it runs every step: serial, it held the cheap unbonded steps back on two threads).
+const CHECK_GRAIN: usize = 4096;
 use nalgebra::Vector3;
 
 /// Candidate pairs within `a_i + a_j + skin`, reused over many steps.
@@ -57,7 +62,11 @@ impl VerletList {
         let trigger = 0.25 * self.skin * self.skin;
         let rebuild = self.stale
             || positions.len() != self.reference.len()
-            || positions.iter().zip(&self.reference).any(|(x, x0)| (x - x0).norm_squared() > trigger);
+            || positions
+                .par_iter()
+                .zip(self.reference.par_iter())
+                .with_min_len(CHECK_GRAIN)
+                .any(|(x, x0)| (x - x0).norm_squared() > trigger);
         if rebuild {
             // The grid lives for the build only: kept, its buffers (about 100 bytes a particle)
             // would outweigh the allocations of a build that comes once in many steps.
