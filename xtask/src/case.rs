@@ -163,7 +163,7 @@ const SCRAMBLE: u64 = 1_000_003;
 fn scrambled(scene: &Scene) -> Result<Scene> {
     let beads = scene.build_particles()?;
     let n = beads.len() as u64;
-    if n % SCRAMBLE == 0 {
+    if n.is_multiple_of(SCRAMBLE) {
         return Err(format!("{n} beads cannot be scrambled by {SCRAMBLE}").into());
     }
     let material = scene.materials.keys().next().ok_or("the lattice scene has no material")?.clone();

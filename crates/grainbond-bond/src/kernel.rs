@@ -340,8 +340,8 @@ mod tests {
                 // A split at the second particle 100 advances each bond once, as the whole pass.
                 let limit = 100;
                 let (below, from) = (scalar(Select::Below(limit)), scalar(Select::From(limit)));
-                for k in 0..bonds {
-                    let part = if j[k] < limit { &below } else { &from };
+                for (k, &second) in j.iter().enumerate() {
+                    let part = if second < limit { &below } else { &from };
                     assert_eq!(part.1[k], all.1[k], "bond {k}");
                 }
                 let mut broke_in_parts: Vec<_> = below.0.iter().chain(&from.0).collect();
@@ -349,15 +349,10 @@ mod tests {
                 assert_eq!(format!("{broke_in_parts:?}"), format!("{:?}", all.0.iter().collect::<Vec<_>>()));
                 let none = scalar(Select::Below(0));
                 assert!(none.0.is_empty());
-                for k in 0..bonds {
-                    let left = format!(
-                        "{:?} {:?} {:?} {:?}",
-                        PairForces::default(),
-                        initial[0][k],
-                        initial[1][k],
-                        initial[2][k]
-                    );
-                    assert_eq!(none.1[k], left, "bond {k} is not selected and stays as it was");
+                for (k, per_bond) in none.1.iter().enumerate() {
+                    let [xi_s, xi_r, xi_o] = [&initial[0][k], &initial[1][k], &initial[2][k]];
+                    let left = format!("{:?} {xi_s:?} {xi_r:?} {xi_o:?}", PairForces::default());
+                    assert_eq!(per_bond, &left, "bond {k} is not selected and stays as it was");
                 }
                 for select in [Select::All, Select::Below(limit), Select::From(limit)] {
                     let scalar = format!("{:?}", scalar(select));

@@ -208,8 +208,7 @@ fn renumbered_bonds_act_on_the_same_particles_with_the_same_forces() {
         }
         let scale = outcomes[0].0.iter().map(|(f, t)| f.norm().max(t.norm() * 1e3)).fold(0.0, Real::max);
         assert!(scale > 0.0);
-        for x in 0..n {
-            let (f_a, t_a) = outcomes[0].0[x];
+        for (x, &(f_a, t_a)) in outcomes[0].0.iter().enumerate() {
             let (f_b, t_b) = outcomes[1].0[new_index[x] as usize];
             assert!((f_a - f_b).norm() <= 1e-12 * scale, "force on particle {x}: {f_a} vs {f_b}");
             assert!((t_a - t_b).norm() * 1e3 <= 1e-12 * scale, "torque on particle {x}: {t_a} vs {t_b}");
