@@ -55,8 +55,8 @@ pub struct CaseArgs {
     /// Timed steps continue until at least this wall time (s).
     #[arg(long)]
     pub seconds: f64,
-    /// List the lattice's beads in a scrambled order (slot `k` takes bead `p k mod N`, `p` a
-    /// large prime), as a packing generated in random order would be.
+    /// List the lattice's beads in a random order (sorted by a hash of their index), as a
+    /// packing generated or mixed at random would be.
     #[arg(long)]
     pub scrambled: bool,
     /// Keep the beads in the listed order (the scene's `neighbor.reorder: false`).
@@ -156,19 +156,23 @@ pub fn run(args: &CaseArgs) -> Result<()> {
     Ok(())
 }
 
-/// A prime that divides no lattice size the bench runs: `k -> SCRAMBLE k mod N` permutes.
-const SCRAMBLE: u64 = 1_000_003;
+/// The SplitMix64 finaliser: a well-mixed 64-bit hash of `k`.
+fn mix(k: u64) -> u64 {
+    let mut z = k.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
 
 /// `scene` with its beads listed one by one in the scrambled order of [`CaseArgs::scrambled`].
 fn scrambled(scene: &Scene) -> Result<Scene> {
     let beads = scene.build_particles()?;
-    let n = beads.len() as u64;
-    if n.is_multiple_of(SCRAMBLE) {
-        return Err(format!("{n} beads cannot be scrambled by {SCRAMBLE}").into());
-    }
     let material = scene.materials.keys().next().ok_or("the lattice scene has no material")?.clone();
-    let specs = (0..n)
-        .map(|k| &beads[(k * SCRAMBLE % n) as usize])
+    let mut order: Vec<usize> = (0..beads.len()).collect();
+    order.sort_by_key(|&k| mix(k as u64));
+    let specs = order
+        .iter()
+        .map(|&k| &beads[k])
         .map(|b| ParticleSpec {
             position: b.position,
             radius: b.radius,
