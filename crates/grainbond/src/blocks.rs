@@ -17,6 +17,7 @@
 //! zero slots of pairs apart too; skipping them changes no bit, since a sum that starts at
 //! `+0` is never `-0`, and adding a zero to anything else leaves it as it is.
 
+use crate::world::resize_to_fit;
 use grainbond_geom::PairForces;
 use grainbond_geom::math::Vector;
 use std::ops::Range;
@@ -66,10 +67,7 @@ impl Layout {
     /// threads of the current rayon pool.
     pub fn build(&mut self, n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) {
         self.table.build(n, pairs);
-        self.out.resize(self.table.crossing.len(), PairForces::default());
-        if self.out.capacity() > 2 * self.out.len() {
-            self.out.shrink_to_fit();
-        }
+        resize_to_fit(&mut self.out, self.table.crossing.len(), PairForces::default());
     }
 }
 
@@ -152,19 +150,53 @@ impl BlockTable {
         self.starts[b]
     }
 
+    /// Where the work of blocks `first..` is cut before block `middle`, relative to its start.
+    pub fn cut(&self, first: usize, middle: usize) -> Cut {
+        Cut {
+            interactions: self.start(middle) - self.start(first),
+            crossing: self.crossing_of(middle).start - self.crossing_of(first).start,
+            particles: self.particles(middle).start - self.particles(first).start,
+        }
+    }
+
     /// Starts the sums `force`, `torque` of block `b`'s particles (the slices hold just them)
     /// with the shares of the crossing interactions they are the second particle of.
     pub fn add_incoming(&self, b: usize, out: &[PairForces], force: &mut [Vector], torque: &mut [Vector]) {
-        let first = self.particles(b).start;
+        let particles = self.particles(b);
+        if self.incoming_offsets[particles.start] == self.incoming_offsets[particles.end] {
+            return; // nothing crosses into this block (always so for the first, or a lone one)
+        }
+        let first = particles.start;
         for (x, (f, t)) in force.iter_mut().zip(torque.iter_mut()).enumerate() {
             let (start, end) = (self.incoming_offsets[first + x], self.incoming_offsets[first + x + 1]);
             for &c in &self.incoming[start as usize..end as usize] {
-                let slot = &out[c as usize];
-                *f -= slot.force_i;
-                *t += slot.torque_j;
+                add_second_share(f, t, &out[c as usize]);
             }
         }
     }
+}
+
+/// Where [`BlockTable::cut`] cuts the work of a run of blocks: its interactions, its crossing
+/// slots and its particles, each counted from the run's start.
+pub(crate) struct Cut {
+    pub interactions: usize,
+    pub crossing: usize,
+    pub particles: usize,
+}
+
+/// Adds what an interaction's slot applies to its first particle to that particle's sums.
+#[inline(always)]
+pub(crate) fn add_first_share(force: &mut Vector, torque: &mut Vector, slot: &PairForces) {
+    *force += slot.force_i;
+    *torque += slot.torque_i;
+}
+
+/// Adds what an interaction's slot applies to its second particle (the opposite force, its own
+/// torque) to that particle's sums.
+#[inline(always)]
+pub(crate) fn add_second_share(force: &mut Vector, torque: &mut Vector, slot: &PairForces) {
+    *force -= slot.force_i;
+    *torque += slot.torque_j;
 }
 
 /// Runs `run` on every block of `blocks` with its share of `work`, which `split(work, first,

@@ -49,20 +49,37 @@ impl From<PairListFile> for PairList {
     /// Keeps the moments if any pair carries one; the next rebuild settles them by material.
     fn from(file: PairListFile) -> Self {
         let with_moments = file.histories.iter().any(|h| h.rolling != Vector::zeros() || h.torsion != Vector::zeros());
-        let tangential = file.histories.iter().map(|h| h.tangential).collect();
-        let moments = match with_moments {
-            true => file.histories.iter().map(|h| [h.rolling, h.torsion]).collect(),
-            false => Vec::new(),
-        };
-        PairList { pairs: file.pairs, springs: PairSprings { tangential, moments } }
+        PairList { pairs: file.pairs, springs: PairSprings::from_histories(file.histories.into_iter(), with_moments) }
     }
 }
 
+/// The full history of pair `k` from the springs' columns (zero moments where there are none).
+#[inline(always)]
+fn history_at(tangential: &[Vector], moments: &[[Vector; 2]], k: usize) -> ContactHistory {
+    let [rolling, torsion] = moments.get(k).copied().unwrap_or_default();
+    ContactHistory { tangential: tangential[k], rolling, torsion }
+}
+
 impl PairSprings {
+    /// The springs of the pairs' `histories`, in order, the moments kept `with_moments` only.
+    fn from_histories(histories: impl ExactSizeIterator<Item = ContactHistory>, with_moments: bool) -> Self {
+        let len = histories.len();
+        let mut springs = PairSprings {
+            tangential: Vec::with_capacity(len),
+            moments: Vec::with_capacity(if with_moments { len } else { 0 }),
+        };
+        for history in histories {
+            springs.tangential.push(history.tangential);
+            if with_moments {
+                springs.moments.push([history.rolling, history.torsion]);
+            }
+        }
+        springs
+    }
+
     /// The full history of pair `k`.
     pub fn history(&self, k: usize) -> ContactHistory {
-        let [rolling, torsion] = self.moments.get(k).copied().unwrap_or_default();
-        ContactHistory { tangential: self.tangential[k], rolling, torsion }
+        history_at(&self.tangential, &self.moments, k)
     }
 
     /// All springs, lent to a force pass.
@@ -91,8 +108,7 @@ impl<'a> SpringsMut<'a> {
     /// The history of pair `k`, to advance and [`put`](Self::put) back.
     #[inline(always)]
     pub fn get(&self, k: usize) -> ContactHistory {
-        let [rolling, torsion] = self.moments.get(k).copied().unwrap_or_default();
-        ContactHistory { tangential: self.tangential[k], rolling, torsion }
+        history_at(self.tangential, self.moments, k)
     }
 
     /// Stores the history of pair `k` (its moments only where the run keeps them).
@@ -140,10 +156,7 @@ impl PairList {
         renumbered.sort_unstable_by_key(|(pair, _)| *pair);
         let with_moments = !self.springs.moments.is_empty();
         self.pairs = renumbered.iter().map(|(pair, _)| *pair).collect();
-        self.springs.tangential = renumbered.iter().map(|(_, h)| h.tangential).collect();
-        if with_moments {
-            self.springs.moments = renumbered.iter().map(|(_, h)| [h.rolling, h.torsion]).collect();
-        }
+        self.springs = PairSprings::from_histories(renumbered.into_iter().map(|(_, history)| history), with_moments);
     }
 
     /// Replaces the pair list by `new_pairs` (sorted), keeping the springs of every pair in
@@ -155,22 +168,16 @@ impl PairList {
     pub fn rebuild(&mut self, new_pairs: impl IntoIterator<Item = [u32; 2]>, with_moments: bool) {
         let mut pairs: Vec<[u32; 2]> = new_pairs.into_iter().collect();
         pairs.shrink_to_fit();
-        let mut tangential = Vec::with_capacity(pairs.len());
-        let mut moments = Vec::with_capacity(if with_moments { pairs.len() } else { 0 });
         let mut old = 0;
-        for pair in &pairs {
+        let histories = pairs.iter().map(|pair| {
             while old < self.pairs.len() && self.pairs[old] < *pair {
                 old += 1;
             }
             let kept = old < self.pairs.len() && self.pairs[old] == *pair;
-            let history = if kept { self.springs.history(old) } else { ContactHistory::default() };
-            tangential.push(history.tangential);
-            if with_moments {
-                moments.push([history.rolling, history.torsion]);
-            }
-        }
+            if kept { self.springs.history(old) } else { ContactHistory::default() }
+        });
+        self.springs = PairSprings::from_histories(histories, with_moments);
         self.pairs = pairs;
-        self.springs = PairSprings { tangential, moments };
     }
 }
 

@@ -32,23 +32,30 @@ pub struct Particles {
     pub motion: Vec<Motion>,
 }
 
+/// Reorders `column`: entry `k` takes what entry `order[k]` held.
+pub fn permute<T: Copy>(column: &mut Vec<T>, order: &[u32]) {
+    *column = order.iter().map(|&old| column[old as usize]).collect();
+}
+
 impl Particles {
+    /// The largest radius (m), zero without particles.
+    pub fn largest_radius(&self) -> Real {
+        self.radius.iter().cloned().fold(0.0, Real::max)
+    }
+
     /// Reorders every property: slot `k` takes what slot `order[k]` held.
     pub fn permute(&mut self, order: &[u32]) {
-        fn take<T: Copy>(column: &mut Vec<T>, order: &[u32]) {
-            *column = order.iter().map(|&old| column[old as usize]).collect();
-        }
-        take(&mut self.position, order);
-        take(&mut self.velocity, order);
-        take(&mut self.spin, order);
-        take(&mut self.force, order);
-        take(&mut self.torque, order);
-        take(&mut self.radius, order);
-        take(&mut self.mass, order);
-        take(&mut self.inv_mass, order);
-        take(&mut self.inv_inertia, order);
-        take(&mut self.material, order);
-        take(&mut self.motion, order);
+        permute(&mut self.position, order);
+        permute(&mut self.velocity, order);
+        permute(&mut self.spin, order);
+        permute(&mut self.force, order);
+        permute(&mut self.torque, order);
+        permute(&mut self.radius, order);
+        permute(&mut self.mass, order);
+        permute(&mut self.inv_mass, order);
+        permute(&mut self.inv_inertia, order);
+        permute(&mut self.material, order);
+        permute(&mut self.motion, order);
     }
 
     /// Particles from their initial states and the density of each material.

@@ -1,10 +1,10 @@
 //! The World: particle state, walls, the pair list with contact histories, and the clock.
 
-use crate::blocks::{Layout, in_blocks};
+use crate::blocks::{Layout, add_first_share, add_second_share, in_blocks};
 use crate::error::RunError;
 use crate::mixing::mix;
 use crate::pairs::{PairList, SpringsMut, unbonded};
-use crate::particles::Particles;
+use crate::particles::{Particles, permute};
 use grainbond_bond::{
     BondForces, BondMaterial, BondPass, BondSlice, BondStore, Breakage, BrokenBond, Select, bond_single,
 };
@@ -130,7 +130,7 @@ impl Contacts<'_> {
 
 /// Resizes a work array to `len`, giving memory back when it would keep more than twice what it
 /// needs (after bonding, a sample's contact pairs become bonds and its pair arrays shrink).
-fn resize_to_fit<T: Clone>(array: &mut Vec<T>, len: usize, value: T) {
+pub(crate) fn resize_to_fit<T: Clone>(array: &mut Vec<T>, len: usize, value: T) {
     array.resize(len, value);
     if array.capacity() > 2 * len {
         array.shrink_to_fit();
@@ -334,7 +334,7 @@ impl World {
                 force: Vector::zeros(),
             })
             .collect();
-        let max_diameter = 2.0 * particles.radius.iter().cloned().fold(0.0, Real::max);
+        let max_diameter = 2.0 * particles.largest_radius();
         let skin = scene.neighbor.skin.unwrap_or(0.1 * max_diameter);
         let n = particles.len();
         let mut world = World {
@@ -407,7 +407,7 @@ impl World {
     /// covered by a floor: one contact of the stiffest springs between two lightest particles.
     pub fn stability(&self) -> StabilityEstimate {
         let p = &self.particles;
-        let a_max = p.radius.iter().cloned().fold(0.0, Real::max);
+        let a_max = p.largest_radius();
         let contact_springs = |m: &ContactMaterial, a_i: Real, a_j: Option<Real>| {
             let k = |c| pair_stiffness(c, m.stiffness, a_i, a_j);
             let moment = |c, mu: Real| if mu > 0.0 { k(c) } else { 0.0 };
@@ -616,7 +616,7 @@ impl World {
     /// neighbour list for the new indices. Ids ([`World::id`]) stay those of the scene.
     fn reorder_along_morton_curve(&mut self) {
         let n = self.particles.len();
-        let diameter = 2.0 * self.particles.radius.iter().cloned().fold(0.0, Real::max);
+        let diameter = 2.0 * self.particles.largest_radius();
         let order = morton_order(&self.particles.position, diameter);
         if order.iter().enumerate().all(|(slot, &old)| slot == old as usize) {
             return;
@@ -626,9 +626,8 @@ impl World {
             new_index[old as usize] = slot as u32;
         }
         self.particles.permute(&order);
-        for column in [&mut self.predicted_velocity, &mut self.predicted_spin] {
-            *column = order.iter().map(|&old| column[old as usize]).collect();
-        }
+        permute(&mut self.predicted_velocity, &order);
+        permute(&mut self.predicted_spin, &order);
         let walls = self.walls.len();
         self.wall_histories = order
             .iter()
@@ -740,7 +739,7 @@ impl World {
             (bonds.store.slice_mut(), out.as_mut_slice()),
             &|(slice, out): (BondSlice, &mut [PairForces]), first, middle| {
                 let (a, b) = slice.split_at(table.start(middle));
-                let (out_a, out_b) = out.split_at_mut(table.crossing_of(middle).start - table.crossing_of(first).start);
+                let (out_a, out_b) = out.split_at_mut(table.cut(first, middle).crossing);
                 ((a, out_a), (b, out_b))
             },
             &|b, (mut slice, out): (BondSlice, &mut [PairForces])| {
@@ -760,7 +759,7 @@ impl World {
             (bonds.store.slice_mut(), force, torque),
             &|(slice, force, torque): (BondSlice, &mut [Vector], &mut [Vector]), first, middle| {
                 let (a, b) = slice.split_at(table.start(middle));
-                let at = table.particles(middle).start - table.particles(first).start;
+                let at = table.cut(first, middle).particles;
                 let ((force_a, force_b), (torque_a, torque_b)) = (force.split_at_mut(at), torque.split_at_mut(at));
                 ((a, force_a, torque_a), (b, force_b, torque_b))
             },
@@ -782,14 +781,11 @@ impl World {
                         let i = i as usize - first;
                         if j >= bound {
                             let slot = crossing.next().expect("a slot for every crossing bond");
-                            force[i] += slot.force_i;
-                            torque[i] += slot.torque_i;
+                            add_first_share(&mut force[i], &mut torque[i], slot);
                         } else {
                             let j = j as usize - first;
-                            force[i] += slot.force_i;
-                            torque[i] += slot.torque_i;
-                            force[j] -= slot.force_i;
-                            torque[j] += slot.torque_j;
+                            add_first_share(&mut force[i], &mut torque[i], slot);
+                            add_second_share(&mut force[j], &mut torque[j], slot);
                         }
                     }
                 }
@@ -880,8 +876,9 @@ impl World {
             blocks.clone(),
             (self.pairs.springs.as_mut(), out.as_mut_slice()),
             &|(springs, out): (SpringsMut, &mut [PairForces]), first, middle| {
-                let (a, b) = springs.split_at(table.start(middle) - table.start(first));
-                let (out_a, out_b) = out.split_at_mut(table.crossing_of(middle).start - table.crossing_of(first).start);
+                let cut = table.cut(first, middle);
+                let (a, b) = springs.split_at(cut.interactions);
+                let (out_a, out_b) = out.split_at_mut(cut.crossing);
                 ((a, out_a), (b, out_b))
             },
             &|b, (mut springs, out): (SpringsMut, &mut [PairForces])| {
@@ -906,8 +903,9 @@ impl World {
                 blocks,
                 (self.pairs.springs.as_mut(), force, torque),
                 &|(springs, force, torque): Work, first, middle| {
-                    let (a, b) = springs.split_at(table.start(middle) - table.start(first));
-                    let at = table.particles(middle).start - table.particles(first).start;
+                    let cut = table.cut(first, middle);
+                    let (a, b) = springs.split_at(cut.interactions);
+                    let at = cut.particles;
                     let ((force_a, force_b), (torque_a, torque_b)) = (force.split_at_mut(at), torque.split_at_mut(at));
                     ((a, force_a, torque_a), (b, force_b, torque_b))
                 },
@@ -925,24 +923,20 @@ impl World {
                         let i = i as usize - first;
                         if j >= bound {
                             let slot = crossing.next().expect("a slot for every crossing pair");
-                            force[i] += slot.force_i;
-                            torque[i] += slot.torque_i;
+                            add_first_share(&mut force[i], &mut torque[i], slot);
                         } else if let Some(slot) =
                             contacts.evaluate([i as u32 + first as u32, j], &mut springs, k - start)
                         {
                             let j = j as usize - first;
-                            force[i] += slot.force_i;
-                            torque[i] += slot.torque_i;
-                            force[j] -= slot.force_i;
-                            torque[j] += slot.torque_j;
+                            add_first_share(&mut force[i], &mut torque[i], &slot);
+                            add_second_share(&mut force[j], &mut torque[j], &slot);
                             touching += 1;
                         }
                     }
                     for (x, (f, t)) in force.iter_mut().zip(torque.iter_mut()).enumerate() {
                         let x = first + x;
                         for slot in &wall_out[x * wall_count..(x + 1) * wall_count] {
-                            *f += slot.force_i;
-                            *t += slot.torque_i;
+                            add_first_share(f, t, slot);
                         }
                     }
                     touching
