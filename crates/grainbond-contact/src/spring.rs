@@ -73,11 +73,12 @@ impl SpringLaw {
         let Some((f_static, f_slide)) = self.limit else {
             return trial;
         };
-        let magnitude = trial.norm();
-        if magnitude <= f_static {
+        // Squared lengths decide (a square root only for a spring that slides).
+        let magnitude_squared = trial.norm_squared();
+        if f_static >= 0.0 && magnitude_squared <= f_static * f_static {
             return trial;
         }
-        let force = trial * (f_slide / magnitude);
+        let force = trial * (f_slide / magnitude_squared.sqrt());
         *xi = if self.stiffness > 0.0 { -(force + self.damping * v) / self.stiffness } else { Vector::zeros() };
         force
     }

@@ -23,8 +23,9 @@ pub fn sphere_sphere(x_i: Vector, a_i: Real, x_j: Vector, a_j: Real) -> Option<P
 #[inline(always)]
 pub fn touching_spheres(x_i: Vector, a_i: Real, x_j: Vector, a_j: Real) -> Option<PairGeometry> {
     let d = x_i - x_j;
-    let distance = d.norm();
-    if a_i + a_j - distance > 0.0 && distance > 0.0 {
+    let (distance_squared, reach) = (d.norm_squared(), a_i + a_j);
+    if distance_squared < reach * reach && distance_squared > 0.0 {
+        let distance = distance_squared.sqrt();
         Some(PairGeometry::between_spheres(d / distance, distance, a_i, a_j))
     } else {
         None
