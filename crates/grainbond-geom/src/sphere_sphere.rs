@@ -17,9 +17,9 @@ pub fn sphere_sphere(x_i: Vector, a_i: Real, x_j: Vector, a_j: Real) -> Option<P
     Some(PairGeometry::between_spheres(d / distance, distance, a_i, a_j))
 }
 
-/// [`sphere_sphere`] of a pair that overlaps (`a_i + a_j - |d| > 0`), `None` for any other.
-/// The overlap is tested before the normal and the radii are formed, which most candidate
-/// pairs of a neighbour list never need.
+/// [`sphere_sphere`] of a pair that overlaps, `None` for any other. The overlap is tested on
+/// squared lengths, `|d|^2 < (a_i + a_j)^2`, before the distance, the normal and the radii are
+/// formed, which most candidate pairs of a neighbour list never need (docs/decisions.md).
 #[inline(always)]
 pub fn touching_spheres(x_i: Vector, a_i: Real, x_j: Vector, a_j: Real) -> Option<PairGeometry> {
     let d = x_i - x_j;
