@@ -120,3 +120,48 @@ impl SpringLawLanes {
         xi.scale(-self.stiffness) - current.scale(self.damping)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A tangent spring of `k = 1e3 N/m`, `gamma = 0.5 N s/m`, limited to `(f_static, f_slide)`.
+    fn limited(f_static: Real, f_slide: Real) -> SpringLaw {
+        SpringLaw { axis: SpringAxis::Tangent, stiffness: 1e3, damping: 0.5, limit: Some((f_static, f_slide)) }
+    }
+
+    /// One step of `law` from the spring `xi` with the normal along `z`, the pair moving at
+    /// `v` (drift and current alike) for `dt = 1e-3 s`.
+    fn step(law: &SpringLaw, xi: Vector, v: Vector) -> (Vector, Vector) {
+        let mut xi = xi;
+        let force = law.update(&mut xi, &Vector::z(), &v, &v, 1e-3);
+        (force, xi)
+    }
+
+    #[test]
+    fn a_spring_sticks_up_to_the_static_limit_and_slides_beyond_it() {
+        // Trial force -k (xi + v dt) - gamma v = -1e3 (3e-3, 4e-3, 0) - 0: |f| = 5 N.
+        let (xi, v) = (Vector::new(3e-3, 4e-3, 0.0), Vector::zeros());
+        let (force, spring) = step(&limited(6.0, 4.0), xi, v);
+        assert_eq!(force, Vector::new(-3.0, -4.0, 0.0), "below the limit: the trial force");
+        assert_eq!(spring, xi);
+        let (force, spring) = step(&limited(5.0, 4.0), xi, v);
+        assert_eq!(force, Vector::new(-3.0, -4.0, 0.0), "at the limit: still sticking");
+        assert_eq!(spring, xi);
+
+        // Beyond it: f_slide along the trial force, the spring set back to -(f + gamma v)/k.
+        let v = Vector::new(2.0, 0.0, 0.0);
+        let (force, spring) = step(&limited(1.0, 0.8), xi, v);
+        let trial: Vector = -1e3 * (xi + v * 1e-3) - 0.5 * v;
+        assert!((force - trial.normalize() * 0.8).norm() < 1e-12, "{force:?}");
+        assert!((spring + (force + 0.5 * v) / 1e3).norm() < 1e-15, "{spring:?}");
+    }
+
+    #[test]
+    fn a_limit_below_zero_slides_whatever_the_force() {
+        // A normal law that may pull (NormalLaw::Linear) gives f_n < 0, hence a negative limit:
+        // no trial force satisfies |f| <= f_static, however small.
+        let (force, _) = step(&limited(-2.0, -1.5), Vector::new(1e-6, 0.0, 0.0), Vector::zeros());
+        assert!((force - Vector::new(1.5, 0.0, 0.0)).norm() < 1e-12, "{force:?}");
+    }
+}
