@@ -10,9 +10,9 @@
 //! the four, coincident centres, the last few bonds of a block) go one at a time through the
 //! scalar law.
 //!
-//! On x86-64 processors with AVX2 (detected at run time) the block is compiled for it, four
-//! lanes an instruction; elsewhere two (SSE2) or whatever the target offers. Results do not
-//! depend on which: no operation is fused or reordered.
+//! On x86-64 processors with AVX2 (detected at run time, [`widest`]) the block is compiled for
+//! it, four lanes an instruction; elsewhere two (SSE2) or whatever the target offers. Results
+//! do not depend on which: no operation is fused or reordered.
 
 use crate::criterion::{FailureCriterion, FailureMode};
 use crate::law::{BondLoads, Breakage, bond_step};
@@ -21,6 +21,7 @@ use crate::state::BondState;
 use crate::store::{BondPass as Pass, Select};
 use crate::thresholds::Thresholds;
 use grainbond_contact::{SpringAxis, SpringLawLanes};
+use grainbond_geom::isa::widest;
 use grainbond_geom::lanes::{F, LANES, PairGeometryLanes, V};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{Bodies, PairForces, sphere_sphere};
@@ -47,18 +48,10 @@ pub(crate) struct Block<'a> {
 /// that broke (their slots are zero, their springs are left as they were). The slots of the
 /// bonds it does not take are zero.
 pub(crate) fn advance_block(pass: &Pass, block: Block) -> Vec<(usize, Breakage)> {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the processor has AVX2, checked just above.
-        return unsafe { advance_block_avx2(pass, block) };
-    }
-    advance_block_any(pass, block)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn advance_block_avx2(pass: &Pass, block: Block) -> Vec<(usize, Breakage)> {
-    advance_block_any(pass, block)
+    widest(
+        #[inline(always)]
+        || advance_block_any(pass, block),
+    )
 }
 
 #[inline(always)]

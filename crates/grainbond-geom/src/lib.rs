@@ -27,6 +27,7 @@
 //! ```
 
 mod bodies;
+pub mod isa;
 pub mod lanes;
 pub mod math;
 mod pair;

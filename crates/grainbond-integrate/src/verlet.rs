@@ -5,10 +5,12 @@
 //! particle only, so results are the same for any thread count.
 
 use crate::motion::Motion;
+use grainbond_geom::isa::widest;
 use grainbond_geom::math::{Real, Vector};
 use rayon::prelude::*;
 
-/// Below this many particles a kernel runs on one thread: splitting costs more.
+/// Particles a kernel hands a thread at a time (below this many it runs on one: splitting
+/// costs more).
 const PARALLEL_GRAIN: usize = 512;
 
 /// Half kick: `v += (F/m + g) h`, `w += T/I h` for free particles; prescribed velocity and
@@ -26,12 +28,31 @@ pub fn kick(
     gravity: Vector,
     h: Real,
 ) {
-    velocity.par_iter_mut().zip(spin.par_iter_mut()).enumerate().with_min_len(PARALLEL_GRAIN).for_each(
-        |(i, (v, w))| kick_one(v, w, &force[i], &torque[i], inv_mass[i], inv_inertia[i], &motion[i], gravity, h),
+    let n = velocity.len();
+    same_lengths(n, &[spin.len(), force.len(), torque.len(), inv_mass.len(), inv_inertia.len(), motion.len()]);
+    velocity.par_chunks_mut(PARALLEL_GRAIN).zip(spin.par_chunks_mut(PARALLEL_GRAIN)).enumerate().for_each(
+        |(c, (velocity, spin))| {
+            let at = c * PARALLEL_GRAIN..c * PARALLEL_GRAIN + velocity.len();
+            let (force, torque) = (&force[at.clone()], &torque[at.clone()]);
+            let (inv_mass, inv_inertia, motion) = (&inv_mass[at.clone()], &inv_inertia[at.clone()], &motion[at]);
+            widest(
+                #[inline(always)]
+                || {
+                    for i in 0..velocity.len() {
+                        let (v, w) = (&mut velocity[i], &mut spin[i]);
+                        kick_one(v, w, &force[i], &torque[i], inv_mass[i], inv_inertia[i], &motion[i], gravity, h);
+                    }
+                },
+            )
+        },
     );
 }
 
-/// The half kick of one particle (see [`kick`]).
+/// Panics unless every length in `others` is `n`: a caller's bug, not a state of the run.
+fn same_lengths(n: usize, others: &[usize]) {
+    assert!(others.iter().all(|&len| len == n), "per-particle slices of different lengths: {n} and {others:?}");
+}
+
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn kick_one(
@@ -84,18 +105,34 @@ pub fn kick_drift_predict(
     dt: Real,
 ) {
     let h = 0.5 * dt;
+    let n = position.len();
+    let lengths = [velocity.len(), spin.len(), predicted_velocity.len(), predicted_spin.len(), force.len()];
+    same_lengths(n, &lengths);
+    same_lengths(n, &[torque.len(), inv_mass.len(), inv_inertia.len(), motion.len()]);
     position
-        .par_iter_mut()
-        .zip(velocity.par_iter_mut())
-        .zip(spin.par_iter_mut())
-        .zip(predicted_velocity.par_iter_mut().zip(predicted_spin.par_iter_mut()))
+        .par_chunks_mut(PARALLEL_GRAIN)
+        .zip(velocity.par_chunks_mut(PARALLEL_GRAIN))
+        .zip(spin.par_chunks_mut(PARALLEL_GRAIN))
+        .zip(predicted_velocity.par_chunks_mut(PARALLEL_GRAIN).zip(predicted_spin.par_chunks_mut(PARALLEL_GRAIN)))
         .enumerate()
-        .with_min_len(PARALLEL_GRAIN)
-        .for_each(|(i, (((x, v), w), (pv, pw)))| {
-            let (f, t, m, inertia, motion) = (&force[i], &torque[i], inv_mass[i], inv_inertia[i], &motion[i]);
-            kick_one(v, w, f, t, m, inertia, motion, gravity, h);
-            *x += *v * dt;
-            (*pv, *pw) = (*v, *w);
-            kick_one(pv, pw, f, t, m, inertia, motion, gravity, h);
+        .for_each(|(c, (((position, velocity), spin), (predicted_velocity, predicted_spin)))| {
+            let at = c * PARALLEL_GRAIN..c * PARALLEL_GRAIN + position.len();
+            let (force, torque) = (&force[at.clone()], &torque[at.clone()]);
+            let (inv_mass, inv_inertia, motion) = (&inv_mass[at.clone()], &inv_inertia[at.clone()], &motion[at]);
+            widest(
+                #[inline(always)]
+                || {
+                    for i in 0..position.len() {
+                        let (f, t, m, inertia, motion) =
+                            (&force[i], &torque[i], inv_mass[i], inv_inertia[i], &motion[i]);
+                        let (v, w) = (&mut velocity[i], &mut spin[i]);
+                        kick_one(v, w, f, t, m, inertia, motion, gravity, h);
+                        position[i] += *v * dt;
+                        let (pv, pw) = (&mut predicted_velocity[i], &mut predicted_spin[i]);
+                        (*pv, *pw) = (*v, *w);
+                        kick_one(pv, pw, f, t, m, inertia, motion, gravity, h);
+                    }
+                },
+            )
         });
 }
