@@ -11,6 +11,7 @@ use crate::case::{Case, CaseResult};
 use crate::hourglass_case::HourglassResult;
 use crate::lammps::{self, LammpsResult};
 use crate::machine::{Layout, Machine, cargo};
+use crate::paired::{self, Paired};
 use crate::report::{self, Results};
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -47,11 +48,17 @@ pub struct BenchArgs {
     /// The LAMMPS runner; default `../shared/peers/lammps/run.sh` beside the workspace.
     #[arg(long)]
     lammps_script: Option<PathBuf>,
+    /// Paired rounds for the targets at N = 1e5: grainbond on 1 and 2 threads and LAMMPS back
+    /// to back, bonded then unbonded, ratios taken within each round (0: none).
+    #[arg(long, default_value_t = 3)]
+    rounds: usize,
 }
 
 /// Default lattice sizes, and the one `--full` adds.
 const DEFAULT_SIZES: [u32; 3] = [1_000, 10_000, 100_000];
 const FULL_SIZE: u32 = 1_000_000;
+/// The size of the paired rounds: the targets' N = 1e5.
+const PAIRED_SIZE: u32 = 100_000;
 
 /// A near-cubic lattice of about `n` spheres: `s x s x round(n / s^2)` with `s = round(n^(1/3))`
 /// (1000 -> 10x10x10, 10000 -> 22x22x21, 100000 -> 46x46x47, as in the LAMMPS examples).
@@ -110,6 +117,13 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         }
     }
     let (lammps, lammps_note) = run_lammps(args, &layout.workspace);
+    let paired = match run_paired(&exe, args, &layout.workspace) {
+        Ok(paired) => paired,
+        Err(e) => {
+            failures.push(format!("paired rounds: {e}"));
+            None
+        }
+    };
     let out = layout.target.join("bench");
     std::fs::create_dir_all(&out)?;
     let results = Results {
@@ -121,6 +135,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         hourglass,
         lammps,
         lammps_note,
+        paired,
         failures,
     };
     report::write(&results, &out)?;
@@ -179,15 +194,39 @@ fn last_json_line<T: serde::de::DeserializeOwned>(mut command: Command) -> Resul
     Ok(serde_json::from_str(line)?)
 }
 
-/// The LAMMPS figures, or why there are none.
-fn run_lammps(args: &BenchArgs, workspace: &Path) -> (Vec<LammpsResult>, Option<String>) {
+/// The LAMMPS runner, or why LAMMPS is not run.
+fn lammps_script(args: &BenchArgs, workspace: &Path) -> std::result::Result<PathBuf, String> {
     if args.no_lammps {
-        return (Vec::new(), Some("skipped (--no-lammps)".into()));
+        return Err("skipped (--no-lammps)".into());
     }
     let script = args.lammps_script.clone().unwrap_or_else(|| workspace.join("../shared/peers/lammps/run.sh"));
-    if !script.is_file() {
-        return (Vec::new(), Some(format!("not run: {} does not exist", script.display())));
+    match script.is_file() {
+        true => Ok(script),
+        false => Err(format!("not run: {} does not exist", script.display())),
     }
+}
+
+/// The paired rounds on the 1e5 lattice (LAMMPS in them where it runs), if any are asked for.
+fn run_paired(exe: &Path, args: &BenchArgs, workspace: &Path) -> Result<Option<Paired>> {
+    if args.rounds == 0 {
+        return Ok(None);
+    }
+    let counts = lattice_counts(PAIRED_SIZE);
+    let grainbond = |case, threads| Ok(run_case(exe, case, counts, threads, args)?.particle_steps_per_s);
+    let script = lammps_script(args, workspace).ok();
+    let lammps = script
+        .as_deref()
+        .map(|script| move |case| Ok(lammps::measure(script, case, counts, args.seconds)?.particle_steps_per_s));
+    let lammps = lammps.as_ref().map(|measure| measure as &dyn Fn(Case) -> Result<f64>);
+    Ok(Some(paired::run(args.rounds, counts, &grainbond, lammps)?))
+}
+
+/// The LAMMPS figures, or why there are none.
+fn run_lammps(args: &BenchArgs, workspace: &Path) -> (Vec<LammpsResult>, Option<String>) {
+    let script = match lammps_script(args, workspace) {
+        Ok(script) => script,
+        Err(why) => return (Vec::new(), Some(why)),
+    };
     let mut results = Vec::new();
     let mut errors = Vec::new();
     for &n in &args.lammps_sizes {

@@ -10,6 +10,7 @@ mod case;
 mod hourglass_case;
 mod lammps;
 mod machine;
+mod paired;
 mod report;
 mod validate;
 

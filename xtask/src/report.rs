@@ -5,6 +5,7 @@ use crate::case::{Case, CaseResult, RADIUS};
 use crate::hourglass_case::{HourglassResult, SLOW_PULL, SLOW_TRAVEL};
 use crate::lammps::LammpsResult;
 use crate::machine::Machine;
+use crate::paired::{Paired, median};
 use grainbond_io::{Chart, Series, SeriesStyle, write_json, write_svg_and_png};
 use serde::Serialize;
 use std::fmt::Write;
@@ -29,6 +30,8 @@ pub struct Results {
     pub lammps: Vec<LammpsResult>,
     /// Why LAMMPS figures are missing, if some are.
     pub lammps_note: Option<String>,
+    /// The paired rounds for the targets, if run.
+    pub paired: Option<Paired>,
     /// Cases that failed, with their errors.
     pub failures: Vec<String>,
 }
@@ -168,6 +171,9 @@ fn markdown(r: &Results) -> String {
         let _ = writeln!(s, "\nBonds broke during the run: {}.", broken.join("; "));
     }
     let _ = writeln!(s, "\n![throughput](throughput.svg)\n");
+    if let Some(paired) = &r.paired {
+        paired_section(paired, &mut s);
+    }
     hourglass_section(r, &mut s);
     memory_section(r, &mut s);
     lammps_section(r, &mut s);
@@ -178,6 +184,64 @@ fn markdown(r: &Results) -> String {
         }
     }
     s
+}
+
+/// The targets of the performance issue at N = 1e5: grainbond on 1 thread over LAMMPS, bonded
+/// and unbonded, and 2 threads over 1.
+const TARGETS: [(Case, f64); 2] = [(Case::Bonded, 3.0), (Case::Unbonded, 1.5)];
+const THREAD_TARGET: f64 = 1.8;
+
+fn paired_section(p: &Paired, s: &mut String) {
+    let n: u32 = p.counts.iter().product();
+    let _ = writeln!(
+        s,
+        "## Targets at N = {n}, in paired rounds
+"
+    );
+    let _ = writeln!(
+        s,
+        "Each round runs grainbond on 1 thread, on 2 threads and LAMMPS on one rank back to back, bonded then \
+         unbonded; every ratio is taken within its round, so a machine that speeds up or slows down between rounds \
+         moves the figures but much less the ratios. The verdict is on the median ratio.\n"
+    );
+    let _ = writeln!(s, "| case | round | 1 thread | 2 threads | LAMMPS | 1 thread / LAMMPS | 2 threads / 1 |");
+    let _ = writeln!(s, "| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
+    let ratio = |x: Option<f64>| x.map_or("".into(), |x| format!("{x:.2}"));
+    let rate = |x: Option<f64>| x.map_or("".into(), |x| format!("{x:.3e}"));
+    for (case, target) in TARGETS {
+        let rounds: Vec<_> = p.rounds.iter().filter(|r| r.case == case).collect();
+        for (k, r) in rounds.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {:.3e} | {:.3e} | {} | {} | {:.2} |",
+                case.name(),
+                k + 1,
+                r.one_thread,
+                r.two_threads,
+                rate(r.lammps),
+                ratio(r.over_lammps()),
+                r.thread_speedup()
+            );
+        }
+        let over_lammps = median(rounds.iter().filter_map(|r| r.over_lammps()));
+        let speedup = median(rounds.iter().map(|r| r.thread_speedup()));
+        let verdict = |x: Option<f64>, target: f64| match x {
+            Some(x) if x >= target => format!("{x:.2} (target {target}: met)"),
+            Some(x) => format!("{x:.2} (target {target}: not met)"),
+            None => "".into(),
+        };
+        let _ = writeln!(
+            s,
+            "| **{} median** | | {} | {} | {} | {} | {} |",
+            case.name(),
+            rate(median(rounds.iter().map(|r| r.one_thread))),
+            rate(median(rounds.iter().map(|r| r.two_threads))),
+            rate(median(rounds.iter().filter_map(|r| r.lammps))),
+            verdict(over_lammps, target),
+            verdict(speedup, THREAD_TARGET)
+        );
+    }
+    let _ = writeln!(s);
 }
 
 fn hourglass_section(r: &Results, s: &mut String) {

@@ -1,0 +1,116 @@
+//! Paired rounds for the performance targets at N = 1e5.
+//!
+//! On a shared machine whose speed wanders (the same binary has measured anything from 6.2e6
+//! to 1.07e7 particle-steps/s within an hour), a ratio of two figures taken minutes apart says
+//! little. Each round therefore runs, back to back, grainbond on 1 and on 2 threads and
+//! LAMMPS on one rank, for the bonded and then the unbonded lattice; a ratio is taken within a
+//! round, and the report quotes every round's ratios and their median.
+
+use crate::Result;
+use crate::case::Case;
+use serde::Serialize;
+
+/// One round of one case: the three figures taken back to back (particle-steps/s).
+#[derive(Clone, Debug, Serialize)]
+pub struct Round {
+    /// Bonded or unbonded.
+    pub case: Case,
+    /// grainbond, 1 thread.
+    pub one_thread: f64,
+    /// grainbond, 2 threads.
+    pub two_threads: f64,
+    /// LAMMPS, one rank (absent when LAMMPS is not run).
+    pub lammps: Option<f64>,
+}
+
+impl Round {
+    /// grainbond on 1 thread over LAMMPS.
+    pub fn over_lammps(&self) -> Option<f64> {
+        self.lammps.map(|l| self.one_thread / l)
+    }
+
+    /// 2 threads over 1.
+    pub fn thread_speedup(&self) -> f64 {
+        self.two_threads / self.one_thread
+    }
+}
+
+/// The paired rounds of a benchmark run.
+#[derive(Clone, Debug, Serialize)]
+pub struct Paired {
+    /// Lattice spheres along x, y and z.
+    pub counts: [u32; 3],
+    /// Every round of both cases, in the order run.
+    pub rounds: Vec<Round>,
+}
+
+/// Runs `rounds` rounds on the lattice `counts`: `grainbond(case, threads)` and, where given,
+/// `lammps(case)` return particle-steps/s.
+pub fn run(
+    rounds: usize,
+    counts: [u32; 3],
+    grainbond: &dyn Fn(Case, usize) -> Result<f64>,
+    lammps: Option<&dyn Fn(Case) -> Result<f64>>,
+) -> Result<Paired> {
+    let mut all = Vec::with_capacity(2 * rounds);
+    for round in 1..=rounds {
+        for case in [Case::Bonded, Case::Unbonded] {
+            eprintln!("  paired round {round}/{rounds}, {}", case.name());
+            let one_thread = grainbond(case, 1)?;
+            let two_threads = grainbond(case, 2)?;
+            let lammps = lammps.map(|measure| measure(case)).transpose()?;
+            all.push(Round { case, one_thread, two_threads, lammps });
+        }
+    }
+    Ok(Paired { counts, rounds: all })
+}
+
+/// The median of `values` (the mean of the middle two for an even count); `None` if empty.
+pub fn median(values: impl IntoIterator<Item = f64>) -> Option<f64> {
+    let mut v: Vec<f64> = values.into_iter().collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let mid = v.len() / 2;
+    Some(if v.len() % 2 == 1 { v[mid] } else { 0.5 * (v[mid - 1] + v[mid]) })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::Cell;
+
+    #[test]
+    fn the_median_of_odd_and_even_counts() {
+        assert_eq!(median([3.0, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median([4.0, 1.0, 3.0, 2.0]), Some(2.5));
+        assert_eq!(median(Vec::new()), None);
+    }
+
+    #[test]
+    fn every_round_runs_both_cases_back_to_back_and_ratios_stay_in_their_round() {
+        // A machine that slows down by 10 % a measurement: ratios within a round stay near the
+        // engines' true ratios (grainbond 3x LAMMPS, 2 threads 1.8x one), figures do not.
+        let clock = Cell::new(1.0);
+        let tick = || {
+            let speed = clock.get();
+            clock.set(speed * 0.9);
+            speed
+        };
+        let grainbond = |case: Case, threads: usize| {
+            let base = if case == Case::Bonded { 3.0e6 } else { 1.2e7 };
+            Ok(base * tick() * if threads == 2 { 1.8 } else { 1.0 })
+        };
+        let lammps = |case: Case| Ok(if case == Case::Bonded { 1.0e6 } else { 8.0e6 } * tick());
+        let paired = run(2, [46, 46, 47], &grainbond, Some(&lammps)).unwrap();
+        let cases: Vec<Case> = paired.rounds.iter().map(|r| r.case).collect();
+        assert_eq!(cases, [Case::Bonded, Case::Unbonded, Case::Bonded, Case::Unbonded]);
+        for round in &paired.rounds {
+            let truth = if round.case == Case::Bonded { 3.0 } else { 1.5 };
+            // LAMMPS runs two measurements after grainbond's 1-thread one: 0.81 of its speed.
+            assert!((round.over_lammps().unwrap() - truth / 0.81).abs() < 1e-9);
+            assert!((round.thread_speedup() - 1.8 * 0.9).abs() < 1e-9);
+        }
+    }
+}
