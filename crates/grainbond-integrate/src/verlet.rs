@@ -28,19 +28,16 @@ pub fn kick(
     gravity: Vector,
     h: Real,
 ) {
-    let n = velocity.len();
-    same_lengths(n, &[spin.len(), force.len(), torque.len(), inv_mass.len(), inv_inertia.len(), motion.len()]);
+    let loads = Loads { force, torque, inv_mass, inv_inertia, motion, gravity }.checked(velocity.len());
+    assert_eq!(spin.len(), velocity.len(), "per-particle slices of different lengths");
     velocity.par_chunks_mut(PARALLEL_GRAIN).zip(spin.par_chunks_mut(PARALLEL_GRAIN)).enumerate().for_each(
         |(c, (velocity, spin))| {
-            let at = c * PARALLEL_GRAIN..c * PARALLEL_GRAIN + velocity.len();
-            let (force, torque) = (&force[at.clone()], &torque[at.clone()]);
-            let (inv_mass, inv_inertia, motion) = (&inv_mass[at.clone()], &inv_inertia[at.clone()], &motion[at]);
+            let loads = loads.chunk(c, velocity.len());
             widest(
                 #[inline(always)]
-                || {
-                    for i in 0..velocity.len() {
-                        let (v, w) = (&mut velocity[i], &mut spin[i]);
-                        kick_one(v, w, &force[i], &torque[i], inv_mass[i], inv_inertia[i], &motion[i], gravity, h);
+                move || {
+                    for (i, (v, w)) in velocity.iter_mut().zip(spin.iter_mut()).enumerate() {
+                        loads.kick(i, v, w, h);
                     }
                 },
             )
@@ -48,32 +45,53 @@ pub fn kick(
     );
 }
 
-/// Panics unless every length in `others` is `n`: a caller's bug, not a state of the run.
-fn same_lengths(n: usize, others: &[usize]) {
-    assert!(others.iter().all(|&len| len == n), "per-particle slices of different lengths: {n} and {others:?}");
+/// What a kick reads of every particle, and gravity.
+#[derive(Clone, Copy)]
+struct Loads<'a> {
+    force: &'a [Vector],
+    torque: &'a [Vector],
+    inv_mass: &'a [Real],
+    inv_inertia: &'a [Real],
+    motion: &'a [Motion],
+    gravity: Vector,
 }
 
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn kick_one(
-    v: &mut Vector,
-    w: &mut Vector,
-    force: &Vector,
-    torque: &Vector,
-    inv_mass: Real,
-    inv_inertia: Real,
-    motion: &Motion,
-    gravity: Vector,
-    h: Real,
-) {
-    match motion.prescribed_velocity() {
-        None => {
-            *v += (force * inv_mass + gravity) * h;
-            *w += torque * (inv_inertia * h);
+impl Loads<'_> {
+    /// Itself, checked to hold `n` entries a slice; panics otherwise (a caller's bug, not a
+    /// state of the run).
+    fn checked(self, n: usize) -> Self {
+        let lengths =
+            [self.force.len(), self.torque.len(), self.inv_mass.len(), self.inv_inertia.len(), self.motion.len()];
+        assert!(lengths.iter().all(|&len| len == n), "per-particle slices of different lengths: {n} and {lengths:?}");
+        self
+    }
+
+    /// The entries of chunk `c` (of [`PARALLEL_GRAIN`] particles), `len` of them.
+    fn chunk(&self, c: usize, len: usize) -> Self {
+        let at = c * PARALLEL_GRAIN..c * PARALLEL_GRAIN + len;
+        Self {
+            force: &self.force[at.clone()],
+            torque: &self.torque[at.clone()],
+            inv_mass: &self.inv_mass[at.clone()],
+            inv_inertia: &self.inv_inertia[at.clone()],
+            motion: &self.motion[at],
+            gravity: self.gravity,
         }
-        Some(prescribed) => {
-            *v = prescribed;
-            *w = Vector::zeros();
+    }
+
+    /// Kicks particle `i`'s velocity `v` and spin `w` by `h`: `v += (F/m + g) h`,
+    /// `w += T/I h` if it is free, else sets its prescribed velocity and zero spin.
+    #[inline(always)]
+    fn kick(&self, i: usize, v: &mut Vector, w: &mut Vector, h: Real) {
+        match self.motion[i].prescribed_velocity() {
+            None => {
+                *v += (self.force[i] * self.inv_mass[i] + self.gravity) * h;
+                *w += self.torque[i] * (self.inv_inertia[i] * h);
+            }
+            Some(prescribed) => {
+                *v = prescribed;
+                *w = Vector::zeros();
+            }
         }
     }
 }
@@ -106,9 +124,9 @@ pub fn kick_drift_predict(
 ) {
     let h = 0.5 * dt;
     let n = position.len();
-    let lengths = [velocity.len(), spin.len(), predicted_velocity.len(), predicted_spin.len(), force.len()];
-    same_lengths(n, &lengths);
-    same_lengths(n, &[torque.len(), inv_mass.len(), inv_inertia.len(), motion.len()]);
+    let loads = Loads { force, torque, inv_mass, inv_inertia, motion, gravity }.checked(n);
+    let lengths = [velocity.len(), spin.len(), predicted_velocity.len(), predicted_spin.len()];
+    assert!(lengths.iter().all(|&len| len == n), "per-particle slices of different lengths: {n} and {lengths:?}");
     position
         .par_chunks_mut(PARALLEL_GRAIN)
         .zip(velocity.par_chunks_mut(PARALLEL_GRAIN))
@@ -116,21 +134,17 @@ pub fn kick_drift_predict(
         .zip(predicted_velocity.par_chunks_mut(PARALLEL_GRAIN).zip(predicted_spin.par_chunks_mut(PARALLEL_GRAIN)))
         .enumerate()
         .for_each(|(c, (((position, velocity), spin), (predicted_velocity, predicted_spin)))| {
-            let at = c * PARALLEL_GRAIN..c * PARALLEL_GRAIN + position.len();
-            let (force, torque) = (&force[at.clone()], &torque[at.clone()]);
-            let (inv_mass, inv_inertia, motion) = (&inv_mass[at.clone()], &inv_inertia[at.clone()], &motion[at]);
+            let loads = loads.chunk(c, position.len());
             widest(
                 #[inline(always)]
-                || {
+                move || {
                     for i in 0..position.len() {
-                        let (f, t, m, inertia, motion) =
-                            (&force[i], &torque[i], inv_mass[i], inv_inertia[i], &motion[i]);
                         let (v, w) = (&mut velocity[i], &mut spin[i]);
-                        kick_one(v, w, f, t, m, inertia, motion, gravity, h);
+                        loads.kick(i, v, w, h);
                         position[i] += *v * dt;
                         let (pv, pw) = (&mut predicted_velocity[i], &mut predicted_spin[i]);
                         (*pv, *pw) = (*v, *w);
-                        kick_one(pv, pw, f, t, m, inertia, motion, gravity, h);
+                        loads.kick(i, pv, pw, h);
                     }
                 },
             )
