@@ -193,11 +193,7 @@ const THREAD_TARGET: f64 = 1.8;
 
 fn paired_section(p: &Paired, s: &mut String) {
     let n: u32 = p.counts.iter().product();
-    let _ = writeln!(
-        s,
-        "## Targets at N = {n}, in paired rounds
-"
-    );
+    let _ = writeln!(s, "## Targets at N = {n}, in paired rounds\n");
     let _ = writeln!(
         s,
         "Each round runs grainbond on 1 thread, on 2 threads and LAMMPS on one rank back to back, bonded then \
@@ -208,6 +204,11 @@ fn paired_section(p: &Paired, s: &mut String) {
     let _ = writeln!(s, "| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
     let ratio = |x: Option<f64>| x.map_or("".into(), |x| format!("{x:.2}"));
     let rate = |x: Option<f64>| x.map_or("".into(), |x| format!("{x:.3e}"));
+    let verdict = |x: Option<f64>, target: f64| match x {
+        Some(x) if x >= target => format!("{x:.2} (target {target}: met)"),
+        Some(x) => format!("{x:.2} (target {target}: not met)"),
+        None => "".into(),
+    };
     for (case, target) in TARGETS {
         let rounds: Vec<_> = p.rounds.iter().filter(|r| r.case == case).collect();
         for (k, r) in rounds.iter().enumerate() {
@@ -225,11 +226,6 @@ fn paired_section(p: &Paired, s: &mut String) {
         }
         let over_lammps = median(rounds.iter().filter_map(|r| r.over_lammps()));
         let speedup = median(rounds.iter().map(|r| r.thread_speedup()));
-        let verdict = |x: Option<f64>, target: f64| match x {
-            Some(x) if x >= target => format!("{x:.2} (target {target}: met)"),
-            Some(x) => format!("{x:.2} (target {target}: not met)"),
-            None => "".into(),
-        };
         let _ = writeln!(
             s,
             "| **{} median** | | {} | {} | {} | {} | {} |",

@@ -29,7 +29,7 @@ pub fn kick(
     h: Real,
 ) {
     let loads = Loads { force, torque, inv_mass, inv_inertia, motion, gravity }.checked(velocity.len());
-    assert_eq!(spin.len(), velocity.len(), "per-particle slices of different lengths");
+    same_lengths(velocity.len(), &[spin.len()]);
     velocity.par_chunks_mut(PARALLEL_GRAIN).zip(spin.par_chunks_mut(PARALLEL_GRAIN)).enumerate().for_each(
         |(c, (velocity, spin))| {
             let loads = loads.chunk(c, velocity.len());
@@ -45,6 +45,12 @@ pub fn kick(
     );
 }
 
+/// Panics unless every one of `lengths` is `n`: per-particle slices of different lengths are a
+/// caller's bug, not a state of the run.
+fn same_lengths(n: usize, lengths: &[usize]) {
+    assert!(lengths.iter().all(|&len| len == n), "per-particle slices of different lengths: {n} and {lengths:?}");
+}
+
 /// What a kick reads of every particle, and gravity.
 #[derive(Clone, Copy)]
 struct Loads<'a> {
@@ -57,12 +63,11 @@ struct Loads<'a> {
 }
 
 impl Loads<'_> {
-    /// Itself, checked to hold `n` entries a slice; panics otherwise (a caller's bug, not a
-    /// state of the run).
+    /// Itself, checked to hold `n` entries a slice.
     fn checked(self, n: usize) -> Self {
         let lengths =
             [self.force.len(), self.torque.len(), self.inv_mass.len(), self.inv_inertia.len(), self.motion.len()];
-        assert!(lengths.iter().all(|&len| len == n), "per-particle slices of different lengths: {n} and {lengths:?}");
+        same_lengths(n, &lengths);
         self
     }
 
@@ -125,8 +130,7 @@ pub fn kick_drift_predict(
     let h = 0.5 * dt;
     let n = position.len();
     let loads = Loads { force, torque, inv_mass, inv_inertia, motion, gravity }.checked(n);
-    let lengths = [velocity.len(), spin.len(), predicted_velocity.len(), predicted_spin.len()];
-    assert!(lengths.iter().all(|&len| len == n), "per-particle slices of different lengths: {n} and {lengths:?}");
+    same_lengths(n, &[velocity.len(), spin.len(), predicted_velocity.len(), predicted_spin.len()]);
     position
         .par_chunks_mut(PARALLEL_GRAIN)
         .zip(velocity.par_chunks_mut(PARALLEL_GRAIN))

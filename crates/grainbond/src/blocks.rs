@@ -19,6 +19,7 @@
 
 use crate::world::resize_to_fit;
 use grainbond_geom::PairForces;
+use grainbond_geom::isa::widest;
 use grainbond_geom::math::Vector;
 use std::ops::Range;
 
@@ -201,8 +202,20 @@ pub(crate) fn add_second_share(force: &mut Vector, torque: &mut Vector, slot: &P
 
 /// Runs `run` on every block of `blocks` with its share of `work`, which `split(work, first,
 /// middle)` cuts before block `middle` (the work of blocks `first..`), halving across rayon's
-/// threads; the results are combined in block order.
+/// threads; the results are combined in block order. Each block runs through [`widest`]: pass
+/// `run` marked `#[inline(always)]` so that its body is compiled for AVX2 with it.
 pub(crate) fn in_blocks<W: Send, R: Send>(
+    blocks: Range<usize>,
+    work: W,
+    split: &(impl Fn(W, usize, usize) -> (W, W) + Sync),
+    run: impl Fn(usize, W) -> R + Sync,
+    combine: fn(R, R) -> R,
+) -> R {
+    halving(blocks, work, split, &run, combine)
+}
+
+/// [`in_blocks`], recursively.
+fn halving<W: Send, R: Send>(
     blocks: Range<usize>,
     work: W,
     split: &(impl Fn(W, usize, usize) -> (W, W) + Sync),
@@ -210,13 +223,16 @@ pub(crate) fn in_blocks<W: Send, R: Send>(
     combine: fn(R, R) -> R,
 ) -> R {
     if blocks.len() <= 1 {
-        return run(blocks.start, work);
+        return widest(
+            #[inline(always)]
+            || run(blocks.start, work),
+        );
     }
     let middle = blocks.start + blocks.len() / 2;
     let (first, second) = split(work, blocks.start, middle);
     let (a, b) = rayon::join(
-        || in_blocks(blocks.start..middle, first, split, run, combine),
-        || in_blocks(middle..blocks.end, second, split, run, combine),
+        || halving(blocks.start..middle, first, split, run, combine),
+        || halving(middle..blocks.end, second, split, run, combine),
     );
     combine(a, b)
 }
@@ -274,7 +290,7 @@ mod tests {
         for threads in [1, 2, 3] {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
             let seen = pool.install(|| {
-                in_blocks(0..37, blocks.as_slice(), &split, &run, |mut a, b| {
+                in_blocks(0..37, blocks.as_slice(), &split, run, |mut a, b| {
                     a.extend(b);
                     a
                 })

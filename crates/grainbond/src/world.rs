@@ -11,7 +11,6 @@ use grainbond_bond::{
 use grainbond_contact::{
     ContactHistory, ContactMaterial, PreparedMaterial, StiffnessReading, frictional_contact_over_step, pair_stiffness,
 };
-use grainbond_geom::isa::widest;
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{Bodies, PairForces, Wall, sphere_sphere, touching_spheres};
 use grainbond_integrate::{Motion, kick, kick_drift_predict};
@@ -743,7 +742,8 @@ impl World {
                 let (out_a, out_b) = out.split_at_mut(table.cut(first, middle).crossing);
                 ((a, out_a), (b, out_b))
             },
-            &|b, (mut slice, out): (BondSlice, &mut [PairForces])| {
+            #[inline(always)]
+            |b, (mut slice, out): (BondSlice, &mut [PairForces])| {
                 let mut broke = Vec::new();
                 for (slot, &k) in out.chunks_exact_mut(1).zip(&table.crossing[table.crossing_of(b)]) {
                     broke.extend(slice.advance(k as usize..k as usize + 1, Select::All, &pass, slot));
@@ -764,38 +764,34 @@ impl World {
                 let ((force_a, force_b), (torque_a, torque_b)) = (force.split_at_mut(at), torque.split_at_mut(at));
                 ((a, force_a, torque_a), (b, force_b, torque_b))
             },
-            &|b, (mut slice, force, torque): (BondSlice, &mut [Vector], &mut [Vector])| {
-                widest(
-                    #[inline(always)]
-                    || {
-                        force.fill(Vector::zeros());
-                        torque.fill(Vector::zeros());
-                        table.add_incoming(b, out, force, torque);
-                        let (first, bound) = (table.particles(b).start, table.bound(b));
-                        let mut crossing = out[table.crossing_of(b)].iter();
-                        let bonds = table.interactions(b);
-                        let mut chunk = [PairForces::default(); BOND_CHUNK];
-                        let mut broke = Vec::new();
-                        for start in bonds.clone().step_by(BOND_CHUNK) {
-                            let range = start..(start + BOND_CHUNK).min(bonds.end);
-                            let chunk = &mut chunk[..range.len()];
-                            broke.extend(slice.advance(range.clone(), Select::Below(bound), &pass, chunk));
-                            for (k, slot) in range.zip(chunk.iter()) {
-                                let (i, j) = slice.pair(k);
-                                let i = i as usize - first;
-                                if j >= bound {
-                                    let slot = crossing.next().expect("a slot for every crossing bond");
-                                    add_first_share(&mut force[i], &mut torque[i], slot);
-                                } else {
-                                    let j = j as usize - first;
-                                    add_first_share(&mut force[i], &mut torque[i], slot);
-                                    add_second_share(&mut force[j], &mut torque[j], slot);
-                                }
-                            }
+            #[inline(always)]
+            |b, (mut slice, force, torque): (BondSlice, &mut [Vector], &mut [Vector])| {
+                force.fill(Vector::zeros());
+                torque.fill(Vector::zeros());
+                table.add_incoming(b, out, force, torque);
+                let (first, bound) = (table.particles(b).start, table.bound(b));
+                let mut crossing = out[table.crossing_of(b)].iter();
+                let bonds = table.interactions(b);
+                let mut chunk = [PairForces::default(); BOND_CHUNK];
+                let mut broke = Vec::new();
+                for start in bonds.clone().step_by(BOND_CHUNK) {
+                    let range = start..(start + BOND_CHUNK).min(bonds.end);
+                    let chunk = &mut chunk[..range.len()];
+                    broke.extend(slice.advance(range.clone(), Select::Below(bound), &pass, chunk));
+                    for (k, slot) in range.zip(chunk.iter()) {
+                        let (i, j) = slice.pair(k);
+                        let i = i as usize - first;
+                        if j >= bound {
+                            let slot = crossing.next().expect("a slot for every crossing bond");
+                            add_first_share(&mut force[i], &mut torque[i], slot);
+                        } else {
+                            let j = j as usize - first;
+                            add_first_share(&mut force[i], &mut torque[i], slot);
+                            add_second_share(&mut force[j], &mut torque[j], slot);
                         }
-                        broke
-                    },
-                )
+                    }
+                }
+                broke
             },
             concatenate,
         );
@@ -887,21 +883,17 @@ impl World {
                 let (out_a, out_b) = out.split_at_mut(cut.crossing);
                 ((a, out_a), (b, out_b))
             },
-            &|b, (mut springs, out): (SpringsMut, &mut [PairForces])| {
-                widest(
-                    #[inline(always)]
-                    || {
-                        let start = table.start(b);
-                        let mut touching = 0;
-                        for (slot, &k) in out.iter_mut().zip(&table.crossing[table.crossing_of(b)]) {
-                            let k = k as usize;
-                            let forces = contacts.evaluate(pairs[k], &mut springs, k - start);
-                            touching += usize::from(forces.is_some());
-                            *slot = forces.unwrap_or_default();
-                        }
-                        touching
-                    },
-                )
+            #[inline(always)]
+            |b, (mut springs, out): (SpringsMut, &mut [PairForces])| {
+                let start = table.start(b);
+                let mut touching = 0;
+                for (slot, &k) in out.iter_mut().zip(&table.crossing[table.crossing_of(b)]) {
+                    let k = k as usize;
+                    let forces = contacts.evaluate(pairs[k], &mut springs, k - start);
+                    touching += usize::from(forces.is_some());
+                    *slot = forces.unwrap_or_default();
+                }
+                touching
             },
             add,
         );
@@ -920,42 +912,38 @@ impl World {
                     let ((force_a, force_b), (torque_a, torque_b)) = (force.split_at_mut(at), torque.split_at_mut(at));
                     ((a, force_a, torque_a), (b, force_b, torque_b))
                 },
-                &|b, (mut springs, force, torque): Work| {
-                    widest(
-                        #[inline(always)]
-                        || {
-                            if !bonded {
-                                force.fill(Vector::zeros());
-                                torque.fill(Vector::zeros());
-                            }
-                            table.add_incoming(b, out, force, torque);
-                            let (first, bound, start) = (table.particles(b).start, table.bound(b), table.start(b));
-                            let mut crossing = out[table.crossing_of(b)].iter();
-                            let mut touching = 0;
-                            for k in table.interactions(b) {
-                                let [i, j] = pairs[k];
-                                let i = i as usize - first;
-                                if j >= bound {
-                                    let slot = crossing.next().expect("a slot for every crossing pair");
-                                    add_first_share(&mut force[i], &mut torque[i], slot);
-                                } else if let Some(slot) =
-                                    contacts.evaluate([i as u32 + first as u32, j], &mut springs, k - start)
-                                {
-                                    let j = j as usize - first;
-                                    add_first_share(&mut force[i], &mut torque[i], &slot);
-                                    add_second_share(&mut force[j], &mut torque[j], &slot);
-                                    touching += 1;
-                                }
-                            }
-                            for (x, (f, t)) in force.iter_mut().zip(torque.iter_mut()).enumerate() {
-                                let x = first + x;
-                                for slot in &wall_out[x * wall_count..(x + 1) * wall_count] {
-                                    add_first_share(f, t, slot);
-                                }
-                            }
-                            touching
-                        },
-                    )
+                #[inline(always)]
+                |b, (mut springs, force, torque): Work| {
+                    if !bonded {
+                        force.fill(Vector::zeros());
+                        torque.fill(Vector::zeros());
+                    }
+                    table.add_incoming(b, out, force, torque);
+                    let (first, bound, start) = (table.particles(b).start, table.bound(b), table.start(b));
+                    let mut crossing = out[table.crossing_of(b)].iter();
+                    let mut touching = 0;
+                    for k in table.interactions(b) {
+                        let [i, j] = pairs[k];
+                        let i = i as usize - first;
+                        if j >= bound {
+                            let slot = crossing.next().expect("a slot for every crossing pair");
+                            add_first_share(&mut force[i], &mut torque[i], slot);
+                        } else if let Some(slot) =
+                            contacts.evaluate([i as u32 + first as u32, j], &mut springs, k - start)
+                        {
+                            let j = j as usize - first;
+                            add_first_share(&mut force[i], &mut torque[i], &slot);
+                            add_second_share(&mut force[j], &mut torque[j], &slot);
+                            touching += 1;
+                        }
+                    }
+                    for (x, (f, t)) in force.iter_mut().zip(torque.iter_mut()).enumerate() {
+                        let x = first + x;
+                        for slot in &wall_out[x * wall_count..(x + 1) * wall_count] {
+                            add_first_share(f, t, slot);
+                        }
+                    }
+                    touching
                 },
                 add,
             )
