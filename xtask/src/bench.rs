@@ -117,7 +117,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         }
     }
     let (lammps, lammps_note) = run_lammps(args, &layout.workspace);
-    let paired = match run_paired(&exe, args, &layout.workspace) {
+    let paired = match run_paired(&exe, args, &layout.workspace, &lammps) {
         Ok(paired) => paired,
         Err(e) => {
             failures.push(format!("paired rounds: {e}"));
@@ -206,17 +206,19 @@ fn lammps_script(args: &BenchArgs, workspace: &Path) -> std::result::Result<Path
     }
 }
 
-/// The paired rounds on the 1e5 lattice (LAMMPS in them where it runs), if any are asked for.
-fn run_paired(exe: &Path, args: &BenchArgs, workspace: &Path) -> Result<Option<Paired>> {
+/// The paired rounds on the 1e5 lattice (LAMMPS in them where it runs, at the step counts of
+/// `lammps`, the sweep's runs, where it has the lattice), if any are asked for.
+fn run_paired(exe: &Path, args: &BenchArgs, workspace: &Path, lammps: &[LammpsResult]) -> Result<Option<Paired>> {
     if args.rounds == 0 {
         return Ok(None);
     }
     let counts = lattice_counts(PAIRED_SIZE);
     let grainbond = |case, threads| Ok(run_case(exe, case, counts, threads, args)?.particle_steps_per_s);
     let script = lammps_script(args, workspace).ok();
-    let lammps = script
-        .as_deref()
-        .map(|script| move |case| Ok(lammps::measure(script, case, counts, args.seconds)?.particle_steps_per_s));
+    let steps = |case| lammps.iter().find(|l| l.case == case && l.counts == counts).map(|l| l.steps);
+    let lammps = script.as_deref().map(|script| {
+        move |case| Ok(lammps::measure(script, case, counts, args.seconds, steps(case))?.particle_steps_per_s)
+    });
     let lammps = lammps.as_ref().map(|measure| measure as &dyn Fn(Case) -> Result<f64>);
     Ok(Some(paired::run(args.rounds, counts, &grainbond, lammps)?))
 }
@@ -231,7 +233,7 @@ fn run_lammps(args: &BenchArgs, workspace: &Path) -> (Vec<LammpsResult>, Option<
     let mut errors = Vec::new();
     for &n in &args.lammps_sizes {
         for case in [Case::Bonded, Case::Unbonded] {
-            match lammps::measure(&script, case, lattice_counts(n), args.seconds) {
+            match lammps::measure(&script, case, lattice_counts(n), args.seconds, None) {
                 Ok(result) => results.push(result),
                 Err(e) => errors.push(format!("{} N~{n}: {e}", case.name())),
             }

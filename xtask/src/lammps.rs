@@ -31,10 +31,17 @@ pub struct LammpsResult {
     pub particle_steps_per_s: f64,
 }
 
-/// Runs `script` on the lattice with enough steps for at least `seconds` of loop time.
-pub fn measure(script: &Path, case: Case, counts: [u32; 3], seconds: f64) -> Result<LammpsResult> {
+/// Runs `script` on the lattice with enough steps for at least `seconds` of loop time, trying
+/// `first_steps` first (a count that served before), or a guess from the lattice's size.
+pub fn measure(
+    script: &Path,
+    case: Case,
+    counts: [u32; 3],
+    seconds: f64,
+    first_steps: Option<u64>,
+) -> Result<LammpsResult> {
     let particles = counts.iter().map(|&c| u64::from(c)).product::<u64>().max(1);
-    let mut steps = (FIRST_PARTICLE_STEPS / particles).clamp(20, 5_000);
+    let mut steps = first_steps.unwrap_or((FIRST_PARTICLE_STEPS / particles).clamp(20, 5_000));
     let mut last = None;
     for _ in 0..TRIES {
         let result = run_once(script, case, counts, steps)?;
