@@ -11,8 +11,9 @@
 //! scalar law.
 //!
 //! On x86-64 processors with AVX2 (detected at run time, [`widest`]) the block is compiled for
-//! it, four lanes an instruction; elsewhere two (SSE2) or whatever the target offers. Results
-//! do not depend on which: no operation is fused or reordered.
+//! it and the lanes are AVX2 registers ([`grainbond_geom::isa::Avx2`]), four lanes an
+//! instruction; elsewhere they are computed lane by lane. Results do not depend on which: no
+//! operation is fused or reordered.
 
 use crate::criterion::{FailureCriterion, FailureMode};
 use crate::law::{BondLoads, Breakage, bond_step};
@@ -21,7 +22,7 @@ use crate::state::BondState;
 use crate::store::{BondPass as Pass, Select};
 use crate::thresholds::Thresholds;
 use grainbond_contact::{SpringAxis, SpringLawLanes};
-use grainbond_geom::isa::widest;
+use grainbond_geom::isa::{Isa, widest};
 use grainbond_geom::lanes::{F, LANES, PairGeometryLanes, V};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{Bodies, PairForces, sphere_sphere};
@@ -54,8 +55,15 @@ pub(crate) fn advance_block(pass: &Pass, block: Block) -> Vec<(usize, Breakage)>
     )
 }
 
+/// [`advance_block`] as built, with the widest lanes of the processor.
 #[inline(always)]
-fn advance_block_any(pass: &Pass, mut block: Block) -> Vec<(usize, Breakage)> {
+fn advance_block_any(pass: &Pass, block: Block) -> Vec<(usize, Breakage)> {
+    grainbond_geom::with_lanes!(|isa| advance_block_in(isa, pass, block))
+}
+
+/// [`advance_block`] with the lanes of `isa`.
+#[inline(always)]
+fn advance_block_in<S: Isa>(isa: S, pass: &Pass, mut block: Block) -> Vec<(usize, Breakage)> {
     // Every body array cut to the same length: one bounds check an index serves them all.
     let b = &pass.bodies;
     let n = b.position.len();
@@ -76,7 +84,7 @@ fn advance_block_any(pass: &Pass, mut block: Block) -> Vec<(usize, Breakage)> {
         let lanes = k + LANES <= len
             && !block.broken[k..k + LANES].contains(&true)
             && (k..k + LANES).any(|m| block.select.takes(block.j[m]));
-        if lanes && advance_lanes(pass, &mut block, k) {
+        if lanes && advance_lanes(isa, pass, &mut block, k) {
             k += LANES;
         } else {
             advance_one(pass, &mut block, k);
@@ -140,23 +148,23 @@ fn advance_one(pass: &Pass, block: &mut Block, k: usize) {
 
 /// A bond spring in the lanes: no Coulomb limit.
 #[inline(always)]
-fn unlimited(axis: SpringAxis, stiffness: F, damping: Real) -> SpringLawLanes {
-    SpringLawLanes { axis, stiffness, damping: F::splat(damping) }
+fn unlimited<S: Isa>(axis: SpringAxis, stiffness: F<S>, damping: Real) -> SpringLawLanes<S> {
+    SpringLawLanes { axis, stiffness, damping: F::splat(stiffness.isa(), damping), limit: None }
 }
 
 /// Bonds `k .. k + LANES` (all intact) in the lanes; false, having changed nothing, when a
 /// pair's centres coincide (the scalar law then skips it) or an index is out of range.
 #[inline(always)]
-fn advance_lanes(pass: &Pass, block: &mut Block, k: usize) -> bool {
+fn advance_lanes<S: Isa>(isa: S, pass: &Pass, block: &mut Block, k: usize) -> bool {
     let b = &pass.bodies;
     let i: [usize; LANES] = std::array::from_fn(|l| block.i[k + l] as usize);
     let j: [usize; LANES] = std::array::from_fn(|l| block.j[k + l] as usize);
     if i.iter().chain(&j).any(|&index| index >= b.position.len()) {
         return false; // the scalar law reports it
     }
-    let a_i = F::from_fn(|l| b.radius[i[l]]);
-    let a_j = F::from_fn(|l| b.radius[j[l]]);
-    let d = V::gather(b.position, &i) - V::gather(b.position, &j);
+    let a_i = F::from_fn(isa, |l| b.radius[i[l]]);
+    let a_j = F::from_fn(isa, |l| b.radius[j[l]]);
+    let d = V::gather(isa, b.position, &i) - V::gather(isa, b.position, &j);
     let distance = d.norm_squared().sqrt();
     if distance.0.iter().any(|&x| x <= 0.0) {
         return false;
@@ -164,30 +172,30 @@ fn advance_lanes(pass: &Pass, block: &mut Block, k: usize) -> bool {
     let g = PairGeometryLanes::between_spheres(&d, distance, a_i, a_j);
     // (Called outright: a closure here is compiled out of line, without the block's AVX2.)
     let drift = g.kinematics(
-        V::gather(b.drift_velocity, &i),
-        V::gather(b.drift_spin, &i),
-        V::gather(b.drift_velocity, &j),
-        V::gather(b.drift_spin, &j),
+        V::gather(isa, b.drift_velocity, &i),
+        V::gather(isa, b.drift_spin, &i),
+        V::gather(isa, b.drift_velocity, &j),
+        V::gather(isa, b.drift_spin, &j),
     );
     let current = g.kinematics(
-        V::gather(b.velocity, &i),
-        V::gather(b.spin, &i),
-        V::gather(b.velocity, &j),
-        V::gather(b.spin, &j),
+        V::gather(isa, b.velocity, &i),
+        V::gather(isa, b.spin, &i),
+        V::gather(isa, b.velocity, &j),
+        V::gather(isa, b.spin, &j),
     );
     let params: [BondParameters; LANES] =
         std::array::from_fn(|l| pass.material.pair_parameters(pass.reading, a_i.0[l], a_j.0[l]));
-    let k_n = F::from_fn(|l| params[l].k_n);
-    let k_s = F::from_fn(|l| params[l].k_s);
-    let k_r = F::from_fn(|l| params[l].k_r);
-    let k_o = F::from_fn(|l| params[l].k_o);
+    let k_n = F::from_fn(isa, |l| params[l].k_n);
+    let k_s = F::from_fn(isa, |l| params[l].k_s);
+    let k_r = F::from_fn(isa, |l| params[l].k_r);
+    let k_o = F::from_fn(isa, |l| params[l].k_o);
     let m = pass.material;
-    let dt = F::splat(pass.dt);
+    let dt = F::splat(isa, pass.dt);
 
     // The law (bond_step).
-    let springs: [&[Vector]; 3] = [block.xi_s, block.xi_r, block.xi_o];
-    let [mut xi_s, mut xi_r, mut xi_o] =
-        springs.map(|column| V::load(column[k..k + LANES].try_into().expect("LANES bonds")));
+    let ks = std::array::from_fn(|l| k + l);
+    let (mut xi_s, mut xi_r, mut xi_o) =
+        (V::gather(isa, block.xi_s, &ks), V::gather(isa, block.xi_r, &ks), V::gather(isa, block.xi_o, &ks));
     let n = g.normal;
     let f_s = unlimited(SpringAxis::Tangent, k_s, m.gamma_s).update(
         &mut xi_s,
@@ -201,12 +209,12 @@ fn advance_lanes(pass: &Pass, block: &mut Block, k: usize) -> bool {
     let f_o = unlimited(SpringAxis::Normal, k_o, m.gamma_o).update(&mut xi_o, &n, &drift.torsion, &current.torsion, dt);
     let (overlap, reduced) = (g.overlap, g.reduced_radius);
     let (corrected_i, corrected_j) = (g.corrected_radius_i, g.corrected_radius_j);
-    let delta_0 = F::from_fn(|l| block.delta_0[k + l]);
+    let delta_0 = F::from_fn(isa, |l| block.delta_0[k + l]);
     let elastic_normal = k_n * (delta_0 - overlap);
     let shear = k_s * xi_s.norm_squared().sqrt();
     let bending = reduced * k_r * xi_r.norm_squared().sqrt();
     let torsion = reduced * k_o * xi_o.norm_squared().sqrt();
-    let f_n = elastic_normal + F::splat(m.gamma_n) * current.normal_speed;
+    let f_n = elastic_normal + F::splat(isa, m.gamma_n) * current.normal_speed;
     let bending_moment = n.cross(&f_r).scale(reduced);
     let torsion_moment = f_o.scale(reduced);
     let shear_arm = n.cross(&f_s);
@@ -240,6 +248,7 @@ mod tests {
     use crate::criterion::Criterion;
     use crate::material::BondMaterial;
     use grainbond_contact::StiffnessReading;
+    use grainbond_geom::isa::Portable;
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
 
@@ -256,8 +265,8 @@ mod tests {
     // Results are compared through `Debug`, which writes `-0.0` and `NaN` apart and every
     // other value in full: every bit counts.
 
-    /// The lanes give bitwise what the scalar law gives, bond by bond, on both the detected
-    /// and the portable build of the block, for every criterion and stiffness reading, with
+    /// The lanes give bitwise what the scalar law gives, bond by bond, in the AVX2 build of the
+    /// block, the baseline build and the portable lanes, for every criterion and stiffness reading, with
     /// bonds that hold, break, were marked before, and have zero, underflowing and large springs.
     #[test]
     fn the_lanes_are_the_scalar_law_to_the_bit() {
@@ -350,8 +359,10 @@ mod tests {
                 for select in [Select::All, Select::Below(limit), Select::From(limit)] {
                     let scalar = format!("{:?}", scalar(select));
                     let lanes = format!("{:?}", run(select, &|block| advance_block(&pass, block)));
-                    let portable = format!("{:?}", run(select, &|block| advance_block_any(&pass, block)));
+                    let baseline = format!("{:?}", run(select, &|block| advance_block_any(&pass, block)));
+                    let portable = format!("{:?}", run(select, &|block| advance_block_in(Portable, &pass, block)));
                     assert_eq!(lanes, scalar, "{criterion:?} {reading:?} {select:?}");
+                    assert_eq!(baseline, scalar, "{criterion:?} {reading:?} {select:?}");
                     assert_eq!(portable, scalar, "{criterion:?} {reading:?} {select:?}");
                 }
                 checked.0 += all.0.len();

@@ -31,6 +31,7 @@
 
 mod frictional;
 mod history;
+pub mod lanes;
 mod material;
 pub mod normal;
 mod restitution;

@@ -164,13 +164,13 @@ impl ContactMaterial {
 /// step (`e` enters `gamma_n` only through [`restitution_damping_factor`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PreparedMaterial {
-    material: ContactMaterial,
-    damping: PreparedDamping,
+    pub(crate) material: ContactMaterial,
+    pub(crate) damping: PreparedDamping,
 }
 
 /// The normal damping of a [`PreparedMaterial`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-enum PreparedDamping {
+pub(crate) enum PreparedDamping {
     /// From a restitution: `gamma_n / sqrt(m_ij k_n)`.
     Factor(Real),
     /// A damping coefficient `gamma_n` (N s/m).

@@ -6,6 +6,7 @@
 //! `f_max` is given and `|f| > f_max`, the spring slides: `f = f_slide t` with `t = f/|f|`,
 //! and `xi = -(f + gamma v)/k`.
 
+use grainbond_geom::isa::Isa;
 use grainbond_geom::lanes::{F, V};
 use grainbond_geom::math::{Real, Vector};
 
@@ -86,38 +87,55 @@ impl SpringLaw {
 
 /// [`rotate_spring`] in every lane (same operations, so bitwise the same per lane).
 #[inline(always)]
-pub fn rotate_spring_lanes(xi: &V, n: &V, axis: SpringAxis) -> V {
+pub fn rotate_spring_lanes<S: Isa>(xi: &V<S>, n: &V<S>, axis: SpringAxis) -> V<S> {
     let length_squared = xi.norm_squared();
     let along = xi.dot(n);
+    let zeros = V::zeros(along.isa());
     let rotated = match axis {
         SpringAxis::Tangent => {
             let projected = *xi - n.scale(along);
             let projected_squared = projected.norm_squared();
             let ratio = (length_squared / projected_squared).sqrt();
-            V::select(projected_squared.gt(0.0), projected.scale(ratio), V::zeros())
+            V::select(projected_squared.gt(0.0), projected.scale(ratio), zeros)
         }
-        SpringAxis::Normal => V::select(along.eq(0.0), V::zeros(), n.scale(along.signum() * length_squared.sqrt())),
+        SpringAxis::Normal => V::select(along.eq(0.0), zeros, n.scale(along.signum() * length_squared.sqrt())),
     };
     V::select(length_squared.eq(0.0), *xi, rotated)
 }
 
-/// An unlimited [`SpringLaw`] (a bond's: no Coulomb limit) with its constants in every lane.
+/// A [`SpringLaw`] with its constants in every lane.
 #[derive(Clone, Copy, Debug)]
-pub struct SpringLawLanes {
+pub struct SpringLawLanes<S: Isa> {
     /// The subspace the springs live in.
     pub axis: SpringAxis,
     /// Spring constants `k`.
-    pub stiffness: F,
+    pub stiffness: F<S>,
     /// Viscous dampings `gamma`.
-    pub damping: F,
+    pub damping: F<S>,
+    /// `(f_static, f_slide)` of every lane, as in [`SpringLaw::limit`]; `None` for unlimited
+    /// springs (bonds).
+    pub limit: Option<(F<S>, F<S>)>,
 }
 
-impl SpringLawLanes {
-    /// [`SpringLaw::update`] of an unlimited spring in every lane.
+impl<S: Isa> SpringLawLanes<S> {
+    /// [`SpringLaw::update`] in every lane: the same operations, so bitwise the same per lane.
+    /// The sliding branch is computed only when a lane slides, then chosen lane by lane.
     #[inline(always)]
-    pub fn update(&self, xi: &mut V, n: &V, drift: &V, current: &V, dt: F) -> V {
+    pub fn update(&self, xi: &mut V<S>, n: &V<S>, drift: &V<S>, current: &V<S>, dt: F<S>) -> V<S> {
         *xi = rotate_spring_lanes(xi, n, self.axis) + drift.scale(dt);
-        xi.scale(-self.stiffness) - current.scale(self.damping)
+        let trial = xi.scale(-self.stiffness) - current.scale(self.damping);
+        let Some((f_static, f_slide)) = self.limit else {
+            return trial;
+        };
+        let magnitude_squared = trial.norm_squared();
+        let sticks = f_static.ge(0.0).and(magnitude_squared.le(f_static * f_static));
+        if sticks.all() {
+            return trial;
+        }
+        let force = trial.scale(f_slide / magnitude_squared.sqrt());
+        let reset = (-(force + current.scale(self.damping))).divide(self.stiffness);
+        *xi = V::select(sticks, *xi, V::select(self.stiffness.gt(0.0), reset, V::zeros(dt.isa())));
+        V::select(sticks, trial, force)
     }
 }
 

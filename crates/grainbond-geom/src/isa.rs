@@ -33,3 +33,271 @@ pub fn widest<R>(body: impl FnOnce() -> R) -> R {
 fn avx2<R>(body: impl FnOnce() -> R) -> R {
     body()
 }
+
+/// The instruction set that the four-lane numbers of [`crate::lanes`] compute with.
+///
+/// A value of an `Isa` is a token: holding an [`Avx2`] proves that the processor has AVX2, so
+/// the lanes' operations on it may use AVX2 instructions outright, and a kernel written once,
+/// generic over `S: Isa`, compiles to 256-bit instructions rather than to whatever the
+/// compiler's auto-vectoriser makes of four scalar operations. [`Portable`] is the same
+/// arithmetic lane by lane, everywhere. Both are the IEEE operations of `f64` with no fused
+/// multiply-add: every lane is bitwise the scalar result.
+pub trait Isa: Copy + std::fmt::Debug + sealed::Sealed {
+    /// A lane mask (the result of a comparison).
+    type Bits: Copy + std::fmt::Debug;
+    /// `a + b` in every lane.
+    fn add(self, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES];
+    /// `a - b` in every lane.
+    fn sub(self, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES];
+    /// `a * b` in every lane.
+    fn mul(self, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES];
+    /// `a / b` in every lane.
+    fn div(self, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES];
+    /// The square root of every lane.
+    fn sqrt(self, a: [Real; LANES]) -> [Real; LANES];
+    /// `-a` in every lane (the sign flipped, as `f64`'s `-`).
+    fn neg(self, a: [Real; LANES]) -> [Real; LANES];
+    /// The lanes where `a > b` (false where either is NaN).
+    fn gt(self, a: [Real; LANES], b: [Real; LANES]) -> Self::Bits;
+    /// The lanes where `a >= b`.
+    fn ge(self, a: [Real; LANES], b: [Real; LANES]) -> Self::Bits;
+    /// The lanes where `a <= b`.
+    fn le(self, a: [Real; LANES], b: [Real; LANES]) -> Self::Bits;
+    /// The lanes where `a == b`.
+    fn eq(self, a: [Real; LANES], b: [Real; LANES]) -> Self::Bits;
+    /// The lanes set in both masks.
+    fn and(self, a: Self::Bits, b: Self::Bits) -> Self::Bits;
+    /// Whether lane `l` is set.
+    fn is_set(self, mask: Self::Bits, l: usize) -> bool;
+    /// Whether every lane is set.
+    fn all(self, mask: Self::Bits) -> bool;
+    /// `a` where `mask` is set, else `b`.
+    fn select(self, mask: Self::Bits, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES];
+    /// The components of `vectors`, `(x, y, z)`, one vector a lane.
+    fn transpose(self, vectors: [&Vector; LANES]) -> [[Real; LANES]; 3];
+}
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for super::Portable {}
+    #[cfg(target_arch = "x86_64")]
+    impl Sealed for super::Avx2 {}
+}
+
+use crate::lanes::LANES;
+use crate::math::{Real, Vector};
+
+/// Lanes computed one by one, on any processor.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Portable;
+
+impl Isa for Portable {
+    type Bits = [bool; LANES];
+    #[inline(always)]
+    fn add(self, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES] {
+        std::array::from_fn(|l| a[l] + b[l])
+    }
+    #[inline(always)]
+    fn sub(self, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES] {
+        std::array::from_fn(|l| a[l] - b[l])
+    }
+    #[inline(always)]
+    fn mul(self, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES] {
+        std::array::from_fn(|l| a[l] * b[l])
+    }
+    #[inline(always)]
+    fn div(self, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES] {
+        std::array::from_fn(|l| a[l] / b[l])
+    }
+    #[inline(always)]
+    fn sqrt(self, a: [Real; LANES]) -> [Real; LANES] {
+        a.map(Real::sqrt)
+    }
+    #[inline(always)]
+    fn neg(self, a: [Real; LANES]) -> [Real; LANES] {
+        a.map(|x| -x)
+    }
+    #[inline(always)]
+    fn gt(self, a: [Real; LANES], b: [Real; LANES]) -> [bool; LANES] {
+        std::array::from_fn(|l| a[l] > b[l])
+    }
+    #[inline(always)]
+    fn ge(self, a: [Real; LANES], b: [Real; LANES]) -> [bool; LANES] {
+        std::array::from_fn(|l| a[l] >= b[l])
+    }
+    #[inline(always)]
+    fn le(self, a: [Real; LANES], b: [Real; LANES]) -> [bool; LANES] {
+        std::array::from_fn(|l| a[l] <= b[l])
+    }
+    #[inline(always)]
+    fn eq(self, a: [Real; LANES], b: [Real; LANES]) -> [bool; LANES] {
+        std::array::from_fn(|l| a[l] == b[l])
+    }
+    #[inline(always)]
+    fn and(self, a: [bool; LANES], b: [bool; LANES]) -> [bool; LANES] {
+        std::array::from_fn(|l| a[l] && b[l])
+    }
+    #[inline(always)]
+    fn is_set(self, mask: [bool; LANES], l: usize) -> bool {
+        mask[l]
+    }
+    #[inline(always)]
+    fn all(self, mask: [bool; LANES]) -> bool {
+        mask == [true; LANES]
+    }
+    #[inline(always)]
+    fn select(self, mask: [bool; LANES], a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES] {
+        std::array::from_fn(|l| if mask[l] { a[l] } else { b[l] })
+    }
+    #[inline(always)]
+    fn transpose(self, v: [&Vector; LANES]) -> [[Real; LANES]; 3] {
+        [v.map(|v| v.x), v.map(|v| v.y), v.map(|v| v.z)]
+    }
+}
+
+/// Lanes in the 256-bit registers of AVX2; a value is proof that the processor has it
+/// ([`Avx2::detect`] is the only way to get one).
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy, Debug)]
+pub struct Avx2(());
+
+#[cfg(target_arch = "x86_64")]
+impl Avx2 {
+    /// The token, where the processor has AVX2 (detected once, then a cached flag).
+    #[inline(always)]
+    pub fn detect() -> Option<Avx2> {
+        std::arch::is_x86_feature_detected!("avx2").then_some(Avx2(()))
+    }
+}
+
+// SAFETY (every `unsafe` block below): the intrinsics run in methods of an `Avx2`, which
+// exists only where the processor has AVX2 (`Avx2::detect`); `[Real; 4]` and `__m256d` have
+// the same size, and every bit pattern is valid for both.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{Avx2, Isa, LANES, Real, Vector};
+    use std::arch::x86_64::*;
+    use std::mem::transmute;
+
+    /// The lanes as a register (the same 256 bits).
+    #[inline(always)]
+    fn reg(lanes: [Real; LANES]) -> __m256d {
+        unsafe { transmute::<[Real; LANES], __m256d>(lanes) }
+    }
+
+    /// The register as lanes.
+    #[inline(always)]
+    fn lanes(reg: __m256d) -> [Real; LANES] {
+        unsafe { transmute::<__m256d, [Real; LANES]>(reg) }
+    }
+
+    macro_rules! binary {
+        ($name:ident, $intrinsic:ident) => {
+            #[inline(always)]
+            fn $name(self, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES] {
+                unsafe { lanes($intrinsic(reg(a), reg(b))) }
+            }
+        };
+    }
+    macro_rules! compare {
+        ($name:ident, $predicate:ident) => {
+            #[inline(always)]
+            fn $name(self, a: [Real; LANES], b: [Real; LANES]) -> __m256d {
+                unsafe { _mm256_cmp_pd::<$predicate>(reg(a), reg(b)) }
+            }
+        };
+    }
+
+    impl Isa for Avx2 {
+        type Bits = __m256d;
+        binary!(add, _mm256_add_pd);
+        binary!(sub, _mm256_sub_pd);
+        binary!(mul, _mm256_mul_pd);
+        binary!(div, _mm256_div_pd);
+        compare!(gt, _CMP_GT_OQ);
+        compare!(ge, _CMP_GE_OQ);
+        compare!(le, _CMP_LE_OQ);
+        compare!(eq, _CMP_EQ_OQ);
+        #[inline(always)]
+        fn sqrt(self, a: [Real; LANES]) -> [Real; LANES] {
+            unsafe { lanes(_mm256_sqrt_pd(reg(a))) }
+        }
+        #[inline(always)]
+        fn neg(self, a: [Real; LANES]) -> [Real; LANES] {
+            unsafe { lanes(_mm256_xor_pd(reg(a), _mm256_set1_pd(-0.0))) }
+        }
+        #[inline(always)]
+        fn and(self, a: __m256d, b: __m256d) -> __m256d {
+            unsafe { _mm256_and_pd(a, b) }
+        }
+        #[inline(always)]
+        fn is_set(self, mask: __m256d, l: usize) -> bool {
+            unsafe { (_mm256_movemask_pd(mask) >> l) & 1 == 1 }
+        }
+        #[inline(always)]
+        fn all(self, mask: __m256d) -> bool {
+            unsafe { _mm256_movemask_pd(mask) == 0b1111 }
+        }
+        #[inline(always)]
+        fn select(self, mask: __m256d, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES] {
+            unsafe { lanes(_mm256_blendv_pd(reg(b), reg(a), mask)) }
+        }
+        #[inline(always)]
+        fn transpose(self, [a, b, c, d]: [&Vector; LANES]) -> [[Real; LANES]; 3] {
+            // (x, y) of the four vectors, two 128-bit loads a register, then interleaved.
+            #[inline(always)]
+            fn xy_of(lo: &Vector, hi: &Vector) -> __m256d {
+                unsafe {
+                    let low = _mm256_castpd128_pd256(_mm_loadu_pd(lo.as_ptr()));
+                    _mm256_insertf128_pd::<1>(low, _mm_loadu_pd(hi.as_ptr()))
+                }
+            }
+            unsafe {
+                let (ac, bd) = (xy_of(a, c), xy_of(b, d));
+                [lanes(_mm256_unpacklo_pd(ac, bd)), lanes(_mm256_unpackhi_pd(ac, bd)), [a.z, b.z, c.z, d.z]]
+            }
+        }
+    }
+}
+
+/// The widest [`Isa`] of this processor, for [`with_lanes!`](crate::with_lanes).
+#[derive(Clone, Copy, Debug)]
+pub enum Lanes {
+    /// AVX2 registers.
+    #[cfg(target_arch = "x86_64")]
+    Avx2(Avx2),
+    /// Lane by lane.
+    Portable(Portable),
+}
+
+impl Lanes {
+    /// AVX2 where the processor has it, else portable lanes.
+    #[inline(always)]
+    pub fn detect() -> Lanes {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = Avx2::detect() {
+            return Lanes::Avx2(avx2);
+        }
+        Lanes::Portable(Portable)
+    }
+}
+
+/// Evaluates `body` with `$isa` bound to the widest [`Isa`] of the processor (a copy of `body`
+/// for each instruction set, monomorphised). Put it inside a [`widest`] region so that the
+/// AVX2 operations inline.
+///
+/// ```
+/// use grainbond_geom::lanes::F;
+/// let sum = grainbond_geom::with_lanes!(|isa| (F::splat(isa, 1.5) + F::splat(isa, 2.0)).0);
+/// assert_eq!(sum, [3.5; 4]);
+/// ```
+#[macro_export]
+macro_rules! with_lanes {
+    (|$isa:ident| $body:expr) => {
+        match $crate::isa::Lanes::detect() {
+            #[cfg(target_arch = "x86_64")]
+            $crate::isa::Lanes::Avx2($isa) => $body,
+            $crate::isa::Lanes::Portable($isa) => $body,
+        }
+    };
+}

@@ -2,122 +2,189 @@
 //!
 //! Every operation is the IEEE operation of `f64` lane by lane (add, subtract, multiply,
 //! divide, square root; no fused multiply-add), so a lane computes bitwise what the scalar
-//! code computes when the expressions are the same, in the same order. The compiler turns
-//! the lane loops into vector instructions (two SSE2 or one AVX2 instruction an operation).
+//! code computes when the expressions are the same, in the same order. The lanes are generic
+//! over the instruction set that computes them ([`Isa`]): a kernel written once runs in AVX2
+//! registers where the processor has them ([`Avx2`](crate::isa::Avx2), one instruction an
+//! operation) and lane by lane elsewhere ([`Portable`](crate::isa::Portable)), with the same
+//! bits. Values are made from a token of the instruction set (`isa` below) and carry it.
+//!
+//! ```
+//! use grainbond_geom::isa::Portable;
+//! use grainbond_geom::lanes::{F, V};
+//! use grainbond_geom::math::Vector;
+//!
+//! let isa = Portable;
+//! let vectors = [Vector::x(), Vector::y(), Vector::z(), Vector::new(3.0, 4.0, 0.0)];
+//! let length = V::load(isa, &vectors).norm_squared().sqrt();
+//! assert_eq!(length.0, [1.0, 1.0, 1.0, 5.0]);
+//! assert_eq!(grainbond_geom::with_lanes!(|isa| (F::splat(isa, 2.0) * F::splat(isa, 3.0)).0), [6.0; 4]);
+//! ```
 
+use crate::isa::Isa;
 use crate::math::{Real, Vector};
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// Number of lanes: pairs a kernel evaluates together.
 pub const LANES: usize = 4;
 
-/// One number in each of the lanes.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// One number in each of the lanes, computed by the instruction set `S`.
+#[derive(Clone, Copy, Debug)]
 #[repr(C, align(32))]
-pub struct F(
+pub struct F<S: Isa>(
     /// The lanes.
     pub [Real; LANES],
+    S,
 );
 
 /// A lane mask (the result of a comparison).
-pub type Mask = [bool; LANES];
+#[derive(Clone, Copy, Debug)]
+pub struct Mask<S: Isa>(S::Bits, S);
 
-impl F {
+impl<S: Isa> Mask<S> {
+    /// The lanes set in both.
+    #[inline(always)]
+    pub fn and(self, other: Mask<S>) -> Mask<S> {
+        Mask(self.1.and(self.0, other.0), self.1)
+    }
+
+    /// Whether lane `l` is set.
+    #[inline(always)]
+    pub fn is_set(self, l: usize) -> bool {
+        self.1.is_set(self.0, l)
+    }
+
+    /// Whether every lane is set.
+    #[inline(always)]
+    pub fn all(self) -> bool {
+        self.1.all(self.0)
+    }
+}
+
+impl<S: Isa> F<S> {
     /// `x` in every lane.
     #[inline(always)]
-    pub fn splat(x: Real) -> F {
-        F([x; LANES])
+    pub fn splat(isa: S, x: Real) -> F<S> {
+        F([x; LANES], isa)
     }
 
     /// `f(l)` in lane `l`.
     #[inline(always)]
-    pub fn from_fn(f: impl Fn(usize) -> Real) -> F {
-        F(std::array::from_fn(f))
+    pub fn from_fn(isa: S, f: impl Fn(usize) -> Real) -> F<S> {
+        F(std::array::from_fn(f), isa)
+    }
+
+    /// The instruction set that computes it.
+    #[inline(always)]
+    pub fn isa(self) -> S {
+        self.1
     }
 
     #[inline(always)]
-    fn map(self, f: impl Fn(Real) -> Real) -> F {
-        F(self.0.map(f))
+    fn with(self, lanes: [Real; LANES]) -> F<S> {
+        F(lanes, self.1)
     }
 
     /// The square root of every lane.
     #[inline(always)]
-    pub fn sqrt(self) -> F {
-        self.map(Real::sqrt)
+    pub fn sqrt(self) -> F<S> {
+        self.with(self.1.sqrt(self.0))
     }
 
     /// `a` where `mask` is set, else `b`.
     #[inline(always)]
-    pub fn select(mask: Mask, a: F, b: F) -> F {
-        F::from_fn(|l| if mask[l] { a.0[l] } else { b.0[l] })
+    pub fn select(mask: Mask<S>, a: F<S>, b: F<S>) -> F<S> {
+        a.with(a.1.select(mask.0, a.0, b.0))
     }
 
     /// `signum` of every lane.
     #[inline(always)]
-    pub fn signum(self) -> F {
-        self.map(Real::signum)
+    pub fn signum(self) -> F<S> {
+        self.with(self.0.map(Real::signum))
+    }
+
+    /// `max(x, value)` of every lane, as [`f64::max`] (a NaN lane gives `value`).
+    #[inline(always)]
+    pub fn max(self, value: Real) -> F<S> {
+        self.with(self.0.map(|x| x.max(value)))
     }
 
     /// The lanes equal to `value`.
     #[inline(always)]
-    pub fn eq(self, value: Real) -> Mask {
-        self.0.map(|x| x == value)
+    pub fn eq(self, value: Real) -> Mask<S> {
+        Mask(self.1.eq(self.0, [value; LANES]), self.1)
     }
 
     /// The lanes above `value`.
     #[inline(always)]
-    pub fn gt(self, value: Real) -> Mask {
-        self.0.map(|x| x > value)
+    pub fn gt(self, value: Real) -> Mask<S> {
+        Mask(self.1.gt(self.0, [value; LANES]), self.1)
+    }
+
+    /// The lanes at or above `value`.
+    #[inline(always)]
+    pub fn ge(self, value: Real) -> Mask<S> {
+        Mask(self.1.ge(self.0, [value; LANES]), self.1)
+    }
+
+    /// The lanes at or below the lanes of `other`.
+    #[inline(always)]
+    pub fn le(self, other: F<S>) -> Mask<S> {
+        Mask(self.1.le(self.0, other.0), self.1)
     }
 }
 
 macro_rules! lane_op {
-    ($trait:ident, $method:ident, $op:tt) => {
-        impl $trait for F {
-            type Output = F;
+    ($trait:ident, $method:ident) => {
+        impl<S: Isa> $trait for F<S> {
+            type Output = F<S>;
             #[inline(always)]
-            fn $method(self, rhs: F) -> F {
-                F::from_fn(|l| self.0[l] $op rhs.0[l])
+            fn $method(self, rhs: F<S>) -> F<S> {
+                self.with(self.1.$method(self.0, rhs.0))
             }
         }
     };
 }
-lane_op!(Add, add, +);
-lane_op!(Sub, sub, -);
-lane_op!(Mul, mul, *);
-lane_op!(Div, div, /);
+lane_op!(Add, add);
+lane_op!(Sub, sub);
+lane_op!(Mul, mul);
+lane_op!(Div, div);
 
-impl Neg for F {
-    type Output = F;
+impl<S: Isa> Neg for F<S> {
+    type Output = F<S>;
     #[inline(always)]
-    fn neg(self) -> F {
-        self.map(|x| -x)
+    fn neg(self) -> F<S> {
+        self.with(self.1.neg(self.0))
     }
 }
 
 /// One 3D vector in each of the lanes, stored by component.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct V {
+#[derive(Clone, Copy, Debug)]
+pub struct V<S: Isa> {
     /// First components.
-    pub x: F,
+    pub x: F<S>,
     /// Second components.
-    pub y: F,
+    pub y: F<S>,
     /// Third components.
-    pub z: F,
+    pub z: F<S>,
 }
 
-impl V {
+impl<S: Isa> V<S> {
     /// The vectors `vectors[index[l]]`, one a lane.
     #[inline(always)]
-    pub fn gather(vectors: &[Vector], index: &[usize; LANES]) -> V {
-        let at = |l: usize| &vectors[index[l]];
-        V { x: F::from_fn(|l| at(l).x), y: F::from_fn(|l| at(l).y), z: F::from_fn(|l| at(l).z) }
+    pub fn gather(isa: S, vectors: &[Vector], index: &[usize; LANES]) -> V<S> {
+        V::from_refs(isa, index.map(|i| &vectors[i]))
     }
 
     /// The vectors `vectors[l]`, one a lane.
     #[inline(always)]
-    pub fn load(vectors: &[Vector; LANES]) -> V {
-        V { x: F::from_fn(|l| vectors[l].x), y: F::from_fn(|l| vectors[l].y), z: F::from_fn(|l| vectors[l].z) }
+    pub fn load(isa: S, vectors: &[Vector; LANES]) -> V<S> {
+        V::from_refs(isa, std::array::from_fn(|l| &vectors[l]))
+    }
+
+    #[inline(always)]
+    fn from_refs(isa: S, vectors: [&Vector; LANES]) -> V<S> {
+        let [x, y, z] = isa.transpose(vectors);
+        V { x: F(x, isa), y: F(y, isa), z: F(z, isa) }
     }
 
     /// The vector of lane `l`.
@@ -128,109 +195,109 @@ impl V {
 
     /// The zero vector in every lane.
     #[inline(always)]
-    pub fn zeros() -> V {
-        let zero = F::splat(0.0);
+    pub fn zeros(isa: S) -> V<S> {
+        let zero = F::splat(isa, 0.0);
         V { x: zero, y: zero, z: zero }
     }
 
     /// `(x_a x_b + y_a y_b) + z_a z_b`, the order of nalgebra's `dot`.
     #[inline(always)]
-    pub fn dot(&self, other: &V) -> F {
+    pub fn dot(&self, other: &V<S>) -> F<S> {
         self.x * other.x + self.y * other.y + self.z * other.z
     }
 
     /// The squared length, `dot(self, self)`.
     #[inline(always)]
-    pub fn norm_squared(&self) -> F {
+    pub fn norm_squared(&self) -> F<S> {
         self.dot(self)
     }
 
     /// The cross product, in nalgebra's order of operations.
     #[inline(always)]
-    pub fn cross(&self, b: &V) -> V {
+    pub fn cross(&self, b: &V<S>) -> V<S> {
         V { x: self.y * b.z - self.z * b.y, y: self.z * b.x - self.x * b.z, z: self.x * b.y - self.y * b.x }
     }
 
     /// Every component times the lane's `s`.
     #[inline(always)]
-    pub fn scale(&self, s: F) -> V {
+    pub fn scale(&self, s: F<S>) -> V<S> {
         V { x: self.x * s, y: self.y * s, z: self.z * s }
     }
 
     /// Every component divided by the lane's `s`.
     #[inline(always)]
-    pub fn divide(&self, s: F) -> V {
+    pub fn divide(&self, s: F<S>) -> V<S> {
         V { x: self.x / s, y: self.y / s, z: self.z / s }
     }
 
     /// `a` where `mask` is set, else `b`.
     #[inline(always)]
-    pub fn select(mask: Mask, a: V, b: V) -> V {
+    pub fn select(mask: Mask<S>, a: V<S>, b: V<S>) -> V<S> {
         V { x: F::select(mask, a.x, b.x), y: F::select(mask, a.y, b.y), z: F::select(mask, a.z, b.z) }
     }
 }
 
-impl Add for V {
-    type Output = V;
+impl<S: Isa> Add for V<S> {
+    type Output = V<S>;
     #[inline(always)]
-    fn add(self, b: V) -> V {
+    fn add(self, b: V<S>) -> V<S> {
         V { x: self.x + b.x, y: self.y + b.y, z: self.z + b.z }
     }
 }
 
-impl Sub for V {
-    type Output = V;
+impl<S: Isa> Sub for V<S> {
+    type Output = V<S>;
     #[inline(always)]
-    fn sub(self, b: V) -> V {
+    fn sub(self, b: V<S>) -> V<S> {
         V { x: self.x - b.x, y: self.y - b.y, z: self.z - b.z }
     }
 }
 
-impl std::ops::Neg for V {
-    type Output = V;
+impl<S: Isa> Neg for V<S> {
+    type Output = V<S>;
     #[inline(always)]
-    fn neg(self) -> V {
+    fn neg(self) -> V<S> {
         V { x: -self.x, y: -self.y, z: -self.z }
     }
 }
 
 /// [`crate::PairGeometry`] of two spheres in every lane.
 #[derive(Clone, Copy, Debug)]
-pub struct PairGeometryLanes {
+pub struct PairGeometryLanes<S: Isa> {
     /// Unit normal `n`, from `j` to `i`.
-    pub normal: V,
+    pub normal: V<S>,
     /// Overlap `delta = a_i + a_j - |d|`.
-    pub overlap: F,
+    pub overlap: F<S>,
     /// `a'_i = a_i - delta/2`.
-    pub corrected_radius_i: F,
+    pub corrected_radius_i: F<S>,
     /// `a'_j = a_j - delta/2`.
-    pub corrected_radius_j: F,
+    pub corrected_radius_j: F<S>,
     /// `a'_ij = a'_i a'_j/(a'_i + a'_j)`.
-    pub reduced_corrected_radius: F,
+    pub reduced_corrected_radius: F<S>,
     /// `a_ij = a_i a_j/(a_i + a_j)`.
-    pub reduced_radius: F,
+    pub reduced_radius: F<S>,
 }
 
 /// [`crate::PairKinematics`] in every lane (less the contact velocity itself).
 #[derive(Clone, Copy, Debug)]
-pub struct PairKinematicsLanes {
+pub struct PairKinematicsLanes<S: Isa> {
     /// `v_c . n`.
-    pub normal_speed: F,
+    pub normal_speed: F<S>,
     /// `v_t`.
-    pub tangential: V,
+    pub tangential: V<S>,
     /// `v_r`.
-    pub rolling: V,
+    pub rolling: V<S>,
     /// `v_o`.
-    pub torsion: V,
+    pub torsion: V<S>,
 }
 
-impl PairGeometryLanes {
+impl<S: Isa> PairGeometryLanes<S> {
     /// [`crate::PairGeometry::between_spheres`]: spheres of radii `a_i`, `a_j` whose centres
     /// are `d` apart (from `j` to `i`), `distance = |d| > 0`.
     #[inline(always)]
-    pub fn between_spheres(d: &V, distance: F, a_i: F, a_j: F) -> Self {
+    pub fn between_spheres(d: &V<S>, distance: F<S>, a_i: F<S>, a_j: F<S>) -> Self {
         let overlap = a_i + a_j - distance;
-        let half = F::splat(0.5);
+        let half = F::splat(a_i.isa(), 0.5);
         let corrected_i = a_i - half * overlap;
         let corrected_j = a_j - half * overlap;
         Self {
@@ -245,7 +312,7 @@ impl PairGeometryLanes {
 
     /// [`crate::PairGeometry::kinematics`] of two spheres.
     #[inline(always)]
-    pub fn kinematics(&self, v_i: V, w_i: V, v_j: V, w_j: V) -> PairKinematicsLanes {
+    pub fn kinematics(&self, v_i: V<S>, w_i: V<S>, v_j: V<S>, w_j: V<S>) -> PairKinematicsLanes<S> {
         let n = &self.normal;
         let spin_j = n.cross(&w_j).scale(self.corrected_radius_j);
         let contact = v_i - v_j + n.cross(&w_i).scale(self.corrected_radius_i) + spin_j;

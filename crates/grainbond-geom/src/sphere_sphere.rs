@@ -23,13 +23,25 @@ pub fn sphere_sphere(x_i: Vector, a_i: Real, x_j: Vector, a_j: Real) -> Option<P
 #[inline(always)]
 pub fn touching_spheres(x_i: Vector, a_i: Real, x_j: Vector, a_j: Real) -> Option<PairGeometry> {
     let d = x_i - x_j;
-    let (distance_squared, reach) = (d.norm_squared(), a_i + a_j);
-    if distance_squared < reach * reach && distance_squared > 0.0 {
+    let distance_squared = d.norm_squared();
+    if overlaps(distance_squared, a_i + a_j) {
         let distance = distance_squared.sqrt();
         Some(PairGeometry::between_spheres(d / distance, distance, a_i, a_j))
     } else {
         None
     }
+}
+
+/// Whether two spheres overlap (the test of [`touching_spheres`], which nothing else needs to
+/// have formed): `|x_i - x_j|^2 < (a_i + a_j)^2`, centres apart.
+#[inline(always)]
+pub fn spheres_touch(x_i: Vector, a_i: Real, x_j: Vector, a_j: Real) -> bool {
+    overlaps((x_i - x_j).norm_squared(), a_i + a_j)
+}
+
+#[inline(always)]
+fn overlaps(distance_squared: Real, reach: Real) -> bool {
+    distance_squared < reach * reach && distance_squared > 0.0
 }
 
 #[cfg(test)]
@@ -46,6 +58,7 @@ mod tests {
             let general = sphere_sphere(x_i, a_i, x_j, a_j).unwrap();
             let touching = touching_spheres(x_i, a_i, x_j, a_j);
             assert_eq!(touching, (general.overlap > 0.0).then_some(general), "gap {gap}");
+            assert_eq!(spheres_touch(x_i, a_i, x_j, a_j), touching.is_some(), "gap {gap}");
             assert!((general.normal - direction).norm() < 1e-12);
         }
         assert_eq!(touching_spheres(x_j, a_i, x_j, a_j), None, "coincident centres have no normal");

@@ -26,6 +26,7 @@
 //! ```
 
 mod blocks;
+mod contacts;
 mod error;
 mod mixing;
 mod output;

@@ -8,6 +8,9 @@
 
 use grainbond_bond::BondStore;
 use grainbond_contact::ContactHistory;
+use grainbond_contact::lanes::ContactHistoryLanes;
+use grainbond_geom::isa::Isa;
+use grainbond_geom::lanes::{LANES, V};
 use grainbond_geom::math::Vector;
 use serde::{Deserialize, Serialize};
 
@@ -117,6 +120,30 @@ impl<'a> SpringsMut<'a> {
         self.tangential[k] = history.tangential;
         if let Some(moments) = self.moments.get_mut(k) {
             *moments = [history.rolling, history.torsion];
+        }
+    }
+
+    /// The histories of the pairs `ks`, one a lane (zero moments where the run keeps none).
+    #[inline(always)]
+    pub fn get_lanes<S: Isa>(&self, isa: S, ks: &[usize; LANES]) -> ContactHistoryLanes<S> {
+        let tangential = V::gather(isa, self.tangential, ks);
+        if self.moments.is_empty() {
+            return ContactHistoryLanes { tangential, rolling: V::zeros(isa), torsion: V::zeros(isa) };
+        }
+        let moment = |which: usize| V::load(isa, &ks.map(|k| self.moments[k][which]));
+        ContactHistoryLanes { tangential, rolling: moment(0), torsion: moment(1) }
+    }
+
+    /// Stores the histories of the pairs `ks`, one a lane, as [`put`](Self::put) does.
+    #[inline(always)]
+    pub fn put_lanes<S: Isa>(&mut self, ks: &[usize; LANES], history: &ContactHistoryLanes<S>) {
+        for (l, &k) in ks.iter().enumerate() {
+            self.tangential[k] = history.tangential.lane(l);
+        }
+        if !self.moments.is_empty() {
+            for (l, &k) in ks.iter().enumerate() {
+                self.moments[k] = [history.rolling.lane(l), history.torsion.lane(l)];
+            }
         }
     }
 

@@ -1,6 +1,7 @@
 //! The World: particle state, walls, the pair list with contact histories, and the clock.
 
 use crate::blocks::{Layout, add_first_share, add_second_share, in_blocks};
+use crate::contacts::{CONTACT_CHUNK, Contacts};
 use crate::error::RunError;
 use crate::mixing::mix;
 use crate::pairs::{PairList, SpringsMut, unbonded};
@@ -90,43 +91,6 @@ fn id_of(ids: &[u32], slot: usize) -> u32 {
 /// Bonds a round of the bond pass evaluates at a time into a buffer it then sums (a multiple
 /// of the four lanes).
 const BOND_CHUNK: usize = 64;
-
-/// What the contact law of every pair of a pass reads.
-struct Contacts<'a> {
-    particles: &'a Particles,
-    /// The velocities and spins predicted at the end of the step.
-    predicted: (&'a [Vector], &'a [Vector]),
-    /// Contact materials of every material pair, `contact[a * material_count + b]`.
-    contact: &'a [PreparedMaterial],
-    material_count: usize,
-    dt: Real,
-}
-
-impl Contacts<'_> {
-    /// The forces of the pair `[i, j]` advanced by the step with its springs (`springs`'
-    /// entry `k`), or `None` (and the springs cleared) where the two do not touch. The springs
-    /// stretch by the relative motion at half-step velocities; the dashpots take the predicted
-    /// ones.
-    #[inline(always)]
-    fn evaluate(&self, [i, j]: [u32; 2], springs: &mut SpringsMut, k: usize) -> Option<PairForces> {
-        let p = self.particles;
-        let (i, j) = (i as usize, j as usize);
-        let Some(geometry) = touching_spheres(p.position[i], p.radius[i], p.position[j], p.radius[j]) else {
-            springs.forget(k);
-            return None;
-        };
-        let (v, w) = self.predicted;
-        let drift = geometry.kinematics(p.velocity[i], p.spin[i], p.velocity[j], p.spin[j]);
-        let current = geometry.kinematics(v[i], w[i], v[j], w[j]);
-        let reduced_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-        let material = &self.contact[p.material[i] * self.material_count + p.material[j]];
-        let params = material.pair_parameters(p.radius[i], Some(p.radius[j]), reduced_mass);
-        let mut history = springs.get(k);
-        let f = frictional_contact_over_step(&geometry, &drift, &current, &params, &mut history, self.dt);
-        springs.put(k, &history);
-        Some(PairForces { force_i: f.force_i, torque_i: f.torque_i, torque_j: f.torque_j })
-    }
-}
 
 /// Resizes a work array to `len`, giving memory back when it would keep more than twice what it
 /// needs (after bonding, a sample's contact pairs become bonds and its pair arrays shrink).
@@ -886,12 +850,11 @@ impl World {
             #[inline(always)]
             |b, (mut springs, out): (SpringsMut, &mut [PairForces])| {
                 let start = table.start(b);
+                let mut touches = [false; CONTACT_CHUNK];
                 let mut touching = 0;
-                for (slot, &k) in out.iter_mut().zip(&table.crossing[table.crossing_of(b)]) {
-                    let k = k as usize;
-                    let forces = contacts.evaluate(pairs[k], &mut springs, k - start);
-                    touching += usize::from(forces.is_some());
-                    *slot = forces.unwrap_or_default();
+                let crossing = table.crossing[table.crossing_of(b)].chunks(CONTACT_CHUNK);
+                for (listed, out) in crossing.zip(out.chunks_mut(CONTACT_CHUNK)) {
+                    touching += contacts.evaluate_listed(pairs, listed, &mut springs, start, out, &mut touches);
                 }
                 touching
             },
@@ -921,20 +884,33 @@ impl World {
                     table.add_incoming(b, out, force, torque);
                     let (first, bound, start) = (table.particles(b).start, table.bound(b), table.start(b));
                     let mut crossing = out[table.crossing_of(b)].iter();
+                    let (mut listed, mut touches) = ([0u32; CONTACT_CHUNK], [false; CONTACT_CHUNK]);
+                    let mut evaluated = [PairForces::default(); CONTACT_CHUNK];
                     let mut touching = 0;
-                    for k in table.interactions(b) {
-                        let [i, j] = pairs[k];
-                        let i = i as usize - first;
-                        if j >= bound {
-                            let slot = crossing.next().expect("a slot for every crossing pair");
-                            add_first_share(&mut force[i], &mut torque[i], slot);
-                        } else if let Some(slot) =
-                            contacts.evaluate([i as u32 + first as u32, j], &mut springs, k - start)
-                        {
-                            let j = j as usize - first;
-                            add_first_share(&mut force[i], &mut torque[i], &slot);
-                            add_second_share(&mut force[j], &mut torque[j], &slot);
-                            touching += 1;
+                    let interactions = table.interactions(b);
+                    for chunk_start in interactions.clone().step_by(CONTACT_CHUNK) {
+                        let chunk = chunk_start..(chunk_start + CONTACT_CHUNK).min(interactions.end);
+                        // The pairs inside the block are evaluated here, the crossing ones were.
+                        let mut inside = 0;
+                        for k in chunk.clone().filter(|&k| pairs[k][1] < bound) {
+                            listed[inside] = k as u32;
+                            inside += 1;
+                        }
+                        let listed = &listed[..inside];
+                        touching +=
+                            contacts.evaluate_listed(pairs, listed, &mut springs, start, &mut evaluated, &mut touches);
+                        let mut inside = evaluated.iter().zip(&touches);
+                        for k in chunk {
+                            let [i, j] = pairs[k];
+                            let i = i as usize - first;
+                            if j >= bound {
+                                let slot = crossing.next().expect("a slot for every crossing pair");
+                                add_first_share(&mut force[i], &mut torque[i], slot);
+                            } else if let (slot, true) = inside.next().expect("a slot for every inside pair") {
+                                let j = j as usize - first;
+                                add_first_share(&mut force[i], &mut torque[i], slot);
+                                add_second_share(&mut force[j], &mut torque[j], slot);
+                            }
                         }
                     }
                     for (x, (f, t)) in force.iter_mut().zip(torque.iter_mut()).enumerate() {

@@ -1,0 +1,356 @@
+//! The frictional contact of [`frictional_contact_over_step`] for four sphere pairs at once, in
+//! the lanes of [`grainbond_geom::lanes`].
+//!
+//! The four pairs share one material, as a force loop groups them; what differs from pair to
+//! pair (the spring constants of the radii, the normal damping of the reduced mass, the
+//! geometry, the springs) is a lane. Each lane computes what the scalar law computes for its
+//! pair with the same operations in the same order, so it is bitwise the scalar result (a test
+//! holds it to that); a force loop may therefore mix lanes and scalar pairs freely.
+//!
+//! ```
+//! use grainbond_contact::lanes::{ContactHistoryLanes, frictional_contact_lanes};
+//! use grainbond_contact::{ContactHistory, ContactMaterial, PreparedMaterial};
+//! use grainbond_geom::isa::Portable;
+//! use grainbond_geom::lanes::{F, PairGeometryLanes, V};
+//!
+//! // Four pairs of 2 mm beads along z, overlapping by 1, 2, 3 and 4 um, at rest.
+//! let isa = Portable; // or the widest of the processor, with grainbond_geom::with_lanes!
+//! let a = F::splat(isa, 2e-3);
+//! let along_z = F::from_fn(isa, |l| 4e-3 - 1e-6 * (l + 1) as f64);
+//! let d = V { x: F::splat(isa, 0.0), y: F::splat(isa, 0.0), z: along_z };
+//! let geometry = PairGeometryLanes::between_spheres(&d, d.norm_squared().sqrt(), a, a);
+//! let still = V::zeros(isa);
+//! let still = geometry.kinematics(still, still, still, still);
+//! let material = PreparedMaterial::new(ContactMaterial::default());
+//! let params = material.pair_parameters_lanes(a, a, F::splat(isa, 1.7e-5));
+//! let mut history = ContactHistoryLanes::load(isa, &[ContactHistory::default(); 4]);
+//! let forces = frictional_contact_lanes(&geometry, &still, &still, &params, &mut history, 1e-6);
+//! // Scaled stiffness: k = 4 k_n a_i a_j / (a_i + a_j) = 5.1e7 * 4e-3 N/m.
+//! assert!((forces.force_i.z.0[3] - 5.1e7 * 4e-3 * 4e-6).abs() < 1e-9);
+//! ```
+//!
+//! [`frictional_contact_over_step`]: crate::frictional_contact_over_step
+
+use crate::history::ContactHistory;
+use crate::material::{NormalLaw, PreparedDamping, PreparedMaterial};
+use crate::spring::{SpringAxis, SpringLawLanes};
+use crate::stiffness::StiffnessReading;
+use grainbond_geom::isa::Isa;
+use grainbond_geom::lanes::{F, LANES, PairGeometryLanes, PairKinematicsLanes, V};
+use grainbond_geom::math::Real;
+
+/// [`PairParameters`](crate::PairParameters) of four pairs of one material: the constants that
+/// depend on the pair are lanes, the material's own are numbers.
+#[derive(Clone, Copy, Debug)]
+pub struct PairParametersLanes<S: Isa> {
+    /// Normal spring constants.
+    pub k_n: F<S>,
+    /// Tangential spring constants.
+    pub k_t: F<S>,
+    /// Rolling spring constants.
+    pub k_r: F<S>,
+    /// Torsion spring constants.
+    pub k_o: F<S>,
+    /// Normal dampings.
+    pub gamma_n: F<S>,
+    /// Tangential damping.
+    pub gamma_t: Real,
+    /// Rolling damping.
+    pub gamma_r: Real,
+    /// Torsion damping.
+    pub gamma_o: Real,
+    /// Normal law at the end of contact.
+    pub normal_law: NormalLaw,
+    /// Static friction coefficient.
+    pub mu_s: Real,
+    /// Dynamic friction coefficient.
+    pub mu_d: Real,
+    /// Rolling friction coefficient.
+    pub mu_r: Real,
+    /// Torsion friction coefficient.
+    pub mu_o: Real,
+}
+
+impl PreparedMaterial {
+    /// [`PreparedMaterial::pair_parameters`] of four sphere pairs of radii `a_i`, `a_j` and
+    /// reduced masses `reduced_mass`.
+    #[inline(always)]
+    pub fn pair_parameters_lanes<S: Isa>(&self, a_i: F<S>, a_j: F<S>, reduced_mass: F<S>) -> PairParametersLanes<S> {
+        let m = &self.material;
+        let splat = |x| F::splat(a_i.isa(), x);
+        let factor = match m.stiffness {
+            StiffnessReading::Absolute => splat(1.0),
+            StiffnessReading::Scaled => splat(4.0) * a_i * a_j / (a_i + a_j),
+        };
+        let k_n = splat(m.k_n) * factor;
+        let gamma_n = match self.damping {
+            PreparedDamping::Factor(c) => splat(c) * (reduced_mass * k_n).sqrt(),
+            PreparedDamping::Coefficient(gamma) => splat(gamma),
+        };
+        PairParametersLanes {
+            k_n,
+            k_t: splat(m.k_t) * factor,
+            k_r: splat(m.k_r) * factor,
+            k_o: splat(m.k_o) * factor,
+            gamma_n,
+            gamma_t: m.gamma_t,
+            gamma_r: m.gamma_r,
+            gamma_o: m.gamma_o,
+            normal_law: m.normal_law,
+            mu_s: m.mu_s,
+            mu_d: m.mu_d,
+            mu_r: m.mu_r,
+            mu_o: m.mu_o,
+        }
+    }
+}
+
+/// The springs of four contacts ([`ContactHistory`] in every lane).
+#[derive(Clone, Copy, Debug)]
+pub struct ContactHistoryLanes<S: Isa> {
+    /// Tangential springs `xi_t`.
+    pub tangential: V<S>,
+    /// Rolling springs `xi_r`.
+    pub rolling: V<S>,
+    /// Torsion springs `xi_o`.
+    pub torsion: V<S>,
+}
+
+impl<S: Isa> ContactHistoryLanes<S> {
+    /// The histories `histories[l]`, one a lane.
+    #[inline(always)]
+    pub fn load(isa: S, histories: &[ContactHistory; LANES]) -> Self {
+        Self {
+            tangential: V::load(isa, &histories.map(|h| h.tangential)),
+            rolling: V::load(isa, &histories.map(|h| h.rolling)),
+            torsion: V::load(isa, &histories.map(|h| h.torsion)),
+        }
+    }
+
+    /// The history of lane `l`.
+    #[inline(always)]
+    pub fn lane(&self, l: usize) -> ContactHistory {
+        ContactHistory {
+            tangential: self.tangential.lane(l),
+            rolling: self.rolling.lane(l),
+            torsion: self.torsion.lane(l),
+        }
+    }
+}
+
+/// Forces and torques of four sphere pairs; the force on `j` is `-force_i`.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactForcesLanes<S: Isa> {
+    /// Total forces on `i` (N).
+    pub force_i: V<S>,
+    /// Torques on `i` (N m).
+    pub torque_i: V<S>,
+    /// Torques on `j` (N m).
+    pub torque_j: V<S>,
+}
+
+/// [`frictional_contact_over_step`](crate::frictional_contact_over_step) of four touching
+/// sphere pairs (every `geometry.overlap > 0`), one a lane.
+#[inline(always)]
+pub fn frictional_contact_lanes<S: Isa>(
+    geometry: &PairGeometryLanes<S>,
+    drift: &PairKinematicsLanes<S>,
+    current: &PairKinematicsLanes<S>,
+    params: &PairParametersLanes<S>,
+    history: &mut ContactHistoryLanes<S>,
+    dt: Real,
+) -> ContactForcesLanes<S> {
+    let n = &geometry.normal;
+    let splat = |x| F::splat(geometry.overlap.isa(), x);
+    let dt = splat(dt);
+    let linear = params.k_n * geometry.overlap - params.gamma_n * current.normal_speed;
+    let f_n = match params.normal_law {
+        NormalLaw::RepulsiveOnly => linear.max(0.0),
+        NormalLaw::Linear => linear,
+    };
+    let limit = |mu_static: Real, mu_slide: Real| Some((splat(mu_static) * f_n, splat(mu_slide) * f_n));
+    let tangential = SpringLawLanes {
+        axis: SpringAxis::Tangent,
+        stiffness: params.k_t,
+        damping: splat(params.gamma_t),
+        limit: limit(params.mu_s, params.mu_d),
+    };
+    let f_t = tangential.update(&mut history.tangential, n, &drift.tangential, &current.tangential, dt);
+    let n_cross_f_t = n.cross(&f_t);
+    let mut torque_i = n_cross_f_t.scale(-geometry.corrected_radius_i);
+    let mut torque_j = n_cross_f_t.scale(-geometry.corrected_radius_j);
+    // Rolling and torsion resistance are optional: a material with mu = 0 skips them.
+    if params.mu_r > 0.0 {
+        let rolling = SpringLawLanes {
+            axis: SpringAxis::Tangent,
+            stiffness: params.k_r,
+            damping: splat(params.gamma_r),
+            limit: limit(params.mu_r, params.mu_r),
+        };
+        let f_r = rolling.update(&mut history.rolling, n, &drift.rolling, &current.rolling, dt);
+        let moment = n.cross(&f_r).scale(geometry.reduced_radius);
+        torque_i = torque_i + moment;
+        torque_j = torque_j - moment;
+    }
+    if params.mu_o > 0.0 {
+        let torsion = SpringLawLanes {
+            axis: SpringAxis::Normal,
+            stiffness: params.k_o,
+            damping: splat(params.gamma_o),
+            limit: limit(params.mu_o, params.mu_o),
+        };
+        let f_o = torsion.update(&mut history.torsion, n, &drift.torsion, &current.torsion, dt);
+        let moment = f_o.scale(geometry.reduced_radius);
+        torque_i = torque_i + moment;
+        torque_j = torque_j - moment;
+    }
+    ContactForcesLanes { force_i: n.scale(f_n) + f_t, torque_i, torque_j }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::{ContactMaterial, NormalDamping};
+    use crate::{frictional_contact_over_step, rotate_spring};
+    use grainbond_geom::math::Vector;
+    use grainbond_geom::sphere_sphere;
+
+    /// A deterministic stream of numbers in `[-1, 1)` (a 64-bit LCG).
+    struct Numbers(u64);
+
+    impl Numbers {
+        fn next(&mut self) -> Real {
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (self.0 >> 11) as Real / (1u64 << 52) as Real - 1.0
+        }
+        fn vector(&mut self, scale: Real) -> Vector {
+            Vector::new(self.next(), self.next(), self.next()) * scale
+        }
+    }
+
+    /// One random touching pair: positions, radii, masses, velocities (drift and predicted),
+    /// and a history whose springs range from zero to far beyond the Coulomb limits.
+    struct Pair {
+        x: [Vector; 2],
+        a: [Real; 2],
+        mass: [Real; 2],
+        drift: [Vector; 4],
+        current: [Vector; 4],
+        history: ContactHistory,
+    }
+
+    fn random_pair(numbers: &mut Numbers, lane: usize) -> Pair {
+        let a = [2e-3 * (1.0 + 0.3 * numbers.next()), 2e-3 * (1.0 + 0.3 * numbers.next())];
+        let direction = numbers.vector(1.0).normalize();
+        let overlap = 1e-6 * (1.0 + numbers.next());
+        let x0 = numbers.vector(1e-2);
+        let spring_scale = [0.0, 1e-8, 1e-6, 1e-4][lane];
+        let history = ContactHistory {
+            tangential: numbers.vector(spring_scale),
+            rolling: numbers.vector(spring_scale),
+            torsion: direction * spring_scale * numbers.next(),
+        };
+        Pair {
+            x: [x0 + direction * (a[0] + a[1] - overlap), x0],
+            a,
+            mass: [3.5e-5 * (1.0 + 0.5 * numbers.next()), 3.5e-5 * (1.0 + 0.5 * numbers.next())],
+            drift: [numbers.vector(0.05), numbers.vector(20.0), numbers.vector(0.05), numbers.vector(20.0)],
+            current: [numbers.vector(0.05), numbers.vector(20.0), numbers.vector(0.05), numbers.vector(20.0)],
+            history,
+        }
+    }
+
+    fn lanes_of<S: Isa>(isa: S, pairs: &[Pair; LANES], value: impl Fn(&Pair) -> Real) -> F<S> {
+        F::from_fn(isa, |l| value(&pairs[l]))
+    }
+
+    fn vectors_of<S: Isa>(isa: S, pairs: &[Pair; LANES], value: impl Fn(&Pair) -> Vector) -> V<S> {
+        V::load(isa, &std::array::from_fn(|l| value(&pairs[l])))
+    }
+
+    #[test]
+    fn every_lane_is_bitwise_the_scalar_law() {
+        every_lane_is_bitwise_the_scalar_law_in(grainbond_geom::isa::Portable);
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = grainbond_geom::isa::Avx2::detect() {
+            every_lane_is_bitwise_the_scalar_law_in(avx2);
+        }
+    }
+
+    fn every_lane_is_bitwise_the_scalar_law_in<S: Isa>(isa: S) {
+        let materials = [
+            ContactMaterial {
+                mu_r: 0.1,
+                mu_o: 0.05,
+                gamma_t: 0.02,
+                gamma_r: 1e-4,
+                gamma_o: 1e-4,
+                ..Default::default()
+            },
+            ContactMaterial {
+                normal_law: NormalLaw::Linear,
+                normal_damping: NormalDamping::Restitution(0.3),
+                mu_s: 0.5,
+                mu_d: 0.4,
+                ..Default::default()
+            },
+            ContactMaterial {
+                stiffness: StiffnessReading::Absolute,
+                k_n: 2e5,
+                k_t: 1e5,
+                k_r: 1e4,
+                k_o: 1e4,
+                normal_damping: NormalDamping::Coefficient(0.5),
+                mu_r: 0.2,
+                mu_o: 0.2,
+                ..Default::default()
+            },
+        ];
+        let dt = 1e-6;
+        let mut numbers = Numbers(7);
+        let (mut slid, mut stuck) = (0, 0);
+        for material in materials {
+            let prepared = PreparedMaterial::new(material.clone());
+            for _ in 0..50 {
+                let pairs: [Pair; LANES] = std::array::from_fn(|l| random_pair(&mut numbers, l));
+                let d = vectors_of(isa, &pairs, |p| p.x[0]) - vectors_of(isa, &pairs, |p| p.x[1]);
+                let (a_i, a_j) = (lanes_of(isa, &pairs, |p| p.a[0]), lanes_of(isa, &pairs, |p| p.a[1]));
+                let geometry = PairGeometryLanes::between_spheres(&d, d.norm_squared().sqrt(), a_i, a_j);
+                let kinematics = |v: [V<S>; 4]| geometry.kinematics(v[0], v[1], v[2], v[3]);
+                let drift = kinematics(std::array::from_fn(|m| vectors_of(isa, &pairs, |p| p.drift[m])));
+                let current = kinematics(std::array::from_fn(|m| vectors_of(isa, &pairs, |p| p.current[m])));
+                let reduced_mass = lanes_of(isa, &pairs, |p| p.mass[0] * p.mass[1] / (p.mass[0] + p.mass[1]));
+                let params = prepared.pair_parameters_lanes(a_i, a_j, reduced_mass);
+                let mut history = ContactHistoryLanes::load(isa, &std::array::from_fn(|l| pairs[l].history));
+                let lanes = frictional_contact_lanes(&geometry, &drift, &current, &params, &mut history, dt);
+                for (l, p) in pairs.iter().enumerate() {
+                    let g = sphere_sphere(p.x[0], p.a[0], p.x[1], p.a[1]).unwrap();
+                    assert!(g.overlap > 0.0);
+                    let [v_i, w_i, v_j, w_j] = p.drift;
+                    let drift = g.kinematics(v_i, w_i, v_j, w_j);
+                    let [v_i, w_i, v_j, w_j] = p.current;
+                    let current = g.kinematics(v_i, w_i, v_j, w_j);
+                    let params = prepared.pair_parameters(p.a[0], Some(p.a[1]), reduced_mass.0[l]);
+                    let mut scalar_history = p.history;
+                    let f = frictional_contact_over_step(&g, &drift, &current, &params, &mut scalar_history, dt);
+                    let bits = |v: Vector| v.map(Real::to_bits);
+                    assert_eq!(bits(lanes.force_i.lane(l)), bits(f.force_i), "force, lane {l}");
+                    assert_eq!(bits(lanes.torque_i.lane(l)), bits(f.torque_i), "torque on i, lane {l}");
+                    assert_eq!(bits(lanes.torque_j.lane(l)), bits(f.torque_j), "torque on j, lane {l}");
+                    let springs = |h: ContactHistory| [h.tangential, h.rolling, h.torsion].map(bits);
+                    assert_eq!(springs(history.lane(l)), springs(scalar_history), "springs, lane {l}");
+                    let mut trial_spring = p.history.tangential;
+                    rotate_spring(&mut trial_spring, &g.normal, SpringAxis::Tangent);
+                    trial_spring += drift.tangential * dt;
+                    let trial = -params.k_t * trial_spring - params.gamma_t * current.tangential;
+                    match trial.norm() > params.mu_s * f.normal {
+                        true => slid += 1,
+                        false => stuck += 1,
+                    }
+                }
+            }
+        }
+        // Both branches of the Coulomb limit were taken, in mixed lanes.
+        assert!(slid > 50 && stuck > 50, "slid {slid}, stuck {stuck}");
+    }
+}

@@ -1,0 +1,275 @@
+//! The contact law over the candidate pairs of a force pass, four touching pairs at a time.
+//!
+//! A run of listed pairs is first sorted into those that touch and those that do not (whose
+//! springs are cleared); the touching ones then go through the lanes of
+//! [`grainbond_contact::lanes`] four at a time where the four share a material, the rest one at
+//! a time through the scalar law. Every lane is bitwise the scalar law, so which pairs went
+//! where changes no result.
+
+use crate::pairs::SpringsMut;
+use crate::particles::Particles;
+use grainbond_contact::lanes::frictional_contact_lanes;
+use grainbond_contact::{PreparedMaterial, frictional_contact_over_step};
+use grainbond_geom::isa::Isa;
+use grainbond_geom::lanes::{F, LANES, PairGeometryLanes, V};
+use grainbond_geom::math::{Real, Vector};
+use grainbond_geom::{PairForces, spheres_touch, touching_spheres};
+
+/// The most pairs [`Contacts::evaluate_listed`] takes at once.
+pub(crate) const CONTACT_CHUNK: usize = 64;
+
+/// What the contact law of every pair of a pass reads.
+pub(crate) struct Contacts<'a> {
+    pub particles: &'a Particles,
+    /// The velocities and spins predicted at the end of the step.
+    pub predicted: (&'a [Vector], &'a [Vector]),
+    /// Contact materials of every material pair, `contact[a * material_count + b]`.
+    pub contact: &'a [PreparedMaterial],
+    pub material_count: usize,
+    pub dt: Real,
+}
+
+/// The particle columns a contact reads, every one cut to the same length (one bounds check
+/// of an index then serves them all).
+struct Columns<'a> {
+    position: &'a [Vector],
+    radius: &'a [Real],
+    velocity: &'a [Vector],
+    spin: &'a [Vector],
+    predicted_velocity: &'a [Vector],
+    predicted_spin: &'a [Vector],
+    mass: &'a [Real],
+    material: &'a [usize],
+}
+
+impl Contacts<'_> {
+    #[inline(always)]
+    fn columns(&self) -> Columns<'_> {
+        let p = self.particles;
+        let n = p.position.len();
+        let (v, w) = self.predicted;
+        Columns {
+            position: &p.position[..n],
+            radius: &p.radius[..n],
+            velocity: &p.velocity[..n],
+            spin: &p.spin[..n],
+            predicted_velocity: &v[..n],
+            predicted_spin: &w[..n],
+            mass: &p.mass[..n],
+            material: &p.material[..n],
+        }
+    }
+
+    /// The forces of the pairs `pairs[k]`, `k` in `listed` (at most [`CONTACT_CHUNK`]),
+    /// advanced by the step with their springs (`springs`' entry `k - start`), into `out`
+    /// (one slot a listed pair, zero where it does not touch); `touches` says which touch
+    /// (the springs of the others are cleared), and the count of those is returned.
+    #[inline(always)]
+    pub fn evaluate_listed(
+        &self,
+        pairs: &[[u32; 2]],
+        listed: &[u32],
+        springs: &mut SpringsMut,
+        start: usize,
+        out: &mut [PairForces],
+        touches: &mut [bool],
+    ) -> usize {
+        let c = &self.columns();
+        let (out, touches) = (&mut out[..listed.len()], &mut touches[..listed.len()]);
+        let mut touching = [0u8; CONTACT_CHUNK];
+        let mut count = 0;
+        for (m, (&k, touch)) in listed.iter().zip(touches.iter_mut()).enumerate() {
+            let [i, j] = pairs[k as usize].map(|x| x as usize);
+            *touch = spheres_touch(c.position[i], c.radius[i], c.position[j], c.radius[j]);
+            if *touch {
+                touching[count] = m as u8;
+                count += 1;
+            } else {
+                springs.forget(k as usize - start);
+                out[m] = PairForces::default();
+            }
+        }
+        let touching = &touching[..count];
+        grainbond_geom::with_lanes!(|isa| {
+            let mut at = 0;
+            while at < count {
+                let four = touching.get(at..at + LANES).map(|m| m.try_into().expect("LANES pairs"));
+                if let Some(four) = four
+                    && self.evaluate_lanes(isa, c, pairs, listed, four, springs, start, out)
+                {
+                    at += LANES;
+                } else {
+                    let m = touching[at] as usize;
+                    let k = listed[m] as usize;
+                    out[m] = self.evaluate(c, pairs[k], springs, k - start).unwrap_or_default();
+                    at += 1;
+                }
+            }
+        });
+        count
+    }
+
+    /// The forces of the pair `[i, j]` advanced by the step with its springs (`springs`'
+    /// entry `k`), or `None` (and the springs cleared) where the two do not touch. The springs
+    /// stretch by the relative motion at half-step velocities; the dashpots take the predicted
+    /// ones.
+    #[inline(always)]
+    fn evaluate(&self, c: &Columns, [i, j]: [u32; 2], springs: &mut SpringsMut, k: usize) -> Option<PairForces> {
+        let (i, j) = (i as usize, j as usize);
+        let Some(geometry) = touching_spheres(c.position[i], c.radius[i], c.position[j], c.radius[j]) else {
+            springs.forget(k);
+            return None;
+        };
+        let (v, w) = (c.predicted_velocity, c.predicted_spin);
+        let drift = geometry.kinematics(c.velocity[i], c.spin[i], c.velocity[j], c.spin[j]);
+        let current = geometry.kinematics(v[i], w[i], v[j], w[j]);
+        let reduced_mass = c.mass[i] * c.mass[j] / (c.mass[i] + c.mass[j]);
+        let material = &self.contact[c.material[i] * self.material_count + c.material[j]];
+        let params = material.pair_parameters(c.radius[i], Some(c.radius[j]), reduced_mass);
+        let mut history = springs.get(k);
+        let f = frictional_contact_over_step(&geometry, &drift, &current, &params, &mut history, self.dt);
+        springs.put(k, &history);
+        Some(PairForces { force_i: f.force_i, torque_i: f.torque_i, torque_j: f.torque_j })
+    }
+
+    /// [`Contacts::evaluate`] of the four touching listed pairs `listed[m]`, `m` in `lanes`, in
+    /// the lanes of `isa`; false, having changed nothing, where they are not all of one
+    /// material (or an index is out of range: the scalar law reports it).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn evaluate_lanes<S: Isa>(
+        &self,
+        isa: S,
+        c: &Columns,
+        pairs: &[[u32; 2]],
+        listed: &[u32],
+        lanes: [u8; LANES],
+        springs: &mut SpringsMut,
+        start: usize,
+        out: &mut [PairForces],
+    ) -> bool {
+        let ks: [usize; LANES] = lanes.map(|m| listed[m as usize] as usize);
+        let i: [usize; LANES] = ks.map(|k| pairs[k][0] as usize);
+        let j: [usize; LANES] = ks.map(|k| pairs[k][1] as usize);
+        if i.iter().chain(&j).any(|&index| index >= c.position.len()) {
+            return false;
+        }
+        let material_pair = |l: usize| c.material[i[l]] * self.material_count + c.material[j[l]];
+        let material = material_pair(0);
+        if (1..LANES).any(|l| material_pair(l) != material) {
+            return false;
+        }
+        let a_i = F::from_fn(isa, |l| c.radius[i[l]]);
+        let a_j = F::from_fn(isa, |l| c.radius[j[l]]);
+        let d = V::gather(isa, c.position, &i) - V::gather(isa, c.position, &j);
+        let geometry = PairGeometryLanes::between_spheres(&d, d.norm_squared().sqrt(), a_i, a_j);
+        let drift = geometry.kinematics(
+            V::gather(isa, c.velocity, &i),
+            V::gather(isa, c.spin, &i),
+            V::gather(isa, c.velocity, &j),
+            V::gather(isa, c.spin, &j),
+        );
+        let (v, w) = (c.predicted_velocity, c.predicted_spin);
+        let current = geometry.kinematics(
+            V::gather(isa, v, &i),
+            V::gather(isa, w, &i),
+            V::gather(isa, v, &j),
+            V::gather(isa, w, &j),
+        );
+        let (m_i, m_j) = (F::from_fn(isa, |l| c.mass[i[l]]), F::from_fn(isa, |l| c.mass[j[l]]));
+        let params = self.contact[material].pair_parameters_lanes(a_i, a_j, m_i * m_j / (m_i + m_j));
+        let at = ks.map(|k| k - start);
+        let mut history = springs.get_lanes(isa, &at);
+        let f = frictional_contact_lanes(&geometry, &drift, &current, &params, &mut history, self.dt);
+        springs.put_lanes(&at, &history);
+        for (l, &m) in lanes.iter().enumerate() {
+            let (force_i, torque_i, torque_j) = (f.force_i.lane(l), f.torque_i.lane(l), f.torque_j.lane(l));
+            out[m as usize] = PairForces { force_i, torque_i, torque_j };
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pairs::PairList;
+    use grainbond_contact::{ContactHistory, ContactMaterial, NormalDamping};
+    use grainbond_integrate::Motion;
+    use grainbond_scene::ParticleInit;
+
+    /// A jittered row of beads of two materials in which every pair of neighbours up to three
+    /// apart is a candidate: some touch, some do not, the materials of four touching pairs in a
+    /// row differ here and there; the pairs listed in runs go through the lanes and the scalar
+    /// law mixed, and give bitwise what the scalar law gives pair by pair.
+    #[test]
+    fn listed_pairs_give_the_scalar_law_to_the_bit() {
+        let jitter = |i: usize, scale: Real| scale * (((i * 7919) % 101) as Real / 50.0 - 1.0);
+        let init: Vec<ParticleInit> = (0..120)
+            .map(|i| ParticleInit {
+                position: Vector::new(i as Real * 3.8e-3 + jitter(i, 1e-4), jitter(i + 3, 2e-4), jitter(i + 5, 2e-4)),
+                radius: 2e-3 + jitter(i + 11, 1e-4),
+                velocity: Vector::new(jitter(i + 1, 0.02), jitter(i + 2, 0.02), jitter(i + 4, 0.02)),
+                spin: Vector::new(jitter(i + 6, 5.0), jitter(i + 7, 5.0), jitter(i + 8, 5.0)),
+                material: usize::from(i % 17 == 0),
+                motion: Motion::Free,
+            })
+            .collect();
+        let particles = Particles::new(&init, &[2500.0, 1100.0]);
+        let predicted_velocity: Vec<Vector> = particles.velocity.iter().map(|v| v * 0.9).collect();
+        let predicted_spin: Vec<Vector> = particles.spin.iter().map(|w| w * 1.1).collect();
+        let damped = NormalDamping::Restitution(0.4);
+        let glass =
+            ContactMaterial { mu_r: 0.1, mu_o: 0.1, gamma_t: 1e-3, normal_damping: damped, ..Default::default() };
+        let wax = ContactMaterial { mu_s: 0.05, mu_d: 0.04, ..Default::default() };
+        let contact: Vec<PreparedMaterial> =
+            [&glass, &wax, &wax, &wax].map(|m| PreparedMaterial::new(m.clone())).into_iter().collect();
+        let contacts = Contacts {
+            particles: &particles,
+            predicted: (&predicted_velocity, &predicted_spin),
+            contact: &contact,
+            material_count: 2,
+            dt: 1e-6,
+        };
+        let n = particles.len() as u32;
+        let pairs: Vec<[u32; 2]> = (0..n).flat_map(|i| (i + 1..(i + 4).min(n)).map(move |j| [i, j])).collect();
+        let mut list = PairList::default();
+        list.rebuild(pairs.iter().copied(), true);
+        let mut scalar_list = list.clone();
+        // Springs from nothing to far beyond the Coulomb limit.
+        for k in 0..pairs.len() {
+            let scale = [0.0, 1e-8, 1e-6, 1e-4][k % 4];
+            let history = ContactHistory {
+                tangential: Vector::new(jitter(k, scale), jitter(k + 1, scale), jitter(k + 2, scale)),
+                rolling: Vector::new(jitter(k + 3, scale), 0.0, jitter(k + 4, scale)),
+                torsion: Vector::new(0.0, jitter(k + 5, scale), 0.0),
+            };
+            list.springs.as_mut().put(k, &history);
+            scalar_list.springs.as_mut().put(k, &history);
+        }
+        let listed: Vec<u32> = (0..pairs.len() as u32).collect();
+        let (mut out, mut touches) = (vec![PairForces::default(); pairs.len()], vec![false; pairs.len()]);
+        let mut springs = list.springs.as_mut();
+        let mut touching = 0;
+        for ((run, out), touches) in
+            listed.chunks(CONTACT_CHUNK).zip(out.chunks_mut(CONTACT_CHUNK)).zip(touches.chunks_mut(CONTACT_CHUNK))
+        {
+            touching += contacts.evaluate_listed(&pairs, run, &mut springs, 0, out, touches);
+        }
+        let columns = contacts.columns();
+        let mut scalar_springs = scalar_list.springs.as_mut();
+        let scalar: Vec<_> = pairs
+            .iter()
+            .enumerate()
+            .map(|(k, &pair)| contacts.evaluate(&columns, pair, &mut scalar_springs, k))
+            .collect();
+        let bits = |f: &PairForces| [f.force_i, f.torque_i, f.torque_j].map(|v| v.map(Real::to_bits));
+        let history = |h: ContactHistory| [h.tangential, h.rolling, h.torsion].map(|v| v.map(Real::to_bits));
+        for (k, scalar) in scalar.iter().enumerate() {
+            assert_eq!(touches[k], scalar.is_some(), "pair {k}");
+            assert_eq!(bits(&out[k]), bits(&scalar.unwrap_or_default()), "pair {k}");
+            assert_eq!(history(list.springs.history(k)), history(scalar_list.springs.history(k)), "pair {k}");
+        }
+        assert!(touching > 100 && touching < pairs.len() - 100, "{touching} of {} touch", pairs.len());
+    }
+}
