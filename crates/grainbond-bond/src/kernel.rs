@@ -94,8 +94,8 @@ fn advance_block_in<S: Isa>(isa: S, pass: &Pass, mut block: Block) -> Vec<(usize
     block.broke
 }
 
-/// Stores the outcome of one step of bond `k`: its springs and forces if `g < 0`, else its
-/// breakage.
+/// Stores the outcome of one step of bond `k`: its springs and forces while it holds, its
+/// breakage (`g >= 0` and the mode) where it broke.
 #[inline(always)]
 fn settle(
     block: &mut Block,
@@ -103,9 +103,9 @@ fn settle(
     springs: [Vector; 3],
     [force_i, torque_i, torque_j]: [Vector; 3],
     loads: BondLoads,
-    (g, mode): (Real, FailureMode),
+    broke: Option<(Real, FailureMode)>,
 ) {
-    if g >= 0.0 {
+    if let Some((g, mode)) = broke {
         block.out[k] = PairForces::default();
         block.broke.push((k, Breakage { loads, g, mode }));
     } else {
@@ -143,7 +143,8 @@ fn advance_one(pass: &Pass, block: &mut Block, k: usize) {
         thresholds: block.thresholds[k],
     };
     let (f, mode) = bond_step(&geometry, &drift, &current, &params, &mut state, pass.dt);
-    settle(block, k, [state.xi_s, state.xi_r, state.xi_o], [f.force_i, f.torque_i, f.torque_j], f.elastic, (f.g, mode))
+    let broke = (f.g >= 0.0).then_some((f.g, mode));
+    settle(block, k, [state.xi_s, state.xi_r, state.xi_o], [f.force_i, f.torque_i, f.torque_j], f.elastic, broke)
 }
 
 /// A bond spring in the lanes: no Coulomb limit.
@@ -222,6 +223,11 @@ fn advance_lanes<S: Isa>(isa: S, pass: &Pass, block: &mut Block, k: usize) -> bo
     let torque_i = shear_arm.scale(-corrected_i) + bending_moment + torsion_moment;
     let torque_j = shear_arm.scale(-corrected_j) - bending_moment - torsion_moment;
 
+    let t = &block.thresholds[k..k + LANES];
+    let (c_n, c_s) = (F::from_fn(isa, |l| t[l].c_n), F::from_fn(isa, |l| t[l].c_s));
+    let (c_r, c_o) = (F::from_fn(isa, |l| t[l].c_r), F::from_fn(isa, |l| t[l].c_o));
+    let g = m.criterion.g_lanes([elastic_normal / c_n, shear / c_s, bending / c_r, torsion / c_o]);
+
     for l in 0..LANES {
         if !block.select.takes(block.j[k + l]) {
             block.out[k + l] = PairForces::default();
@@ -229,14 +235,18 @@ fn advance_lanes<S: Isa>(isa: S, pass: &Pass, block: &mut Block, k: usize) -> bo
         }
         let loads =
             BondLoads { normal: elastic_normal.0[l], shear: shear.0[l], bending: bending.0[l], torsion: torsion.0[l] };
-        let evaluation = m.criterion.evaluate(&loads, &block.thresholds[k + l]);
+        // Only a bond that breaks needs its mode: the scalar evaluation, of the same g.
+        let broke = (g.0[l] >= 0.0).then(|| {
+            let evaluation = m.criterion.evaluate(&loads, &block.thresholds[k + l]);
+            (evaluation.g, evaluation.mode)
+        });
         settle(
             block,
             k + l,
             [xi_s.lane(l), xi_r.lane(l), xi_o.lane(l)],
             [force_i.lane(l), torque_i.lane(l), torque_j.lane(l)],
             loads,
-            (evaluation.g, evaluation.mode),
+            broke,
         );
     }
     true

@@ -165,7 +165,7 @@ pub fn frictional_contact_lanes<S: Isa>(
     let dt = splat(dt);
     let linear = params.k_n * geometry.overlap - params.gamma_n * current.normal_speed;
     let f_n = match params.normal_law {
-        NormalLaw::RepulsiveOnly => linear.max(0.0),
+        NormalLaw::RepulsiveOnly => linear.max(splat(0.0)),
         NormalLaw::Linear => linear,
     };
     let limit = |mu_static: Real, mu_slide: Real| Some((splat(mu_static) * f_n, splat(mu_slide) * f_n));

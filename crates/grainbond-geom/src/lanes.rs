@@ -102,10 +102,11 @@ impl<S: Isa> F<S> {
         self.with(self.0.map(Real::signum))
     }
 
-    /// `max(x, value)` of every lane, as [`f64::max`] (a NaN lane gives `value`).
+    /// `max(x, y)` of every lane `x` of `self` and `y` of `other`, as [`f64::max`] (where one
+    /// is NaN, the other).
     #[inline(always)]
-    pub fn max(self, value: Real) -> F<S> {
-        self.with(self.0.map(|x| x.max(value)))
+    pub fn max(self, other: F<S>) -> F<S> {
+        self.with(std::array::from_fn(|l| self.0[l].max(other.0[l])))
     }
 
     /// The lanes equal to `value`.

@@ -27,6 +27,8 @@ pub use paraboloid::Paraboloid;
 
 use crate::law::BondLoads;
 use crate::thresholds::Thresholds;
+use grainbond_geom::isa::Isa;
+use grainbond_geom::lanes::F;
 use grainbond_geom::math::Real;
 use serde::{Deserialize, Serialize};
 
@@ -88,6 +90,23 @@ impl FailureCriterion for Criterion {
 }
 
 /// The load ratios `[r_n, r_s, r_r, r_o]`, `r_n` signed (tension positive).
+impl Criterion {
+    /// `g` of [`FailureCriterion::evaluate`] of four bonds, one a lane (bitwise the scalar
+    /// `g`), from their load ratios `[f_n/C_n, |f_s|/C_s, |M_r|/C_r, |M_o|/C_o]`; the mode is
+    /// left to the scalar evaluation of the bonds that break.
+    #[inline(always)]
+    pub(crate) fn g_lanes<S: Isa>(&self, ratios: RatiosLanes<S>) -> F<S> {
+        match self {
+            Self::Paraboloid => Paraboloid.g_lanes(ratios),
+            Self::LinearSum => LinearSum.g_lanes(ratios),
+            Self::Independent => IndependentLimits.g_lanes(ratios),
+        }
+    }
+}
+
+/// The four load ratios of [`ratios`] in every lane.
+pub(crate) type RatiosLanes<S> = [F<S>; 4];
+
 fn ratios(loads: &BondLoads, thresholds: &Thresholds) -> [Real; 4] {
     [
         loads.normal / thresholds.c_n,
