@@ -6,9 +6,12 @@
 //! [`grainbond_contact::SpringLawLanes`], then the loads of [`bond_step`] spelled lane by lane
 //! with the very operations of the scalar code in the same order, so each lane's result is
 //! bitwise the scalar one (a test holds them to it).
-//! The failure criterion then runs per bond, as in the scalar law. The rest (a marked bond in
-//! the four, coincident centres, the last few bonds of a block) go one at a time through the
-//! scalar law.
+//! The failure criterion's `g` is taken in the lanes too ([`Criterion::g_lanes`], bitwise the
+//! scalar `g`); only a bond that breaks goes through the scalar criterion, for its mode. The
+//! rest (a marked bond in the four, coincident centres, the last few bonds of a block) go one
+//! at a time through the scalar law.
+//!
+//! [`Criterion::g_lanes`]: crate::criterion::Criterion
 //!
 //! On x86-64 processors with AVX2 (detected at run time, [`widest`]) the block is compiled for
 //! it and the lanes are AVX2 registers ([`grainbond_geom::isa::Avx2`]), four lanes an

@@ -2,10 +2,16 @@
 //!
 //! The engine is built for the baseline of its target (SSE2 on x86-64) so that one binary
 //! runs on every processor of it. [`widest`] runs a closure through a copy of it compiled for
-//! AVX2 where the processor has it (detected at run time, once): 256-bit lanes for the
-//! kernels of [`crate::lanes`], and the three-operand VEX encoding, which spares scalar code
-//! most of its register copies. Only AVX2 is enabled, not FMA: every operation is the same
-//! IEEE operation either way, so results are bitwise those of the baseline build.
+//! AVX2 where the processor has it (detected at run time, once): the three-operand VEX
+//! encoding, which spares scalar code most of its register copies, and the inlined AVX2
+//! instructions of the lanes' [`Avx2`] instruction set. Only AVX2 is enabled, not FMA: every
+//! operation is the same IEEE operation either way, so results are bitwise those of the
+//! baseline build.
+//!
+//! The four-lane kernels ([`crate::lanes`]) do not leave their vectorisation to the compiler,
+//! which made a poor job of it (lanes and the components of 3-vectors mixed in half-filled
+//! registers, a third of the instructions spills): they are generic over an [`Isa`], written
+//! once, and run with the widest the processor has ([`with_lanes!`](crate::with_lanes)).
 //!
 //! ```
 //! use grainbond_geom::isa::widest;
