@@ -168,41 +168,32 @@ pub fn frictional_contact_lanes<S: Isa>(
         NormalLaw::RepulsiveOnly => linear.max(splat(0.0)),
         NormalLaw::Linear => linear,
     };
-    let limit = |mu_static: Real, mu_slide: Real| Some((splat(mu_static) * f_n, splat(mu_slide) * f_n));
-    let tangential = SpringLawLanes {
-        axis: SpringAxis::Tangent,
-        stiffness: params.k_t,
-        damping: splat(params.gamma_t),
-        limit: limit(params.mu_s, params.mu_d),
+    // A spring of stiffness k and damping gamma limited to (mu_static f_n, mu_slide f_n).
+    let spring = |axis, stiffness, damping, mu_static: Real, mu_slide: Real| SpringLawLanes {
+        axis,
+        stiffness,
+        damping: splat(damping),
+        limit: Some((splat(mu_static) * f_n, splat(mu_slide) * f_n)),
     };
+    let tangential = spring(SpringAxis::Tangent, params.k_t, params.gamma_t, params.mu_s, params.mu_d);
     let f_t = tangential.update(&mut history.tangential, n, &drift.tangential, &current.tangential, dt);
     let n_cross_f_t = n.cross(&f_t);
     let mut torque_i = n_cross_f_t.scale(-geometry.corrected_radius_i);
     let mut torque_j = n_cross_f_t.scale(-geometry.corrected_radius_j);
     // Rolling and torsion resistance are optional: a material with mu = 0 skips them.
-    if params.mu_r > 0.0 {
-        let rolling = SpringLawLanes {
-            axis: SpringAxis::Tangent,
-            stiffness: params.k_r,
-            damping: splat(params.gamma_r),
-            limit: limit(params.mu_r, params.mu_r),
-        };
-        let f_r = rolling.update(&mut history.rolling, n, &drift.rolling, &current.rolling, dt);
-        let moment = n.cross(&f_r).scale(geometry.reduced_radius);
+    let mut moment = |moment: V<S>| {
         torque_i = torque_i + moment;
         torque_j = torque_j - moment;
+    };
+    if params.mu_r > 0.0 {
+        let rolling = spring(SpringAxis::Tangent, params.k_r, params.gamma_r, params.mu_r, params.mu_r);
+        let f_r = rolling.update(&mut history.rolling, n, &drift.rolling, &current.rolling, dt);
+        moment(n.cross(&f_r).scale(geometry.reduced_radius));
     }
     if params.mu_o > 0.0 {
-        let torsion = SpringLawLanes {
-            axis: SpringAxis::Normal,
-            stiffness: params.k_o,
-            damping: splat(params.gamma_o),
-            limit: limit(params.mu_o, params.mu_o),
-        };
+        let torsion = spring(SpringAxis::Normal, params.k_o, params.gamma_o, params.mu_o, params.mu_o);
         let f_o = torsion.update(&mut history.torsion, n, &drift.torsion, &current.torsion, dt);
-        let moment = f_o.scale(geometry.reduced_radius);
-        torque_i = torque_i + moment;
-        torque_j = torque_j - moment;
+        moment(f_o.scale(geometry.reduced_radius));
     }
     ContactForcesLanes { force_i: n.scale(f_n) + f_t, torque_i, torque_j }
 }
