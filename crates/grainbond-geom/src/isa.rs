@@ -20,6 +20,9 @@
 //! assert_eq!(sum_of_squares, 1.5 * 1.5 + 2.0 * 2.0 + 3.25 * 3.25);
 //! ```
 
+use crate::lanes::LANES;
+use crate::math::{Real, Vector};
+
 /// Runs `body` compiled for AVX2 where the processor has it, else as built. Everything
 /// `body` inlines is compiled for it: wrap whole loops, not single operations, and mark the
 /// closure `#[inline(always)]`, or the compiler may leave a large one out of line, built for
@@ -89,9 +92,6 @@ mod sealed {
     #[cfg(target_arch = "x86_64")]
     impl Sealed for super::Avx2 {}
 }
-
-use crate::lanes::LANES;
-use crate::math::{Real, Vector};
 
 /// Lanes computed one by one, on any processor.
 #[derive(Clone, Copy, Debug, Default)]
