@@ -32,7 +32,7 @@
 //! [`frictional_contact_over_step`]: crate::frictional_contact_over_step
 
 use crate::history::ContactHistory;
-use crate::material::{NormalLaw, PreparedDamping, PreparedMaterial};
+use crate::material::{ContactMaterial, NormalLaw, PreparedDamping, PreparedMaterial};
 use crate::spring::{SpringAxis, SpringLawLanes};
 use crate::stiffness::StiffnessReading;
 use grainbond_geom::isa::Isa;
@@ -40,9 +40,10 @@ use grainbond_geom::lanes::{F, LANES, PairGeometryLanes, PairKinematicsLanes, V}
 use grainbond_geom::math::Real;
 
 /// [`PairParameters`](crate::PairParameters) of four pairs of one material: the constants that
-/// depend on the pair are lanes, the material's own are numbers.
+/// depend on the pair are lanes; dampings, friction coefficients and the normal law are the
+/// material's own.
 #[derive(Clone, Copy, Debug)]
-pub struct PairParametersLanes<S: Isa> {
+pub struct PairParametersLanes<'a, S: Isa> {
     /// Normal spring constants.
     pub k_n: F<S>,
     /// Tangential spring constants.
@@ -53,29 +54,20 @@ pub struct PairParametersLanes<S: Isa> {
     pub k_o: F<S>,
     /// Normal dampings.
     pub gamma_n: F<S>,
-    /// Tangential damping.
-    pub gamma_t: Real,
-    /// Rolling damping.
-    pub gamma_r: Real,
-    /// Torsion damping.
-    pub gamma_o: Real,
-    /// Normal law at the end of contact.
-    pub normal_law: NormalLaw,
-    /// Static friction coefficient.
-    pub mu_s: Real,
-    /// Dynamic friction coefficient.
-    pub mu_d: Real,
-    /// Rolling friction coefficient.
-    pub mu_r: Real,
-    /// Torsion friction coefficient.
-    pub mu_o: Real,
+    /// The material (its `gamma_t`, `gamma_r`, `gamma_o`, `mu_*` and `normal_law`).
+    pub material: &'a ContactMaterial,
 }
 
 impl PreparedMaterial {
     /// [`PreparedMaterial::pair_parameters`] of four sphere pairs of radii `a_i`, `a_j` and
     /// reduced masses `reduced_mass`.
     #[inline(always)]
-    pub fn pair_parameters_lanes<S: Isa>(&self, a_i: F<S>, a_j: F<S>, reduced_mass: F<S>) -> PairParametersLanes<S> {
+    pub fn pair_parameters_lanes<S: Isa>(
+        &self,
+        a_i: F<S>,
+        a_j: F<S>,
+        reduced_mass: F<S>,
+    ) -> PairParametersLanes<'_, S> {
         let m = &self.material;
         let splat = |x| F::splat(a_i.isa(), x);
         let factor = match m.stiffness {
@@ -93,14 +85,7 @@ impl PreparedMaterial {
             k_r: splat(m.k_r) * factor,
             k_o: splat(m.k_o) * factor,
             gamma_n,
-            gamma_t: m.gamma_t,
-            gamma_r: m.gamma_r,
-            gamma_o: m.gamma_o,
-            normal_law: m.normal_law,
-            mu_s: m.mu_s,
-            mu_d: m.mu_d,
-            mu_r: m.mu_r,
-            mu_o: m.mu_o,
+            material: m,
         }
     }
 }
@@ -156,7 +141,7 @@ pub fn frictional_contact_lanes<S: Isa>(
     geometry: &PairGeometryLanes<S>,
     drift: &PairKinematicsLanes<S>,
     current: &PairKinematicsLanes<S>,
-    params: &PairParametersLanes<S>,
+    params: &PairParametersLanes<'_, S>,
     history: &mut ContactHistoryLanes<S>,
     dt: Real,
 ) -> ContactForcesLanes<S> {
@@ -164,7 +149,8 @@ pub fn frictional_contact_lanes<S: Isa>(
     let splat = |x| F::splat(geometry.overlap.isa(), x);
     let dt = splat(dt);
     let linear = params.k_n * geometry.overlap - params.gamma_n * current.normal_speed;
-    let f_n = match params.normal_law {
+    let m = params.material;
+    let f_n = match m.normal_law {
         NormalLaw::RepulsiveOnly => linear.max(splat(0.0)),
         NormalLaw::Linear => linear,
     };
@@ -175,7 +161,7 @@ pub fn frictional_contact_lanes<S: Isa>(
         damping: splat(damping),
         limit: Some((splat(mu_static) * f_n, splat(mu_slide) * f_n)),
     };
-    let tangential = spring(SpringAxis::Tangent, params.k_t, params.gamma_t, params.mu_s, params.mu_d);
+    let tangential = spring(SpringAxis::Tangent, params.k_t, m.gamma_t, m.mu_s, m.mu_d);
     let f_t = tangential.update(&mut history.tangential, n, &drift.tangential, &current.tangential, dt);
     let n_cross_f_t = n.cross(&f_t);
     let mut torque_i = n_cross_f_t.scale(-geometry.corrected_radius_i);
@@ -185,13 +171,13 @@ pub fn frictional_contact_lanes<S: Isa>(
         torque_i = torque_i + moment;
         torque_j = torque_j - moment;
     };
-    if params.mu_r > 0.0 {
-        let rolling = spring(SpringAxis::Tangent, params.k_r, params.gamma_r, params.mu_r, params.mu_r);
+    if m.mu_r > 0.0 {
+        let rolling = spring(SpringAxis::Tangent, params.k_r, m.gamma_r, m.mu_r, m.mu_r);
         let f_r = rolling.update(&mut history.rolling, n, &drift.rolling, &current.rolling, dt);
         moment(n.cross(&f_r).scale(geometry.reduced_radius));
     }
-    if params.mu_o > 0.0 {
-        let torsion = spring(SpringAxis::Normal, params.k_o, params.gamma_o, params.mu_o, params.mu_o);
+    if m.mu_o > 0.0 {
+        let torsion = spring(SpringAxis::Normal, params.k_o, m.gamma_o, m.mu_o, m.mu_o);
         let f_o = torsion.update(&mut history.torsion, n, &drift.torsion, &current.torsion, dt);
         moment(f_o.scale(geometry.reduced_radius));
     }
