@@ -226,10 +226,8 @@ fn advance_lanes<S: Isa>(isa: S, pass: &Pass, block: &mut Block, k: usize) -> bo
     let torque_i = shear_arm.scale(-corrected_i) + bending_moment + torsion_moment;
     let torque_j = shear_arm.scale(-corrected_j) - bending_moment - torsion_moment;
 
-    let t = &block.thresholds[k..k + LANES];
-    let (c_n, c_s) = (F::from_fn(isa, |l| t[l].c_n), F::from_fn(isa, |l| t[l].c_s));
-    let (c_r, c_o) = (F::from_fn(isa, |l| t[l].c_r), F::from_fn(isa, |l| t[l].c_o));
-    let g = m.criterion.g_lanes([elastic_normal / c_n, shear / c_s, bending / c_r, torsion / c_o]);
+    let thresholds = block.thresholds[k..k + LANES].try_into().expect("LANES bonds");
+    let g = m.criterion.g_lanes([elastic_normal, shear, bending, torsion], thresholds);
 
     for l in 0..LANES {
         if !block.select.takes(block.j[k + l]) {
@@ -279,8 +277,9 @@ mod tests {
     // other value in full: every bit counts.
 
     /// The lanes give bitwise what the scalar law gives, bond by bond, in the AVX2 build of the
-    /// block, the baseline build and the portable lanes, for every criterion and stiffness reading, with
-    /// bonds that hold, break, were marked before, and have zero, underflowing and large springs.
+    /// block, the baseline build and the portable lanes, for every criterion and stiffness
+    /// reading, with bonds that hold, break, were marked before, and have zero, underflowing
+    /// and large springs.
     #[test]
     fn the_lanes_are_the_scalar_law_to_the_bit() {
         let mut rng = Pcg64::seed_from_u64(7);

@@ -76,8 +76,6 @@ pub trait Isa: Copy + std::fmt::Debug + sealed::Sealed {
     fn eq(self, a: [Real; LANES], b: [Real; LANES]) -> Self::Bits;
     /// The lanes set in both masks.
     fn and(self, a: Self::Bits, b: Self::Bits) -> Self::Bits;
-    /// Whether lane `l` is set.
-    fn is_set(self, mask: Self::Bits, l: usize) -> bool;
     /// Whether every lane is set.
     fn all(self, mask: Self::Bits) -> bool;
     /// `a` where `mask` is set, else `b`.
@@ -142,10 +140,6 @@ impl Isa for Portable {
     #[inline(always)]
     fn and(self, a: [bool; LANES], b: [bool; LANES]) -> [bool; LANES] {
         std::array::from_fn(|l| a[l] && b[l])
-    }
-    #[inline(always)]
-    fn is_set(self, mask: [bool; LANES], l: usize) -> bool {
-        mask[l]
     }
     #[inline(always)]
     fn all(self, mask: [bool; LANES]) -> bool {
@@ -235,10 +229,6 @@ mod avx2 {
         #[inline(always)]
         fn and(self, a: __m256d, b: __m256d) -> __m256d {
             unsafe { _mm256_and_pd(a, b) }
-        }
-        #[inline(always)]
-        fn is_set(self, mask: __m256d, l: usize) -> bool {
-            unsafe { (_mm256_movemask_pd(mask) >> l) & 1 == 1 }
         }
         #[inline(always)]
         fn all(self, mask: __m256d) -> bool {

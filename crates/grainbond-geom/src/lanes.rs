@@ -47,12 +47,6 @@ impl<S: Isa> Mask<S> {
         Mask(self.1.and(self.0, other.0), self.1)
     }
 
-    /// Whether lane `l` is set.
-    #[inline(always)]
-    pub fn is_set(self, l: usize) -> bool {
-        self.1.is_set(self.0, l)
-    }
-
     /// Whether every lane is set.
     #[inline(always)]
     pub fn all(self) -> bool {

@@ -109,6 +109,12 @@ impl Contacts<'_> {
         count
     }
 
+    /// The index in `contact` of the material pair of particles `i` and `j`.
+    #[inline(always)]
+    fn material_pair(&self, c: &Columns, i: usize, j: usize) -> usize {
+        c.material[i] * self.material_count + c.material[j]
+    }
+
     /// The forces of the pair `[i, j]` advanced by the step with its springs (`springs`'
     /// entry `k`), or `None` (and the springs cleared) where the two do not touch. The springs
     /// stretch by the relative motion at half-step velocities; the dashpots take the predicted
@@ -124,7 +130,7 @@ impl Contacts<'_> {
         let drift = geometry.kinematics(c.velocity[i], c.spin[i], c.velocity[j], c.spin[j]);
         let current = geometry.kinematics(v[i], w[i], v[j], w[j]);
         let reduced_mass = c.mass[i] * c.mass[j] / (c.mass[i] + c.mass[j]);
-        let material = &self.contact[c.material[i] * self.material_count + c.material[j]];
+        let material = &self.contact[self.material_pair(c, i, j)];
         let params = material.pair_parameters(c.radius[i], Some(c.radius[j]), reduced_mass);
         let mut history = springs.get(k);
         let f = frictional_contact_over_step(&geometry, &drift, &current, &params, &mut history, self.dt);
@@ -154,9 +160,8 @@ impl Contacts<'_> {
         if i.iter().chain(&j).any(|&index| index >= c.position.len()) {
             return false;
         }
-        let material_pair = |l: usize| c.material[i[l]] * self.material_count + c.material[j[l]];
-        let material = material_pair(0);
-        if (1..LANES).any(|l| material_pair(l) != material) {
+        let material = self.material_pair(c, i[0], j[0]);
+        if (1..LANES).any(|l| self.material_pair(c, i[l], j[l]) != material) {
             return false;
         }
         let a_i = F::from_fn(isa, |l| c.radius[i[l]]);

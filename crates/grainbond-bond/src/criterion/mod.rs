@@ -89,13 +89,13 @@ impl FailureCriterion for Criterion {
     }
 }
 
-/// The load ratios `[r_n, r_s, r_r, r_o]`, `r_n` signed (tension positive).
 impl Criterion {
     /// `g` of [`FailureCriterion::evaluate`] of four bonds, one a lane (bitwise the scalar
-    /// `g`), from their load ratios `[f_n/C_n, |f_s|/C_s, |M_r|/C_r, |M_o|/C_o]`; the mode is
-    /// left to the scalar evaluation of the bonds that break.
+    /// `g`), from their loads `[f_n, |f_s|, |M_r|, |M_o|]` and thresholds; the mode is left to
+    /// the scalar evaluation of the bonds that break.
     #[inline(always)]
-    pub(crate) fn g_lanes<S: Isa>(&self, ratios: RatiosLanes<S>) -> F<S> {
+    pub(crate) fn g_lanes<S: Isa>(&self, loads: [F<S>; 4], thresholds: &[Thresholds; 4]) -> F<S> {
+        let ratios = ratios_lanes(loads, thresholds);
         match self {
             Self::Paraboloid => Paraboloid.g_lanes(ratios),
             Self::LinearSum => LinearSum.g_lanes(ratios),
@@ -107,12 +107,25 @@ impl Criterion {
 /// The four load ratios of [`ratios`] in every lane.
 pub(crate) type RatiosLanes<S> = [F<S>; 4];
 
+/// The load ratios `[r_n, r_s, r_r, r_o]`, `r_n` signed (tension positive).
 fn ratios(loads: &BondLoads, thresholds: &Thresholds) -> [Real; 4] {
     [
         loads.normal / thresholds.c_n,
         loads.shear / thresholds.c_s,
         loads.bending / thresholds.c_r,
         loads.torsion / thresholds.c_o,
+    ]
+}
+
+/// [`ratios`] of four bonds, loads `[normal, shear, bending, torsion]` one bond a lane.
+#[inline(always)]
+fn ratios_lanes<S: Isa>([normal, shear, bending, torsion]: [F<S>; 4], t: &[Thresholds; 4]) -> RatiosLanes<S> {
+    let isa = normal.isa();
+    [
+        normal / F::from_fn(isa, |l| t[l].c_n),
+        shear / F::from_fn(isa, |l| t[l].c_s),
+        bending / F::from_fn(isa, |l| t[l].c_r),
+        torsion / F::from_fn(isa, |l| t[l].c_o),
     ]
 }
 
