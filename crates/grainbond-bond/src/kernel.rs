@@ -1,14 +1,15 @@
 //! The bond pass of a time step over a block of a [`BondStore`](crate::BondStore): every intact
 //! bond advanced by one step of the law, four bonds at a time.
 //!
-//! Four bonds in a row that are all intact go through the lanes of [`grainbond_geom::lanes`]: the
+//! The bonds of a pass come as a list; its intact bonds go four at a time (marked ones skipped)
+//! through the lanes of [`grainbond_geom::lanes`]: the
 //! geometry and kinematics of MODEL.md section 2 and the springs of
 //! [`grainbond_contact::SpringLawLanes`], then the loads of [`bond_step`] spelled lane by lane
 //! with the very operations of the scalar code in the same order, so each lane's result is
 //! bitwise the scalar one (a test holds them to it).
 //! The failure criterion's `g` is taken in the lanes too ([`Criterion::g_lanes`], bitwise the
 //! scalar `g`); only a bond that breaks goes through the scalar criterion, for its mode. The
-//! rest (a marked bond in the four, coincident centres, the last few bonds of a block) go one
+//! rest (the last few intact bonds of the list, four with a pair's centres coincident) go one
 //! at a time through the scalar law.
 //!
 //! [`Criterion::g_lanes`]: crate::criterion::Criterion
@@ -22,7 +23,7 @@ use crate::criterion::{FailureCriterion, FailureMode};
 use crate::law::{BondLoads, Breakage, bond_step};
 use crate::material::BondParameters;
 use crate::state::BondState;
-use crate::store::{BondPass as Pass, Select};
+use crate::store::BondPass as Pass;
 use crate::thresholds::Thresholds;
 use grainbond_contact::{SpringAxis, SpringLawLanes};
 use grainbond_geom::isa::{Isa, widest};
@@ -30,27 +31,29 @@ use grainbond_geom::lanes::{F, LANES, PairGeometryLanes, V};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{Bodies, PairForces, sphere_sphere};
 
-/// A run of consecutive bonds of the store: their constant columns, their springs and their
-/// output slots.
+/// The bonds of a pass over a run of the store: the run's constant columns and springs, the
+/// bonds to advance and their output slots.
 pub(crate) struct Block<'a> {
+    /// The store index of the columns' first bond.
+    pub first: usize,
     pub i: &'a [u32],
     pub j: &'a [u32],
     pub delta_0: &'a [Real],
     pub thresholds: &'a [Thresholds],
     pub broken: &'a [bool],
-    /// Which intact bonds the pass advances; the others are left alone.
-    pub select: Select,
     pub xi_s: &'a mut [Vector],
     pub xi_r: &'a mut [Vector],
     pub xi_o: &'a mut [Vector],
+    /// The bonds to advance, store indices.
+    pub listed: &'a [u32],
+    /// One slot for each listed bond.
     pub out: &'a mut [PairForces],
-    /// The bonds that broke, `(k, breakage)` in order, `k` within the block.
+    /// The bonds that broke, `(k, breakage)` in the order listed, `k` an index into the columns.
     pub broke: Vec<(usize, Breakage)>,
 }
 
-/// Advances every intact bond of `block` that its selection takes by one step; returns those
-/// that broke (their slots are zero, their springs are left as they were). The slots of the
-/// bonds it does not take are zero.
+/// Advances every intact listed bond of `block` by one step; returns those that broke (their
+/// slots are zero, their springs are left as they were). The slots of marked bonds are zero.
 pub(crate) fn advance_block(pass: &Pass, block: Block) -> Vec<(usize, Breakage)> {
     widest(
         #[inline(always)]
@@ -63,6 +66,9 @@ pub(crate) fn advance_block(pass: &Pass, block: Block) -> Vec<(usize, Breakage)>
 fn advance_block_any(pass: &Pass, block: Block) -> Vec<(usize, Breakage)> {
     grainbond_geom::with_lanes!(|isa| advance_block_in(isa, pass, block))
 }
+
+/// A bond of a lane group: its index into the columns and its slot.
+type Listed = (usize, usize);
 
 /// [`advance_block`] with the lanes of `isa`.
 #[inline(always)]
@@ -79,57 +85,72 @@ fn advance_block_in<S: Isa>(isa: S, pass: &Pass, mut block: Block) -> Vec<(usize
         spin: &b.spin[..n],
     };
     let pass = &Pass { bodies, ..*pass };
-    let len = block.out.len();
-    let mut k = 0;
-    while k < len {
-        // Four intact bonds go through the lanes if the pass takes any of them (the others'
-        // lanes are dropped: cheaper than the scalar law for the rest).
-        let lanes = k + LANES <= len
-            && !block.broken[k..k + LANES].contains(&true)
-            && (k..k + LANES).any(|m| block.select.takes(block.j[m]));
-        if lanes && advance_lanes(isa, pass, &mut block, k) {
-            k += LANES;
-        } else {
-            advance_one(pass, &mut block, k);
-            k += 1;
+    // Four listed bonds in a row that are intact go through the lanes as they are; elsewhere
+    // intact bonds gather in groups of four, marked ones skipped. The last few (and a group the
+    // lanes refuse) go through the scalar law, all in the order listed.
+    let listed = block.listed;
+    let mut group: [Listed; LANES] = [(0, 0); LANES];
+    let mut filled = 0;
+    let mut slot = 0;
+    while slot < listed.len() {
+        if filled == 0 && slot + LANES <= listed.len() {
+            let four = std::array::from_fn(|l| (listed[slot + l] as usize - block.first, slot + l));
+            if four.iter().all(|&(k, _)| !block.broken[k]) {
+                advance_group(isa, pass, &mut block, four);
+                slot += LANES;
+                continue;
+            }
         }
+        let k = listed[slot] as usize - block.first;
+        if block.broken[k] {
+            block.out[slot] = PairForces::default();
+        } else {
+            group[filled] = (k, slot);
+            filled += 1;
+            if filled == LANES {
+                advance_group(isa, pass, &mut block, group);
+                filled = 0;
+            }
+        }
+        slot += 1;
     }
+    group[..filled].iter().for_each(|&bond| advance_one(pass, &mut block, bond));
     block.broke
 }
 
-/// Stores the outcome of one step of bond `k`: its springs and forces while it holds, its
-/// breakage (`g >= 0` and the mode) where it broke.
+/// Four intact bonds through the lanes, or one at a time through the scalar law where the
+/// lanes refuse them.
+#[inline(always)]
+fn advance_group<S: Isa>(isa: S, pass: &Pass, block: &mut Block, group: [Listed; LANES]) {
+    if !advance_lanes(isa, pass, block, group) {
+        group.iter().for_each(|&bond| advance_one(pass, block, bond));
+    }
+}
+
+/// Stores the outcome of one step of bond `k`: its springs and its forces in `slot` while it
+/// holds, its breakage (`g >= 0` and the mode) where it broke.
 #[inline(always)]
 fn settle(
     block: &mut Block,
-    k: usize,
+    (k, slot): Listed,
     springs: [Vector; 3],
     [force_i, torque_i, torque_j]: [Vector; 3],
     loads: BondLoads,
     broke: Option<(Real, FailureMode)>,
 ) {
     if let Some((g, mode)) = broke {
-        block.out[k] = PairForces::default();
+        block.out[slot] = PairForces::default();
         block.broke.push((k, Breakage { loads, g, mode }));
     } else {
         [block.xi_s[k], block.xi_r[k], block.xi_o[k]] = springs;
-        block.out[k] = PairForces { force_i, torque_i, torque_j };
+        block.out[slot] = PairForces { force_i, torque_i, torque_j };
     }
 }
 
-/// Whether the pass advances bond `k` of the block: intact and selected.
+/// An intact bond through the scalar law.
 #[inline(always)]
-fn takes(block: &Block, k: usize) -> bool {
-    !block.broken[k] && block.select.takes(block.j[k])
-}
-
-/// Bond `k` through the scalar law.
-#[inline(always)]
-fn advance_one(pass: &Pass, block: &mut Block, k: usize) {
-    block.out[k] = PairForces::default();
-    if !takes(block, k) {
-        return;
-    }
+fn advance_one(pass: &Pass, block: &mut Block, (k, slot): Listed) {
+    block.out[slot] = PairForces::default();
     let b = &pass.bodies;
     let (i, j) = (block.i[k] as usize, block.j[k] as usize);
     let Some(geometry) = sphere_sphere(b.position[i], b.radius[i], b.position[j], b.radius[j]) else {
@@ -147,7 +168,8 @@ fn advance_one(pass: &Pass, block: &mut Block, k: usize) {
     };
     let (f, mode) = bond_step(&geometry, &drift, &current, &params, &mut state, pass.dt);
     let broke = (f.g >= 0.0).then_some((f.g, mode));
-    settle(block, k, [state.xi_s, state.xi_r, state.xi_o], [f.force_i, f.torque_i, f.torque_j], f.elastic, broke)
+    let springs = [state.xi_s, state.xi_r, state.xi_o];
+    settle(block, (k, slot), springs, [f.force_i, f.torque_i, f.torque_j], f.elastic, broke)
 }
 
 /// A bond spring in the lanes: no Coulomb limit.
@@ -156,13 +178,14 @@ fn unlimited<S: Isa>(axis: SpringAxis, stiffness: F<S>, damping: Real) -> Spring
     SpringLawLanes { axis, stiffness, damping: F::splat(stiffness.isa(), damping), limit: None }
 }
 
-/// Bonds `k .. k + LANES` (all intact) in the lanes; false, having changed nothing, when a
-/// pair's centres coincide (the scalar law then skips it) or an index is out of range.
+/// The intact bonds of `group` in the lanes; false, having changed nothing, when a pair's
+/// centres coincide (the scalar law then skips it) or an index is out of range.
 #[inline(always)]
-fn advance_lanes<S: Isa>(isa: S, pass: &Pass, block: &mut Block, k: usize) -> bool {
+fn advance_lanes<S: Isa>(isa: S, pass: &Pass, block: &mut Block, group: [Listed; LANES]) -> bool {
     let b = &pass.bodies;
-    let i: [usize; LANES] = std::array::from_fn(|l| block.i[k + l] as usize);
-    let j: [usize; LANES] = std::array::from_fn(|l| block.j[k + l] as usize);
+    let ks = group.map(|(k, _)| k);
+    let i = ks.map(|k| block.i[k] as usize);
+    let j = ks.map(|k| block.j[k] as usize);
     if i.iter().chain(&j).any(|&index| index >= b.position.len()) {
         return false; // the scalar law reports it
     }
@@ -197,7 +220,6 @@ fn advance_lanes<S: Isa>(isa: S, pass: &Pass, block: &mut Block, k: usize) -> bo
     let dt = F::splat(isa, pass.dt);
 
     // The law (bond_step).
-    let ks = std::array::from_fn(|l| k + l);
     let (mut xi_s, mut xi_r, mut xi_o) =
         (V::gather(isa, block.xi_s, &ks), V::gather(isa, block.xi_r, &ks), V::gather(isa, block.xi_o, &ks));
     let n = g.normal;
@@ -213,7 +235,7 @@ fn advance_lanes<S: Isa>(isa: S, pass: &Pass, block: &mut Block, k: usize) -> bo
     let f_o = unlimited(SpringAxis::Normal, k_o, m.gamma_o).update(&mut xi_o, &n, &drift.torsion, &current.torsion, dt);
     let (overlap, reduced) = (g.overlap, g.reduced_radius);
     let (corrected_i, corrected_j) = (g.corrected_radius_i, g.corrected_radius_j);
-    let delta_0 = F::from_fn(isa, |l| block.delta_0[k + l]);
+    let delta_0 = F::from_fn(isa, |l| block.delta_0[ks[l]]);
     let elastic_normal = k_n * (delta_0 - overlap);
     let shear = k_s * xi_s.norm_squared().sqrt();
     let bending = reduced * k_r * xi_r.norm_squared().sqrt();
@@ -226,24 +248,20 @@ fn advance_lanes<S: Isa>(isa: S, pass: &Pass, block: &mut Block, k: usize) -> bo
     let torque_i = shear_arm.scale(-corrected_i) + bending_moment + torsion_moment;
     let torque_j = shear_arm.scale(-corrected_j) - bending_moment - torsion_moment;
 
-    let thresholds = block.thresholds[k..k + LANES].try_into().expect("LANES bonds");
+    let thresholds = ks.map(|k| &block.thresholds[k]);
     let g = m.criterion.g_lanes([elastic_normal, shear, bending, torsion], thresholds);
 
-    for l in 0..LANES {
-        if !block.select.takes(block.j[k + l]) {
-            block.out[k + l] = PairForces::default();
-            continue;
-        }
+    for (l, bond) in group.into_iter().enumerate() {
         let loads =
             BondLoads { normal: elastic_normal.0[l], shear: shear.0[l], bending: bending.0[l], torsion: torsion.0[l] };
         // Only a bond that breaks needs its mode: the scalar evaluation, of the same g.
         let broke = (g.0[l] >= 0.0).then(|| {
-            let evaluation = m.criterion.evaluate(&loads, &block.thresholds[k + l]);
+            let evaluation = m.criterion.evaluate(&loads, &block.thresholds[bond.0]);
             (evaluation.g, evaluation.mode)
         });
         settle(
             block,
-            k + l,
+            bond,
             [xi_s.lane(l), xi_r.lane(l), xi_o.lane(l)],
             [force_i.lane(l), torque_i.lane(l), torque_j.lane(l)],
             loads,
@@ -323,59 +341,74 @@ mod tests {
                     ..Default::default()
                 };
                 let pass = Pass { bodies, material: &material, reading, dt: 1e-6 };
-                let run = |select: Select, advance: &dyn Fn(Block) -> Vec<(usize, Breakage)>| {
+                // (breakages, the listed slots, every bond's springs)
+                let run = |listed: &[u32], advance: &dyn Fn(Block) -> Vec<(usize, Breakage)>| {
                     let [mut xi_s, mut xi_r, mut xi_o] = initial.clone();
-                    let mut out = vec![PairForces::default(); bonds];
+                    let mut out = vec![PairForces::default(); listed.len()];
                     let block = Block {
+                        first: 0,
                         i: &i,
                         j: &j,
                         delta_0: &delta_0,
                         thresholds: &thresholds,
                         broken: &broken,
-                        select,
                         xi_s: &mut xi_s,
                         xi_r: &mut xi_r,
                         xi_o: &mut xi_o,
+                        listed,
                         out: &mut out,
                         broke: Vec::new(),
                     };
                     let broke = advance(block);
-                    let per_bond: Vec<String> =
-                        (0..bonds).map(|k| format!("{:?} {:?} {:?} {:?}", out[k], xi_s[k], xi_r[k], xi_o[k])).collect();
-                    (broke, per_bond)
+                    let slots: Vec<String> = out.iter().map(|slot| format!("{slot:?}")).collect();
+                    let springs: Vec<String> =
+                        (0..bonds).map(|k| format!("{:?} {:?} {:?}", xi_s[k], xi_r[k], xi_o[k])).collect();
+                    (broke, slots, springs)
                 };
-                let scalar = |select| {
-                    run(select, &|mut block| {
-                        (0..bonds).for_each(|k| advance_one(&pass, &mut block, k));
+                let scalar = |listed: &[u32]| {
+                    run(listed, &|mut block| {
+                        for slot in 0..block.listed.len() {
+                            let k = block.listed[slot] as usize;
+                            block.out[slot] = PairForces::default();
+                            if !broken[k] {
+                                advance_one(&pass, &mut block, (k, slot));
+                            }
+                        }
                         block.broke
                     })
                 };
-                let all = scalar(Select::All);
-                // A split at the second particle 100 advances each bond once, as the whole pass.
+                let every: Vec<u32> = (0..bonds as u32).collect();
+                let all = scalar(&every);
+                // Split at the second particle 100, the two lists advance each bond once, as
+                // the whole pass.
                 let limit = 100;
-                let (below, from) = (scalar(Select::Below(limit)), scalar(Select::From(limit)));
-                for (k, &second) in j.iter().enumerate() {
-                    let part = if second < limit { &below } else { &from };
-                    assert_eq!(part.1[k], all.1[k], "bond {k}");
+                let (below_list, from_list): (Vec<u32>, Vec<u32>) = every.iter().partition(|&&k| j[k as usize] < limit);
+                let (below, from) = (scalar(&below_list), scalar(&from_list));
+                for (part, list) in [(&below, &below_list), (&from, &from_list)] {
+                    for (slot, &k) in list.iter().enumerate() {
+                        let k = k as usize;
+                        assert_eq!((&part.1[slot], &part.2[k]), (&all.1[k], &all.2[k]), "bond {k}");
+                    }
                 }
                 let mut broke_in_parts: Vec<_> = below.0.iter().chain(&from.0).collect();
                 broke_in_parts.sort_by_key(|(k, _)| *k);
                 assert_eq!(format!("{broke_in_parts:?}"), format!("{:?}", all.0.iter().collect::<Vec<_>>()));
-                let none = scalar(Select::Below(0));
+                let none = scalar(&[]);
                 assert!(none.0.is_empty());
-                for (k, per_bond) in none.1.iter().enumerate() {
+                for (k, springs) in none.2.iter().enumerate() {
                     let [xi_s, xi_r, xi_o] = [&initial[0][k], &initial[1][k], &initial[2][k]];
-                    let left = format!("{:?} {xi_s:?} {xi_r:?} {xi_o:?}", PairForces::default());
-                    assert_eq!(per_bond, &left, "bond {k} is not selected and stays as it was");
+                    assert_eq!(springs, &format!("{xi_s:?} {xi_r:?} {xi_o:?}"), "bond {k} is not listed");
                 }
-                for select in [Select::All, Select::Below(limit), Select::From(limit)] {
-                    let scalar = format!("{:?}", scalar(select));
-                    let lanes = format!("{:?}", run(select, &|block| advance_block(&pass, block)));
-                    let baseline = format!("{:?}", run(select, &|block| advance_block_any(&pass, block)));
-                    let portable = format!("{:?}", run(select, &|block| advance_block_in(Portable, &pass, block)));
-                    assert_eq!(lanes, scalar, "{criterion:?} {reading:?} {select:?}");
-                    assert_eq!(baseline, scalar, "{criterion:?} {reading:?} {select:?}");
-                    assert_eq!(portable, scalar, "{criterion:?} {reading:?} {select:?}");
+                let gaps: Vec<u32> = every.iter().copied().filter(|k| k % 3 != 1).collect();
+                for listed in [&every, &below_list, &from_list, &gaps] {
+                    let scalar = format!("{:?}", scalar(listed));
+                    let lanes = format!("{:?}", run(listed, &|block| advance_block(&pass, block)));
+                    let baseline = format!("{:?}", run(listed, &|block| advance_block_any(&pass, block)));
+                    let portable = format!("{:?}", run(listed, &|block| advance_block_in(Portable, &pass, block)));
+                    let case = format!("{criterion:?} {reading:?}, {} bonds listed", listed.len());
+                    assert_eq!(lanes, scalar, "{case}");
+                    assert_eq!(baseline, scalar, "{case}");
+                    assert_eq!(portable, scalar, "{case}");
                 }
                 checked.0 += all.0.len();
                 checked.1 += (0..bonds).filter(|&k| !broken[k] && !all.0.iter().any(|(b, _)| *b == k)).count();

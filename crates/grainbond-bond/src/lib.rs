@@ -79,6 +79,6 @@ pub use law::{
 pub use log::BrokenBond;
 pub use material::{BondMaterial, BondParameters, BondReference};
 pub use state::BondState;
-pub use store::{BondPass, BondSlice, BondStore, BrokenCounts, Select};
+pub use store::{BondPass, BondSlice, BondStore, BrokenCounts};
 pub use strength::{StrengthDistribution, StrengthSampler};
 pub use thresholds::{ThresholdSpec, Thresholds};

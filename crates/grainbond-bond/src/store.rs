@@ -24,6 +24,9 @@ use std::ops::Range;
 /// Below this many bonds the parallel loop of [`BondStore::interact_all`] runs on one thread.
 const PARALLEL_GRAIN: usize = 512;
 
+/// Bonds listed at a time by [`BondStore::interact_all`].
+const LISTED_CHUNK: usize = 64;
+
 /// How many bonds have broken in each mode since creation.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -409,35 +412,12 @@ pub struct BondPass<'a> {
     pub dt: Real,
 }
 
-/// Which intact bonds a pass over a [`BondSlice`] advances, by their second particle `j`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Select {
-    /// Every bond.
-    All,
-    /// The bonds with `j` below the bound.
-    Below(u32),
-    /// The bonds with `j` at the bound or above.
-    From(u32),
-}
-
-impl Select {
-    /// Whether a bond whose second particle is `j` is taken.
-    #[inline(always)]
-    pub fn takes(self, j: u32) -> bool {
-        match self {
-            Select::All => true,
-            Select::Below(bound) => j < bound,
-            Select::From(bound) => j >= bound,
-        }
-    }
-}
-
 /// A run of consecutive bonds of a [`BondStore`], lent to advance them: disjoint runs
 /// ([`BondSlice::split_at`]) advance on different threads, each part in any order of calls,
 /// with bitwise the results of [`BondStore::interact_all`]. Indices are the store's.
 ///
 /// ```
-/// use grainbond_bond::{BondMaterial, BondPass, BondState, BondStore, Select, Thresholds};
+/// use grainbond_bond::{BondMaterial, BondPass, BondState, BondStore, Thresholds};
 /// use grainbond_contact::StiffnessReading;
 /// use grainbond_geom::math::Vector;
 /// use grainbond_geom::{Bodies, PairForces};
@@ -456,10 +436,10 @@ impl Select {
 /// let pass = BondPass { bodies, material: &material, reading: StiffnessReading::Scaled, dt: 1e-7 };
 /// let (mut first, mut second) = store.slice_mut().split_at(1);
 /// let mut out = [PairForces::default(); 1];
-/// assert!(first.advance(0..1, Select::All, &pass, &mut out).is_empty());
+/// assert!(first.advance(&[0], &pass, &mut out).is_empty());
 /// assert!(out[0].force_i.x > 0.0, "the stretched bond pulls bead 0 towards bead 1");
-/// assert!(second.advance(1..2, Select::Below(2), &pass, &mut out).is_empty());
-/// assert_eq!(out[0], PairForces::default(), "bond (1, 2) is not selected");
+/// assert!(second.advance(&[1], &pass, &mut out).is_empty());
+/// assert!(out[0].force_i.x > 0.0, "and bead 1 towards bead 2");
 /// ```
 pub struct BondSlice<'a> {
     start: usize,
@@ -517,34 +497,28 @@ impl<'a> BondSlice<'a> {
         )
     }
 
-    /// Advances by one step every intact bond of `bonds` (store indices within the slice) that
-    /// `select` takes, writing bond `bonds.start + m`'s forces into `out[m]` (zero for the bonds
-    /// it does not advance). Returns the bonds that broke, `(k, breakage)` in index order; the
-    /// caller marks them ([`BondStore::mark_broken`]).
-    pub fn advance(
-        &mut self,
-        bonds: Range<usize>,
-        select: Select,
-        pass: &BondPass,
-        out: &mut [PairForces],
-    ) -> Vec<(usize, Breakage)> {
-        assert_eq!(out.len(), bonds.len(), "one output slot a bond");
-        let local = bonds.start - self.start..bonds.end - self.start;
+    /// Advances by one step every intact bond of `listed` (store indices within
+    /// [`BondSlice::range`]), writing bond `listed[m]`'s forces into `out[m]` (zero for a marked
+    /// bond). Returns the bonds that broke, `(k, breakage)` in the order listed; the caller
+    /// marks them ([`BondStore::mark_broken`]). Panics on an index outside the slice.
+    pub fn advance(&mut self, listed: &[u32], pass: &BondPass, out: &mut [PairForces]) -> Vec<(usize, Breakage)> {
+        assert_eq!(out.len(), listed.len(), "one output slot a bond");
         let block = Block {
-            i: &self.i[local.clone()],
-            j: &self.j[local.clone()],
-            delta_0: &self.delta_0[local.clone()],
-            thresholds: &self.thresholds[local.clone()],
-            broken: &self.broken[local.clone()],
-            select,
-            xi_s: &mut self.xi_s[local.clone()],
-            xi_r: &mut self.xi_r[local.clone()],
-            xi_o: &mut self.xi_o[local],
+            first: self.start,
+            i: self.i,
+            j: self.j,
+            delta_0: self.delta_0,
+            thresholds: self.thresholds,
+            broken: self.broken,
+            xi_s: self.xi_s,
+            xi_r: self.xi_r,
+            xi_o: self.xi_o,
+            listed,
             out,
             broke: Vec::new(),
         };
         let mut broke = advance_block(pass, block);
-        broke.iter_mut().for_each(|(k, _)| *k += bonds.start);
+        broke.iter_mut().for_each(|(k, _)| *k += self.start);
         broke
     }
 }
@@ -553,7 +527,12 @@ impl<'a> BondSlice<'a> {
 /// threads down to [`PARALLEL_GRAIN`] bonds; the breakages come back in index order.
 fn advance_in_parallel(mut slice: BondSlice, pass: &BondPass, out: &mut [PairForces]) -> Vec<(usize, Breakage)> {
     if slice.i.len() <= PARALLEL_GRAIN {
-        return slice.advance(slice.range(), Select::All, pass, out);
+        let mut broke = Vec::new();
+        for (first, out) in slice.range().step_by(LISTED_CHUNK).zip(out.chunks_mut(LISTED_CHUNK)) {
+            let listed: [u32; LISTED_CHUNK] = std::array::from_fn(|m| (first + m) as u32);
+            broke.extend(slice.advance(&listed[..out.len()], pass, out));
+        }
+        return broke;
     }
     let half = slice.i.len() / 2;
     let at = slice.start + half;

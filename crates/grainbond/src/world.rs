@@ -6,9 +6,7 @@ use crate::error::RunError;
 use crate::mixing::mix;
 use crate::pairs::{PairList, SpringsMut, unbonded};
 use crate::particles::{Particles, permute};
-use grainbond_bond::{
-    BondForces, BondMaterial, BondPass, BondSlice, BondStore, Breakage, BrokenBond, Select, bond_single,
-};
+use grainbond_bond::{BondForces, BondMaterial, BondPass, BondSlice, BondStore, Breakage, BrokenBond, bond_single};
 use grainbond_contact::{
     ContactHistory, ContactMaterial, PreparedMaterial, StiffnessReading, frictional_contact_over_step, pair_stiffness,
 };
@@ -88,8 +86,9 @@ fn id_of(ids: &[u32], slot: usize) -> u32 {
     ids.get(slot).copied().unwrap_or(slot as u32)
 }
 
-/// Bonds a round of the bond pass evaluates at a time into a buffer it then sums (a multiple
-/// of the four lanes).
+/// Bonds a round of the bond pass lists at a time, evaluated into a buffer it then sums (a
+/// multiple of the four lanes: where all are intact and inside the block, none is left over
+/// for the scalar law).
 const BOND_CHUNK: usize = 64;
 
 /// Resizes a work array to `len`, giving memory back when it would keep more than twice what it
@@ -708,11 +707,7 @@ impl World {
             },
             #[inline(always)]
             |b, (mut slice, out): (BondSlice, &mut [PairForces])| {
-                let mut broke = Vec::new();
-                for (slot, &k) in out.chunks_exact_mut(1).zip(&table.crossing[table.crossing_of(b)]) {
-                    broke.extend(slice.advance(k as usize..k as usize + 1, Select::All, &pass, slot));
-                }
-                broke
+                slice.advance(&table.crossing[table.crossing_of(b)], &pass, out)
             },
             concatenate,
         );
@@ -736,19 +731,26 @@ impl World {
                 let (first, bound) = (table.particles(b).start, table.bound(b));
                 let mut crossing = out[table.crossing_of(b)].iter();
                 let bonds = table.interactions(b);
-                let mut chunk = [PairForces::default(); BOND_CHUNK];
+                let (mut listed, mut evaluated) = ([0u32; BOND_CHUNK], [PairForces::default(); BOND_CHUNK]);
                 let mut broke = Vec::new();
                 for start in bonds.clone().step_by(BOND_CHUNK) {
                     let range = start..(start + BOND_CHUNK).min(bonds.end);
-                    let chunk = &mut chunk[..range.len()];
-                    broke.extend(slice.advance(range.clone(), Select::Below(bound), &pass, chunk));
-                    for (k, slot) in range.zip(chunk.iter()) {
+                    // The bonds inside the block are advanced here, the crossing ones were.
+                    let mut inside = 0;
+                    for k in range.clone() {
+                        listed[inside] = k as u32;
+                        inside += usize::from(slice.pair(k).1 < bound);
+                    }
+                    broke.extend(slice.advance(&listed[..inside], &pass, &mut evaluated[..inside]));
+                    let mut inside = evaluated.iter();
+                    for k in range {
                         let (i, j) = slice.pair(k);
                         let i = i as usize - first;
                         if j >= bound {
                             let slot = crossing.next().expect("a slot for every crossing bond");
                             add_first_share(&mut force[i], &mut torque[i], slot);
                         } else {
+                            let slot = inside.next().expect("a slot for every inside bond");
                             let j = j as usize - first;
                             add_first_share(&mut force[i], &mut torque[i], slot);
                             add_second_share(&mut force[j], &mut torque[j], slot);

@@ -94,7 +94,7 @@ impl Criterion {
     /// `g`), from their loads `[f_n, |f_s|, |M_r|, |M_o|]` and thresholds; the mode is left to
     /// the scalar evaluation of the bonds that break.
     #[inline(always)]
-    pub(crate) fn g_lanes<S: Isa>(&self, loads: [F<S>; 4], thresholds: &[Thresholds; 4]) -> F<S> {
+    pub(crate) fn g_lanes<S: Isa>(&self, loads: [F<S>; 4], thresholds: [&Thresholds; 4]) -> F<S> {
         let ratios = ratios_lanes(loads, thresholds);
         match self {
             Self::Paraboloid => Paraboloid.g_lanes(ratios),
@@ -119,7 +119,7 @@ fn ratios(loads: &BondLoads, thresholds: &Thresholds) -> [Real; 4] {
 
 /// [`ratios`] of four bonds, loads `[normal, shear, bending, torsion]` one bond a lane.
 #[inline(always)]
-fn ratios_lanes<S: Isa>([normal, shear, bending, torsion]: [F<S>; 4], t: &[Thresholds; 4]) -> RatiosLanes<S> {
+fn ratios_lanes<S: Isa>([normal, shear, bending, torsion]: [F<S>; 4], t: [&Thresholds; 4]) -> RatiosLanes<S> {
     let isa = normal.isa();
     [
         normal / F::from_fn(isa, |l| t[l].c_n),
