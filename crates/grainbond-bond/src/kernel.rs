@@ -21,7 +21,6 @@
 
 use crate::criterion::{FailureCriterion, FailureMode};
 use crate::law::{BondLoads, Breakage, bond_step};
-use crate::material::BondParameters;
 use crate::state::BondState;
 use crate::store::BondPass as Pass;
 use crate::thresholds::Thresholds;
@@ -210,13 +209,10 @@ fn advance_lanes<S: Isa>(isa: S, pass: &Pass, block: &mut Block, group: [Listed;
         V::gather(isa, b.velocity, &j),
         V::gather(isa, b.spin, &j),
     );
-    let params: [BondParameters; LANES] =
-        std::array::from_fn(|l| pass.material.pair_parameters(pass.reading, a_i.0[l], a_j.0[l]));
-    let k_n = F::from_fn(isa, |l| params[l].k_n);
-    let k_s = F::from_fn(isa, |l| params[l].k_s);
-    let k_r = F::from_fn(isa, |l| params[l].k_r);
-    let k_o = F::from_fn(isa, |l| params[l].k_o);
+    // (BondMaterial::pair_parameters)
     let m = pass.material;
+    let factor = pass.reading.pair_factor_lanes(a_i, a_j);
+    let [k_n, k_s, k_r, k_o] = [m.k_n, m.k_s, m.k_r, m.k_o].map(|k| F::splat(isa, k) * factor);
     let dt = F::splat(isa, pass.dt);
 
     // The law (bond_step).

@@ -34,7 +34,6 @@
 use crate::history::ContactHistory;
 use crate::material::{ContactMaterial, NormalLaw, PreparedDamping, PreparedMaterial};
 use crate::spring::{SpringAxis, SpringLawLanes};
-use crate::stiffness::StiffnessReading;
 use grainbond_geom::isa::Isa;
 use grainbond_geom::lanes::{F, LANES, PairGeometryLanes, PairKinematicsLanes, V};
 use grainbond_geom::math::Real;
@@ -70,10 +69,7 @@ impl PreparedMaterial {
     ) -> PairParametersLanes<'_, S> {
         let m = &self.material;
         let splat = |x| F::splat(a_i.isa(), x);
-        let factor = match m.stiffness {
-            StiffnessReading::Absolute => splat(1.0),
-            StiffnessReading::Scaled => splat(4.0) * a_i * a_j / (a_i + a_j),
-        };
+        let factor = m.stiffness.pair_factor_lanes(a_i, a_j);
         let k_n = splat(m.k_n) * factor;
         let gamma_n = match self.damping {
             PreparedDamping::Factor(c) => splat(c) * (reduced_mass * k_n).sqrt(),
@@ -188,6 +184,7 @@ pub fn frictional_contact_lanes<S: Isa>(
 mod tests {
     use super::*;
     use crate::material::{ContactMaterial, NormalDamping};
+    use crate::stiffness::StiffnessReading;
     use crate::{frictional_contact_over_step, rotate_spring};
     use grainbond_geom::math::Vector;
     use grainbond_geom::sphere_sphere;

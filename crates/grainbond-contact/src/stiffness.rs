@@ -1,5 +1,7 @@
 //! The stiffness reading of a material (MODEL.md section 4, "Stiffness").
 
+use grainbond_geom::isa::Isa;
+use grainbond_geom::lanes::F;
 use grainbond_geom::math::Real;
 use serde::{Deserialize, Serialize};
 
@@ -37,6 +39,16 @@ impl StiffnessReading {
                 Some(a_j) => 4.0 * a_i * a_j / (a_i + a_j),
                 None => 4.0 * a_i,
             },
+        }
+    }
+
+    /// [`pair_factor`](Self::pair_factor) of four sphere pairs, one a lane (bitwise the
+    /// scalar factor).
+    #[inline(always)]
+    pub fn pair_factor_lanes<S: Isa>(self, a_i: F<S>, a_j: F<S>) -> F<S> {
+        match self {
+            StiffnessReading::Absolute => F::splat(a_i.isa(), 1.0),
+            StiffnessReading::Scaled => F::splat(a_i.isa(), 4.0) * a_i * a_j / (a_i + a_j),
         }
     }
 }
