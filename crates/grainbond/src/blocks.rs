@@ -185,6 +185,24 @@ pub(crate) struct Cut {
     pub particles: usize,
 }
 
+/// Lists into `listed` the interactions of `chunk` (at most `listed.len()`) whose second
+/// particle, `second(k)`, lies below `bound`: those inside the block, which round 2 evaluates
+/// (the crossing ones were, in round 1).
+#[inline(always)]
+pub(crate) fn list_inside(
+    chunk: Range<usize>,
+    bound: u32,
+    second: impl Fn(usize) -> u32,
+    listed: &mut [u32],
+) -> &[u32] {
+    let mut inside = 0;
+    for k in chunk {
+        listed[inside] = k as u32;
+        inside += usize::from(second(k) < bound);
+    }
+    &listed[..inside]
+}
+
 /// Adds what an interaction's slot applies to its first particle to that particle's sums.
 #[inline(always)]
 pub(crate) fn add_first_share(force: &mut Vector, torque: &mut Vector, slot: &PairForces) {

@@ -1,6 +1,6 @@
 //! The World: particle state, walls, the pair list with contact histories, and the clock.
 
-use crate::blocks::{Layout, add_first_share, add_second_share, in_blocks};
+use crate::blocks::{Layout, add_first_share, add_second_share, in_blocks, list_inside};
 use crate::contacts::{CONTACT_CHUNK, Contacts};
 use crate::error::RunError;
 use crate::mixing::mix;
@@ -735,13 +735,8 @@ impl World {
                 let mut broke = Vec::new();
                 for start in bonds.clone().step_by(BOND_CHUNK) {
                     let range = start..(start + BOND_CHUNK).min(bonds.end);
-                    // The bonds inside the block are advanced here, the crossing ones were.
-                    let mut inside = 0;
-                    for k in range.clone() {
-                        listed[inside] = k as u32;
-                        inside += usize::from(slice.pair(k).1 < bound);
-                    }
-                    broke.extend(slice.advance(&listed[..inside], &pass, &mut evaluated[..inside]));
+                    let inside = list_inside(range.clone(), bound, |k| slice.pair(k).1, &mut listed);
+                    broke.extend(slice.advance(inside, &pass, &mut evaluated[..inside.len()]));
                     let mut inside = evaluated.iter();
                     for k in range {
                         let (i, j) = slice.pair(k);
@@ -892,15 +887,9 @@ impl World {
                     let interactions = table.interactions(b);
                     for chunk_start in interactions.clone().step_by(CONTACT_CHUNK) {
                         let chunk = chunk_start..(chunk_start + CONTACT_CHUNK).min(interactions.end);
-                        // The pairs inside the block are evaluated here, the crossing ones were.
-                        let mut inside = 0;
-                        for k in chunk.clone().filter(|&k| pairs[k][1] < bound) {
-                            listed[inside] = k as u32;
-                            inside += 1;
-                        }
-                        let listed = &listed[..inside];
+                        let inside = list_inside(chunk.clone(), bound, |k| pairs[k][1], &mut listed);
                         touching +=
-                            contacts.evaluate_listed(pairs, listed, &mut springs, start, &mut evaluated, &mut touches);
+                            contacts.evaluate_listed(pairs, inside, &mut springs, start, &mut evaluated, &mut touches);
                         let mut inside = evaluated.iter().zip(&touches);
                         for k in chunk {
                             let [i, j] = pairs[k];
