@@ -26,9 +26,9 @@ use crate::store::BondPass as Pass;
 use crate::thresholds::Thresholds;
 use grainbond_contact::{SpringAxis, SpringLawLanes};
 use grainbond_geom::isa::{Isa, widest};
-use grainbond_geom::lanes::{F, LANES, PairGeometryLanes, V};
+use grainbond_geom::lanes::{F, LANES, SpherePairsLanes, V};
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{Bodies, PairForces, sphere_sphere};
+use grainbond_geom::{PairForces, sphere_sphere};
 
 /// The bonds of a pass over a run of the store: the run's constant columns and springs, the
 /// bonds to advance and their output slots.
@@ -72,18 +72,7 @@ type Listed = (usize, usize);
 /// [`advance_block`] with the lanes of `isa`.
 #[inline(always)]
 fn advance_block_in<S: Isa>(isa: S, pass: &Pass, mut block: Block) -> Vec<(usize, Breakage)> {
-    // Every body array cut to the same length: one bounds check an index serves them all.
-    let b = &pass.bodies;
-    let n = b.position.len();
-    let bodies = Bodies {
-        position: b.position,
-        radius: &b.radius[..n],
-        drift_velocity: &b.drift_velocity[..n],
-        drift_spin: &b.drift_spin[..n],
-        velocity: &b.velocity[..n],
-        spin: &b.spin[..n],
-    };
-    let pass = &Pass { bodies, ..*pass };
+    let pass = &Pass { bodies: pass.bodies.cut(), ..*pass };
     // Four listed bonds in a row that are intact go through the lanes as they are; elsewhere
     // intact bonds gather in groups of four, marked ones skipped. The last few (and a group the
     // lanes refuse) go through the scalar law, all in the order listed.
@@ -181,34 +170,14 @@ fn unlimited<S: Isa>(axis: SpringAxis, stiffness: F<S>, damping: Real) -> Spring
 /// centres coincide (the scalar law then skips it) or an index is out of range.
 #[inline(always)]
 fn advance_lanes<S: Isa>(isa: S, pass: &Pass, block: &mut Block, group: [Listed; LANES]) -> bool {
-    let b = &pass.bodies;
     let ks = group.map(|(k, _)| k);
     let i = ks.map(|k| block.i[k] as usize);
     let j = ks.map(|k| block.j[k] as usize);
-    if i.iter().chain(&j).any(|&index| index >= b.position.len()) {
-        return false; // the scalar law reports it
-    }
-    let a_i = F::from_fn(isa, |l| b.radius[i[l]]);
-    let a_j = F::from_fn(isa, |l| b.radius[j[l]]);
-    let d = V::gather(isa, b.position, &i) - V::gather(isa, b.position, &j);
-    let distance = d.norm_squared().sqrt();
-    if distance.0.iter().any(|&x| x <= 0.0) {
-        return false;
-    }
-    let g = PairGeometryLanes::between_spheres(&d, distance, a_i, a_j);
-    // (Called outright: a closure here is compiled out of line, without the block's AVX2.)
-    let drift = g.kinematics(
-        V::gather(isa, b.drift_velocity, &i),
-        V::gather(isa, b.drift_spin, &i),
-        V::gather(isa, b.drift_velocity, &j),
-        V::gather(isa, b.drift_spin, &j),
-    );
-    let current = g.kinematics(
-        V::gather(isa, b.velocity, &i),
-        V::gather(isa, b.spin, &i),
-        V::gather(isa, b.velocity, &j),
-        V::gather(isa, b.spin, &j),
-    );
+    let Some(SpherePairsLanes { a_i, a_j, geometry: g, drift, current }) =
+        SpherePairsLanes::between(isa, &pass.bodies, &i, &j)
+    else {
+        return false; // the scalar law reports it or skips it
+    };
     // (BondMaterial::pair_parameters)
     let m = pass.material;
     let factor = pass.reading.pair_factor_lanes(a_i, a_j);
@@ -273,6 +242,7 @@ mod tests {
     use crate::criterion::Criterion;
     use crate::material::BondMaterial;
     use grainbond_contact::StiffnessReading;
+    use grainbond_geom::Bodies;
     use grainbond_geom::isa::Portable;
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;

@@ -24,3 +24,20 @@ pub struct Bodies<'a> {
     /// Angular velocities at the end of the step (rad/s).
     pub spin: &'a [Vector],
 }
+
+impl Bodies<'_> {
+    /// The same bodies with every slice cut to the length of `position`, so that one bounds
+    /// check of an index serves them all; panics where one is shorter.
+    #[inline(always)]
+    pub fn cut(self) -> Self {
+        let n = self.position.len();
+        Bodies {
+            position: self.position,
+            radius: &self.radius[..n],
+            drift_velocity: &self.drift_velocity[..n],
+            drift_spin: &self.drift_spin[..n],
+            velocity: &self.velocity[..n],
+            spin: &self.spin[..n],
+        }
+    }
+}

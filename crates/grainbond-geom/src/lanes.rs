@@ -20,6 +20,7 @@
 //! assert_eq!(grainbond_geom::with_lanes!(|isa| (F::splat(isa, 2.0) * F::splat(isa, 3.0)).0), [6.0; 4]);
 //! ```
 
+use crate::Bodies;
 use crate::isa::Isa;
 use crate::math::{Real, Vector};
 use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -319,5 +320,55 @@ impl<S: Isa> PairGeometryLanes<S> {
             rolling: n.cross(&relative_spin).scale(-self.reduced_corrected_radius),
             torsion: n.scale(self.reduced_radius * n.dot(&relative_spin)),
         }
+    }
+}
+
+/// Four sphere pairs of [`Bodies`] in the lanes: their radii, geometry, and relative motion
+/// over the step (`drift`) and at its end (`current`), as the scalar kernels take them from
+/// [`crate::sphere_sphere`] and [`crate::PairGeometry::kinematics`].
+#[derive(Clone, Copy, Debug)]
+pub struct SpherePairsLanes<S: Isa> {
+    /// `a_i`.
+    pub a_i: F<S>,
+    /// `a_j`.
+    pub a_j: F<S>,
+    /// The pairs' geometry.
+    pub geometry: PairGeometryLanes<S>,
+    /// Their kinematics at the drift velocities.
+    pub drift: PairKinematicsLanes<S>,
+    /// Their kinematics at the current velocities.
+    pub current: PairKinematicsLanes<S>,
+}
+
+impl<S: Isa> SpherePairsLanes<S> {
+    /// The pairs `(i[l], j[l])` of `bodies`; `None` where an index is out of range or a pair's
+    /// centres coincide (no normal).
+    #[inline(always)]
+    pub fn between(isa: S, bodies: &Bodies, i: &[usize; LANES], j: &[usize; LANES]) -> Option<Self> {
+        if i.iter().chain(j).any(|&index| index >= bodies.position.len()) {
+            return None;
+        }
+        let a_i = F::from_fn(isa, |l| bodies.radius[i[l]]);
+        let a_j = F::from_fn(isa, |l| bodies.radius[j[l]]);
+        let d = V::gather(isa, bodies.position, i) - V::gather(isa, bodies.position, j);
+        let distance = d.norm_squared().sqrt();
+        if distance.0.iter().any(|&x| x <= 0.0) {
+            return None;
+        }
+        let geometry = PairGeometryLanes::between_spheres(&d, distance, a_i, a_j);
+        // (Called outright: a closure here is compiled out of line, without the caller's AVX2.)
+        let drift = geometry.kinematics(
+            V::gather(isa, bodies.drift_velocity, i),
+            V::gather(isa, bodies.drift_spin, i),
+            V::gather(isa, bodies.drift_velocity, j),
+            V::gather(isa, bodies.drift_spin, j),
+        );
+        let current = geometry.kinematics(
+            V::gather(isa, bodies.velocity, i),
+            V::gather(isa, bodies.spin, i),
+            V::gather(isa, bodies.velocity, j),
+            V::gather(isa, bodies.spin, j),
+        );
+        Some(Self { a_i, a_j, geometry, drift, current })
     }
 }

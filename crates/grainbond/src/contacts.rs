@@ -11,9 +11,9 @@ use crate::particles::Particles;
 use grainbond_contact::lanes::frictional_contact_lanes;
 use grainbond_contact::{PreparedMaterial, frictional_contact_over_step};
 use grainbond_geom::isa::Isa;
-use grainbond_geom::lanes::{F, LANES, PairGeometryLanes, V};
+use grainbond_geom::lanes::{F, LANES, SpherePairsLanes};
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{PairForces, spheres_touch, touching_spheres};
+use grainbond_geom::{Bodies, PairForces, spheres_touch, touching_spheres};
 
 /// The most pairs [`Contacts::evaluate_listed`] takes at once.
 pub(crate) const CONTACT_CHUNK: usize = 64;
@@ -30,14 +30,10 @@ pub(crate) struct Contacts<'a> {
 }
 
 /// The particle columns a contact reads, every one cut to the same length (one bounds check
-/// of an index then serves them all).
+/// of an index then serves them all): the bodies (drift velocities the half-step ones, current
+/// velocities the predicted ones), masses and materials.
 struct Columns<'a> {
-    position: &'a [Vector],
-    radius: &'a [Real],
-    velocity: &'a [Vector],
-    spin: &'a [Vector],
-    predicted_velocity: &'a [Vector],
-    predicted_spin: &'a [Vector],
+    bodies: Bodies<'a>,
     mass: &'a [Real],
     material: &'a [usize],
 }
@@ -47,17 +43,16 @@ impl Contacts<'_> {
     fn columns(&self) -> Columns<'_> {
         let p = self.particles;
         let n = p.position.len();
-        let (v, w) = self.predicted;
-        Columns {
-            position: &p.position[..n],
-            radius: &p.radius[..n],
-            velocity: &p.velocity[..n],
-            spin: &p.spin[..n],
-            predicted_velocity: &v[..n],
-            predicted_spin: &w[..n],
-            mass: &p.mass[..n],
-            material: &p.material[..n],
-        }
+        let (velocity, spin) = self.predicted;
+        let bodies = Bodies {
+            position: &p.position,
+            radius: &p.radius,
+            drift_velocity: &p.velocity,
+            drift_spin: &p.spin,
+            velocity,
+            spin,
+        };
+        Columns { bodies: bodies.cut(), mass: &p.mass[..n], material: &p.material[..n] }
     }
 
     /// The forces of the pairs `pairs[k]`, `k` in `listed` (at most [`CONTACT_CHUNK`]),
@@ -80,7 +75,8 @@ impl Contacts<'_> {
         let mut count = 0;
         for (m, (&k, touch)) in listed.iter().zip(touches.iter_mut()).enumerate() {
             let [i, j] = pairs[k as usize].map(|x| x as usize);
-            *touch = spheres_touch(c.position[i], c.radius[i], c.position[j], c.radius[j]);
+            let b = &c.bodies;
+            *touch = spheres_touch(b.position[i], b.radius[i], b.position[j], b.radius[j]);
             if *touch {
                 touching[count] = m as u8;
                 count += 1;
@@ -122,16 +118,16 @@ impl Contacts<'_> {
     #[inline(always)]
     fn evaluate(&self, c: &Columns, [i, j]: [u32; 2], springs: &mut SpringsMut, k: usize) -> Option<PairForces> {
         let (i, j) = (i as usize, j as usize);
-        let Some(geometry) = touching_spheres(c.position[i], c.radius[i], c.position[j], c.radius[j]) else {
+        let b = &c.bodies;
+        let Some(geometry) = touching_spheres(b.position[i], b.radius[i], b.position[j], b.radius[j]) else {
             springs.forget(k);
             return None;
         };
-        let (v, w) = (c.predicted_velocity, c.predicted_spin);
-        let drift = geometry.kinematics(c.velocity[i], c.spin[i], c.velocity[j], c.spin[j]);
-        let current = geometry.kinematics(v[i], w[i], v[j], w[j]);
+        let drift = geometry.kinematics(b.drift_velocity[i], b.drift_spin[i], b.drift_velocity[j], b.drift_spin[j]);
+        let current = geometry.kinematics(b.velocity[i], b.spin[i], b.velocity[j], b.spin[j]);
         let reduced_mass = c.mass[i] * c.mass[j] / (c.mass[i] + c.mass[j]);
         let material = &self.contact[self.material_pair(c, i, j)];
-        let params = material.pair_parameters(c.radius[i], Some(c.radius[j]), reduced_mass);
+        let params = material.pair_parameters(b.radius[i], Some(b.radius[j]), reduced_mass);
         let mut history = springs.get(k);
         let f = frictional_contact_over_step(&geometry, &drift, &current, &params, &mut history, self.dt);
         springs.put(k, &history);
@@ -157,30 +153,15 @@ impl Contacts<'_> {
         let ks: [usize; LANES] = lanes.map(|m| listed[m as usize] as usize);
         let i: [usize; LANES] = ks.map(|k| pairs[k][0] as usize);
         let j: [usize; LANES] = ks.map(|k| pairs[k][1] as usize);
-        if i.iter().chain(&j).any(|&index| index >= c.position.len()) {
+        let Some(SpherePairsLanes { a_i, a_j, geometry, drift, current }) =
+            SpherePairsLanes::between(isa, &c.bodies, &i, &j)
+        else {
             return false;
-        }
+        };
         let material = self.material_pair(c, i[0], j[0]);
         if (1..LANES).any(|l| self.material_pair(c, i[l], j[l]) != material) {
             return false;
         }
-        let a_i = F::from_fn(isa, |l| c.radius[i[l]]);
-        let a_j = F::from_fn(isa, |l| c.radius[j[l]]);
-        let d = V::gather(isa, c.position, &i) - V::gather(isa, c.position, &j);
-        let geometry = PairGeometryLanes::between_spheres(&d, d.norm_squared().sqrt(), a_i, a_j);
-        let drift = geometry.kinematics(
-            V::gather(isa, c.velocity, &i),
-            V::gather(isa, c.spin, &i),
-            V::gather(isa, c.velocity, &j),
-            V::gather(isa, c.spin, &j),
-        );
-        let (v, w) = (c.predicted_velocity, c.predicted_spin);
-        let current = geometry.kinematics(
-            V::gather(isa, v, &i),
-            V::gather(isa, w, &i),
-            V::gather(isa, v, &j),
-            V::gather(isa, w, &j),
-        );
         let (m_i, m_j) = (F::from_fn(isa, |l| c.mass[i[l]]), F::from_fn(isa, |l| c.mass[j[l]]));
         let params = self.contact[material].pair_parameters_lanes(a_i, a_j, m_i * m_j / (m_i + m_j));
         let at = ks.map(|k| k - start);
