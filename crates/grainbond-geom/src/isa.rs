@@ -82,6 +82,19 @@ pub trait Isa: Copy + std::fmt::Debug + sealed::Sealed {
     fn select(self, mask: Self::Bits, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES];
     /// The components of `vectors`, `(x, y, z)`, one vector a lane.
     fn transpose(self, vectors: [&Vector; LANES]) -> [[Real; LANES]; 3];
+    /// The twelve components of `vectors` in their order in memory, four a register.
+    fn load_run(self, vectors: &[Vector; LANES]) -> [[Real; LANES]; 3];
+    /// Stores twelve components, in the order of [`Isa::load_run`], into `vectors`.
+    fn store_run(self, run: [[Real; LANES]; 3], vectors: &mut [Vector; LANES]);
+    /// Every lane's number three times in a row, `[a a a b] [b b c c] [c d d d]`: one a
+    /// component of the lane's vector in a run.
+    fn spread(self, a: [Real; LANES]) -> [[Real; LANES]; 3];
+}
+
+/// The component `c` (0 to 11) of a run of four vectors, in memory order.
+#[inline(always)]
+fn run_component(vectors: &[Vector; LANES], c: usize) -> Real {
+    vectors[c / 3][c % 3]
 }
 
 mod sealed {
@@ -152,6 +165,20 @@ impl Isa for Portable {
     #[inline(always)]
     fn transpose(self, v: [&Vector; LANES]) -> [[Real; LANES]; 3] {
         [v.map(|v| v.x), v.map(|v| v.y), v.map(|v| v.z)]
+    }
+    #[inline(always)]
+    fn load_run(self, vectors: &[Vector; LANES]) -> [[Real; LANES]; 3] {
+        std::array::from_fn(|r| std::array::from_fn(|l| run_component(vectors, LANES * r + l)))
+    }
+    #[inline(always)]
+    fn store_run(self, run: [[Real; LANES]; 3], vectors: &mut [Vector; LANES]) {
+        for c in 0..3 * LANES {
+            vectors[c / 3][c % 3] = run[c / LANES][c % LANES];
+        }
+    }
+    #[inline(always)]
+    fn spread(self, a: [Real; LANES]) -> [[Real; LANES]; 3] {
+        std::array::from_fn(|r| std::array::from_fn(|l| a[(LANES * r + l) / 3]))
     }
 }
 
@@ -253,7 +280,36 @@ mod avx2 {
                 [lanes(_mm256_unpacklo_pd(ac, bd)), lanes(_mm256_unpackhi_pd(ac, bd)), [a.z, b.z, c.z, d.z]]
             }
         }
+        #[inline(always)]
+        fn load_run(self, vectors: &[Vector; LANES]) -> [[Real; LANES]; 3] {
+            let at = vectors.as_ptr().cast::<Real>();
+            // In bounds: the four vectors are twelve `Real`s in a row (`VECTOR_IS_THREE_REALS`).
+            unsafe { std::array::from_fn(|r| lanes(_mm256_loadu_pd(at.add(LANES * r)))) }
+        }
+        #[inline(always)]
+        fn store_run(self, run: [[Real; LANES]; 3], vectors: &mut [Vector; LANES]) {
+            let at = vectors.as_mut_ptr().cast::<Real>();
+            for (r, four) in run.into_iter().enumerate() {
+                unsafe { _mm256_storeu_pd(at.add(LANES * r), reg(four)) }
+            }
+        }
+        #[inline(always)]
+        fn spread(self, a: [Real; LANES]) -> [[Real; LANES]; 3] {
+            // Lanes (0 0 0 1), (1 1 2 2), (2 3 3 3) of `a`, two bits an index.
+            unsafe {
+                let a = reg(a);
+                [
+                    lanes(_mm256_permute4x64_pd::<0b01_00_00_00>(a)),
+                    lanes(_mm256_permute4x64_pd::<0b10_10_01_01>(a)),
+                    lanes(_mm256_permute4x64_pd::<0b11_11_11_10>(a)),
+                ]
+            }
+        }
     }
+
+    /// A vector is its three components in a row, no padding: four of them are twelve.
+    const VECTOR_IS_THREE_REALS: () = assert!(std::mem::size_of::<Vector>() == 3 * std::mem::size_of::<Real>());
+    const _: () = VECTOR_IS_THREE_REALS;
 }
 
 /// The widest [`Isa`] of this processor, for [`with_lanes!`](crate::with_lanes).

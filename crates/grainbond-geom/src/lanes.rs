@@ -257,6 +257,68 @@ impl<S: Isa> Neg for V<S> {
     }
 }
 
+/// Four vectors that follow one another in a slice, in the order of memory: their twelve
+/// components, `[x0 y0 z0 x1] [y1 z1 x2 y2] [z2 x3 y3 z3]`, four a register. Arithmetic
+/// component by component (a particle's update from its own force, say) needs no
+/// transposition; a number of each vector's own (its mass) comes in through [`Run::spread`].
+#[derive(Clone, Copy, Debug)]
+pub struct Run<S: Isa>([F<S>; 3]);
+
+impl<S: Isa> Run<S> {
+    /// The four vectors.
+    #[inline(always)]
+    pub fn load(isa: S, vectors: &[Vector; LANES]) -> Run<S> {
+        Run(isa.load_run(vectors).map(|four| F(four, isa)))
+    }
+
+    /// Stores the four vectors into `vectors`.
+    #[inline(always)]
+    pub fn store(self, vectors: &mut [Vector; LANES]) {
+        self.0[0].1.store_run(self.0.map(|four| four.0), vectors);
+    }
+
+    /// `vector` four times.
+    #[inline(always)]
+    pub fn splat(isa: S, vector: Vector) -> Run<S> {
+        Run(std::array::from_fn(|r| F::from_fn(isa, |l| vector[(LANES * r + l) % 3])))
+    }
+
+    /// Lane `l`'s number on every component of the `l`-th vector.
+    #[inline(always)]
+    pub fn spread(numbers: F<S>) -> Run<S> {
+        Run(numbers.1.spread(numbers.0).map(|four| numbers.with(four)))
+    }
+
+    /// Every component times `s`.
+    #[inline(always)]
+    pub fn scale(self, s: Real) -> Run<S> {
+        let s = F::splat(self.0[0].1, s);
+        Run(self.0.map(|four| four * s))
+    }
+
+    #[inline(always)]
+    fn zip(self, other: Run<S>, op: impl Fn(F<S>, F<S>) -> F<S>) -> Run<S> {
+        Run(std::array::from_fn(|r| op(self.0[r], other.0[r])))
+    }
+}
+
+impl<S: Isa> Add for Run<S> {
+    type Output = Run<S>;
+    #[inline(always)]
+    fn add(self, b: Run<S>) -> Run<S> {
+        self.zip(b, |x, y| x + y)
+    }
+}
+
+/// Component by component.
+impl<S: Isa> Mul for Run<S> {
+    type Output = Run<S>;
+    #[inline(always)]
+    fn mul(self, b: Run<S>) -> Run<S> {
+        self.zip(b, |x, y| x * y)
+    }
+}
+
 /// [`crate::PairGeometry`] of two spheres in every lane.
 #[derive(Clone, Copy, Debug)]
 pub struct PairGeometryLanes<S: Isa> {
@@ -370,5 +432,37 @@ impl<S: Isa> SpherePairsLanes<S> {
             V::gather(isa, bodies.spin, j),
         );
         Some(Self { a_i, a_j, geometry, drift, current })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::isa::Portable;
+
+    /// A run's arithmetic, on every instruction set of the processor, is the scalar
+    /// arithmetic of each vector with its own number: `(x * m + g) * h + y` component by
+    /// component, bitwise; and a run stored is the run loaded.
+    fn runs_are_vectors_with_their_numbers_in<S: Isa>(isa: S) {
+        let vector = |k: usize| Vector::new(0.1 + k as Real, -2.5 / (k + 1) as Real, 1.0 / 3.0 * k as Real);
+        let (x, y) = (std::array::from_fn(vector), std::array::from_fn(|k| vector(k + 7)));
+        let (m, g, h) = ([0.7, 1.0 / 3.0, 9.5, -1e-3], Vector::new(0.0, 0.25, -9.81), 0.5e-6);
+        let mut out = [Vector::zeros(); LANES];
+        let lanes = (Run::load(isa, &x) * Run::spread(F::from_fn(isa, |l| m[l])) + Run::splat(isa, g)).scale(h);
+        (lanes + Run::load(isa, &y)).store(&mut out);
+        for l in 0..LANES {
+            assert_eq!(out[l], (x[l] * m[l] + g) * h + y[l], "vector {l}");
+        }
+        Run::load(isa, &x).store(&mut out);
+        assert_eq!(out, x);
+    }
+
+    #[test]
+    fn runs_are_vectors_with_their_numbers() {
+        runs_are_vectors_with_their_numbers_in(Portable);
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = crate::isa::Avx2::detect() {
+            runs_are_vectors_with_their_numbers_in(avx2);
+        }
     }
 }

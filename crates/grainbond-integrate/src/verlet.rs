@@ -5,7 +5,8 @@
 //! particle only, so results are the same for any thread count.
 
 use crate::motion::Motion;
-use grainbond_geom::isa::widest;
+use grainbond_geom::isa::{Isa, widest};
+use grainbond_geom::lanes::{F, LANES, Run};
 use grainbond_geom::math::{Real, Vector};
 use rayon::prelude::*;
 
@@ -36,9 +37,23 @@ pub fn kick(
             widest(
                 #[inline(always)]
                 move || {
-                    for (i, (v, w)) in velocity.iter_mut().zip(spin.iter_mut()).enumerate() {
-                        loads.kick(i, v, w, h);
-                    }
+                    grainbond_geom::with_lanes!(|isa| {
+                        let mut i = 0;
+                        while i < velocity.len() {
+                            if let (Some(v), Some(w)) = (velocity[i..].first_chunk_mut(), spin[i..].first_chunk_mut())
+                                && loads.all_free(i)
+                            {
+                                let (kicked_v, kicked_w) =
+                                    loads.kick_four(isa, i, Run::load(isa, v), Run::load(isa, w), h);
+                                kicked_v.store(v);
+                                kicked_w.store(w);
+                                i += LANES;
+                            } else {
+                                loads.kick(i, &mut velocity[i], &mut spin[i], h);
+                                i += 1;
+                            }
+                        }
+                    })
                 },
             )
         },
@@ -82,6 +97,27 @@ impl Loads<'_> {
             motion: &self.motion[at],
             gravity: self.gravity,
         }
+    }
+
+    /// Whether the four particles from `i` on are all free.
+    #[inline(always)]
+    fn all_free(&self, i: usize) -> bool {
+        self.motion[i..i + LANES].iter().all(|m| matches!(m, Motion::Free))
+    }
+
+    /// [`Loads::kick`] of the four free particles from `i` on, their velocities `v` and spins
+    /// `w`, in the lanes of `isa`: the same operations in the same order, bitwise.
+    #[inline(always)]
+    fn kick_four<S: Isa>(&self, isa: S, i: usize, v: Run<S>, w: Run<S>, h: Real) -> (Run<S>, Run<S>) {
+        let vectors = |x: &[Vector]| Run::load(isa, x[i..].first_chunk().expect("four particles"));
+        let numbers = |x: &[Real]| {
+            let four: &[Real; LANES] = x[i..].first_chunk().expect("four particles");
+            F::from_fn(isa, |l| four[l])
+        };
+        let inv_mass = Run::spread(numbers(self.inv_mass));
+        let v = v + (vectors(self.force) * inv_mass + Run::splat(isa, self.gravity)).scale(h);
+        let w = w + vectors(self.torque) * Run::spread(numbers(self.inv_inertia) * F::splat(isa, h));
+        (v, w)
     }
 
     /// Kicks particle `i`'s velocity `v` and spin `w` by `h`: `v += (F/m + g) h`,
@@ -142,15 +178,160 @@ pub fn kick_drift_predict(
             widest(
                 #[inline(always)]
                 move || {
-                    for i in 0..position.len() {
-                        let (v, w) = (&mut velocity[i], &mut spin[i]);
-                        loads.kick(i, v, w, h);
-                        position[i] += *v * dt;
-                        let (pv, pw) = (&mut predicted_velocity[i], &mut predicted_spin[i]);
-                        (*pv, *pw) = (*v, *w);
-                        loads.kick(i, pv, pw, h);
-                    }
+                    grainbond_geom::with_lanes!(|isa| {
+                        let mut i = 0;
+                        while i < position.len() {
+                            if i + LANES <= position.len() && loads.all_free(i) {
+                                let [x, v, w, pv, pw] = [
+                                    &mut *position,
+                                    &mut *velocity,
+                                    &mut *spin,
+                                    &mut *predicted_velocity,
+                                    &mut *predicted_spin,
+                                ]
+                                .map(|x| x[i..].first_chunk_mut::<LANES>().expect("four particles"));
+                                let (kicked_v, kicked_w) =
+                                    loads.kick_four(isa, i, Run::load(isa, v), Run::load(isa, w), h);
+                                (Run::load(isa, x) + kicked_v.scale(dt)).store(x);
+                                kicked_v.store(v);
+                                kicked_w.store(w);
+                                let (predicted_v, predicted_w) = loads.kick_four(isa, i, kicked_v, kicked_w, h);
+                                predicted_v.store(pv);
+                                predicted_w.store(pw);
+                                i += LANES;
+                            } else {
+                                let (v, w) = (&mut velocity[i], &mut spin[i]);
+                                loads.kick(i, v, w, h);
+                                position[i] += *v * dt;
+                                let (pv, pw) = (&mut predicted_velocity[i], &mut predicted_spin[i]);
+                                (*pv, *pw) = (*v, *w);
+                                loads.kick(i, pv, pw, h);
+                                i += 1;
+                            }
+                        }
+                    })
                 },
             )
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Particles in every position of the four-particle groups, some of them fixed or driven
+    /// (a group of four free ones goes through the lanes, the others one by one).
+    struct Sample {
+        force: Vec<Vector>,
+        torque: Vec<Vector>,
+        inv_mass: Vec<Real>,
+        inv_inertia: Vec<Real>,
+        motion: Vec<Motion>,
+        velocity: Vec<Vector>,
+        spin: Vec<Vector>,
+    }
+
+    fn sample(n: usize) -> Sample {
+        let vector =
+            |k: usize, s: Real| Vector::new(s * (k % 7) as Real - 0.3, s / (k + 1) as Real, -s * (k % 3) as Real);
+        let motion = |k: usize| match k % 9 {
+            5 => Motion::Fixed,
+            7 => Motion::Driven(Vector::new(0.0, 0.0, 0.01)),
+            _ => Motion::Free,
+        };
+        Sample {
+            force: (0..n).map(|k| vector(k, 1e-3)).collect(),
+            torque: (0..n).map(|k| vector(k + 2, 1e-6)).collect(),
+            inv_mass: (0..n).map(|k| 1e4 / (1.0 + k as Real / 3.0)).collect(),
+            inv_inertia: (0..n).map(|k| 1e9 / (1.0 + k as Real / 5.0)).collect(),
+            motion: (0..n).map(motion).collect(),
+            velocity: (0..n).map(|k| vector(k + 1, 0.01)).collect(),
+            spin: (0..n).map(|k| vector(k + 4, 3.0)).collect(),
+        }
+    }
+
+    /// MODEL.md section 5's half kick of one particle, written out.
+    fn kicked(s: &Sample, k: usize, v: Vector, w: Vector, g: Vector, h: Real) -> (Vector, Vector) {
+        match s.motion[k] {
+            Motion::Free => (v + (s.force[k] * s.inv_mass[k] + g) * h, w + s.torque[k] * (s.inv_inertia[k] * h)),
+            Motion::Fixed => (Vector::zeros(), Vector::zeros()),
+            Motion::Driven(u) => (u, Vector::zeros()),
+        }
+    }
+
+    #[test]
+    fn every_particle_gets_its_own_kick_bitwise() {
+        let (g, dt) = (Vector::new(0.0, 0.0, -9.81), 1e-6);
+        for n in [1, 3, 4, 9, 23, 1100] {
+            let s = sample(n);
+            let (mut v, mut w) = (s.velocity.clone(), s.spin.clone());
+            kick(&mut v, &mut w, &s.force, &s.torque, &s.inv_mass, &s.inv_inertia, &s.motion, g, 0.5 * dt);
+            let mut x: Vec<Vector> = (0..n).map(|k| Vector::new(k as Real * 4e-3, 1e-3, -2e-3)).collect();
+            let (mut v2, mut w2, mut pv, mut pw) =
+                (s.velocity.clone(), s.spin.clone(), vec![Vector::zeros(); n], vec![Vector::zeros(); n]);
+            let x0 = x.clone();
+            kick_drift_predict(
+                &mut x,
+                &mut v2,
+                &mut w2,
+                &mut pv,
+                &mut pw,
+                &s.force,
+                &s.torque,
+                &s.inv_mass,
+                &s.inv_inertia,
+                &s.motion,
+                g,
+                dt,
+            );
+            for k in 0..n {
+                let (ev, ew) = kicked(&s, k, s.velocity[k], s.spin[k], g, 0.5 * dt);
+                assert_eq!((v[k], w[k]), (ev, ew), "kick of particle {k} of {n}");
+                assert_eq!((v2[k], w2[k]), (ev, ew), "opening kick of particle {k} of {n}");
+                assert_eq!(x[k], x0[k] + ev * dt, "drift of particle {k} of {n}");
+                assert_eq!((pv[k], pw[k]), kicked(&s, k, ev, ew, g, 0.5 * dt), "prediction of particle {k} of {n}");
+            }
+        }
+    }
+
+    /// Velocity Verlet is exact for a constant acceleration: a free particle under a constant
+    /// force and gravity follows `x0 + v0 t + (F/m + g) t^2 / 2` to rounding.
+    #[test]
+    fn a_constant_force_gives_the_parabola() {
+        let n = 9;
+        let s = sample(n);
+        let (g, dt, steps) = (Vector::new(0.0, 0.0, -9.81), 1e-5, 1000);
+        let (mut x, mut v, mut w) = (vec![Vector::zeros(); n], s.velocity.clone(), s.spin.clone());
+        let (mut pv, mut pw) = (vec![Vector::zeros(); n], vec![Vector::zeros(); n]);
+        for _ in 0..steps {
+            kick_drift_predict(
+                &mut x,
+                &mut v,
+                &mut w,
+                &mut pv,
+                &mut pw,
+                &s.force,
+                &s.torque,
+                &s.inv_mass,
+                &s.inv_inertia,
+                &s.motion,
+                g,
+                dt,
+            );
+            kick(&mut v, &mut w, &s.force, &s.torque, &s.inv_mass, &s.inv_inertia, &s.motion, g, 0.5 * dt);
+        }
+        let t = steps as Real * dt;
+        for k in (0..n).filter(|&k| s.motion[k] == Motion::Free) {
+            let a = s.force[k] * s.inv_mass[k] + g;
+            let expected = s.velocity[k] * t + a * (0.5 * t * t);
+            assert!((x[k] - expected).norm() < 1e-12 * expected.norm(), "particle {k}: {} vs {expected}", x[k]);
+            let velocity = s.velocity[k] + a * t;
+            assert!((v[k] - velocity).norm() < 1e-12 * velocity.norm(), "particle {k}: {} vs {velocity}", v[k]);
+            let spin = s.spin[k] + s.torque[k] * (s.inv_inertia[k] * t);
+            assert!((w[k] - spin).norm() < 1e-9 * spin.norm(), "particle {k}: {} vs {spin}", w[k]);
+        }
+        assert_eq!(x[5], Vector::zeros(), "a fixed particle stays");
+        let driven = Vector::new(0.0, 0.0, 0.01) * t;
+        assert!((x[7] - driven).norm() < 1e-12 * driven.norm(), "a driven one moves at its velocity: {}", x[7]);
+    }
 }
