@@ -78,6 +78,8 @@ pub trait Isa: Copy + std::fmt::Debug + sealed::Sealed {
     fn and(self, a: Self::Bits, b: Self::Bits) -> Self::Bits;
     /// Whether every lane is set.
     fn all(self, mask: Self::Bits) -> bool;
+    /// The mask as bits, lane `l` in bit `l`.
+    fn bits(self, mask: Self::Bits) -> u32;
     /// `a` where `mask` is set, else `b`.
     fn select(self, mask: Self::Bits, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES];
     /// The components of `vectors`, `(x, y, z)`, one vector a lane.
@@ -157,6 +159,10 @@ impl Isa for Portable {
     #[inline(always)]
     fn all(self, mask: [bool; LANES]) -> bool {
         mask == [true; LANES]
+    }
+    #[inline(always)]
+    fn bits(self, mask: [bool; LANES]) -> u32 {
+        (0..LANES).map(|l| u32::from(mask[l]) << l).sum()
     }
     #[inline(always)]
     fn select(self, mask: [bool; LANES], a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES] {
@@ -260,6 +266,10 @@ mod avx2 {
         #[inline(always)]
         fn all(self, mask: __m256d) -> bool {
             unsafe { _mm256_movemask_pd(mask) == 0b1111 }
+        }
+        #[inline(always)]
+        fn bits(self, mask: __m256d) -> u32 {
+            unsafe { _mm256_movemask_pd(mask) as u32 }
         }
         #[inline(always)]
         fn select(self, mask: __m256d, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES] {

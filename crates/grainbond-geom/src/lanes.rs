@@ -53,6 +53,12 @@ impl<S: Isa> Mask<S> {
     pub fn all(self) -> bool {
         self.1.all(self.0)
     }
+
+    /// The lanes set, lane `l` in bit `l`.
+    #[inline(always)]
+    pub fn bits(self) -> u32 {
+        self.1.bits(self.0)
+    }
 }
 
 impl<S: Isa> F<S> {
@@ -120,6 +126,12 @@ impl<S: Isa> F<S> {
     #[inline(always)]
     pub fn ge(self, value: Real) -> Mask<S> {
         Mask(self.1.ge(self.0, [value; LANES]), self.1)
+    }
+
+    /// The lanes below the lanes of `other`.
+    #[inline(always)]
+    pub fn lt(self, other: F<S>) -> Mask<S> {
+        Mask(self.1.gt(other.0, self.0), self.1)
     }
 
     /// The lanes at or below the lanes of `other`.
@@ -402,6 +414,22 @@ pub struct SpherePairsLanes<S: Isa> {
     pub current: PairKinematicsLanes<S>,
 }
 
+/// [`crate::spheres_touch`] of the pairs `(i[l], j[l])` of spheres at `position` with
+/// `radius`, one a lane: bit `l` is set where pair `l` overlaps. Panics where an index is out
+/// of range.
+#[inline(always)]
+pub fn spheres_touch_lanes<S: Isa>(
+    isa: S,
+    position: &[Vector],
+    radius: &[Real],
+    i: &[usize; LANES],
+    j: &[usize; LANES],
+) -> u32 {
+    let distance_squared = (V::gather(isa, position, i) - V::gather(isa, position, j)).norm_squared();
+    let reach = F::from_fn(isa, |l| radius[i[l]]) + F::from_fn(isa, |l| radius[j[l]]);
+    distance_squared.lt(reach * reach).and(distance_squared.gt(0.0)).bits()
+}
+
 impl<S: Isa> SpherePairsLanes<S> {
     /// The pairs `(i[l], j[l])` of `bodies`; `None` where an index is out of range or a pair's
     /// centres coincide (no normal).
@@ -455,6 +483,38 @@ mod tests {
         }
         Run::load(isa, &x).store(&mut out);
         assert_eq!(out, x);
+    }
+
+    /// Pairs overlapping, just apart, exactly touching and with coinciding centres, in every
+    /// lane: the lanes' test is the scalar one.
+    fn touch_lanes_is_the_scalar_test_in<S: Isa>(isa: S) {
+        let radius = [2e-3, 1.5e-3, 2e-3, 1e-3, 2e-3, 2e-3];
+        let position = [
+            Vector::new(0.0, 0.0, 0.0),
+            Vector::new(3.4999e-3, 0.0, 0.0),
+            Vector::new(0.0, 4.0e-3, 0.0),
+            Vector::new(0.0, 0.0, 3.0001e-3),
+            Vector::new(0.0, 0.0, 0.0),
+            Vector::new(1e-3, 1e-3, -1e-3),
+        ];
+        for (i, j) in [([0, 0, 0, 0], [1, 2, 3, 4]), ([1, 2, 5, 0], [5, 5, 3, 5])] {
+            let expected: u32 = (0..LANES)
+                .map(|l| {
+                    u32::from(crate::spheres_touch(position[i[l]], radius[i[l]], position[j[l]], radius[j[l]])) << l
+                })
+                .sum();
+            assert_eq!(spheres_touch_lanes(isa, &position, &radius, &i, &j), expected, "pairs {i:?} {j:?}");
+        }
+        assert_eq!(spheres_touch_lanes(isa, &position, &radius, &[0; 4], &[1, 2, 3, 4]), 0b0001);
+    }
+
+    #[test]
+    fn touch_lanes_is_the_scalar_test() {
+        touch_lanes_is_the_scalar_test_in(Portable);
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = crate::isa::Avx2::detect() {
+            touch_lanes_is_the_scalar_test_in(avx2);
+        }
     }
 
     #[test]

@@ -3,8 +3,9 @@
 use crate::linked_cells::LinkedCells;
 use rayon::prelude::*;
 
-/// Particles a thread checks at least in the displacement test of [`VerletList::update`]
-/// (it runs every step: serial, it held the cheap unbonded steps back on two threads).
+/// Particles a thread checks at a time in the displacement test of [`VerletList::update`]
+/// (it runs every step: serial, it held the cheap unbonded steps back on two threads; a
+/// particle at a time, rayon's bookkeeping cost more than the test).
 const CHECK_GRAIN: usize = 4096;
 use nalgebra::Vector3;
 
@@ -63,10 +64,9 @@ impl VerletList {
         let rebuild = self.stale
             || positions.len() != self.reference.len()
             || positions
-                .par_iter()
-                .zip(self.reference.par_iter())
-                .with_min_len(CHECK_GRAIN)
-                .any(|(x, x0)| (x - x0).norm_squared() > trigger);
+                .par_chunks(CHECK_GRAIN)
+                .zip(self.reference.par_chunks(CHECK_GRAIN))
+                .any(|(x, x0)| x.iter().zip(x0).any(|(x, x0)| (x - x0).norm_squared() > trigger));
         if rebuild {
             // The grid lives for the build only: kept, its buffers (about 100 bytes a particle)
             // would outweigh the allocations of a build that comes once in many steps.

@@ -11,7 +11,7 @@ use crate::particles::Particles;
 use grainbond_contact::lanes::frictional_contact_lanes;
 use grainbond_contact::{PreparedMaterial, frictional_contact_over_step};
 use grainbond_geom::isa::Isa;
-use grainbond_geom::lanes::{F, LANES, SpherePairsLanes};
+use grainbond_geom::lanes::{F, LANES, SpherePairsLanes, spheres_touch_lanes};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{Bodies, PairForces, spheres_touch, touching_spheres};
 
@@ -56,53 +56,70 @@ impl Contacts<'_> {
     }
 
     /// The forces of the pairs `pairs[k]`, `k` in `listed` (at most [`CONTACT_CHUNK`]),
-    /// advanced by the step with their springs (`springs`' entry `k - start`), into `out`
-    /// (one slot a listed pair, zero where it does not touch); `touches` says which touch
-    /// (the springs of the others are cleared), and the count of those is returned.
+    /// advanced by the step with their springs (`springs`' entry `k - start`). Returns the
+    /// positions in `listed` of the pairs that touch, increasing (listed into `touching`), and
+    /// puts their forces at the same positions of `out`; the springs of the others are
+    /// cleared, their slots left as they were.
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    pub fn evaluate_listed(
+    pub fn evaluate_listed<'t>(
         &self,
         pairs: &[[u32; 2]],
         listed: &[u32],
         springs: &mut SpringsMut,
         start: usize,
         out: &mut [PairForces],
-        touches: &mut [bool],
-    ) -> usize {
+        touching: &'t mut [u8; CONTACT_CHUNK],
+    ) -> &'t [u8] {
         let c = &self.columns();
-        let (out, touches) = (&mut out[..listed.len()], &mut touches[..listed.len()]);
-        let mut touching = [0u8; CONTACT_CHUNK];
+        let out = &mut out[..listed.len()];
         let mut count = 0;
-        for (m, (&k, touch)) in listed.iter().zip(touches.iter_mut()).enumerate() {
-            let [i, j] = pairs[k as usize].map(|x| x as usize);
-            let b = &c.bodies;
-            *touch = spheres_touch(b.position[i], b.radius[i], b.position[j], b.radius[j]);
-            if *touch {
-                touching[count] = m as u8;
-                count += 1;
-            } else {
-                springs.forget(k as usize - start);
-                out[m] = PairForces::default();
-            }
-        }
-        let touching = &touching[..count];
         grainbond_geom::with_lanes!(|isa| {
-            let mut at = 0;
-            while at < count {
-                let four = touching.get(at..at + LANES).map(|m| m.try_into().expect("LANES pairs"));
-                if let Some(four) = four
-                    && self.evaluate_lanes(isa, c, pairs, listed, four, springs, start, out)
-                {
-                    at += LANES;
+            let b = &c.bodies;
+            let mut groups = listed.chunks_exact(LANES);
+            for (g, four) in groups.by_ref().enumerate() {
+                let ks: [usize; LANES] = std::array::from_fn(|l| four[l] as usize);
+                let touch = spheres_touch_lanes(
+                    isa,
+                    b.position,
+                    b.radius,
+                    &ks.map(|k| pairs[k][0] as usize),
+                    &ks.map(|k| pairs[k][1] as usize),
+                );
+                let (mut touches, mut apart) = (touch, !touch & ((1 << LANES) - 1));
+                while touches != 0 {
+                    touching[count] = (LANES * g) as u8 + touches.trailing_zeros() as u8;
+                    count += 1;
+                    touches &= touches - 1;
+                }
+                while apart != 0 {
+                    springs.forget(ks[apart.trailing_zeros() as usize] - start);
+                    apart &= apart - 1;
+                }
+            }
+            let rest = listed.len() - groups.remainder().len();
+            for (m, &k) in listed.iter().enumerate().skip(rest) {
+                let [i, j] = pairs[k as usize].map(|x| x as usize);
+                if spheres_touch(b.position[i], b.radius[i], b.position[j], b.radius[j]) {
+                    touching[count] = m as u8;
+                    count += 1;
                 } else {
-                    let m = touching[at] as usize;
-                    let k = listed[m] as usize;
-                    out[m] = self.evaluate(c, pairs[k], springs, k - start).unwrap_or_default();
-                    at += 1;
+                    springs.forget(k as usize - start);
+                }
+            }
+            // Four touching pairs at a time, the last four short of pairs padded with the last
+            // one: its lanes compute and store the same springs twice over.
+            for four in touching[..count].chunks(LANES) {
+                let lanes = std::array::from_fn(|l| four[l.min(four.len() - 1)]);
+                if !self.evaluate_lanes(isa, c, pairs, listed, lanes, springs, start, out) {
+                    for &m in four {
+                        let k = listed[m as usize] as usize;
+                        out[m as usize] = self.evaluate(c, pairs[k], springs, k - start).unwrap_or_default();
+                    }
                 }
             }
         });
-        count
+        &touching[..count]
     }
 
     /// The index in `contact` of the material pair of particles `i` and `j`.
@@ -135,8 +152,8 @@ impl Contacts<'_> {
     }
 
     /// [`Contacts::evaluate`] of the four touching listed pairs `listed[m]`, `m` in `lanes`, in
-    /// the lanes of `isa`; false, having changed nothing, where they are not all of one
-    /// material (or an index is out of range: the scalar law reports it).
+    /// the lanes of `isa`, into their slots of `out`; false, having changed nothing, where they
+    /// are not all of one material (or an index is out of range: the scalar law reports it).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn evaluate_lanes<S: Isa>(
@@ -236,12 +253,13 @@ mod tests {
         let listed: Vec<u32> = (0..pairs.len() as u32).collect();
         let (mut out, mut touches) = (vec![PairForces::default(); pairs.len()], vec![false; pairs.len()]);
         let mut springs = list.springs.as_mut();
-        let mut touching = 0;
-        for ((run, out), touches) in
-            listed.chunks(CONTACT_CHUNK).zip(out.chunks_mut(CONTACT_CHUNK)).zip(touches.chunks_mut(CONTACT_CHUNK))
-        {
-            touching += contacts.evaluate_listed(&pairs, run, &mut springs, 0, out, touches);
+        let mut touching = [0; CONTACT_CHUNK];
+        for (c, (run, out)) in listed.chunks(CONTACT_CHUNK).zip(out.chunks_mut(CONTACT_CHUNK)).enumerate() {
+            for &m in contacts.evaluate_listed(&pairs, run, &mut springs, 0, out, &mut touching) {
+                touches[c * CONTACT_CHUNK + m as usize] = true;
+            }
         }
+        let touching = touches.iter().filter(|&&t| t).count();
         let columns = contacts.columns();
         let mut scalar_springs = scalar_list.springs.as_mut();
         let scalar: Vec<_> = pairs

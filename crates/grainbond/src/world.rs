@@ -847,13 +847,14 @@ impl World {
             #[inline(always)]
             |b, (mut springs, out): (SpringsMut, &mut [PairForces])| {
                 let start = table.start(b);
-                let mut touches = [false; CONTACT_CHUNK];
-                let mut touching = 0;
+                let mut touching = [0; CONTACT_CHUNK];
+                let mut count = 0;
                 let crossing = table.crossing[table.crossing_of(b)].chunks(CONTACT_CHUNK);
                 for (listed, out) in crossing.zip(out.chunks_mut(CONTACT_CHUNK)) {
-                    touching += contacts.evaluate_listed(pairs, listed, &mut springs, start, out, &mut touches);
+                    out.fill(PairForces::default()); // the slots of pairs apart are read too
+                    count += contacts.evaluate_listed(pairs, listed, &mut springs, start, out, &mut touching).len();
                 }
-                touching
+                count
             },
             add,
         );
@@ -880,37 +881,58 @@ impl World {
                     }
                     table.add_incoming(b, out, force, torque);
                     let (first, bound, start) = (table.particles(b).start, table.bound(b), table.start(b));
-                    let mut crossing = out[table.crossing_of(b)].iter();
-                    let (mut listed, mut touches) = ([0u32; CONTACT_CHUNK], [false; CONTACT_CHUNK]);
+                    // The crossing pairs with their slots, merged by index with the touching
+                    // inside ones: each particle adds its pairs in index order.
+                    let crossing_of = table.crossing_of(b);
+                    let (crossing, slots) = (&table.crossing[crossing_of.clone()], &out[crossing_of]);
+                    let mut added = 0; // crossing pairs added so far
+                    let add_crossing = |upto: usize, added: &mut usize, force: &mut [Vector], torque: &mut [Vector]| {
+                        for (&c, slot) in crossing[*added..upto].iter().zip(&slots[*added..upto]) {
+                            let i = pairs[c as usize][0] as usize - first;
+                            add_first_share(&mut force[i], &mut torque[i], slot);
+                        }
+                        *added = upto;
+                    };
+                    let before =
+                        |k: usize, added: usize| added + crossing[added..].partition_point(|&c| (c as usize) < k);
+                    let (mut listed, mut touching_buffer) = ([0u32; CONTACT_CHUNK], [0u8; CONTACT_CHUNK]);
                     let mut evaluated = [PairForces::default(); CONTACT_CHUNK];
-                    let mut touching = 0;
+                    let mut count = 0;
                     let interactions = table.interactions(b);
                     for chunk_start in interactions.clone().step_by(CONTACT_CHUNK) {
                         let chunk = chunk_start..(chunk_start + CONTACT_CHUNK).min(interactions.end);
                         let inside = list_inside(chunk.clone(), bound, |k| pairs[k][1], &mut listed);
-                        touching +=
-                            contacts.evaluate_listed(pairs, inside, &mut springs, start, &mut evaluated, &mut touches);
-                        let mut inside = evaluated.iter().zip(&touches);
-                        for k in chunk {
-                            let [i, j] = pairs[k];
-                            let i = i as usize - first;
-                            if j >= bound {
-                                let slot = crossing.next().expect("a slot for every crossing pair");
-                                add_first_share(&mut force[i], &mut torque[i], slot);
-                            } else if let (slot, true) = inside.next().expect("a slot for every inside pair") {
-                                let j = j as usize - first;
-                                add_first_share(&mut force[i], &mut torque[i], slot);
-                                add_second_share(&mut force[j], &mut torque[j], slot);
+                        let touching = contacts.evaluate_listed(
+                            pairs,
+                            inside,
+                            &mut springs,
+                            start,
+                            &mut evaluated,
+                            &mut touching_buffer,
+                        );
+                        count += touching.len();
+                        let crossing_in_chunk = before(chunk.end, added) > added;
+                        for &m in touching {
+                            let k = inside[m as usize] as usize;
+                            if crossing_in_chunk {
+                                add_crossing(before(k, added), &mut added, force, torque);
+                            }
+                            let [i, j] = pairs[k].map(|x| x as usize - first);
+                            let slot = &evaluated[m as usize];
+                            add_first_share(&mut force[i], &mut torque[i], slot);
+                            add_second_share(&mut force[j], &mut torque[j], slot);
+                        }
+                        add_crossing(before(chunk.end, added), &mut added, force, torque);
+                    }
+                    if wall_count > 0 {
+                        let walls = wall_out[first * wall_count..].chunks(wall_count);
+                        for ((f, t), slots) in force.iter_mut().zip(torque.iter_mut()).zip(walls) {
+                            for slot in slots {
+                                add_first_share(f, t, slot);
                             }
                         }
                     }
-                    for (x, (f, t)) in force.iter_mut().zip(torque.iter_mut()).enumerate() {
-                        let x = first + x;
-                        for slot in &wall_out[x * wall_count..(x + 1) * wall_count] {
-                            add_first_share(f, t, slot);
-                        }
-                    }
-                    touching
+                    count
                 },
                 add,
             )
