@@ -97,6 +97,12 @@ impl<S: Isa> F<S> {
         a.with(a.1.select(mask.0, a.0, b.0))
     }
 
+    /// The magnitude of every lane.
+    #[inline(always)]
+    pub fn abs(self) -> F<S> {
+        self.with(self.0.map(Real::abs))
+    }
+
     /// `signum` of every lane.
     #[inline(always)]
     pub fn signum(self) -> F<S> {
@@ -301,6 +307,13 @@ impl<S: Isa> Run<S> {
         Run(numbers.1.spread(numbers.0).map(|four| numbers.with(four)))
     }
 
+    /// The largest magnitude of a component, lane by lane over the three registers and the
+    /// lanes of `so_far`: the largest of its lanes is that of the run (and of `so_far`).
+    #[inline(always)]
+    pub fn largest_magnitude(self, so_far: F<S>) -> F<S> {
+        self.0.iter().fold(so_far, |largest, four| largest.max(four.abs()))
+    }
+
     /// Every component times `s`.
     #[inline(always)]
     pub fn scale(self, s: Real) -> Run<S> {
@@ -483,6 +496,8 @@ mod tests {
         }
         Run::load(isa, &x).store(&mut out);
         assert_eq!(out, x);
+        let largest = Run::load(isa, &y).largest_magnitude(F::splat(isa, 0.0)).0.into_iter().fold(0.0, Real::max);
+        assert_eq!(largest, y.iter().map(|v| v.amax()).fold(0.0, Real::max));
     }
 
     /// Pairs overlapping, just apart, exactly touching and with coinciding centres, in every

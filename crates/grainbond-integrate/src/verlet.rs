@@ -147,7 +147,8 @@ pub fn drift(position: &mut [Vector], velocity: &[Vector], dt: Real) {
 /// the step, `v + (F_old/m + g) dt/2` and `w + T_old/I dt/2` (prescribed ones unchanged), at
 /// which the next forces are evaluated. The same arithmetic as the three kernels one after
 /// the other, bitwise. Writes `position`, `velocity`, `spin`, `predicted_velocity`,
-/// `predicted_spin`.
+/// `predicted_spin`; returns how far a particle drifted at most, `sqrt(3) dt` times the largest
+/// magnitude of a component of a velocity it drifted at (m), for a neighbour list to know.
 #[allow(clippy::too_many_arguments)]
 pub fn kick_drift_predict(
     position: &mut [Vector],
@@ -162,23 +163,24 @@ pub fn kick_drift_predict(
     motion: &[Motion],
     gravity: Vector,
     dt: Real,
-) {
+) -> Real {
     let h = 0.5 * dt;
     let n = position.len();
     let loads = Loads { force, torque, inv_mass, inv_inertia, motion, gravity }.checked(n);
     same_lengths(n, &[velocity.len(), spin.len(), predicted_velocity.len(), predicted_spin.len()]);
-    position
+    let fastest = position
         .par_chunks_mut(PARALLEL_GRAIN)
         .zip(velocity.par_chunks_mut(PARALLEL_GRAIN))
         .zip(spin.par_chunks_mut(PARALLEL_GRAIN))
         .zip(predicted_velocity.par_chunks_mut(PARALLEL_GRAIN).zip(predicted_spin.par_chunks_mut(PARALLEL_GRAIN)))
         .enumerate()
-        .for_each(|(c, (((position, velocity), spin), (predicted_velocity, predicted_spin)))| {
+        .map(|(c, (((position, velocity), spin), (predicted_velocity, predicted_spin)))| {
             let loads = loads.chunk(c, position.len());
             widest(
                 #[inline(always)]
                 move || {
                     grainbond_geom::with_lanes!(|isa| {
+                        let (mut fastest, mut fastest_lanes) = (0.0, F::splat(isa, 0.0));
                         let mut i = 0;
                         while i < position.len() {
                             if i + LANES <= position.len() && loads.all_free(i) {
@@ -193,6 +195,7 @@ pub fn kick_drift_predict(
                                 let (kicked_v, kicked_w) =
                                     loads.kick_four(isa, i, Run::load(isa, v), Run::load(isa, w), h);
                                 (Run::load(isa, x) + kicked_v.scale(dt)).store(x);
+                                fastest_lanes = kicked_v.largest_magnitude(fastest_lanes);
                                 kicked_v.store(v);
                                 kicked_w.store(w);
                                 let (predicted_v, predicted_w) = loads.kick_four(isa, i, kicked_v, kicked_w, h);
@@ -203,16 +206,21 @@ pub fn kick_drift_predict(
                                 let (v, w) = (&mut velocity[i], &mut spin[i]);
                                 loads.kick(i, v, w, h);
                                 position[i] += *v * dt;
+                                fastest = v.amax().max(fastest);
                                 let (pv, pw) = (&mut predicted_velocity[i], &mut predicted_spin[i]);
                                 (*pv, *pw) = (*v, *w);
                                 loads.kick(i, pv, pw, h);
                                 i += 1;
                             }
                         }
+                        fastest_lanes.0.into_iter().fold(fastest, Real::max)
                     })
                 },
             )
-        });
+        })
+        .reduce(|| 0.0, Real::max);
+    // |v| <= sqrt(3) max |v_c|; the rounding of `x + v dt` is far below the bound's slack.
+    3.0_f64.sqrt() * fastest * dt
 }
 
 #[cfg(test)]

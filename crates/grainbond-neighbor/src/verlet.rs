@@ -37,6 +37,11 @@ pub struct VerletList {
     stale: bool,
     /// Number of builds so far.
     rebuilds: u64,
+    /// How far a particle may at most have moved from its position at the build, as known
+    /// without looking: the largest displacement the last pass over the positions found, plus
+    /// the moves [`update_moved`](Self::update_moved) was told of since; `None` after a plain
+    /// [`update`](Self::update), which tells nothing.
+    farthest: Option<f64>,
 }
 
 impl VerletList {
@@ -47,7 +52,7 @@ impl VerletList {
     /// If `skin` is negative or not finite.
     pub fn new(skin: f64) -> Self {
         assert!(skin.is_finite() && skin >= 0.0, "skin must be finite and non-negative");
-        Self { skin, pairs: Vec::new(), reference: Vec::new(), stale: true, rebuilds: 0 }
+        Self { skin, pairs: Vec::new(), reference: Vec::new(), stale: true, rebuilds: 0, farthest: None }
     }
 
     /// Rebuilds the list if needed and returns whether it did.
@@ -60,13 +65,39 @@ impl VerletList {
     /// # Panics
     /// As [`LinkedCells::find_pairs`] when it rebuilds.
     pub fn update(&mut self, positions: &[Vector3<f64>], radii: &[f64]) -> bool {
+        self.farthest = None;
+        self.check(positions, radii)
+    }
+
+    /// [`update`](Self::update) after moves of at most `moved` each (every particle's, since
+    /// the last update; e.g. its largest speed times the time step): the pass over the positions
+    /// is skipped while the moves so added up since the last pass, with the displacement that
+    /// pass found, stay below half the trigger, `skin / 4`. The list is rebuilt at the same
+    /// updates as by [`update`](Self::update): no particle can have moved `skin / 2` unseen.
+    pub fn update_moved(&mut self, positions: &[Vector3<f64>], radii: &[f64], moved: f64) -> bool {
+        let farthest = self.farthest.map(|f| f + moved);
+        let unseen = farthest.is_some_and(|f| f < 0.25 * self.skin);
+        if unseen && !self.stale && positions.len() == self.reference.len() {
+            self.farthest = farthest;
+            return false;
+        }
+        self.check(positions, radii)
+    }
+
+    /// Rebuilds the list where a particle moved more than `skin / 2` (or the list is stale),
+    /// recording how far the farthest one moved.
+    fn check(&mut self, positions: &[Vector3<f64>], radii: &[f64]) -> bool {
         let trigger = 0.25 * self.skin * self.skin;
-        let rebuild = self.stale
-            || positions.len() != self.reference.len()
-            || positions
+        let farthest_squared = match self.stale || positions.len() != self.reference.len() {
+            true => f64::INFINITY,
+            false => positions
                 .par_chunks(CHECK_GRAIN)
                 .zip(self.reference.par_chunks(CHECK_GRAIN))
-                .any(|(x, x0)| x.iter().zip(x0).any(|(x, x0)| (x - x0).norm_squared() > trigger));
+                .map(|(x, x0)| x.iter().zip(x0).map(|(x, x0)| (x - x0).norm_squared()).fold(0.0, f64::max))
+                .reduce(|| 0.0, f64::max),
+        };
+        let rebuild = farthest_squared > trigger;
+        self.farthest = Some(if rebuild { 0.0 } else { farthest_squared.sqrt() });
         if rebuild {
             // The grid lives for the build only: kept, its buffers (about 100 bytes a particle)
             // would outweigh the allocations of a build that comes once in many steps.

@@ -59,6 +59,30 @@ fn overlapping_pairs_stay_listed_and_rebuilds_follow_displacements() {
     assert!((10..1000).contains(&expected_rebuilds), "{expected_rebuilds} rebuilds");
 }
 
+/// Told how far particles moved, the list rebuilds at the same steps as when it looks every
+/// time, in a sample where most particles sit still and a few move in bursts.
+#[test]
+fn told_moves_rebuild_at_the_same_steps() {
+    let skin = 0.3 * R;
+    let (mut positions, radii) = random_spheres(7, 300, R, 0.3, [1.0; 3]);
+    let mut rng = rng(8);
+    let (mut looking, mut told) = (VerletList::new(skin), VerletList::new(skin));
+    let mut rebuilds = 0;
+    for t in 0..3000 {
+        let moved = positions.clone();
+        let burst = if (t / 100) % 3 == 0 { 0.02 * R } else { 1e-4 * R };
+        for x in positions.iter_mut().step_by(7) {
+            *x += Vector3::from_fn(|_, _| rng.random_range(-burst..burst));
+        }
+        let farthest = positions.iter().zip(&moved).map(|(x, x0)| (x - x0).norm()).fold(0.0, f64::max);
+        let rebuilt = looking.update(&positions, &radii);
+        assert_eq!(told.update_moved(&positions, &radii, farthest), rebuilt, "step {t}");
+        assert_eq!(told.pairs(), looking.pairs(), "step {t}");
+        rebuilds += usize::from(rebuilt);
+    }
+    assert!((5..500).contains(&rebuilds), "{rebuilds} rebuilds");
+}
+
 #[test]
 fn rebuild_triggers() {
     let (positions, radii) = random_spheres(1, 100, R, 0.4, [1.0; 3]);

@@ -264,7 +264,7 @@ impl World {
         self.neighbors = VerletList::new(self.skin);
         self.predicted_velocity = self.particles.velocity.clone();
         self.predicted_spin = self.particles.spin.clone();
-        self.update_neighbors();
+        self.update_neighbors(None);
         self.rebuild_bond_table();
     }
 
@@ -324,7 +324,7 @@ impl World {
             lost: Vec::new(),
             ids: Vec::new(),
         };
-        world.update_neighbors();
+        world.update_neighbors(None);
         world.dt = world.time_step_for(scene);
         world.compute_forces(0.0);
         Ok(world)
@@ -517,13 +517,13 @@ impl World {
         let (pv, pw) = (&mut self.predicted_velocity, &mut self.predicted_spin);
         let (x, v, w) = (&mut p.position, &mut p.velocity, &mut p.spin);
         let (f, t, g, dt) = (&p.force, &p.torque, self.gravity, self.dt);
-        kick_drift_predict(x, v, w, pv, pw, f, t, &p.inv_mass, &p.inv_inertia, &p.motion, g, dt);
+        let drifted = kick_drift_predict(x, v, w, pv, pw, f, t, &p.inv_mass, &p.inv_inertia, &p.motion, g, dt);
         for wall in &mut self.walls {
             wall.shape.translate(wall.velocity * self.dt);
         }
         self.time += self.dt;
         self.step += 1;
-        self.update_neighbors();
+        self.update_neighbors(Some(drifted));
         self.compute_forces(self.dt);
         self.half_kick();
     }
@@ -535,8 +535,16 @@ impl World {
         kick(v, w, &p.force, &p.torque, &p.inv_mass, &p.inv_inertia, &p.motion, self.gravity, 0.5 * self.dt);
     }
 
-    fn update_neighbors(&mut self) {
-        if self.neighbors.update(&self.particles.position, &self.particles.radius) {
+    /// Rebuilds the neighbour list where the particles may have moved half its skin: where
+    /// `drifted` says how far they drifted at most since the last update, only as the moves add
+    /// up to a quarter skin does it look at where they are.
+    fn update_neighbors(&mut self, drifted: Option<Real>) {
+        let (position, radius) = (&self.particles.position, &self.particles.radius);
+        let rebuilt = match drifted {
+            Some(moved) => self.neighbors.update_moved(position, radius, moved),
+            None => self.neighbors.update(position, radius),
+        };
+        if rebuilt {
             self.hold_lost_particles();
             if self.reorder && self.is_scattered() {
                 self.reorder_along_morton_curve();
