@@ -17,13 +17,13 @@
 //! summed by the driver (that sum is the reaction a scene measures).
 //!
 //! ```
-//! use grainbond_integrate::{Motion, kick, drift, critical_time_step};
+//! use grainbond_integrate::{Motion, Motions, kick, drift, critical_time_step};
 //! use grainbond_geom::math::Vector;
 //!
 //! // A free particle falling for 1 ms under gravity.
 //! let (mut x, mut v, mut w) = (vec![Vector::zeros()], vec![Vector::zeros()], vec![Vector::zeros()]);
 //! let (force, torque) = (vec![Vector::zeros()], vec![Vector::zeros()]);
-//! let motion = vec![Motion::Free];
+//! let motion = Motions::from(vec![Motion::Free]);
 //! let g = Vector::new(0.0, 0.0, -9.81);
 //! let dt = 1e-4;
 //! for _ in 0..10 {
@@ -44,5 +44,5 @@ mod motion;
 mod verlet;
 
 pub use critical::critical_time_step;
-pub use motion::Motion;
+pub use motion::{Motion, Motions};
 pub use verlet::{drift, kick, kick_drift_predict};

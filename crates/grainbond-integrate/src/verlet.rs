@@ -4,7 +4,7 @@
 //! particle. Kernels run in parallel (rayon) over particles: each entry depends on its own
 //! particle only, so results are the same for any thread count.
 
-use crate::motion::Motion;
+use crate::motion::{Motion, Motions};
 use grainbond_geom::isa::{Isa, widest};
 use grainbond_geom::lanes::{F, LANES, Run};
 use grainbond_geom::math::{Real, Vector};
@@ -25,11 +25,12 @@ pub fn kick(
     torque: &[Vector],
     inv_mass: &[Real],
     inv_inertia: &[Real],
-    motion: &[Motion],
+    motion: &Motions,
     gravity: Vector,
     h: Real,
 ) {
-    let loads = Loads { force, torque, inv_mass, inv_inertia, motion, gravity }.checked(velocity.len());
+    let (motion, free) = motion.columns();
+    let loads = Loads { force, torque, inv_mass, inv_inertia, motion, free, gravity }.checked(velocity.len());
     same_lengths(velocity.len(), &[spin.len()]);
     velocity.par_chunks_mut(PARALLEL_GRAIN).zip(spin.par_chunks_mut(PARALLEL_GRAIN)).enumerate().for_each(
         |(c, (velocity, spin))| {
@@ -74,14 +75,22 @@ struct Loads<'a> {
     inv_mass: &'a [Real],
     inv_inertia: &'a [Real],
     motion: &'a [Motion],
+    /// Whether each particle is free (its `motion` is [`Motion::Free`]).
+    free: &'a [bool],
     gravity: Vector,
 }
 
 impl Loads<'_> {
     /// Itself, checked to hold `n` entries a slice.
     fn checked(self, n: usize) -> Self {
-        let lengths =
-            [self.force.len(), self.torque.len(), self.inv_mass.len(), self.inv_inertia.len(), self.motion.len()];
+        let lengths = [
+            self.force.len(),
+            self.torque.len(),
+            self.inv_mass.len(),
+            self.inv_inertia.len(),
+            self.motion.len(),
+            self.free.len(),
+        ];
         same_lengths(n, &lengths);
         self
     }
@@ -94,7 +103,8 @@ impl Loads<'_> {
             torque: &self.torque[at.clone()],
             inv_mass: &self.inv_mass[at.clone()],
             inv_inertia: &self.inv_inertia[at.clone()],
-            motion: &self.motion[at],
+            motion: &self.motion[at.clone()],
+            free: &self.free[at],
             gravity: self.gravity,
         }
     }
@@ -102,7 +112,7 @@ impl Loads<'_> {
     /// Whether the four particles from `i` on are all free.
     #[inline(always)]
     fn all_free(&self, i: usize) -> bool {
-        self.motion[i..i + LANES].iter().all(|m| matches!(m, Motion::Free))
+        self.free[i..i + LANES] == [true; LANES]
     }
 
     /// [`Loads::kick`] of the four free particles from `i` on, their velocities `v` and spins
@@ -124,7 +134,8 @@ impl Loads<'_> {
     /// `w += T/I h` if it is free, else sets its prescribed velocity and zero spin.
     #[inline(always)]
     fn kick(&self, i: usize, v: &mut Vector, w: &mut Vector, h: Real) {
-        match self.motion[i].prescribed_velocity() {
+        let prescribed = if self.free[i] { None } else { self.motion[i].prescribed_velocity() };
+        match prescribed {
             None => {
                 *v += (self.force[i] * self.inv_mass[i] + self.gravity) * h;
                 *w += self.torque[i] * (self.inv_inertia[i] * h);
@@ -160,13 +171,14 @@ pub fn kick_drift_predict(
     torque: &[Vector],
     inv_mass: &[Real],
     inv_inertia: &[Real],
-    motion: &[Motion],
+    motion: &Motions,
     gravity: Vector,
     dt: Real,
 ) -> Real {
     let h = 0.5 * dt;
     let n = position.len();
-    let loads = Loads { force, torque, inv_mass, inv_inertia, motion, gravity }.checked(n);
+    let (motion, free) = motion.columns();
+    let loads = Loads { force, torque, inv_mass, inv_inertia, motion, free, gravity }.checked(n);
     same_lengths(n, &[velocity.len(), spin.len(), predicted_velocity.len(), predicted_spin.len()]);
     let fastest = position
         .par_chunks_mut(PARALLEL_GRAIN)
@@ -234,7 +246,7 @@ mod tests {
         torque: Vec<Vector>,
         inv_mass: Vec<Real>,
         inv_inertia: Vec<Real>,
-        motion: Vec<Motion>,
+        motion: Motions,
         velocity: Vec<Vector>,
         spin: Vec<Vector>,
     }

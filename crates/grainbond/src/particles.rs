@@ -1,7 +1,7 @@
 //! Particle state as a structure of arrays (one vector per property).
 
 use grainbond_geom::math::{Real, Vector};
-use grainbond_integrate::Motion;
+use grainbond_integrate::{Motion, Motions};
 use grainbond_scene::ParticleInit;
 use std::f64::consts::PI;
 
@@ -29,7 +29,7 @@ pub struct Particles {
     /// Material index.
     pub material: Vec<usize>,
     /// Free, fixed or driven.
-    pub motion: Vec<Motion>,
+    pub motion: Motions,
 }
 
 /// Reorders `column`: entry `k` takes what entry `order[k]` held.
@@ -55,7 +55,7 @@ impl Particles {
         permute(&mut self.inv_mass, order);
         permute(&mut self.inv_inertia, order);
         permute(&mut self.material, order);
-        permute(&mut self.motion, order);
+        self.motion = order.iter().map(|&old| self.motion[old as usize]).collect();
     }
 
     /// Particles from their initial states and the density of each material.

@@ -625,7 +625,7 @@ impl World {
         let p = &mut self.particles;
         for i in 0..p.len() {
             if p.motion[i] == Motion::Free && !domain.contains(&p.position[i]) {
-                p.motion[i] = Motion::Fixed;
+                p.motion.set(i, Motion::Fixed);
                 for v in
                     [&mut p.velocity[i], &mut p.spin[i], &mut self.predicted_velocity[i], &mut self.predicted_spin[i]]
                 {
@@ -1058,7 +1058,7 @@ impl World {
     /// Sets the motion of particles, e.g. a group's.
     pub fn set_motion(&mut self, members: &[u32], motion: Motion) {
         for &i in members {
-            self.particles.motion[i as usize] = motion;
+            self.particles.motion.set(i as usize, motion);
             if let Some(v) = motion.prescribed_velocity() {
                 self.particles.velocity[i as usize] = v;
                 self.particles.spin[i as usize] = Vector::zeros();
