@@ -86,15 +86,15 @@ impl Contacts<'_> {
                     &ks.map(|k| pairs[k][0] as usize),
                     &ks.map(|k| pairs[k][1] as usize),
                 );
-                let (mut touches, mut apart) = (touch, !touch & ((1 << LANES) - 1));
-                while touches != 0 {
-                    touching[count] = (LANES * g) as u8 + touches.trailing_zeros() as u8;
-                    count += 1;
-                    touches &= touches - 1;
+                for l in 0..LANES {
+                    touching[count] = (LANES * g + l) as u8;
+                    count += (touch >> l & 1) as usize;
                 }
-                while apart != 0 {
-                    springs.forget(ks[apart.trailing_zeros() as usize] - start);
-                    apart &= apart - 1;
+                // Pairs apart whose springs still hold something (just parted): rare.
+                let mut parted = !touch & springs.holding_lanes(isa, &ks.map(|k| k - start));
+                while parted != 0 {
+                    springs.clear(ks[parted.trailing_zeros() as usize] - start);
+                    parted &= parted - 1;
                 }
             }
             let rest = listed.len() - groups.remainder().len();

@@ -147,6 +147,28 @@ impl<'a> SpringsMut<'a> {
         }
     }
 
+    /// The pairs `ks` (one a lane) whose springs hold something, as [`forget`](Self::forget)
+    /// tells: lane `l` in bit `l`.
+    #[inline(always)]
+    pub fn holding_lanes<S: Isa>(&self, isa: S, ks: &[usize; LANES]) -> u32 {
+        let zero = |v: V<S>| v.x.eq(0.0).and(v.y.eq(0.0)).and(v.z.eq(0.0)).bits();
+        let mut empty = zero(V::gather(isa, self.tangential, ks));
+        if !self.moments.is_empty() {
+            let moment = |which: usize| V::load(isa, &ks.map(|k| self.moments[k][which]));
+            empty &= zero(moment(0)) & zero(moment(1));
+        }
+        !empty & ((1 << LANES) - 1)
+    }
+
+    /// Clears the springs of pair `k`.
+    #[inline(always)]
+    pub fn clear(&mut self, k: usize) {
+        self.tangential[k] = Vector::zeros();
+        if let Some(moments) = self.moments.get_mut(k) {
+            *moments = [Vector::zeros(); 2];
+        }
+    }
+
     /// Clears the springs of pair `k`, which does not touch, writing only what holds something.
     #[inline(always)]
     pub fn forget(&mut self, k: usize) {
