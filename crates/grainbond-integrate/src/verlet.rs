@@ -30,11 +30,12 @@ pub fn kick(
     h: Real,
 ) {
     let (motion, free) = motion.columns();
-    let loads = Loads { force, torque, inv_mass, inv_inertia, motion, free, gravity }.checked(velocity.len());
-    same_lengths(velocity.len(), &[spin.len()]);
-    velocity.par_chunks_mut(PARALLEL_GRAIN).zip(spin.par_chunks_mut(PARALLEL_GRAIN)).enumerate().for_each(
-        |(c, (velocity, spin))| {
-            let loads = loads.chunk(c, velocity.len());
+    let loads = Loads { force: &[], torque: &[], inv_mass, inv_inertia, motion, free, gravity }.checked(velocity.len());
+    same_lengths(velocity.len(), &[spin.len(), force.len(), torque.len()]);
+    let forces = force.par_chunks(PARALLEL_GRAIN).zip(torque.par_chunks(PARALLEL_GRAIN));
+    velocity.par_chunks_mut(PARALLEL_GRAIN).zip(spin.par_chunks_mut(PARALLEL_GRAIN)).zip(forces).enumerate().for_each(
+        |(c, ((velocity, spin), (force, torque)))| {
+            let loads = loads.chunk(c, force, torque);
             widest(
                 #[inline(always)]
                 move || {
@@ -67,7 +68,7 @@ fn same_lengths(n: usize, lengths: &[usize]) {
     assert!(lengths.iter().all(|&len| len == n), "per-particle slices of different lengths: {n} and {lengths:?}");
 }
 
-/// What a kick reads of every particle, and gravity.
+/// What a kick reads of every particle (of a chunk), and gravity.
 #[derive(Clone, Copy)]
 struct Loads<'a> {
     force: &'a [Vector],
@@ -81,26 +82,20 @@ struct Loads<'a> {
 }
 
 impl Loads<'_> {
-    /// Itself, checked to hold `n` entries a slice.
+    /// Itself, checked to hold `n` entries a slice but for the forces and torques, which
+    /// [`Loads::chunk`] gives.
     fn checked(self, n: usize) -> Self {
-        let lengths = [
-            self.force.len(),
-            self.torque.len(),
-            self.inv_mass.len(),
-            self.inv_inertia.len(),
-            self.motion.len(),
-            self.free.len(),
-        ];
-        same_lengths(n, &lengths);
+        same_lengths(n, &[self.inv_mass.len(), self.inv_inertia.len(), self.motion.len(), self.free.len()]);
         self
     }
 
-    /// The entries of chunk `c` (of [`PARALLEL_GRAIN`] particles), `len` of them.
-    fn chunk(&self, c: usize, len: usize) -> Self {
-        let at = c * PARALLEL_GRAIN..c * PARALLEL_GRAIN + len;
-        Self {
-            force: &self.force[at.clone()],
-            torque: &self.torque[at.clone()],
+    /// The entries of chunk `c` (of [`PARALLEL_GRAIN`] particles), with their `force` and
+    /// `torque`.
+    fn chunk<'b>(&'b self, c: usize, force: &'b [Vector], torque: &'b [Vector]) -> Loads<'b> {
+        let at = c * PARALLEL_GRAIN..c * PARALLEL_GRAIN + force.len();
+        Loads {
+            force,
+            torque,
             inv_mass: &self.inv_mass[at.clone()],
             inv_inertia: &self.inv_inertia[at.clone()],
             motion: &self.motion[at.clone()],
@@ -158,7 +153,9 @@ pub fn drift(position: &mut [Vector], velocity: &[Vector], dt: Real) {
 /// the step, `v + (F_old/m + g) dt/2` and `w + T_old/I dt/2` (prescribed ones unchanged), at
 /// which the next forces are evaluated. The same arithmetic as the three kernels one after
 /// the other, bitwise. Writes `position`, `velocity`, `spin`, `predicted_velocity`,
-/// `predicted_spin`; returns how far a particle drifted at most, `sqrt(3) dt` times the largest
+/// `predicted_spin`, then clears `force` and `torque` (read by then), which the evaluation of
+/// the step's forces sums into: cleared here, while they are in cache, rather than in a pass
+/// of their own. Returns how far a particle drifted at most, `sqrt(3) dt` times the largest
 /// magnitude of a component of a velocity it drifted at (m), for a neighbour list to know.
 #[allow(clippy::too_many_arguments)]
 pub fn kick_drift_predict(
@@ -167,8 +164,8 @@ pub fn kick_drift_predict(
     spin: &mut [Vector],
     predicted_velocity: &mut [Vector],
     predicted_spin: &mut [Vector],
-    force: &[Vector],
-    torque: &[Vector],
+    force: &mut [Vector],
+    torque: &mut [Vector],
     inv_mass: &[Real],
     inv_inertia: &[Real],
     motion: &Motions,
@@ -178,17 +175,21 @@ pub fn kick_drift_predict(
     let h = 0.5 * dt;
     let n = position.len();
     let (motion, free) = motion.columns();
-    let loads = Loads { force, torque, inv_mass, inv_inertia, motion, free, gravity }.checked(n);
-    same_lengths(n, &[velocity.len(), spin.len(), predicted_velocity.len(), predicted_spin.len()]);
+    let loads = Loads { force: &[], torque: &[], inv_mass, inv_inertia, motion, free, gravity }.checked(n);
+    let lengths =
+        [velocity.len(), spin.len(), predicted_velocity.len(), predicted_spin.len(), force.len(), torque.len()];
+    same_lengths(n, &lengths);
+    let forces = force.par_chunks_mut(PARALLEL_GRAIN).zip(torque.par_chunks_mut(PARALLEL_GRAIN));
     let fastest = position
         .par_chunks_mut(PARALLEL_GRAIN)
         .zip(velocity.par_chunks_mut(PARALLEL_GRAIN))
         .zip(spin.par_chunks_mut(PARALLEL_GRAIN))
         .zip(predicted_velocity.par_chunks_mut(PARALLEL_GRAIN).zip(predicted_spin.par_chunks_mut(PARALLEL_GRAIN)))
+        .zip(forces)
         .enumerate()
-        .map(|(c, (((position, velocity), spin), (predicted_velocity, predicted_spin)))| {
-            let loads = loads.chunk(c, position.len());
-            widest(
+        .map(|(c, ((((position, velocity), spin), (predicted_velocity, predicted_spin)), (force, torque)))| {
+            let loads = loads.chunk(c, force, torque);
+            let fastest = widest(
                 #[inline(always)]
                 move || {
                     grainbond_geom::with_lanes!(|isa| {
@@ -228,7 +229,10 @@ pub fn kick_drift_predict(
                         fastest_lanes.0.into_iter().fold(fastest, Real::max)
                     })
                 },
-            )
+            );
+            force.fill(Vector::zeros());
+            torque.fill(Vector::zeros());
+            fastest
         })
         .reduce(|| 0.0, Real::max);
     // |v| <= sqrt(3) max |v_c|; the rounding of `x + v dt` is far below the bound's slack.
@@ -290,14 +294,15 @@ mod tests {
             let (mut v2, mut w2, mut pv, mut pw) =
                 (s.velocity.clone(), s.spin.clone(), vec![Vector::zeros(); n], vec![Vector::zeros(); n]);
             let x0 = x.clone();
+            let (mut force, mut torque) = (s.force.clone(), s.torque.clone());
             kick_drift_predict(
                 &mut x,
                 &mut v2,
                 &mut w2,
                 &mut pv,
                 &mut pw,
-                &s.force,
-                &s.torque,
+                &mut force,
+                &mut torque,
                 &s.inv_mass,
                 &s.inv_inertia,
                 &s.motion,
@@ -310,6 +315,7 @@ mod tests {
                 assert_eq!((v2[k], w2[k]), (ev, ew), "opening kick of particle {k} of {n}");
                 assert_eq!(x[k], x0[k] + ev * dt, "drift of particle {k} of {n}");
                 assert_eq!((pv[k], pw[k]), kicked(&s, k, ev, ew, g, 0.5 * dt), "prediction of particle {k} of {n}");
+                assert_eq!((force[k], torque[k]), (Vector::zeros(), Vector::zeros()), "sums of particle {k} of {n}");
             }
         }
     }
@@ -323,6 +329,7 @@ mod tests {
         let (g, dt, steps) = (Vector::new(0.0, 0.0, -9.81), 1e-5, 1000);
         let (mut x, mut v, mut w) = (vec![Vector::zeros(); n], s.velocity.clone(), s.spin.clone());
         let (mut pv, mut pw) = (vec![Vector::zeros(); n], vec![Vector::zeros(); n]);
+        let (mut force, mut torque) = (s.force.clone(), s.torque.clone());
         for _ in 0..steps {
             kick_drift_predict(
                 &mut x,
@@ -330,15 +337,18 @@ mod tests {
                 &mut w,
                 &mut pv,
                 &mut pw,
-                &s.force,
-                &s.torque,
+                &mut force,
+                &mut torque,
                 &s.inv_mass,
                 &s.inv_inertia,
                 &s.motion,
                 g,
                 dt,
             );
-            kick(&mut v, &mut w, &s.force, &s.torque, &s.inv_mass, &s.inv_inertia, &s.motion, g, 0.5 * dt);
+            // The evaluation of the step's forces, which are constant.
+            force.copy_from_slice(&s.force);
+            torque.copy_from_slice(&s.torque);
+            kick(&mut v, &mut w, &force, &torque, &s.inv_mass, &s.inv_inertia, &s.motion, g, 0.5 * dt);
         }
         let t = steps as Real * dt;
         for k in (0..n).filter(|&k| s.motion[k] == Motion::Free) {

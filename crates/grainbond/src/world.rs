@@ -326,7 +326,7 @@ impl World {
         };
         world.update_neighbors(None);
         world.dt = world.time_step_for(scene);
-        world.compute_forces(0.0);
+        world.evaluate_forces();
         Ok(world)
     }
 
@@ -516,7 +516,7 @@ impl World {
         let p = &mut self.particles;
         let (pv, pw) = (&mut self.predicted_velocity, &mut self.predicted_spin);
         let (x, v, w) = (&mut p.position, &mut p.velocity, &mut p.spin);
-        let (f, t, g, dt) = (&p.force, &p.torque, self.gravity, self.dt);
+        let (f, t, g, dt) = (&mut p.force, &mut p.torque, self.gravity, self.dt);
         let drifted = kick_drift_predict(x, v, w, pv, pw, f, t, &p.inv_mass, &p.inv_inertia, &p.motion, g, dt);
         for wall in &mut self.walls {
             wall.shape.translate(wall.velocity * self.dt);
@@ -650,9 +650,16 @@ impl World {
         }
     }
 
+    /// The forces of the present state, without advancing the springs (after bonding, say).
+    fn evaluate_forces(&mut self) {
+        self.particles.force.fill(Vector::zeros());
+        self.particles.torque.fill(Vector::zeros());
+        self.compute_forces(0.0);
+    }
+
     /// Evaluates every interaction at the current positions and predicted velocities,
-    /// stretching the incremental springs by the motion over `dt` (zero to re-evaluate the
-    /// forces of the present state, e.g. after bonding, without advancing the springs).
+    /// stretching the incremental springs by the motion over `dt`, and sums them into the
+    /// particles' forces and torques, which hold zero ([`kick_drift_predict`] clears them).
     ///
     /// Bitwise the same for any number of threads: every particle sums its interactions in a
     /// fixed order (its bonds, its pairs, its walls, each by index) whatever runs where (see
@@ -660,13 +667,12 @@ impl World {
     fn compute_forces(&mut self, dt: Real) {
         let mut force = std::mem::take(&mut self.particles.force);
         let mut torque = std::mem::take(&mut self.particles.torque);
-        let bonded = self.bonds.is_some();
         if self.sum_bond_forces(&mut force, &mut torque, dt) {
             // A pair whose bond broke at this step is a contact already, with fresh springs.
             self.refresh_pairs();
         }
         let touching_walls = self.evaluate_walls(dt);
-        let touching_pairs = self.sum_contact_forces(&mut force, &mut torque, dt, bonded);
+        let touching_pairs = self.sum_contact_forces(&mut force, &mut torque, dt);
         self.particles.force = force;
         self.particles.torque = torque;
         let (wall_out, wall_count) = (&self.scratch.wall_out, self.walls.len());
@@ -681,9 +687,8 @@ impl World {
         }
     }
 
-    /// Sets `force` and `torque` to the sums of every particle's bond forces (leaves them
-    /// without bonds: the contact pass starts them then), advancing the bonds by `dt`; logs and
-    /// marks the bonds that broke, and says whether one did.
+    /// Adds every particle's bond forces to `force` and `torque`, advancing the bonds by `dt`;
+    /// logs and marks the bonds that broke, and says whether one did.
     fn sum_bond_forces(&mut self, force: &mut [Vector], torque: &mut [Vector], dt: Real) -> bool {
         let Some(bonds) = &mut self.bonds else {
             return false;
@@ -733,8 +738,6 @@ impl World {
             },
             #[inline(always)]
             |b, (mut slice, force, torque): (BondSlice, &mut [Vector], &mut [Vector])| {
-                force.fill(Vector::zeros());
-                torque.fill(Vector::zeros());
                 table.add_incoming(b, out, force, torque);
                 let (first, bound) = (table.particles(b).start, table.bound(b));
                 let mut crossing = out[table.crossing_of(b)].iter();
@@ -827,9 +830,9 @@ impl World {
     }
 
     /// Adds every particle's contact forces (pairs, then walls from their slots) to `force` and
-    /// `torque` (which hold its bond sums when `bonded`, and are set from zero otherwise),
+    /// `torque` (which hold its bond sums, or zero),
     /// advancing the contact springs by `dt`; returns how many pairs touch.
-    fn sum_contact_forces(&mut self, force: &mut [Vector], torque: &mut [Vector], dt: Real, bonded: bool) -> usize {
+    fn sum_contact_forces(&mut self, force: &mut [Vector], torque: &mut [Vector], dt: Real) -> usize {
         let contacts = Contacts {
             particles: &self.particles,
             predicted: (&self.predicted_velocity, &self.predicted_spin),
@@ -883,10 +886,6 @@ impl World {
                 },
                 #[inline(always)]
                 |b, (mut springs, force, torque): Work| {
-                    if !bonded {
-                        force.fill(Vector::zeros());
-                        torque.fill(Vector::zeros());
-                    }
                     table.add_incoming(b, out, force, torque);
                     let (first, bound, start) = (table.particles(b).start, table.bound(b), table.start(b));
                     // The crossing pairs with their slots, merged by index with the touching
@@ -972,7 +971,7 @@ impl World {
         self.bonds = Some(Bonds { store, material: material.clone(), reading, broken: Vec::new() });
         self.rebuild_bond_table();
         self.refresh_pairs();
-        self.compute_forces(0.0);
+        self.evaluate_forces();
         Ok(count)
     }
 
@@ -1098,6 +1097,6 @@ impl World {
         }
         self.wall_histories = histories;
         self.walls.retain(|w| !names.contains(&w.name));
-        self.compute_forces(0.0);
+        self.evaluate_forces();
     }
 }
