@@ -274,6 +274,33 @@ mod tests {
         }
     }
 
+    /// What a step changes: positions, velocities, spins, their predictions and the sums.
+    struct State {
+        x: Vec<Vector>,
+        v: Vec<Vector>,
+        w: Vec<Vector>,
+        pv: Vec<Vector>,
+        pw: Vec<Vector>,
+        force: Vec<Vector>,
+        torque: Vec<Vector>,
+    }
+
+    impl State {
+        /// The sample's velocities, spins and forces at positions `x`.
+        fn of(s: &Sample, x: Vec<Vector>) -> State {
+            let zeros = vec![Vector::zeros(); x.len()];
+            let (v, w, force, torque) = (s.velocity.clone(), s.spin.clone(), s.force.clone(), s.torque.clone());
+            State { x, v, w, pv: zeros.clone(), pw: zeros, force, torque }
+        }
+
+        /// [`kick_drift_predict`] of the sample's particles.
+        fn open(&mut self, s: &Sample, g: Vector, dt: Real) {
+            let (x, v, w, pv, pw) = (&mut self.x, &mut self.v, &mut self.w, &mut self.pv, &mut self.pw);
+            let (f, t) = (&mut self.force, &mut self.torque);
+            kick_drift_predict(x, v, w, pv, pw, f, t, &s.inv_mass, &s.inv_inertia, &s.motion, g, dt);
+        }
+    }
+
     /// MODEL.md section 5's half kick of one particle, written out.
     fn kicked(s: &Sample, k: usize, v: Vector, w: Vector, g: Vector, h: Real) -> (Vector, Vector) {
         match s.motion[k] {
@@ -290,32 +317,18 @@ mod tests {
             let s = sample(n);
             let (mut v, mut w) = (s.velocity.clone(), s.spin.clone());
             kick(&mut v, &mut w, &s.force, &s.torque, &s.inv_mass, &s.inv_inertia, &s.motion, g, 0.5 * dt);
-            let mut x: Vec<Vector> = (0..n).map(|k| Vector::new(k as Real * 4e-3, 1e-3, -2e-3)).collect();
-            let (mut v2, mut w2, mut pv, mut pw) =
-                (s.velocity.clone(), s.spin.clone(), vec![Vector::zeros(); n], vec![Vector::zeros(); n]);
-            let x0 = x.clone();
-            let (mut force, mut torque) = (s.force.clone(), s.torque.clone());
-            kick_drift_predict(
-                &mut x,
-                &mut v2,
-                &mut w2,
-                &mut pv,
-                &mut pw,
-                &mut force,
-                &mut torque,
-                &s.inv_mass,
-                &s.inv_inertia,
-                &s.motion,
-                g,
-                dt,
-            );
+            let x0: Vec<Vector> = (0..n).map(|k| Vector::new(k as Real * 4e-3, 1e-3, -2e-3)).collect();
+            let mut state = State::of(&s, x0.clone());
+            state.open(&s, g, dt);
             for k in 0..n {
                 let (ev, ew) = kicked(&s, k, s.velocity[k], s.spin[k], g, 0.5 * dt);
                 assert_eq!((v[k], w[k]), (ev, ew), "kick of particle {k} of {n}");
-                assert_eq!((v2[k], w2[k]), (ev, ew), "opening kick of particle {k} of {n}");
-                assert_eq!(x[k], x0[k] + ev * dt, "drift of particle {k} of {n}");
-                assert_eq!((pv[k], pw[k]), kicked(&s, k, ev, ew, g, 0.5 * dt), "prediction of particle {k} of {n}");
-                assert_eq!((force[k], torque[k]), (Vector::zeros(), Vector::zeros()), "sums of particle {k} of {n}");
+                assert_eq!((state.v[k], state.w[k]), (ev, ew), "opening kick of particle {k} of {n}");
+                assert_eq!(state.x[k], x0[k] + ev * dt, "drift of particle {k} of {n}");
+                let predicted = kicked(&s, k, ev, ew, g, 0.5 * dt);
+                assert_eq!((state.pv[k], state.pw[k]), predicted, "prediction of particle {k} of {n}");
+                let sums = (state.force[k], state.torque[k]);
+                assert_eq!(sums, (Vector::zeros(), Vector::zeros()), "sums of particle {k} of {n}");
             }
         }
     }
@@ -327,29 +340,16 @@ mod tests {
         let n = 9;
         let s = sample(n);
         let (g, dt, steps) = (Vector::new(0.0, 0.0, -9.81), 1e-5, 1000);
-        let (mut x, mut v, mut w) = (vec![Vector::zeros(); n], s.velocity.clone(), s.spin.clone());
-        let (mut pv, mut pw) = (vec![Vector::zeros(); n], vec![Vector::zeros(); n]);
-        let (mut force, mut torque) = (s.force.clone(), s.torque.clone());
+        let mut state = State::of(&s, vec![Vector::zeros(); n]);
         for _ in 0..steps {
-            kick_drift_predict(
-                &mut x,
-                &mut v,
-                &mut w,
-                &mut pv,
-                &mut pw,
-                &mut force,
-                &mut torque,
-                &s.inv_mass,
-                &s.inv_inertia,
-                &s.motion,
-                g,
-                dt,
-            );
+            state.open(&s, g, dt);
             // The evaluation of the step's forces, which are constant.
-            force.copy_from_slice(&s.force);
-            torque.copy_from_slice(&s.torque);
-            kick(&mut v, &mut w, &force, &torque, &s.inv_mass, &s.inv_inertia, &s.motion, g, 0.5 * dt);
+            state.force.copy_from_slice(&s.force);
+            state.torque.copy_from_slice(&s.torque);
+            let (v, w, f, t) = (&mut state.v, &mut state.w, &state.force, &state.torque);
+            kick(v, w, f, t, &s.inv_mass, &s.inv_inertia, &s.motion, g, 0.5 * dt);
         }
+        let State { x, v, w, .. } = state;
         let t = steps as Real * dt;
         for k in (0..n).filter(|&k| s.motion[k] == Motion::Free) {
             let a = s.force[k] * s.inv_mass[k] + g;
