@@ -16,6 +16,11 @@
 //! spin, driven ones their prescribed velocity and zero spin; the forces on them are still
 //! summed by the driver (that sum is the reaction a scene measures).
 //!
+//! `kick_drift_predict` does the first three lines in one pass, four free particles at a time
+//! in the lanes of `grainbond_geom::lanes` (bitwise the scalar kick), then clears `F` and `T`
+//! for the forces of the step to be summed into, and returns how far a particle drifted at most
+//! (for a neighbour list to know when to look).
+//!
 //! ```
 //! use grainbond_integrate::{Motion, Motions, kick, drift, critical_time_step};
 //! use grainbond_geom::math::Vector;
