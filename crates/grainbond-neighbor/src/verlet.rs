@@ -39,8 +39,8 @@ pub struct VerletList {
     rebuilds: u64,
     /// How far a particle may at most have moved from its position at the build, as known
     /// without looking: the largest displacement the last pass over the positions found, plus
-    /// the moves [`update_moved`](Self::update_moved) was told of since; `None` after a plain
-    /// [`update`](Self::update), which tells nothing.
+    /// the moves [`update_moved`](Self::update_moved) was told of since; `None` before the
+    /// first pass.
     farthest: Option<f64>,
 }
 
@@ -65,7 +65,6 @@ impl VerletList {
     /// # Panics
     /// As [`LinkedCells::find_pairs`] when it rebuilds.
     pub fn update(&mut self, positions: &[Vector3<f64>], radii: &[f64]) -> bool {
-        self.farthest = None;
         self.check(positions, radii)
     }
 

@@ -93,7 +93,7 @@ impl Contacts<'_> {
                 // Pairs apart whose springs still hold something (just parted): rare.
                 let mut parted = !touch & springs.holding_lanes(isa, &ks.map(|k| k - start));
                 while parted != 0 {
-                    springs.clear(ks[parted.trailing_zeros() as usize] - start);
+                    springs.forget(ks[parted.trailing_zeros() as usize] - start);
                     parted &= parted - 1;
                 }
             }

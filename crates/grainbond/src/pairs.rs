@@ -160,15 +160,6 @@ impl<'a> SpringsMut<'a> {
         !empty & ((1 << LANES) - 1)
     }
 
-    /// Clears the springs of pair `k`.
-    #[inline(always)]
-    pub fn clear(&mut self, k: usize) {
-        self.tangential[k] = Vector::zeros();
-        if let Some(moments) = self.moments.get_mut(k) {
-            *moments = [Vector::zeros(); 2];
-        }
-    }
-
     /// Clears the springs of pair `k`, which does not touch, writing only what holds something.
     #[inline(always)]
     pub fn forget(&mut self, k: usize) {
