@@ -203,9 +203,10 @@ fn measure(args: &CaseArgs, counts: (u32, u32, u32)) -> Result<CaseResult> {
     let started = Instant::now();
     let mut steps = 0;
     while steps < MIN_TIMED_STEPS || started.elapsed() < target {
-        world.step();
+        world.step_deferring_kick();
         steps += 1;
     }
+    world.finish_kick();
     let wall_s = started.elapsed().as_secs_f64();
     if !world.state_is_finite() {
         return Err(format!("the {} lattice blew up: non-finite state after {steps} steps", args.case.name()).into());

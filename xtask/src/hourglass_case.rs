@@ -89,9 +89,10 @@ fn measure(args: &HourglassArgs) -> Result<HourglassResult> {
         let started = Instant::now();
         let mut steps = 0u64;
         while steps < 10 || started.elapsed() < target {
-            world.step();
+            world.step_deferring_kick();
             steps += 1;
         }
+        world.finish_kick();
         steps as f64 / started.elapsed().as_secs_f64()
     };
     let packing_steps_per_s = timed(&mut world);

@@ -114,15 +114,23 @@ impl Loads<'_> {
     /// `w`, in the lanes of `isa`: the same operations in the same order, bitwise.
     #[inline(always)]
     fn kick_four<S: Isa>(&self, isa: S, i: usize, v: Run<S>, w: Run<S>, h: Real) -> (Run<S>, Run<S>) {
+        let (dv, dw) = self.increments_four(isa, i, h);
+        (v + dv, w + dw)
+    }
+
+    /// What a kick by `h` adds to the velocities and spins of the four free particles from `i`
+    /// on: `(F/m + g) h` and `T (h/I)`.
+    #[inline(always)]
+    fn increments_four<S: Isa>(&self, isa: S, i: usize, h: Real) -> (Run<S>, Run<S>) {
         let vectors = |x: &[Vector]| Run::load(isa, x[i..].first_chunk().expect("four particles"));
         let numbers = |x: &[Real]| {
             let four: &[Real; LANES] = x[i..].first_chunk().expect("four particles");
             F::from_fn(isa, |l| four[l])
         };
         let inv_mass = Run::spread(numbers(self.inv_mass));
-        let v = v + (vectors(self.force) * inv_mass + Run::splat(isa, self.gravity)).scale(h);
-        let w = w + vectors(self.torque) * Run::spread(numbers(self.inv_inertia) * F::splat(isa, h));
-        (v, w)
+        let dv = (vectors(self.force) * inv_mass + Run::splat(isa, self.gravity)).scale(h);
+        let dw = vectors(self.torque) * Run::spread(numbers(self.inv_inertia) * F::splat(isa, h));
+        (dv, dw)
     }
 
     /// Kicks particle `i`'s velocity `v` and spin `w` by `h`: `v += (F/m + g) h`,
@@ -171,6 +179,7 @@ pub fn kick_drift_predict(
     motion: &Motions,
     gravity: Vector,
     dt: Real,
+    closing_pending: bool,
 ) -> Real {
     let h = 0.5 * dt;
     let n = position.len();
@@ -205,18 +214,24 @@ pub fn kick_drift_predict(
                                     &mut *predicted_spin,
                                 ]
                                 .map(|x| x[i..].first_chunk_mut::<LANES>().expect("four particles"));
-                                let (kicked_v, kicked_w) =
-                                    loads.kick_four(isa, i, Run::load(isa, v), Run::load(isa, w), h);
+                                let (dv, dw) = loads.increments_four(isa, i, h);
+                                let (mut kicked_v, mut kicked_w) = (Run::load(isa, v), Run::load(isa, w));
+                                if closing_pending {
+                                    (kicked_v, kicked_w) = (kicked_v + dv, kicked_w + dw);
+                                }
+                                let (kicked_v, kicked_w) = (kicked_v + dv, kicked_w + dw);
                                 (Run::load(isa, x) + kicked_v.scale(dt)).store(x);
                                 fastest_lanes = kicked_v.largest_magnitude(fastest_lanes);
                                 kicked_v.store(v);
                                 kicked_w.store(w);
-                                let (predicted_v, predicted_w) = loads.kick_four(isa, i, kicked_v, kicked_w, h);
-                                predicted_v.store(pv);
-                                predicted_w.store(pw);
+                                (kicked_v + dv).store(pv);
+                                (kicked_w + dw).store(pw);
                                 i += LANES;
                             } else {
                                 let (v, w) = (&mut velocity[i], &mut spin[i]);
+                                if closing_pending {
+                                    loads.kick(i, v, w, h);
+                                }
                                 loads.kick(i, v, w, h);
                                 position[i] += *v * dt;
                                 fastest = v.amax().max(fastest);
@@ -294,10 +309,10 @@ mod tests {
         }
 
         /// [`kick_drift_predict`] of the sample's particles.
-        fn open(&mut self, s: &Sample, g: Vector, dt: Real) {
+        fn open(&mut self, s: &Sample, g: Vector, dt: Real, closing_pending: bool) {
             let (x, v, w, pv, pw) = (&mut self.x, &mut self.v, &mut self.w, &mut self.pv, &mut self.pw);
             let (f, t) = (&mut self.force, &mut self.torque);
-            kick_drift_predict(x, v, w, pv, pw, f, t, &s.inv_mass, &s.inv_inertia, &s.motion, g, dt);
+            kick_drift_predict(x, v, w, pv, pw, f, t, &s.inv_mass, &s.inv_inertia, &s.motion, g, dt, closing_pending);
         }
     }
 
@@ -318,38 +333,59 @@ mod tests {
             let (mut v, mut w) = (s.velocity.clone(), s.spin.clone());
             kick(&mut v, &mut w, &s.force, &s.torque, &s.inv_mass, &s.inv_inertia, &s.motion, g, 0.5 * dt);
             let x0: Vec<Vector> = (0..n).map(|k| Vector::new(k as Real * 4e-3, 1e-3, -2e-3)).collect();
-            let mut state = State::of(&s, x0.clone());
-            state.open(&s, g, dt);
-            for k in 0..n {
-                let (ev, ew) = kicked(&s, k, s.velocity[k], s.spin[k], g, 0.5 * dt);
-                assert_eq!((v[k], w[k]), (ev, ew), "kick of particle {k} of {n}");
-                assert_eq!((state.v[k], state.w[k]), (ev, ew), "opening kick of particle {k} of {n}");
-                assert_eq!(state.x[k], x0[k] + ev * dt, "drift of particle {k} of {n}");
-                let predicted = kicked(&s, k, ev, ew, g, 0.5 * dt);
-                assert_eq!((state.pv[k], state.pw[k]), predicted, "prediction of particle {k} of {n}");
-                let sums = (state.force[k], state.torque[k]);
-                assert_eq!(sums, (Vector::zeros(), Vector::zeros()), "sums of particle {k} of {n}");
+            // Opening a step, after a step closed by its own kick or with its closing kick left
+            // pending (the same forces give it first).
+            for closing_pending in [false, true] {
+                let mut state = State::of(&s, x0.clone());
+                state.open(&s, g, dt, closing_pending);
+                for k in 0..n {
+                    let (mut ev, mut ew) = (s.velocity[k], s.spin[k]);
+                    if closing_pending {
+                        (ev, ew) = kicked(&s, k, ev, ew, g, 0.5 * dt);
+                    } else {
+                        assert_eq!((v[k], w[k]), kicked(&s, k, ev, ew, g, 0.5 * dt), "kick of particle {k} of {n}");
+                    }
+                    let (ev, ew) = kicked(&s, k, ev, ew, g, 0.5 * dt);
+                    let case = format!("particle {k} of {n}, closing kick pending: {closing_pending}");
+                    assert_eq!((state.v[k], state.w[k]), (ev, ew), "opening kick of {case}");
+                    assert_eq!(state.x[k], x0[k] + ev * dt, "drift of {case}");
+                    let predicted = kicked(&s, k, ev, ew, g, 0.5 * dt);
+                    assert_eq!((state.pv[k], state.pw[k]), predicted, "prediction of {case}");
+                    let sums = (state.force[k], state.torque[k]);
+                    assert_eq!(sums, (Vector::zeros(), Vector::zeros()), "sums of {case}");
+                }
             }
         }
     }
 
     /// Velocity Verlet is exact for a constant acceleration: a free particle under a constant
-    /// force and gravity follows `x0 + v0 t + (F/m + g) t^2 / 2` to rounding.
+    /// force and gravity follows `x0 + v0 t + (F/m + g) t^2 / 2` to rounding, whether every
+    /// step closes with its own kick or leaves it to the next step's opening.
     #[test]
     fn a_constant_force_gives_the_parabola() {
+        let (closed, fused) = (parabola(false), parabola(true));
+        let bits = |v: &[Vector]| v.iter().map(|v| v.map(Real::to_bits)).collect::<Vec<_>>();
+        assert_eq!(bits(&closed.x), bits(&fused.x));
+        assert_eq!(bits(&closed.v), bits(&fused.v));
+        assert_eq!(bits(&closed.w), bits(&fused.w));
+    }
+
+    fn parabola(fused: bool) -> State {
         let n = 9;
         let s = sample(n);
         let (g, dt, steps) = (Vector::new(0.0, 0.0, -9.81), 1e-5, 1000);
         let mut state = State::of(&s, vec![Vector::zeros(); n]);
-        for _ in 0..steps {
-            state.open(&s, g, dt);
+        for step in 0..steps {
+            state.open(&s, g, dt, fused && step > 0);
             // The evaluation of the step's forces, which are constant.
             state.force.copy_from_slice(&s.force);
             state.torque.copy_from_slice(&s.torque);
-            let (v, w, f, t) = (&mut state.v, &mut state.w, &state.force, &state.torque);
-            kick(v, w, f, t, &s.inv_mass, &s.inv_inertia, &s.motion, g, 0.5 * dt);
+            if !fused || step + 1 == steps {
+                let (v, w, f, t) = (&mut state.v, &mut state.w, &state.force, &state.torque);
+                kick(v, w, f, t, &s.inv_mass, &s.inv_inertia, &s.motion, g, 0.5 * dt);
+            }
         }
-        let State { x, v, w, .. } = state;
+        let State { x, v, w, .. } = &state;
         let t = steps as Real * dt;
         for k in (0..n).filter(|&k| s.motion[k] == Motion::Free) {
             let a = s.force[k] * s.inv_mass[k] + g;
@@ -363,5 +399,6 @@ mod tests {
         assert_eq!(x[5], Vector::zeros(), "a fixed particle stays");
         let driven = Vector::new(0.0, 0.0, 0.01) * t;
         assert!((x[7] - driven).norm() < 1e-12 * driven.norm(), "a driven one moves at its velocity: {}", x[7]);
+        state
     }
 }

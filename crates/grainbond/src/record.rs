@@ -57,7 +57,7 @@ impl Recorder {
 
     /// True when the interval has passed since the last row.
     pub fn is_due(&self, world: &World) -> bool {
-        world.time + 0.5 * world.dt >= self.next_time
+        world.has_reached(self.next_time)
     }
 
     /// Records a row if it is due (or `force`).

@@ -212,32 +212,45 @@ struct Runner<'a> {
 }
 
 impl Runner<'_> {
-    /// One step with the watchdog, the probes, the snapshots and the checkpoints.
+    /// One step with the watchdog, the probes, the snapshots and the checkpoints. The step's
+    /// closing half kick is left to the next one ([`World::step_deferring_kick`]) unless one of
+    /// them reads the velocities now.
     fn step(&mut self, world: &mut World) -> Result<(), RunError> {
-        world.step();
+        world.step_deferring_kick();
         self.state.watchdog.steps_since_check += 1;
         let due = self.recorder.is_due(world);
-        if due || self.state.watchdog.steps_since_check >= CHECK_INTERVAL {
+        let check = due || self.state.watchdog.steps_since_check >= CHECK_INTERVAL;
+        let snapshot = self.snapshot_is_due(world);
+        let checkpoint =
+            self.scene.output.checkpoint_interval.filter(|_| world.has_reached(self.state.next_checkpoint));
+        if check || snapshot || checkpoint.is_some() {
+            world.finish_kick();
+        }
+        if check {
             self.state.watchdog.check(world)?;
         }
         if due {
             self.recorder.sample(world, true)?;
         }
-        self.snapshot_if_due(world)?;
+        if snapshot {
+            self.write_snapshot(world)?;
+        }
         self.progress.update(world.time, world.step);
-        if let Some(interval) = self.scene.output.checkpoint_interval
-            && world.time + 0.5 * world.dt >= self.state.next_checkpoint
-        {
+        if let Some(interval) = checkpoint {
             self.state.next_checkpoint = world.time + interval;
             self.write_checkpoint(world)?;
         }
         Ok(())
     }
 
-    fn snapshot_if_due(&mut self, world: &World) -> Result<(), RunError> {
-        if let (Some(snapshots), Some(interval)) = (&mut self.snapshots, self.scene.output.vtk_interval)
-            && world.time + 0.5 * world.dt >= self.state.next_snapshot
-        {
+    fn snapshot_is_due(&self, world: &World) -> bool {
+        self.snapshots.is_some()
+            && self.scene.output.vtk_interval.is_some()
+            && world.has_reached(self.state.next_snapshot)
+    }
+
+    fn write_snapshot(&mut self, world: &World) -> Result<(), RunError> {
+        if let (Some(snapshots), Some(interval)) = (&mut self.snapshots, self.scene.output.vtk_interval) {
             snapshots.write(world)?;
             self.state.next_snapshot = world.time + interval;
         }
@@ -301,7 +314,7 @@ impl Runner<'_> {
                     self.state.progress = Progress::Run { until: world.time + run.duration };
                 }
                 while let Progress::Run { until } = self.state.progress
-                    && world.time + 0.5 * world.dt < until
+                    && !world.has_reached(until)
                 {
                     self.step(world)?;
                 }
@@ -340,6 +353,7 @@ impl Runner<'_> {
             }
             Stage::Load(load) => self.load(world, load, &name)?,
         };
+        world.finish_kick();
         self.progress.finish();
         let steps = world.step - self.state.stage_first_step;
         self.state.reports.push(StageReport { stage: name, end_time_s: world.time, steps, note });
@@ -360,12 +374,14 @@ impl Runner<'_> {
         loop {
             let elapsed = world.time - start;
             if world.step.is_multiple_of(CHECK_INTERVAL) && elapsed >= settle.min_time {
+                world.finish_kick();
                 let energy = per_particle(world);
                 if energy < settle.kinetic_energy_per_particle {
                     return Ok(format!("settled after {elapsed:.4} s ({energy:.3e} J per particle)"));
                 }
             }
             if elapsed >= settle.max_time {
+                world.finish_kick();
                 let energy = per_particle(world);
                 self.state.warnings.push(format!(
                     "{name}: not settled after max_time = {} s ({energy:.3e} J per particle, threshold {:.3e})",
@@ -489,7 +505,9 @@ fn execute_in_pool(
     let mut runner = Runner { scene, out, progress: crate::progress::Progress::new(), recorder, snapshots, state };
     if fresh {
         runner.recorder.sample(&world, true)?;
-        runner.snapshot_if_due(&world)?;
+        if runner.snapshot_is_due(&world) {
+            runner.write_snapshot(&world)?;
+        }
     }
     let started = Instant::now();
     let mut result = Ok(());
@@ -499,6 +517,7 @@ fn execute_in_pool(
             break;
         }
     }
+    world.finish_kick();
     runner.progress.finish();
     if result.is_ok() {
         runner.recorder.sample(&world, true)?;

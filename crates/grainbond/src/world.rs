@@ -247,6 +247,14 @@ pub struct World {
     /// reordered along the Morton curve; empty while every particle is in its own slot.
     #[serde(default)]
     ids: Vec<u32>,
+    /// Whether the velocities and spins wait for the last step's closing half kick
+    /// ([`World::step_deferring_kick`]); written only then, so other checkpoints read as before.
+    #[serde(default, skip_serializing_if = "is_false")]
+    kick_pending: bool,
+}
+
+fn is_false(b: &bool) -> bool {
+    !b
 }
 
 fn reorder_by_default() -> bool {
@@ -323,6 +331,7 @@ impl World {
             domain: scene.domain.clone(),
             lost: Vec::new(),
             ids: Vec::new(),
+            kick_pending: false,
         };
         world.update_neighbors(None);
         world.dt = world.time_step_for(scene);
@@ -513,11 +522,22 @@ impl World {
 
     /// Advances the world by one velocity Verlet step.
     pub fn step(&mut self) {
+        self.step_deferring_kick();
+        self.finish_kick();
+    }
+
+    /// [`World::step`] but for its closing half kick, which the next step fuses into its own
+    /// opening one (both take the same forces, so the velocities come out bitwise the same,
+    /// for one pass over the particles less a step) or [`World::finish_kick`] gives. Until
+    /// then the positions, forces and torques are those of the end of the step, the velocities
+    /// and spins those of its middle.
+    pub fn step_deferring_kick(&mut self) {
         let p = &mut self.particles;
         let (pv, pw) = (&mut self.predicted_velocity, &mut self.predicted_spin);
         let (x, v, w) = (&mut p.position, &mut p.velocity, &mut p.spin);
         let (f, t, g, dt) = (&mut p.force, &mut p.torque, self.gravity, self.dt);
-        let drifted = kick_drift_predict(x, v, w, pv, pw, f, t, &p.inv_mass, &p.inv_inertia, &p.motion, g, dt);
+        let (m, i, motion, closing) = (&p.inv_mass, &p.inv_inertia, &p.motion, self.kick_pending);
+        let drifted = kick_drift_predict(x, v, w, pv, pw, f, t, m, i, motion, g, dt, closing);
         for wall in &mut self.walls {
             wall.shape.translate(wall.velocity * self.dt);
         }
@@ -525,14 +545,31 @@ impl World {
         self.step += 1;
         self.update_neighbors(Some(drifted));
         self.compute_forces(self.dt);
-        self.half_kick();
+        self.kick_pending = true;
     }
 
-    /// `v += (F/m + g) dt/2`, `w += T/I dt/2` with the forces of the last evaluation.
-    fn half_kick(&mut self) {
+    /// Gives the velocities and spins the closing half kick a [`World::step_deferring_kick`]
+    /// left pending (none: nothing to do), `v += (F/m + g) dt/2`, `w += T/I dt/2` with the
+    /// forces of the last evaluation.
+    pub fn finish_kick(&mut self) {
+        if !std::mem::take(&mut self.kick_pending) {
+            return;
+        }
         let p = &mut self.particles;
         let (v, w) = (&mut p.velocity, &mut p.spin);
         kick(v, w, &p.force, &p.torque, &p.inv_mass, &p.inv_inertia, &p.motion, self.gravity, 0.5 * self.dt);
+    }
+
+    /// Whether the simulated time has reached `time`, to within half a step (steps add up
+    /// `dt` with rounding).
+    pub fn has_reached(&self, time: Real) -> bool {
+        self.time + 0.5 * self.dt >= time
+    }
+
+    /// Whether the velocities and spins wait for the closing half kick of the last step
+    /// ([`World::step_deferring_kick`]).
+    pub fn kick_pending(&self) -> bool {
+        self.kick_pending
     }
 
     /// Rebuilds the neighbour list where the particles may have moved half its skin: where
@@ -652,6 +689,7 @@ impl World {
 
     /// The forces of the present state, without advancing the springs (after bonding, say).
     fn evaluate_forces(&mut self) {
+        self.finish_kick();
         self.particles.force.fill(Vector::zeros());
         self.particles.torque.fill(Vector::zeros());
         self.compute_forces(0.0);
@@ -956,6 +994,7 @@ impl World {
         if self.bonds.is_some() {
             return Err("cohesion is already active: bonds are created once".into());
         }
+        self.finish_kick();
         // The work arrays are rebuilt below for the bonded state; dropping the contact-sized
         // ones first keeps them from adding to the memory peak of bonding.
         self.scratch = Scratch::default();
@@ -1056,6 +1095,7 @@ impl World {
 
     /// Sets the motion of particles, e.g. a group's.
     pub fn set_motion(&mut self, members: &[u32], motion: Motion) {
+        self.finish_kick();
         for &i in members {
             self.particles.motion.set(i as usize, motion);
             if let Some(v) = motion.prescribed_velocity() {
@@ -1083,6 +1123,7 @@ impl World {
 
     /// Takes the named walls out of the run.
     pub fn remove_walls(&mut self, names: &[String]) {
+        self.finish_kick();
         let n = self.particles.len();
         let old = self.walls.len();
         let keep: Vec<bool> = self.walls.iter().map(|w| !names.contains(&w.name)).collect();
