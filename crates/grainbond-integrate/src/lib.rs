@@ -19,7 +19,10 @@
 //! `kick_drift_predict` does the first three lines in one pass, four free particles at a time
 //! in the lanes of `grainbond_geom::lanes` (bitwise the scalar kick), then clears `F` and `T`
 //! for the forces of the step to be summed into, and returns how far a particle drifted at most
-//! (for a neighbour list to know when to look).
+//! (for a neighbour list to know when to look). Told that the last step's closing half kick is
+//! still pending, it gives that kick first, in the same pass: it takes the same forces as the
+//! opening one, so a run of steps needs one pass over the particles a step, not two, for
+//! bitwise the same velocities.
 //!
 //! ```
 //! use grainbond_integrate::{Motion, Motions, kick, drift, critical_time_step};

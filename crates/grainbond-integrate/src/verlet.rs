@@ -165,6 +165,8 @@ pub fn drift(position: &mut [Vector], velocity: &[Vector], dt: Real) {
 /// the step's forces sums into: cleared here, while they are in cache, rather than in a pass
 /// of their own. Returns how far a particle drifted at most, `sqrt(3) dt` times the largest
 /// magnitude of a component of a velocity it drifted at (m), for a neighbour list to know.
+/// With `closing_pending`, the velocities are those of the middle of the last step, whose
+/// closing half kick (with the same forces) comes first, bitwise as a [`kick`] would give it.
 #[allow(clippy::too_many_arguments)]
 pub fn kick_drift_predict(
     position: &mut [Vector],
