@@ -687,7 +687,8 @@ impl World {
         }
     }
 
-    /// The forces of the present state, without advancing the springs (after bonding, say).
+    /// The forces of the present state, without advancing the springs (after bonding, say). A
+    /// kick still pending is given first, with the forces it was due.
     fn evaluate_forces(&mut self) {
         self.finish_kick();
         self.particles.force.fill(Vector::zeros());
@@ -994,7 +995,6 @@ impl World {
         if self.bonds.is_some() {
             return Err("cohesion is already active: bonds are created once".into());
         }
-        self.finish_kick();
         // The work arrays are rebuilt below for the bonded state; dropping the contact-sized
         // ones first keeps them from adding to the memory peak of bonding.
         self.scratch = Scratch::default();
@@ -1123,7 +1123,6 @@ impl World {
 
     /// Takes the named walls out of the run.
     pub fn remove_walls(&mut self, names: &[String]) {
-        self.finish_kick();
         let n = self.particles.len();
         let old = self.walls.len();
         let keep: Vec<bool> = self.walls.iter().map(|w| !names.contains(&w.name)).collect();
