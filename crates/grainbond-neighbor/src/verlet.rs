@@ -65,7 +65,28 @@ impl VerletList {
     /// # Panics
     /// As [`LinkedCells::find_pairs`] when it rebuilds.
     pub fn update(&mut self, positions: &[Vector3<f64>], radii: &[f64]) -> bool {
-        self.check(positions, radii)
+        let trigger = 0.25 * self.skin * self.skin;
+        let farthest_squared = match self.stale || positions.len() != self.reference.len() {
+            true => f64::INFINITY,
+            false => positions
+                .par_chunks(CHECK_GRAIN)
+                .zip(self.reference.par_chunks(CHECK_GRAIN))
+                .map(|(x, x0)| x.iter().zip(x0).map(|(x, x0)| (x - x0).norm_squared()).fold(0.0, f64::max))
+                .reduce(|| 0.0, f64::max),
+        };
+        let rebuild = farthest_squared > trigger;
+        // What the pass saw, for `update_moved` to add the next moves to.
+        self.farthest = Some(if rebuild { 0.0 } else { farthest_squared.sqrt() });
+        if rebuild {
+            // The grid lives for the build only: kept, its buffers (about 100 bytes a particle)
+            // would outweigh the allocations of a build that comes once in many steps.
+            LinkedCells::new().find_pairs(positions, radii, self.skin, &mut self.pairs);
+            self.reference.clear();
+            self.reference.extend_from_slice(positions);
+            self.stale = false;
+            self.rebuilds += 1;
+        }
+        rebuild
     }
 
     /// [`update`](Self::update) after moves of at most `moved` each (every particle's, since
@@ -80,33 +101,7 @@ impl VerletList {
             self.farthest = farthest;
             return false;
         }
-        self.check(positions, radii)
-    }
-
-    /// Rebuilds the list where a particle moved more than `skin / 2` (or the list is stale),
-    /// recording how far the farthest one moved.
-    fn check(&mut self, positions: &[Vector3<f64>], radii: &[f64]) -> bool {
-        let trigger = 0.25 * self.skin * self.skin;
-        let farthest_squared = match self.stale || positions.len() != self.reference.len() {
-            true => f64::INFINITY,
-            false => positions
-                .par_chunks(CHECK_GRAIN)
-                .zip(self.reference.par_chunks(CHECK_GRAIN))
-                .map(|(x, x0)| x.iter().zip(x0).map(|(x, x0)| (x - x0).norm_squared()).fold(0.0, f64::max))
-                .reduce(|| 0.0, f64::max),
-        };
-        let rebuild = farthest_squared > trigger;
-        self.farthest = Some(if rebuild { 0.0 } else { farthest_squared.sqrt() });
-        if rebuild {
-            // The grid lives for the build only: kept, its buffers (about 100 bytes a particle)
-            // would outweigh the allocations of a build that comes once in many steps.
-            LinkedCells::new().find_pairs(positions, radii, self.skin, &mut self.pairs);
-            self.reference.clear();
-            self.reference.extend_from_slice(positions);
-            self.stale = false;
-            self.rebuilds += 1;
-        }
-        rebuild
+        self.update(positions, radii)
     }
 
     /// Pairs `[i, j]`, `i < j`, with `|x_i - x_j| < a_i + a_j + skin` at the

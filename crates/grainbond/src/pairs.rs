@@ -130,8 +130,18 @@ impl<'a> SpringsMut<'a> {
         if self.moments.is_empty() {
             return ContactHistoryLanes { tangential, rolling: V::zeros(isa), torsion: V::zeros(isa) };
         }
-        let moment = |which: usize| V::load(isa, &ks.map(|k| self.moments[k][which]));
-        ContactHistoryLanes { tangential, rolling: moment(0), torsion: moment(1) }
+        ContactHistoryLanes {
+            tangential,
+            rolling: self.moment_lanes(isa, ks, 0),
+            torsion: self.moment_lanes(isa, ks, 1),
+        }
+    }
+
+    /// The rolling (`which` 0) or torsion (1) springs of the pairs `ks`, one a lane; the run
+    /// keeps moments.
+    #[inline(always)]
+    fn moment_lanes<S: Isa>(&self, isa: S, ks: &[usize; LANES], which: usize) -> V<S> {
+        V::load(isa, &ks.map(|k| self.moments[k][which]))
     }
 
     /// Stores the histories of the pairs `ks`, one a lane, as [`put`](Self::put) does.
@@ -154,8 +164,7 @@ impl<'a> SpringsMut<'a> {
         let zero = |v: V<S>| v.x.eq(0.0).and(v.y.eq(0.0)).and(v.z.eq(0.0)).bits();
         let mut empty = zero(V::gather(isa, self.tangential, ks));
         if !self.moments.is_empty() {
-            let moment = |which: usize| V::load(isa, &ks.map(|k| self.moments[k][which]));
-            empty &= zero(moment(0)) & zero(moment(1));
+            empty &= zero(self.moment_lanes(isa, ks, 0)) & zero(self.moment_lanes(isa, ks, 1));
         }
         !empty & ((1 << LANES) - 1)
     }
