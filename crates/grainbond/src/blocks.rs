@@ -13,7 +13,9 @@
 //!
 //! So every particle adds its interactions in index order, as a gather does, however the
 //! particles are cut: the cut only decides who computes what, so it may follow the thread
-//! count (one block on one thread: nothing crosses). A gather adds the
+//! count (one block on one thread: nothing crosses) and the work each interaction is expected
+//! to take: blocks are cut to about equal work ([`Work`]), so that the threads of a round
+//! finish together. A gather adds the
 //! zero slots of pairs apart too; skipping them changes no bit, since a sum that starts at
 //! `+0` is never `-0`, and adding a zero to anything else leaves it as it is.
 
@@ -28,8 +30,28 @@ use std::ops::Range;
 /// out the threads' shares, few enough that most pairs stay inside a block.
 const BLOCKS_A_THREAD: usize = 2;
 
-/// The fewest particles a block holds.
+/// The fewest particles a block holds on average: a pass cuts at most `n / MIN_BLOCK` blocks.
 const MIN_BLOCK: usize = 256;
+
+/// The work a pass is expected to spend on a particle and on each kind of interaction, in units
+/// of a contact pair apart (about 6 ns here): what blocks are balanced by. A touching pair
+/// costs three pairs apart, a bond eight; a particle, its share of the sums, about one.
+pub(crate) struct Work;
+
+impl Work {
+    pub const PARTICLE: u32 = 1;
+    pub const PAIR_APART: u32 = 1;
+    pub const PAIR_TOUCHING: u32 = 3;
+    pub const BOND: u32 = 8;
+}
+
+/// How much more than the mean the heaviest block of a pass may work before the blocks are cut
+/// anew ([`Tally::is_uneven`]): a twentieth.
+const UNEVEN: u64 = 20;
+
+/// The passes a layout serves before it may be cut anew for being uneven: a new cut costs
+/// about one pass.
+const PASSES_BEFORE_RECUT: u32 = 64;
 
 /// How one kind of interaction (bonds or contact pairs) falls into particle blocks, and the
 /// slots of its crossing interactions.
@@ -39,16 +61,18 @@ pub(crate) struct Layout {
     pub table: BlockTable,
     /// The forces of every crossing interaction, by its position in [`BlockTable::crossing`].
     pub out: Vec<PairForces>,
+    /// The passes served since the last build.
+    passes: u32,
+    /// How many times a pass was found uneven ([`Layout::is_uneven_after`]).
+    pub uneven_passes: u64,
 }
 
 /// Which interactions each particle block owns, which of them cross, and which crossing ones
 /// each particle receives.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct BlockTable {
-    /// Particles in all.
-    particles: usize,
-    /// Particles a block (the last one may hold fewer).
-    size: usize,
+    /// The first particle of every block, then the particle count (`blocks + 1` entries).
+    bounds: Vec<u32>,
     /// The first interaction of every block, then their count (`blocks + 1` entries).
     starts: Vec<usize>,
     /// The index of every crossing interaction, increasing.
@@ -65,19 +89,52 @@ pub(crate) struct BlockTable {
 
 impl Layout {
     /// Lays out the interactions `pairs` (`(i, j)`, `i < j`, sorted) of `n` particles for the
-    /// threads of the current rayon pool.
-    pub fn build(&mut self, n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) {
-        self.table.build(n, pairs);
+    /// threads of the current rayon pool, in blocks of about equal work, `work(i, j)` that of
+    /// an interaction (in units of [`Work`]).
+    pub fn build(&mut self, n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone, work: impl Fn(u32, u32) -> u32) {
+        self.table.build(n, pairs, work);
         resize_to_fit(&mut self.out, self.table.crossing.len(), PairForces::default());
+        self.passes = 0;
+    }
+
+    /// Counts a pass that reported `tally`; says whether its blocks worked so unevenly that they
+    /// should be cut anew (not before [`PASSES_BEFORE_RECUT`] passes since the last cut).
+    pub fn is_uneven_after(&mut self, tally: &Tally) -> bool {
+        self.passes = self.passes.saturating_add(1);
+        let blocks = self.table.blocks() as u64;
+        let uneven =
+            self.passes >= PASSES_BEFORE_RECUT && tally.heaviest * blocks * UNEVEN > tally.total * (UNEVEN + 1);
+        self.uneven_passes += u64::from(uneven);
+        uneven
+    }
+}
+
+/// What a block of a pass reports, combined over blocks: its interactions that touch, and the
+/// work it did (in units of [`Work`]), heaviest block and all.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Tally {
+    pub touching: usize,
+    pub heaviest: u64,
+    pub total: u64,
+}
+
+impl Tally {
+    /// The tally of one block that did `work`, `touching` of its interactions touching.
+    pub fn block(touching: usize, work: u64) -> Tally {
+        Tally { touching, heaviest: work, total: work }
+    }
+
+    /// Two tallies as one.
+    pub fn combine(a: Tally, b: Tally) -> Tally {
+        Tally { touching: a.touching + b.touching, heaviest: a.heaviest.max(b.heaviest), total: a.total + b.total }
     }
 }
 
 impl BlockTable {
-    fn build(&mut self, n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone) {
-        self.particles = n;
+    fn build(&mut self, n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone, work: impl Fn(u32, u32) -> u32) {
         let threads = rayon::current_num_threads();
         let wanted = if threads > 1 { BLOCKS_A_THREAD * threads } else { 1 };
-        self.size = n.div_ceil(wanted).max(MIN_BLOCK);
+        self.cut_by_work(n, wanted.min(n / MIN_BLOCK).max(1), pairs.clone(), work);
         let blocks = self.blocks();
         self.starts.clear();
         self.crossing.clear();
@@ -85,8 +142,11 @@ impl BlockTable {
         self.incoming_offsets.clear();
         self.incoming_offsets.resize(n + 1, 0);
         let mut count = 0;
+        let mut block = 0;
         for (k, (i, j)) in pairs.clone().enumerate() {
-            let block = i as usize / self.size;
+            while i >= self.bounds[block + 1] {
+                block += 1;
+            }
             while self.starts.len() <= block {
                 self.starts.push(k);
                 self.crossing_starts.push(self.crossing.len());
@@ -120,20 +180,56 @@ impl BlockTable {
         }
     }
 
+    /// Sets the bounds of `blocks` blocks of consecutive particles, each starting where the
+    /// work of the particles before it (theirs and that of the interactions they are the first
+    /// particle of) reaches its share of the whole.
+    fn cut_by_work(
+        &mut self,
+        n: usize,
+        blocks: usize,
+        pairs: impl Iterator<Item = (u32, u32)> + Clone,
+        work: impl Fn(u32, u32) -> u32,
+    ) {
+        assert!(n < u32::MAX as usize, "more particles than a table can index");
+        let particle = u64::from(Work::PARTICLE);
+        let total = n as u64 * particle + pairs.clone().map(|(i, j)| u64::from(work(i, j))).sum::<u64>();
+        let blocks = blocks as u64;
+        self.bounds.clear();
+        self.bounds.push(0);
+        let mut done = 0; // work of the particles before `next`
+        let mut next = 0;
+        let mut enter = |upto: u32, done: &mut u64, bounds: &mut Vec<u32>| {
+            while next < upto {
+                if (bounds.len() as u64) < blocks && *done * blocks >= total * bounds.len() as u64 {
+                    bounds.push(next);
+                }
+                *done += particle;
+                next += 1;
+            }
+        };
+        for (i, j) in pairs {
+            enter(i + 1, &mut done, &mut self.bounds);
+            done += u64::from(work(i, j));
+        }
+        enter(n as u32, &mut done, &mut self.bounds);
+        self.bounds.resize(blocks as usize, n as u32);
+        self.bounds.push(n as u32);
+    }
+
     /// How many blocks there are (at least one).
     pub fn blocks(&self) -> usize {
-        self.particles.div_ceil(self.size.max(1)).max(1)
+        self.bounds.len().saturating_sub(1).max(1)
     }
 
     /// The particles of block `b`.
     pub fn particles(&self, b: usize) -> Range<usize> {
-        (b * self.size).min(self.particles)..self.bound(b) as usize
+        self.bounds.get(b).map_or(0, |&first| first as usize)..self.bound(b) as usize
     }
 
     /// The first particle past block `b`: its interactions with a second particle from there on
     /// cross.
     pub fn bound(&self, b: usize) -> u32 {
-        ((b + 1) * self.size).min(self.particles) as u32
+        self.bounds.get(b + 1).copied().unwrap_or(0)
     }
 
     /// The interactions of block `b`.
@@ -259,22 +355,35 @@ fn halving<W: Send, R: Send>(
 mod tests {
     use super::*;
 
-    #[test]
-    fn every_interaction_is_owned_once_and_crossings_reach_their_second_particle() {
-        let n = 1000;
-        let pairs: Vec<(u32, u32)> = (0..n as u32)
+    /// Pairs of a row of `n` particles with neighbours 1, 7 and 300 further on.
+    fn row_pairs(n: usize) -> Vec<(u32, u32)> {
+        (0..n as u32)
             .flat_map(|i| [1, 7, 300].into_iter().map(move |d| (i, i + d)))
             .filter(|&(_, j)| j < n as u32)
-            .collect();
+            .collect()
+    }
+
+    fn build_on_two_threads(n: usize, pairs: &[(u32, u32)], work: impl Fn(u32, u32) -> u32 + Send) -> Layout {
         let mut layout = Layout::default();
         let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-        pool.install(|| layout.build(n, pairs.iter().copied()));
+        pool.install(|| layout.build(n, pairs.iter().copied(), work));
+        layout
+    }
+
+    #[test]
+    fn every_interaction_is_owned_once_and_crossings_reach_their_second_particle() {
+        let n = 1100;
+        let pairs = row_pairs(n);
+        // The pairs of the first 200 particles work ten times as hard.
+        let layout = build_on_two_threads(n, &pairs, |i, _| if i < 200 { 10 } else { 1 });
         let table = &layout.table;
-        assert_eq!(table.blocks(), 4, "1000 particles in blocks of 256");
+        assert_eq!(table.blocks(), 4, "two blocks a thread, 1100 particles of at least 256 a block on average");
+        let block_of = |x: u32| (0..table.blocks()).find(|&b| table.particles(b).contains(&(x as usize))).unwrap();
         let mut owned = 0;
         for b in 0..table.blocks() {
+            assert_eq!(table.bound(b) as usize, table.particles(b).end);
             for k in table.interactions(b) {
-                assert!(table.particles(b).contains(&(pairs[k].0 as usize)));
+                assert_eq!(block_of(pairs[k].0), b);
                 owned += 1;
             }
             for c in table.crossing_of(b) {
@@ -283,7 +392,8 @@ mod tests {
             }
         }
         assert_eq!(owned, pairs.len());
-        let crossing = pairs.iter().filter(|(i, j)| i / 256 != j / 256).count();
+        assert_eq!(table.particles(table.blocks() - 1).end, n, "every particle in a block");
+        let crossing = pairs.iter().filter(|&&(i, j)| block_of(i) != block_of(j)).count();
         assert_eq!(table.crossing.len(), crossing);
         assert_eq!(layout.out.len(), crossing);
         for x in 0..n {
@@ -293,6 +403,41 @@ mod tests {
                 .collect();
             assert_eq!(incoming, expected.as_slice(), "particle {x}");
         }
+    }
+
+    #[test]
+    fn blocks_share_the_work_evenly() {
+        let n = 2000;
+        let pairs = row_pairs(n);
+        let work = |i: u32, _: u32| if i < 300 { 20 } else { 1 };
+        let layout = build_on_two_threads(n, &pairs, work);
+        let table = &layout.table;
+        assert_eq!(table.blocks(), 4);
+        let block_work = |b: usize| -> u64 {
+            let particles = table.particles(b).len() as u64 * u64::from(Work::PARTICLE);
+            particles + table.interactions(b).map(|k| u64::from(work(pairs[k].0, pairs[k].1))).sum::<u64>()
+        };
+        let total: u64 = (0..4).map(block_work).sum();
+        // Blocks are cut between particles: each may miss its share by one particle's work
+        // (its own and three pairs' at most).
+        let most = u64::from(Work::PARTICLE) + 3 * 20;
+        for b in 0..4 {
+            assert!(block_work(b).abs_diff(total / 4) <= most, "block {b}: {} of {total}", block_work(b));
+        }
+        // By particle count alone, the first block would do three quarters of the work.
+        assert!(table.particles(0).len() < 150 && table.particles(3).len() > 1000);
+    }
+
+    #[test]
+    fn a_pass_that_went_uneven_asks_for_a_new_cut_after_a_while() {
+        let mut layout = build_on_two_threads(1100, &row_pairs(1100), |_, _| 1);
+        let even = Tally { touching: 0, heaviest: 1050, total: 4000 };
+        let uneven = Tally { touching: 0, heaviest: 1060, total: 4000 };
+        for pass in 1..PASSES_BEFORE_RECUT {
+            assert!(!layout.is_uneven_after(&uneven), "pass {pass}: too soon after the cut");
+        }
+        assert!(!layout.is_uneven_after(&even), "a twentieth over the mean is even enough");
+        assert!(layout.is_uneven_after(&uneven));
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! The World: particle state, walls, the pair list with contact histories, and the clock.
 
-use crate::blocks::{Layout, add_first_share, add_second_share, in_blocks, list_inside};
+use crate::blocks::{Layout, Tally, Work, add_first_share, add_second_share, in_blocks, list_inside};
 use crate::contacts::{CONTACT_CHUNK, Contacts};
 use crate::error::RunError;
 use crate::mixing::mix;
@@ -11,7 +11,7 @@ use grainbond_contact::{
     ContactHistory, ContactMaterial, PreparedMaterial, StiffnessReading, frictional_contact_over_step, pair_stiffness,
 };
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{Bodies, PairForces, Wall, sphere_sphere, touching_spheres};
+use grainbond_geom::{Bodies, PairForces, Wall, sphere_sphere, spheres_touch, touching_spheres};
 use grainbond_integrate::{Motion, kick, kick_drift_predict};
 use grainbond_neighbor::{VerletList, linked_cell_pairs, morton_order};
 use grainbond_scene::{Region, Scene, Selection, TimeStep};
@@ -112,6 +112,8 @@ fn forget(history: &mut ContactHistory) {
 struct Scratch {
     bond_blocks: Layout,
     pair_blocks: Layout,
+    /// How many crossing pairs of each pair block touched in round 1 of the last pass.
+    crossing_touching: Vec<usize>,
     wall_out: Vec<PairForces>,
 }
 
@@ -677,13 +679,26 @@ impl World {
     fn refresh_pairs(&mut self) {
         let with_moments = self.contact.iter().any(|m| m.material().mu_r > 0.0 || m.material().mu_o > 0.0);
         self.pairs.rebuild(unbonded(self.neighbors.pairs(), self.bonds.as_ref().map(|b| &b.store)), with_moments);
-        self.scratch.pair_blocks.build(self.particles.len(), self.pairs.pairs.iter().map(|&[i, j]| (i, j)));
+        self.lay_out_pairs();
+    }
+
+    /// Cuts the pair list into blocks of about equal work, with the pairs that touch now.
+    fn lay_out_pairs(&mut self) {
+        let (x, a) = (&self.particles.position, &self.particles.radius);
+        let work = |i: u32, j: u32| {
+            let (i, j) = (i as usize, j as usize);
+            match spheres_touch(x[i], a[i], x[j], a[j]) {
+                true => Work::PAIR_TOUCHING,
+                false => Work::PAIR_APART,
+            }
+        };
+        self.scratch.pair_blocks.build(x.len(), self.pairs.pairs.iter().map(|&[i, j]| (i, j)), work);
     }
 
     fn rebuild_bond_table(&mut self) {
         if let Some(bonds) = &self.bonds {
             let pairs = bonds.store.i().iter().copied().zip(bonds.store.j().iter().copied());
-            self.scratch.bond_blocks.build(self.particles.len(), pairs);
+            self.scratch.bond_blocks.build(self.particles.len(), pairs, |_, _| Work::BOND);
         }
     }
 
@@ -711,14 +726,18 @@ impl World {
             self.refresh_pairs();
         }
         let touching_walls = self.evaluate_walls(dt);
-        let touching_pairs = self.sum_contact_forces(&mut force, &mut torque, dt);
+        let pairs = self.sum_contact_forces(&mut force, &mut torque, dt);
         self.particles.force = force;
         self.particles.torque = torque;
+        if self.scratch.pair_blocks.is_uneven_after(&pairs) {
+            // Contacts came and went since the last cut: even the threads' work out again.
+            self.lay_out_pairs();
+        }
         let (wall_out, wall_count) = (&self.scratch.wall_out, self.walls.len());
         for (w_index, wall) in self.walls.iter_mut().enumerate() {
             wall.force = -(0..self.particles.len()).map(|i| wall_out[i * wall_count + w_index].force_i).sum::<Vector>();
         }
-        self.contact_count = touching_pairs + touching_walls;
+        self.contact_count = pairs.touching + touching_walls;
         if let Some(bonds) = &mut self.bonds
             && bonds.store.compact()
         {
@@ -742,7 +761,7 @@ impl World {
             spin: &self.predicted_spin,
         };
         let pass = BondPass { bodies, material: &bonds.material, reading: bonds.reading, dt };
-        let Layout { table, out } = &mut self.scratch.bond_blocks;
+        let Layout { table, out, .. } = &mut self.scratch.bond_blocks;
         let blocks = 0..table.blocks();
         let concatenate = |mut first: Vec<(usize, Breakage)>, second: Vec<(usize, Breakage)>| {
             first.extend(second);
@@ -870,8 +889,9 @@ impl World {
 
     /// Adds every particle's contact forces (pairs, then walls from their slots) to `force` and
     /// `torque` (which hold its bond sums, or zero),
-    /// advancing the contact springs by `dt`; returns how many pairs touch.
-    fn sum_contact_forces(&mut self, force: &mut [Vector], torque: &mut [Vector], dt: Real) -> usize {
+    /// advancing the contact springs by `dt`; returns how many pairs touch, and the work of the
+    /// blocks.
+    fn sum_contact_forces(&mut self, force: &mut [Vector], torque: &mut [Vector], dt: Real) -> Tally {
         let contacts = Contacts {
             particles: &self.particles,
             predicted: (&self.predicted_velocity, &self.predicted_spin),
@@ -880,108 +900,113 @@ impl World {
             dt,
         };
         let pairs = &self.pairs.pairs;
-        let Layout { table, out } = &mut self.scratch.pair_blocks;
+        let Layout { table, out, .. } = &mut self.scratch.pair_blocks;
         let (wall_out, wall_count) = (&self.scratch.wall_out, self.walls.len());
+        let crossing_touching = &mut self.scratch.crossing_touching;
+        resize_to_fit(crossing_touching, table.blocks(), 0);
         let blocks = 0..table.blocks();
-        let add = |a: usize, b: usize| a + b;
         // Round 1: the crossing pairs, into their slots.
-        let touching_crossing = in_blocks(
+        type Crossing<'w> = (SpringsMut<'w>, &'w mut [PairForces], &'w mut [usize]);
+        in_blocks(
             blocks.clone(),
-            (self.pairs.springs.as_mut(), out.as_mut_slice()),
-            &|(springs, out): (SpringsMut, &mut [PairForces]), first, middle| {
+            (self.pairs.springs.as_mut(), out.as_mut_slice(), crossing_touching.as_mut_slice()),
+            &|(springs, out, touched): Crossing, first, middle| {
                 let cut = table.cut(first, middle);
                 let (a, b) = springs.split_at(cut.interactions);
                 let (out_a, out_b) = out.split_at_mut(cut.crossing);
-                ((a, out_a), (b, out_b))
+                let (touched_a, touched_b) = touched.split_at_mut(middle - first);
+                ((a, out_a, touched_a), (b, out_b, touched_b))
             },
             #[inline(always)]
-            |b, (mut springs, out): (SpringsMut, &mut [PairForces])| {
+            |b, (mut springs, out, touched): Crossing| {
                 let start = table.start(b);
                 let mut touching = [0; CONTACT_CHUNK];
-                let mut count = 0;
                 let crossing = table.crossing[table.crossing_of(b)].chunks(CONTACT_CHUNK);
+                touched[0] = 0;
                 for (listed, out) in crossing.zip(out.chunks_mut(CONTACT_CHUNK)) {
                     out.fill(PairForces::default()); // the slots of pairs apart are read too
-                    count += contacts.evaluate_listed(pairs, listed, &mut springs, start, out, &mut touching).len();
+                    touched[0] +=
+                        contacts.evaluate_listed(pairs, listed, &mut springs, start, out, &mut touching).len();
                 }
-                count
             },
-            add,
+            |(), ()| (),
         );
+        let crossing_touching: &[usize] = crossing_touching;
 
         // Round 2: every other pair, summed as it goes, then the walls.
         let out: &[PairForces] = out;
-        type Work<'w> = (SpringsMut<'w>, &'w mut [Vector], &'w mut [Vector]);
-        touching_crossing
-            + in_blocks(
-                blocks,
-                (self.pairs.springs.as_mut(), force, torque),
-                &|(springs, force, torque): Work, first, middle| {
-                    let cut = table.cut(first, middle);
-                    let (a, b) = springs.split_at(cut.interactions);
-                    let at = cut.particles;
-                    let ((force_a, force_b), (torque_a, torque_b)) = (force.split_at_mut(at), torque.split_at_mut(at));
-                    ((a, force_a, torque_a), (b, force_b, torque_b))
-                },
-                #[inline(always)]
-                |b, (mut springs, force, torque): Work| {
-                    table.add_incoming(b, out, force, torque);
-                    let (first, bound, start) = (table.particles(b).start, table.bound(b), table.start(b));
-                    // The crossing pairs with their slots, merged by index with the touching
-                    // inside ones: each particle adds its pairs in index order.
-                    let crossing_of = table.crossing_of(b);
-                    let (crossing, slots) = (&table.crossing[crossing_of.clone()], &out[crossing_of]);
-                    let mut added = 0; // crossing pairs added so far
-                    let add_crossing = |upto: usize, added: &mut usize, force: &mut [Vector], torque: &mut [Vector]| {
-                        for (&c, slot) in crossing[*added..upto].iter().zip(&slots[*added..upto]) {
-                            let i = pairs[c as usize][0] as usize - first;
-                            add_first_share(&mut force[i], &mut torque[i], slot);
-                        }
-                        *added = upto;
-                    };
-                    let before =
-                        |k: usize, added: usize| added + crossing[added..].partition_point(|&c| (c as usize) < k);
-                    let (mut listed, mut touching_buffer) = ([0u32; CONTACT_CHUNK], [0u8; CONTACT_CHUNK]);
-                    let mut evaluated = [PairForces::default(); CONTACT_CHUNK];
-                    let mut count = 0;
-                    let interactions = table.interactions(b);
-                    for chunk_start in interactions.clone().step_by(CONTACT_CHUNK) {
-                        let chunk = chunk_start..(chunk_start + CONTACT_CHUNK).min(interactions.end);
-                        let inside = list_inside(chunk.clone(), bound, |k| pairs[k][1], &mut listed);
-                        let touching = contacts.evaluate_listed(
-                            pairs,
-                            inside,
-                            &mut springs,
-                            start,
-                            &mut evaluated,
-                            &mut touching_buffer,
-                        );
-                        count += touching.len();
-                        let crossing_in_chunk = before(chunk.end, added) > added;
-                        for &m in touching {
-                            let k = inside[m as usize] as usize;
-                            if crossing_in_chunk {
-                                add_crossing(before(k, added), &mut added, force, torque);
-                            }
-                            let [i, j] = pairs[k].map(|x| x as usize - first);
-                            let slot = &evaluated[m as usize];
-                            add_first_share(&mut force[i], &mut torque[i], slot);
-                            add_second_share(&mut force[j], &mut torque[j], slot);
-                        }
-                        add_crossing(before(chunk.end, added), &mut added, force, torque);
+        type Columns<'w> = (SpringsMut<'w>, &'w mut [Vector], &'w mut [Vector]);
+        in_blocks(
+            blocks,
+            (self.pairs.springs.as_mut(), force, torque),
+            &|(springs, force, torque): Columns, first, middle| {
+                let cut = table.cut(first, middle);
+                let (a, b) = springs.split_at(cut.interactions);
+                let at = cut.particles;
+                let ((force_a, force_b), (torque_a, torque_b)) = (force.split_at_mut(at), torque.split_at_mut(at));
+                ((a, force_a, torque_a), (b, force_b, torque_b))
+            },
+            #[inline(always)]
+            |b, (mut springs, force, torque): Columns| {
+                table.add_incoming(b, out, force, torque);
+                let (first, bound, start) = (table.particles(b).start, table.bound(b), table.start(b));
+                // The crossing pairs with their slots, merged by index with the touching
+                // inside ones: each particle adds its pairs in index order.
+                let crossing_of = table.crossing_of(b);
+                let (crossing, slots) = (&table.crossing[crossing_of.clone()], &out[crossing_of]);
+                let mut added = 0; // crossing pairs added so far
+                let add_crossing = |upto: usize, added: &mut usize, force: &mut [Vector], torque: &mut [Vector]| {
+                    for (&c, slot) in crossing[*added..upto].iter().zip(&slots[*added..upto]) {
+                        let i = pairs[c as usize][0] as usize - first;
+                        add_first_share(&mut force[i], &mut torque[i], slot);
                     }
-                    if wall_count > 0 {
-                        let walls = wall_out[first * wall_count..].chunks(wall_count);
-                        for ((f, t), slots) in force.iter_mut().zip(torque.iter_mut()).zip(walls) {
-                            for slot in slots {
-                                add_first_share(f, t, slot);
-                            }
+                    *added = upto;
+                };
+                let before = |k: usize, added: usize| added + crossing[added..].partition_point(|&c| (c as usize) < k);
+                let (mut listed, mut touching_buffer) = ([0u32; CONTACT_CHUNK], [0u8; CONTACT_CHUNK]);
+                let mut evaluated = [PairForces::default(); CONTACT_CHUNK];
+                let mut count = 0;
+                let interactions = table.interactions(b);
+                for chunk_start in interactions.clone().step_by(CONTACT_CHUNK) {
+                    let chunk = chunk_start..(chunk_start + CONTACT_CHUNK).min(interactions.end);
+                    let inside = list_inside(chunk.clone(), bound, |k| pairs[k][1], &mut listed);
+                    let touching = contacts.evaluate_listed(
+                        pairs,
+                        inside,
+                        &mut springs,
+                        start,
+                        &mut evaluated,
+                        &mut touching_buffer,
+                    );
+                    count += touching.len();
+                    let crossing_in_chunk = before(chunk.end, added) > added;
+                    for &m in touching {
+                        let k = inside[m as usize] as usize;
+                        if crossing_in_chunk {
+                            add_crossing(before(k, added), &mut added, force, torque);
+                        }
+                        let [i, j] = pairs[k].map(|x| x as usize - first);
+                        let slot = &evaluated[m as usize];
+                        add_first_share(&mut force[i], &mut torque[i], slot);
+                        add_second_share(&mut force[j], &mut torque[j], slot);
+                    }
+                    add_crossing(before(chunk.end, added), &mut added, force, torque);
+                }
+                if wall_count > 0 {
+                    let walls = wall_out[first * wall_count..].chunks(wall_count);
+                    for ((f, t), slots) in force.iter_mut().zip(torque.iter_mut()).zip(walls) {
+                        for slot in slots {
+                            add_first_share(f, t, slot);
                         }
                     }
-                    count
-                },
-                add,
-            )
+                }
+                let touching = count + crossing_touching[b];
+                let apart = (interactions.len() - touching) as u64 * u64::from(Work::PAIR_APART);
+                let particles = (force.len() as u64) * u64::from(Work::PARTICLE);
+                Tally::block(touching, particles + apart + touching as u64 * u64::from(Work::PAIR_TOUCHING))
+            },
+            Tally::combine,
+        )
     }
 
     /// Bonds every pair whose overlap exceeds `-tolerance` now (MODEL.md section 4), with
@@ -1138,5 +1163,45 @@ impl World {
         self.wall_histories = histories;
         self.walls.retain(|w| !names.contains(&w.name));
         self.evaluate_forces();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A column of touching beads settling under gravity on its fixed bottom layer: the
+    /// contacts come and go unevenly along it, so the pair blocks go uneven and are cut anew,
+    /// while each thread count gives the same states to the bit.
+    #[test]
+    fn pair_blocks_cut_anew_as_contacts_come_change_no_bit() {
+        let scene = Scene::from_ron(
+            r#"Scene(
+            name: "settling column",
+            materials: { "glass": (density: 2600.0, contact: (stiffness: Scaled, k_n: 5.1e7, k_t: 5.1e7, mu_s: 0.3, mu_d: 0.3)) },
+            particles: [Lattice((origin: (0.0, 0.0, 0.0), spacing: 0.004, counts: (10, 10, 40), radius: 0.002, material: "glass"))],
+            gravity: (0.0, 0.0, -9.81),
+            time_step: Fixed(1e-7),
+            stages: [
+                Assign((group: "bottom", select: Region(Box(min: (-1.0, -1.0, -1.0), max: (1.0, 1.0, 0.002))), motion: Some(Fixed))),
+                Run((duration: 1e-4)),
+            ],
+            output: (final_checkpoint: false, plot: false),
+        )"#,
+            "column.ron",
+        )
+        .unwrap();
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let world = pool.install(|| crate::run_scene(&scene, None)).unwrap().world;
+            assert!(world.contact_count() > 1000, "{} contacts", world.contact_count());
+            (ron::to_string(&world).unwrap(), world.scratch.pair_blocks.uneven_passes)
+        };
+        let (one, _) = run(1);
+        for threads in [2, 3] {
+            let (state, uneven) = run(threads);
+            assert!(uneven > 0, "{threads} threads: the blocks never went uneven");
+            assert!(state == one, "{threads} threads differ from 1");
+        }
     }
 }
