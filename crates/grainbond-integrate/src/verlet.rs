@@ -10,9 +10,19 @@ use grainbond_geom::lanes::{F, LANES, Run};
 use grainbond_geom::math::{Real, Vector};
 use rayon::prelude::*;
 
-/// Particles a kernel hands a thread at a time (below this many it runs on one: splitting
-/// costs more).
+/// The most particles a kernel hands a thread at a time.
 const PARALLEL_GRAIN: usize = 512;
+
+/// The fewest particles a kernel hands a thread at a time (below twice this many it runs on
+/// one: splitting costs more).
+const MIN_GRAIN: usize = 128;
+
+/// Particles a kernel hands a thread at a time for `n` particles: four pieces a thread where
+/// [`PARALLEL_GRAIN`] would give fewer (the 1,351 beads of the hourglass: 3 pieces of 512 leave
+/// one thread of two twice the work of the other), a multiple of the lanes.
+fn grain(n: usize) -> usize {
+    n.div_ceil(4 * rayon::current_num_threads()).next_multiple_of(LANES).clamp(MIN_GRAIN, PARALLEL_GRAIN)
+}
 
 /// Half kick: `v += (F/m + g) h`, `w += T/I h` for free particles; prescribed velocity and
 /// zero spin for fixed and driven ones. Reads `force`, `torque`, `inv_mass`, `inv_inertia`,
@@ -32,10 +42,11 @@ pub fn kick(
     let (motion, free) = motion.columns();
     let loads = Loads { force: &[], torque: &[], inv_mass, inv_inertia, motion, free, gravity }.checked(velocity.len());
     same_lengths(velocity.len(), &[spin.len(), force.len(), torque.len()]);
-    let forces = force.par_chunks(PARALLEL_GRAIN).zip(torque.par_chunks(PARALLEL_GRAIN));
-    velocity.par_chunks_mut(PARALLEL_GRAIN).zip(spin.par_chunks_mut(PARALLEL_GRAIN)).zip(forces).enumerate().for_each(
+    let grain = grain(velocity.len());
+    let forces = force.par_chunks(grain).zip(torque.par_chunks(grain));
+    velocity.par_chunks_mut(grain).zip(spin.par_chunks_mut(grain)).zip(forces).enumerate().for_each(
         |(c, ((velocity, spin), (force, torque)))| {
-            let loads = loads.chunk(c, force, torque);
+            let loads = loads.chunk(c * grain, force, torque);
             widest(
                 #[inline(always)]
                 move || {
@@ -89,10 +100,9 @@ impl Loads<'_> {
         self
     }
 
-    /// The entries of chunk `c` (of [`PARALLEL_GRAIN`] particles), with their `force` and
-    /// `torque`.
-    fn chunk<'b>(&'b self, c: usize, force: &'b [Vector], torque: &'b [Vector]) -> Loads<'b> {
-        let at = c * PARALLEL_GRAIN..c * PARALLEL_GRAIN + force.len();
+    /// The entries of the chunk of particles from `first` on, with their `force` and `torque`.
+    fn chunk<'b>(&'b self, first: usize, force: &'b [Vector], torque: &'b [Vector]) -> Loads<'b> {
+        let at = first..first + force.len();
         Loads {
             force,
             torque,
@@ -153,7 +163,8 @@ impl Loads<'_> {
 
 /// Drift: `x += v dt`. Reads `velocity`; writes `position`.
 pub fn drift(position: &mut [Vector], velocity: &[Vector], dt: Real) {
-    position.par_iter_mut().zip(velocity).with_min_len(PARALLEL_GRAIN).for_each(|(x, v)| *x += v * dt);
+    let grain = grain(position.len());
+    position.par_iter_mut().zip(velocity).with_min_len(grain).for_each(|(x, v)| *x += v * dt);
 }
 
 /// The opening of a step in one pass over the particles: the half [`kick`] with the forces of
@@ -190,16 +201,17 @@ pub fn kick_drift_predict(
     let lengths =
         [velocity.len(), spin.len(), predicted_velocity.len(), predicted_spin.len(), force.len(), torque.len()];
     same_lengths(n, &lengths);
-    let forces = force.par_chunks_mut(PARALLEL_GRAIN).zip(torque.par_chunks_mut(PARALLEL_GRAIN));
+    let grain = grain(n);
+    let forces = force.par_chunks_mut(grain).zip(torque.par_chunks_mut(grain));
     let fastest = position
-        .par_chunks_mut(PARALLEL_GRAIN)
-        .zip(velocity.par_chunks_mut(PARALLEL_GRAIN))
-        .zip(spin.par_chunks_mut(PARALLEL_GRAIN))
-        .zip(predicted_velocity.par_chunks_mut(PARALLEL_GRAIN).zip(predicted_spin.par_chunks_mut(PARALLEL_GRAIN)))
+        .par_chunks_mut(grain)
+        .zip(velocity.par_chunks_mut(grain))
+        .zip(spin.par_chunks_mut(grain))
+        .zip(predicted_velocity.par_chunks_mut(grain).zip(predicted_spin.par_chunks_mut(grain)))
         .zip(forces)
         .enumerate()
         .map(|(c, ((((position, velocity), spin), (predicted_velocity, predicted_spin)), (force, torque)))| {
-            let loads = loads.chunk(c, force, torque);
+            let loads = loads.chunk(c * grain, force, torque);
             let fastest = widest(
                 #[inline(always)]
                 move || {
