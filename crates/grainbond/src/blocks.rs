@@ -34,19 +34,21 @@ const BLOCKS_A_THREAD: usize = 2;
 const MIN_BLOCK: usize = 256;
 
 /// The work a pass is expected to spend on a particle and on each kind of interaction, in units
-/// of a contact pair apart (about 6 ns here): what blocks are balanced by. A touching pair
-/// costs three pairs apart, a bond eight; a particle, its share of the sums, about one.
+/// of an eighth of a contact pair apart (about 1 ns here): what blocks are balanced by. A
+/// touching pair costs four pairs apart, a bond six; a particle, its share of the sums, an
+/// eighth. Fitted to the four blocks' times of the unbonded 1e5 lattice on 2 threads, where a
+/// touching pair at a particle's weight of one apart pair left the bottom block 10 % heavier.
 pub(crate) struct Work;
 
 impl Work {
     pub const PARTICLE: u32 = 1;
-    pub const PAIR_APART: u32 = 1;
-    pub const PAIR_TOUCHING: u32 = 3;
-    pub const BOND: u32 = 8;
+    pub const PAIR_APART: u32 = 8;
+    pub const PAIR_TOUCHING: u32 = 32;
+    pub const BOND: u32 = 48;
 }
 
 /// How much more than the mean the heaviest block of a pass may work before the blocks are cut
-/// anew ([`Tally::is_uneven`]): a twentieth.
+/// anew ([`Layout::is_uneven_after`]): a twentieth.
 const UNEVEN: u64 = 20;
 
 /// The passes a layout serves before it may be cut anew for being uneven: a new cut costs
