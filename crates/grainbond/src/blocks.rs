@@ -85,7 +85,8 @@ pub(crate) struct BlockTable {
     /// positions in `crossing` of the crossing interactions whose second particle it is.
     incoming_offsets: Vec<u32>,
     incoming: Vec<u32>,
-    /// Fill position of each particle while building (kept to build without allocating).
+    /// A number a particle while building (kept to build without allocating): its work while
+    /// the blocks are cut, then its fill position in `incoming`.
     cursor: Vec<u32>,
 }
 
@@ -189,31 +190,27 @@ impl BlockTable {
         &mut self,
         n: usize,
         blocks: usize,
-        pairs: impl Iterator<Item = (u32, u32)> + Clone,
+        pairs: impl Iterator<Item = (u32, u32)>,
         work: impl Fn(u32, u32) -> u32,
     ) {
         assert!(n < u32::MAX as usize, "more particles than a table can index");
-        let particle = u64::from(Work::PARTICLE);
-        let total = n as u64 * particle + pairs.clone().map(|(i, j)| u64::from(work(i, j))).sum::<u64>();
+        let particle_work = &mut self.cursor;
+        particle_work.clear();
+        particle_work.resize(n, Work::PARTICLE);
+        for (i, j) in pairs {
+            particle_work[i as usize] += work(i, j);
+        }
+        let total: u64 = particle_work.iter().map(|&w| u64::from(w)).sum();
         let blocks = blocks as u64;
         self.bounds.clear();
         self.bounds.push(0);
-        let mut done = 0; // work of the particles before `next`
-        let mut next = 0;
-        let mut enter = |upto: u32, done: &mut u64, bounds: &mut Vec<u32>| {
-            while next < upto {
-                if (bounds.len() as u64) < blocks && *done * blocks >= total * bounds.len() as u64 {
-                    bounds.push(next);
-                }
-                *done += particle;
-                next += 1;
+        let mut done = 0; // work of the particles before `x`
+        for (x, &w) in particle_work.iter().enumerate() {
+            if (self.bounds.len() as u64) < blocks && done * blocks >= total * self.bounds.len() as u64 {
+                self.bounds.push(x as u32);
             }
-        };
-        for (i, j) in pairs {
-            enter(i + 1, &mut done, &mut self.bounds);
-            done += u64::from(work(i, j));
+            done += u64::from(w);
         }
-        enter(n as u32, &mut done, &mut self.bounds);
         self.bounds.resize(blocks as usize, n as u32);
         self.bounds.push(n as u32);
     }
