@@ -45,6 +45,20 @@ impl Work {
     pub const PAIR_APART: u32 = 8;
     pub const PAIR_TOUCHING: u32 = 32;
     pub const BOND: u32 = 48;
+
+    /// The work of a contact pair, touching or apart.
+    pub fn pair(touching: bool) -> u32 {
+        if touching { Self::PAIR_TOUCHING } else { Self::PAIR_APART }
+    }
+
+    /// The work of a block of contact pairs: its `particles`, and its `pairs`, `touching` of
+    /// them touching; what the cut counts for the same block.
+    pub fn contact_block(particles: usize, pairs: usize, touching: usize) -> u64 {
+        let count = |n: usize, work: u32| n as u64 * u64::from(work);
+        count(particles, Self::PARTICLE)
+            + count(pairs - touching, Self::PAIR_APART)
+            + count(touching, Self::PAIR_TOUCHING)
+    }
 }
 
 /// How much more than the mean the heaviest block of a pass may work before the blocks are cut

@@ -687,10 +687,7 @@ impl World {
         let (x, a) = (&self.particles.position, &self.particles.radius);
         let work = |i: u32, j: u32| {
             let (i, j) = (i as usize, j as usize);
-            match spheres_touch(x[i], a[i], x[j], a[j]) {
-                true => Work::PAIR_TOUCHING,
-                false => Work::PAIR_APART,
-            }
+            Work::pair(spheres_touch(x[i], a[i], x[j], a[j]))
         };
         self.scratch.pair_blocks.build(x.len(), self.pairs.pairs.iter().map(|&[i, j]| (i, j)), work);
     }
@@ -1001,9 +998,7 @@ impl World {
                     }
                 }
                 let touching = count + crossing_touching[b];
-                let apart = (interactions.len() - touching) as u64 * u64::from(Work::PAIR_APART);
-                let particles = (force.len() as u64) * u64::from(Work::PARTICLE);
-                Tally::block(touching, particles + apart + touching as u64 * u64::from(Work::PAIR_TOUCHING))
+                Tally::block(touching, Work::contact_block(force.len(), interactions.len(), touching))
             },
             Tally::combine,
         )
