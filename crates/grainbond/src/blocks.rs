@@ -4,20 +4,24 @@
 //!
 //! Particles are cut into blocks of consecutive indices. An interaction `(i, j)` (`i < j`, the
 //! list sorted) belongs to the block of `i`; it *crosses* when `j` lies in a later block. A
-//! pass runs in two rounds, every block on a thread of its own:
-//! 1. each block evaluates its crossing interactions into their slots;
-//! 2. each block starts every particle's sum with the slots of the crossing interactions whose
-//!    second particle it is (first particles of earlier blocks: sorted before all the
-//!    block's own interactions), then evaluates its other interactions in order, adding each
-//!    to both particles, and the slot of each crossing one to its first particle.
+//! pass runs in two rounds:
+//! 1. the crossing interactions are evaluated into their slots, cut into as many pieces of
+//!    equal count as there are blocks. Not by block: the last block has none of its own, so
+//!    its thread would wait out the round; and a crossing interaction's time is mostly that
+//!    of fetching its far particle, touching or not;
+//! 2. each block, on a thread of its own, starts every particle's sum with the slots of the
+//!    crossing interactions whose second particle it is (first particles of earlier blocks:
+//!    sorted before all the block's own interactions), then evaluates its other interactions
+//!    in order, adding each to both particles, and the slot of each crossing one to its first
+//!    particle.
 //!
 //! So every particle adds its interactions in index order, as a gather does, however the
 //! particles are cut: the cut only decides who computes what, so it may follow the thread
 //! count (one block on one thread: nothing crosses) and the work each interaction is expected
 //! to take: blocks are cut to about equal work ([`Work`]), so that the threads of a round
-//! finish together. A gather adds the
-//! zero slots of pairs apart too; skipping them changes no bit, since a sum that starts at
-//! `+0` is never `-0`, and adding a zero to anything else leaves it as it is.
+//! finish together. A gather adds the zero slots of pairs apart too; skipping them changes no
+//! bit, since a sum that starts at `+0` is never `-0`, and adding a zero to anything else
+//! leaves it as it is.
 
 use crate::world::resize_to_fit;
 use grainbond_geom::PairForces;
@@ -25,10 +29,15 @@ use grainbond_geom::isa::widest;
 use grainbond_geom::math::Vector;
 use std::ops::Range;
 
-/// Particle blocks a pass cuts the particles into for each of rayon's threads, where it has
-/// more than one (fewer where a block would be smaller than [`MIN_BLOCK`]): enough to even
-/// out the threads' shares, few enough that most pairs stay inside a block.
-const BLOCKS_A_THREAD: usize = 2;
+/// Contact pair blocks a pass cuts the particles into for each of rayon's threads, where it
+/// has more than one (fewer where a block would be smaller than [`MIN_BLOCK`]): one, since
+/// each cut adds crossing pairs, and round 1 takes three or four times an inside pair's time
+/// for one (its far particle is fetched), while the blocks are cut to equal work anyway.
+pub(crate) const PAIR_BLOCKS_A_THREAD: usize = 1;
+
+/// Bond blocks a thread: two, so that a thread the host slows down can have its second block
+/// stolen; a crossing bond costs about what an inside one does (the bond law's arithmetic).
+pub(crate) const BOND_BLOCKS_A_THREAD: usize = 2;
 
 /// The fewest particles a block holds on average: a pass cuts at most `n / MIN_BLOCK` blocks.
 const MIN_BLOCK: usize = 256;
@@ -95,6 +104,9 @@ pub(crate) struct BlockTable {
     pub crossing: Vec<u32>,
     /// The first position in `crossing` of every block, then its length.
     crossing_starts: Vec<usize>,
+    /// The first position in `crossing` of every piece of round 1, then its length: equal
+    /// shares of it, one a block.
+    piece_starts: Vec<usize>,
     /// For particle `x`, `incoming[incoming_offsets[x]..incoming_offsets[x + 1]]` are the
     /// positions in `crossing` of the crossing interactions whose second particle it is.
     incoming_offsets: Vec<u32>,
@@ -106,10 +118,16 @@ pub(crate) struct BlockTable {
 
 impl Layout {
     /// Lays out the interactions `pairs` (`(i, j)`, `i < j`, sorted) of `n` particles for the
-    /// threads of the current rayon pool, in blocks of about equal work, `work(i, j)` that of
-    /// an interaction (in units of [`Work`]).
-    pub fn build(&mut self, n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone, work: impl Fn(u32, u32) -> u32) {
-        self.table.build(n, pairs, work);
+    /// threads of the current rayon pool, `blocks_a_thread` blocks of about equal work for
+    /// each, `work(i, j)` that of an interaction (in units of [`Work`]).
+    pub fn build(
+        &mut self,
+        n: usize,
+        blocks_a_thread: usize,
+        pairs: impl Iterator<Item = (u32, u32)> + Clone,
+        work: impl Fn(u32, u32) -> u32,
+    ) {
+        self.table.build(n, blocks_a_thread, pairs, work);
         resize_to_fit(&mut self.out, self.table.crossing.len(), PairForces::default());
         self.passes = 0;
     }
@@ -148,9 +166,15 @@ impl Tally {
 }
 
 impl BlockTable {
-    fn build(&mut self, n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone, work: impl Fn(u32, u32) -> u32) {
+    fn build(
+        &mut self,
+        n: usize,
+        blocks_a_thread: usize,
+        pairs: impl Iterator<Item = (u32, u32)> + Clone,
+        work: impl Fn(u32, u32) -> u32,
+    ) {
         let threads = rayon::current_num_threads();
-        let wanted = if threads > 1 { BLOCKS_A_THREAD * threads } else { 1 };
+        let wanted = if threads > 1 { blocks_a_thread * threads } else { 1 };
         self.cut_by_work(n, wanted.min(n / MIN_BLOCK).max(1), pairs.clone(), work);
         let blocks = self.blocks();
         self.starts.clear();
@@ -195,6 +219,9 @@ impl BlockTable {
                 position += 1;
             }
         }
+        let crossing = self.crossing.len();
+        self.piece_starts.clear();
+        self.piece_starts.extend((0..=blocks).map(|p| p * crossing / blocks));
     }
 
     /// Sets the bounds of `blocks` blocks of consecutive particles, each starting where the
@@ -260,11 +287,37 @@ impl BlockTable {
         self.starts[b]
     }
 
+    /// How many pieces round 1 cuts the crossing interactions into: one a block.
+    pub fn pieces(&self) -> usize {
+        self.blocks()
+    }
+
+    /// The positions in `crossing` of piece `p`.
+    pub fn piece(&self, p: usize) -> Range<usize> {
+        self.piece_starts[p]..self.piece_starts[p + 1]
+    }
+
+    /// The first interaction of the run piece `p` cuts per-interaction arrays at: that of its
+    /// first crossing interaction (zero for the first piece, the count past the last).
+    pub fn piece_start(&self, p: usize) -> usize {
+        if p == 0 {
+            return 0;
+        }
+        self.crossing.get(self.piece_starts[p]).map_or(self.starts[self.blocks()], |&k| k as usize)
+    }
+
+    /// Where the work of pieces `first..` is cut before piece `middle`, relative to its start.
+    pub fn piece_cut(&self, first: usize, middle: usize) -> PieceCut {
+        PieceCut {
+            interactions: self.piece_start(middle) - self.piece_start(first),
+            crossing: self.piece(middle).start - self.piece(first).start,
+        }
+    }
+
     /// Where the work of blocks `first..` is cut before block `middle`, relative to its start.
     pub fn cut(&self, first: usize, middle: usize) -> Cut {
         Cut {
             interactions: self.start(middle) - self.start(first),
-            crossing: self.crossing_of(middle).start - self.crossing_of(first).start,
             particles: self.particles(middle).start - self.particles(first).start,
         }
     }
@@ -286,12 +339,18 @@ impl BlockTable {
     }
 }
 
-/// Where [`BlockTable::cut`] cuts the work of a run of blocks: its interactions, its crossing
-/// slots and its particles, each counted from the run's start.
+/// Where [`BlockTable::cut`] cuts the work of a run of blocks: its interactions and its
+/// particles, each counted from the run's start.
 pub(crate) struct Cut {
     pub interactions: usize,
-    pub crossing: usize,
     pub particles: usize,
+}
+
+/// Where [`BlockTable::piece_cut`] cuts the work of a run of pieces of round 1: its run of
+/// interactions and its crossing slots, each counted from the run's start.
+pub(crate) struct PieceCut {
+    pub interactions: usize,
+    pub crossing: usize,
 }
 
 /// Lists into `listed` the interactions of `chunk` (at most `listed.len()`) whose second
@@ -376,10 +435,10 @@ mod tests {
             .collect()
     }
 
-    fn build_on_two_threads(n: usize, pairs: &[(u32, u32)], work: impl Fn(u32, u32) -> u32 + Send) -> Layout {
+    fn build_on_four_threads(n: usize, pairs: &[(u32, u32)], work: impl Fn(u32, u32) -> u32 + Send) -> Layout {
         let mut layout = Layout::default();
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-        pool.install(|| layout.build(n, pairs.iter().copied(), work));
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(4).build().unwrap();
+        pool.install(|| layout.build(n, PAIR_BLOCKS_A_THREAD, pairs.iter().copied(), work));
         layout
     }
 
@@ -388,9 +447,9 @@ mod tests {
         let n = 1100;
         let pairs = row_pairs(n);
         // The pairs of the first 200 particles work ten times as hard.
-        let layout = build_on_two_threads(n, &pairs, |i, _| if i < 200 { 10 } else { 1 });
+        let layout = build_on_four_threads(n, &pairs, |i, _| if i < 200 { 10 } else { 1 });
         let table = &layout.table;
-        assert_eq!(table.blocks(), 4, "two blocks a thread, 1100 particles of at least 256 a block on average");
+        assert_eq!(table.blocks(), 4, "a block a thread, 1100 particles of at least 256 a block on average");
         let block_of = |x: u32| (0..table.blocks()).find(|&b| table.particles(b).contains(&(x as usize))).unwrap();
         let mut owned = 0;
         for b in 0..table.blocks() {
@@ -423,7 +482,7 @@ mod tests {
         let n = 2000;
         let pairs = row_pairs(n);
         let work = |i: u32, _: u32| if i < 300 { 20 } else { 1 };
-        let layout = build_on_two_threads(n, &pairs, work);
+        let layout = build_on_four_threads(n, &pairs, work);
         let table = &layout.table;
         assert_eq!(table.blocks(), 4);
         let block_work = |b: usize| -> u64 {
@@ -442,8 +501,32 @@ mod tests {
     }
 
     #[test]
+    fn round_one_pieces_share_the_crossing_interactions_equally() {
+        let n = 2000;
+        let pairs = row_pairs(n);
+        let layout = build_on_four_threads(n, &pairs, |i, _| if i < 300 { 20 } else { 1 });
+        let table = &layout.table;
+        assert_eq!(table.pieces(), 4);
+        let crossing = table.crossing.len();
+        assert_eq!(table.piece(0).start, 0);
+        assert_eq!(table.piece(3).end, crossing, "every crossing interaction in a piece");
+        for p in 0..4 {
+            assert!(table.piece(p).len().abs_diff(crossing / 4) <= 1, "piece {p}: {:?} of {crossing}", table.piece(p));
+            if p > 0 {
+                assert_eq!(table.piece(p).start, table.piece(p - 1).end, "pieces follow one another");
+                assert_eq!(table.piece_start(p), table.crossing[table.piece(p).start] as usize);
+            }
+        }
+        // By block, the last would have none.
+        assert!(table.crossing_of(3).is_empty() && !table.crossing_of(2).is_empty());
+        let cut = table.piece_cut(1, 3);
+        assert_eq!(cut.crossing, table.piece(3).start - table.piece(1).start);
+        assert_eq!(cut.interactions, table.piece_start(3) - table.piece_start(1));
+    }
+
+    #[test]
     fn a_pass_that_went_uneven_asks_for_a_new_cut_after_a_while() {
-        let mut layout = build_on_two_threads(1100, &row_pairs(1100), |_, _| 1);
+        let mut layout = build_on_four_threads(1100, &row_pairs(1100), |_, _| 1);
         let even = Tally { touching: 0, heaviest: 1050, total: 4000 };
         let uneven = Tally { touching: 0, heaviest: 1060, total: 4000 };
         for pass in 1..PASSES_BEFORE_RECUT {

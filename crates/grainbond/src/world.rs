@@ -1,6 +1,9 @@
 //! The World: particle state, walls, the pair list with contact histories, and the clock.
 
-use crate::blocks::{Layout, Tally, Work, add_first_share, add_second_share, in_blocks, list_inside};
+use crate::blocks::{
+    BOND_BLOCKS_A_THREAD, Layout, PAIR_BLOCKS_A_THREAD, Tally, Work, add_first_share, add_second_share, in_blocks,
+    list_inside,
+};
 use crate::contacts::{CONTACT_CHUNK, Contacts};
 use crate::error::RunError;
 use crate::mixing::mix;
@@ -112,8 +115,8 @@ fn forget(history: &mut ContactHistory) {
 struct Scratch {
     bond_blocks: Layout,
     pair_blocks: Layout,
-    /// How many crossing pairs of each pair block touched in round 1 of the last pass.
-    crossing_touching: Vec<usize>,
+    /// Whether each crossing pair touched in round 1 of the last pass.
+    crossing_touched: Vec<bool>,
     wall_out: Vec<PairForces>,
 }
 
@@ -689,13 +692,14 @@ impl World {
             let (i, j) = (i as usize, j as usize);
             Work::pair(spheres_touch(x[i], a[i], x[j], a[j]))
         };
-        self.scratch.pair_blocks.build(x.len(), self.pairs.pairs.iter().map(|&[i, j]| (i, j)), work);
+        let pairs = self.pairs.pairs.iter().map(|&[i, j]| (i, j));
+        self.scratch.pair_blocks.build(x.len(), PAIR_BLOCKS_A_THREAD, pairs, work);
     }
 
     fn rebuild_bond_table(&mut self) {
         if let Some(bonds) = &self.bonds {
             let pairs = bonds.store.i().iter().copied().zip(bonds.store.j().iter().copied());
-            self.scratch.bond_blocks.build(self.particles.len(), pairs, |_, _| Work::BOND);
+            self.scratch.bond_blocks.build(self.particles.len(), BOND_BLOCKS_A_THREAD, pairs, |_, _| Work::BOND);
         }
     }
 
@@ -759,23 +763,22 @@ impl World {
         };
         let pass = BondPass { bodies, material: &bonds.material, reading: bonds.reading, dt };
         let Layout { table, out, .. } = &mut self.scratch.bond_blocks;
-        let blocks = 0..table.blocks();
         let concatenate = |mut first: Vec<(usize, Breakage)>, second: Vec<(usize, Breakage)>| {
             first.extend(second);
             first
         };
-        // Round 1: the crossing bonds, into their slots.
+        // Round 1: the crossing bonds, into their slots, piece by piece.
         let mut broke = in_blocks(
-            blocks.clone(),
+            0..table.pieces(),
             (bonds.store.slice_mut(), out.as_mut_slice()),
             &|(slice, out): (BondSlice, &mut [PairForces]), first, middle| {
-                let (a, b) = slice.split_at(table.start(middle));
-                let (out_a, out_b) = out.split_at_mut(table.cut(first, middle).crossing);
+                let (a, b) = slice.split_at(table.piece_start(middle));
+                let (out_a, out_b) = out.split_at_mut(table.piece_cut(first, middle).crossing);
                 ((a, out_a), (b, out_b))
             },
             #[inline(always)]
-            |b, (mut slice, out): (BondSlice, &mut [PairForces])| {
-                slice.advance(&table.crossing[table.crossing_of(b)], &pass, out)
+            |p, (mut slice, out): (BondSlice, &mut [PairForces])| {
+                slice.advance(&table.crossing[table.piece(p)], &pass, out)
             },
             concatenate,
         );
@@ -783,7 +786,7 @@ impl World {
         // Round 2: every other bond, summed as it goes.
         let out: &[PairForces] = out;
         let broke_inside = in_blocks(
-            blocks,
+            0..table.blocks(),
             (bonds.store.slice_mut(), force, torque),
             &|(slice, force, torque): (BondSlice, &mut [Vector], &mut [Vector]), first, middle| {
                 let (a, b) = slice.split_at(table.start(middle));
@@ -899,42 +902,44 @@ impl World {
         let pairs = &self.pairs.pairs;
         let Layout { table, out, .. } = &mut self.scratch.pair_blocks;
         let (wall_out, wall_count) = (&self.scratch.wall_out, self.walls.len());
-        let crossing_touching = &mut self.scratch.crossing_touching;
-        resize_to_fit(crossing_touching, table.blocks(), 0);
-        let blocks = 0..table.blocks();
-        // Round 1: the crossing pairs, into their slots.
-        type Crossing<'w> = (SpringsMut<'w>, &'w mut [PairForces], &'w mut [usize]);
+        let crossing_touched = &mut self.scratch.crossing_touched;
+        resize_to_fit(crossing_touched, table.crossing.len(), false);
+        // Round 1: the crossing pairs, into their slots, piece by piece.
+        type Crossing<'w> = (SpringsMut<'w>, &'w mut [PairForces], &'w mut [bool]);
         in_blocks(
-            blocks.clone(),
-            (self.pairs.springs.as_mut(), out.as_mut_slice(), crossing_touching.as_mut_slice()),
+            0..table.pieces(),
+            (self.pairs.springs.as_mut(), out.as_mut_slice(), crossing_touched.as_mut_slice()),
             &|(springs, out, touched): Crossing, first, middle| {
-                let cut = table.cut(first, middle);
+                let cut = table.piece_cut(first, middle);
                 let (a, b) = springs.split_at(cut.interactions);
                 let (out_a, out_b) = out.split_at_mut(cut.crossing);
-                let (touched_a, touched_b) = touched.split_at_mut(middle - first);
+                let (touched_a, touched_b) = touched.split_at_mut(cut.crossing);
                 ((a, out_a, touched_a), (b, out_b, touched_b))
             },
             #[inline(always)]
-            |b, (mut springs, out, touched): Crossing| {
-                let start = table.start(b);
+            |p, (mut springs, out, touched): Crossing| {
+                let start = table.piece_start(p);
                 let mut touching = [0; CONTACT_CHUNK];
-                let crossing = table.crossing[table.crossing_of(b)].chunks(CONTACT_CHUNK);
-                touched[0] = 0;
-                for (listed, out) in crossing.zip(out.chunks_mut(CONTACT_CHUNK)) {
+                let crossing = table.crossing[table.piece(p)].chunks(CONTACT_CHUNK);
+                for ((listed, out), touched) in
+                    crossing.zip(out.chunks_mut(CONTACT_CHUNK)).zip(touched.chunks_mut(CONTACT_CHUNK))
+                {
                     out.fill(PairForces::default()); // the slots of pairs apart are read too
-                    touched[0] +=
-                        contacts.evaluate_listed(pairs, listed, &mut springs, start, out, &mut touching).len();
+                    touched.fill(false);
+                    for &m in contacts.evaluate_listed(pairs, listed, &mut springs, start, out, &mut touching) {
+                        touched[m as usize] = true;
+                    }
                 }
             },
             |(), ()| (),
         );
-        let crossing_touching: &[usize] = crossing_touching;
+        let crossing_touched: &[bool] = crossing_touched;
 
         // Round 2: every other pair, summed as it goes, then the walls.
         let out: &[PairForces] = out;
         type Columns<'w> = (SpringsMut<'w>, &'w mut [Vector], &'w mut [Vector]);
         in_blocks(
-            blocks,
+            0..table.blocks(),
             (self.pairs.springs.as_mut(), force, torque),
             &|(springs, force, torque): Columns, first, middle| {
                 let cut = table.cut(first, middle);
@@ -997,7 +1002,7 @@ impl World {
                         }
                     }
                 }
-                let touching = count + crossing_touching[b];
+                let touching = count + crossing_touched[table.crossing_of(b)].iter().filter(|&&t| t).count();
                 Tally::block(touching, Work::contact_block(force.len(), interactions.len(), touching))
             },
             Tally::combine,
