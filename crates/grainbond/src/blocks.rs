@@ -71,8 +71,9 @@ impl Work {
 }
 
 /// How much more than the mean the heaviest block of a pass may work before the blocks are cut
-/// anew ([`Layout::is_uneven_after`]): a twentieth.
-const UNEVEN: u64 = 20;
+/// anew ([`Layout::is_uneven_after`]): a fiftieth. With one block a thread, what the heaviest
+/// block works over the mean is what the step waits; a new cut costs about one pass.
+const UNEVEN: u64 = 50;
 
 /// The passes a layout serves before it may be cut anew for being uneven: a new cut costs
 /// about one pass.
@@ -527,12 +528,12 @@ mod tests {
     #[test]
     fn a_pass_that_went_uneven_asks_for_a_new_cut_after_a_while() {
         let mut layout = build_on_four_threads(1100, &row_pairs(1100), |_, _| 1);
-        let even = Tally { touching: 0, heaviest: 1050, total: 4000 };
-        let uneven = Tally { touching: 0, heaviest: 1060, total: 4000 };
+        let even = Tally { touching: 0, heaviest: 1020, total: 4000 };
+        let uneven = Tally { touching: 0, heaviest: 1025, total: 4000 };
         for pass in 1..PASSES_BEFORE_RECUT {
             assert!(!layout.is_uneven_after(&uneven), "pass {pass}: too soon after the cut");
         }
-        assert!(!layout.is_uneven_after(&even), "a twentieth over the mean is even enough");
+        assert!(!layout.is_uneven_after(&even), "a fiftieth over the mean is even enough");
         assert!(layout.is_uneven_after(&uneven));
     }
 
