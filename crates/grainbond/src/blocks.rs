@@ -105,9 +105,6 @@ pub(crate) struct BlockTable {
     pub crossing: Vec<u32>,
     /// The first position in `crossing` of every block, then its length.
     crossing_starts: Vec<usize>,
-    /// The first position in `crossing` of every piece of round 1, then its length: equal
-    /// shares of it, one a block.
-    piece_starts: Vec<usize>,
     /// For particle `x`, `incoming[incoming_offsets[x]..incoming_offsets[x + 1]]` are the
     /// positions in `crossing` of the crossing interactions whose second particle it is.
     incoming_offsets: Vec<u32>,
@@ -220,9 +217,6 @@ impl BlockTable {
                 position += 1;
             }
         }
-        let crossing = self.crossing.len();
-        self.piece_starts.clear();
-        self.piece_starts.extend((0..=blocks).map(|p| p * crossing / blocks));
     }
 
     /// Sets the bounds of `blocks` blocks of consecutive particles, each starting where the
@@ -293,9 +287,10 @@ impl BlockTable {
         self.blocks()
     }
 
-    /// The positions in `crossing` of piece `p`.
+    /// The positions in `crossing` of piece `p`: its equal share.
     pub fn piece(&self, p: usize) -> Range<usize> {
-        self.piece_starts[p]..self.piece_starts[p + 1]
+        let (pieces, crossing) = (self.pieces(), self.crossing.len());
+        p * crossing / pieces..(p + 1) * crossing / pieces
     }
 
     /// The first interaction of the run piece `p` cuts per-interaction arrays at: that of its
@@ -304,7 +299,7 @@ impl BlockTable {
         if p == 0 {
             return 0;
         }
-        self.crossing.get(self.piece_starts[p]).map_or(self.starts[self.blocks()], |&k| k as usize)
+        self.crossing.get(self.piece(p).start).map_or(self.starts[self.blocks()], |&k| k as usize)
     }
 
     /// Where the work of pieces `first..` is cut before piece `middle`, relative to its start.
