@@ -42,42 +42,46 @@ pub(crate) const BOND_BLOCKS_A_THREAD: usize = 2;
 /// The fewest particles a block holds on average: a pass cuts at most `n / MIN_BLOCK` blocks.
 const MIN_BLOCK: usize = 256;
 
-/// The work a pass is expected to spend on a particle and on each kind of interaction, in units
-/// of an eighth of a contact pair apart (about 1 ns here): what blocks are balanced by. A
-/// touching pair costs four pairs apart, a bond six; a particle, its share of the sums, an
-/// eighth. Fitted to the four blocks' times of the unbonded 1e5 lattice on 2 threads, where a
-/// touching pair at a particle's weight of one apart pair left the bottom block 10 % heavier.
+/// The work a pass is expected to spend on a particle and on each kind of interaction: what
+/// blocks are balanced by. An interaction's work is counted at both its ends (its particles):
+/// round 2 of a block evaluates the interactions with both ends in it, and none of those with
+/// one end on either side of a cut (round 1 does), so two blocks that count the same work do
+/// the same in round 2, whatever crosses between them. Counted at the first particle alone, the
+/// crossing pairs made the lower of two blocks of the unbonded 1e5 lattice look 3-5 % heavier
+/// than its round 2 took. Units of a sixteenth of a contact pair apart: a touching pair costs
+/// four pairs apart, a bond six; a particle, its share of the sums, an eighth of a pair apart.
+/// Fitted to the four blocks' times of the unbonded 1e5 lattice on 2 threads, where a touching
+/// pair at a particle's weight of one apart pair left the bottom block 10 % heavier.
 pub(crate) struct Work;
 
 impl Work {
-    pub const PARTICLE: u32 = 1;
+    pub const PARTICLE: u32 = 2;
+    /// At each end, as the other weights of interactions.
     pub const PAIR_APART: u32 = 8;
     pub const PAIR_TOUCHING: u32 = 32;
     pub const BOND: u32 = 48;
 
-    /// The work of a contact pair, touching or apart.
+    /// The work of a contact pair at each of its ends, touching or apart.
     pub fn pair(touching: bool) -> u32 {
         if touching { Self::PAIR_TOUCHING } else { Self::PAIR_APART }
     }
 
-    /// The work of a block of contact pairs: its `particles`, and its `pairs`, `touching` of
-    /// them touching; what the cut counts for the same block.
-    pub fn contact_block(particles: usize, pairs: usize, touching: usize) -> u64 {
+    /// The work of a block of contact pairs: its `particles`, and the `ends` of pairs among
+    /// them, `touching` of those of pairs that touch; what the cut counts for the same block.
+    pub fn contact_block(particles: usize, ends: usize, touching: usize) -> u64 {
         let count = |n: usize, work: u32| n as u64 * u64::from(work);
         count(particles, Self::PARTICLE)
-            + count(pairs - touching, Self::PAIR_APART)
+            + count(ends - touching, Self::PAIR_APART)
             + count(touching, Self::PAIR_TOUCHING)
     }
 }
 
-/// How much more than the mean the heaviest block of a pass may work before the blocks are cut
-/// anew ([`Layout::is_uneven_after`]): a fiftieth. With one block a thread, what the heaviest
-/// block works over the mean is what the step waits; a new cut costs about one pass.
-const UNEVEN: u64 = 50;
-
-/// The passes a layout serves before it may be cut anew for being uneven: a new cut costs
-/// about one pass.
-const PASSES_BEFORE_RECUT: u32 = 64;
+/// What a new cut of the pair blocks costs, as a fraction of a pass: about a half (1.4 ms
+/// against a pass of 2.5-3 ms, unbonded 1e5 lattice on 2 threads; the cut is serial). With one
+/// block a thread, a pass waits for its heaviest block, so the blocks are cut anew once the
+/// passes since the last cut have waited that long on the heaviest over the mean
+/// ([`Layout::is_uneven_after`]): soon after a large change, later after a small one.
+const CUT_COST_DIVISOR: u64 = 2;
 
 /// How one kind of interaction (bonds or contact pairs) falls into particle blocks, and the
 /// slots of its crossing interactions.
@@ -87,8 +91,12 @@ pub(crate) struct Layout {
     pub table: BlockTable,
     /// The forces of every crossing interaction, by its position in [`BlockTable::crossing`].
     pub out: Vec<PairForces>,
-    /// The passes served since the last build.
-    passes: u32,
+    /// The least excess work of the heaviest block in a pass since the last build, in units of
+    /// [`Work`] times the block count (what even blocks would do less): the best this cut
+    /// does, which a new one would do no better at.
+    least_excess: u64,
+    /// The excess work of the passes since the last build above `least_excess`, summed.
+    waited: u64,
     /// How many times a pass was found uneven ([`Layout::is_uneven_after`]).
     pub uneven_passes: u64,
 }
@@ -127,16 +135,18 @@ impl Layout {
     ) {
         self.table.build(n, blocks_a_thread, pairs, work);
         resize_to_fit(&mut self.out, self.table.crossing.len(), PairForces::default());
-        self.passes = 0;
+        (self.least_excess, self.waited) = (u64::MAX, 0);
     }
 
-    /// Counts a pass that reported `tally`; says whether its blocks worked so unevenly that they
-    /// should be cut anew (not before [`PASSES_BEFORE_RECUT`] passes since the last cut).
+    /// Counts a pass that reported `tally`; says whether the passes since the last cut waited so
+    /// long on their heaviest blocks that a new cut would pay for itself: when their excess work
+    /// (the heaviest block's over the mean), less the least any of them had, adds up to
+    /// [`CUT_COST_DIVISOR`]th of a pass's work.
     pub fn is_uneven_after(&mut self, tally: &Tally) -> bool {
-        self.passes = self.passes.saturating_add(1);
-        let blocks = self.table.blocks() as u64;
-        let uneven =
-            self.passes >= PASSES_BEFORE_RECUT && tally.heaviest * blocks * UNEVEN > tally.total * (UNEVEN + 1);
+        let excess = (tally.heaviest * self.table.blocks() as u64).saturating_sub(tally.total);
+        self.least_excess = self.least_excess.min(excess);
+        self.waited += excess - self.least_excess;
+        let uneven = self.waited * CUT_COST_DIVISOR >= tally.total.max(1);
         self.uneven_passes += u64::from(uneven);
         uneven
     }
@@ -155,6 +165,22 @@ impl Tally {
     /// The tally of one block that did `work`, `touching` of its interactions touching.
     pub fn block(touching: usize, work: u64) -> Tally {
         Tally { touching, heaviest: work, total: work }
+    }
+
+    /// The tally of contact block `b` of `table`, whose inside pairs (round 2's) touched
+    /// `inside_touching` times, and whose crossing pairs touched as `crossing_touched` says (a
+    /// flag by position in [`BlockTable::crossing`], from round 1): its touching pairs, and its
+    /// work as the cut counts it, both ends of its inside pairs, one of the crossing pairs it
+    /// is an end of.
+    pub fn contact_block(table: &BlockTable, b: usize, inside_touching: usize, crossing_touched: &[bool]) -> Tally {
+        let (own, incoming) = (table.crossing_of(b), table.incoming_of(b));
+        let inside = table.interactions(b).len() - own.len();
+        let own_touching = crossing_touched[own.clone()].iter().filter(|&&t| t).count();
+        let incoming_touching = incoming.iter().filter(|&&c| crossing_touched[c as usize]).count();
+        let ends = 2 * inside + own.len() + incoming.len();
+        let touching_ends = 2 * inside_touching + own_touching + incoming_touching;
+        let particles = table.particles(b).len();
+        Tally::block(inside_touching + own_touching, Work::contact_block(particles, ends, touching_ends))
     }
 
     /// Two tallies as one.
@@ -220,8 +246,8 @@ impl BlockTable {
     }
 
     /// Sets the bounds of `blocks` blocks of consecutive particles, each starting where the
-    /// work of the particles before it (theirs and that of the interactions they are the first
-    /// particle of) reaches its share of the whole.
+    /// work of the particles before it (theirs and that of the interactions they are an end
+    /// of) reaches its share of the whole.
     fn cut_by_work(
         &mut self,
         n: usize,
@@ -234,7 +260,9 @@ impl BlockTable {
         particle_work.clear();
         particle_work.resize(n, Work::PARTICLE);
         for (i, j) in pairs {
-            particle_work[i as usize] += work(i, j);
+            let w = work(i, j);
+            particle_work[i as usize] += w;
+            particle_work[j as usize] += w;
         }
         let total: u64 = particle_work.iter().map(|&w| u64::from(w)).sum();
         let blocks = blocks as u64;
@@ -318,14 +346,20 @@ impl BlockTable {
         }
     }
 
+    /// The positions in `crossing` of the crossing interactions whose second particle lies in
+    /// block `b`.
+    pub fn incoming_of(&self, b: usize) -> &[u32] {
+        let particles = self.particles(b);
+        &self.incoming[self.incoming_offsets[particles.start] as usize..self.incoming_offsets[particles.end] as usize]
+    }
+
     /// Starts the sums `force`, `torque` of block `b`'s particles (the slices hold just them)
     /// with the shares of the crossing interactions they are the second particle of.
     pub fn add_incoming(&self, b: usize, out: &[PairForces], force: &mut [Vector], torque: &mut [Vector]) {
-        let particles = self.particles(b);
-        if self.incoming_offsets[particles.start] == self.incoming_offsets[particles.end] {
+        if self.incoming_of(b).is_empty() {
             return; // nothing crosses into this block (always so for the first, or a lone one)
         }
-        let first = particles.start;
+        let first = self.particles(b).start;
         for (x, (f, t)) in force.iter_mut().zip(torque.iter_mut()).enumerate() {
             let (start, end) = (self.incoming_offsets[first + x], self.incoming_offsets[first + x + 1]);
             for &c in &self.incoming[start as usize..end as usize] {
@@ -482,13 +516,15 @@ mod tests {
         let table = &layout.table;
         assert_eq!(table.blocks(), 4);
         let block_work = |b: usize| -> u64 {
-            let particles = table.particles(b).len() as u64 * u64::from(Work::PARTICLE);
-            particles + table.interactions(b).map(|k| u64::from(work(pairs[k].0, pairs[k].1))).sum::<u64>()
+            let particles = table.particles(b);
+            let ends = |x: u32| u64::from(particles.contains(&(x as usize)));
+            let pairs_work: u64 = pairs.iter().map(|&(i, j)| (ends(i) + ends(j)) * u64::from(work(i, j))).sum();
+            particles.len() as u64 * u64::from(Work::PARTICLE) + pairs_work
         };
         let total: u64 = (0..4).map(block_work).sum();
         // Blocks are cut between particles: each may miss its share by one particle's work
-        // (its own and three pairs' at most).
-        let most = u64::from(Work::PARTICLE) + 3 * 20;
+        // (its own and that of the six pairs it is an end of, at most).
+        let most = u64::from(Work::PARTICLE) + 6 * 20;
         for b in 0..4 {
             assert!(block_work(b).abs_diff(total / 4) <= most, "block {b}: {} of {total}", block_work(b));
         }
@@ -521,15 +557,25 @@ mod tests {
     }
 
     #[test]
-    fn a_pass_that_went_uneven_asks_for_a_new_cut_after_a_while() {
+    fn blocks_are_cut_anew_once_the_passes_waited_what_a_cut_costs() {
         let mut layout = build_on_four_threads(1100, &row_pairs(1100), |_, _| 1);
-        let even = Tally { touching: 0, heaviest: 1020, total: 4000 };
-        let uneven = Tally { touching: 0, heaviest: 1025, total: 4000 };
-        for pass in 1..PASSES_BEFORE_RECUT {
-            assert!(!layout.is_uneven_after(&uneven), "pass {pass}: too soon after the cut");
+        let even = Tally { touching: 0, heaviest: 1000, total: 4000 };
+        let over = Tally { touching: 0, heaviest: 1050, total: 4000 }; // a twentieth of a pass waited
+        for pass in 0..1000 {
+            assert!(!layout.is_uneven_after(&even), "pass {pass}: even blocks");
         }
-        assert!(!layout.is_uneven_after(&even), "a fiftieth over the mean is even enough");
-        assert!(layout.is_uneven_after(&uneven));
+        let passes_a_cut_costs = 20 / CUT_COST_DIVISOR;
+        for pass in 1..passes_a_cut_costs {
+            assert!(!layout.is_uneven_after(&over), "pass {pass}: has not waited a cut's cost yet");
+        }
+        assert!(layout.is_uneven_after(&over), "waited what a cut costs");
+
+        // A cut that is uneven from its first pass on (a particle too heavy to share, say) is
+        // the best one to be had: it is never cut anew for that.
+        let mut layout = build_on_four_threads(1100, &row_pairs(1100), |_, _| 1);
+        for pass in 0..1000 {
+            assert!(!layout.is_uneven_after(&over), "pass {pass}: no cut does better");
+        }
     }
 
     #[test]

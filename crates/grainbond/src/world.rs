@@ -1002,8 +1002,7 @@ impl World {
                         }
                     }
                 }
-                let touching = count + crossing_touched[table.crossing_of(b)].iter().filter(|&&t| t).count();
-                Tally::block(touching, Work::contact_block(force.len(), interactions.len(), touching))
+                Tally::contact_block(table, b, count, crossing_touched)
             },
             Tally::combine,
         )
