@@ -5,34 +5,54 @@
 //! little. Each round therefore runs, back to back, grainbond on 1 and on 2 threads and
 //! LAMMPS on one rank, for the bonded and then the unbonded lattice; a ratio is taken within a
 //! round, and the report quotes every round's ratios and their median.
+//!
+//! Within a round the runs go in a palindrome, 1 thread, 2 threads, LAMMPS, 2 threads,
+//! 1 thread, and each grainbond figure is the geometric mean of its two runs: both means then
+//! stand at LAMMPS's time, so a machine that speeds up or slows down steadily through the
+//! round leaves the ratios as they are. Run once each in that order, the last runs paid for
+//! the first's speed: a host that slowed by a tenth a run lowered 2 threads / 1 by a tenth.
 
 use crate::Result;
 use crate::case::Case;
 use serde::Serialize;
 
-/// One round of one case: the three figures taken back to back (particle-steps/s).
+/// One round of one case: the figures taken back to back (particle-steps/s).
 #[derive(Clone, Debug, Serialize)]
 pub struct Round {
     /// Bonded or unbonded.
     pub case: Case,
-    /// grainbond, 1 thread.
-    pub one_thread: f64,
-    /// grainbond, 2 threads.
-    pub two_threads: f64,
-    /// LAMMPS, one rank (absent when LAMMPS is not run).
+    /// grainbond, 1 thread: the first and the last run of the round.
+    pub one_thread_runs: [f64; 2],
+    /// grainbond, 2 threads: the second run and the one after LAMMPS.
+    pub two_threads_runs: [f64; 2],
+    /// LAMMPS, one rank, in the middle of the round (absent when LAMMPS is not run).
     pub lammps: Option<f64>,
 }
 
 impl Round {
+    /// grainbond on 1 thread, at the round's middle: the geometric mean of its runs.
+    pub fn one_thread(&self) -> f64 {
+        geometric_mean(self.one_thread_runs)
+    }
+
+    /// grainbond on 2 threads, at the round's middle.
+    pub fn two_threads(&self) -> f64 {
+        geometric_mean(self.two_threads_runs)
+    }
+
     /// grainbond on 1 thread over LAMMPS.
     pub fn over_lammps(&self) -> Option<f64> {
-        self.lammps.map(|l| self.one_thread / l)
+        self.lammps.map(|l| self.one_thread() / l)
     }
 
     /// 2 threads over 1.
     pub fn thread_speedup(&self) -> f64 {
-        self.two_threads / self.one_thread
+        self.two_threads() / self.one_thread()
     }
+}
+
+fn geometric_mean([a, b]: [f64; 2]) -> f64 {
+    (a * b).sqrt()
 }
 
 /// The paired rounds of a benchmark run.
@@ -44,8 +64,8 @@ pub struct Paired {
     pub rounds: Vec<Round>,
 }
 
-/// Runs `rounds` rounds on the lattice `counts`: `grainbond(case, threads)` and, where given,
-/// `lammps(case)` return particle-steps/s.
+/// Runs `rounds` rounds on the lattice `counts`, each case's runs in a palindrome:
+/// `grainbond(case, threads)` and, where given, `lammps(case)` return particle-steps/s.
 pub fn run(
     rounds: usize,
     counts: [u32; 3],
@@ -56,10 +76,11 @@ pub fn run(
     for round in 1..=rounds {
         for case in [Case::Bonded, Case::Unbonded] {
             eprintln!("  paired round {round}/{rounds}, {}", case.name());
-            let one_thread = grainbond(case, 1)?;
-            let two_threads = grainbond(case, 2)?;
+            let (one_thread, two_threads) = (grainbond(case, 1)?, grainbond(case, 2)?);
             let lammps = lammps.map(|measure| measure(case)).transpose()?;
-            all.push(Round { case, one_thread, two_threads, lammps });
+            let two_threads_runs = [two_threads, grainbond(case, 2)?];
+            let one_thread_runs = [one_thread, grainbond(case, 1)?];
+            all.push(Round { case, one_thread_runs, two_threads_runs, lammps });
         }
     }
     Ok(Paired { counts, rounds: all })
@@ -90,7 +111,7 @@ mod tests {
 
     #[test]
     fn every_round_runs_both_cases_back_to_back_and_ratios_stay_in_their_round() {
-        // A machine that slows down by 10 % a measurement: ratios within a round stay near the
+        // A machine that slows down by 10 % a measurement: ratios within a round stay the
         // engines' true ratios (grainbond 3x LAMMPS, 2 threads 1.8x one), figures do not.
         let clock = Cell::new(1.0);
         let tick = || {
@@ -108,9 +129,11 @@ mod tests {
         assert_eq!(cases, [Case::Bonded, Case::Unbonded, Case::Bonded, Case::Unbonded]);
         for round in &paired.rounds {
             let truth = if round.case == Case::Bonded { 3.0 } else { 1.5 };
-            // LAMMPS runs two measurements after grainbond's 1-thread one: 0.81 of its speed.
-            assert!((round.over_lammps().unwrap() - truth / 0.81).abs() < 1e-9);
-            assert!((round.thread_speedup() - 1.8 * 0.9).abs() < 1e-9);
+            assert!((round.over_lammps().unwrap() - truth).abs() < 1e-9, "{round:?}");
+            assert!((round.thread_speedup() - 1.8).abs() < 1e-9, "{round:?}");
+            // The runs themselves did slow down: the last 1-thread run is 0.9^4 of the first.
+            let [first, last] = round.one_thread_runs;
+            assert!((last / first - 0.9f64.powi(4)).abs() < 1e-9);
         }
     }
 }

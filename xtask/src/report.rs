@@ -197,8 +197,10 @@ fn paired_section(p: &Paired, s: &mut String) {
     let _ = writeln!(
         s,
         "Each round runs grainbond on 1 thread, on 2 threads and LAMMPS on one rank back to back, bonded then \
-         unbonded; every ratio is taken within its round, so a machine that speeds up or slows down between rounds \
-         moves the figures but much less the ratios. The verdict is on the median ratio.\n"
+         unbonded, in a palindrome (1 thread, 2 threads, LAMMPS, 2 threads, 1 thread; a grainbond figure is the \
+         geometric mean of its two runs, which puts it at LAMMPS's time); every ratio is taken within its round, so \
+         a machine that speeds up or slows down between rounds, or steadily within one, moves the figures but much \
+         less the ratios. The verdict is on the median ratio.\n"
     );
     let _ = writeln!(s, "| case | round | 1 thread | 2 threads | LAMMPS | 1 thread / LAMMPS | 2 threads / 1 |");
     let _ = writeln!(s, "| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
@@ -217,8 +219,8 @@ fn paired_section(p: &Paired, s: &mut String) {
                 "| {} | {} | {:.3e} | {:.3e} | {} | {} | {:.2} |",
                 case.name(),
                 k + 1,
-                r.one_thread,
-                r.two_threads,
+                r.one_thread(),
+                r.two_threads(),
                 rate(r.lammps),
                 ratio(r.over_lammps()),
                 r.thread_speedup()
@@ -230,8 +232,8 @@ fn paired_section(p: &Paired, s: &mut String) {
             s,
             "| **{} median** | | {} | {} | {} | {} | {} |",
             case.name(),
-            rate(median(rounds.iter().map(|r| r.one_thread))),
-            rate(median(rounds.iter().map(|r| r.two_threads))),
+            rate(median(rounds.iter().map(|r| r.one_thread()))),
+            rate(median(rounds.iter().map(|r| r.two_threads()))),
             rate(median(rounds.iter().filter_map(|r| r.lammps))),
             verdict(over_lammps, target),
             verdict(speedup, THREAD_TARGET)
