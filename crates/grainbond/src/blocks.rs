@@ -46,9 +46,10 @@ const MIN_BLOCK: usize = 256;
 /// blocks are balanced by. An interaction's work is counted at both its ends (its particles):
 /// round 2 of a block evaluates the interactions with both ends in it, and none of those with
 /// one end on either side of a cut (round 1 does), so two blocks that count the same work do
-/// the same in round 2, whatever crosses between them. Counted at the first particle alone, the
-/// crossing pairs made the lower of two blocks of the unbonded 1e5 lattice look 3-5 % heavier
-/// than its round 2 took. Units of a sixteenth of a contact pair apart: a touching pair costs
+/// the same in round 2, whatever crosses between them (counted at the first particle alone,
+/// each block but the last carried its upper cut's crossing pairs; on the unbonded 1e5 lattice
+/// those are 0.4 % of a block's work, more in small samples). Units of a sixteenth of a contact
+/// pair apart (eight at each end): a touching pair costs
 /// four pairs apart, a bond six; a particle, its share of the sums, an eighth of a pair apart.
 /// Fitted to the four blocks' times of the unbonded 1e5 lattice on 2 threads, where a touching
 /// pair at a particle's weight of one apart pair left the bottom block 10 % heavier.
