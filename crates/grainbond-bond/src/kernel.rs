@@ -15,9 +15,9 @@
 //! [`Criterion::g_lanes`]: crate::criterion::Criterion
 //!
 //! On x86-64 processors with AVX2 (detected at run time, [`widest`]) the block is compiled for
-//! it and the lanes are AVX2 registers ([`grainbond_geom::isa::Avx2`]), four lanes an
-//! instruction; elsewhere they are computed lane by lane. Results do not depend on which: no
-//! operation is fused or reordered.
+//! it, with AVX-512's 32 registers where the processor has them too, and the lanes are AVX2
+//! registers ([`grainbond_geom::isa::Avx2`]), four lanes an instruction; elsewhere they are
+//! computed lane by lane. Results do not depend on which: no operation is fused or reordered.
 
 use crate::criterion::{FailureCriterion, FailureMode};
 use crate::law::{BondLoads, Breakage, bond_step};
@@ -243,7 +243,7 @@ mod tests {
     use crate::material::BondMaterial;
     use grainbond_contact::StiffnessReading;
     use grainbond_geom::Bodies;
-    use grainbond_geom::isa::Portable;
+    use grainbond_geom::isa::{Build, Portable};
     use rand::{Rng, SeedableRng};
     use rand_pcg::Pcg64;
 
@@ -260,10 +260,10 @@ mod tests {
     // Results are compared through `Debug`, which writes `-0.0` and `NaN` apart and every
     // other value in full: every bit counts.
 
-    /// The lanes give bitwise what the scalar law gives, bond by bond, in the AVX2 build of the
-    /// block, the baseline build and the portable lanes, for every criterion and stiffness
-    /// reading, with bonds that hold, break, were marked before, and have zero, underflowing
-    /// and large springs.
+    /// The lanes give bitwise what the scalar law gives, bond by bond, in every build of the
+    /// block the processor has (baseline, AVX2, AVX-512) and the portable lanes, for every
+    /// criterion and stiffness reading, with bonds that hold, break, were marked before, and
+    /// have zero, underflowing and large springs.
     #[test]
     fn the_lanes_are_the_scalar_law_to_the_bit() {
         let mut rng = Pcg64::seed_from_u64(7);
@@ -368,13 +368,20 @@ mod tests {
                 let gaps: Vec<u32> = every.iter().copied().filter(|k| k % 3 != 1).collect();
                 for listed in [&every, &below_list, &from_list, &gaps] {
                     let scalar = format!("{:?}", scalar(listed));
-                    let lanes = format!("{:?}", run(listed, &|block| advance_block(&pass, block)));
-                    let baseline = format!("{:?}", run(listed, &|block| advance_block_any(&pass, block)));
-                    let portable = format!("{:?}", run(listed, &|block| advance_block_in(Portable, &pass, block)));
                     let case = format!("{criterion:?} {reading:?}, {} bonds listed", listed.len());
-                    assert_eq!(lanes, scalar, "{case}");
-                    assert_eq!(baseline, scalar, "{case}");
-                    assert_eq!(portable, scalar, "{case}");
+                    let widest = format!("{:?}", run(listed, &|block| advance_block(&pass, block)));
+                    assert_eq!(widest, scalar, "{case}, the widest build");
+                    for build in Build::available() {
+                        let lanes = run(listed, &|block| {
+                            build.run(
+                                #[inline(always)]
+                                || advance_block_any(&pass, block),
+                            )
+                        });
+                        assert_eq!(format!("{lanes:?}"), scalar, "{case}, {build:?}");
+                    }
+                    let portable = format!("{:?}", run(listed, &|block| advance_block_in(Portable, &pass, block)));
+                    assert_eq!(portable, scalar, "{case}, portable lanes");
                 }
                 checked.0 += all.0.len();
                 checked.1 += (0..bonds).filter(|&k| !broken[k] && !all.0.iter().any(|(b, _)| *b == k)).count();

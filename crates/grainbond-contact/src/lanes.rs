@@ -247,7 +247,12 @@ mod tests {
         every_lane_is_bitwise_the_scalar_law_in(grainbond_geom::isa::Portable);
         #[cfg(target_arch = "x86_64")]
         if let Some(avx2) = grainbond_geom::isa::Avx2::detect() {
-            every_lane_is_bitwise_the_scalar_law_in(avx2);
+            for build in grainbond_geom::isa::Build::available() {
+                build.run(
+                    #[inline(always)]
+                    || every_lane_is_bitwise_the_scalar_law_in(avx2),
+                );
+            }
         }
     }
 

@@ -2,10 +2,12 @@
 //!
 //! The engine is built for the baseline of its target (SSE2 on x86-64) so that one binary
 //! runs on every processor of it. [`widest`] runs a closure through a copy of it compiled for
-//! AVX2 where the processor has it (detected at run time, once): the three-operand VEX
-//! encoding, which spares scalar code most of its register copies, and the inlined AVX2
-//! instructions of the lanes' [`Avx2`] instruction set. Only AVX2 is enabled, not FMA: every
-//! operation is the same IEEE operation either way, so results are bitwise those of the
+//! the widest [`Build`] the processor has (detected at run time, once): AVX-512 (F and VL),
+//! else AVX2, else the baseline. AVX2 brings the three-operand VEX encoding, which spares
+//! scalar code most of its register copies, and the inlined AVX2 instructions of the lanes'
+//! [`Avx2`] instruction set; AVX-512 adds sixteen more vector registers, in which the 256-bit
+//! lanes of a long kernel stay instead of spilling to the stack. FMA is never used: every
+//! operation is the same IEEE operation in each build, so results are bitwise those of the
 //! baseline build.
 //!
 //! The four-lane kernels ([`crate::lanes`]) do not leave their vectorisation to the compiler,
@@ -14,32 +16,102 @@
 //! once, and run with the widest the processor has ([`with_lanes!`](crate::with_lanes)).
 //!
 //! ```
-//! use grainbond_geom::isa::widest;
+//! use grainbond_geom::isa::{Build, widest};
 //! let x = [1.5, 2.0, 3.25];
 //! let sum_of_squares = widest(#[inline(always)] || x.iter().map(|v| v * v).sum::<f64>());
 //! assert_eq!(sum_of_squares, 1.5 * 1.5 + 2.0 * 2.0 + 3.25 * 3.25);
+//! // Every build the processor has gives the same bits.
+//! for build in Build::available() {
+//!     let sum = build.run(#[inline(always)] || x.iter().map(|v| v * v).sum::<f64>());
+//!     assert_eq!(sum.to_bits(), sum_of_squares.to_bits(), "{build:?}");
+//! }
 //! ```
 
 use crate::lanes::LANES;
 use crate::math::{Real, Vector};
 
-/// Runs `body` compiled for AVX2 where the processor has it, else as built. Everything
-/// `body` inlines is compiled for it: wrap whole loops, not single operations, and mark the
-/// closure `#[inline(always)]`, or the compiler may leave a large one out of line, built for
-/// the baseline.
+/// Runs `body` compiled for the widest [`Build`] of the processor. Everything `body` inlines
+/// is compiled for it: wrap whole loops, not single operations, and mark the closure
+/// `#[inline(always)]`, or the compiler may leave a large one out of line, built for the
+/// baseline.
 #[inline(always)]
 pub fn widest<R>(body: impl FnOnce() -> R) -> R {
+    Build::widest().run(body)
+}
+
+/// A copy of the hot loops, compiled for one set of instructions; a value is proof that the
+/// processor has them ([`Build::widest`] and [`Build::available`] are the only ways to get
+/// one).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Build(Tier);
+
+/// The sets of instructions a [`Build`] may be compiled for, narrowest first.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Tier {
+    /// The target's baseline (SSE2 on x86-64).
+    Baseline,
+    /// AVX2 (the VEX encoding and 256-bit integer operations), no FMA.
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the processor has AVX2, checked just above.
-        return unsafe { avx2(body) };
+    Avx2,
+    /// AVX2 with AVX-512 F and VL (32 vector registers, EVEX encoding), no FMA.
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+}
+
+impl Build {
+    /// The widest build the processor has (detected once, then cached flags).
+    #[inline(always)]
+    pub fn widest() -> Build {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") {
+                return Build(Tier::Avx512);
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return Build(Tier::Avx2);
+            }
+        }
+        Build(Tier::Baseline)
     }
-    body()
+
+    /// Every build the processor has, narrowest first (for tests that hold them to the same
+    /// bits).
+    pub fn available() -> Vec<Build> {
+        let widest = Build::widest().0;
+        let tiers = [
+            Tier::Baseline,
+            #[cfg(target_arch = "x86_64")]
+            Tier::Avx2,
+            #[cfg(target_arch = "x86_64")]
+            Tier::Avx512,
+        ];
+        tiers.into_iter().filter(|&tier| tier <= widest).map(Build).collect()
+    }
+
+    /// Runs `body` compiled for this build (see [`widest`]).
+    #[inline(always)]
+    pub fn run<R>(self, body: impl FnOnce() -> R) -> R {
+        match self.0 {
+            Tier::Baseline => body(),
+            // SAFETY: a `Build` of these tiers exists only where the processor has their
+            // instructions (`Build::widest`).
+            #[cfg(target_arch = "x86_64")]
+            Tier::Avx2 => unsafe { avx2(body) },
+            #[cfg(target_arch = "x86_64")]
+            Tier::Avx512 => unsafe { avx512(body) },
+        }
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn avx2<R>(body: impl FnOnce() -> R) -> R {
+    body()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx512f,avx512vl")]
+fn avx512<R>(body: impl FnOnce() -> R) -> R {
     body()
 }
 

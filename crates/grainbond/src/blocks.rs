@@ -420,7 +420,7 @@ pub(crate) fn add_second_share(force: &mut Vector, torque: &mut Vector, slot: &P
 /// Runs `run` on every block of `blocks` with its share of `work`, which `split(work, first,
 /// middle)` cuts before block `middle` (the work of blocks `first..`), halving across rayon's
 /// threads; the results are combined in block order. Each block runs through [`widest`]: pass
-/// `run` marked `#[inline(always)]` so that its body is compiled for AVX2 with it.
+/// `run` marked `#[inline(always)]` so that its body is compiled for the widest build with it.
 pub(crate) fn in_blocks<W: Send, R: Send>(
     blocks: Range<usize>,
     work: W,
