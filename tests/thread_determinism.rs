@@ -1,11 +1,20 @@
 //! Pins bitwise reproducibility across thread counts (issue: performance): the same bonded
 //! scene — contacts, walls, bonds breaking — run under rayon pools of 1, 2 and 4 threads ends
 //! in byte-identical states. Forces are gathered per particle in a fixed order, never summed
-//! in thread order, so nothing may differ.
+//! in thread order, so nothing may differ. So too across the builds of the hot loops
+//! (baseline, AVX2, AVX-512, as the processor has them): every build does the same IEEE
+//! operations, so a run gives the same bits on every processor.
 
 mod common;
 
+use grainbond_geom::isa::Build;
+
 fn final_state(threads: usize) -> String {
+    final_state_in(threads, None)
+}
+
+/// The final state on `threads` threads, with the hot loops of `build` where one is given.
+fn final_state_in(threads: usize, build: Option<Build>) -> String {
     let scene = common::scene(
         r#"Scene(
         name: "threads",
@@ -29,7 +38,14 @@ fn final_state(threads: usize) -> String {
         output: (final_checkpoint: false, plot: false),
     )"#,
     );
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .start_handler(move |_| build.into_iter().for_each(Build::cap_this_thread))
+        .build()
+        .unwrap();
+    if let Some(build) = build {
+        assert_eq!(pool.install(Build::widest), build, "the pool's threads run the build asked for");
+    }
     let outcome = pool.install(|| grainbond::run_scene(&scene, None)).unwrap();
     let bonds = outcome.summary.bonds.as_ref().unwrap();
     assert!(bonds.broken.total() > 100, "only {} bonds broke", bonds.broken.total());
@@ -42,4 +58,12 @@ fn one_two_and_four_threads_give_identical_states() {
     let one = final_state(1);
     assert!(one == final_state(2), "2 threads differ from 1");
     assert!(one == final_state(4), "4 threads differ from 1");
+}
+
+#[test]
+fn every_build_of_the_hot_loops_gives_identical_states() {
+    let widest = final_state(2);
+    for build in Build::available() {
+        assert!(widest == final_state_in(2, Some(build)), "the {build:?} build differs from the widest");
+    }
 }

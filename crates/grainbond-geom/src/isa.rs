@@ -58,26 +58,59 @@ enum Tier {
     Avx512,
 }
 
-impl Build {
-    /// The widest build the processor has (detected once, then cached flags).
+thread_local! {
+    /// The widest tier [`Build::widest`] may pick on this thread ([`Build::cap_this_thread`]).
+    static CAP: std::cell::Cell<Tier> = const { std::cell::Cell::new(Tier::WIDEST) };
+}
+
+impl Tier {
+    /// The widest tier of the target.
+    #[cfg(target_arch = "x86_64")]
+    const WIDEST: Tier = Tier::Avx512;
+    #[cfg(not(target_arch = "x86_64"))]
+    const WIDEST: Tier = Tier::Baseline;
+
+    /// The widest tier the processor has (detected once, then cached flags).
     #[inline(always)]
-    pub fn widest() -> Build {
+    fn detected() -> Tier {
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") {
-                return Build(Tier::Avx512);
+                return Tier::Avx512;
             }
             if std::arch::is_x86_feature_detected!("avx2") {
-                return Build(Tier::Avx2);
+                return Tier::Avx2;
             }
         }
-        Build(Tier::Baseline)
+        Tier::Baseline
+    }
+}
+
+impl Build {
+    /// The widest build the processor has, or the cap of this thread where that is narrower.
+    #[inline(always)]
+    pub fn widest() -> Build {
+        Build(Tier::detected().min(CAP.with(std::cell::Cell::get)))
+    }
+
+    /// From now on [`Build::widest`] (so [`widest`]) picks no build wider than this one on the
+    /// calling thread: to hold a run to the bits of a narrower build, or to time one. Give it
+    /// to a rayon pool's `start_handler` to cap the pool's threads.
+    ///
+    /// ```
+    /// use grainbond_geom::isa::Build;
+    /// let narrowest = Build::available()[0];
+    /// narrowest.cap_this_thread();
+    /// assert_eq!(Build::widest(), narrowest);
+    /// ```
+    pub fn cap_this_thread(self) {
+        CAP.with(|cap| cap.set(self.0));
     }
 
     /// Every build the processor has, narrowest first (for tests that hold them to the same
-    /// bits).
+    /// bits), whatever the cap of the thread.
     pub fn available() -> Vec<Build> {
-        let widest = Build::widest().0;
+        let widest = Tier::detected();
         let tiers = [
             Tier::Baseline,
             #[cfg(target_arch = "x86_64")]
