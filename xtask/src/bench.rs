@@ -8,12 +8,14 @@
 
 use crate::Result;
 use crate::case::{Case, CaseResult};
+use crate::cpus;
 use crate::hourglass_case::HourglassResult;
 use crate::lammps::{self, LammpsResult};
 use crate::machine::{Layout, Machine, cargo};
 use crate::paired::{self, Paired};
 use crate::report::{self, Results};
 use clap::Args;
+use std::cell::Cell;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -213,14 +215,36 @@ fn run_paired(exe: &Path, args: &BenchArgs, workspace: &Path, lammps: &[LammpsRe
         return Ok(None);
     }
     let counts = lattice_counts(PAIRED_SIZE);
-    let grainbond = |case, threads| Ok(run_case(exe, case, counts, threads, args)?.particle_steps_per_s);
+    // The single-thread runs of a round go to its fastest CPU, the 2-thread ones to all.
+    let all_cpus = cpus::allowed()?;
+    let fastest = Cell::new(None);
+    let pin_for = |threads: usize| match fastest.get() {
+        Some(cpu) if threads == 1 => cpus::pin(&[cpu]),
+        _ => cpus::pin(&all_cpus),
+    };
+    let measure_cpus = || {
+        let speeds = cpus::speeds(&all_cpus)?;
+        let best = (0..speeds.len()).max_by(|&a, &b| speeds[a].total_cmp(&speeds[b]));
+        fastest.set(best.map(|k| all_cpus[k]));
+        Ok(speeds)
+    };
+    let grainbond = |case, threads| {
+        pin_for(threads)?;
+        Ok(run_case(exe, case, counts, threads, args)?.particle_steps_per_s)
+    };
     let script = lammps_script(args, workspace).ok();
     let steps = |case| lammps.iter().find(|l| l.case == case && l.counts == counts).map(|l| l.steps);
     let lammps = script.as_deref().map(|script| {
-        move |case| Ok(lammps::measure(script, case, counts, args.seconds, steps(case))?.particle_steps_per_s)
+        move |case| {
+            pin_for(1)?;
+            Ok(lammps::measure(script, case, counts, args.seconds, steps(case))?.particle_steps_per_s)
+        }
     });
     let lammps = lammps.as_ref().map(|measure| measure as &dyn Fn(Case) -> Result<f64>);
-    Ok(Some(paired::run(args.rounds, counts, &grainbond, lammps)?))
+    let engines = paired::Engines { grainbond: &grainbond, lammps, cpus: &measure_cpus };
+    let paired = paired::run(args.rounds, counts, &engines);
+    cpus::pin(&all_cpus)?;
+    Ok(Some(paired?))
 }
 
 /// The LAMMPS figures, or why there are none.

@@ -7,6 +7,7 @@
 
 mod bench;
 mod case;
+mod cpus;
 mod hourglass_case;
 mod lammps;
 mod machine;

@@ -11,6 +11,10 @@
 //! stand at LAMMPS's time, so a machine that speeds up or slows down steadily through the
 //! round leaves the ratios as they are. Run once each in that order, the last runs paid for
 //! the first's speed: a host that slowed by a tenth a run lowered 2 threads / 1 by a tenth.
+//!
+//! Each round starts by measuring the speed of every CPU ([`crate::cpus`]): the single-thread
+//! runs of the round go to the fastest, and the round records the bound the CPUs set on
+//! 2 threads over 1.
 
 use crate::Result;
 use crate::case::Case;
@@ -27,6 +31,9 @@ pub struct Round {
     pub two_threads_runs: [f64; 2],
     /// LAMMPS, one rank, in the middle of the round (absent when LAMMPS is not run).
     pub lammps: Option<f64>,
+    /// The speed of each CPU at the start of the round (operations per second; empty where
+    /// they are not measured).
+    pub cpu_speeds: Vec<f64>,
 }
 
 impl Round {
@@ -49,6 +56,11 @@ impl Round {
     pub fn thread_speedup(&self) -> f64 {
         self.two_threads() / self.one_thread()
     }
+
+    /// The most 2 threads over 1 could be on the round's CPUs ([`crate::cpus::thread_bound`]).
+    pub fn thread_bound(&self) -> Option<f64> {
+        crate::cpus::thread_bound(&self.cpu_speeds)
+    }
 }
 
 fn geometric_mean([a, b]: [f64; 2]) -> f64 {
@@ -64,23 +76,29 @@ pub struct Paired {
     pub rounds: Vec<Round>,
 }
 
-/// Runs `rounds` rounds on the lattice `counts`, each case's runs in a palindrome:
-/// `grainbond(case, threads)` and, where given, `lammps(case)` return particle-steps/s.
-pub fn run(
-    rounds: usize,
-    counts: [u32; 3],
-    grainbond: &dyn Fn(Case, usize) -> Result<f64>,
-    lammps: Option<&dyn Fn(Case) -> Result<f64>>,
-) -> Result<Paired> {
+/// What a round runs: `grainbond(case, threads)` and, where given, `lammps(case)` return
+/// particle-steps/s; `cpus()`, called at the start of each round, measures the CPUs' speeds
+/// (and pins the single-thread runs that follow).
+pub struct Engines<'a> {
+    pub grainbond: &'a dyn Fn(Case, usize) -> Result<f64>,
+    pub lammps: Option<&'a dyn Fn(Case) -> Result<f64>>,
+    pub cpus: &'a dyn Fn() -> Result<Vec<f64>>,
+}
+
+/// Runs `rounds` rounds of `engines` on the lattice `counts`, each case's runs in a
+/// palindrome.
+pub fn run(rounds: usize, counts: [u32; 3], engines: &Engines) -> Result<Paired> {
+    let Engines { grainbond, lammps, cpus } = engines;
     let mut all = Vec::with_capacity(2 * rounds);
     for round in 1..=rounds {
         for case in [Case::Bonded, Case::Unbonded] {
             eprintln!("  paired round {round}/{rounds}, {}", case.name());
+            let cpu_speeds = cpus()?;
             let (one_thread, two_threads) = (grainbond(case, 1)?, grainbond(case, 2)?);
             let lammps = lammps.map(|measure| measure(case)).transpose()?;
             let two_threads_runs = [two_threads, grainbond(case, 2)?];
             let one_thread_runs = [one_thread, grainbond(case, 1)?];
-            all.push(Round { case, one_thread_runs, two_threads_runs, lammps });
+            all.push(Round { case, one_thread_runs, two_threads_runs, lammps, cpu_speeds });
         }
     }
     Ok(Paired { counts, rounds: all })
@@ -124,13 +142,16 @@ mod tests {
             Ok(base * tick() * if threads == 2 { 1.8 } else { 1.0 })
         };
         let lammps = |case: Case| Ok(if case == Case::Bonded { 1.0e6 } else { 8.0e6 } * tick());
-        let paired = run(2, [46, 46, 47], &grainbond, Some(&lammps)).unwrap();
+        let cpus = || Ok(vec![4.0, 3.0]);
+        let engines = Engines { grainbond: &grainbond, lammps: Some(&lammps), cpus: &cpus };
+        let paired = run(2, [46, 46, 47], &engines).unwrap();
         let cases: Vec<Case> = paired.rounds.iter().map(|r| r.case).collect();
         assert_eq!(cases, [Case::Bonded, Case::Unbonded, Case::Bonded, Case::Unbonded]);
         for round in &paired.rounds {
             let truth = if round.case == Case::Bonded { 3.0 } else { 1.5 };
             assert!((round.over_lammps().unwrap() - truth).abs() < 1e-9, "{round:?}");
             assert!((round.thread_speedup() - 1.8).abs() < 1e-9, "{round:?}");
+            assert_eq!(round.thread_bound(), Some(1.75), "CPUs at 4 and 3 allow 7/4");
             // The runs themselves did slow down: the last 1-thread run is 0.9^4 of the first.
             let [first, last] = round.one_thread_runs;
             assert!((last / first - 0.9f64.powi(4)).abs() < 1e-9);

@@ -200,10 +200,15 @@ fn paired_section(p: &Paired, s: &mut String) {
          unbonded, in a palindrome (1 thread, 2 threads, LAMMPS, 2 threads, 1 thread; a grainbond figure is the \
          geometric mean of its two runs, which puts it at LAMMPS's time); every ratio is taken within its round, so \
          a machine that speeds up or slows down between rounds, or steadily within one, moves the figures but much \
-         less the ratios. The verdict is on the median ratio.\n"
+         less the ratios. The verdict is on the median ratio. Each round first times a dense loop on every CPU \
+         alone: its 1-thread runs and LAMMPS's run on the fastest, its 2-thread runs on all; the last column is the \
+         most 2 threads over 1 could be on those CPUs (their speeds' sum over the fastest's: 2 for equal CPUs).\n"
     );
-    let _ = writeln!(s, "| case | round | 1 thread | 2 threads | LAMMPS | 1 thread / LAMMPS | 2 threads / 1 |");
-    let _ = writeln!(s, "| --- | ---: | ---: | ---: | ---: | ---: | ---: |");
+    let _ = writeln!(
+        s,
+        "| case | round | 1 thread | 2 threads | LAMMPS | 1 thread / LAMMPS | 2 threads / 1 | CPUs allow 2 / 1 |"
+    );
+    let _ = writeln!(s, "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     let ratio = |x: Option<f64>| x.map_or("".into(), |x| format!("{x:.2}"));
     let rate = |x: Option<f64>| x.map_or("".into(), |x| format!("{x:.3e}"));
     let verdict = |x: Option<f64>, target: f64| match x {
@@ -216,27 +221,29 @@ fn paired_section(p: &Paired, s: &mut String) {
         for (k, r) in rounds.iter().enumerate() {
             let _ = writeln!(
                 s,
-                "| {} | {} | {:.3e} | {:.3e} | {} | {} | {:.2} |",
+                "| {} | {} | {:.3e} | {:.3e} | {} | {} | {:.2} | {} |",
                 case.name(),
                 k + 1,
                 r.one_thread(),
                 r.two_threads(),
                 rate(r.lammps),
                 ratio(r.over_lammps()),
-                r.thread_speedup()
+                r.thread_speedup(),
+                ratio(r.thread_bound())
             );
         }
         let over_lammps = median(rounds.iter().filter_map(|r| r.over_lammps()));
         let speedup = median(rounds.iter().map(|r| r.thread_speedup()));
         let _ = writeln!(
             s,
-            "| **{} median** | | {} | {} | {} | {} | {} |",
+            "| **{} median** | | {} | {} | {} | {} | {} | {} |",
             case.name(),
             rate(median(rounds.iter().map(|r| r.one_thread()))),
             rate(median(rounds.iter().map(|r| r.two_threads()))),
             rate(median(rounds.iter().filter_map(|r| r.lammps))),
             verdict(over_lammps, target),
-            verdict(speedup, THREAD_TARGET)
+            verdict(speedup, THREAD_TARGET),
+            ratio(median(rounds.iter().filter_map(|r| r.thread_bound())))
         );
     }
     let _ = writeln!(s);
