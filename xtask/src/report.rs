@@ -211,9 +211,10 @@ fn paired_section(p: &Paired, s: &mut String) {
     let _ = writeln!(s, "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     let ratio = |x: Option<f64>| x.map_or("".into(), |x| format!("{x:.2}"));
     let rate = |x: Option<f64>| x.map_or("".into(), |x| format!("{x:.3e}"));
+    // Three decimals, so that a median just short of its target does not print as the target.
     let verdict = |x: Option<f64>, target: f64| match x {
-        Some(x) if x >= target => format!("{x:.2} (target {target}: met)"),
-        Some(x) => format!("{x:.2} (target {target}: not met)"),
+        Some(x) if x >= target => format!("{x:.3} (target {target}: met)"),
+        Some(x) => format!("{x:.3} (target {target}: not met)"),
         None => "".into(),
     };
     for (case, target) in TARGETS {
