@@ -1,7 +1,7 @@
 //! The CPUs a benchmark runs on: how fast each one is now, and pinning runs to them.
 //!
 //! On a virtual machine the CPUs need not be equal: this project's 2-vCPU host has run one at
-//! two thirds of the other's speed for hours (a dense loop, each CPU alone: 38.8 against 56.6
+//! two thirds of the other's speed for an hour (a dense loop, each CPU alone: 38.8 against 56.6
 //! Gflop/s), whatever ran on it. Unpinned, a 1-thread run and LAMMPS's run each land on either,
 //! so their ratio swings by half; and no 2-thread run can be more than `1 + 2/3` times the
 //! 1-thread run on the faster CPU. The paired rounds therefore measure every CPU at the start
@@ -86,10 +86,15 @@ fn dense_loop_speed() -> f64 {
 }
 
 /// The most 2 threads can gain over 1 thread on the fastest of CPUs of `speeds` (any unit):
-/// their sum over the fastest; 2 for two equal CPUs.
+/// the two fastest's sum over the fastest; 2 for two equal CPUs.
 pub fn thread_bound(speeds: &[f64]) -> Option<f64> {
-    let fastest = speeds.iter().copied().fold(0.0, f64::max);
-    (fastest > 0.0).then(|| speeds.iter().take(2).sum::<f64>() / fastest)
+    let mut fastest_first = speeds.to_vec();
+    fastest_first.sort_by(|a, b| b.total_cmp(a));
+    match fastest_first[..] {
+        [fastest, second, ..] if fastest > 0.0 => Some((fastest + second) / fastest),
+        [fastest] if fastest > 0.0 => Some(1.0),
+        _ => None,
+    }
 }
 
 #[cfg(test)]
@@ -100,6 +105,8 @@ mod tests {
     fn two_equal_cpus_allow_twice_one_and_a_slower_second_less() {
         assert_eq!(thread_bound(&[5.0, 5.0]), Some(2.0));
         assert_eq!(thread_bound(&[3.0, 4.5]), Some(7.5 / 4.5));
+        assert_eq!(thread_bound(&[2.0, 4.5, 3.0]), Some(7.5 / 4.5), "the two fastest of three");
+        assert_eq!(thread_bound(&[4.5]), Some(1.0), "one CPU: no second thread to gain from");
         assert_eq!(thread_bound(&[]), None);
     }
 
