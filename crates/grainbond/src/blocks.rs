@@ -384,20 +384,27 @@ pub(crate) struct PieceCut {
     pub crossing: usize,
 }
 
-/// Lists into `listed` the interactions of `chunk` (at most `listed.len()`) whose second
-/// particle, `second(k)`, lies below `bound`: those inside the block, which round 2 evaluates
-/// (the crossing ones were, in round 1).
+/// Lists into `listed` the interactions of `chunk` (at most `listed.len()`) that are not in
+/// `crossing` (a block's crossing interactions, increasing): those inside the block, which
+/// round 2 evaluates (the crossing ones were, in round 1). Most chunks hold no crossing one,
+/// and list every interaction without looking at a pair.
 #[inline(always)]
-pub(crate) fn list_inside(
-    chunk: Range<usize>,
-    bound: u32,
-    second: impl Fn(usize) -> u32,
-    listed: &mut [u32],
-) -> &[u32] {
+pub(crate) fn list_inside<'l>(chunk: Range<usize>, crossing: &[u32], listed: &'l mut [u32]) -> &'l [u32] {
+    let after_start = &crossing[crossing.partition_point(|&c| (c as usize) < chunk.start)..];
+    let mut crossing_here = after_start[..after_start.partition_point(|&c| (c as usize) < chunk.end)].iter().peekable();
+    if crossing_here.peek().is_none() {
+        let listed = &mut listed[..chunk.len()];
+        for (slot, k) in listed.iter_mut().zip(chunk) {
+            *slot = k as u32;
+        }
+        return listed;
+    }
     let mut inside = 0;
     for k in chunk {
-        listed[inside] = k as u32;
-        inside += usize::from(second(k) < bound);
+        if crossing_here.next_if_eq(&&(k as u32)).is_none() {
+            listed[inside] = k as u32;
+            inside += 1;
+        }
     }
     &listed[..inside]
 }
@@ -531,6 +538,16 @@ mod tests {
         }
         // By particle count alone, the first block would do three quarters of the work.
         assert!(table.particles(0).len() < 150 && table.particles(3).len() > 1000);
+    }
+
+    #[test]
+    fn a_chunk_lists_its_interactions_less_the_crossing_ones() {
+        let crossing = [3, 12, 15, 25];
+        let mut listed = [0; 16];
+        assert_eq!(list_inside(10..20, &crossing, &mut listed), [10, 11, 13, 14, 16, 17, 18, 19]);
+        assert_eq!(list_inside(4..9, &crossing, &mut listed), [4, 5, 6, 7, 8]);
+        assert_eq!(list_inside(25..26, &crossing, &mut listed), [] as [u32; 0]);
+        assert_eq!(list_inside(0..4, &[], &mut listed), [0, 1, 2, 3]);
     }
 
     #[test]

@@ -58,9 +58,8 @@ impl Contacts<'_> {
     /// The forces of the pairs `pairs[k]`, `k` in `listed` (at most [`CONTACT_CHUNK`]),
     /// advanced by the step with their springs (`springs`' entry `k - start`). Returns the
     /// positions in `listed` of the pairs that touch, increasing (listed into `touching`), and
-    /// puts their forces at the same positions of `out`; the springs of the others are
-    /// cleared, their slots left as they were.
-    #[allow(clippy::too_many_arguments)]
+    /// hands their forces to `sink` in that order, with the position and the pair's particles:
+    /// `sink(m, [i, j], forces)`; the springs of the others are cleared.
     #[inline(always)]
     pub fn evaluate_listed<'t>(
         &self,
@@ -68,11 +67,10 @@ impl Contacts<'_> {
         listed: &[u32],
         springs: &mut SpringsMut,
         start: usize,
-        out: &mut [PairForces],
         touching: &'t mut [u8; CONTACT_CHUNK],
+        sink: &mut impl FnMut(u8, [usize; 2], &PairForces),
     ) -> &'t [u8] {
         let c = &self.columns();
-        let out = &mut out[..listed.len()];
         let mut count = 0;
         grainbond_geom::with_lanes!(|isa| {
             let b = &c.bodies;
@@ -108,13 +106,15 @@ impl Contacts<'_> {
                 }
             }
             // Four touching pairs at a time, the last four short of pairs padded with the last
-            // one: its lanes compute and store the same springs twice over.
+            // one: its lanes compute and store the same springs twice over, and only the first
+            // `four.len()` reach the sink.
             for four in touching[..count].chunks(LANES) {
                 let lanes = std::array::from_fn(|l| four[l.min(four.len() - 1)]);
-                if !self.evaluate_lanes(isa, c, pairs, listed, lanes, springs, start, out) {
+                if !self.evaluate_lanes(isa, c, pairs, listed, lanes, four.len(), springs, start, sink) {
                     for &m in four {
                         let k = listed[m as usize] as usize;
-                        out[m as usize] = self.evaluate(c, pairs[k], springs, k - start).unwrap_or_default();
+                        let forces = self.evaluate(c, pairs[k], springs, k - start).unwrap_or_default();
+                        sink(m, pairs[k].map(|x| x as usize), &forces);
                     }
                 }
             }
@@ -152,8 +152,10 @@ impl Contacts<'_> {
     }
 
     /// [`Contacts::evaluate`] of the four touching listed pairs `listed[m]`, `m` in `lanes`, in
-    /// the lanes of `isa`, into their slots of `out`; false, having changed nothing, where they
-    /// are not all of one material (or an index is out of range: the scalar law reports it).
+    /// the lanes of `isa`, the first `real` lanes handed to `sink` as
+    /// [`evaluate_listed`](Self::evaluate_listed) does; false, having changed nothing, where
+    /// they are not all of one material (or an index is out of range: the scalar law reports
+    /// it).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn evaluate_lanes<S: Isa>(
@@ -163,9 +165,10 @@ impl Contacts<'_> {
         pairs: &[[u32; 2]],
         listed: &[u32],
         lanes: [u8; LANES],
+        real: usize,
         springs: &mut SpringsMut,
         start: usize,
-        out: &mut [PairForces],
+        sink: &mut impl FnMut(u8, [usize; 2], &PairForces),
     ) -> bool {
         let ks: [usize; LANES] = lanes.map(|m| listed[m as usize] as usize);
         let i: [usize; LANES] = ks.map(|k| pairs[k][0] as usize);
@@ -185,9 +188,9 @@ impl Contacts<'_> {
         let mut history = springs.get_lanes(isa, &at);
         let f = frictional_contact_lanes(&geometry, &drift, &current, &params, &mut history, self.dt);
         springs.put_lanes(&at, &history);
-        for (l, &m) in lanes.iter().enumerate() {
+        for (l, &m) in lanes.iter().enumerate().take(real) {
             let (force_i, torque_i, torque_j) = (f.force_i.lane(l), f.torque_i.lane(l), f.torque_j.lane(l));
-            out[m as usize] = PairForces { force_i, torque_i, torque_j };
+            sink(m, [i[l], j[l]], &PairForces { force_i, torque_i, torque_j });
         }
         true
     }
@@ -255,7 +258,8 @@ mod tests {
         let mut springs = list.springs.as_mut();
         let mut touching = [0; CONTACT_CHUNK];
         for (c, (run, out)) in listed.chunks(CONTACT_CHUNK).zip(out.chunks_mut(CONTACT_CHUNK)).enumerate() {
-            for &m in contacts.evaluate_listed(&pairs, run, &mut springs, 0, out, &mut touching) {
+            let mut sink = |m: u8, _, forces: &PairForces| out[m as usize] = *forces;
+            for &m in contacts.evaluate_listed(&pairs, run, &mut springs, 0, &mut touching, &mut sink) {
                 touches[c * CONTACT_CHUNK + m as usize] = true;
             }
         }

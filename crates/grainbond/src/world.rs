@@ -799,12 +799,13 @@ impl World {
                 table.add_incoming(b, out, force, torque);
                 let (first, bound) = (table.particles(b).start, table.bound(b));
                 let mut crossing = out[table.crossing_of(b)].iter();
+                let crossing_bonds = &table.crossing[table.crossing_of(b)];
                 let bonds = table.interactions(b);
                 let (mut listed, mut evaluated) = ([0u32; BOND_CHUNK], [PairForces::default(); BOND_CHUNK]);
                 let mut broke = Vec::new();
                 for start in bonds.clone().step_by(BOND_CHUNK) {
                     let range = start..(start + BOND_CHUNK).min(bonds.end);
-                    let inside = list_inside(range.clone(), bound, |k| slice.pair(k).1, &mut listed);
+                    let inside = list_inside(range.clone(), crossing_bonds, &mut listed);
                     broke.extend(slice.advance(inside, &pass, &mut evaluated[..inside.len()]));
                     let mut inside = evaluated.iter();
                     for k in range {
@@ -926,7 +927,8 @@ impl World {
                 {
                     out.fill(PairForces::default()); // the slots of pairs apart are read too
                     touched.fill(false);
-                    for &m in contacts.evaluate_listed(pairs, listed, &mut springs, start, out, &mut touching) {
+                    let mut sink = |m: u8, _, forces: &PairForces| out[m as usize] = *forces;
+                    for &m in contacts.evaluate_listed(pairs, listed, &mut springs, start, &mut touching, &mut sink) {
                         touched[m as usize] = true;
                     }
                 }
@@ -951,7 +953,7 @@ impl World {
             #[inline(always)]
             |b, (mut springs, force, torque): Columns| {
                 table.add_incoming(b, out, force, torque);
-                let (first, bound, start) = (table.particles(b).start, table.bound(b), table.start(b));
+                let (first, start) = (table.particles(b).start, table.start(b));
                 // The crossing pairs with their slots, merged by index with the touching
                 // inside ones: each particle adds its pairs in index order.
                 let crossing_of = table.crossing_of(b);
@@ -971,22 +973,27 @@ impl World {
                 let interactions = table.interactions(b);
                 for chunk_start in interactions.clone().step_by(CONTACT_CHUNK) {
                     let chunk = chunk_start..(chunk_start + CONTACT_CHUNK).min(interactions.end);
-                    let inside = list_inside(chunk.clone(), bound, |k| pairs[k][1], &mut listed);
-                    let touching = contacts.evaluate_listed(
-                        pairs,
-                        inside,
-                        &mut springs,
-                        start,
-                        &mut evaluated,
-                        &mut touching_buffer,
-                    );
+                    let inside = list_inside(chunk.clone(), crossing, &mut listed);
+                    // A chunk without crossing pairs adds each touching pair as it is evaluated
+                    // (in index order); one with some keeps the forces to merge them in.
+                    if before(chunk.end, added) == added {
+                        let mut add = |_, [i, j]: [usize; 2], slot: &PairForces| {
+                            let (i, j) = (i - first, j - first);
+                            add_first_share(&mut force[i], &mut torque[i], slot);
+                            add_second_share(&mut force[j], &mut torque[j], slot);
+                        };
+                        count += contacts
+                            .evaluate_listed(pairs, inside, &mut springs, start, &mut touching_buffer, &mut add)
+                            .len();
+                        continue;
+                    }
+                    let mut keep = |m: u8, _, forces: &PairForces| evaluated[m as usize] = *forces;
+                    let touching =
+                        contacts.evaluate_listed(pairs, inside, &mut springs, start, &mut touching_buffer, &mut keep);
                     count += touching.len();
-                    let crossing_in_chunk = before(chunk.end, added) > added;
                     for &m in touching {
                         let k = inside[m as usize] as usize;
-                        if crossing_in_chunk {
-                            add_crossing(before(k, added), &mut added, force, torque);
-                        }
+                        add_crossing(before(k, added), &mut added, force, torque);
                         let [i, j] = pairs[k].map(|x| x as usize - first);
                         let slot = &evaluated[m as usize];
                         add_first_share(&mut force[i], &mut torque[i], slot);
