@@ -18,6 +18,38 @@ use grainbond_geom::{Bodies, PairForces, spheres_touch, touching_spheres};
 /// The most pairs [`Contacts::evaluate_listed`] takes at once.
 pub(crate) const CONTACT_CHUNK: usize = 64;
 
+// The packed lanes of a mask fill the four bytes of a u32.
+const _: () = assert!(LANES == 4);
+
+/// For each mask of four lanes, the lanes set, packed into the low bytes (least first).
+const PACKED_LANES: [u32; 1 << LANES] = {
+    let mut table = [0; 1 << LANES];
+    let mut mask = 0;
+    while mask < table.len() {
+        let (mut lane, mut set) = (0, 0);
+        while lane < LANES {
+            if mask >> lane & 1 == 1 {
+                table[mask] |= (lane as u32) << (8 * set);
+                set += 1;
+            }
+            lane += 1;
+        }
+        mask += 1;
+    }
+    table
+};
+
+/// For each mask of four lanes, how many are set.
+const LANES_SET: [u8; 1 << LANES] = {
+    let mut table = [0; 1 << LANES];
+    let mut mask = 0;
+    while mask < table.len() {
+        table[mask] = (mask as u32).count_ones() as u8;
+        mask += 1;
+    }
+    table
+};
+
 /// What the contact law of every pair of a pass reads.
 pub(crate) struct Contacts<'a> {
     pub particles: &'a Particles,
@@ -84,12 +116,13 @@ impl Contacts<'_> {
                     &ks.map(|k| pairs[k][0] as usize),
                     &ks.map(|k| pairs[k][1] as usize),
                 );
-                for l in 0..LANES {
-                    touching[count] = (LANES * g + l) as u8;
-                    count += (touch >> l & 1) as usize;
-                }
+                // The touching lanes' positions, packed by a table rather than lane by lane.
+                let touch = touch as usize & ((1 << LANES) - 1);
+                let packed = PACKED_LANES[touch] + (LANES * g) as u32 * 0x0101_0101;
+                touching[count..count + LANES].copy_from_slice(&packed.to_le_bytes());
+                count += LANES_SET[touch] as usize;
                 // Pairs apart whose springs still hold something (just parted): rare.
-                let mut parted = !touch & springs.holding_lanes(isa, &ks.map(|k| k - start));
+                let mut parted = !touch as u32 & springs.holding_lanes(isa, &ks.map(|k| k - start));
                 while parted != 0 {
                     springs.forget(ks[parted.trailing_zeros() as usize] - start);
                     parted &= parted - 1;
