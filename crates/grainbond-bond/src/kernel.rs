@@ -130,9 +130,15 @@ fn settle(
         block.out[slot] = PairForces::default();
         block.broke.push((k, Breakage { loads, g, mode }));
     } else {
-        [block.xi_s[k], block.xi_r[k], block.xi_o[k]] = springs;
-        block.out[slot] = PairForces { force_i, torque_i, torque_j };
+        hold(block, (k, slot), springs, [force_i, torque_i, torque_j]);
     }
+}
+
+/// Stores the springs and the forces of bond `k`, which holds.
+#[inline(always)]
+fn hold(block: &mut Block, (k, slot): Listed, springs: [Vector; 3], [force_i, torque_i, torque_j]: [Vector; 3]) {
+    [block.xi_s[k], block.xi_r[k], block.xi_o[k]] = springs;
+    block.out[slot] = PairForces { force_i, torque_i, torque_j };
 }
 
 /// An intact bond through the scalar law.
@@ -216,6 +222,14 @@ fn advance_lanes<S: Isa>(isa: S, pass: &Pass, block: &mut Block, group: [Listed;
     let thresholds = ks.map(|k| &block.thresholds[k]);
     let g = m.criterion.g_lanes([elastic_normal, shear, bending, torsion], thresholds);
 
+    // Mostly all four hold: their outcome is stored straight from the lanes.
+    if g.ge(0.0).bits() == 0 {
+        for (l, bond) in group.into_iter().enumerate() {
+            let springs = [xi_s.lane(l), xi_r.lane(l), xi_o.lane(l)];
+            hold(block, bond, springs, [force_i.lane(l), torque_i.lane(l), torque_j.lane(l)]);
+        }
+        return true;
+    }
     for (l, bond) in group.into_iter().enumerate() {
         let loads =
             BondLoads { normal: elastic_normal.0[l], shear: shear.0[l], bending: bending.0[l], torsion: torsion.0[l] };

@@ -212,7 +212,7 @@ impl Contacts<'_> {
             return false;
         };
         let material = self.material_pair(c, i[0], j[0]);
-        if (1..LANES).any(|l| self.material_pair(c, i[l], j[l]) != material) {
+        if self.material_count > 1 && (1..LANES).any(|l| self.material_pair(c, i[l], j[l]) != material) {
             return false;
         }
         let (m_i, m_j) = (F::from_fn(isa, |l| c.mass[i[l]]), F::from_fn(isa, |l| c.mass[j[l]]));
