@@ -796,6 +796,7 @@ impl World {
             },
             #[inline(always)]
             |b, (mut slice, force, torque): (BondSlice, &mut [Vector], &mut [Vector])| {
+                let torque = &mut torque[..force.len()]; // one bounds check serves both
                 table.add_incoming(b, out, force, torque);
                 let (first, bound) = (table.particles(b).start, table.bound(b));
                 let mut crossing = out[table.crossing_of(b)].iter();
@@ -952,6 +953,7 @@ impl World {
             },
             #[inline(always)]
             |b, (mut springs, force, torque): Columns| {
+                let torque = &mut torque[..force.len()]; // one bounds check serves both
                 table.add_incoming(b, out, force, torque);
                 let (first, start) = (table.particles(b).start, table.start(b));
                 // The crossing pairs with their slots, merged by index with the touching
