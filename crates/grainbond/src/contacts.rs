@@ -15,8 +15,12 @@ use grainbond_geom::lanes::{F, LANES, SpherePairsLanes, spheres_touch_lanes};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{Bodies, PairForces, spheres_touch, touching_spheres};
 
-/// The most pairs [`Contacts::evaluate_listed`] takes at once.
-pub(crate) const CONTACT_CHUNK: usize = 64;
+/// The most pairs [`Contacts::evaluate_listed`] takes at once: as many as a byte can number.
+/// The last group of four touching pairs of a chunk is padded, so the longer the chunk, the
+/// fewer lanes padded (on the unbonded lattice 256 gave 1 % fewer instructions than 128, 3 %
+/// fewer than 64).
+pub(crate) const CONTACT_CHUNK: usize = 256;
+const _: () = assert!(CONTACT_CHUNK <= 1 << u8::BITS);
 
 // The packed lanes of a mask fill the four bytes of a u32.
 const _: () = assert!(LANES == 4);
