@@ -54,6 +54,44 @@ const LANES_SET: [u8; 1 << LANES] = {
     table
 };
 
+/// The pairs a chunk evaluates, by position `m`: the indices listed, or a run of consecutive
+/// ones (a chunk that holds no crossing pair), whose indices need no reading.
+pub(crate) trait Listing: Copy {
+    /// How many pairs.
+    fn len(self) -> usize;
+    /// The index of the pair at position `m`.
+    fn pair(self, m: usize) -> usize;
+}
+
+impl Listing for &[u32] {
+    #[inline(always)]
+    fn len(self) -> usize {
+        <[u32]>::len(self)
+    }
+    #[inline(always)]
+    fn pair(self, m: usize) -> usize {
+        self[m] as usize
+    }
+}
+
+/// The pairs `start..start + len`.
+#[derive(Clone, Copy)]
+pub(crate) struct Consecutive {
+    pub start: usize,
+    pub len: usize,
+}
+
+impl Listing for Consecutive {
+    #[inline(always)]
+    fn len(self) -> usize {
+        self.len
+    }
+    #[inline(always)]
+    fn pair(self, m: usize) -> usize {
+        self.start + m
+    }
+}
+
 /// What the contact law of every pair of a pass reads.
 pub(crate) struct Contacts<'a> {
     pub particles: &'a Particles,
@@ -91,7 +129,7 @@ impl Contacts<'_> {
         Columns { bodies: bodies.cut(), mass: &p.mass[..n], material: &p.material[..n] }
     }
 
-    /// The forces of the pairs `pairs[k]`, `k` in `listed` (at most [`CONTACT_CHUNK`]),
+    /// The forces of the pairs `pairs[k]`, `k` listed (at most [`CONTACT_CHUNK`]),
     /// advanced by the step with their springs (`springs`' entry `k - start`). Returns the
     /// positions in `listed` of the pairs that touch, increasing (listed into `touching`), and
     /// hands their forces to `sink` in that order, with the position and the pair's particles:
@@ -100,7 +138,7 @@ impl Contacts<'_> {
     pub fn evaluate_listed<'t>(
         &self,
         pairs: &[[u32; 2]],
-        listed: &[u32],
+        listed: impl Listing,
         springs: &mut SpringsMut,
         start: usize,
         touching: &'t mut [u8; CONTACT_CHUNK],
@@ -110,9 +148,9 @@ impl Contacts<'_> {
         let mut count = 0;
         grainbond_geom::with_lanes!(|isa| {
             let b = &c.bodies;
-            let mut groups = listed.chunks_exact(LANES);
-            for (g, four) in groups.by_ref().enumerate() {
-                let ks: [usize; LANES] = std::array::from_fn(|l| four[l] as usize);
+            let groups = listed.len() / LANES;
+            for g in 0..groups {
+                let ks: [usize; LANES] = std::array::from_fn(|l| listed.pair(LANES * g + l));
                 let touch = spheres_touch_lanes(
                     isa,
                     b.position,
@@ -132,14 +170,14 @@ impl Contacts<'_> {
                     parted &= parted - 1;
                 }
             }
-            let rest = listed.len() - groups.remainder().len();
-            for (m, &k) in listed.iter().enumerate().skip(rest) {
-                let [i, j] = pairs[k as usize].map(|x| x as usize);
+            for m in LANES * groups..listed.len() {
+                let k = listed.pair(m);
+                let [i, j] = pairs[k].map(|x| x as usize);
                 if spheres_touch(b.position[i], b.radius[i], b.position[j], b.radius[j]) {
                     touching[count] = m as u8;
                     count += 1;
                 } else {
-                    springs.forget(k as usize - start);
+                    springs.forget(k - start);
                 }
             }
             // Four touching pairs at a time, the last four short of pairs padded with the last
@@ -149,7 +187,7 @@ impl Contacts<'_> {
                 let lanes = std::array::from_fn(|l| four[l.min(four.len() - 1)]);
                 if !self.evaluate_lanes(isa, c, pairs, listed, lanes, four.len(), springs, start, sink) {
                     for &m in four {
-                        let k = listed[m as usize] as usize;
+                        let k = listed.pair(m as usize);
                         let forces = self.evaluate(c, pairs[k], springs, k - start).unwrap_or_default();
                         sink(m, pairs[k].map(|x| x as usize), &forces);
                     }
@@ -188,7 +226,7 @@ impl Contacts<'_> {
         Some(PairForces { force_i: f.force_i, torque_i: f.torque_i, torque_j: f.torque_j })
     }
 
-    /// [`Contacts::evaluate`] of the four touching listed pairs `listed[m]`, `m` in `lanes`, in
+    /// [`Contacts::evaluate`] of the four touching listed pairs at the positions `lanes`, in
     /// the lanes of `isa`, the first `real` lanes handed to `sink` as
     /// [`evaluate_listed`](Self::evaluate_listed) does; false, having changed nothing, where
     /// they are not all of one material (or an index is out of range: the scalar law reports
@@ -200,14 +238,14 @@ impl Contacts<'_> {
         isa: S,
         c: &Columns,
         pairs: &[[u32; 2]],
-        listed: &[u32],
+        listed: impl Listing,
         lanes: [u8; LANES],
         real: usize,
         springs: &mut SpringsMut,
         start: usize,
         sink: &mut impl FnMut(u8, [usize; 2], &PairForces),
     ) -> bool {
-        let ks: [usize; LANES] = lanes.map(|m| listed[m as usize] as usize);
+        let ks: [usize; LANES] = lanes.map(|m| listed.pair(m as usize));
         let i: [usize; LANES] = ks.map(|k| pairs[k][0] as usize);
         let j: [usize; LANES] = ks.map(|k| pairs[k][1] as usize);
         let Some(SpherePairsLanes { a_i, a_j, geometry, drift, current }) =

@@ -4,7 +4,7 @@ use crate::blocks::{
     BOND_BLOCKS_A_THREAD, Layout, PAIR_BLOCKS_A_THREAD, Tally, Work, add_first_share, add_second_share, in_blocks,
     list_inside,
 };
-use crate::contacts::{CONTACT_CHUNK, Contacts};
+use crate::contacts::{CONTACT_CHUNK, Consecutive, Contacts};
 use crate::error::RunError;
 use crate::mixing::mix;
 use crate::pairs::{PairList, SpringsMut, unbonded};
@@ -975,20 +975,22 @@ impl World {
                 let interactions = table.interactions(b);
                 for chunk_start in interactions.clone().step_by(CONTACT_CHUNK) {
                     let chunk = chunk_start..(chunk_start + CONTACT_CHUNK).min(interactions.end);
-                    let inside = list_inside(chunk.clone(), crossing, &mut listed);
-                    // A chunk without crossing pairs adds each touching pair as it is evaluated
-                    // (in index order); one with some keeps the forces to merge them in.
+                    // A chunk without crossing pairs evaluates its run of pairs and adds each
+                    // touching one as it is evaluated (in index order); one with some lists
+                    // its inside pairs and keeps their forces to merge the crossing ones in.
                     if before(chunk.end, added) == added {
+                        let run = Consecutive { start: chunk.start, len: chunk.len() };
                         let mut add = |_, [i, j]: [usize; 2], slot: &PairForces| {
                             let (i, j) = (i - first, j - first);
                             add_first_share(&mut force[i], &mut torque[i], slot);
                             add_second_share(&mut force[j], &mut torque[j], slot);
                         };
                         count += contacts
-                            .evaluate_listed(pairs, inside, &mut springs, start, &mut touching_buffer, &mut add)
+                            .evaluate_listed(pairs, run, &mut springs, start, &mut touching_buffer, &mut add)
                             .len();
                         continue;
                     }
+                    let inside = list_inside(chunk.clone(), crossing, &mut listed);
                     let mut keep = |m: u8, _, forces: &PairForces| evaluated[m as usize] = *forces;
                     let touching =
                         contacts.evaluate_listed(pairs, inside, &mut springs, start, &mut touching_buffer, &mut keep);
