@@ -66,6 +66,16 @@ fn advance_block_any(pass: &Pass, block: Block) -> Vec<(usize, Breakage)> {
     grainbond_geom::with_lanes!(|isa| advance_block_in(isa, pass, block))
 }
 
+/// How many listed bonds ahead a pass fetches the far particle of.
+const PREFETCH_AHEAD: usize = 16;
+
+/// The fewest particles for which a pass fetches far particles ahead: with their bonds, 5e4
+/// particles hold about 25 MB, near the size of a server's last-level cache; in smaller
+/// samples the particles are cached anyway and the fetches only cost instructions. On the
+/// bonded lattice, fetching at every size was 2-16 % slower at 1e4 particles; gated so, it is
+/// the same there and 4-17 % faster at 1e5 and 1e6.
+const PREFETCH_FROM: usize = 50_000;
+
 /// A bond of a lane group: its index into the columns and its slot.
 type Listed = (usize, usize);
 
@@ -79,8 +89,16 @@ fn advance_block_in<S: Isa>(isa: S, pass: &Pass, mut block: Block) -> Vec<(usize
     let listed = block.listed;
     let mut group: [Listed; LANES] = [(0, 0); LANES];
     let mut filled = 0;
-    let mut slot = 0;
+    let prefetching = pass.bodies.position.len() >= PREFETCH_FROM;
+    let (mut slot, mut fetched) = (0, 0);
     while slot < listed.len() {
+        // The far particles of the bonds a few groups on, fetched while these compute: in a
+        // large sample they are mostly not in the cache, and the lanes would wait for them.
+        let until = if prefetching { (slot + PREFETCH_AHEAD).min(listed.len()) } else { 0 };
+        for &ahead in &listed[fetched.min(until)..until] {
+            pass.bodies.prefetch(block.j.get(ahead as usize - block.first).map_or(usize::MAX, |&j| j as usize));
+        }
+        fetched = fetched.max(until);
         if filled == 0 && slot + LANES <= listed.len() {
             let four = std::array::from_fn(|l| (listed[slot + l] as usize - block.first, slot + l));
             if four.iter().all(|&(k, _)| !block.broken[k]) {
@@ -281,7 +299,7 @@ mod tests {
     #[test]
     fn the_lanes_are_the_scalar_law_to_the_bit() {
         let mut rng = Pcg64::seed_from_u64(7);
-        let n = 200;
+        let n = PREFETCH_FROM; // enough bodies for the pass to fetch far particles ahead
         let mut position: Vec<Vector> = (0..n).map(|i| Vector::new(i as Real * 3.9e-3, 0.0, 0.0)).collect();
         for x in &mut position {
             *x += vector(&mut rng, 2e-4);

@@ -40,4 +40,32 @@ impl Bodies<'_> {
             spin: &self.spin[..n],
         }
     }
+
+    /// Asks the processor to fetch body `i`'s state into the cache, for a kernel that will read
+    /// it a little later at an index the hardware cannot guess. Changes no result; does
+    /// nothing where `i` is out of range.
+    #[inline(always)]
+    pub fn prefetch(&self, i: usize) {
+        if i < self.position.len() {
+            prefetch(&self.position[i]);
+            prefetch(&self.radius[i]);
+            prefetch(&self.drift_velocity[i]);
+            prefetch(&self.drift_spin[i]);
+            prefetch(&self.velocity[i]);
+            prefetch(&self.spin[i]);
+        }
+    }
+}
+
+/// A hint to bring the cache line of `value` in.
+#[inline(always)]
+fn prefetch<T>(value: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch of a valid reference reads nothing the program sees and cannot fault.
+    unsafe {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        _mm_prefetch::<_MM_HINT_T0>((value as *const T).cast());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = value;
 }
