@@ -94,11 +94,13 @@ fn advance_block_in<S: Isa>(isa: S, pass: &Pass, mut block: Block) -> Vec<(usize
     while slot < listed.len() {
         // The far particles of the bonds a few groups on, fetched while these compute: in a
         // large sample they are mostly not in the cache, and the lanes would wait for them.
-        let until = if prefetching { (slot + PREFETCH_AHEAD).min(listed.len()) } else { 0 };
-        for &ahead in &listed[fetched.min(until)..until] {
-            pass.bodies.prefetch(block.j.get(ahead as usize - block.first).map_or(usize::MAX, |&j| j as usize));
+        if prefetching {
+            let until = (slot + PREFETCH_AHEAD).min(listed.len());
+            for &ahead in &listed[fetched..until] {
+                pass.bodies.prefetch(block.j.get(ahead as usize - block.first).map_or(usize::MAX, |&j| j as usize));
+            }
+            fetched = until;
         }
-        fetched = fetched.max(until);
         if filled == 0 && slot + LANES <= listed.len() {
             let four = std::array::from_fn(|l| (listed[slot + l] as usize - block.first, slot + l));
             if four.iter().all(|&(k, _)| !block.broken[k]) {

@@ -424,6 +424,14 @@ pub(crate) fn add_second_share(force: &mut Vector, torque: &mut Vector, slot: &P
     *torque += slot.torque_j;
 }
 
+/// Adds an inside interaction's slot to the sums of both its particles, `[i, j]` (indices into
+/// `force` and `torque`), first particle first.
+#[inline(always)]
+pub(crate) fn add_both_shares(force: &mut [Vector], torque: &mut [Vector], [i, j]: [usize; 2], slot: &PairForces) {
+    add_first_share(&mut force[i], &mut torque[i], slot);
+    add_second_share(&mut force[j], &mut torque[j], slot);
+}
+
 /// Runs `run` on every block of `blocks` with its share of `work`, which `split(work, first,
 /// middle)` cuts before block `middle` (the work of blocks `first..`), halving across rayon's
 /// threads; the results are combined in block order. Each block runs through [`widest`]: pass

@@ -1,7 +1,7 @@
 //! The World: particle state, walls, the pair list with contact histories, and the clock.
 
 use crate::blocks::{
-    BOND_BLOCKS_A_THREAD, Layout, PAIR_BLOCKS_A_THREAD, Tally, Work, add_first_share, add_second_share, in_blocks,
+    BOND_BLOCKS_A_THREAD, Layout, PAIR_BLOCKS_A_THREAD, Tally, Work, add_both_shares, add_first_share, in_blocks,
     list_inside,
 };
 use crate::contacts::{CONTACT_CHUNK, Consecutive, Contacts};
@@ -817,9 +817,7 @@ impl World {
                             add_first_share(&mut force[i], &mut torque[i], slot);
                         } else {
                             let slot = inside.next().expect("a slot for every inside bond");
-                            let j = j as usize - first;
-                            add_first_share(&mut force[i], &mut torque[i], slot);
-                            add_second_share(&mut force[j], &mut torque[j], slot);
+                            add_both_shares(force, torque, [i, j as usize - first], slot);
                         }
                     }
                 }
@@ -981,9 +979,7 @@ impl World {
                     if before(chunk.end, added) == added {
                         let run = Consecutive { start: chunk.start, len: chunk.len() };
                         let mut add = |_, [i, j]: [usize; 2], slot: &PairForces| {
-                            let (i, j) = (i - first, j - first);
-                            add_first_share(&mut force[i], &mut torque[i], slot);
-                            add_second_share(&mut force[j], &mut torque[j], slot);
+                            add_both_shares(force, torque, [i - first, j - first], slot);
                         };
                         count += contacts
                             .evaluate_listed(pairs, run, &mut springs, start, &mut touching_buffer, &mut add)
@@ -998,10 +994,7 @@ impl World {
                     for &m in touching {
                         let k = inside[m as usize] as usize;
                         add_crossing(before(k, added), &mut added, force, torque);
-                        let [i, j] = pairs[k].map(|x| x as usize - first);
-                        let slot = &evaluated[m as usize];
-                        add_first_share(&mut force[i], &mut torque[i], slot);
-                        add_second_share(&mut force[j], &mut torque[j], slot);
+                        add_both_shares(force, torque, pairs[k].map(|x| x as usize - first), &evaluated[m as usize]);
                     }
                     add_crossing(before(chunk.end, added), &mut added, force, torque);
                 }
