@@ -25,6 +25,7 @@
 //! assert!((highest_after_bounce - 0.004).abs() < 1e-5);
 //! ```
 
+mod awake;
 mod blocks;
 mod contacts;
 mod error;
@@ -38,6 +39,7 @@ mod run;
 mod traction;
 mod world;
 
+pub use awake::AwakeWorkers;
 pub use error::RunError;
 pub use particles::Particles;
 pub use record::Recorder;

@@ -1,7 +1,7 @@
 //! The `grainbond` command line.
 
 use clap::{Parser, Subcommand};
-use grainbond::{Checkpoint, World, resume, run_scene};
+use grainbond::{AwakeWorkers, Checkpoint, World, resume, run_scene};
 use grainbond_scene::Scene;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -72,7 +72,8 @@ fn run(path: Option<&std::path::Path>, out: &std::path::Path) -> Result<(), Stri
     .map_err(|e| e.to_string())?;
     let source = path.map_or("the built-in scene data/scenes/hourglass.ron".to_string(), |p| p.display().to_string());
     println!("running {} ({source}) into {}", scene.name, out.display());
-    let outcome = run_scene(&scene, Some(out)).map_err(|e| format!("{e} (partial results in {})", out.display()))?;
+    let outcome = in_awake_pool(|| run_scene(&scene, Some(out)))?
+        .map_err(|e| format!("{e} (partial results in {})", out.display()))?;
     report(&outcome.summary, out);
     Ok(())
 }
@@ -87,9 +88,21 @@ fn resume_run(path: &std::path::Path, out: &std::path::Path) -> Result<(), Strin
         path.display(),
         out.display()
     );
-    let outcome = resume(checkpoint, Some(out)).map_err(|e| format!("{e} (partial results in {})", out.display()))?;
+    let outcome = in_awake_pool(|| resume(checkpoint, Some(out)))?
+        .map_err(|e| format!("{e} (partial results in {})", out.display()))?;
     report(&outcome.summary, out);
     Ok(())
+}
+
+/// Runs `job` in a rayon pool of the default size (`RAYON_NUM_THREADS`, or a thread a CPU)
+/// whose other workers poll for work through it rather than sleep between the joins of a step
+/// ([`AwakeWorkers`]).
+fn in_awake_pool<T: Send>(job: impl FnOnce() -> T + Send) -> Result<T, String> {
+    let pool = rayon::ThreadPoolBuilder::new().build().map_err(|e| format!("cannot start the worker threads: {e}"))?;
+    Ok(pool.install(|| {
+        let _awake = AwakeWorkers::start();
+        job()
+    }))
 }
 
 fn report(s: &grainbond::Summary, out: &std::path::Path) {

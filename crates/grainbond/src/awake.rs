@@ -1,0 +1,140 @@
+//! Keeps a rayon pool's other workers polling for work through a run, so that no join of a
+//! step waits for a sleeping worker to wake.
+//!
+//! A step joins a few times (the integrator, the bond and contact rounds). Between two joins a
+//! rayon worker with nothing to do goes to sleep after some 50 µs; the next join must wake it,
+//! and on a virtual machine whose idle vCPU the host has descheduled that took 30-60 µs in calm
+//! minutes and 0.6-1.9 ms at the 90th percentile in contended ones (2-vCPU KVM guest, 1.7 ms
+//! halves of a join), which cost a 2-thread run most of its gain over one thread. A worker
+//! kept polling steals each join's second half within a few µs instead.
+//!
+//! Which thread computes what changes no bit of a step (see the `blocks` module), so the
+//! results are the same with or without [`AwakeWorkers`].
+
+use rayon::Yield;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering::SeqCst};
+use std::time::{Duration, Instant};
+
+/// How long [`AwakeWorkers::start`] waits for the other workers to take up polling; a worker
+/// busy elsewhere past it is left alone, and its poll, when it comes, returns at once.
+const TAKE_UP: Duration = Duration::from_secs(1);
+
+/// Pause instructions between two polls that found nothing, so that the polls do not keep
+/// the cache lines of the busy worker's queue away from it. Each such pause ends in a yield
+/// to the operating system, which gives the CPU to any other thread that waits for it (and
+/// returns at once where none does, so the vCPU never halts).
+const PAUSES_BETWEEN_POLLS: usize = 32;
+
+/// While alive, every other worker of the current rayon pool polls for work (runs it, or spins)
+/// instead of sleeping. Dropping it ends the polls and returns once they have ended.
+///
+/// Start it in a pool that serves this run alone (a pool of one's own, or the global pool of a
+/// process that runs nothing else), from the thread that runs the steps, before the run's
+/// first step. A poll never starts once `start` has returned, so it cannot begin on a thread
+/// that is waiting on a join of the run below it; but a poll of one run could begin under a
+/// join of another run that shares the pool, which would then wait for this one to end.
+/// In a pool of one thread it does nothing.
+///
+/// ```
+/// let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+/// let sum: u64 = pool.install(|| {
+///     let _awake = grainbond::AwakeWorkers::start();
+///     (0..100).map(|k| rayon::join(|| k, || 2 * k)).map(|(a, b)| a + b).sum()
+/// });
+/// assert_eq!(sum, 3 * 4950);
+/// ```
+pub struct AwakeWorkers {
+    polls: Option<Arc<Polls>>,
+}
+
+/// What the polling workers and the guard share.
+struct Polls {
+    /// Set by the guard's drop: every poll ends.
+    stop: AtomicBool,
+    /// Set when `start` returns: a poll that starts later returns at once.
+    closed: AtomicBool,
+    /// Polls running now.
+    running: AtomicUsize,
+}
+
+impl AwakeWorkers {
+    /// Sets every worker of the current pool but the calling one polling; waits (at most
+    /// [`TAKE_UP`]) until they all are.
+    pub fn start() -> AwakeWorkers {
+        let threads = rayon::current_num_threads();
+        if threads < 2 {
+            return AwakeWorkers { polls: None };
+        }
+        let caller = rayon::current_thread_index();
+        let polls = Arc::new(Polls { stop: AtomicBool::new(false), closed: AtomicBool::new(false), running: 0.into() });
+        let shared = Arc::clone(&polls);
+        rayon::spawn_broadcast(move |worker| {
+            if Some(worker.index()) != caller {
+                shared.poll();
+            }
+        });
+        let others = threads - usize::from(caller.is_some());
+        let asked = Instant::now();
+        while polls.running.load(SeqCst) < others && asked.elapsed() < TAKE_UP {
+            std::thread::sleep(Duration::from_micros(20));
+        }
+        polls.closed.store(true, SeqCst);
+        AwakeWorkers { polls: Some(polls) }
+    }
+
+    /// How many workers poll now.
+    pub fn polling(&self) -> usize {
+        self.polls.as_ref().map_or(0, |p| p.running.load(SeqCst))
+    }
+}
+
+impl Polls {
+    /// Runs the pool's pending work, or pauses, until the guard drops; returns at once if
+    /// `start` has returned already.
+    fn poll(&self) {
+        self.running.fetch_add(1, SeqCst);
+        if !self.closed.load(SeqCst) {
+            while !self.stop.load(SeqCst) {
+                if rayon::yield_now() == Some(Yield::Idle) {
+                    (0..PAUSES_BETWEEN_POLLS).for_each(|_| std::hint::spin_loop());
+                    std::thread::yield_now();
+                }
+            }
+        }
+        self.running.fetch_sub(1, SeqCst);
+    }
+}
+
+impl Drop for AwakeWorkers {
+    fn drop(&mut self) {
+        if let Some(polls) = &self.polls {
+            polls.stop.store(true, SeqCst);
+            while polls.running.load(SeqCst) > 0 {
+                std::hint::spin_loop();
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_other_workers_poll_until_the_guard_drops() {
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let awake = AwakeWorkers::start();
+                assert_eq!(awake.polling(), threads - 1);
+                let polls = awake.polls.clone();
+                // The polling workers take the joins' second halves.
+                let (a, b) = rayon::join(|| 1, || 2);
+                assert_eq!(a + b, 3);
+                drop(awake);
+                assert!(polls.is_none_or(|p| p.running.load(SeqCst) == 0));
+            });
+        }
+    }
+}
