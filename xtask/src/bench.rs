@@ -226,7 +226,7 @@ fn run_paired(exe: &Path, args: &BenchArgs, workspace: &Path, lammps: &[LammpsRe
         let speeds = cpus::speeds(&all_cpus)?;
         let best = (0..speeds.len()).max_by(|&a, &b| speeds[a].total_cmp(&speeds[b]));
         fastest.set(best.map(|k| all_cpus[k]));
-        Ok(speeds)
+        Ok((speeds, cpus::speeds_together(&all_cpus)?))
     };
     let grainbond = |case, threads| {
         pin_for(threads)?;

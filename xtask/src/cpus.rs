@@ -10,6 +10,10 @@
 //! loop stays in registers, so the bound is that of the cores' speeds alone: the caches and
 //! memory the CPUs share with each other (and with other guests) can lower 2 threads further.
 //!
+//! Each CPU alone does not tell what two do together: the host may slow both while both work
+//! (measured here: 50-53 Gflop/s each alone, 39 each at once, minutes after 52 at once). So a
+//! round also measures the loop on every CPU at once, and quotes that bound too.
+//!
 //! Pinning sets this thread's affinity, which the processes it starts inherit; on systems
 //! other than Linux nothing is measured or pinned.
 
@@ -71,6 +75,29 @@ pub fn speeds(cpus: &[usize]) -> Result<Vec<f64>> {
         .collect()
 }
 
+/// The speed of each of `cpus` while all of them run the dense loop at once, one thread pinned
+/// to each (operations per second). Below [`speeds`] where the host slows its CPUs when they
+/// all work: it may run two vCPUs on the two hardware threads of one core, or lower their
+/// clocks together. The calling thread's own pinning is left as it was.
+pub fn speeds_together(cpus: &[usize]) -> Result<Vec<f64>> {
+    let start_line = std::sync::Barrier::new(cpus.len());
+    std::thread::scope(|scope| {
+        let runs: Vec<_> = cpus
+            .iter()
+            .map(|&cpu| {
+                let start_line = &start_line;
+                scope.spawn(move || -> Result<f64> {
+                    let pinned = pin(&[cpu]);
+                    start_line.wait(); // pinned or not, every thread starts the loop together
+                    pinned?;
+                    Ok(dense_loop_speed())
+                })
+            })
+            .collect();
+        runs.into_iter().map(|run| run.join().map_err(|_| "a CPU speed thread panicked")?).collect()
+    })
+}
+
 /// Operations per second of a dense floating-point loop on the calling thread.
 fn dense_loop_speed() -> f64 {
     let start = std::time::Instant::now();
@@ -97,6 +124,21 @@ pub fn thread_bound(speeds: &[f64]) -> Option<f64> {
     }
 }
 
+/// The most 2 threads can gain over 1 thread on the fastest CPU alone ([`speeds`]) when the
+/// two CPUs run at their speeds together ([`speeds_together`]): the two fastest together
+/// speeds' sum over the fastest alone; 1 for a single CPU.
+pub fn together_bound(alone: &[f64], together: &[f64]) -> Option<f64> {
+    let fastest_alone = alone.iter().copied().fold(0.0, f64::max);
+    let mut fastest_first = together.to_vec();
+    fastest_first.sort_by(|a, b| b.total_cmp(a));
+    match fastest_first[..] {
+        _ if fastest_alone <= 0.0 => None,
+        [first, second, ..] => Some((first + second) / fastest_alone),
+        [_] => Some(1.0),
+        [] => None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -111,6 +153,15 @@ mod tests {
     }
 
     #[test]
+    fn cpus_slowed_together_allow_less_than_alone() {
+        assert_eq!(together_bound(&[5.0, 5.0], &[5.0, 5.0]), Some(2.0));
+        assert_eq!(together_bound(&[5.0, 4.0], &[4.0, 3.5]), Some(1.5), "together 7.5 over the fastest alone");
+        assert_eq!(together_bound(&[5.0, 4.0, 2.0], &[1.0, 4.0, 3.5]), Some(1.5), "the two fastest together");
+        assert_eq!(together_bound(&[5.0], &[5.0]), Some(1.0));
+        assert_eq!(together_bound(&[], &[]), None);
+    }
+
+    #[test]
     fn the_allowed_cpus_can_be_pinned_to_and_measured() {
         let cpus = allowed().unwrap();
         if cpus.is_empty() {
@@ -121,5 +172,9 @@ mod tests {
         assert_eq!(allowed().unwrap(), cpus[..1], "pinned to the first CPU");
         pin(&cpus).unwrap();
         assert_eq!(allowed().unwrap(), cpus);
+        let together = speeds_together(&cpus).unwrap();
+        assert_eq!(together.len(), cpus.len());
+        assert!(together.iter().all(|&s| s > 1e7), "every CPU counted at once: {together:?}");
+        assert_eq!(allowed().unwrap(), cpus, "the caller's pinning is left alone");
     }
 }

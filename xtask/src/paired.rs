@@ -12,9 +12,9 @@
 //! round leaves the ratios as they are. Run once each in that order, the last runs paid for
 //! the first's speed: a host that slowed by a tenth a run lowered 2 threads / 1 by a tenth.
 //!
-//! Each round starts by measuring the speed of every CPU ([`crate::cpus`]): the single-thread
-//! runs of the round go to the fastest, and the round records the bound the CPUs set on
-//! 2 threads over 1.
+//! Each round starts by measuring the speed of every CPU ([`crate::cpus`]), alone and all at
+//! once: the single-thread runs of the round go to the fastest, and the round records the
+//! bounds the CPUs set on 2 threads over 1.
 
 use crate::Result;
 use crate::case::Case;
@@ -34,6 +34,8 @@ pub struct Round {
     /// The speed of each CPU at the start of the round (operations per second; empty where
     /// they are not measured).
     pub cpu_speeds: Vec<f64>,
+    /// The speed of each CPU while all of them run at once, measured right after.
+    pub cpu_speeds_together: Vec<f64>,
 }
 
 impl Round {
@@ -61,6 +63,12 @@ impl Round {
     pub fn thread_bound(&self) -> Option<f64> {
         crate::cpus::thread_bound(&self.cpu_speeds)
     }
+
+    /// The most 2 threads over 1 could be with the CPUs at their speeds together
+    /// ([`crate::cpus::together_bound`]).
+    pub fn together_bound(&self) -> Option<f64> {
+        crate::cpus::together_bound(&self.cpu_speeds, &self.cpu_speeds_together)
+    }
 }
 
 fn geometric_mean([a, b]: [f64; 2]) -> f64 {
@@ -77,12 +85,12 @@ pub struct Paired {
 }
 
 /// What a round runs: `grainbond(case, threads)` and, where given, `lammps(case)` return
-/// particle-steps/s; `cpus()`, called at the start of each round, measures the CPUs' speeds
-/// (and pins the single-thread runs that follow).
+/// particle-steps/s; `cpus()`, called at the start of each round, measures the CPUs' speeds,
+/// each alone and all at once (and pins the single-thread runs that follow).
 pub struct Engines<'a> {
     pub grainbond: &'a dyn Fn(Case, usize) -> Result<f64>,
     pub lammps: Option<&'a dyn Fn(Case) -> Result<f64>>,
-    pub cpus: &'a dyn Fn() -> Result<Vec<f64>>,
+    pub cpus: &'a dyn Fn() -> Result<(Vec<f64>, Vec<f64>)>,
 }
 
 /// Runs `rounds` rounds of `engines` on the lattice `counts`, each case's runs in a
@@ -93,12 +101,12 @@ pub fn run(rounds: usize, counts: [u32; 3], engines: &Engines) -> Result<Paired>
     for round in 1..=rounds {
         for case in [Case::Bonded, Case::Unbonded] {
             eprintln!("  paired round {round}/{rounds}, {}", case.name());
-            let cpu_speeds = cpus()?;
+            let (cpu_speeds, cpu_speeds_together) = cpus()?;
             let (one_thread, two_threads) = (grainbond(case, 1)?, grainbond(case, 2)?);
             let lammps = lammps.map(|measure| measure(case)).transpose()?;
             let two_threads_runs = [two_threads, grainbond(case, 2)?];
             let one_thread_runs = [one_thread, grainbond(case, 1)?];
-            all.push(Round { case, one_thread_runs, two_threads_runs, lammps, cpu_speeds });
+            all.push(Round { case, one_thread_runs, two_threads_runs, lammps, cpu_speeds, cpu_speeds_together });
         }
     }
     Ok(Paired { counts, rounds: all })
@@ -142,7 +150,7 @@ mod tests {
             Ok(base * tick() * if threads == 2 { 1.8 } else { 1.0 })
         };
         let lammps = |case: Case| Ok(if case == Case::Bonded { 1.0e6 } else { 8.0e6 } * tick());
-        let cpus = || Ok(vec![4.0, 3.0]);
+        let cpus = || Ok((vec![4.0, 3.0], vec![3.0, 3.0]));
         let engines = Engines { grainbond: &grainbond, lammps: Some(&lammps), cpus: &cpus };
         let paired = run(2, [46, 46, 47], &engines).unwrap();
         let cases: Vec<Case> = paired.rounds.iter().map(|r| r.case).collect();
@@ -152,6 +160,7 @@ mod tests {
             assert!((round.over_lammps().unwrap() - truth).abs() < 1e-9, "{round:?}");
             assert!((round.thread_speedup() - 1.8).abs() < 1e-9, "{round:?}");
             assert_eq!(round.thread_bound(), Some(1.75), "CPUs at 4 and 3 allow 7/4");
+            assert_eq!(round.together_bound(), Some(1.5), "at 3 each together, 6/4");
             // The runs themselves did slow down: the last 1-thread run is 0.9^4 of the first.
             let [first, last] = round.one_thread_runs;
             assert!((last / first - 0.9f64.powi(4)).abs() < 1e-9);
