@@ -149,10 +149,7 @@ pub fn run(args: &CaseArgs) -> Result<()> {
     };
     let start_rss_bytes = status_bytes("VmRSS")?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(args.threads).build()?;
-    let mut result = pool.install(|| {
-        let _awake = grainbond::AwakeWorkers::start();
-        measure(args, (nx, ny, nz))
-    })?;
+    let mut result = grainbond::AwakeWorkers::install(&pool, || measure(args, (nx, ny, nz)))?;
     result.start_rss_bytes = start_rss_bytes;
     result.peak_rss_bytes = status_bytes("VmHWM")?;
     println!("{}", serde_json::to_string(&result)?);

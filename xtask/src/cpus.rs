@@ -115,13 +115,7 @@ fn dense_loop_speed() -> f64 {
 /// The most 2 threads can gain over 1 thread on the fastest of CPUs of `speeds` (any unit):
 /// the two fastest's sum over the fastest; 2 for two equal CPUs.
 pub fn thread_bound(speeds: &[f64]) -> Option<f64> {
-    let mut fastest_first = speeds.to_vec();
-    fastest_first.sort_by(|a, b| b.total_cmp(a));
-    match fastest_first[..] {
-        [fastest, second, ..] if fastest > 0.0 => Some((fastest + second) / fastest),
-        [fastest] if fastest > 0.0 => Some(1.0),
-        _ => None,
-    }
+    together_bound(speeds, speeds)
 }
 
 /// The most 2 threads can gain over 1 thread on the fastest CPU alone ([`speeds`]) when the

@@ -55,10 +55,7 @@ pub const SLOW_TRAVEL: f64 = 3e-5;
 /// Runs the case in a rayon pool of the requested size and prints its [`HourglassResult`].
 pub fn run(args: &HourglassArgs) -> Result<()> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(args.threads).build()?;
-    let result = pool.install(|| {
-        let _awake = grainbond::AwakeWorkers::start();
-        measure(args)
-    })?;
+    let result = grainbond::AwakeWorkers::install(&pool, || measure(args))?;
     println!("{}", serde_json::to_string(&result)?);
     Ok(())
 }

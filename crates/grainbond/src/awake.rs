@@ -38,8 +38,7 @@ const PAUSES_BETWEEN_POLLS: usize = 32;
 ///
 /// ```
 /// let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-/// let sum: u64 = pool.install(|| {
-///     let _awake = grainbond::AwakeWorkers::start();
+/// let sum: u64 = grainbond::AwakeWorkers::install(&pool, || {
 ///     (0..100).map(|k| rayon::join(|| k, || 2 * k)).map(|(a, b)| a + b).sum()
 /// });
 /// assert_eq!(sum, 3 * 4950);
@@ -81,6 +80,15 @@ impl AwakeWorkers {
         }
         polls.closed.store(true, SeqCst);
         AwakeWorkers { polls: Some(polls) }
+    }
+
+    /// Runs `job` in `pool` with the pool's other workers polling through it: the use this
+    /// guard is made for, when `pool` serves this job alone.
+    pub fn install<T: Send>(pool: &rayon::ThreadPool, job: impl FnOnce() -> T + Send) -> T {
+        pool.install(|| {
+            let _awake = AwakeWorkers::start();
+            job()
+        })
     }
 
     /// How many workers poll now.

@@ -99,10 +99,7 @@ fn resume_run(path: &std::path::Path, out: &std::path::Path) -> Result<(), Strin
 /// ([`AwakeWorkers`]).
 fn in_awake_pool<T: Send>(job: impl FnOnce() -> T + Send) -> Result<T, String> {
     let pool = rayon::ThreadPoolBuilder::new().build().map_err(|e| format!("cannot start the worker threads: {e}"))?;
-    Ok(pool.install(|| {
-        let _awake = AwakeWorkers::start();
-        job()
-    }))
+    Ok(AwakeWorkers::install(&pool, job))
 }
 
 fn report(s: &grainbond::Summary, out: &std::path::Path) {
