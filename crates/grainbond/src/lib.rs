@@ -26,6 +26,7 @@
 //! ```
 
 mod awake;
+mod block_clock;
 mod blocks;
 mod contacts;
 mod error;
