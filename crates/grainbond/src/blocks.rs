@@ -18,19 +18,16 @@
 //! So every particle adds its interactions in index order, as a gather does, however the
 //! particles are cut: the cut only decides who computes what, so it may follow the thread
 //! count (one block on one thread: nothing crosses) and the work each interaction is expected
-//! to take: blocks are cut to about equal work ([`Work`]), or to shares of it by the speeds
-//! their threads ran at ([`crate::block_clock`]), so that the threads of a round finish
-//! together. A gather adds the zero slots of pairs apart too; skipping them changes no
+//! to take: blocks are cut to about equal work ([`Work`]), so that the threads of a round
+//! finish together. A gather adds the zero slots of pairs apart too; skipping them changes no
 //! bit, since a sum that starts at `+0` is never `-0`, and adding a zero to anything else
 //! leaves it as it is.
 
-use crate::block_clock::{BlockClock, EVEN_SHARE};
 use crate::world::resize_to_fit;
 use grainbond_geom::PairForces;
 use grainbond_geom::isa::widest;
 use grainbond_geom::math::Vector;
 use std::ops::Range;
-use std::time::Instant;
 
 /// Contact pair blocks a pass cuts the particles into for each of rayon's threads, where it
 /// has more than one (fewer where a block would be smaller than [`MIN_BLOCK`]): one, since
@@ -103,11 +100,6 @@ pub(crate) struct Layout {
     waited: u64,
     /// How many times a pass was found uneven ([`Layout::is_uneven_after`]).
     pub uneven_passes: u64,
-    /// The times of round 2's blocks since the last cut.
-    pub clock: BlockClock,
-    /// The share of the work the next cut gives each block, by the speeds measured (empty:
-    /// even shares).
-    shares: Vec<u64>,
 }
 
 /// Which interactions each particle block owns, which of them cross, and which crossing ones
@@ -129,18 +121,12 @@ pub(crate) struct BlockTable {
     /// A number a particle while building (kept to build without allocating): its work while
     /// the blocks are cut, then its fill position in `incoming`.
     cursor: Vec<u32>,
-    /// The share of the work each block was cut to, summed over the blocks before it (in units
-    /// of [`EVEN_SHARE`], `blocks + 1` entries): round 1's pieces follow the same shares.
-    share_bounds: Vec<u64>,
-    /// The modelled work of every block, as the cut counted it.
-    pub block_work: Vec<u64>,
 }
 
 impl Layout {
     /// Lays out the interactions `pairs` (`(i, j)`, `i < j`, sorted) of `n` particles for the
-    /// threads of the current rayon pool, `blocks_a_thread` blocks for each, `work(i, j)` that
-    /// of an interaction (in units of [`Work`]): of about equal work, or shares of it by the
-    /// speeds the blocks of the last cut ran at, where they were timed long enough.
+    /// threads of the current rayon pool, `blocks_a_thread` blocks of about equal work for
+    /// each, `work(i, j)` that of an interaction (in units of [`Work`]).
     pub fn build(
         &mut self,
         n: usize,
@@ -148,26 +134,9 @@ impl Layout {
         pairs: impl Iterator<Item = (u32, u32)> + Clone,
         work: impl Fn(u32, u32) -> u32,
     ) {
-        let started = Instant::now();
-        self.clock.share_out(&self.table.block_work, &mut self.shares);
-        self.table.build(n, blocks_a_thread, pairs, work, &self.shares);
+        self.table.build(n, blocks_a_thread, pairs, work);
         resize_to_fit(&mut self.out, self.table.crossing.len(), PairForces::default());
         (self.least_excess, self.waited) = (u64::MAX, 0);
-        self.clock.restart(self.table.blocks(), started.elapsed());
-    }
-
-    /// Cuts the next blocks to `shares` of the work (units of [`EVEN_SHARE`], one a block), as
-    /// if the clock had measured their speeds so.
-    #[cfg(test)]
-    pub fn share_as(&mut self, shares: &[u64]) {
-        self.shares = shares.to_vec();
-    }
-
-    /// Counts the times of the pass's round 2 just run; says whether its blocks' speeds since
-    /// the last cut leave it waiting so long on the slowest that a cut by them pays for itself
-    /// ([`BlockClock::is_slow_after_pass`]).
-    pub fn is_slow_after_pass(&mut self) -> bool {
-        self.clock.is_slow_after_pass(&self.table.block_work)
     }
 
     /// Counts a pass that reported `tally`; says whether the passes since the last cut waited so
@@ -228,11 +197,10 @@ impl BlockTable {
         blocks_a_thread: usize,
         pairs: impl Iterator<Item = (u32, u32)> + Clone,
         work: impl Fn(u32, u32) -> u32,
-        shares: &[u64],
     ) {
         let threads = rayon::current_num_threads();
         let wanted = if threads > 1 { blocks_a_thread * threads } else { 1 };
-        self.cut_by_work(n, wanted.min(n / MIN_BLOCK).max(1), pairs.clone(), work, shares);
+        self.cut_by_work(n, wanted.min(n / MIN_BLOCK).max(1), pairs.clone(), work);
         let blocks = self.blocks();
         self.starts.clear();
         self.crossing.clear();
@@ -280,15 +248,13 @@ impl BlockTable {
 
     /// Sets the bounds of `blocks` blocks of consecutive particles, each starting where the
     /// work of the particles before it (theirs and that of the interactions they are an end
-    /// of) reaches the blocks' shares before it (`shares`, one a block; even where they are
-    /// not as many) of the whole.
+    /// of) reaches its share of the whole.
     fn cut_by_work(
         &mut self,
         n: usize,
         blocks: usize,
         pairs: impl Iterator<Item = (u32, u32)>,
         work: impl Fn(u32, u32) -> u32,
-        shares: &[u64],
     ) {
         assert!(n < u32::MAX as usize, "more particles than a table can index");
         let particle_work = &mut self.cursor;
@@ -300,30 +266,17 @@ impl BlockTable {
             particle_work[j as usize] += w;
         }
         let total: u64 = particle_work.iter().map(|&w| u64::from(w)).sum();
-        let share = |b: usize| if shares.len() == blocks { shares[b] } else { EVEN_SHARE };
-        self.share_bounds.clear();
-        self.share_bounds.push(0);
-        for b in 0..blocks {
-            self.share_bounds.push(self.share_bounds[b] + share(b));
-        }
-        let all_shares = self.share_bounds[blocks];
+        let blocks = blocks as u64;
         self.bounds.clear();
         self.bounds.push(0);
-        self.block_work.clear();
-        // The work of the particles before `x`, and before the block it is in.
-        let (mut done, mut block_start) = (0, 0);
+        let mut done = 0; // work of the particles before `x`
         for (x, &w) in particle_work.iter().enumerate() {
-            let next = self.bounds.len();
-            if next < blocks && done * all_shares >= total * self.share_bounds[next] {
+            if (self.bounds.len() as u64) < blocks && done * blocks >= total * self.bounds.len() as u64 {
                 self.bounds.push(x as u32);
-                self.block_work.push(done - block_start);
-                block_start = done;
             }
             done += u64::from(w);
         }
-        self.block_work.push(done - block_start);
-        self.block_work.resize(blocks, 0);
-        self.bounds.resize(blocks, n as u32);
+        self.bounds.resize(blocks as usize, n as u32);
         self.bounds.push(n as u32);
     }
 
@@ -363,14 +316,10 @@ impl BlockTable {
         self.blocks()
     }
 
-    /// The positions in `crossing` of piece `p`: the share of them that block `p` was cut to.
+    /// The positions in `crossing` of piece `p`: its equal share.
     pub fn piece(&self, p: usize) -> Range<usize> {
-        let crossing = self.crossing.len() as u64;
-        let at = |q: usize| match (self.share_bounds.get(q), self.share_bounds.last()) {
-            (Some(&before), Some(&all)) if all > 0 => (crossing * before / all) as usize,
-            _ => 0, // not built: nothing crosses
-        };
-        at(p)..at(p + 1)
+        let (pieces, crossing) = (self.pieces(), self.crossing.len());
+        p * crossing / pieces..(p + 1) * crossing / pieces
     }
 
     /// The first interaction of the run piece `p` cuts per-interaction arrays at: that of its
@@ -487,16 +436,14 @@ pub(crate) fn add_both_shares(force: &mut [Vector], torque: &mut [Vector], [i, j
 /// middle)` cuts before block `middle` (the work of blocks `first..`), halving across rayon's
 /// threads; the results are combined in block order. Each block runs through [`widest`]: pass
 /// `run` marked `#[inline(always)]` so that its body is compiled for the widest build with it.
-/// With a `clock`, each block's time goes to it.
 pub(crate) fn in_blocks<W: Send, R: Send>(
     blocks: Range<usize>,
     work: W,
     split: &(impl Fn(W, usize, usize) -> (W, W) + Sync),
     run: impl Fn(usize, W) -> R + Sync,
     combine: fn(R, R) -> R,
-    clock: Option<&BlockClock>,
 ) -> R {
-    halving(blocks, work, split, &run, combine, clock)
+    halving(blocks, work, split, &run, combine)
 }
 
 /// [`in_blocks`], recursively.
@@ -506,26 +453,18 @@ fn halving<W: Send, R: Send>(
     split: &(impl Fn(W, usize, usize) -> (W, W) + Sync),
     run: &(impl Fn(usize, W) -> R + Sync),
     combine: fn(R, R) -> R,
-    clock: Option<&BlockClock>,
 ) -> R {
     if blocks.len() <= 1 {
-        let b = blocks.start;
-        let block = || {
-            widest(
-                #[inline(always)]
-                || run(b, work),
-            )
-        };
-        return match clock {
-            Some(clock) => clock.time(b, block),
-            None => block(),
-        };
+        return widest(
+            #[inline(always)]
+            || run(blocks.start, work),
+        );
     }
     let middle = blocks.start + blocks.len() / 2;
     let (first, second) = split(work, blocks.start, middle);
     let (a, b) = rayon::join(
-        || halving(blocks.start..middle, first, split, run, combine, clock),
-        || halving(middle..blocks.end, second, split, run, combine, clock),
+        || halving(blocks.start..middle, first, split, run, combine),
+        || halving(middle..blocks.end, second, split, run, combine),
     );
     combine(a, b)
 }
@@ -610,29 +549,6 @@ mod tests {
     }
 
     #[test]
-    fn blocks_take_their_shares_of_the_work_and_round_one_the_same_shares_of_its_pieces() {
-        let n = 4000;
-        let pairs = row_pairs(n);
-        let mut layout = build_on_four_threads(n, &pairs, |_, _| 1);
-        let even = layout.table.block_work.clone();
-        let ratios = [0.5, 1.5, 1.0, 1.0];
-        layout.share_as(&ratios.map(|r| (r * EVEN_SHARE as f64) as u64));
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(4).build().unwrap();
-        pool.install(|| layout.build(n, PAIR_BLOCKS_A_THREAD, pairs.iter().copied(), |_, _| 1));
-        let table = &layout.table;
-        let total: u64 = table.block_work.iter().sum();
-        assert_eq!(total, even.iter().sum::<u64>(), "the same work, cut otherwise");
-        // Each block within a particle's work (its own and its six pairs') of its share.
-        let most = (u64::from(Work::PARTICLE) + 6) as f64;
-        for (b, ratio) in ratios.iter().enumerate() {
-            let share = ratio / 4.0 * total as f64;
-            assert!((table.block_work[b] as f64 - share).abs() <= most, "block {b}: {:?}", table.block_work);
-            assert!(table.piece(b).len().abs_diff((ratio / 4.0 * table.crossing.len() as f64) as usize) <= 1);
-        }
-        assert_eq!(table.piece(3).end, table.crossing.len());
-    }
-
-    #[test]
     fn a_chunk_lists_its_interactions_less_the_crossing_ones() {
         let crossing = [3, 12, 15, 25];
         let mut listed = [0; 16];
@@ -701,17 +617,10 @@ mod tests {
         for threads in [1, 2, 3] {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
             let seen = pool.install(|| {
-                in_blocks(
-                    0..37,
-                    blocks.as_slice(),
-                    &split,
-                    run,
-                    |mut a, b| {
-                        a.extend(b);
-                        a
-                    },
-                    None,
-                )
+                in_blocks(0..37, blocks.as_slice(), &split, run, |mut a, b| {
+                    a.extend(b);
+                    a
+                })
             });
             assert_eq!(seen, blocks);
         }

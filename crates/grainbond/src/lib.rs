@@ -26,7 +26,6 @@
 //! ```
 
 mod awake;
-mod block_clock;
 mod blocks;
 mod contacts;
 mod error;

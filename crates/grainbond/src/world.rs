@@ -730,10 +730,8 @@ impl World {
         let pairs = self.sum_contact_forces(&mut force, &mut torque, dt);
         self.particles.force = force;
         self.particles.torque = torque;
-        let uneven = self.scratch.pair_blocks.is_uneven_after(&pairs);
-        if self.scratch.pair_blocks.is_slow_after_pass() || uneven {
-            // Contacts came and went since the last cut, or a thread ran slower than the
-            // other: even the threads' time out again.
+        if self.scratch.pair_blocks.is_uneven_after(&pairs) {
+            // Contacts came and went since the last cut: even the threads' work out again.
             self.lay_out_pairs();
         }
         let (wall_out, wall_count) = (&self.scratch.wall_out, self.walls.len());
@@ -741,8 +739,9 @@ impl World {
             wall.force = -(0..self.particles.len()).map(|i| wall_out[i * wall_count + w_index].force_i).sum::<Vector>();
         }
         self.contact_count = pairs.touching + touching_walls;
-        let compacted = self.bonds.as_mut().is_some_and(|bonds| bonds.store.compact());
-        if self.scratch.bond_blocks.is_slow_after_pass() || compacted {
+        if let Some(bonds) = &mut self.bonds
+            && bonds.store.compact()
+        {
             self.rebuild_bond_table();
         }
     }
@@ -763,7 +762,7 @@ impl World {
             spin: &self.predicted_spin,
         };
         let pass = BondPass { bodies, material: &bonds.material, reading: bonds.reading, dt };
-        let Layout { table, out, clock, .. } = &mut self.scratch.bond_blocks;
+        let Layout { table, out, .. } = &mut self.scratch.bond_blocks;
         let concatenate = |mut first: Vec<(usize, Breakage)>, second: Vec<(usize, Breakage)>| {
             first.extend(second);
             first
@@ -782,7 +781,6 @@ impl World {
                 slice.advance(&table.crossing[table.piece(p)], &pass, out)
             },
             concatenate,
-            None,
         );
 
         // Round 2: every other bond, summed as it goes.
@@ -826,7 +824,6 @@ impl World {
                 broke
             },
             concatenate,
-            Some(clock),
         );
         if broke.is_empty() && broke_inside.is_empty() {
             return false;
@@ -903,7 +900,7 @@ impl World {
             dt,
         };
         let pairs = &self.pairs.pairs;
-        let Layout { table, out, clock, .. } = &mut self.scratch.pair_blocks;
+        let Layout { table, out, .. } = &mut self.scratch.pair_blocks;
         let (wall_out, wall_count) = (&self.scratch.wall_out, self.walls.len());
         let crossing_touched = &mut self.scratch.crossing_touched;
         resize_to_fit(crossing_touched, table.crossing.len(), false);
@@ -936,7 +933,6 @@ impl World {
                 }
             },
             |(), ()| (),
-            None,
         );
         let crossing_touched: &[bool] = crossing_touched;
 
@@ -1013,7 +1009,6 @@ impl World {
                 Tally::contact_block(table, b, count, crossing_touched)
             },
             Tally::combine,
-            Some(clock),
         )
     }
 
@@ -1177,7 +1172,6 @@ impl World {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::block_clock::EVEN_SHARE;
 
     /// A column of touching beads settling under gravity on its fixed bottom layer: the
     /// contacts come and go unevenly along it, so the pair blocks go uneven and are cut anew,
@@ -1212,56 +1206,5 @@ mod tests {
             assert!(uneven > 0, "{threads} threads: the blocks never went uneven");
             assert!(state == one, "{threads} threads differ from 1");
         }
-    }
-
-    /// Blocks cut to shares by speed, however uneven, change no bit either: a bonded lattice
-    /// pulled apart at its top on 3 threads, its pair and bond blocks cut to shares 1 : 4 : 2.
-    #[test]
-    fn blocks_cut_to_shares_by_speed_change_no_bit() {
-        let scene = Scene::from_ron(
-            r#"Scene(
-            name: "pulled lattice",
-            materials: { "glass": (
-                density: 2600.0,
-                contact: (normal_damping: Restitution(0.5), mu_r: 0.1, mu_o: 0.1),
-                bond: Some((strength: Normal(mean: 0.05, std_dev: 0.02, floor: 0.005), strength_seed: 11)),
-            ) },
-            particles: [Lattice((origin: (0.00199, 0.002, 0.00199), spacing: 0.003999, counts: (12, 12, 12), radius: 0.002, material: "glass"))],
-            walls: { "floor": (shape: Plane((point: (0.0, 0.0, 0.0), normal: (0.0, 0.0, 1.0))), material: "glass") },
-            time_step: Auto(0.5),
-            stages: [
-                Bond((material: "glass", tolerance: 1e-9)),
-                Assign((group: "top", select: Region(HalfSpace(point: (0.0, 0.0, 0.045), normal: (0.0, 0.0, 1.0))),
-                    motion: Some(Driven((0.02, 0.0, 0.1))))),
-            ],
-            output: (final_checkpoint: false, plot: false),
-        )"#,
-            "column.ron",
-        )
-        .unwrap();
-        let run = |threads: usize| {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-            pool.install(|| {
-                let mut world = crate::run_scene(&scene, None).unwrap().world;
-                let skewed = [1, 4, 2].map(|r| r * EVEN_SHARE / 2);
-                if threads == 3 {
-                    world.scratch.pair_blocks.share_as(&skewed);
-                    world.lay_out_pairs();
-                    let bonds_a_thread: Vec<u64> = skewed.iter().flat_map(|&s| [s; BOND_BLOCKS_A_THREAD]).collect();
-                    world.scratch.bond_blocks.share_as(&bonds_a_thread);
-                    world.rebuild_bond_table();
-                    let bond_work = &world.scratch.bond_blocks.table.block_work;
-                    assert!(bond_work[2] > 3 * bond_work[0], "bond blocks cut to shares: {bond_work:?}");
-                }
-                for _ in 0..3000 {
-                    world.step();
-                }
-                let broken = world.bonds.as_ref().unwrap().broken.len();
-                assert!(broken > 50, "{broken} bonds broke");
-                assert!(world.contact_count() > 20, "{} contacts", world.contact_count());
-                ron::to_string(&world).unwrap()
-            })
-        };
-        assert!(run(3) == run(1), "3 threads at skewed shares differ from 1");
     }
 }
