@@ -27,7 +27,9 @@ use crate::world::resize_to_fit;
 use grainbond_geom::PairForces;
 use grainbond_geom::isa::widest;
 use grainbond_geom::math::Vector;
+use rayon::Yield;
 use std::ops::Range;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Contact pair blocks a pass cuts the particles into for each of rayon's threads, where it
 /// has more than one (fewer where a block would be smaller than [`MIN_BLOCK`]): one, since
@@ -462,11 +464,37 @@ fn halving<W: Send, R: Send>(
     }
     let middle = blocks.start + blocks.len() / 2;
     let (first, second) = split(work, blocks.start, middle);
+    let second_done = AtomicBool::new(false);
     let (a, b) = rayon::join(
-        || halving(blocks.start..middle, first, split, run, combine),
-        || halving(middle..blocks.end, second, split, run, combine),
+        || {
+            let a = halving(blocks.start..middle, first, split, run, combine);
+            wait_awake(&second_done);
+            a
+        },
+        || {
+            let b = halving(middle..blocks.end, second, split, run, combine);
+            second_done.store(true, Ordering::Release);
+            b
+        },
     );
     combine(a, b)
+}
+
+/// Waits until `done` is set, running the pool's pending work meanwhile (the other half
+/// itself, where no other thread took it) and pausing where there is none, but never asleep,
+/// as rayon's join would fall after a few tens of microseconds. On a shared host, a virtual CPU
+/// that falls idle is given to other guests, and taken back later: with the first half's thread
+/// sleeping at every join the other half outlasted, the 1e5 lattice on 2 threads lost 14-42 % of
+/// its CPU time to the host (steal, in `/proc/stat`), against 2-27 % waiting awake, which ran
+/// 1.11-1.83 times as fast in eight paired rounds (docs/decisions.md). Running pending work while waiting is what rayon's join does too, so a
+/// pool that serves several passes at once cannot deadlock on it: every job a waiting thread
+/// runs depends only on jobs of its own.
+fn wait_awake(done: &AtomicBool) {
+    while !done.load(Ordering::Acquire) {
+        if rayon::yield_now() == Some(Yield::Idle) {
+            std::hint::spin_loop();
+        }
+    }
 }
 
 #[cfg(test)]
@@ -602,6 +630,28 @@ mod tests {
         for pass in 0..1000 {
             assert!(!layout.is_uneven_after(&over), "pass {pass}: no cut does better");
         }
+    }
+
+    /// Passes that share a pool, each waiting awake on its halves, all finish: a waiting thread
+    /// runs the others' blocks rather than holding them up.
+    #[test]
+    fn passes_sharing_a_pool_wait_for_their_halves_without_deadlock() {
+        fn block(seed: usize, b: usize) -> usize {
+            (0..20_000).fold(b + seed, |x, k| x.wrapping_mul(31).wrapping_add(k))
+        }
+        fn pass(seed: usize) -> usize {
+            in_blocks(0..8, (), &|(), _, _| ((), ()), |b, ()| block(seed, b), usize::wrapping_add)
+        }
+        let passes = |seeds: std::ops::Range<usize>| seeds.map(pass).fold(0, usize::wrapping_add);
+        let (sent, received) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+            let (a, b) = pool.install(|| rayon::join(|| passes(0..50), || passes(50..100)));
+            sent.send(a.wrapping_add(b)).unwrap();
+        });
+        let expected = (0..100).flat_map(|seed| (0..8).map(move |b| block(seed, b))).fold(0, usize::wrapping_add);
+        let sums = received.recv_timeout(std::time::Duration::from_secs(60)).expect("the passes finish");
+        assert_eq!(sums, expected);
     }
 
     #[test]
