@@ -13,7 +13,7 @@
 
 use rayon::Yield;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering::SeqCst};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering::Acquire, Ordering::SeqCst};
 use std::time::{Duration, Instant};
 
 /// How long [`AwakeWorkers::start`] waits for the other workers to take up polling; a worker
@@ -103,15 +103,37 @@ impl Polls {
     fn poll(&self) {
         self.running.fetch_add(1, SeqCst);
         if !self.closed.load(SeqCst) {
-            while !self.stop.load(SeqCst) {
-                if rayon::yield_now() == Some(Yield::Idle) {
-                    (0..PAUSES_BETWEEN_POLLS).for_each(|_| std::hint::spin_loop());
-                    std::thread::yield_now();
-                }
-            }
+            run_pool_work_until(&self.stop, || {
+                (0..PAUSES_BETWEEN_POLLS).for_each(|_| std::hint::spin_loop());
+                std::thread::yield_now();
+            });
         }
         self.running.fetch_sub(1, SeqCst);
     }
+}
+
+/// Runs the current pool's pending work until `done` is set, calling `when_idle` each time
+/// there is none.
+fn run_pool_work_until(done: &AtomicBool, when_idle: impl Fn()) {
+    while !done.load(Acquire) {
+        if rayon::yield_now() == Some(Yield::Idle) {
+            when_idle();
+        }
+    }
+}
+
+/// Waits until `done` is set, running the pool's pending work meanwhile (the other half of a
+/// join itself, where no other thread took it) and pausing where there is none, but never
+/// asleep, as rayon's join would fall after a few tens of microseconds. On a shared host, a
+/// virtual CPU that falls idle is given to other guests, and taken back later: with the first
+/// half's thread sleeping at every join the other half outlasted, the 1e5 lattice on 2 threads
+/// lost 14-42 % of its CPU time to the host (steal, in `/proc/stat`), against 2-27 % waiting
+/// awake, which ran 1.11-1.83 times as fast in eight paired rounds (docs/decisions.md). Running
+/// pending work while waiting is what rayon's join does too, so a pool that serves several
+/// passes at once cannot deadlock on it: every job a waiting thread runs depends only on jobs
+/// of its own.
+pub(crate) fn wait_awake(done: &AtomicBool) {
+    run_pool_work_until(done, std::hint::spin_loop);
 }
 
 impl Drop for AwakeWorkers {

@@ -23,11 +23,11 @@
 //! bit, since a sum that starts at `+0` is never `-0`, and adding a zero to anything else
 //! leaves it as it is.
 
+use crate::awake::wait_awake;
 use crate::world::resize_to_fit;
 use grainbond_geom::PairForces;
 use grainbond_geom::isa::widest;
 use grainbond_geom::math::Vector;
-use rayon::Yield;
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -478,23 +478,6 @@ fn halving<W: Send, R: Send>(
         },
     );
     combine(a, b)
-}
-
-/// Waits until `done` is set, running the pool's pending work meanwhile (the other half
-/// itself, where no other thread took it) and pausing where there is none, but never asleep,
-/// as rayon's join would fall after a few tens of microseconds. On a shared host, a virtual CPU
-/// that falls idle is given to other guests, and taken back later: with the first half's thread
-/// sleeping at every join the other half outlasted, the 1e5 lattice on 2 threads lost 14-42 % of
-/// its CPU time to the host (steal, in `/proc/stat`), against 2-27 % waiting awake, which ran
-/// 1.11-1.83 times as fast in eight paired rounds (docs/decisions.md). Running pending work while waiting is what rayon's join does too, so a
-/// pool that serves several passes at once cannot deadlock on it: every job a waiting thread
-/// runs depends only on jobs of its own.
-fn wait_awake(done: &AtomicBool) {
-    while !done.load(Ordering::Acquire) {
-        if rayon::yield_now() == Some(Yield::Idle) {
-            std::hint::spin_loop();
-        }
-    }
 }
 
 #[cfg(test)]
