@@ -102,6 +102,8 @@ pub(crate) struct Layout {
     waited: u64,
     /// How many times a pass was found uneven ([`Layout::is_uneven_after`]).
     pub uneven_passes: u64,
+    /// The size of the rayon pool the blocks were cut for (zero: never cut).
+    threads: usize,
 }
 
 /// Which interactions each particle block owns, which of them cross, and which crossing ones
@@ -136,9 +138,17 @@ impl Layout {
         pairs: impl Iterator<Item = (u32, u32)> + Clone,
         work: impl Fn(u32, u32) -> u32,
     ) {
+        self.threads = rayon::current_num_threads();
         self.table.build(n, blocks_a_thread, pairs, work);
         resize_to_fit(&mut self.out, self.table.crossing.len(), PairForces::default());
         (self.least_excess, self.waited) = (u64::MAX, 0);
+    }
+
+    /// Whether the blocks were cut for a pool of the current one's size. A world built in one
+    /// pool and stepped in another (or outside any, on the global pool) would otherwise run
+    /// one block on many threads, or many on one.
+    pub fn fits_current_pool(&self) -> bool {
+        self.threads == rayon::current_num_threads()
     }
 
     /// Counts a pass that reported `tally`; says whether the passes since the last cut waited so

@@ -720,6 +720,12 @@ impl World {
     /// fixed order (its bonds, its pairs, its walls, each by index) whatever runs where (see
     /// the `blocks` module), and the forces on walls are summed over particles in index order.
     fn compute_forces(&mut self, dt: Real) {
+        if !self.scratch.pair_blocks.fits_current_pool() {
+            self.lay_out_pairs();
+        }
+        if self.bonds.is_some() && !self.scratch.bond_blocks.fits_current_pool() {
+            self.rebuild_bond_table();
+        }
         let mut force = std::mem::take(&mut self.particles.force);
         let mut torque = std::mem::take(&mut self.particles.torque);
         if self.sum_bond_forces(&mut force, &mut torque, dt) {
@@ -1206,5 +1212,37 @@ mod tests {
             assert!(uneven > 0, "{threads} threads: the blocks never went uneven");
             assert!(state == one, "{threads} threads differ from 1");
         }
+    }
+
+    /// A bonded block of beads built on one thread and stepped on three: its bond and pair
+    /// blocks are cut anew for the three (not left as one block, run by one thread), to the
+    /// same state as steps on one thread.
+    #[test]
+    fn blocks_are_cut_anew_for_the_pool_a_world_steps_in() {
+        let scene = Scene::from_ron(
+            r#"Scene(
+            name: "bonded block",
+            materials: { "glass": (density: 2600.0, contact: (stiffness: Scaled, k_n: 5.1e7, k_t: 5.1e7, mu_s: 0.3, mu_d: 0.3),
+                bond: Some((k_n: 5.1e7, k_s: 5.1e7, k_r: 5.1e6, k_o: 5.1e6, criterion: Paraboloid,
+                    thresholds: FromStrength(strength: 0.42, d_mean: 0.004)))) },
+            particles: [Lattice((origin: (0.0, 0.0, 0.0), spacing: 0.004, counts: (12, 12, 12), radius: 0.002, material: "glass"))],
+            gravity: (0.0, 0.0, -9.81),
+            time_step: Fixed(1e-7),
+            stages: [Bond((material: "glass", tolerance: 1e-9))],
+            output: (final_checkpoint: false, plot: false),
+        )"#,
+            "block.ron",
+        )
+        .unwrap();
+        let pool = |threads: usize| rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let built = || pool(1).install(|| crate::run_scene(&scene, None)).unwrap().world;
+        let steps = |world: &mut World| (0..20).for_each(|_| world.step());
+        let (mut on_one, mut on_three) = (built(), built());
+        assert_eq!(on_three.scratch.bond_blocks.table.blocks(), 1);
+        pool(1).install(|| steps(&mut on_one));
+        pool(3).install(|| steps(&mut on_three));
+        assert_eq!(on_three.scratch.bond_blocks.table.blocks(), 3 * BOND_BLOCKS_A_THREAD);
+        assert_eq!(on_three.scratch.pair_blocks.table.blocks(), 3 * PAIR_BLOCKS_A_THREAD);
+        assert!(ron::to_string(&on_three).unwrap() == ron::to_string(&on_one).unwrap(), "3 threads differ from 1");
     }
 }
