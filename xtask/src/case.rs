@@ -16,9 +16,6 @@ pub const DT: f64 = 1e-7;
 /// them gave a 2-thread ratio of 1.68x where three runs of 30-60 steps gave 2.08x on average
 /// (same binary, shared machine).
 pub const MIN_TIMED_STEPS: u64 = 30;
-/// Timed steps run in batches of this many ([`grainbond::World::steps_deferring_kick`]), the
-/// clock read between batches: a tenth of the fewest.
-const TIMED_BATCH: u64 = MIN_TIMED_STEPS / 10;
 
 /// Which interactions the lattice has.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
@@ -206,9 +203,8 @@ fn measure(args: &CaseArgs, counts: (u32, u32, u32)) -> Result<CaseResult> {
     let started = Instant::now();
     let mut steps = 0;
     while steps < MIN_TIMED_STEPS || started.elapsed() < target {
-        // Nothing is looked at between the steps of a batch: each opens the next.
-        world.steps_deferring_kick(TIMED_BATCH);
-        steps += TIMED_BATCH;
+        world.step_deferring_kick();
+        steps += 1;
     }
     world.finish_kick();
     let wall_s = started.elapsed().as_secs_f64();

@@ -22,9 +22,7 @@
 //! (for a neighbour list to know when to look). Told that the last step's closing half kick is
 //! still pending, it gives that kick first, in the same pass: it takes the same forces as the
 //! opening one, so a run of steps needs one pass over the particles a step, not two, for
-//! bitwise the same velocities. [`Opening`] is that pass over any run of particles, on the
-//! calling thread: a force pass that knows when a particle's sums are complete can open its
-//! next step there, while its state is in cache, and spare the pass of its own.
+//! bitwise the same velocities.
 //!
 //! ```
 //! use grainbond_integrate::{Motion, Motions, kick, drift, critical_time_step};
@@ -55,4 +53,4 @@ mod verlet;
 
 pub use critical::critical_time_step;
 pub use motion::{Motion, Motions};
-pub use verlet::{Opening, OpeningState, drift, drift_bound, kick, kick_drift_predict};
+pub use verlet::{drift, kick, kick_drift_predict};

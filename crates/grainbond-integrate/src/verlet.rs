@@ -194,11 +194,14 @@ pub fn kick_drift_predict(
     dt: Real,
     closing_pending: bool,
 ) -> Real {
-    let opening = Opening::new(inv_mass, inv_inertia, motion, gravity, dt, closing_pending);
+    let h = 0.5 * dt;
+    let n = position.len();
+    let (motion, free) = motion.columns();
+    let loads = Loads { force: &[], torque: &[], inv_mass, inv_inertia, motion, free, gravity }.checked(n);
     let lengths =
         [velocity.len(), spin.len(), predicted_velocity.len(), predicted_spin.len(), force.len(), torque.len()];
-    same_lengths(position.len(), &lengths);
-    let grain = grain(position.len());
+    same_lengths(n, &lengths);
+    let grain = grain(n);
     let forces = force.par_chunks_mut(grain).zip(torque.par_chunks_mut(grain));
     let fastest = position
         .par_chunks_mut(grain)
@@ -207,148 +210,62 @@ pub fn kick_drift_predict(
         .zip(predicted_velocity.par_chunks_mut(grain).zip(predicted_spin.par_chunks_mut(grain)))
         .zip(forces)
         .enumerate()
-        .map(|(c, ((((x, v), w), (pv, pw)), (f, t)))| {
-            let state = OpeningState { position: x, velocity: v, spin: w, predicted_velocity: pv, predicted_spin: pw };
-            widest(
+        .map(|(c, ((((position, velocity), spin), (predicted_velocity, predicted_spin)), (force, torque)))| {
+            let loads = loads.chunk(c * grain, force, torque);
+            let fastest = widest(
                 #[inline(always)]
-                move || opening.open(c * grain, state, f, t),
-            )
+                move || {
+                    grainbond_geom::with_lanes!(|isa| {
+                        let (mut fastest, mut fastest_lanes) = (0.0, F::splat(isa, 0.0));
+                        let mut i = 0;
+                        while i < position.len() {
+                            if i + LANES <= position.len() && loads.all_free(i) {
+                                let [x, v, w, pv, pw] = [
+                                    &mut *position,
+                                    &mut *velocity,
+                                    &mut *spin,
+                                    &mut *predicted_velocity,
+                                    &mut *predicted_spin,
+                                ]
+                                .map(|x| x[i..].first_chunk_mut::<LANES>().expect("four particles"));
+                                let (dv, dw) = loads.increments_four(isa, i, h);
+                                let (mut kicked_v, mut kicked_w) = (Run::load(isa, v), Run::load(isa, w));
+                                if closing_pending {
+                                    (kicked_v, kicked_w) = (kicked_v + dv, kicked_w + dw);
+                                }
+                                let (kicked_v, kicked_w) = (kicked_v + dv, kicked_w + dw);
+                                (Run::load(isa, x) + kicked_v.scale(dt)).store(x);
+                                fastest_lanes = kicked_v.largest_magnitude(fastest_lanes);
+                                kicked_v.store(v);
+                                kicked_w.store(w);
+                                (kicked_v + dv).store(pv);
+                                (kicked_w + dw).store(pw);
+                                i += LANES;
+                            } else {
+                                let (v, w) = (&mut velocity[i], &mut spin[i]);
+                                if closing_pending {
+                                    loads.kick(i, v, w, h);
+                                }
+                                loads.kick(i, v, w, h);
+                                position[i] += *v * dt;
+                                fastest = v.amax().max(fastest);
+                                let (pv, pw) = (&mut predicted_velocity[i], &mut predicted_spin[i]);
+                                (*pv, *pw) = (*v, *w);
+                                loads.kick(i, pv, pw, h);
+                                i += 1;
+                            }
+                        }
+                        fastest_lanes.0.into_iter().fold(fastest, Real::max)
+                    })
+                },
+            );
+            force.fill(Vector::zeros());
+            torque.fill(Vector::zeros());
+            fastest
         })
         .reduce(|| 0.0, Real::max);
-    drift_bound(fastest, dt)
-}
-
-/// How far a particle drifted at most in a step of `dt` at velocities whose components are at
-/// most `fastest` in magnitude (what [`Opening::open`] returns): `sqrt(3) dt fastest` (m).
-pub fn drift_bound(fastest: Real, dt: Real) -> Real {
     // |v| <= sqrt(3) max |v_c|; the rounding of `x + v dt` is far below the bound's slack.
     3.0_f64.sqrt() * fastest * dt
-}
-
-/// What [`kick_drift_predict`] reads of the particles besides their state and forces, with
-/// gravity, the step and whether the last step's closing kick comes first; [`Opening::open`]
-/// opens any run of particles with it, so that a force pass can open the next step of each
-/// particle as soon as its sums are final, while they are in cache.
-#[derive(Clone, Copy)]
-pub struct Opening<'a> {
-    loads: Loads<'a>,
-    dt: Real,
-    closing_pending: bool,
-}
-
-/// The state [`Opening::open`] changes of a run of particles, every slice holding just them.
-#[derive(Debug)]
-pub struct OpeningState<'a> {
-    pub position: &'a mut [Vector],
-    pub velocity: &'a mut [Vector],
-    pub spin: &'a mut [Vector],
-    pub predicted_velocity: &'a mut [Vector],
-    pub predicted_spin: &'a mut [Vector],
-}
-
-impl<'a> OpeningState<'a> {
-    /// The state of the first `at` particles, and that of the rest.
-    pub fn split_at(self, at: usize) -> (OpeningState<'a>, OpeningState<'a>) {
-        let split = |x: &'a mut [Vector]| x.split_at_mut(at);
-        let (position, velocity, spin) = (split(self.position), split(self.velocity), split(self.spin));
-        let (predicted_velocity, predicted_spin) = (split(self.predicted_velocity), split(self.predicted_spin));
-        let first = OpeningState {
-            position: position.0,
-            velocity: velocity.0,
-            spin: spin.0,
-            predicted_velocity: predicted_velocity.0,
-            predicted_spin: predicted_spin.0,
-        };
-        let rest = OpeningState {
-            position: position.1,
-            velocity: velocity.1,
-            spin: spin.1,
-            predicted_velocity: predicted_velocity.1,
-            predicted_spin: predicted_spin.1,
-        };
-        (first, rest)
-    }
-
-    /// The state of the particles `range` of these.
-    pub fn slice(&mut self, range: std::ops::Range<usize>) -> OpeningState<'_> {
-        OpeningState {
-            position: &mut self.position[range.clone()],
-            velocity: &mut self.velocity[range.clone()],
-            spin: &mut self.spin[range.clone()],
-            predicted_velocity: &mut self.predicted_velocity[range.clone()],
-            predicted_spin: &mut self.predicted_spin[range],
-        }
-    }
-}
-
-impl<'a> Opening<'a> {
-    /// The opening of a step of `dt` of the particles of `inv_mass`, `inv_inertia` and
-    /// `motion` (one entry each), the last step's closing kick first with `closing_pending`.
-    pub fn new(
-        inv_mass: &'a [Real],
-        inv_inertia: &'a [Real],
-        motion: &'a Motions,
-        gravity: Vector,
-        dt: Real,
-        closing_pending: bool,
-    ) -> Self {
-        let (motion, free) = motion.columns();
-        let loads = Loads { force: &[], torque: &[], inv_mass, inv_inertia, motion, free, gravity };
-        Opening { loads: loads.checked(inv_mass.len()), dt, closing_pending }
-    }
-
-    /// [`kick_drift_predict`] of the particles `first..first + force.len()` on this thread, with
-    /// their `state`, `force` and `torque` (which it clears); returns the largest magnitude of
-    /// a component of a velocity they drifted at ([`drift_bound`] makes it a distance).
-    /// Inline: it runs in the lanes of the build its caller was compiled for.
-    #[inline(always)]
-    pub fn open(&self, first: usize, state: OpeningState, force: &mut [Vector], torque: &mut [Vector]) -> Real {
-        let OpeningState { position, velocity, spin, predicted_velocity, predicted_spin } = state;
-        let lengths = [velocity.len(), spin.len(), predicted_velocity.len(), predicted_spin.len(), torque.len()];
-        same_lengths(position.len(), &lengths);
-        let (h, dt, closing_pending) = (0.5 * self.dt, self.dt, self.closing_pending);
-        let loads = self.loads.chunk(first, force, torque);
-        let fastest = grainbond_geom::with_lanes!(|isa| {
-            let (mut fastest, mut fastest_lanes) = (0.0, F::splat(isa, 0.0));
-            let mut i = 0;
-            while i < position.len() {
-                if i + LANES <= position.len() && loads.all_free(i) {
-                    let [x, v, w, pv, pw] =
-                        [&mut *position, &mut *velocity, &mut *spin, &mut *predicted_velocity, &mut *predicted_spin]
-                            .map(|x| x[i..].first_chunk_mut::<LANES>().expect("four particles"));
-                    let (dv, dw) = loads.increments_four(isa, i, h);
-                    let (mut kicked_v, mut kicked_w) = (Run::load(isa, v), Run::load(isa, w));
-                    if closing_pending {
-                        (kicked_v, kicked_w) = (kicked_v + dv, kicked_w + dw);
-                    }
-                    let (kicked_v, kicked_w) = (kicked_v + dv, kicked_w + dw);
-                    (Run::load(isa, x) + kicked_v.scale(dt)).store(x);
-                    fastest_lanes = kicked_v.largest_magnitude(fastest_lanes);
-                    kicked_v.store(v);
-                    kicked_w.store(w);
-                    (kicked_v + dv).store(pv);
-                    (kicked_w + dw).store(pw);
-                    i += LANES;
-                } else {
-                    let (v, w) = (&mut velocity[i], &mut spin[i]);
-                    if closing_pending {
-                        loads.kick(i, v, w, h);
-                    }
-                    loads.kick(i, v, w, h);
-                    position[i] += *v * dt;
-                    fastest = v.amax().max(fastest);
-                    let (pv, pw) = (&mut predicted_velocity[i], &mut predicted_spin[i]);
-                    (*pv, *pw) = (*v, *w);
-                    loads.kick(i, pv, pw, h);
-                    i += 1;
-                }
-            }
-            fastest_lanes.0.into_iter().fold(fastest, Real::max)
-        });
-        force.fill(Vector::zeros());
-        torque.fill(Vector::zeros());
-        fastest
-    }
 }
 
 #[cfg(test)]

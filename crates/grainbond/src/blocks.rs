@@ -27,7 +27,7 @@ use crate::awake::wait_awake;
 use crate::world::resize_to_fit;
 use grainbond_geom::PairForces;
 use grainbond_geom::isa::widest;
-use grainbond_geom::math::{Real, Vector};
+use grainbond_geom::math::Vector;
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -165,21 +165,19 @@ impl Layout {
     }
 }
 
-/// What a block of a pass reports, combined over blocks: its interactions that touch, the
-/// work it did (in units of [`Work`]), heaviest block and all, and where it opened the next
-/// step of its particles, the largest magnitude of a velocity component they drift at.
+/// What a block of a pass reports, combined over blocks: its interactions that touch, and the
+/// work it did (in units of [`Work`]), heaviest block and all.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Tally {
     pub touching: usize,
     pub heaviest: u64,
     pub total: u64,
-    pub fastest: Real,
 }
 
 impl Tally {
     /// The tally of one block that did `work`, `touching` of its interactions touching.
     pub fn block(touching: usize, work: u64) -> Tally {
-        Tally { touching, heaviest: work, total: work, fastest: 0.0 }
+        Tally { touching, heaviest: work, total: work }
     }
 
     /// The tally of contact block `b` of `table`, whose inside pairs (round 2's) touched
@@ -200,13 +198,7 @@ impl Tally {
 
     /// Two tallies as one.
     pub fn combine(a: Tally, b: Tally) -> Tally {
-        let fastest = a.fastest.max(b.fastest);
-        Tally {
-            touching: a.touching + b.touching,
-            heaviest: a.heaviest.max(b.heaviest),
-            total: a.total + b.total,
-            fastest,
-        }
+        Tally { touching: a.touching + b.touching, heaviest: a.heaviest.max(b.heaviest), total: a.total + b.total }
     }
 }
 
@@ -614,8 +606,8 @@ mod tests {
     #[test]
     fn blocks_are_cut_anew_once_the_passes_waited_what_a_cut_costs() {
         let mut layout = build_on_four_threads(1100, &row_pairs(1100), |_, _| 1);
-        let even = Tally { touching: 0, heaviest: 1000, total: 4000, fastest: 0.0 };
-        let over = Tally { touching: 0, heaviest: 1050, total: 4000, fastest: 0.0 }; // a twentieth of a pass waited
+        let even = Tally { touching: 0, heaviest: 1000, total: 4000 };
+        let over = Tally { touching: 0, heaviest: 1050, total: 4000 }; // a twentieth of a pass waited
         for pass in 0..1000 {
             assert!(!layout.is_uneven_after(&even), "pass {pass}: even blocks");
         }

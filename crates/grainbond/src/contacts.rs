@@ -7,6 +7,7 @@
 //! where changes no result.
 
 use crate::pairs::SpringsMut;
+use crate::particles::Particles;
 use grainbond_contact::lanes::frictional_contact_lanes;
 use grainbond_contact::{PreparedMaterial, frictional_contact_over_step};
 use grainbond_geom::isa::Isa;
@@ -91,77 +92,51 @@ impl Listing for Consecutive {
     }
 }
 
-/// What the contact law of every pair of a pass reads but the particles' motion ([`Moving`]).
+/// What the contact law of every pair of a pass reads.
 pub(crate) struct Contacts<'a> {
-    /// Every particle's radius, mass and material.
-    pub radius: &'a [Real],
-    pub mass: &'a [Real],
-    pub material: &'a [usize],
+    pub particles: &'a Particles,
+    /// The velocities and spins predicted at the end of the step.
+    pub predicted: (&'a [Vector], &'a [Vector]),
     /// Contact materials of every material pair, `contact[a * material_count + b]`.
     pub contact: &'a [PreparedMaterial],
     pub material_count: usize,
     pub dt: Real,
 }
 
-/// The motion of the particles `first..first + position.len()`, every slice holding just
-/// them: their positions, the velocities and spins of the middle of the step (that drifted
-/// them) and those predicted for its end. The pairs a pass evaluates with it lie among them:
-/// round 2 of a block reads its own particles only, while it changes those it is done with.
-#[derive(Clone, Copy)]
-pub(crate) struct Moving<'a> {
-    pub first: usize,
-    pub position: &'a [Vector],
-    pub velocity: &'a [Vector],
-    pub spin: &'a [Vector],
-    pub predicted_velocity: &'a [Vector],
-    pub predicted_spin: &'a [Vector],
-}
-
 /// The particle columns a contact reads, every one cut to the same length (one bounds check
-/// of an index then serves them all) and indexed from `first`: the bodies (drift velocities
-/// the half-step ones, current velocities the predicted ones), masses and materials.
+/// of an index then serves them all): the bodies (drift velocities the half-step ones, current
+/// velocities the predicted ones), masses and materials.
 struct Columns<'a> {
-    first: usize,
     bodies: Bodies<'a>,
     mass: &'a [Real],
     material: &'a [usize],
 }
 
-impl Columns<'_> {
-    /// The particles of a pair, as indices into the columns.
-    #[inline(always)]
-    fn local(&self, pair: [u32; 2]) -> [usize; 2] {
-        pair.map(|x| x as usize - self.first)
-    }
-}
-
 impl Contacts<'_> {
     #[inline(always)]
-    fn columns<'c>(&'c self, moving: &Moving<'c>) -> Columns<'c> {
-        let (first, n) = (moving.first, moving.position.len());
+    fn columns(&self) -> Columns<'_> {
+        let p = self.particles;
+        let n = p.position.len();
+        let (velocity, spin) = self.predicted;
         let bodies = Bodies {
-            position: moving.position,
-            radius: &self.radius[first..],
-            drift_velocity: moving.velocity,
-            drift_spin: moving.spin,
-            velocity: moving.predicted_velocity,
-            spin: moving.predicted_spin,
+            position: &p.position,
+            radius: &p.radius,
+            drift_velocity: &p.velocity,
+            drift_spin: &p.spin,
+            velocity,
+            spin,
         };
-        let (mass, material) = (&self.mass[first..][..n], &self.material[first..][..n]);
-        Columns { first, bodies: bodies.cut(), mass, material }
+        Columns { bodies: bodies.cut(), mass: &p.mass[..n], material: &p.material[..n] }
     }
 
-    /// The forces of the pairs `pairs[k]`, `k` listed (at most [`CONTACT_CHUNK`]), among the
-    /// particles of `moving`, advanced by the step with their springs (`springs`' entry
-    /// `k - start`). Returns the positions in `listed` of the pairs that touch, increasing
-    /// (listed into `touching`), and hands their forces to `sink` in that order, with the
-    /// position and the pair's particles counted from `moving.first`: `sink(m, [i, j], forces)`;
-    /// the springs of the others are cleared.
-    #[allow(clippy::too_many_arguments)]
+    /// The forces of the pairs `pairs[k]`, `k` listed (at most [`CONTACT_CHUNK`]),
+    /// advanced by the step with their springs (`springs`' entry `k - start`). Returns the
+    /// positions in `listed` of the pairs that touch, increasing (listed into `touching`), and
+    /// hands their forces to `sink` in that order, with the position and the pair's particles:
+    /// `sink(m, [i, j], forces)`; the springs of the others are cleared.
     #[inline(always)]
     pub fn evaluate_listed<'t>(
         &self,
-        moving: &Moving,
         pairs: &[[u32; 2]],
         listed: impl Listing,
         springs: &mut SpringsMut,
@@ -169,7 +144,7 @@ impl Contacts<'_> {
         touching: &'t mut [u8; CONTACT_CHUNK],
         sink: &mut impl FnMut(u8, [usize; 2], &PairForces),
     ) -> &'t [u8] {
-        let c = &self.columns(moving);
+        let c = &self.columns();
         let mut count = 0;
         grainbond_geom::with_lanes!(|isa| {
             let b = &c.bodies;
@@ -180,8 +155,8 @@ impl Contacts<'_> {
                     isa,
                     b.position,
                     b.radius,
-                    &ks.map(|k| c.local(pairs[k])[0]),
-                    &ks.map(|k| c.local(pairs[k])[1]),
+                    &ks.map(|k| pairs[k][0] as usize),
+                    &ks.map(|k| pairs[k][1] as usize),
                 );
                 // The touching lanes' positions, packed by a table rather than lane by lane.
                 let touch = touch as usize & ((1 << LANES) - 1);
@@ -197,7 +172,7 @@ impl Contacts<'_> {
             }
             for m in LANES * groups..listed.len() {
                 let k = listed.pair(m);
-                let [i, j] = c.local(pairs[k]);
+                let [i, j] = pairs[k].map(|x| x as usize);
                 if spheres_touch(b.position[i], b.radius[i], b.position[j], b.radius[j]) {
                     touching[count] = m as u8;
                     count += 1;
@@ -213,8 +188,8 @@ impl Contacts<'_> {
                 if !self.evaluate_lanes(isa, c, pairs, listed, lanes, four.len(), springs, start, sink) {
                     for &m in four {
                         let k = listed.pair(m as usize);
-                        let forces = self.evaluate(c, c.local(pairs[k]), springs, k - start).unwrap_or_default();
-                        sink(m, c.local(pairs[k]), &forces);
+                        let forces = self.evaluate(c, pairs[k], springs, k - start).unwrap_or_default();
+                        sink(m, pairs[k].map(|x| x as usize), &forces);
                     }
                 }
             }
@@ -228,12 +203,13 @@ impl Contacts<'_> {
         c.material[i] * self.material_count + c.material[j]
     }
 
-    /// The forces of the pair `[i, j]` (indices into `c`) advanced by the step with its springs
-    /// (`springs`' entry `k`), or `None` (and the springs cleared) where the two do not touch.
-    /// The springs stretch by the relative motion at half-step velocities; the dashpots take
-    /// the predicted ones.
+    /// The forces of the pair `[i, j]` advanced by the step with its springs (`springs`'
+    /// entry `k`), or `None` (and the springs cleared) where the two do not touch. The springs
+    /// stretch by the relative motion at half-step velocities; the dashpots take the predicted
+    /// ones.
     #[inline(always)]
-    fn evaluate(&self, c: &Columns, [i, j]: [usize; 2], springs: &mut SpringsMut, k: usize) -> Option<PairForces> {
+    fn evaluate(&self, c: &Columns, [i, j]: [u32; 2], springs: &mut SpringsMut, k: usize) -> Option<PairForces> {
+        let (i, j) = (i as usize, j as usize);
         let b = &c.bodies;
         let Some(geometry) = touching_spheres(b.position[i], b.radius[i], b.position[j], b.radius[j]) else {
             springs.forget(k);
@@ -270,8 +246,8 @@ impl Contacts<'_> {
         sink: &mut impl FnMut(u8, [usize; 2], &PairForces),
     ) -> bool {
         let ks: [usize; LANES] = lanes.map(|m| listed.pair(m as usize));
-        let i: [usize; LANES] = ks.map(|k| c.local(pairs[k])[0]);
-        let j: [usize; LANES] = ks.map(|k| c.local(pairs[k])[1]);
+        let i: [usize; LANES] = ks.map(|k| pairs[k][0] as usize);
+        let j: [usize; LANES] = ks.map(|k| pairs[k][1] as usize);
         let Some(SpherePairsLanes { a_i, a_j, geometry, drift, current }) =
             SpherePairsLanes::between(isa, &c.bodies, &i, &j)
         else {
@@ -299,7 +275,6 @@ impl Contacts<'_> {
 mod tests {
     use super::*;
     use crate::pairs::PairList;
-    use crate::particles::Particles;
     use grainbond_contact::{ContactHistory, ContactMaterial, NormalDamping};
     use grainbond_integrate::Motion;
     use grainbond_scene::ParticleInit;
@@ -330,22 +305,12 @@ mod tests {
         let wax = ContactMaterial { mu_s: 0.05, mu_d: 0.04, ..Default::default() };
         let contact: Vec<PreparedMaterial> =
             [&glass, &wax, &wax, &wax].map(|m| PreparedMaterial::new(m.clone())).into_iter().collect();
-        let p = &particles;
         let contacts = Contacts {
-            radius: &p.radius,
-            mass: &p.mass,
-            material: &p.material,
+            particles: &particles,
+            predicted: (&predicted_velocity, &predicted_spin),
             contact: &contact,
             material_count: 2,
             dt: 1e-6,
-        };
-        let moving = Moving {
-            first: 0,
-            position: &p.position,
-            velocity: &p.velocity,
-            spin: &p.spin,
-            predicted_velocity: &predicted_velocity,
-            predicted_spin: &predicted_spin,
         };
         let n = particles.len() as u32;
         let pairs: Vec<[u32; 2]> = (0..n).flat_map(|i| (i + 1..(i + 4).min(n)).map(move |j| [i, j])).collect();
@@ -369,17 +334,17 @@ mod tests {
         let mut touching = [0; CONTACT_CHUNK];
         for (c, (run, out)) in listed.chunks(CONTACT_CHUNK).zip(out.chunks_mut(CONTACT_CHUNK)).enumerate() {
             let mut sink = |m: u8, _, forces: &PairForces| out[m as usize] = *forces;
-            for &m in contacts.evaluate_listed(&moving, &pairs, run, &mut springs, 0, &mut touching, &mut sink) {
+            for &m in contacts.evaluate_listed(&pairs, run, &mut springs, 0, &mut touching, &mut sink) {
                 touches[c * CONTACT_CHUNK + m as usize] = true;
             }
         }
         let touching = touches.iter().filter(|&&t| t).count();
-        let columns = contacts.columns(&moving);
+        let columns = contacts.columns();
         let mut scalar_springs = scalar_list.springs.as_mut();
         let scalar: Vec<_> = pairs
             .iter()
             .enumerate()
-            .map(|(k, &pair)| contacts.evaluate(&columns, columns.local(pair), &mut scalar_springs, k))
+            .map(|(k, &pair)| contacts.evaluate(&columns, pair, &mut scalar_springs, k))
             .collect();
         let bits = |f: &PairForces| [f.force_i, f.torque_i, f.torque_j].map(|v| v.map(Real::to_bits));
         let history = |h: ContactHistory| [h.tangential, h.rolling, h.torsion].map(|v| v.map(Real::to_bits));

@@ -55,11 +55,6 @@ impl Recorder {
         Ok(recorder)
     }
 
-    /// When the next row is due.
-    pub fn next_time(&self) -> Real {
-        self.next_time
-    }
-
     /// True when the interval has passed since the last row.
     pub fn is_due(&self, world: &World) -> bool {
         world.has_reached(self.next_time)

@@ -212,15 +212,12 @@ struct Runner<'a> {
 }
 
 impl Runner<'_> {
-    /// Steps with the watchdog, the probes, the snapshots and the checkpoints: as many as can
-    /// run with nothing looking at the world until the last of them ([`Runner::quiet_steps`],
-    /// `looks(time, step)` saying whether the stage looks after a step that ends there), each
-    /// opening the next ([`World::steps_deferring_kick`]). The last one's closing half kick is
-    /// left to the next step unless something reads the velocities now.
-    fn step(&mut self, world: &mut World, looks: impl Fn(Real, u64) -> bool) -> Result<(), RunError> {
-        let count = self.quiet_steps(world, looks);
-        world.steps_deferring_kick(count);
-        self.state.watchdog.steps_since_check += count;
+    /// One step with the watchdog, the probes, the snapshots and the checkpoints. The step's
+    /// closing half kick is left to the next one ([`World::step_deferring_kick`]) unless one of
+    /// them reads the velocities now.
+    fn step(&mut self, world: &mut World) -> Result<(), RunError> {
+        world.step_deferring_kick();
+        self.state.watchdog.steps_since_check += 1;
         let due = self.recorder.is_due(world);
         let check = due || self.state.watchdog.steps_since_check >= CHECK_INTERVAL;
         let snapshot = self.snapshot_is_due(world);
@@ -244,29 +241,6 @@ impl Runner<'_> {
             self.write_checkpoint(world)?;
         }
         Ok(())
-    }
-
-    /// How many steps can run before one after which something looks at the world: a probe
-    /// row, a snapshot or a checkpoint comes due, the watchdog checks, or `looks(time, step)`
-    /// for the time and step count it ends at; that step included, so at least one.
-    fn quiet_steps(&self, world: &World, looks: impl Fn(Real, u64) -> bool) -> u64 {
-        let watchdog = CHECK_INTERVAL.saturating_sub(self.state.watchdog.steps_since_check).max(1);
-        let snapshot = self.snapshots.is_some() && self.scene.output.vtk_interval.is_some();
-        let checkpoint = self.scene.output.checkpoint_interval.is_some();
-        let (mut time, mut step) = (world.time, world.step);
-        for count in 1..watchdog {
-            time += world.dt; // as the steps add it up
-            step += 1;
-            let reached = |at: Real| World::reached(time, world.dt, at);
-            if reached(self.recorder.next_time())
-                || (snapshot && reached(self.state.next_snapshot))
-                || (checkpoint && reached(self.state.next_checkpoint))
-                || looks(time, step)
-            {
-                return count;
-            }
-        }
-        watchdog
     }
 
     fn snapshot_is_due(&self, world: &World) -> bool {
@@ -342,8 +316,7 @@ impl Runner<'_> {
                 while let Progress::Run { until } = self.state.progress
                     && !world.has_reached(until)
                 {
-                    let dt = world.dt;
-                    self.step(world, |time, _| World::reached(time, dt, until))?;
+                    self.step(world)?;
                 }
                 format!("ran {} s", run.duration)
             }
@@ -398,10 +371,6 @@ impl Runner<'_> {
             |world: &World| world.particles.kinetic_energy() / world.particles.free_count().max(1) as Real;
         // Check, then step: a run resumed from a checkpoint written after a step makes the
         // same checks.
-        let checks = |time: Real, step: u64| {
-            let elapsed = time - start;
-            (step.is_multiple_of(CHECK_INTERVAL) && elapsed >= settle.min_time) || elapsed >= settle.max_time
-        };
         loop {
             let elapsed = world.time - start;
             if world.step.is_multiple_of(CHECK_INTERVAL) && elapsed >= settle.min_time {
@@ -420,7 +389,7 @@ impl Runner<'_> {
                 ));
                 return Ok(format!("stopped at max_time, {energy:.3e} J per particle"));
             }
-            self.step(world, checks)?;
+            self.step(world)?;
         }
     }
 
@@ -452,8 +421,7 @@ impl Runner<'_> {
             if curve.finished(&load.until, displacement, time) {
                 break;
             }
-            // The curve takes the force after every step.
-            self.step(world, |_, _| true)?;
+            self.step(world)?;
         }
         let Progress::Load { curve, .. } = std::mem::take(&mut self.state.progress) else { unreachable!("set above") };
         let result = curve.result(&load.group, load.section_diameter, &load.until);

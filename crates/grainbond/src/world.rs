@@ -4,7 +4,7 @@ use crate::blocks::{
     BOND_BLOCKS_A_THREAD, Layout, PAIR_BLOCKS_A_THREAD, Tally, Work, add_both_shares, add_first_share, in_blocks,
     list_inside,
 };
-use crate::contacts::{CONTACT_CHUNK, Consecutive, Contacts, Moving};
+use crate::contacts::{CONTACT_CHUNK, Consecutive, Contacts};
 use crate::error::RunError;
 use crate::mixing::mix;
 use crate::pairs::{PairList, SpringsMut, unbonded};
@@ -15,12 +15,11 @@ use grainbond_contact::{
 };
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{Bodies, PairForces, Wall, sphere_sphere, spheres_touch, touching_spheres};
-use grainbond_integrate::{Motion, Opening, OpeningState, drift_bound, kick, kick_drift_predict};
+use grainbond_integrate::{Motion, kick, kick_drift_predict};
 use grainbond_neighbor::{VerletList, linked_cell_pairs, morton_order};
 use grainbond_scene::{Region, Scene, Selection, TimeStep};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::ops::Range;
 
 /// A wall taking part in the run.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -257,10 +256,6 @@ pub struct World {
     /// ([`World::step_deferring_kick`]); written only then, so other checkpoints read as before.
     #[serde(default, skip_serializing_if = "is_false")]
     kick_pending: bool,
-    /// Within [`World::steps_deferring_kick`] only: the next step was opened by the last force
-    /// pass, whose particles drifted at most this far (m).
-    #[serde(skip)]
-    opened: Option<Real>,
 }
 
 fn is_false(b: &bool) -> bool {
@@ -342,7 +337,6 @@ impl World {
             lost: Vec::new(),
             ids: Vec::new(),
             kick_pending: false,
-            opened: None,
         };
         world.update_neighbors(None);
         world.dt = world.time_step_for(scene);
@@ -543,39 +537,19 @@ impl World {
     /// then the positions, forces and torques are those of the end of the step, the velocities
     /// and spins those of its middle.
     pub fn step_deferring_kick(&mut self) {
-        self.advance(false);
-    }
-
-    /// `count` times [`World::step_deferring_kick`], bitwise, for a caller that looks at
-    /// nothing between them: each step but the last opens the next one within its force pass
-    /// (the half kicks, drift and prediction of [`kick_drift_predict`]), particle by particle
-    /// as their sums are complete and in cache, rather than in a pass of their own.
-    pub fn steps_deferring_kick(&mut self, count: u64) {
-        for k in 0..count {
-            self.advance(k + 1 < count);
-        }
-    }
-
-    /// One step, its closing half kick left pending; with `open_next`, the next step opened.
-    fn advance(&mut self, open_next: bool) {
-        let drifted = match self.opened.take() {
-            Some(drifted) => drifted,
-            None => {
-                let p = &mut self.particles;
-                let (pv, pw) = (&mut self.predicted_velocity, &mut self.predicted_spin);
-                let (x, v, w) = (&mut p.position, &mut p.velocity, &mut p.spin);
-                let (f, t, g, dt) = (&mut p.force, &mut p.torque, self.gravity, self.dt);
-                let (m, i, motion, closing) = (&p.inv_mass, &p.inv_inertia, &p.motion, self.kick_pending);
-                kick_drift_predict(x, v, w, pv, pw, f, t, m, i, motion, g, dt, closing)
-            }
-        };
+        let p = &mut self.particles;
+        let (pv, pw) = (&mut self.predicted_velocity, &mut self.predicted_spin);
+        let (x, v, w) = (&mut p.position, &mut p.velocity, &mut p.spin);
+        let (f, t, g, dt) = (&mut p.force, &mut p.torque, self.gravity, self.dt);
+        let (m, i, motion, closing) = (&p.inv_mass, &p.inv_inertia, &p.motion, self.kick_pending);
+        let drifted = kick_drift_predict(x, v, w, pv, pw, f, t, m, i, motion, g, dt, closing);
         for wall in &mut self.walls {
             wall.shape.translate(wall.velocity * self.dt);
         }
         self.time += self.dt;
         self.step += 1;
         self.update_neighbors(Some(drifted));
-        self.compute_forces(self.dt, open_next);
+        self.compute_forces(self.dt);
         self.kick_pending = true;
     }
 
@@ -594,12 +568,7 @@ impl World {
     /// Whether the simulated time has reached `time`, to within half a step (steps add up
     /// `dt` with rounding).
     pub fn has_reached(&self, time: Real) -> bool {
-        World::reached(self.time, self.dt, time)
-    }
-
-    /// Whether a world at `now`, stepping by `dt`, has reached `time` ([`World::has_reached`]).
-    pub fn reached(now: Real, dt: Real, time: Real) -> bool {
-        now + 0.5 * dt >= time
+        self.time + 0.5 * self.dt >= time
     }
 
     /// Whether the velocities and spins wait for the closing half kick of the last step
@@ -740,7 +709,7 @@ impl World {
         self.finish_kick();
         self.particles.force.fill(Vector::zeros());
         self.particles.torque.fill(Vector::zeros());
-        self.compute_forces(0.0, false);
+        self.compute_forces(0.0);
     }
 
     /// Evaluates every interaction at the current positions and predicted velocities,
@@ -750,7 +719,7 @@ impl World {
     /// Bitwise the same for any number of threads: every particle sums its interactions in a
     /// fixed order (its bonds, its pairs, its walls, each by index) whatever runs where (see
     /// the `blocks` module), and the forces on walls are summed over particles in index order.
-    fn compute_forces(&mut self, dt: Real, open_next: bool) {
+    fn compute_forces(&mut self, dt: Real) {
         if !self.scratch.pair_blocks.fits_current_pool() {
             self.lay_out_pairs();
         }
@@ -764,10 +733,7 @@ impl World {
             self.refresh_pairs();
         }
         let touching_walls = self.evaluate_walls(dt);
-        let pairs = self.sum_contact_forces(&mut force, &mut torque, dt, open_next);
-        if open_next {
-            self.opened = Some(drift_bound(pairs.fastest, self.dt));
-        }
+        let pairs = self.sum_contact_forces(&mut force, &mut torque, dt);
         self.particles.force = force;
         self.particles.torque = torque;
         if self.scratch.pair_blocks.is_uneven_after(&pairs) {
@@ -928,38 +894,23 @@ impl World {
     }
 
     /// Adds every particle's contact forces (pairs, then walls from their slots) to `force` and
-    /// `torque` (which hold its bond sums, or zero), advancing the contact springs by `dt`;
-    /// returns how many pairs touch, and the work of the blocks. With `open_next`, each
-    /// particle's next step is opened ([`kick_drift_predict`]) as soon as its sums are complete,
-    /// and the tally says how fast the particles drift.
-    fn sum_contact_forces(&mut self, force: &mut [Vector], torque: &mut [Vector], dt: Real, open_next: bool) -> Tally {
-        let p = &mut self.particles;
+    /// `torque` (which hold its bond sums, or zero),
+    /// advancing the contact springs by `dt`; returns how many pairs touch, and the work of the
+    /// blocks.
+    fn sum_contact_forces(&mut self, force: &mut [Vector], torque: &mut [Vector], dt: Real) -> Tally {
         let contacts = Contacts {
-            radius: &p.radius,
-            mass: &p.mass,
-            material: &p.material,
+            particles: &self.particles,
+            predicted: (&self.predicted_velocity, &self.predicted_spin),
             contact: &self.contact,
             material_count: self.material_count,
             dt,
         };
-        // The closing kick of this step is pending: the opening gives it first.
-        let opening =
-            open_next.then(|| Opening::new(&p.inv_mass, &p.inv_inertia, &p.motion, self.gravity, self.dt, true));
-        let (pv, pw) = (&mut self.predicted_velocity, &mut self.predicted_spin);
-        let motion = OpeningState {
-            position: &mut p.position,
-            velocity: &mut p.velocity,
-            spin: &mut p.spin,
-            predicted_velocity: pv,
-            predicted_spin: pw,
-        };
         let pairs = &self.pairs.pairs;
         let Layout { table, out, .. } = &mut self.scratch.pair_blocks;
-        let walls = (self.scratch.wall_out.as_slice(), self.walls.len());
+        let (wall_out, wall_count) = (&self.scratch.wall_out, self.walls.len());
         let crossing_touched = &mut self.scratch.crossing_touched;
         resize_to_fit(crossing_touched, table.crossing.len(), false);
         // Round 1: the crossing pairs, into their slots, piece by piece.
-        let all = moving(0, &motion);
         type Crossing<'w> = (SpringsMut<'w>, &'w mut [PairForces], &'w mut [bool]);
         in_blocks(
             0..table.pieces(),
@@ -982,9 +933,7 @@ impl World {
                     out.fill(PairForces::default()); // the slots of pairs apart are read too
                     touched.fill(false);
                     let mut sink = |m: u8, _, forces: &PairForces| out[m as usize] = *forces;
-                    let touching =
-                        contacts.evaluate_listed(&all, pairs, listed, &mut springs, start, &mut touching, &mut sink);
-                    for &m in touching {
+                    for &m in contacts.evaluate_listed(pairs, listed, &mut springs, start, &mut touching, &mut sink) {
                         touched[m as usize] = true;
                     }
                 }
@@ -993,23 +942,21 @@ impl World {
         );
         let crossing_touched: &[bool] = crossing_touched;
 
-        // Round 2: every other pair, summed as it goes, then the walls; each particle complete
-        // once the pairs reach the next one (their first particles increase).
+        // Round 2: every other pair, summed as it goes, then the walls.
         let out: &[PairForces] = out;
-        type Blocks<'w> = (SpringsMut<'w>, &'w mut [Vector], &'w mut [Vector], OpeningState<'w>);
+        type Columns<'w> = (SpringsMut<'w>, &'w mut [Vector], &'w mut [Vector]);
         in_blocks(
             0..table.blocks(),
-            (self.pairs.springs.as_mut(), force, torque, motion),
-            &|(springs, force, torque, motion): Blocks, first, middle| {
+            (self.pairs.springs.as_mut(), force, torque),
+            &|(springs, force, torque): Columns, first, middle| {
                 let cut = table.cut(first, middle);
                 let (a, b) = springs.split_at(cut.interactions);
                 let at = cut.particles;
                 let ((force_a, force_b), (torque_a, torque_b)) = (force.split_at_mut(at), torque.split_at_mut(at));
-                let (motion_a, motion_b) = motion.split_at(at);
-                ((a, force_a, torque_a, motion_a), (b, force_b, torque_b, motion_b))
+                ((a, force_a, torque_a), (b, force_b, torque_b))
             },
             #[inline(always)]
-            |b, (mut springs, force, torque, mut motion): Blocks| {
+            |b, (mut springs, force, torque): Columns| {
                 let torque = &mut torque[..force.len()]; // one bounds check serves both
                 table.add_incoming(b, out, force, torque);
                 let (first, start) = (table.particles(b).start, table.start(b));
@@ -1028,59 +975,44 @@ impl World {
                 let before = |k: usize, added: usize| added + crossing[added..].partition_point(|&c| (c as usize) < k);
                 let (mut listed, mut touching_buffer) = ([0u32; CONTACT_CHUNK], [0u8; CONTACT_CHUNK]);
                 let mut evaluated = [PairForces::default(); CONTACT_CHUNK];
-                let (mut count, mut complete, mut fastest) = (0, 0, 0.0);
+                let mut count = 0;
                 let interactions = table.interactions(b);
                 for chunk_start in interactions.clone().step_by(CONTACT_CHUNK) {
                     let chunk = chunk_start..(chunk_start + CONTACT_CHUNK).min(interactions.end);
-                    let mine = moving(first, &motion);
                     // A chunk without crossing pairs evaluates its run of pairs and adds each
                     // touching one as it is evaluated (in index order); one with some lists
                     // its inside pairs and keeps their forces to merge the crossing ones in.
                     if before(chunk.end, added) == added {
                         let run = Consecutive { start: chunk.start, len: chunk.len() };
-                        let mut add =
-                            |_, pair: [usize; 2], slot: &PairForces| add_both_shares(force, torque, pair, slot);
+                        let mut add = |_, [i, j]: [usize; 2], slot: &PairForces| {
+                            add_both_shares(force, torque, [i - first, j - first], slot);
+                        };
                         count += contacts
-                            .evaluate_listed(&mine, pairs, run, &mut springs, start, &mut touching_buffer, &mut add)
+                            .evaluate_listed(pairs, run, &mut springs, start, &mut touching_buffer, &mut add)
                             .len();
-                    } else {
-                        let inside = list_inside(chunk.clone(), crossing, &mut listed);
-                        let mut keep = |m: u8, _, forces: &PairForces| evaluated[m as usize] = *forces;
-                        let touching = contacts.evaluate_listed(
-                            &mine,
-                            pairs,
-                            inside,
-                            &mut springs,
-                            start,
-                            &mut touching_buffer,
-                            &mut keep,
-                        );
-                        count += touching.len();
-                        for &m in touching {
-                            let k = inside[m as usize] as usize;
-                            add_crossing(before(k, added), &mut added, force, torque);
-                            let pair = pairs[k].map(|x| x as usize - first);
-                            add_both_shares(force, torque, pair, &evaluated[m as usize]);
-                        }
-                        add_crossing(before(chunk.end, added), &mut added, force, torque);
+                        continue;
                     }
-                    if let Some(next) = pairs.get(chunk.end).filter(|_| chunk.end < interactions.end) {
-                        let upto = next[0] as usize - first;
-                        let finished = finish_particles(
-                            first,
-                            complete..upto,
-                            walls,
-                            opening.as_ref(),
-                            force,
-                            torque,
-                            &mut motion,
-                        );
-                        (complete, fastest) = (upto, finished.max(fastest));
+                    let inside = list_inside(chunk.clone(), crossing, &mut listed);
+                    let mut keep = |m: u8, _, forces: &PairForces| evaluated[m as usize] = *forces;
+                    let touching =
+                        contacts.evaluate_listed(pairs, inside, &mut springs, start, &mut touching_buffer, &mut keep);
+                    count += touching.len();
+                    for &m in touching {
+                        let k = inside[m as usize] as usize;
+                        add_crossing(before(k, added), &mut added, force, torque);
+                        add_both_shares(force, torque, pairs[k].map(|x| x as usize - first), &evaluated[m as usize]);
+                    }
+                    add_crossing(before(chunk.end, added), &mut added, force, torque);
+                }
+                if wall_count > 0 {
+                    let walls = wall_out[first * wall_count..].chunks(wall_count);
+                    for ((f, t), slots) in force.iter_mut().zip(torque.iter_mut()).zip(walls) {
+                        for slot in slots {
+                            add_first_share(f, t, slot);
+                        }
                     }
                 }
-                let finished =
-                    finish_particles(first, complete..force.len(), walls, opening.as_ref(), force, torque, &mut motion);
-                Tally { fastest: finished.max(fastest), ..Tally::contact_block(table, b, count, crossing_touched) }
+                Tally::contact_block(table, b, count, crossing_touched)
             },
             Tally::combine,
         )
@@ -1240,48 +1172,6 @@ impl World {
         self.wall_histories = histories;
         self.walls.retain(|w| !names.contains(&w.name));
         self.evaluate_forces();
-    }
-}
-
-/// The motion of the particles of `state`, the first of them `first`, for contacts to read.
-fn moving<'m>(first: usize, state: &'m OpeningState) -> Moving<'m> {
-    Moving {
-        first,
-        position: state.position,
-        velocity: state.velocity,
-        spin: state.spin,
-        predicted_velocity: state.predicted_velocity,
-        predicted_spin: state.predicted_spin,
-    }
-}
-
-/// Completes the sums of a block's particles `range` (counted from its first, `first`), whose
-/// pairs are all added: adds their wall slots (`walls`: every particle's, and how many walls),
-/// and with `opening` opens their next step; returns the largest magnitude of a velocity
-/// component they drift at (zero without an opening).
-#[inline(always)]
-fn finish_particles(
-    first: usize,
-    range: Range<usize>,
-    (wall_out, wall_count): (&[PairForces], usize),
-    opening: Option<&Opening>,
-    force: &mut [Vector],
-    torque: &mut [Vector],
-    motion: &mut OpeningState,
-) -> Real {
-    let (force, torque) = (&mut force[range.clone()], &mut torque[range.clone()]);
-    if wall_count > 0 {
-        let walls = wall_out[(first + range.start) * wall_count..].chunks(wall_count);
-        for ((f, t), slots) in force.iter_mut().zip(torque.iter_mut()).zip(walls) {
-            for slot in slots {
-                add_first_share(f, t, slot);
-            }
-        }
-    }
-    // Not `map_or`: its closure would not be inlined into the caller's build (see `widest`).
-    match opening {
-        Some(opening) => opening.open(first + range.start, motion.slice(range), force, torque),
-        None => 0.0,
     }
 }
 
