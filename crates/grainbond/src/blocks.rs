@@ -139,7 +139,8 @@ impl Layout {
         work: impl Fn(u32, u32) -> u32,
     ) {
         self.threads = rayon::current_num_threads();
-        self.table.build(n, blocks_a_thread, pairs, work);
+        let wanted = if self.threads > 1 { blocks_a_thread * self.threads } else { 1 };
+        self.table.build(n, wanted, pairs, work);
         resize_to_fit(&mut self.out, self.table.crossing.len(), PairForces::default());
         (self.least_excess, self.waited) = (u64::MAX, 0);
     }
@@ -203,15 +204,15 @@ impl Tally {
 }
 
 impl BlockTable {
+    /// Cuts `wanted` blocks (fewer where a block would be smaller than [`MIN_BLOCK`]) and lists
+    /// the crossing interactions and each particle's incoming ones.
     fn build(
         &mut self,
         n: usize,
-        blocks_a_thread: usize,
+        wanted: usize,
         pairs: impl Iterator<Item = (u32, u32)> + Clone,
         work: impl Fn(u32, u32) -> u32,
     ) {
-        let threads = rayon::current_num_threads();
-        let wanted = if threads > 1 { blocks_a_thread * threads } else { 1 };
         self.cut_by_work(n, wanted.min(n / MIN_BLOCK).max(1), pairs.clone(), work);
         let blocks = self.blocks();
         self.starts.clear();
