@@ -18,8 +18,9 @@
 //! So every particle adds its interactions in index order, as a gather does, however the
 //! particles are cut: the cut only decides who computes what, so it may follow the thread
 //! count (one block on one thread: nothing crosses) and the work each interaction is expected
-//! to take: blocks are cut to about equal work ([`Work`]), so that the threads of a round
-//! finish together. A gather adds the zero slots of pairs apart too; skipping them changes no
+//! to take: each thread's run of blocks is cut to an equal share of the work ([`Work`]), so
+//! that the threads of a round finish together, and within a run as [`PAIR_SHARES`] and
+//! [`BOND_SHARES`] say. A gather adds the zero slots of pairs apart too; skipping them changes no
 //! bit, since a sum that starts at `+0` is never `-0`, and adding a zero to anything else
 //! leaves it as it is.
 
@@ -31,15 +32,22 @@ use grainbond_geom::math::Vector;
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// Contact pair blocks a pass cuts the particles into for each of rayon's threads, where it
-/// has more than one (fewer where a block would be smaller than [`MIN_BLOCK`]): one, since
-/// each cut adds crossing pairs, and round 1 takes three or four times an inside pair's time
-/// for one (its far particle is fetched), while the blocks are cut to equal work anyway.
-pub(crate) const PAIR_BLOCKS_A_THREAD: usize = 1;
+/// How a pass cuts each rayon thread's share of the work into blocks, where the pool has more
+/// than one thread (fewer blocks, of equal work, where a block would be smaller than
+/// [`MIN_BLOCK`]): the blocks' shares of it, in order.
+///
+/// Contact pairs: one block, since each cut adds crossing pairs, and round 1 takes three or
+/// four times an inside pair's time for one (its far particle is fetched).
+pub(crate) const PAIR_SHARES: &[u32] = &[1];
 
-/// Bond blocks a thread: two, so that a thread the host slows down can have its second block
-/// stolen; a crossing bond costs about what an inside one does (the bond law's arithmetic).
-pub(crate) const BOND_BLOCKS_A_THREAD: usize = 2;
+/// Bonds: two blocks, the second a fifth of the thread's work. Round 2 runs each half of the
+/// blocks on a thread, its blocks in order, and a thread done with its half takes the other's
+/// blocks not yet begun; where the host runs one CPU slower than the other, the slow thread is
+/// still on its first block when the fast one is done, if that block is four fifths of its
+/// half, so the fast one takes the second (with two equal blocks it would take none unless
+/// the slow one ran at under half the speed). A crossing bond costs about what an inside one
+/// does (the bond law's arithmetic); the cuts are as many as with equal blocks.
+pub(crate) const BOND_SHARES: &[u32] = &[4, 1];
 
 /// The fewest particles a block holds on average: a pass cuts at most `n / MIN_BLOCK` blocks.
 const MIN_BLOCK: usize = 256;
@@ -129,18 +137,22 @@ pub(crate) struct BlockTable {
 
 impl Layout {
     /// Lays out the interactions `pairs` (`(i, j)`, `i < j`, sorted) of `n` particles for the
-    /// threads of the current rayon pool, `blocks_a_thread` blocks of about equal work for
-    /// each, `work(i, j)` that of an interaction (in units of [`Work`]).
+    /// threads of the current rayon pool, each thread's equal share of the work cut into blocks
+    /// as `shares` says ([`PAIR_SHARES`], [`BOND_SHARES`]), `work(i, j)` that of an
+    /// interaction (in units of [`Work`]).
     pub fn build(
         &mut self,
         n: usize,
-        blocks_a_thread: usize,
+        shares: &[u32],
         pairs: impl Iterator<Item = (u32, u32)> + Clone,
         work: impl Fn(u32, u32) -> u32,
     ) {
         self.threads = rayon::current_num_threads();
-        let wanted = if self.threads > 1 { blocks_a_thread * self.threads } else { 1 };
-        self.table.build(n, wanted, pairs, work);
+        let shares = match self.threads {
+            1 => Shares::ONE_BLOCK,
+            threads => Shares::new(threads, shares, n),
+        };
+        self.table.build(n, shares, pairs, work);
         resize_to_fit(&mut self.out, self.table.crossing.len(), PairForces::default());
         (self.least_excess, self.waited) = (u64::MAX, 0);
     }
@@ -203,17 +215,46 @@ impl Tally {
     }
 }
 
+/// The blocks a cut makes and the share of the work each takes.
+#[derive(Clone, Copy, Debug)]
+struct Shares<'s> {
+    blocks: usize,
+    /// The shares of each thread's run of `a_run.len()` blocks, in order.
+    a_run: &'s [u32],
+}
+
+impl<'s> Shares<'s> {
+    const ONE_BLOCK: Shares<'static> = Shares { blocks: 1, a_run: &[1] };
+
+    /// `threads` runs of blocks shared as `a_run`, where `n` particles fill that many blocks of
+    /// [`MIN_BLOCK`]; else as many equal blocks as they fill, up to that many (one at least).
+    fn new(threads: usize, a_run: &'s [u32], n: usize) -> Self {
+        let wanted = threads * a_run.len();
+        match n / MIN_BLOCK {
+            fill if fill >= wanted => Shares { blocks: wanted, a_run },
+            fill => Shares { blocks: fill.clamp(1, wanted), a_run: &[1] },
+        }
+    }
+
+    /// The shares of the blocks before block `b`; at `b = blocks`, of all of them.
+    fn before(&self, b: usize) -> u64 {
+        let sum = |shares: &[u32]| shares.iter().map(|&s| u64::from(s)).sum::<u64>();
+        let (runs, within) = (b / self.a_run.len(), b % self.a_run.len());
+        runs as u64 * sum(self.a_run) + sum(&self.a_run[..within])
+    }
+}
+
 impl BlockTable {
-    /// Cuts `wanted` blocks (fewer where a block would be smaller than [`MIN_BLOCK`]) and lists
-    /// the crossing interactions and each particle's incoming ones.
+    /// Cuts the blocks `shares` asks for and lists the crossing interactions and each
+    /// particle's incoming ones.
     fn build(
         &mut self,
         n: usize,
-        wanted: usize,
+        shares: Shares,
         pairs: impl Iterator<Item = (u32, u32)> + Clone,
         work: impl Fn(u32, u32) -> u32,
     ) {
-        self.cut_by_work(n, wanted.min(n / MIN_BLOCK).max(1), pairs.clone(), work);
+        self.cut_by_work(n, shares, pairs.clone(), work);
         let blocks = self.blocks();
         self.starts.clear();
         self.crossing.clear();
@@ -259,13 +300,13 @@ impl BlockTable {
         }
     }
 
-    /// Sets the bounds of `blocks` blocks of consecutive particles, each starting where the
-    /// work of the particles before it (theirs and that of the interactions they are an end
-    /// of) reaches its share of the whole.
+    /// Sets the bounds of the blocks `shares` asks for, of consecutive particles, each starting
+    /// where the work of the particles before it (theirs and that of the interactions they are
+    /// an end of) reaches the shares of the blocks before it.
     fn cut_by_work(
         &mut self,
         n: usize,
-        blocks: usize,
+        shares: Shares,
         pairs: impl Iterator<Item = (u32, u32)>,
         work: impl Fn(u32, u32) -> u32,
     ) {
@@ -279,17 +320,17 @@ impl BlockTable {
             particle_work[j as usize] += w;
         }
         let total: u64 = particle_work.iter().map(|&w| u64::from(w)).sum();
-        let blocks = blocks as u64;
+        let whole = shares.before(shares.blocks);
         self.bounds.clear();
         self.bounds.push(0);
         let mut done = 0; // work of the particles before `x`
         for (x, &w) in particle_work.iter().enumerate() {
-            if (self.bounds.len() as u64) < blocks && done * blocks >= total * self.bounds.len() as u64 {
+            if self.bounds.len() < shares.blocks && done * whole >= total * shares.before(self.bounds.len()) {
                 self.bounds.push(x as u32);
             }
             done += u64::from(w);
         }
-        self.bounds.resize(blocks as usize, n as u32);
+        self.bounds.resize(shares.blocks, n as u32);
         self.bounds.push(n as u32);
     }
 
@@ -504,10 +545,28 @@ mod tests {
     }
 
     fn build_on_four_threads(n: usize, pairs: &[(u32, u32)], work: impl Fn(u32, u32) -> u32 + Send) -> Layout {
+        build_on(4, PAIR_SHARES, n, pairs, work)
+    }
+
+    fn build_on(
+        threads: usize,
+        shares: &[u32],
+        n: usize,
+        pairs: &[(u32, u32)],
+        work: impl Fn(u32, u32) -> u32 + Send,
+    ) -> Layout {
         let mut layout = Layout::default();
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(4).build().unwrap();
-        pool.install(|| layout.build(n, PAIR_BLOCKS_A_THREAD, pairs.iter().copied(), work));
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| layout.build(n, shares, pairs.iter().copied(), work));
         layout
+    }
+
+    /// The work of block `b` of `table` as the cut counts it.
+    fn block_work(table: &BlockTable, pairs: &[(u32, u32)], work: impl Fn(u32, u32) -> u32, b: usize) -> u64 {
+        let particles = table.particles(b);
+        let ends = |x: u32| u64::from(particles.contains(&(x as usize)));
+        let pairs_work: u64 = pairs.iter().map(|&(i, j)| (ends(i) + ends(j)) * u64::from(work(i, j))).sum();
+        particles.len() as u64 * u64::from(Work::PARTICLE) + pairs_work
     }
 
     #[test]
@@ -553,12 +612,7 @@ mod tests {
         let layout = build_on_four_threads(n, &pairs, work);
         let table = &layout.table;
         assert_eq!(table.blocks(), 4);
-        let block_work = |b: usize| -> u64 {
-            let particles = table.particles(b);
-            let ends = |x: u32| u64::from(particles.contains(&(x as usize)));
-            let pairs_work: u64 = pairs.iter().map(|&(i, j)| (ends(i) + ends(j)) * u64::from(work(i, j))).sum();
-            particles.len() as u64 * u64::from(Work::PARTICLE) + pairs_work
-        };
+        let block_work = |b: usize| block_work(table, &pairs, work, b);
         let total: u64 = (0..4).map(block_work).sum();
         // Blocks are cut between particles: each may miss its share by one particle's work
         // (its own and that of the six pairs it is an end of, at most).
@@ -568,6 +622,30 @@ mod tests {
         }
         // By particle count alone, the first block would do three quarters of the work.
         assert!(table.particles(0).len() < 150 && table.particles(3).len() > 1000);
+    }
+
+    #[test]
+    fn each_threads_blocks_take_their_shares_of_its_work() {
+        let (n, pairs) = (2000, row_pairs(2000));
+        let work = |i: u32, _: u32| if i < 300 { 20 } else { 1 };
+        let layout = build_on(2, BOND_SHARES, n, &pairs, work);
+        let table = &layout.table;
+        assert_eq!(table.blocks(), 4, "two blocks a thread");
+        let total: u64 = (0..4).map(|b| block_work(table, &pairs, work, b)).sum();
+        // Of each thread's half, four fifths and one fifth, to within a particle's work (its
+        // own and that of its six pairs).
+        let most = u64::from(Work::PARTICLE) + 6 * 20;
+        for (b, tenths) in [4, 1, 4, 1].into_iter().enumerate() {
+            let done = block_work(table, &pairs, work, b);
+            assert!(done.abs_diff(total * tenths / 10) <= most, "block {b}: {done} of {total}");
+        }
+
+        // Too few particles for four blocks of 256: as many equal ones as they fill.
+        let (n, pairs) = (700, row_pairs(700));
+        let table = &build_on(2, BOND_SHARES, n, &pairs, |_, _| 1).table;
+        assert_eq!(table.blocks(), 2);
+        let halves = [0, 1].map(|b| block_work(table, &pairs, |_, _| 1, b));
+        assert!(halves[0].abs_diff(halves[1]) <= 2 * most, "{halves:?}");
     }
 
     #[test]
