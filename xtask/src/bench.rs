@@ -164,6 +164,17 @@ pub(crate) fn case_binary(layout: &Layout) -> Result<PathBuf> {
 }
 
 fn run_case(exe: &Path, case: Case, counts: [u32; 3], threads: usize, args: &BenchArgs) -> Result<CaseResult> {
+    last_json_line(case_command(exe, case, counts, threads, args))
+}
+
+/// The case cut into `threads` independent parts stepped at once (`bench-case --split`).
+fn run_split_case(exe: &Path, case: Case, counts: [u32; 3], threads: usize, args: &BenchArgs) -> Result<CaseResult> {
+    let mut command = case_command(exe, case, counts, threads, args);
+    command.arg("--split");
+    last_json_line(command)
+}
+
+fn case_command(exe: &Path, case: Case, counts: [u32; 3], threads: usize, args: &BenchArgs) -> Command {
     let mut command = Command::new(exe);
     command
         .arg("bench-case")
@@ -173,7 +184,7 @@ fn run_case(exe: &Path, case: Case, counts: [u32; 3], threads: usize, args: &Ben
         .args(["--threads", &threads.to_string()])
         .args(["--warmup", &args.warmup.to_string()])
         .args(["--seconds", &args.seconds.to_string()]);
-    last_json_line(command)
+    command
 }
 
 fn run_hourglass(exe: &Path, threads: usize, args: &BenchArgs) -> Result<HourglassResult> {
@@ -232,6 +243,10 @@ fn run_paired(exe: &Path, args: &BenchArgs, workspace: &Path, lammps: &[LammpsRe
         pin_for(threads)?;
         Ok(run_case(exe, case, counts, threads, args)?.particle_steps_per_s)
     };
+    let halves = |case| {
+        pin_for(2)?;
+        Ok(run_split_case(exe, case, counts, 2, args)?.particle_steps_per_s)
+    };
     let script = lammps_script(args, workspace).ok();
     let steps = |case| lammps.iter().find(|l| l.case == case && l.counts == counts).map(|l| l.steps);
     let lammps = script.as_deref().map(|script| {
@@ -241,7 +256,7 @@ fn run_paired(exe: &Path, args: &BenchArgs, workspace: &Path, lammps: &[LammpsRe
         }
     });
     let lammps = lammps.as_ref().map(|measure| measure as &dyn Fn(Case) -> Result<f64>);
-    let engines = paired::Engines { grainbond: &grainbond, lammps, cpus: &measure_cpus };
+    let engines = paired::Engines { grainbond: &grainbond, halves: &halves, lammps, cpus: &measure_cpus };
     let paired = paired::run(args.rounds, counts, &engines);
     cpus::pin(&all_cpus)?;
     Ok(Some(paired?))

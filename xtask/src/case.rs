@@ -62,6 +62,13 @@ pub struct CaseArgs {
     /// Keep the beads in the listed order (the scene's `neighbor.reorder: false`).
     #[arg(long)]
     pub no_reorder: bool,
+    /// Cut the lattice along z into one part a thread (layers shared out as evenly as they
+    /// go), each a world of its own stepped on a 1-thread pool of its own, all at once, with
+    /// nothing shared: what the CPUs give the case with no work shared between threads, the
+    /// bound a domain decomposition could reach. Each part fixes its own bottom layer and
+    /// lacks the interactions across its cuts (1-2 % of the work on 2 threads at 1e5).
+    #[arg(long)]
+    pub split: bool,
 }
 
 /// What one case measured.
@@ -91,7 +98,8 @@ pub struct CaseResult {
     pub steps: u64,
     /// Wall time of the timed steps (s).
     pub wall_s: f64,
-    /// `particles * steps / wall_s`.
+    /// `particles * steps / wall_s`; for a split run ([`CaseArgs::split`]), the sum of its
+    /// parts' figures (its `steps` the fewest a part ran, `wall_s` the longest a part took).
     pub particle_steps_per_s: f64,
     /// Resident memory of the process before the case started (bytes).
     pub start_rss_bytes: u64,
@@ -148,8 +156,13 @@ pub fn run(args: &CaseArgs) -> Result<()> {
         return Err("--counts takes three numbers".into());
     };
     let start_rss_bytes = status_bytes("VmRSS")?;
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(args.threads).build()?;
-    let mut result = grainbond::AwakeWorkers::install(&pool, || measure(args, (nx, ny, nz)))?;
+    let mut result = match args.split {
+        false => {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(args.threads).build()?;
+            grainbond::AwakeWorkers::install(&pool, || measure(args, (nx, ny, nz), None))?
+        }
+        true => measure_split(args, (nx, ny, nz))?,
+    };
     result.start_rss_bytes = start_rss_bytes;
     result.peak_rss_bytes = status_bytes("VmHWM")?;
     println!("{}", serde_json::to_string(&result)?);
@@ -185,7 +198,69 @@ fn scrambled(scene: &Scene) -> Result<Scene> {
     Ok(Scene { particles: vec![ParticleSource::Explicit(specs)], ..scene.clone() })
 }
 
-fn measure(args: &CaseArgs, counts: (u32, u32, u32)) -> Result<CaseResult> {
+/// The parts of a split run ([`CaseArgs::split`]), each measured on a thread and a 1-thread
+/// pool of its own, their timed steps begun together; their figures summed.
+fn measure_split(args: &CaseArgs, (nx, ny, nz): (u32, u32, u32)) -> Result<CaseResult> {
+    let parts = args.threads as u32;
+    if nz < parts {
+        return Err(format!("--split: {nz} layers cannot be cut into {parts} parts").into());
+    }
+    let layers = |part: u32| nz / parts + u32::from(part < nz % parts);
+    let start = std::sync::Barrier::new(args.threads);
+    let results: Vec<Result<CaseResult>> = std::thread::scope(|scope| {
+        let start = &start;
+        let runs: Vec<_> = (0..parts)
+            .map(|part| {
+                scope.spawn(move || -> Result<CaseResult> {
+                    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+                    pool.install(|| measure(args, (nx, ny, layers(part)), Some(start)))
+                })
+            })
+            .collect();
+        runs.into_iter()
+            .map(|run| run.join().unwrap_or_else(|_| Err("a part of the split run panicked".into())))
+            .collect()
+    });
+    let parts = results.into_iter().collect::<Result<Vec<_>>>()?;
+    let sum = |field: fn(&CaseResult) -> usize| parts.iter().map(field).sum();
+    let first = &parts[0];
+    Ok(CaseResult {
+        threads: args.threads,
+        counts: [nx, ny, nz],
+        particles: sum(|p| p.particles),
+        bonds: sum(|p| p.bonds),
+        bonds_intact: sum(|p| p.bonds_intact),
+        contacts: sum(|p| p.contacts),
+        setup_s: parts.iter().map(|p| p.setup_s).fold(0.0, f64::max),
+        steps: parts.iter().map(|p| p.steps).min().unwrap_or(0),
+        wall_s: parts.iter().map(|p| p.wall_s).fold(0.0, f64::max),
+        particle_steps_per_s: parts.iter().map(|p| p.particle_steps_per_s).sum(),
+        ..first.clone()
+    })
+}
+
+/// The barrier at which the parts of a split run begin their timed steps together; a part that
+/// fails before it still passes it (on drop), so that the others do not wait for it forever.
+struct StartTogether<'b>(Option<&'b std::sync::Barrier>);
+
+impl StartTogether<'_> {
+    fn begin(&mut self) {
+        if let Some(barrier) = self.0.take() {
+            barrier.wait();
+        }
+    }
+}
+
+impl Drop for StartTogether<'_> {
+    fn drop(&mut self) {
+        self.begin();
+    }
+}
+
+/// Builds and measures the case on the current pool; where `start` is given, every run
+/// sharing it begins its timed steps at once.
+fn measure(args: &CaseArgs, counts: (u32, u32, u32), start: Option<&std::sync::Barrier>) -> Result<CaseResult> {
+    let mut start = StartTogether(start);
     let setup = Instant::now();
     let mut scene = scene(args.case, counts)?;
     if args.scrambled {
@@ -199,6 +274,7 @@ fn measure(args: &CaseArgs, counts: (u32, u32, u32)) -> Result<CaseResult> {
     for _ in 0..args.warmup {
         world.step();
     }
+    start.begin();
     let target = Duration::from_secs_f64(args.seconds);
     let started = Instant::now();
     let mut steps = 0;

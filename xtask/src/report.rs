@@ -197,21 +197,26 @@ fn paired_section(p: &Paired, s: &mut String) {
     let _ = writeln!(
         s,
         "Each round runs grainbond on 1 thread, on 2 threads and LAMMPS on one rank back to back, bonded then \
-         unbonded, in a palindrome (1 thread, 2 threads, LAMMPS, 2 threads, 1 thread; a grainbond figure is the \
-         geometric mean of its two runs, which puts it at LAMMPS's time); every ratio is taken within its round, so \
+         unbonded, in a palindrome (1 thread, 2 threads, halves, LAMMPS, halves, 2 threads, 1 thread; a grainbond \
+         figure is the geometric mean of its two runs, which puts it at LAMMPS's time); every ratio is taken within its round, so \
          a machine that speeds up or slows down between rounds, or steadily within one, moves the figures but much \
          less the ratios. The verdict is on the median ratio. Each round first times a dense loop on every CPU \
          alone: its 1-thread runs and LAMMPS's run on the fastest, its 2-thread runs on all; the next to last column is \
          the most 2 threads over 1 could be on those CPUs (their speeds' sum over the fastest's: 2 for equal CPUs), \
          the last the same with the loop run on every CPU at once (their speeds together over the fastest's \
-         alone), which is lower where the host slows its CPUs while both work.\n"
+         alone), which is lower where the host slows its CPUs while both work. The loop stays in registers; \
+         the column before them runs the case itself, cut along z into two independent halves stepped at once \
+         on 2 threads, one each, sharing nothing (`bench-case --split`, twice, about LAMMPS's run): their \
+         throughput over 1 thread's is what the CPUs give this workload, with the caches and memory they share, \
+         when no work is shared between threads at all (each half fixes its own bottom layer and lacks the \
+         bonds and contacts across the cut, 1-2 % of the work).\n"
     );
     let _ = writeln!(
         s,
-        "| case | round | 1 thread | 2 threads | LAMMPS | 1 thread / LAMMPS | 2 threads / 1 | CPUs allow 2 / 1 | \
-         together |"
+        "| case | round | 1 thread | 2 threads | LAMMPS | 1 thread / LAMMPS | 2 threads / 1 | halves / 1 | \
+         CPUs allow 2 / 1 | together |"
     );
-    let _ = writeln!(s, "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+    let _ = writeln!(s, "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     let ratio = |x: Option<f64>| x.map_or("".into(), |x| format!("{x:.2}"));
     let rate = |x: Option<f64>| x.map_or("".into(), |x| format!("{x:.3e}"));
     // Three decimals, so that a median just short of its target does not print as the target.
@@ -225,7 +230,7 @@ fn paired_section(p: &Paired, s: &mut String) {
         for (k, r) in rounds.iter().enumerate() {
             let _ = writeln!(
                 s,
-                "| {} | {} | {:.3e} | {:.3e} | {} | {} | {:.2} | {} | {} |",
+                "| {} | {} | {:.3e} | {:.3e} | {} | {} | {:.2} | {:.2} | {} | {} |",
                 case.name(),
                 k + 1,
                 r.one_thread(),
@@ -233,6 +238,7 @@ fn paired_section(p: &Paired, s: &mut String) {
                 rate(r.lammps),
                 ratio(r.over_lammps()),
                 r.thread_speedup(),
+                r.halves_bound(),
                 ratio(r.thread_bound()),
                 ratio(r.together_bound())
             );
@@ -241,13 +247,14 @@ fn paired_section(p: &Paired, s: &mut String) {
         let speedup = median(rounds.iter().map(|r| r.thread_speedup()));
         let _ = writeln!(
             s,
-            "| **{} median** | | {} | {} | {} | {} | {} | {} | {} |",
+            "| **{} median** | | {} | {} | {} | {} | {} | {} | {} | {} |",
             case.name(),
             rate(median(rounds.iter().map(|r| r.one_thread()))),
             rate(median(rounds.iter().map(|r| r.two_threads()))),
             rate(median(rounds.iter().filter_map(|r| r.lammps))),
             verdict(over_lammps, target),
             verdict(speedup, THREAD_TARGET),
+            ratio(median(rounds.iter().map(|r| r.halves_bound()))),
             ratio(median(rounds.iter().filter_map(|r| r.thread_bound()))),
             ratio(median(rounds.iter().filter_map(|r| r.together_bound())))
         );
