@@ -124,6 +124,8 @@ pub(crate) struct BlockTable {
     starts: Vec<usize>,
     /// The index of every crossing interaction, increasing.
     pub crossing: Vec<u32>,
+    /// The share of the work each block was cut to.
+    pub shares: Shares,
     /// The first position in `crossing` of every block, then its length.
     crossing_starts: Vec<usize>,
     /// For particle `x`, `incoming[incoming_offsets[x]..incoming_offsets[x + 1]]` are the
@@ -143,7 +145,7 @@ impl Layout {
     pub fn build(
         &mut self,
         n: usize,
-        shares: &[u32],
+        shares: &'static [u32],
         pairs: impl Iterator<Item = (u32, u32)> + Clone,
         work: impl Fn(u32, u32) -> u32,
     ) {
@@ -166,10 +168,10 @@ impl Layout {
 
     /// Counts a pass that reported `tally`; says whether the passes since the last cut waited so
     /// long on their heaviest blocks that a new cut would pay for itself: when their excess work
-    /// (the heaviest block's over the mean), less the least any of them had, adds up to
-    /// [`CUT_COST_DIVISOR`]th of a pass's work.
+    /// (the heaviest block's over its share, as a pass's work), less the least any of them had,
+    /// adds up to [`CUT_COST_DIVISOR`]th of a pass's work.
     pub fn is_uneven_after(&mut self, tally: &Tally) -> bool {
-        let excess = (tally.heaviest * self.table.blocks() as u64).saturating_sub(tally.total);
+        let excess = tally.as_heaviest.saturating_sub(tally.total);
         self.least_excess = self.least_excess.min(excess);
         self.waited += excess - self.least_excess;
         let uneven = self.waited * CUT_COST_DIVISOR >= tally.total.max(1);
@@ -179,18 +181,20 @@ impl Layout {
 }
 
 /// What a block of a pass reports, combined over blocks: its interactions that touch, and the
-/// work it did (in units of [`Work`]), heaviest block and all.
+/// work it did (in units of [`Work`]), all and as the heaviest for its share.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Tally {
     pub touching: usize,
-    pub heaviest: u64,
+    /// The work of the pass were every block as heavy for its share as the heaviest.
+    pub as_heaviest: u64,
     pub total: u64,
 }
 
 impl Tally {
-    /// The tally of one block that did `work`, `touching` of its interactions touching.
-    pub fn block(touching: usize, work: u64) -> Tally {
-        Tally { touching, heaviest: work, total: work }
+    /// The tally of a block that did `work` for `share` of the cut's `whole`, `touching` of its
+    /// interactions touching.
+    pub fn block(touching: usize, work: u64, share: u64, whole: u64) -> Tally {
+        Tally { touching, as_heaviest: work * whole / share.max(1), total: work }
     }
 
     /// The tally of contact block `b` of `table`, whose inside pairs (round 2's) touched
@@ -206,29 +210,37 @@ impl Tally {
         let ends = 2 * inside + own.len() + incoming.len();
         let touching_ends = 2 * inside_touching + own_touching + incoming_touching;
         let particles = table.particles(b).len();
-        Tally::block(inside_touching + own_touching, Work::contact_block(particles, ends, touching_ends))
+        let work = Work::contact_block(particles, ends, touching_ends);
+        Tally::block(inside_touching + own_touching, work, table.shares.share(b), table.shares.whole())
     }
 
     /// Two tallies as one.
     pub fn combine(a: Tally, b: Tally) -> Tally {
-        Tally { touching: a.touching + b.touching, heaviest: a.heaviest.max(b.heaviest), total: a.total + b.total }
+        let as_heaviest = a.as_heaviest.max(b.as_heaviest);
+        Tally { touching: a.touching + b.touching, as_heaviest, total: a.total + b.total }
     }
 }
 
 /// The blocks a cut makes and the share of the work each takes.
 #[derive(Clone, Copy, Debug)]
-struct Shares<'s> {
+pub(crate) struct Shares {
     blocks: usize,
     /// The shares of each thread's run of `a_run.len()` blocks, in order.
-    a_run: &'s [u32],
+    a_run: &'static [u32],
 }
 
-impl<'s> Shares<'s> {
-    const ONE_BLOCK: Shares<'static> = Shares { blocks: 1, a_run: &[1] };
+impl Default for Shares {
+    fn default() -> Self {
+        Self::ONE_BLOCK
+    }
+}
+
+impl Shares {
+    const ONE_BLOCK: Shares = Shares { blocks: 1, a_run: &[1] };
 
     /// `threads` runs of blocks shared as `a_run`, where `n` particles fill that many blocks of
     /// [`MIN_BLOCK`]; else as many equal blocks as they fill, up to that many (one at least).
-    fn new(threads: usize, a_run: &'s [u32], n: usize) -> Self {
+    fn new(threads: usize, a_run: &'static [u32], n: usize) -> Self {
         let wanted = threads * a_run.len();
         match n / MIN_BLOCK {
             fill if fill >= wanted => Shares { blocks: wanted, a_run },
@@ -241,6 +253,16 @@ impl<'s> Shares<'s> {
         let sum = |shares: &[u32]| shares.iter().map(|&s| u64::from(s)).sum::<u64>();
         let (runs, within) = (b / self.a_run.len(), b % self.a_run.len());
         runs as u64 * sum(self.a_run) + sum(&self.a_run[..within])
+    }
+
+    /// The share of block `b`.
+    pub fn share(&self, b: usize) -> u64 {
+        self.before(b + 1) - self.before(b)
+    }
+
+    /// The shares of all the blocks.
+    pub fn whole(&self) -> u64 {
+        self.before(self.blocks)
     }
 }
 
@@ -320,7 +342,8 @@ impl BlockTable {
             particle_work[j as usize] += w;
         }
         let total: u64 = particle_work.iter().map(|&w| u64::from(w)).sum();
-        let whole = shares.before(shares.blocks);
+        let whole = shares.whole();
+        self.shares = shares;
         self.bounds.clear();
         self.bounds.push(0);
         let mut done = 0; // work of the particles before `x`
@@ -550,7 +573,7 @@ mod tests {
 
     fn build_on(
         threads: usize,
-        shares: &[u32],
+        shares: &'static [u32],
         n: usize,
         pairs: &[(u32, u32)],
         work: impl Fn(u32, u32) -> u32 + Send,
@@ -685,8 +708,8 @@ mod tests {
     #[test]
     fn blocks_are_cut_anew_once_the_passes_waited_what_a_cut_costs() {
         let mut layout = build_on_four_threads(1100, &row_pairs(1100), |_, _| 1);
-        let even = Tally { touching: 0, heaviest: 1000, total: 4000 };
-        let over = Tally { touching: 0, heaviest: 1050, total: 4000 }; // a twentieth of a pass waited
+        let even = Tally { touching: 0, as_heaviest: 4000, total: 4000 };
+        let over = Tally { touching: 0, as_heaviest: 4200, total: 4000 }; // a twentieth of a pass waited
         for pass in 0..1000 {
             assert!(!layout.is_uneven_after(&even), "pass {pass}: even blocks");
         }
@@ -702,6 +725,19 @@ mod tests {
         for pass in 0..1000 {
             assert!(!layout.is_uneven_after(&over), "pass {pass}: no cut does better");
         }
+
+        // Blocks cut to unequal shares are even when each does its share.
+        let mut layout = build_on(2, BOND_SHARES, 1100, &row_pairs(1100), |_, _| 1);
+        let shares = layout.table.shares;
+        let pass = |works: [u64; 4]| {
+            let tally = |b: usize| Tally::block(0, works[b], shares.share(b), shares.whole());
+            (1..4).map(tally).fold(tally(0), Tally::combine)
+        };
+        assert!((0..1000).all(|_| !layout.is_uneven_after(&pass([400, 100, 400, 100]))));
+        let waited = (0..1000).position(|_| layout.is_uneven_after(&pass([400, 150, 400, 100])));
+        // The second block, 50 over its 100, is as heavy for its share as a pass of 1500 would
+        // be: 450 waited a pass, and a cut costs half of the pass's 1050.
+        assert_eq!(waited, Some(1), "waited 450, then 900");
     }
 
     /// Passes that share a pool, each waiting awake on its halves, all finish: a waiting thread
