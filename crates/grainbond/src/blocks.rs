@@ -36,9 +36,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// than one thread (fewer blocks, of equal work, where a block would be smaller than
 /// [`MIN_BLOCK`]): the blocks' shares of it, in order.
 ///
-/// Contact pairs: one block, since each cut adds crossing pairs, and round 1 takes three or
-/// four times an inside pair's time for one (its far particle is fetched).
-pub(crate) const PAIR_SHARES: &[u32] = &[1];
+/// Contact pairs: as bonds ([`BOND_SHARES`]), though each cut adds crossing pairs and round 1
+/// takes three or four times an inside pair's time for one (its far particle is fetched).
+pub(crate) const PAIR_SHARES: &[u32] = &[4, 1];
 
 /// Bonds: two blocks, the second a fifth of the thread's work. Round 2 runs each half of the
 /// blocks on a thread, its blocks in order, and a thread done with its half takes the other's
@@ -567,8 +567,9 @@ mod tests {
             .collect()
     }
 
+    /// A block a thread on four threads.
     fn build_on_four_threads(n: usize, pairs: &[(u32, u32)], work: impl Fn(u32, u32) -> u32 + Send) -> Layout {
-        build_on(4, PAIR_SHARES, n, pairs, work)
+        build_on(4, &[1], n, pairs, work)
     }
 
     fn build_on(
