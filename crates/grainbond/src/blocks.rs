@@ -88,10 +88,10 @@ impl Work {
 }
 
 /// What a new cut of the pair blocks costs, as a fraction of a pass: about a half (1.4 ms
-/// against a pass of 2.5-3 ms, unbonded 1e5 lattice on 2 threads; the cut is serial). With one
-/// block a thread, a pass waits for its heaviest block, so the blocks are cut anew once the
-/// passes since the last cut have waited that long on the heaviest over the mean
-/// ([`Layout::is_uneven_after`]): soon after a large change, later after a small one.
+/// against a pass of 2.5-3 ms, unbonded 1e5 lattice on 2 threads; the cut is serial). A pass
+/// waits for the block that is heaviest for its share, so the blocks are cut anew once the
+/// passes since the last cut have waited that long on it ([`Layout::is_uneven_after`]): soon
+/// after a large change, later after a small one.
 const CUT_COST_DIVISOR: u64 = 2;
 
 /// How one kind of interaction (bonds or contact pairs) falls into particle blocks, and the
