@@ -317,3 +317,31 @@ fn status_bytes(field: &str) -> Result<u64> {
     let kib: u64 = line.trim().trim_end_matches("kB").trim().parse()?;
     Ok(kib * 1024)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_split_run_steps_every_particle_and_the_bonds_of_its_parts() {
+        let args = CaseArgs {
+            case: Case::Bonded,
+            counts: vec![4, 4, 5],
+            threads: 2,
+            warmup: 1,
+            seconds: 0.0,
+            scrambled: false,
+            no_reorder: false,
+            split: true,
+        };
+        let result = measure_split(&args, (4, 4, 5)).unwrap();
+        assert_eq!(result.particles, 80, "4 x 4 x 3 and 4 x 4 x 2");
+        // Nearest neighbours of an a x b x c lattice: (a-1)bc + a(b-1)c + ab(c-1); the 16
+        // bonds across the cut are gone from the 4 x 4 x 5 lattice's 184.
+        assert_eq!(result.bonds, 104 + 64);
+        assert_eq!(result.steps, MIN_TIMED_STEPS);
+        assert!(result.particle_steps_per_s > 0.0 && result.particle_steps_per_s.is_finite());
+        let too_thin = CaseArgs { counts: vec![4, 4, 1], ..args };
+        assert!(measure_split(&too_thin, (4, 4, 1)).is_err(), "one layer cannot be cut in two");
+    }
+}
