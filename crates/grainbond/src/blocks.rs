@@ -18,9 +18,8 @@
 //! So every particle adds its interactions in index order, as a gather does, however the
 //! particles are cut: the cut only decides who computes what, so it may follow the thread
 //! count (one block on one thread: nothing crosses) and the work each interaction is expected
-//! to take: each thread's run of blocks is cut to an equal share of the work ([`Work`]), so
-//! that the threads of a round finish together, and within a run as [`PAIR_SHARES`] and
-//! [`BOND_SHARES`] say. A gather adds the zero slots of pairs apart too; skipping them changes no
+//! to take: blocks are cut to about equal work ([`Work`]), one a thread, so that the threads of
+//! a round finish together. A gather adds the zero slots of pairs apart too; skipping them changes no
 //! bit, since a sum that starts at `+0` is never `-0`, and adding a zero to anything else
 //! leaves it as it is.
 
@@ -31,23 +30,6 @@ use grainbond_geom::isa::widest;
 use grainbond_geom::math::Vector;
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
-
-/// How a pass cuts each rayon thread's share of the work into blocks, where the pool has more
-/// than one thread (fewer blocks, of equal work, where a block would be smaller than
-/// [`MIN_BLOCK`]): the blocks' shares of it, in order.
-///
-/// Contact pairs: as bonds ([`BOND_SHARES`]), though each cut adds crossing pairs and round 1
-/// takes three or four times an inside pair's time for one (its far particle is fetched).
-pub(crate) const PAIR_SHARES: &[u32] = &[4, 1];
-
-/// Bonds: two blocks, the second a fifth of the thread's work. Round 2 runs each half of the
-/// blocks on a thread, its blocks in order, and a thread done with its half takes the other's
-/// blocks not yet begun; where the host runs one CPU slower than the other, the slow thread is
-/// still on its first block when the fast one is done, if that block is four fifths of its
-/// half, so the fast one takes the second (with two equal blocks it would take none unless
-/// the slow one ran at under half the speed). A crossing bond costs about what an inside one
-/// does (the bond law's arithmetic); the cuts are as many as with equal blocks.
-pub(crate) const BOND_SHARES: &[u32] = &[4, 1];
 
 /// The fewest particles a block holds on average: a pass cuts at most `n / MIN_BLOCK` blocks.
 const MIN_BLOCK: usize = 256;
@@ -88,10 +70,10 @@ impl Work {
 }
 
 /// What a new cut of the pair blocks costs, as a fraction of a pass: about a half (1.4 ms
-/// against a pass of 2.5-3 ms, unbonded 1e5 lattice on 2 threads; the cut is serial). A pass
-/// waits for the block that is heaviest for its share, so the blocks are cut anew once the
-/// passes since the last cut have waited that long on it ([`Layout::is_uneven_after`]): soon
-/// after a large change, later after a small one.
+/// against a pass of 2.5-3 ms, unbonded 1e5 lattice on 2 threads; the cut is serial). With one
+/// block a thread, a pass waits for its heaviest block, so the blocks are cut anew once the
+/// passes since the last cut have waited that long on the heaviest over the mean
+/// ([`Layout::is_uneven_after`]): soon after a large change, later after a small one.
 const CUT_COST_DIVISOR: u64 = 2;
 
 /// How one kind of interaction (bonds or contact pairs) falls into particle blocks, and the
@@ -124,8 +106,6 @@ pub(crate) struct BlockTable {
     starts: Vec<usize>,
     /// The index of every crossing interaction, increasing.
     pub crossing: Vec<u32>,
-    /// The share of the work each block was cut to.
-    pub shares: Shares,
     /// The first position in `crossing` of every block, then its length.
     crossing_starts: Vec<usize>,
     /// For particle `x`, `incoming[incoming_offsets[x]..incoming_offsets[x + 1]]` are the
@@ -139,22 +119,15 @@ pub(crate) struct BlockTable {
 
 impl Layout {
     /// Lays out the interactions `pairs` (`(i, j)`, `i < j`, sorted) of `n` particles for the
-    /// threads of the current rayon pool, each thread's equal share of the work cut into blocks
-    /// as `shares` says ([`PAIR_SHARES`], [`BOND_SHARES`]), `work(i, j)` that of an
-    /// interaction (in units of [`Work`]).
-    pub fn build(
-        &mut self,
-        n: usize,
-        shares: &'static [u32],
-        pairs: impl Iterator<Item = (u32, u32)> + Clone,
-        work: impl Fn(u32, u32) -> u32,
-    ) {
+    /// threads of the current rayon pool, a block of about equal work for each (fewer where a
+    /// block would be smaller than [`MIN_BLOCK`]), `work(i, j)` that of an interaction (in
+    /// units of [`Work`]). One a thread, since each cut adds crossing interactions (a crossing
+    /// pair takes round 1 two to four times an inside one's time: its far particle is fetched),
+    /// and finer blocks, for a thread the host slows down to have some taken, measured ahead or
+    /// behind as the host went (docs/decisions.md).
+    pub fn build(&mut self, n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone, work: impl Fn(u32, u32) -> u32) {
         self.threads = rayon::current_num_threads();
-        let shares = match self.threads {
-            1 => Shares::ONE_BLOCK,
-            threads => Shares::new(threads, shares, n),
-        };
-        self.table.build(n, shares, pairs, work);
+        self.table.build(n, self.threads, pairs, work);
         resize_to_fit(&mut self.out, self.table.crossing.len(), PairForces::default());
         (self.least_excess, self.waited) = (u64::MAX, 0);
     }
@@ -168,10 +141,10 @@ impl Layout {
 
     /// Counts a pass that reported `tally`; says whether the passes since the last cut waited so
     /// long on their heaviest blocks that a new cut would pay for itself: when their excess work
-    /// (the heaviest block's over its share, as a pass's work), less the least any of them had,
-    /// adds up to [`CUT_COST_DIVISOR`]th of a pass's work.
+    /// (the heaviest block's over the mean), less the least any of them had, adds up to
+    /// [`CUT_COST_DIVISOR`]th of a pass's work.
     pub fn is_uneven_after(&mut self, tally: &Tally) -> bool {
-        let excess = tally.as_heaviest.saturating_sub(tally.total);
+        let excess = (tally.heaviest * self.table.blocks() as u64).saturating_sub(tally.total);
         self.least_excess = self.least_excess.min(excess);
         self.waited += excess - self.least_excess;
         let uneven = self.waited * CUT_COST_DIVISOR >= tally.total.max(1);
@@ -181,20 +154,18 @@ impl Layout {
 }
 
 /// What a block of a pass reports, combined over blocks: its interactions that touch, and the
-/// work it did (in units of [`Work`]), all and as the heaviest for its share.
+/// work it did (in units of [`Work`]), heaviest block and all.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Tally {
     pub touching: usize,
-    /// The work of the pass were every block as heavy for its share as the heaviest.
-    pub as_heaviest: u64,
+    pub heaviest: u64,
     pub total: u64,
 }
 
 impl Tally {
-    /// The tally of a block that did `work` for `share` of the cut's `whole`, `touching` of its
-    /// interactions touching.
-    pub fn block(touching: usize, work: u64, share: u64, whole: u64) -> Tally {
-        Tally { touching, as_heaviest: work * whole / share.max(1), total: work }
+    /// The tally of one block that did `work`, `touching` of its interactions touching.
+    pub fn block(touching: usize, work: u64) -> Tally {
+        Tally { touching, heaviest: work, total: work }
     }
 
     /// The tally of contact block `b` of `table`, whose inside pairs (round 2's) touched
@@ -210,73 +181,26 @@ impl Tally {
         let ends = 2 * inside + own.len() + incoming.len();
         let touching_ends = 2 * inside_touching + own_touching + incoming_touching;
         let particles = table.particles(b).len();
-        let work = Work::contact_block(particles, ends, touching_ends);
-        Tally::block(inside_touching + own_touching, work, table.shares.share(b), table.shares.whole())
+        Tally::block(inside_touching + own_touching, Work::contact_block(particles, ends, touching_ends))
     }
 
     /// Two tallies as one.
     pub fn combine(a: Tally, b: Tally) -> Tally {
-        let as_heaviest = a.as_heaviest.max(b.as_heaviest);
-        Tally { touching: a.touching + b.touching, as_heaviest, total: a.total + b.total }
-    }
-}
-
-/// The blocks a cut makes and the share of the work each takes.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Shares {
-    blocks: usize,
-    /// The shares of each thread's run of `a_run.len()` blocks, in order.
-    a_run: &'static [u32],
-}
-
-impl Default for Shares {
-    fn default() -> Self {
-        Self::ONE_BLOCK
-    }
-}
-
-impl Shares {
-    const ONE_BLOCK: Shares = Shares { blocks: 1, a_run: &[1] };
-
-    /// `threads` runs of blocks shared as `a_run`, where `n` particles fill that many blocks of
-    /// [`MIN_BLOCK`]; else as many equal blocks as they fill, up to that many (one at least).
-    fn new(threads: usize, a_run: &'static [u32], n: usize) -> Self {
-        let wanted = threads * a_run.len();
-        match n / MIN_BLOCK {
-            fill if fill >= wanted => Shares { blocks: wanted, a_run },
-            fill => Shares { blocks: fill.clamp(1, wanted), a_run: &[1] },
-        }
-    }
-
-    /// The shares of the blocks before block `b`; at `b = blocks`, of all of them.
-    fn before(&self, b: usize) -> u64 {
-        let sum = |shares: &[u32]| shares.iter().map(|&s| u64::from(s)).sum::<u64>();
-        let (runs, within) = (b / self.a_run.len(), b % self.a_run.len());
-        runs as u64 * sum(self.a_run) + sum(&self.a_run[..within])
-    }
-
-    /// The share of block `b`.
-    pub fn share(&self, b: usize) -> u64 {
-        self.before(b + 1) - self.before(b)
-    }
-
-    /// The shares of all the blocks.
-    pub fn whole(&self) -> u64 {
-        self.before(self.blocks)
+        Tally { touching: a.touching + b.touching, heaviest: a.heaviest.max(b.heaviest), total: a.total + b.total }
     }
 }
 
 impl BlockTable {
-    /// Cuts the blocks `shares` asks for and lists the crossing interactions and each
-    /// particle's incoming ones.
+    /// Cuts `wanted` blocks (fewer where a block would be smaller than [`MIN_BLOCK`]) and lists
+    /// the crossing interactions and each particle's incoming ones.
     fn build(
         &mut self,
         n: usize,
-        shares: Shares,
+        wanted: usize,
         pairs: impl Iterator<Item = (u32, u32)> + Clone,
         work: impl Fn(u32, u32) -> u32,
     ) {
-        self.cut_by_work(n, shares, pairs.clone(), work);
+        self.cut_by_work(n, wanted.min(n / MIN_BLOCK).max(1), pairs.clone(), work);
         let blocks = self.blocks();
         self.starts.clear();
         self.crossing.clear();
@@ -322,13 +246,13 @@ impl BlockTable {
         }
     }
 
-    /// Sets the bounds of the blocks `shares` asks for, of consecutive particles, each starting
-    /// where the work of the particles before it (theirs and that of the interactions they are
-    /// an end of) reaches the shares of the blocks before it.
+    /// Sets the bounds of `blocks` blocks of consecutive particles, each starting where the
+    /// work of the particles before it (theirs and that of the interactions they are an end
+    /// of) reaches its share of the whole.
     fn cut_by_work(
         &mut self,
         n: usize,
-        shares: Shares,
+        blocks: usize,
         pairs: impl Iterator<Item = (u32, u32)>,
         work: impl Fn(u32, u32) -> u32,
     ) {
@@ -342,18 +266,17 @@ impl BlockTable {
             particle_work[j as usize] += w;
         }
         let total: u64 = particle_work.iter().map(|&w| u64::from(w)).sum();
-        let whole = shares.whole();
-        self.shares = shares;
+        let blocks = blocks as u64;
         self.bounds.clear();
         self.bounds.push(0);
         let mut done = 0; // work of the particles before `x`
         for (x, &w) in particle_work.iter().enumerate() {
-            if self.bounds.len() < shares.blocks && done * whole >= total * shares.before(self.bounds.len()) {
+            if (self.bounds.len() as u64) < blocks && done * blocks >= total * self.bounds.len() as u64 {
                 self.bounds.push(x as u32);
             }
             done += u64::from(w);
         }
-        self.bounds.resize(shares.blocks, n as u32);
+        self.bounds.resize(blocks as usize, n as u32);
         self.bounds.push(n as u32);
     }
 
@@ -567,30 +490,11 @@ mod tests {
             .collect()
     }
 
-    /// A block a thread on four threads.
     fn build_on_four_threads(n: usize, pairs: &[(u32, u32)], work: impl Fn(u32, u32) -> u32 + Send) -> Layout {
-        build_on(4, &[1], n, pairs, work)
-    }
-
-    fn build_on(
-        threads: usize,
-        shares: &'static [u32],
-        n: usize,
-        pairs: &[(u32, u32)],
-        work: impl Fn(u32, u32) -> u32 + Send,
-    ) -> Layout {
         let mut layout = Layout::default();
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| layout.build(n, shares, pairs.iter().copied(), work));
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(4).build().unwrap();
+        pool.install(|| layout.build(n, pairs.iter().copied(), work));
         layout
-    }
-
-    /// The work of block `b` of `table` as the cut counts it.
-    fn block_work(table: &BlockTable, pairs: &[(u32, u32)], work: impl Fn(u32, u32) -> u32, b: usize) -> u64 {
-        let particles = table.particles(b);
-        let ends = |x: u32| u64::from(particles.contains(&(x as usize)));
-        let pairs_work: u64 = pairs.iter().map(|&(i, j)| (ends(i) + ends(j)) * u64::from(work(i, j))).sum();
-        particles.len() as u64 * u64::from(Work::PARTICLE) + pairs_work
     }
 
     #[test]
@@ -636,7 +540,12 @@ mod tests {
         let layout = build_on_four_threads(n, &pairs, work);
         let table = &layout.table;
         assert_eq!(table.blocks(), 4);
-        let block_work = |b: usize| block_work(table, &pairs, work, b);
+        let block_work = |b: usize| -> u64 {
+            let particles = table.particles(b);
+            let ends = |x: u32| u64::from(particles.contains(&(x as usize)));
+            let pairs_work: u64 = pairs.iter().map(|&(i, j)| (ends(i) + ends(j)) * u64::from(work(i, j))).sum();
+            particles.len() as u64 * u64::from(Work::PARTICLE) + pairs_work
+        };
         let total: u64 = (0..4).map(block_work).sum();
         // Blocks are cut between particles: each may miss its share by one particle's work
         // (its own and that of the six pairs it is an end of, at most).
@@ -646,30 +555,6 @@ mod tests {
         }
         // By particle count alone, the first block would do three quarters of the work.
         assert!(table.particles(0).len() < 150 && table.particles(3).len() > 1000);
-    }
-
-    #[test]
-    fn each_threads_blocks_take_their_shares_of_its_work() {
-        let (n, pairs) = (2000, row_pairs(2000));
-        let work = |i: u32, _: u32| if i < 300 { 20 } else { 1 };
-        let layout = build_on(2, BOND_SHARES, n, &pairs, work);
-        let table = &layout.table;
-        assert_eq!(table.blocks(), 4, "two blocks a thread");
-        let total: u64 = (0..4).map(|b| block_work(table, &pairs, work, b)).sum();
-        // Of each thread's half, four fifths and one fifth, to within a particle's work (its
-        // own and that of its six pairs).
-        let most = u64::from(Work::PARTICLE) + 6 * 20;
-        for (b, tenths) in [4, 1, 4, 1].into_iter().enumerate() {
-            let done = block_work(table, &pairs, work, b);
-            assert!(done.abs_diff(total * tenths / 10) <= most, "block {b}: {done} of {total}");
-        }
-
-        // Too few particles for four blocks of 256: as many equal ones as they fill.
-        let (n, pairs) = (700, row_pairs(700));
-        let table = &build_on(2, BOND_SHARES, n, &pairs, |_, _| 1).table;
-        assert_eq!(table.blocks(), 2);
-        let halves = [0, 1].map(|b| block_work(table, &pairs, |_, _| 1, b));
-        assert!(halves[0].abs_diff(halves[1]) <= 2 * most, "{halves:?}");
     }
 
     #[test]
@@ -709,8 +594,8 @@ mod tests {
     #[test]
     fn blocks_are_cut_anew_once_the_passes_waited_what_a_cut_costs() {
         let mut layout = build_on_four_threads(1100, &row_pairs(1100), |_, _| 1);
-        let even = Tally { touching: 0, as_heaviest: 4000, total: 4000 };
-        let over = Tally { touching: 0, as_heaviest: 4200, total: 4000 }; // a twentieth of a pass waited
+        let even = Tally { touching: 0, heaviest: 1000, total: 4000 };
+        let over = Tally { touching: 0, heaviest: 1050, total: 4000 }; // a twentieth of a pass waited
         for pass in 0..1000 {
             assert!(!layout.is_uneven_after(&even), "pass {pass}: even blocks");
         }
@@ -726,19 +611,6 @@ mod tests {
         for pass in 0..1000 {
             assert!(!layout.is_uneven_after(&over), "pass {pass}: no cut does better");
         }
-
-        // Blocks cut to unequal shares are even when each does its share.
-        let mut layout = build_on(2, BOND_SHARES, 1100, &row_pairs(1100), |_, _| 1);
-        let shares = layout.table.shares;
-        let pass = |works: [u64; 4]| {
-            let tally = |b: usize| Tally::block(0, works[b], shares.share(b), shares.whole());
-            (1..4).map(tally).fold(tally(0), Tally::combine)
-        };
-        assert!((0..1000).all(|_| !layout.is_uneven_after(&pass([400, 100, 400, 100]))));
-        let waited = (0..1000).position(|_| layout.is_uneven_after(&pass([400, 150, 400, 100])));
-        // The second block, 50 over its 100, is as heavy for its share as a pass of 1500 would
-        // be: 450 waited a pass, and a cut costs half of the pass's 1050.
-        assert_eq!(waited, Some(1), "waited 450, then 900");
     }
 
     /// Passes that share a pool, each waiting awake on its halves, all finish: a waiting thread

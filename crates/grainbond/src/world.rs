@@ -1,8 +1,6 @@
 //! The World: particle state, walls, the pair list with contact histories, and the clock.
 
-use crate::blocks::{
-    BOND_SHARES, Layout, PAIR_SHARES, Tally, Work, add_both_shares, add_first_share, in_blocks, list_inside,
-};
+use crate::blocks::{Layout, Tally, Work, add_both_shares, add_first_share, in_blocks, list_inside};
 use crate::contacts::{CONTACT_CHUNK, Consecutive, Contacts};
 use crate::error::RunError;
 use crate::mixing::mix;
@@ -692,13 +690,13 @@ impl World {
             Work::pair(spheres_touch(x[i], a[i], x[j], a[j]))
         };
         let pairs = self.pairs.pairs.iter().map(|&[i, j]| (i, j));
-        self.scratch.pair_blocks.build(x.len(), PAIR_SHARES, pairs, work);
+        self.scratch.pair_blocks.build(x.len(), pairs, work);
     }
 
     fn rebuild_bond_table(&mut self) {
         if let Some(bonds) = &self.bonds {
             let pairs = bonds.store.i().iter().copied().zip(bonds.store.j().iter().copied());
-            self.scratch.bond_blocks.build(self.particles.len(), BOND_SHARES, pairs, |_, _| Work::BOND);
+            self.scratch.bond_blocks.build(self.particles.len(), pairs, |_, _| Work::BOND);
         }
     }
 
@@ -1240,8 +1238,8 @@ mod tests {
         assert_eq!(on_three.scratch.bond_blocks.table.blocks(), 1);
         pool(1).install(|| steps(&mut on_one));
         pool(3).install(|| steps(&mut on_three));
-        assert_eq!(on_three.scratch.bond_blocks.table.blocks(), 3 * BOND_SHARES.len());
-        assert_eq!(on_three.scratch.pair_blocks.table.blocks(), 3 * PAIR_SHARES.len());
+        assert_eq!(on_three.scratch.bond_blocks.table.blocks(), 3);
+        assert_eq!(on_three.scratch.pair_blocks.table.blocks(), 3);
         assert!(ron::to_string(&on_three).unwrap() == ron::to_string(&on_one).unwrap(), "3 threads differ from 1");
     }
 }
