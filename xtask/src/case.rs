@@ -201,15 +201,15 @@ fn scrambled(scene: &Scene) -> Result<Scene> {
 /// The parts of a split run ([`CaseArgs::split`]), each measured on a thread and a 1-thread
 /// pool of its own, their timed steps begun together; their figures summed.
 fn measure_split(args: &CaseArgs, (nx, ny, nz): (u32, u32, u32)) -> Result<CaseResult> {
-    let parts = args.threads as u32;
-    if nz < parts {
-        return Err(format!("--split: {nz} layers cannot be cut into {parts} parts").into());
+    let part_count = args.threads as u32;
+    if nz < part_count {
+        return Err(format!("--split: {nz} layers cannot be cut into {part_count} parts").into());
     }
-    let layers = |part: u32| nz / parts + u32::from(part < nz % parts);
+    let layers = |part: u32| nz / part_count + u32::from(part < nz % part_count);
     let start = std::sync::Barrier::new(args.threads);
     let results: Vec<Result<CaseResult>> = std::thread::scope(|scope| {
         let start = &start;
-        let runs: Vec<_> = (0..parts)
+        let runs: Vec<_> = (0..part_count)
             .map(|part| {
                 scope.spawn(move || -> Result<CaseResult> {
                     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;

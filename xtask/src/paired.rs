@@ -7,8 +7,8 @@
 //! round, and the report quotes every round's ratios and their median.
 //!
 //! Within a round the runs go in a palindrome, 1 thread, 2 threads, LAMMPS, 2 threads,
-//! 1 thread (and the halves below), and each grainbond figure is the geometric mean of its two runs: both means then
-//! stand at LAMMPS's time, so a machine that speeds up or slows down steadily through the
+//! 1 thread (and the halves below), and each grainbond figure is the geometric mean of its two
+//! runs: both means then stand at LAMMPS's time, so a machine that speeds up or slows down steadily through the
 //! round leaves the ratios as they are. Run once each in that order, the last runs paid for
 //! the first's speed: a host that slowed by a tenth a run lowered 2 threads / 1 by a tenth.
 //!

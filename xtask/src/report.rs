@@ -198,8 +198,8 @@ fn paired_section(p: &Paired, s: &mut String) {
         s,
         "Each round runs grainbond on 1 thread, on 2 threads and LAMMPS on one rank back to back, bonded then \
          unbonded, in a palindrome (1 thread, 2 threads, halves, LAMMPS, halves, 2 threads, 1 thread; a grainbond \
-         figure is the geometric mean of its two runs, which puts it at LAMMPS's time); every ratio is taken within its round, so \
-         a machine that speeds up or slows down between rounds, or steadily within one, moves the figures but much \
+         figure is the geometric mean of its two runs, which puts it at LAMMPS's time); every ratio is taken \
+         within its round, so a machine that speeds up or slows down between rounds, or steadily within one, moves the figures but much \
          less the ratios. The verdict is on the median ratio. Each round first times a dense loop on every CPU \
          alone: its 1-thread runs and LAMMPS's run on the fastest, its 2-thread runs on all; the next to last column is \
          the most 2 threads over 1 could be on those CPUs (their speeds' sum over the fastest's: 2 for equal CPUs), \

@@ -19,9 +19,9 @@
 //! particles are cut: the cut only decides who computes what, so it may follow the thread
 //! count (one block on one thread: nothing crosses) and the work each interaction is expected
 //! to take: blocks are cut to about equal work ([`Work`]), one a thread, so that the threads of
-//! a round finish together. A gather adds the zero slots of pairs apart too; skipping them changes no
-//! bit, since a sum that starts at `+0` is never `-0`, and adding a zero to anything else
-//! leaves it as it is.
+//! a round finish together. A gather adds the zero slots of pairs apart too; skipping them
+//! changes no bit, since a sum that starts at `+0` is never `-0`, and adding a zero to anything
+//! else leaves it as it is.
 
 use crate::awake::wait_awake;
 use crate::world::resize_to_fit;
@@ -122,9 +122,9 @@ impl Layout {
     /// threads of the current rayon pool, a block of about equal work for each (fewer where a
     /// block would be smaller than [`MIN_BLOCK`]), `work(i, j)` that of an interaction (in
     /// units of [`Work`]). One a thread, since each cut adds crossing interactions (a crossing
-    /// pair takes round 1 two to four times an inside one's time: its far particle is fetched),
-    /// and finer blocks, for a thread the host slows down to have some taken, measured ahead or
-    /// behind as the host went (docs/decisions.md).
+    /// pair takes round 1 two to four times an inside one's time: its far particle is fetched);
+    /// finer blocks, which let a fast thread take some of a slow one's, measured ahead on some
+    /// hosts and behind on others (docs/decisions.md).
     pub fn build(&mut self, n: usize, pairs: impl Iterator<Item = (u32, u32)> + Clone, work: impl Fn(u32, u32) -> u32) {
         self.threads = rayon::current_num_threads();
         self.table.build(n, self.threads, pairs, work);
