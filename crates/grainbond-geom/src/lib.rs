@@ -27,6 +27,7 @@
 //! ```
 
 mod bodies;
+mod id;
 pub mod isa;
 pub mod lanes;
 pub mod math;
@@ -37,6 +38,7 @@ mod sphere_sphere;
 mod wall;
 
 pub use bodies::Bodies;
+pub use id::{ParticleId, Slot};
 pub use pair::{PairForces, PairGeometry, PairKinematics};
 pub use sphere_axisymmetric::{sphere_cone, sphere_cylinder};
 pub use sphere_plane::sphere_plane;

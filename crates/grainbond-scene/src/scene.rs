@@ -2,7 +2,7 @@
 
 use grainbond_bond::BondMaterial;
 use grainbond_contact::ContactMaterial;
-use grainbond_geom::Wall;
+use grainbond_geom::{ParticleId, Wall};
 use grainbond_geom::math::{Real, Vector};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -344,12 +344,12 @@ pub enum Probe {
     Contacts,
     /// Force a named wall receives from the particles (N; x, y, z columns).
     WallForce(String),
-    /// Position of one particle (m; x, y, z columns).
-    ParticlePosition(u32),
-    /// Velocity of one particle (m/s; x, y, z columns).
-    ParticleVelocity(u32),
-    /// Angular velocity of one particle (rad/s; x, y, z columns).
-    ParticleSpin(u32),
+    /// Position of one particle, by scene id (m; x, y, z columns).
+    ParticlePosition(ParticleId),
+    /// Velocity of one particle, by scene id (m/s; x, y, z columns).
+    ParticleVelocity(ParticleId),
+    /// Angular velocity of one particle, by scene id (rad/s; x, y, z columns).
+    ParticleSpin(ParticleId),
     /// Pulling force of a group: minus the interaction forces on it plus its weight, the
     /// force that keeps its prescribed motion (N; x, y, z columns).
     GroupForce(String),
@@ -415,8 +415,8 @@ pub struct BondStage {
 pub enum Selection {
     /// Every particle.
     All,
-    /// Particles by id.
-    Ids(Vec<u32>),
+    /// Particles by scene id.
+    Ids(Vec<ParticleId>),
     /// Particles whose overlap with a named wall exceeds `-tolerance` (m).
     TouchingWall {
         /// The wall's name.

@@ -77,9 +77,9 @@ impl Recorder {
                     let force = world.walls.iter().find(|w| &w.name == name).map_or(Vector::zeros(), |w| w.force);
                     vector(&mut row, force);
                 }
-                Probe::ParticlePosition(i) => vector(&mut row, p.position[*i as usize]),
-                Probe::ParticleVelocity(i) => vector(&mut row, p.velocity[*i as usize]),
-                Probe::ParticleSpin(i) => vector(&mut row, p.spin[*i as usize]),
+                Probe::ParticlePosition(i) => vector(&mut row, p.position[i.index()]),
+                Probe::ParticleVelocity(i) => vector(&mut row, p.velocity[i.index()]),
+                Probe::ParticleSpin(i) => vector(&mut row, p.spin[i.index()]),
                 // A group not made yet reads zero.
                 Probe::GroupForce(name) => {
                     vector(&mut row, world.group(name).map_or(Vector::zeros(), |g| world.group_force(g)))

@@ -571,7 +571,7 @@ fn execute_in_pool(
 fn check_probes(scene: &Scene, world: &World) -> Result<(), RunError> {
     for (k, probe) in scene.record.probes.iter().enumerate() {
         if let Probe::ParticlePosition(i) | Probe::ParticleVelocity(i) | Probe::ParticleSpin(i) = probe
-            && *i as usize >= world.particles.len()
+            && i.index() >= world.particles.len()
         {
             return Err(grainbond_scene::SceneError::Invalid {
                 file: scene.name.clone(),

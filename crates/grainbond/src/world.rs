@@ -1071,11 +1071,11 @@ impl World {
         Ok(match selection {
             Selection::All => (0..p.len() as u32).collect(),
             Selection::Ids(ids) => {
-                if let Some(bad) = ids.iter().find(|&&i| i as usize >= p.len()) {
+                if let Some(bad) = ids.iter().find(|i| i.index() >= p.len()) {
                     return Err(format!("particle {bad} does not exist (there are {})", p.len()));
                 }
                 let slots = self.slots();
-                let mut chosen: Vec<u32> = ids.iter().map(|&id| slots[id as usize]).collect();
+                let mut chosen: Vec<u32> = ids.iter().map(|id| slots[id.index()]).collect();
                 chosen.sort_unstable();
                 chosen.dedup();
                 chosen
