@@ -1,6 +1,6 @@
 //! Linked-cell search: bin particles into cubic cells, test adjacent cells only.
 
-use crate::bounds::bounding_box;
+use crate::bounds::{bounding_box, frame_scale};
 use crate::criterion::within_cutoff;
 use nalgebra::Vector3;
 
@@ -32,7 +32,7 @@ pub const MAX_CELLS_PER_PARTICLE: usize = 2;
 /// The pairs found for each particle form a block; the blocks are finally
 /// gathered in particle order and each sorted by partner (a handful of
 /// entries in a packing), which yields the lexicographically sorted list.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct LinkedCells {
     /// Linear cell index of each particle.
     cell_of: Vec<u32>,
@@ -50,10 +50,30 @@ pub struct LinkedCells {
     found: Vec<[u32; 2]>,
     /// Start of each slot's block in `found`, plus the end.
     block_start: Vec<usize>,
-    /// Cell edge of the last search.
+    /// Cell edge of the last search, in the grid's frame (coordinates times `scale`).
     cell_size: f64,
+    /// The factor coordinates are scaled by in the grid's frame of the last search: 1 but for
+    /// positions spread over more than `f64::MAX` (see `frame_scale`).
+    scale: f64,
     /// Cells along `x`, `y`, `z` of the last search.
     dims: [usize; 3],
+}
+
+impl Default for LinkedCells {
+    fn default() -> Self {
+        Self {
+            cell_of: Vec::new(),
+            cell_start: Vec::new(),
+            sorted: Vec::new(),
+            sorted_spheres: Vec::new(),
+            slot_of: Vec::new(),
+            found: Vec::new(),
+            block_start: Vec::new(),
+            cell_size: 0.0,
+            scale: 1.0,
+            dims: [0; 3],
+        }
+    }
 }
 
 impl LinkedCells {
@@ -72,54 +92,59 @@ impl LinkedCells {
     /// `2 a_max + cutoff_gap`, larger when capped by
     /// [`MAX_CELLS_PER_PARTICLE`].
     pub fn cell_size(&self) -> f64 {
-        self.cell_size
+        self.cell_size / self.scale
     }
 
     /// Writes into `out` every pair `[i, j]`, `i < j`, with
     /// `|x_i - x_j| < a_i + a_j + cutoff_gap`, sorted lexicographically.
     ///
     /// `out` is cleared first and its capacity reused. The result is
-    /// identical to [`brute_force_pairs`](crate::brute_force_pairs). A
-    /// negative `cutoff_gap` is allowed (pairs overlapping by more than
-    /// `-cutoff_gap`).
+    /// identical to [`brute_force_pairs`](crate::brute_force_pairs), whatever
+    /// the values: a NaN or infinite position or a NaN radius never pairs (the
+    /// criterion compares with `<`), positions spread over more than
+    /// `f64::MAX` are binned in a halved frame, and an infinite reach puts
+    /// every particle in one cell. A negative `cutoff_gap` is allowed (pairs
+    /// overlapping by more than `-cutoff_gap`).
     ///
     /// # Panics
-    /// If `radii.len() != positions.len()`, there are more than `u32::MAX`
-    /// particles, `cutoff_gap` or a radius is not finite, or a position is
-    /// not finite.
+    /// If `radii.len() != positions.len()` or there are more than `u32::MAX`
+    /// particles.
     pub fn find_pairs(&mut self, positions: &[Vector3<f64>], radii: &[f64], cutoff_gap: f64, out: &mut Vec<[u32; 2]>) {
         assert_eq!(positions.len(), radii.len(), "one radius per position");
         assert!(u32::try_from(positions.len()).is_ok(), "particle indices must fit in u32");
-        assert!(cutoff_gap.is_finite(), "cutoff_gap must be finite");
-        assert!(radii.iter().all(|a| a.is_finite()), "radii must be finite");
         out.clear();
         self.dims = [0; 3];
         self.cell_size = 0.0;
+        self.scale = 1.0;
+        // NaN radii are skipped by `max`; they never pair.
         let a_max = radii.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let reach = 2.0 * a_max + cutoff_gap;
-        if positions.len() < 2 || reach <= 0.0 {
+        if positions.len() < 2 || reach.is_nan() || reach <= 0.0 {
             return;
         }
         let Some((lo, hi)) = bounding_box(positions) else {
             return;
         };
-        let max_cells = (MAX_CELLS_PER_PARTICLE * positions.len()).max(64);
-        let (cell_size, dims) = grid_shape(hi - lo, reach, max_cells as f64);
+        let scale = frame_scale(&lo, &hi);
+        let max_cells = MAX_CELLS_PER_PARTICLE.saturating_mul(positions.len()).max(64);
+        let (cell_size, dims) = grid_shape(hi * scale - lo * scale, reach * scale, max_cells as f64);
         self.cell_size = cell_size;
+        self.scale = scale;
         self.dims = dims;
-        self.bin(positions, radii, lo);
+        self.bin(positions, radii, lo * scale);
         self.find_blocks(cutoff_gap);
         self.gather_sorted(out);
     }
 
-    /// Counting sort of the particles by cell.
+    /// Counting sort of the particles by cell; `lo` is the grid's corner in its frame.
     fn bin(&mut self, positions: &[Vector3<f64>], radii: &[f64], lo: Vector3<f64>) {
         let n_cells = self.cell_count();
         self.cell_of.clear();
         self.cell_start.clear();
         self.cell_start.resize(n_cells + 1, 0);
+        let cell_index = self.cell_index(lo);
         for x in positions {
-            let c = self.linear(self.cell_coords(x, lo));
+            let c = cell_index(x);
             self.cell_of.push(c as u32);
             self.cell_start[c] += 1;
         }
@@ -196,15 +221,18 @@ impl LinkedCells {
         }
     }
 
-    /// Cell coordinates of a position; clamped so rounding at the upper face
-    /// of the bounding box cannot leave the grid.
-    #[inline]
-    fn cell_coords(&self, x: &Vector3<f64>, lo: Vector3<f64>) -> [usize; 3] {
-        let inv = 1.0 / self.cell_size;
-        std::array::from_fn(|k| {
-            let c = ((x[k] - lo[k]) * inv) as usize;
-            c.min(self.dims[k] - 1)
-        })
+    /// The linear cell index of a position, `lo` the grid's corner in its
+    /// frame. Each coordinate is clamped so rounding at the upper face of the
+    /// bounding box cannot leave the grid (and a non-finite position lands in
+    /// some cell: the float to integer cast saturates, NaN giving 0). The
+    /// grid's constants are copied out of `self`, so the binning loop keeps
+    /// them in registers.
+    fn cell_index(&self, lo: Vector3<f64>) -> impl Fn(&Vector3<f64>) -> usize + use<> {
+        let (inv, scale, [nx, ny, nz]) = (1.0 / self.cell_size, self.scale, self.dims);
+        move |x| {
+            let c = |k: usize, n: usize| (((x[k] * scale - lo[k]) * inv) as usize).min(n - 1);
+            c(0, nx) + nx * (c(1, ny) + ny * c(2, nz))
+        }
     }
 
     #[inline]
@@ -213,8 +241,10 @@ impl LinkedCells {
     }
 }
 
-/// Cell edge and cells per axis for a box of size `extent`: edge at least
-/// `min_cell`, enlarged until there are at most `max_cells` cells.
+/// Cell edge and cells per axis for a box of size `extent` (finite): edge at
+/// least `min_cell` (positive, possibly infinite), enlarged until there are at
+/// most `max_cells` cells. The counts are computed in `f64`, so nothing
+/// overflows.
 fn grid_shape(extent: Vector3<f64>, min_cell: f64, max_cells: f64) -> (f64, [usize; 3]) {
     // The longest axis alone needs more than `extent / cell` cells, so
     // `extent.max() / max_cells` is a lower bound that also keeps the first

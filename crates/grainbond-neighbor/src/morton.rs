@@ -1,6 +1,6 @@
 //! Z-order (Morton) space-filling curve ordering.
 
-use crate::bounds::bounding_box;
+use crate::bounds::{bounding_box, frame_scale};
 use nalgebra::Vector3;
 
 /// Bits of cell coordinate per axis; three of them fill 63 bits of a `u64`.
@@ -20,23 +20,31 @@ const BITS: u32 = 21;
 /// of about one particle diameter is a good choice. If the box is more than
 /// `2^21` cells long, the cell is enlarged to fit in 21 bits per axis.
 ///
+/// A position with a NaN or infinite coordinate gets the cell the float to
+/// integer cast gives it (the last for NaN and `+inf`, the first for `-inf`);
+/// positions spread over more than `f64::MAX` are ordered in a halved frame.
+///
 /// # Panics
-/// If `cell` is not positive and finite, there are more than `u32::MAX`
-/// particles, or a position is not finite.
+/// If `cell` is not positive and finite or there are more than `u32::MAX`
+/// particles.
 pub fn morton_order(positions: &[Vector3<f64>], cell: f64) -> Vec<u32> {
     assert!(cell.is_finite() && cell > 0.0, "cell must be positive and finite");
     assert!(u32::try_from(positions.len()).is_ok(), "particle indices must fit in u32");
-    let Some((lo, hi)) = bounding_box(positions) else {
+    if positions.is_empty() {
         return Vec::new();
-    };
+    }
+    // Without a finite position any corner will do: every code is then the last.
+    let (lo, hi) = bounding_box(positions).unwrap_or((Vector3::zeros(), Vector3::zeros()));
+    let scale = frame_scale(&lo, &hi);
+    let lo = lo * scale;
     let max_coord = ((1u64 << BITS) - 1) as f64;
-    let inv = 1.0 / cell.max((hi - lo).max() / max_coord);
+    let inv = 1.0 / (cell * scale).max((hi * scale - lo).max() / max_coord);
     let mut keyed: Vec<(u64, u32)> = positions
         .iter()
         .enumerate()
         .map(|(i, x)| {
             let code = (0..3).fold(0, |code, k| {
-                let c = ((x[k] - lo[k]) * inv).min(max_coord) as u64;
+                let c = ((x[k] * scale - lo[k]) * inv).min(max_coord) as u64;
                 code | (spread_bits(c) << k)
             });
             (code, i as u32)

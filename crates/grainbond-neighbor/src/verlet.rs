@@ -62,11 +62,17 @@ impl VerletList {
     /// than `skin / 2` since the last build. Otherwise costs one pass over the
     /// positions.
     ///
+    /// A skin so large that its square overflows never triggers a rebuild by displacement
+    /// (no particle moves half of it), and a displacement that is NaN (a position gone NaN)
+    /// does not trigger one either: no pair criterion matches a NaN position, and
+    /// [`LinkedCells::find_pairs`] would leave it unpaired.
+    ///
     /// # Panics
     /// As [`LinkedCells::find_pairs`] when it rebuilds.
     pub fn update(&mut self, positions: &[Vector3<f64>], radii: &[f64]) -> bool {
         let trigger = 0.25 * self.skin * self.skin;
-        let farthest_squared = match self.stale || positions.len() != self.reference.len() {
+        let forced = self.stale || positions.len() != self.reference.len();
+        let farthest_squared = match forced {
             true => f64::INFINITY,
             false => positions
                 .par_chunks(CHECK_GRAIN)
@@ -74,7 +80,7 @@ impl VerletList {
                 .map(|(x, x0)| x.iter().zip(x0).map(|(x, x0)| (x - x0).norm_squared()).fold(0.0, f64::max))
                 .reduce(|| 0.0, f64::max),
         };
-        let rebuild = farthest_squared > trigger;
+        let rebuild = forced || farthest_squared > trigger;
         // What the pass saw, for `update_moved` to add the next moves to.
         self.farthest = Some(if rebuild { 0.0 } else { farthest_squared.sqrt() });
         if rebuild {
