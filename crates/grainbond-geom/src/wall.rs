@@ -98,18 +98,10 @@ impl Wall {
         }
     }
 
-    /// Checks the shape's parameters, naming the first that is wrong.
+    /// Checks the shape's parameters, naming the first that is wrong, its value and the
+    /// accepted range: points finite, axes and normals unit vectors (a NaN fails), radii
+    /// positive and finite, extents ordered and finite.
     pub fn validate(&self) -> Result<(), String> {
-        let unit = |v: &Vector, name: &str| {
-            if (v.norm() - 1.0).abs() > 1e-9 {
-                Err(format!("`{name}` must be a unit vector (its length is {})", v.norm()))
-            } else {
-                Ok(())
-            }
-        };
-        let finite = |v: &Vector, name: &str| {
-            if v.iter().all(|c| c.is_finite()) { Ok(()) } else { Err(format!("`{name}` must be finite")) }
-        };
         match self {
             Wall::Plane(p) => {
                 finite(&p.point, "point")?;
@@ -119,11 +111,11 @@ impl Wall {
                 finite(&c.origin, "origin")?;
                 unit(&c.axis, "axis")?;
                 if !(c.radius > 0.0 && c.radius.is_finite()) {
-                    return Err(format!("`radius` must be positive (got {})", c.radius));
+                    return Err(format!("`radius` must be positive and finite (got {:?})", c.radius));
                 }
                 match c.extent {
                     Some((lo, hi)) if !(lo < hi && lo.is_finite() && hi.is_finite()) => {
-                        Err(format!("`extent` must be (min, max) with min < max (got ({lo}, {hi}))"))
+                        Err(format!("`extent` must be (min, max), both finite, with min < max (got ({lo:?}, {hi:?}))"))
                     }
                     _ => Ok(()),
                 }
@@ -132,13 +124,84 @@ impl Wall {
                 finite(&c.origin, "origin")?;
                 unit(&c.axis, "axis")?;
                 if !(c.s0 < c.s1 && c.s0.is_finite() && c.s1.is_finite()) {
-                    return Err(format!("`s0` must be below `s1` (got {} and {})", c.s0, c.s1));
+                    return Err(format!("`s0` must be below `s1`, both finite (got {:?} and {:?})", c.s0, c.s1));
                 }
-                if !(c.r0 >= 0.0 && c.r1 >= 0.0 && c.r0.max(c.r1) > 0.0) {
-                    return Err(format!("`r0`, `r1` must be non-negative, not both zero (got {} and {})", c.r0, c.r1));
+                let radius = |r: Real| r >= 0.0 && r.is_finite();
+                if !(radius(c.r0) && radius(c.r1) && c.r0.max(c.r1) > 0.0) {
+                    return Err(format!(
+                        "`r0`, `r1` must be finite and non-negative, not both zero (got {:?} and {:?})",
+                        c.r0, c.r1
+                    ));
                 }
                 Ok(())
             }
         }
+    }
+}
+
+/// How far a wall's unit vector may differ in length from 1.
+const UNIT_TOLERANCE: Real = 1e-9;
+
+/// A vector as the messages write it.
+fn written(v: &Vector) -> String {
+    format!("({:?}, {:?}, {:?})", v.x, v.y, v.z)
+}
+
+/// That `v`, the field `name`, is a unit vector: the test is written so that NaN fails it.
+fn unit(v: &Vector, name: &str) -> Result<(), String> {
+    let length = v.norm();
+    if (length - 1.0).abs() <= UNIT_TOLERANCE {
+        Ok(())
+    } else {
+        Err(format!(
+            "`{name}` must be a unit vector, of length 1 within 1e-9 (got {}, of length {length:?})",
+            written(v)
+        ))
+    }
+}
+
+/// That every component of `v`, the field `name`, is finite.
+fn finite(v: &Vector, name: &str) -> Result<(), String> {
+    if v.iter().all(|c| c.is_finite()) { Ok(()) } else { Err(format!("`{name}` must be finite (got {})", written(v))) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plane(normal: Vector) -> Wall {
+        Wall::Plane(Plane { point: Vector::zeros(), normal })
+    }
+
+    fn cone(axis: Vector, r0: Real) -> Wall {
+        Wall::Cone(Cone { origin: Vector::zeros(), axis, s0: 0.0, r0, s1: 1.0, r1: 0.5, side: Side::Inside })
+    }
+
+    #[test]
+    fn a_nan_or_non_unit_normal_is_refused_with_its_value() {
+        assert!(plane(Vector::z()).validate().is_ok());
+        let error = plane(Vector::new(f64::NAN, 0.0, 1.0)).validate().unwrap_err();
+        assert!(error.contains("`normal`") && error.contains("NaN") && error.contains("unit vector"), "{error}");
+        let error = plane(Vector::new(0.0, 0.0, 2.0)).validate().unwrap_err();
+        assert!(error.contains("length 2.0"), "{error}");
+        let error = plane(Vector::new(0.0, f64::INFINITY, 0.0)).validate().unwrap_err();
+        assert!(error.contains("inf"), "{error}");
+    }
+
+    #[test]
+    fn curved_walls_refuse_nan_axes_and_infinite_radii() {
+        assert!(cone(Vector::z(), 1.0).validate().is_ok());
+        let error = cone(Vector::repeat(f64::NAN), 1.0).validate().unwrap_err();
+        assert!(error.contains("`axis`") && error.contains("NaN"), "{error}");
+        let error = cone(Vector::z(), f64::INFINITY).validate().unwrap_err();
+        assert!(error.contains("`r0`") && error.contains("inf"), "{error}");
+        let cylinder = |radius: Real, origin: Vector| {
+            Wall::Cylinder(Cylinder { origin, axis: Vector::x(), radius, extent: None, side: Side::Outside })
+        };
+        assert!(cylinder(1.0, Vector::zeros()).validate().is_ok());
+        let error = cylinder(f64::NAN, Vector::zeros()).validate().unwrap_err();
+        assert!(error.contains("`radius`") && error.contains("NaN"), "{error}");
+        let error = cylinder(1.0, Vector::new(0.0, f64::NAN, 0.0)).validate().unwrap_err();
+        assert!(error.contains("`origin`") && error.contains("NaN"), "{error}");
     }
 }
