@@ -2,3 +2,4 @@
 //! library holds the cases they share with `cargo xtask validate`.
 
 pub mod contact_cases;
+pub mod fuzz;
