@@ -67,7 +67,7 @@ fn bounce_energy_error(fraction: f64) -> f64 {
         lo = A + gap
     );
     let mut w = world(&text);
-    let e0 = w.particles.kinetic_energy();
+    let e0 = w.kinetic_energy();
     let mut collisions = 0;
     let mut moving_up = true;
     while collisions < 1000 {
@@ -82,7 +82,7 @@ fn bounce_energy_error(fraction: f64) -> f64 {
     while w.contact_count() > 0 {
         w.step();
     }
-    (w.particles.kinetic_energy() / e0 - 1.0).abs()
+    (w.kinetic_energy() / e0 - 1.0).abs()
 }
 
 #[test]

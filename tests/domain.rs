@@ -36,7 +36,7 @@ fn a_bead_that_falls_out_of_the_domain_is_held_where_it_left() {
             left_at = Some(w.time);
         }
     }
-    assert_eq!(w.lost, vec![0], "the low bead, and only it, is lost");
+    assert_eq!(w.lost, vec![grainbond_geom::ParticleId(0)], "the low bead, and only it, is lost");
     assert_eq!(w.particles.motion[0], Motion::Fixed);
     let z = w.particles.position[0].z;
     assert!(z < 0.0 && z > -0.5 * skin - 1e-9, "held {z} m from the boundary, beyond half a skin");

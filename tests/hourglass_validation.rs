@@ -163,7 +163,7 @@ fn grips_clear_of_the_neck_leave_the_neck_free() {
     let near_neck = |outcome: &RunOutcome, group: &str| {
         let g = outcome.world.group(group).unwrap();
         assert!(!g.members.is_empty(), "empty grip {group}");
-        g.members.iter().filter(|&&i| (outcome.world.particles.position[i as usize].z - h).abs() <= d).count()
+        g.members.iter().filter(|&&id| (outcome.world.particle(id).unwrap().position.z - h).abs() <= d).count()
     };
     // The paper's grips: beads next to the neck wall belong to both grips, side by side.
     let paper = gripped(&spec);
@@ -175,8 +175,13 @@ fn grips_clear_of_the_neck_leave_the_neck_free() {
     let w = &clear.world;
     let (lower, upper) = (&w.group("lower").unwrap().members, &w.group("upper").unwrap().members);
     let bonds = w.bond_forces();
-    assert!(bonds.iter().all(|(pair, _)| !(lower.contains(&pair[0]) && upper.contains(&pair[1])
-        || upper.contains(&pair[0]) && lower.contains(&pair[1]))));
+    let ids = |pair: &[grainbond_geom::Slot; 2]| (w.id(pair[0]), w.id(pair[1]));
+    assert!(
+        bonds
+            .iter()
+            .map(|(pair, _)| ids(pair))
+            .all(|(i, j)| !(lower.contains(&i) && upper.contains(&j) || upper.contains(&i) && lower.contains(&j)))
+    );
 }
 
 #[test]

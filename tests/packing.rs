@@ -35,9 +35,9 @@ fn settled_packing_rests_its_weight_on_the_walls() {
     assert_eq!(w.particles.len(), 500);
     // Settle until the kinetic energy is a tiny fraction of the weight times a diameter
     // (torsion resistance stops beads spinning in place about a contact normal).
-    while w.particles.kinetic_energy() > 1e-7 * weight * 0.004 || w.time < 0.1 {
+    while w.kinetic_energy() > 1e-7 * weight * 0.004 || w.time < 0.1 {
         w.step();
-        assert!(w.time < 1.0, "did not settle: kinetic energy {}", w.particles.kinetic_energy());
+        assert!(w.time < 1.0, "did not settle: kinetic energy {}", w.kinetic_energy());
     }
     // Average over 10 ms, so that residual vibrations cancel.
     let (mut total, mut lateral, mut samples) = (0.0, 0.0, 0.0);

@@ -2,8 +2,8 @@
 
 use crate::criterion::FailureMode;
 use crate::law::{BondLoads, Breakage};
-use grainbond_geom::PairGeometry;
 use grainbond_geom::math::{Real, Vector};
+use grainbond_geom::{PairGeometry, ParticleId};
 use serde::{Deserialize, Serialize};
 
 /// One bond that broke: when, where, how, and under which loads.
@@ -14,10 +14,10 @@ pub struct BrokenBond {
     pub step: u64,
     /// The simulated time of that step (s).
     pub time: Real,
-    /// First particle of the pair.
-    pub i: u32,
+    /// First particle of the pair (the smaller id).
+    pub i: ParticleId,
     /// Second particle of the pair.
-    pub j: u32,
+    pub j: ParticleId,
     /// The bond's contact point `x_i - a'_i n` (m), its midpoint for equal spheres.
     pub position: [Real; 3],
     /// The mode that contributed most to the failure.
@@ -34,7 +34,7 @@ impl BrokenBond {
     pub fn new(
         step: u64,
         time: Real,
-        (i, j): (u32, u32),
+        (i, j): (ParticleId, ParticleId),
         x_i: &Vector,
         geometry: &PairGeometry,
         breakage: &Breakage,

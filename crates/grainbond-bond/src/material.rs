@@ -6,6 +6,7 @@ use crate::store::BondStore;
 use crate::strength::StrengthDistribution;
 use crate::thresholds::ThresholdSpec;
 use grainbond_contact::StiffnessReading;
+use grainbond_geom::ParticleId;
 use grainbond_geom::math::Real;
 use serde::{Deserialize, Serialize};
 
@@ -113,7 +114,9 @@ pub struct BondParameters {
 
 impl BondMaterial {
     /// Checks every constant, naming the first field that is out of range (a nested field as
-    /// `thresholds: ...` or `strength: ...`).
+    /// `thresholds: ...` or `strength: ...`), its value and the accepted range: `k_n` positive
+    /// and finite, the other stiffnesses and the dampings finite and non-negative. NaN and
+    /// infinities fail.
     pub fn validate(&self) -> Result<(), String> {
         let non_negative = [
             ("k_s", self.k_s),
@@ -125,11 +128,11 @@ impl BondMaterial {
             ("gamma_o", self.gamma_o),
         ];
         if !(self.k_n > 0.0 && self.k_n.is_finite()) {
-            return Err(format!("`k_n` must be positive and finite (got {})", self.k_n));
+            return Err(format!("`k_n` must be positive and finite (got {:?})", self.k_n));
         }
         for (name, value) in non_negative {
             if !(value >= 0.0 && value.is_finite()) {
-                return Err(format!("`{name}` must be finite and non-negative (got {value})"));
+                return Err(format!("`{name}` must be finite and non-negative (got {value:?})"));
             }
         }
         self.thresholds.validate().map_err(|e| format!("thresholds: {e}"))?;
@@ -154,16 +157,36 @@ impl BondMaterial {
         }
     }
 
-    /// Bonds every pair `(i, j, overlap)` (sorted by `(i, j)`, `i < j`, `overlap` in m at the
+    /// Bonds every pair of `sites` (sorted by slots `(i, j)`, `i < j`, overlaps at the
     /// instant cohesion is activated): `delta_0` from [`reference`](Self::reference), thresholds
-    /// drawn in the given order from [`strength`](Self::strength) with
+    /// drawn for each pair of particle ids from [`strength`](Self::strength) with
     /// [`strength_seed`](Self::strength_seed). Fails on an invalid material or unsorted pairs.
-    pub fn create_bonds(&self, pairs: impl IntoIterator<Item = (u32, u32, Real)>) -> Result<BondStore, String> {
+    pub fn create_bonds(&self, sites: impl IntoIterator<Item = impl Into<BondSite>>) -> Result<BondStore, String> {
         self.validate()?;
         let mean = self.thresholds.thresholds();
-        let mut sampler = self.strength.sampler(self.strength_seed)?;
-        BondStore::from_pairs(pairs.into_iter().map(|(i, j, overlap)| {
-            (i, j, BondState::new(self.reference.delta_0(overlap), mean.scaled(sampler.factor())))
+        let draws = self.strength.draws(self.strength_seed)?;
+        BondStore::from_pairs(sites.into_iter().map(Into::into).map(|site| {
+            let (i, j) = site.slots;
+            let factor = draws.factor(site.ids.0, site.ids.1);
+            (i, j, BondState::new(self.reference.delta_0(site.overlap), mean.scaled(factor)))
         }))
+    }
+}
+
+/// A pair to bond: where its particles are stored, who they are, and how much they overlap.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BondSite {
+    /// The storage slots of the two particles, `i < j`.
+    pub slots: (u32, u32),
+    /// Their particle ids, which the bond's strength is drawn for.
+    pub ids: (ParticleId, ParticleId),
+    /// Their overlap (m), negative for a gap.
+    pub overlap: Real,
+}
+
+impl From<(u32, u32, Real)> for BondSite {
+    /// The site `(i, j, overlap)` of particles stored in id order (slot = id).
+    fn from((i, j, overlap): (u32, u32, Real)) -> Self {
+        BondSite { slots: (i, j), ids: (ParticleId(i), ParticleId(j)), overlap }
     }
 }

@@ -3,10 +3,14 @@
 //!
 //! A scene draws each bond's strength `C_b` (N) from a [`StrengthDistribution`] with a fixed
 //! seed; the bond's four thresholds are those of the mean bond scaled by `C_b / C_mean`, with
-//! `C_mean` the distribution's [nominal mean](StrengthDistribution::nominal_mean). Draws are
-//! deterministic: the same seed gives the same strengths in the same order, on every platform
-//! (a [`rand_pcg::Pcg64`] stream, Box-Muller for the normal law, the inverse CDF for Weibull).
+//! `C_mean` the distribution's [nominal mean](StrengthDistribution::nominal_mean). A bond's draw
+//! depends only on the seed and the ids of its two particles ([`StrengthDraw::strength`]): not
+//! on the order bonds are made in, where the particles are stored, how many threads run, or how
+//! a domain is split. Each bond seeds its own [`rand_pcg::Pcg64`] stream from a hash of the
+//! seed and the pair, then draws as the law says (Box-Muller for the normal law, the inverse
+//! CDF for Weibull), the same on every platform.
 
+use grainbond_geom::ParticleId;
 use grainbond_geom::math::Real;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -104,25 +108,43 @@ impl StrengthDistribution {
         }
     }
 
-    /// A deterministic stream of strengths from `seed`, after checking the parameters.
-    pub fn sampler(&self, seed: u64) -> Result<StrengthSampler<'_>, String> {
+    /// The draws of `seed`, after checking the parameters.
+    pub fn draws(&self, seed: u64) -> Result<StrengthDraw<'_>, String> {
         self.validate()?;
-        Ok(StrengthSampler { distribution: self, mean: self.nominal_mean(), rng: Pcg64::seed_from_u64(seed) })
+        Ok(StrengthDraw { distribution: self, mean: self.nominal_mean(), seed })
     }
 }
 
-/// A seeded stream of bond strengths (see [`StrengthDistribution::sampler`]).
+/// The strengths a seed gives every bond (see [`StrengthDistribution::draws`]).
 #[derive(Clone, Debug)]
-pub struct StrengthSampler<'a> {
+pub struct StrengthDraw<'a> {
     distribution: &'a StrengthDistribution,
     mean: Option<Real>,
-    rng: Pcg64,
+    seed: u64,
 }
 
-impl StrengthSampler<'_> {
-    /// Draws the next bond's strength `C_b` (N); `None` (and no draw) for a constant strength.
-    pub fn strength(&mut self) -> Option<Real> {
-        let rng = &mut self.rng;
+/// The finaliser of SplitMix64: a bijection of `u64` whose every output bit depends on every
+/// input bit.
+fn mix(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+impl StrengthDraw<'_> {
+    /// The random stream of the bond between particles `a` and `b` (either order).
+    fn stream(&self, a: ParticleId, b: ParticleId) -> Pcg64 {
+        let pair = (u64::from(a.0.min(b.0)) << 32) | u64::from(a.0.max(b.0));
+        Pcg64::seed_from_u64(mix(self.seed ^ mix(pair)))
+    }
+
+    /// The strength `C_b` (N) of the bond between particles `a` and `b` (either order); `None`
+    /// for a constant strength.
+    pub fn strength(&self, a: ParticleId, b: ParticleId) -> Option<Real> {
+        if matches!(self.distribution, StrengthDistribution::Constant) {
+            return None;
+        }
+        let rng = &mut self.stream(a, b);
         match self.distribution {
             StrengthDistribution::Constant => None,
             StrengthDistribution::Normal { mean, std_dev, floor } => loop {
@@ -140,9 +162,10 @@ impl StrengthSampler<'_> {
         }
     }
 
-    /// Draws the next bond's threshold factor `C_b / C_mean` (exactly 1 for a constant strength).
-    pub fn factor(&mut self) -> Real {
-        match (self.strength(), self.mean) {
+    /// The threshold factor `C_b / C_mean` of the bond between `a` and `b` (exactly 1 for a
+    /// constant strength).
+    pub fn factor(&self, a: ParticleId, b: ParticleId) -> Real {
+        match (self.strength(a, b), self.mean) {
             (Some(strength), Some(mean)) => strength / mean,
             _ => 1.0,
         }

@@ -14,7 +14,7 @@ use grainbond_contact::{
     ContactHistory, ContactMaterial, NormalDamping, PairParameters, StiffnessReading, frictional_contact,
 };
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{PairGeometry, PairKinematics};
+use grainbond_geom::{PairGeometry, PairKinematics, ParticleId};
 use std::f64::consts::PI;
 
 const A: Real = 2e-3;
@@ -61,7 +61,7 @@ fn a_broken_bond_becomes_a_repulsive_frictional_contact() {
         let outcome = rig.step(x_i, Vector::zeros(), Vector::zeros(), DT);
         if let BondOutcome::Broken(breakage) = outcome {
             let (geometry, _) = rig.moved(x_i, Vector::zeros(), Vector::zeros(), DT);
-            break BrokenBond::new(step, step as Real * DT, (0, 1), &x_i, &geometry, &breakage);
+            break BrokenBond::new(step, step as Real * DT, (ParticleId(0), ParticleId(1)), &x_i, &geometry, &breakage);
         }
         assert!(step < 10_000, "the bond must break");
     };

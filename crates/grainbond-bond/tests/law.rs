@@ -10,7 +10,7 @@ use grainbond_bond::{
 };
 use grainbond_contact::StiffnessReading;
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{PairGeometry, PairKinematics, sphere_sphere};
+use grainbond_geom::{PairGeometry, PairKinematics, ParticleId, sphere_sphere};
 
 const A_I: Real = 1.6e-3;
 const A_J: Real = 2.4e-3;
@@ -186,9 +186,9 @@ fn the_log_records_the_contact_point() {
     let BondOutcome::Broken(breakage) = bond_interaction(&geometry, &still, &p, &mut state, DT) else {
         panic!("3 um of stretch breaks the bond");
     };
-    let record = BrokenBond::new(12, 12.0 * DT, (3, 8), &x_i, &geometry, &breakage);
+    let record = BrokenBond::new(12, 12.0 * DT, (ParticleId(3), ParticleId(8)), &x_i, &geometry, &breakage);
     // x_i - a'_i n with a'_i = a_i - delta/2 = 1.6 mm + 1.5 um: the middle of the gap.
     assert!((record.position[2] - (A_J + 1.5e-6)).abs() < 1e-15, "{:?}", record.position);
-    assert_eq!((record.step, record.i, record.j), (12, 3, 8));
+    assert_eq!((record.step, record.i, record.j), (12, ParticleId(3), ParticleId(8)));
     assert_eq!((record.mode, record.g, record.loads), (breakage.mode, breakage.g, breakage.loads));
 }

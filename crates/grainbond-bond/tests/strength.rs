@@ -3,9 +3,10 @@
 //! experiment's normal law against the moments of the truncated normal; Weibull against its
 //! analytic moments through the Gamma function), a constant strength is exact, measured
 //! samples are redrawn with replacement, every bond keeps the threshold ratios, and the draws
-//! are deterministic in the seed.
+//! are deterministic in the seed and the pair's ids, whatever order or slots the bonds take.
 
-use grainbond_bond::{BondMaterial, BondStore, StrengthDistribution, ThresholdSpec, Thresholds};
+use grainbond_bond::{BondMaterial, BondSite, BondStore, StrengthDistribution, ThresholdSpec, Thresholds};
+use grainbond_geom::ParticleId;
 use grainbond_geom::math::Real;
 use std::f64::consts::PI;
 
@@ -23,6 +24,12 @@ fn moments(values: &[Real]) -> (Real, Real) {
 /// `BONDS` bonds of `material` along a chain of particles.
 fn bonds(material: &BondMaterial) -> BondStore {
     material.create_bonds((0..BONDS as u32).map(|k| (k, k + 1, 1e-6))).unwrap()
+}
+
+/// The strengths `seed` gives the `BONDS` bonds of a chain of particles.
+fn chain_draws(distribution: &StrengthDistribution, seed: u64) -> Vec<Real> {
+    let draws = distribution.draws(seed).unwrap();
+    (0..BONDS as u32).map(|k| draws.strength(ParticleId(k), ParticleId(k + 1)).unwrap()).collect()
 }
 
 fn tensile_strengths(store: &BondStore) -> Vec<Real> {
@@ -72,8 +79,7 @@ fn the_experiments_normal_law_is_truncated_at_its_floor() {
     // Mean 421 mN, standard deviation 225 mN: a floor at 10 mN cuts 3.4 % of the draws.
     let (mean, std_dev, floor) = (0.421, 0.225, 0.01);
     let distribution = StrengthDistribution::Normal { mean, std_dev, floor };
-    let mut sampler = distribution.sampler(2024).unwrap();
-    let draws: Vec<Real> = (0..BONDS).map(|_| sampler.strength().unwrap()).collect();
+    let draws = chain_draws(&distribution, 2024);
     let alpha = (floor - mean) / std_dev;
     let density = (-0.5 * alpha * alpha).exp() / (2.0 * PI).sqrt();
     let kept = 0.5 * (1.0 - erf(alpha / 2.0_f64.sqrt()));
@@ -127,9 +133,9 @@ fn a_constant_strength_is_exact() {
     let store = bonds(&material);
     let expected = Thresholds::from_strength(0.42, D_MEAN);
     assert!((0..store.len()).all(|k| store.state(k).thresholds == expected));
-    let mut sampler = StrengthDistribution::Constant.sampler(3).unwrap();
-    assert_eq!(sampler.strength(), None);
-    assert_eq!(sampler.factor(), 1.0);
+    let draws = StrengthDistribution::Constant.draws(3).unwrap();
+    assert_eq!(draws.strength(ParticleId(0), ParticleId(1)), None);
+    assert_eq!(draws.factor(ParticleId(0), ParticleId(1)), 1.0);
 }
 
 #[test]
@@ -138,8 +144,7 @@ fn measured_samples_are_redrawn_with_replacement() {
     let distribution = StrengthDistribution::Samples { values: values.clone() };
     let sample_mean = (0.2 + 0.35 + 0.9) / 3.0;
     assert!(relative(distribution.nominal_mean().unwrap(), sample_mean).abs() < 1e-15);
-    let mut sampler = distribution.sampler(5).unwrap();
-    let draws: Vec<Real> = (0..BONDS).map(|_| sampler.strength().unwrap()).collect();
+    let draws = chain_draws(&distribution, 5);
     for value in &values {
         let share = draws.iter().filter(|d| *d == value).count() as Real / BONDS as Real;
         assert!((share - 1.0 / 3.0).abs() < 0.02, "{value} drawn {share} of the time");
@@ -178,4 +183,38 @@ fn draws_are_deterministic_in_the_seed() {
     let first = tensile_strengths(&bonds(&material(42)));
     assert_eq!(first, tensile_strengths(&bonds(&material(42))));
     assert_ne!(first, tensile_strengths(&bonds(&material(43))));
+}
+
+#[test]
+fn a_bond_draws_the_same_strength_whatever_its_order_and_slots() {
+    let material = BondMaterial {
+        strength: StrengthDistribution::Normal { mean: 0.421, std_dev: 0.225, floor: 0.01 },
+        strength_seed: 9,
+        ..BondMaterial::default()
+    };
+    // Four particles with ids 10..14, stored in two orders: slot k holds id 10 + k, or id 13 - k.
+    let pairs = [(10, 11), (10, 12), (11, 13), (12, 13)];
+    let site = |order: &dyn Fn(u32) -> u32, (a, b): (u32, u32)| {
+        let (i, j) = (order(a), order(b));
+        let (lo, hi, ids) = if i < j { (i, j, (a, b)) } else { (j, i, (b, a)) };
+        BondSite { slots: (lo, hi), ids: (ParticleId(ids.0), ParticleId(ids.1)), overlap: 0.0 }
+    };
+    let strengths = |order: &dyn Fn(u32) -> u32| {
+        let mut sites: Vec<BondSite> = pairs.iter().map(|&p| site(order, p)).collect();
+        sites.sort_by_key(|s| s.slots);
+        let store = material.create_bonds(sites.iter().copied()).unwrap();
+        let mut by_pair: Vec<((u32, u32), Real)> = (0..store.len())
+            .map(|k| {
+                let ids = sites[k].ids;
+                ((ids.0.0.min(ids.1.0), ids.0.0.max(ids.1.0)), store.state(k).thresholds.c_n)
+            })
+            .collect();
+        by_pair.sort_by(|a, b| a.0.cmp(&b.0));
+        by_pair
+    };
+    let forward = strengths(&|id| id - 10);
+    let backward = strengths(&|id| 13 - id);
+    assert_eq!(forward, backward);
+    // The strengths are drawn, not all the same.
+    assert!(forward.windows(2).any(|w| w[0].1 != w[1].1), "{forward:?}");
 }

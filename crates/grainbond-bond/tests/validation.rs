@@ -118,7 +118,7 @@ fn no_bonds_from_an_invalid_material() {
     let material =
         BondMaterial { strength: StrengthDistribution::Samples { values: vec![] }, ..BondMaterial::default() };
     assert!(material.create_bonds([(0, 1, 0.0)]).unwrap_err().contains("values"));
-    assert!(material.strength.sampler(1).is_err());
+    assert!(material.strength.draws(1).is_err());
     // Unsorted pairs are refused too.
     let err = BondMaterial::default().create_bonds([(1, 2, 0.0), (0, 1, 0.0)]).unwrap_err();
     assert!(err.contains("must come after"), "{err}");

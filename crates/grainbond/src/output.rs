@@ -4,6 +4,7 @@
 use crate::traction::{LoadCurve, TractionResult};
 use crate::world::World;
 use grainbond_bond::FailureMode;
+use grainbond_geom::Slot;
 use grainbond_io::{CsvValue, DataValues, IoError, PvdCollection, VtuFile, write_csv};
 use std::path::{Path, PathBuf};
 
@@ -68,21 +69,20 @@ impl Snapshots {
         let velocity: Vec<[f64; 3]> = p.velocity.iter().map(|v| [v.x, v.y, v.z]).collect();
         let mut group = vec![0u32; p.len()];
         for (g, members) in world.groups.iter().enumerate() {
-            for &i in &members.members {
-                group[i as usize] = g as u32 + 1;
+            for &id in &members.members {
+                group[world.slot_index(id)] = g as u32 + 1;
             }
         }
         let mut broken_count = vec![0u32; p.len()];
         let (mut lines, mut normal, mut shear, mut g) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        let ids: Vec<u32> = (0..p.len()).map(|slot| world.id(slot)).collect();
+        let ids: Vec<u32> = (0..p.len() as u32).map(|s| world.id(Slot(s)).0).collect();
         if let Some(bonds) = &world.bonds {
-            let slots = world.slots();
             for b in &bonds.broken {
-                broken_count[slots[b.i as usize] as usize] += 1;
-                broken_count[slots[b.j as usize] as usize] += 1;
+                broken_count[world.slot_index(b.i)] += 1;
+                broken_count[world.slot_index(b.j)] += 1;
             }
-            for (pair, forces) in world.bond_forces() {
-                lines.push(pair);
+            for ([i, j], forces) in world.bond_forces() {
+                lines.push([i.0, j.0]);
                 normal.push(forces.normal);
                 shear.push(forces.shear.norm());
                 g.push(forces.g);
@@ -131,8 +131,8 @@ pub fn write_broken_bonds(world: &World, path: &Path) -> Result<(), IoError> {
         vec![
             b.step.into(),
             b.time.into(),
-            b.i.into(),
-            b.j.into(),
+            b.i.0.into(),
+            b.j.0.into(),
             b.position[0].into(),
             b.position[1].into(),
             b.position[2].into(),

@@ -5,7 +5,8 @@ use grainbond_integrate::{Motion, Motions};
 use grainbond_scene::ParticleInit;
 use std::f64::consts::PI;
 
-/// Every particle's state; index `i` of each vector belongs to particle `i`.
+/// Every particle's state, by storage slot: index `i` of each vector belongs to the particle in
+/// slot `i` (`World::id` tells which particle that is).
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Particles {
     /// Centres (m).
@@ -91,9 +92,10 @@ impl Particles {
         self.motion.iter().filter(|m| **m == Motion::Free).count()
     }
 
-    /// Kinetic energy (translation and rotation) of the free particles (J).
-    pub fn kinetic_energy(&self) -> Real {
-        (0..self.len())
+    /// Kinetic energy (translation and rotation) of the free particles among `slots` (J),
+    /// summed in the order given.
+    pub fn kinetic_energy_of(&self, slots: impl Iterator<Item = usize>) -> Real {
+        slots
             .filter(|&i| self.motion[i] == Motion::Free)
             .map(|i| {
                 0.5 * self.mass[i] * self.velocity[i].norm_squared()

@@ -1,6 +1,7 @@
 //! Probes: the columns of `series.csv`, sampled at the scene's interval.
 
 use crate::world::World;
+use grainbond_geom::ParticleId;
 use grainbond_geom::math::{Real, Vector};
 use grainbond_io::{IoError, SeriesTable};
 use grainbond_scene::Probe;
@@ -67,19 +68,24 @@ impl Recorder {
         }
         self.next_time = world.time + self.interval;
         let mut row = vec![world.time, world.step as Real];
-        let p = &world.particles;
+        let particle = |id: ParticleId| {
+            world.particle(id).ok_or_else(|| IoError::Invalid {
+                path: "series.csv".into(),
+                reason: format!("a probe names particle {id}, which the scene does not have"),
+            })
+        };
         let vector = |row: &mut Vec<Real>, v: Vector| row.extend_from_slice(v.as_slice());
         for probe in &self.probes {
             match probe {
-                Probe::KineticEnergy => row.push(p.kinetic_energy()),
+                Probe::KineticEnergy => row.push(world.kinetic_energy()),
                 Probe::Contacts => row.push(world.contact_count() as Real),
                 Probe::WallForce(name) => {
                     let force = world.walls.iter().find(|w| &w.name == name).map_or(Vector::zeros(), |w| w.force);
                     vector(&mut row, force);
                 }
-                Probe::ParticlePosition(i) => vector(&mut row, p.position[i.index()]),
-                Probe::ParticleVelocity(i) => vector(&mut row, p.velocity[i.index()]),
-                Probe::ParticleSpin(i) => vector(&mut row, p.spin[i.index()]),
+                Probe::ParticlePosition(id) => vector(&mut row, particle(*id)?.position),
+                Probe::ParticleVelocity(id) => vector(&mut row, particle(*id)?.velocity),
+                Probe::ParticleSpin(id) => vector(&mut row, particle(*id)?.spin),
                 // A group not made yet reads zero.
                 Probe::GroupForce(name) => {
                     vector(&mut row, world.group(name).map_or(Vector::zeros(), |g| world.group_force(g)))

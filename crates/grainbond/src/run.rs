@@ -102,13 +102,13 @@ struct Watchdog {
 
 impl Watchdog {
     fn new(world: &World) -> Self {
-        Self { budget: world.particles.kinetic_energy() + world.elastic_energy(), steps_since_check: 0 }
+        Self { budget: world.kinetic_energy() + world.elastic_energy(), steps_since_check: 0 }
     }
 
     fn check(&mut self, world: &World) -> Result<(), RunError> {
         self.budget += world.input_power().abs() * world.dt * self.steps_since_check as Real;
         self.steps_since_check = 0;
-        let kinetic = world.particles.kinetic_energy();
+        let kinetic = world.kinetic_energy();
         let diverged = |reason: String| RunError::Diverged { step: world.step, time: world.time, reason };
         if !kinetic.is_finite() || !world.state_is_finite() {
             return Err(diverged("non-finite positions or velocities".into()));
@@ -299,11 +299,9 @@ impl Runner<'_> {
             Stage::Settle(settle) => Some(settle.max_time),
             Stage::Load(load) => match load.until {
                 LoadEnd::Time(t) => Some(t),
-                LoadEnd::Displacement(d) | LoadEnd::Failure { max_displacement: d, .. } => world
-                    .group(&load.group)
-                    .and_then(|g| g.members.first())
-                    .and_then(|&i| world.particles.motion[i as usize].prescribed_velocity())
-                    .map(|v| d / v.norm()),
+                LoadEnd::Displacement(d) | LoadEnd::Failure { max_displacement: d, .. } => {
+                    world.group(&load.group).and_then(|g| world.group_velocity(g)).map(|v| d / v.norm())
+                }
             },
             _ => None,
         };
@@ -367,8 +365,7 @@ impl Runner<'_> {
             self.state.progress = Progress::Settle { start: world.time };
         }
         let Progress::Settle { start } = self.state.progress else { unreachable!("set above") };
-        let per_particle =
-            |world: &World| world.particles.kinetic_energy() / world.particles.free_count().max(1) as Real;
+        let per_particle = |world: &World| world.kinetic_energy() / world.particles.free_count().max(1) as Real;
         // Check, then step: a run resumed from a checkpoint written after a step makes the
         // same checks.
         loop {
@@ -395,15 +392,10 @@ impl Runner<'_> {
 
     fn load(&mut self, world: &mut World, load: &LoadStage, name: &str) -> Result<String, RunError> {
         let group = world.group(&load.group).expect("checked by Scene::validate").clone();
-        let velocity = group
-            .members
-            .first()
-            .and_then(|&i| world.particles.motion[i as usize].prescribed_velocity())
-            .filter(|v| v.norm() > 0.0)
-            .ok_or_else(|| RunError::Stage {
-                stage: name.to_string(),
-                reason: format!("the group `{}` is empty or not driven", load.group),
-            })?;
+        let velocity = world.group_velocity(&group).filter(|v| v.norm() > 0.0).ok_or_else(|| RunError::Stage {
+            stage: name.to_string(),
+            reason: format!("the group `{}` is empty or not driven", load.group),
+        })?;
         let direction = velocity.normalize();
         let drop_fraction = match load.until {
             LoadEnd::Failure { drop_fraction, .. } => Some(drop_fraction),
@@ -537,7 +529,7 @@ fn execute_in_pool(
         simulated_time_s: world.time,
         wall_time_s: wall_time,
         particle_steps_per_second: world.particles.len() as Real * steps as Real / wall_time.max(1e-9),
-        final_kinetic_energy_j: if result.is_ok() { world.particles.kinetic_energy() } else { 0.0 },
+        final_kinetic_energy_j: if result.is_ok() { world.kinetic_energy() } else { 0.0 },
         stages: state.reports,
         bonds: world.bonds.as_ref().map(|b| BondSummary {
             created: state.bonds_created,

@@ -6,12 +6,14 @@ use crate::error::RunError;
 use crate::mixing::mix;
 use crate::pairs::{PairList, SpringsMut, unbonded};
 use crate::particles::{Particles, permute};
-use grainbond_bond::{BondForces, BondMaterial, BondPass, BondSlice, BondStore, Breakage, BrokenBond, bond_single};
+use grainbond_bond::{
+    BondForces, BondMaterial, BondPass, BondSite, BondSlice, BondStore, Breakage, BrokenBond, bond_single,
+};
 use grainbond_contact::{
     ContactHistory, ContactMaterial, PreparedMaterial, StiffnessReading, frictional_contact_over_step, pair_stiffness,
 };
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{Bodies, PairForces, Wall, sphere_sphere, spheres_touch, touching_spheres};
+use grainbond_geom::{Bodies, PairForces, ParticleId, Slot, Wall, sphere_sphere, spheres_touch, touching_spheres};
 use grainbond_integrate::{Motion, kick, kick_drift_predict};
 use grainbond_neighbor::{VerletList, linked_cell_pairs, morton_order};
 use grainbond_scene::{Region, Scene, Selection, TimeStep};
@@ -39,7 +41,7 @@ pub struct Group {
     /// Its name in the scene.
     pub name: String,
     /// Member particle ids, increasing.
-    pub members: Vec<u32>,
+    pub members: Vec<ParticleId>,
     /// Mean position of the members when the group was made (m).
     pub reference_position: Vector,
 }
@@ -82,8 +84,35 @@ const REORDER_MIN_PARTICLES: usize = 4096;
 const REORDER_SCATTER: Real = 2.0;
 
 /// The id of the particle in slot `slot`, given the slots' ids (empty: every particle in its own).
-fn id_of(ids: &[u32], slot: usize) -> u32 {
-    ids.get(slot).copied().unwrap_or(slot as u32)
+fn id_of(ids: &[ParticleId], slot: usize) -> ParticleId {
+    ids.get(slot).copied().unwrap_or(ParticleId(slot as u32))
+}
+
+/// The slot of particle `id`, given the ids' slots (empty: every particle in its own).
+fn slot_of(slots: &[Slot], id: ParticleId) -> usize {
+    slots.get(id.index()).map_or(id.index(), |s| s.index())
+}
+
+/// The slot of each id, given the id of each slot (empty: every particle in its own).
+fn inverse(ids: &[ParticleId]) -> Vec<Slot> {
+    let mut slots = vec![Slot(0); ids.len()];
+    for (slot, id) in ids.iter().enumerate() {
+        slots[id.index()] = Slot(slot as u32);
+    }
+    slots
+}
+
+/// One particle's state, looked up by id ([`World::particle`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParticleState {
+    /// Centre (m).
+    pub position: Vector,
+    /// Velocity (m/s).
+    pub velocity: Vector,
+    /// Angular velocity (rad/s).
+    pub spin: Vector,
+    /// Radius (m).
+    pub radius: Real,
 }
 
 /// Bonds a round of the bond pass lists at a time, evaluated into a buffer it then sums (a
@@ -115,6 +144,8 @@ struct Scratch {
     /// Whether each crossing pair touched in round 1 of the last pass.
     crossing_touched: Vec<bool>,
     wall_out: Vec<PairForces>,
+    /// The particles that push one wall and their forces, to be summed in id order.
+    pushing_wall: Vec<(ParticleId, Vector)>,
 }
 
 /// The pair spring constants that set a pair's highest frequencies (N/m).
@@ -244,11 +275,14 @@ pub struct World {
     domain: Option<Region>,
     /// Particles held because they left the domain (their ids), in the order they left.
     #[serde(default)]
-    pub lost: Vec<u32>,
+    pub lost: Vec<ParticleId>,
     /// The id (index in the scene) of the particle in each slot, once the particles have been
     /// reordered along the Morton curve; empty while every particle is in its own slot.
     #[serde(default)]
-    ids: Vec<u32>,
+    ids: Vec<ParticleId>,
+    /// The slot of each particle id, the inverse of `ids` (empty with it).
+    #[serde(skip)]
+    slots: Vec<Slot>,
     /// Whether the velocities and spins wait for the last step's closing half kick
     /// ([`World::step_deferring_kick`]); written only then, so other checkpoints read as before.
     #[serde(default, skip_serializing_if = "is_false")]
@@ -271,6 +305,7 @@ impl World {
     /// Rebuilds what a deserialised world does not carry: the neighbour list (the contact
     /// histories are kept by pair) and the scratch arrays.
     pub fn restore(&mut self) {
+        self.slots = inverse(&self.ids);
         self.neighbors = VerletList::new(self.skin);
         self.predicted_velocity = self.particles.velocity.clone();
         self.predicted_spin = self.particles.spin.clone();
@@ -333,6 +368,7 @@ impl World {
             domain: scene.domain.clone(),
             lost: Vec::new(),
             ids: Vec::new(),
+            slots: Vec::new(),
             kick_pending: false,
         };
         world.update_neighbors(None);
@@ -593,17 +629,39 @@ impl World {
     }
 
     /// The id (index in the scene) of the particle in slot `slot`.
-    pub fn id(&self, slot: usize) -> u32 {
-        id_of(&self.ids, slot)
+    pub fn id(&self, slot: Slot) -> ParticleId {
+        id_of(&self.ids, slot.index())
     }
 
-    /// The slot of every particle id (the inverse of [`World::id`]).
-    pub fn slots(&self) -> Vec<u32> {
-        let mut slots: Vec<u32> = (0..self.particles.len() as u32).collect();
-        for (slot, &id) in self.ids.iter().enumerate() {
-            slots[id as usize] = slot as u32;
-        }
-        slots
+    /// The slot particle `id` is stored in now; `None` for an id the scene does not have.
+    pub fn slot(&self, id: ParticleId) -> Option<Slot> {
+        (id.index() < self.particles.len()).then(|| Slot(slot_of(&self.slots, id) as u32))
+    }
+
+    /// The slot of particle `id`, one of the world's own (its groups' members, its logs' pairs:
+    /// `World::validate` checks them when a world is read).
+    pub(crate) fn slot_index(&self, id: ParticleId) -> usize {
+        slot_of(&self.slots, id)
+    }
+
+    /// The state of particle `id`; `None` for an id the scene does not have.
+    pub fn particle(&self, id: ParticleId) -> Option<ParticleState> {
+        let p = &self.particles;
+        self.slot(id).map(|s| {
+            let s = s.index();
+            ParticleState { position: p.position[s], velocity: p.velocity[s], spin: p.spin[s], radius: p.radius[s] }
+        })
+    }
+
+    /// The slots of particles in id order.
+    fn slots_by_id(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.particles.len() as u32).map(|id| slot_of(&self.slots, ParticleId(id)))
+    }
+
+    /// Kinetic energy (translation and rotation) of the free particles (J), summed in id order
+    /// so that it does not depend on where the particles are stored.
+    pub fn kinetic_energy(&self) -> Real {
+        self.particles.kinetic_energy_of(self.slots_by_id())
     }
 
     /// Whether the particles lie so scattered in memory that reordering them pays: a sample
@@ -644,15 +702,12 @@ impl World {
             .flat_map(|&old| self.wall_histories[old as usize * walls..(old as usize + 1) * walls].iter().copied())
             .collect();
         self.ids = order.iter().map(|&old| id_of(&self.ids, old as usize)).collect();
+        self.slots = inverse(&self.ids);
         if let Some(bonds) = &mut self.bonds {
             bonds.store.renumber(&new_index);
         }
         self.rebuild_bond_table();
         self.pairs.renumber(&new_index);
-        for group in &mut self.groups {
-            group.members = group.members.iter().map(|&x| new_index[x as usize]).collect();
-            group.members.sort_unstable();
-        }
         self.neighbors = VerletList::new(self.skin);
         self.neighbors.update(&self.particles.position, &self.particles.radius);
     }
@@ -738,8 +793,17 @@ impl World {
             self.lay_out_pairs();
         }
         let (wall_out, wall_count) = (&self.scratch.wall_out, self.walls.len());
+        let pushing = &mut self.scratch.pushing_wall;
         for (w_index, wall) in self.walls.iter_mut().enumerate() {
-            wall.force = -(0..self.particles.len()).map(|i| wall_out[i * wall_count + w_index].force_i).sum::<Vector>();
+            // The particles that push the wall, added in id order whatever their slots (the
+            // slot of a particle apart holds zero, which would add nothing).
+            pushing.clear();
+            let forces = (0..self.particles.len()).map(|i| (i, wall_out[i * wall_count + w_index].force_i));
+            pushing.extend(forces.filter(|(_, f)| *f != Vector::zeros()).map(|(i, f)| (id_of(&self.ids, i), f)));
+            if !self.ids.is_empty() {
+                pushing.sort_unstable_by_key(|(id, _)| *id);
+            }
+            wall.force = -pushing.iter().map(|(_, f)| *f).sum::<Vector>();
         }
         self.contact_count = pairs.touching + touching_walls;
         if let Some(bonds) = &mut self.bonds
@@ -843,6 +907,9 @@ impl World {
             let ids = (id_a.min(id_b), id_a.max(id_b));
             bonds.broken.push(BrokenBond::new(self.step, self.time, ids, &p.position[a], &geometry, breakage));
         }
+        // The bonds of one step are logged by pair of ids, whatever the particles' slots.
+        let first_of_step = bonds.broken.len() - broke.len();
+        bonds.broken[first_of_step..].sort_by_key(|b| (b.i, b.j));
         true
     }
 
@@ -1032,11 +1099,13 @@ impl World {
         let p = &self.particles;
         let mut pairs = Vec::new();
         linked_cell_pairs(&p.position, &p.radius, tolerance, &mut pairs);
-        let overlaps = pairs.iter().map(|&[i, j]| {
+        let ids = &self.ids;
+        let sites = pairs.iter().map(|&[i, j]| {
             let (a, b) = (i as usize, j as usize);
-            (i, j, p.radius[a] + p.radius[b] - (p.position[a] - p.position[b]).norm())
+            let overlap = p.radius[a] + p.radius[b] - (p.position[a] - p.position[b]).norm();
+            BondSite { slots: (i, j), ids: (id_of(ids, a), id_of(ids, b)), overlap }
         });
-        let store = material.create_bonds(overlaps)?;
+        let store = material.create_bonds(sites)?;
         let count = store.len();
         self.bonds = Some(Bonds { store, material: material.clone(), reading, broken: Vec::new() });
         self.rebuild_bond_table();
@@ -1046,7 +1115,7 @@ impl World {
     }
 
     /// The current forces of every intact bond, for output (evaluated without advancing it).
-    pub fn bond_forces(&self) -> Vec<([u32; 2], BondForces)> {
+    pub fn bond_forces(&self) -> Vec<([Slot; 2], BondForces)> {
         let Some(bonds) = &self.bonds else {
             return Vec::new();
         };
@@ -1060,22 +1129,26 @@ impl World {
                 let kinematics = geometry.kinematics(p.velocity[a], p.spin[a], p.velocity[b], p.spin[b]);
                 let params = bonds.material.pair_parameters(bonds.reading, p.radius[a], p.radius[b]);
                 let outcome = bond_single(&geometry, &kinematics, &params, &bonds.store.state(k), 0.0);
-                outcome.forces().map(|f| ([i, j], *f))
+                outcome.forces().map(|f| ([Slot(i), Slot(j)], *f))
             })
             .collect()
     }
 
-    /// The ids of the particles a selection takes.
-    pub fn select(&self, selection: &Selection) -> Result<Vec<u32>, String> {
+    /// The ids of the particles a selection takes, increasing.
+    pub fn select(&self, selection: &Selection) -> Result<Vec<ParticleId>, String> {
         let p = &self.particles;
+        let ids_where = |keep: &dyn Fn(usize) -> bool| {
+            let mut ids: Vec<ParticleId> = (0..p.len()).filter(|&s| keep(s)).map(|s| id_of(&self.ids, s)).collect();
+            ids.sort_unstable();
+            ids
+        };
         Ok(match selection {
-            Selection::All => (0..p.len() as u32).collect(),
+            Selection::All => (0..p.len() as u32).map(ParticleId).collect(),
             Selection::Ids(ids) => {
                 if let Some(bad) = ids.iter().find(|i| i.index() >= p.len()) {
-                    return Err(format!("particle {bad} does not exist (there are {})", p.len()));
+                    return Err(format!("particle {bad} does not exist (ids run from 0 to {})", p.len() - 1));
                 }
-                let slots = self.slots();
-                let mut chosen: Vec<u32> = ids.iter().map(|id| slots[id.index()]).collect();
+                let mut chosen = ids.clone();
                 chosen.sort_unstable();
                 chosen.dedup();
                 chosen
@@ -1086,21 +1159,16 @@ impl World {
                     .iter()
                     .find(|w| &w.name == wall)
                     .ok_or_else(|| format!("the wall `{wall}` is not part of the run"))?;
-                (0..p.len() as u32)
-                    .filter(|&i| {
-                        let i = i as usize;
-                        wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|c| c.overlap > -tolerance)
-                    })
-                    .collect()
+                ids_where(&|i| {
+                    wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|c| c.overlap > -tolerance)
+                })
             }
             Selection::Group(name) => {
                 self.group(name).ok_or_else(|| format!("no group `{name}` exists yet"))?.members.clone()
             }
-            Selection::Region(region) => {
-                (0..p.len() as u32).filter(|&i| region.contains(&p.position[i as usize])).collect()
-            }
+            Selection::Region(region) => ids_where(&|i| region.contains(&p.position[i])),
             Selection::AllOf(parts) => {
-                let mut chosen: Vec<u32> = (0..p.len() as u32).collect();
+                let mut chosen: Vec<ParticleId> = (0..p.len() as u32).map(ParticleId).collect();
                 for part in parts {
                     let taken = self.select(part)?;
                     chosen.retain(|i| taken.binary_search(i).is_ok());
@@ -1110,10 +1178,15 @@ impl World {
         })
     }
 
+    /// The slots of a group's members, in the order of their ids.
+    fn member_slots<'a>(&'a self, group: &'a Group) -> impl Iterator<Item = usize> + 'a {
+        group.members.iter().map(|&id| slot_of(&self.slots, id))
+    }
+
     /// Makes (or replaces) the group `name` of `members` (increasing ids).
-    pub fn assign_group(&mut self, name: &str, members: Vec<u32>) {
+    pub fn assign_group(&mut self, name: &str, members: Vec<ParticleId>) {
         let p = &self.particles;
-        let sum: Vector = members.iter().map(|&i| p.position[i as usize]).sum();
+        let sum: Vector = members.iter().map(|&id| p.position[slot_of(&self.slots, id)]).sum();
         let reference_position = if members.is_empty() { Vector::zeros() } else { sum / members.len() as Real };
         self.groups.retain(|g| g.name != name);
         self.groups.push(Group { name: name.to_string(), members, reference_position });
@@ -1125,22 +1198,28 @@ impl World {
     }
 
     /// Sets the motion of particles, e.g. a group's.
-    pub fn set_motion(&mut self, members: &[u32], motion: Motion) {
+    pub fn set_motion(&mut self, members: &[ParticleId], motion: Motion) {
         self.finish_kick();
-        for &i in members {
-            self.particles.motion.set(i as usize, motion);
+        for &id in members {
+            let i = slot_of(&self.slots, id);
+            self.particles.motion.set(i, motion);
             if let Some(v) = motion.prescribed_velocity() {
-                self.particles.velocity[i as usize] = v;
-                self.particles.spin[i as usize] = Vector::zeros();
+                self.particles.velocity[i] = v;
+                self.particles.spin[i] = Vector::zeros();
             }
         }
     }
 
+    /// The prescribed velocity of a group: that of its first member, if driven.
+    pub fn group_velocity(&self, group: &Group) -> Option<Vector> {
+        self.member_slots(group).next().and_then(|i| self.particles.motion[i].prescribed_velocity())
+    }
+
     /// The pulling force of a group (MODEL.md section 6): minus the interaction forces on its
-    /// members, plus their weight, `-sum(F_i) - sum(m_i) g` (N).
+    /// members, plus their weight, `-sum(F_i) - sum(m_i) g` (N), summed in id order.
     pub fn group_force(&self, group: &Group) -> Vector {
         let p = &self.particles;
-        group.members.iter().map(|&i| -p.force[i as usize] - p.mass[i as usize] * self.gravity).sum()
+        self.member_slots(group).map(|i| -p.force[i] - p.mass[i] * self.gravity).sum()
     }
 
     /// Mean displacement of a group's members since it was made (m).
@@ -1148,7 +1227,7 @@ impl World {
         if group.members.is_empty() {
             return Vector::zeros();
         }
-        let sum: Vector = group.members.iter().map(|&i| self.particles.position[i as usize]).sum();
+        let sum: Vector = self.member_slots(group).map(|i| self.particles.position[i]).sum();
         sum / group.members.len() as Real - group.reference_position
     }
 

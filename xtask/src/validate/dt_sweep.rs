@@ -72,8 +72,8 @@ fn scene(system: &System, dt: f64, allow: bool, duration: f64) -> Result<Scene> 
     Ok(Scene::from_ron(&text, "validate dt sweep")?)
 }
 
-/// The world of a scene, bonded as its Bond stage would.
-fn bonded_world(scene: &Scene) -> Result<World> {
+/// The world of a scene that starts with a Bond stage, bonded as that stage would.
+pub fn bonded_world(scene: &Scene) -> Result<World> {
     let mut world = World::build(scene)?;
     let Some(Stage::Bond(stage)) = scene.stages.first() else { return Err("the scene has no Bond stage".into()) };
     let material = &scene.materials[&stage.material];
@@ -87,7 +87,7 @@ fn bonded_world(scene: &Scene) -> Result<World> {
 /// `World::elastic_energy` is not used: it counts every overlapping pair, bonded ones included.
 fn energy(world: &World) -> Result<f64> {
     let p = &world.particles;
-    let mut e = p.kinetic_energy();
+    let mut e = world.kinetic_energy();
     if let Some(b) = &world.bonds {
         for k in (0..b.store.len()).filter(|&k| !b.store.is_broken(k)) {
             let (i, j) = b.store.pair(k);

@@ -254,15 +254,15 @@ fn pull_from(outcome: &RunOutcome, scene: &Scene) -> Result<Pull> {
     let in_load: Vec<_> = broken.iter().filter(|x| x.time > load_start).collect();
     let mut grip = vec![0u8; world.particles.len()];
     for (name, mark) in [("lower", 1), ("upper", 2)] {
-        for &i in world.group(name).map_or(&[][..], |g| &g.members[..]) {
-            grip[i as usize] = mark;
+        for &id in world.group(name).map_or(&[][..], |g| &g.members[..]) {
+            grip[id.index()] = mark;
         }
     }
     Ok(Pull {
         particles: world.particles.len(),
         load_start_s: load_start,
         broken_z: in_load.iter().map(|b| b.position[2]).collect(),
-        broken_between_grips: in_load.iter().filter(|b| grip[b.i as usize] * grip[b.j as usize] == 2).count(),
+        broken_between_grips: in_load.iter().filter(|b| grip[b.i.index()] * grip[b.j.index()] == 2).count(),
         bonds_created: bonds.created,
         broken: bonds.broken,
         broken_before_load,

@@ -9,8 +9,9 @@ use super::math::mean_sd;
 use super::result::{Findings, Table, Test};
 use crate::Result;
 use grainbond_bond::{StrengthDistribution, ThresholdSpec};
+use grainbond_geom::Slot;
 use grainbond_io::{Chart, Series, SeriesStyle};
-use grainbond_scene::HourglassSpec;
+use grainbond_scene::{HourglassSpec, Scene};
 use serde_json::json;
 
 const MEAN: f64 = 0.421;
@@ -58,10 +59,10 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             spec.bond.strength = StrengthDistribution::Normal { mean: MEAN, std_dev: SD, floor: FLOOR };
             spec.bond.strength_seed = seed;
             let label = format!("normal-seed{seed}-{}", rate_label(v));
-            let p = pull(ctx, &label, &pull_scene(&spec, &packing)?)?;
+            let scene = pull_scene(&spec, &packing)?;
+            let p = pull(ctx, &label, &scene)?;
             all.push((label, p.clone()));
-            let mut sampler = spec.bond.strength.sampler(seed)?;
-            let drawn: Vec<f64> = (0..p.bonds_created).filter_map(|_| sampler.strength()).collect();
+            let drawn = created_strengths(&scene)?;
             let (m, sd) = mean_sd(&drawn);
             let s = sigma(&p)?;
             let mut row = vec![
@@ -120,4 +121,17 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         ],
         data: json!(data),
     })
+}
+
+/// The strengths (N) of the bonds the Bond stage that opens `scene` creates.
+fn created_strengths(scene: &Scene) -> Result<Vec<f64>> {
+    let world = super::dt_sweep::bonded_world(scene)?;
+    let bonds = world.bonds.as_ref().ok_or("the scene created no bonds")?;
+    let draws = bonds.material.strength.draws(bonds.material.strength_seed)?;
+    let store = &bonds.store;
+    let ids = |k: usize| {
+        let (i, j) = store.pair(k);
+        (world.id(Slot(i)), world.id(Slot(j)))
+    };
+    Ok((0..store.len()).map(ids).filter_map(|(i, j)| draws.strength(i, j)).collect())
 }

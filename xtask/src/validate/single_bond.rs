@@ -9,6 +9,7 @@ use super::result::{Findings, Table, Test, Verdict, quantity};
 use crate::Result;
 use grainbond::{World, run_scene};
 use grainbond_bond::{FailureMode, StrengthDistribution};
+use grainbond_geom::ParticleId;
 use grainbond_geom::math::Vector;
 use grainbond_io::{Chart, Marker, Series, SeriesStyle};
 use grainbond_scene::Scene;
@@ -145,7 +146,7 @@ fn chain(v: f64) -> Result<(bool, f64, f64, f64)> {
         world.step();
         let bonds = world.bonds.as_ref().ok_or("no bonds")?;
         if let Some(first) = bonds.broken.first() {
-            return Ok(((first.i, first.j) == (1, 2), upper, lower, dt));
+            return Ok(((first.i.0, first.j.0) == (1, 2), upper, lower, dt));
         }
         (upper, lower) = (-world.particles.force[2].z, world.particles.force[0].z);
         if world.time > 1.0 {
@@ -383,8 +384,8 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let count = if ctx.full { 100_000 } else { 10_000 };
     ctx.progress(format!("{count} bond strengths from Normal({mean}, {sd}) truncated at {floor} N"));
     let distribution = StrengthDistribution::Normal { mean, std_dev: sd, floor };
-    let mut sampler = distribution.sampler(1)?;
-    let draws: Vec<f64> = (0..count).filter_map(|_| sampler.strength()).collect();
+    let chain = distribution.draws(1)?;
+    let draws: Vec<f64> = (0..count as u32).filter_map(|k| chain.strength(ParticleId(k), ParticleId(k + 1))).collect();
     if draws.len() != count {
         return Err("the normal law drew no strength".into());
     }
@@ -471,7 +472,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         format!("{:.1}", t_sd * 1e3),
     ]);
     strength_table.row(vec![
-        format!("{count} draws (sampler seed 1)"),
+        format!("{count} draws (seed 1, the bonds of a chain)"),
         format!("{:.1}", sample_mean * 1e3),
         format!("{:.1}", sample_sd * 1e3),
     ]);
