@@ -38,9 +38,10 @@ const CHECKPOINTS: [CheckpointRecipe; 3] = [
     CheckpointRecipe { name: "single_bond.end", scene: SCENES[2].1, adjust: |_| {} },
 ];
 
-/// The bead scene shortened to 10 ms, its last checkpoint at 6 ms.
+/// The bead scene shortened to 10 ms, recording every millisecond, its last checkpoint at 6 ms.
 fn bead_mid_fall(scene: &mut Scene) {
     scene.stages = vec![Stage::Run(RunStage { duration: 0.01 })];
+    scene.record.interval = 1e-3;
     mid_run_checkpoint(scene, 0.006);
 }
 

@@ -12,6 +12,7 @@
 use rand::seq::IndexedRandom;
 use rand::{Rng, RngCore};
 use rand_pcg::Pcg64;
+use std::collections::BTreeMap;
 
 /// The kinds of token the mutator tells apart.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -442,9 +443,32 @@ impl<'a> Parsed<'a> {
         elements
     }
 
-    /// The indices of the number tokens.
-    fn numbers(&self) -> Vec<usize> {
-        (0..self.tokens.len()).filter(|&k| self.tokens[k].kind == TokenKind::Number).collect()
+    /// The indices of the number tokens, but `except`, grouped by the path of the fields
+    /// around them (`particles.radius`, `runner.rows`): drawing a group first, then a number in
+    /// it, reaches every field as often, however many numbers a recorded table holds.
+    fn number_groups(&self, except: Option<usize>) -> Vec<Vec<usize>> {
+        let fields = self.fields(); // in order of their starts
+        let mut groups: BTreeMap<String, Vec<usize>> = BTreeMap::new();
+        let (mut around, mut next): (Vec<Span>, usize) = (Vec::new(), 0);
+        for (k, token) in self.tokens.iter().enumerate() {
+            while around.last().is_some_and(|f| f.end <= token.start) {
+                around.pop();
+            }
+            while next < fields.len() && fields[next].start <= token.start {
+                around.push(fields[next]);
+                next += 1;
+            }
+            if token.kind == TokenKind::Number && Some(k) != except {
+                let path: Vec<&str> = around.iter().map(|f| self.key(f.first)).collect();
+                groups.entry(path.join(".")).or_default().push(k);
+            }
+        }
+        groups.into_values().collect()
+    }
+
+    /// A number token, but `except`, drawn group by group ([`Parsed::number_groups`]).
+    fn choose_number(&self, rng: &mut Pcg64, except: Option<usize>) -> Option<usize> {
+        self.number_groups(except).choose(rng)?.choose(rng).copied()
     }
 
     /// The text with bytes `start..end` replaced by `with`.
@@ -502,11 +526,9 @@ impl<'a> Parsed<'a> {
                 _ => format!("[{old}]"),
             }
         } else {
-            let inner = self
-                .numbers()
-                .into_iter()
-                .find(|&k| self.tokens[k].start >= value.start && self.tokens[k].end <= value.end);
-            inner.map_or_else(|| "1".to_string(), |k| self.source(k).to_string())
+            let inside = |t: &&Token| t.kind == TokenKind::Number && t.start >= value.start && t.end <= value.end;
+            let inner = self.tokens.iter().find(inside);
+            inner.map_or_else(|| "1".to_string(), |t| self.text[t.start..t.end].to_string())
         };
         Some(Mutation {
             text: self.replaced(value.start, value.end, &new),
@@ -516,14 +538,14 @@ impl<'a> Parsed<'a> {
 
     /// [`Kind::EdgeNumber`].
     fn edge_number(&self, rng: &mut Pcg64) -> Option<Mutation> {
-        let k = *self.numbers().choose(rng)?;
+        let k = self.choose_number(rng, None)?;
         let new = *EDGE_NUMBERS.choose(rng)?;
         Some(self.number_replaced(k, new, "edge-number"))
     }
 
     /// [`Kind::ScaleNumber`].
     fn scale_number(&self, rng: &mut Pcg64) -> Option<Mutation> {
-        let k = *self.numbers().choose(rng)?;
+        let k = self.choose_number(rng, None)?;
         let old: f64 = self.source(k).replace('_', "").parse().unwrap_or(1.0);
         let factor = 10f64.powi(rng.random_range(-6..=6));
         Some(self.number_replaced(k, &format!("{:e}", old * factor), "scale-number"))
@@ -540,12 +562,9 @@ impl<'a> Parsed<'a> {
 
     /// [`Kind::SwapNumbers`].
     fn swap_numbers(&self, rng: &mut Pcg64) -> Option<Mutation> {
-        let numbers = self.numbers();
-        let pair: Vec<usize> = numbers.choose_multiple(rng, 2).copied().collect();
-        let (&a, &b) = (pair.iter().min()?, pair.iter().max()?);
-        if a == b {
-            return None;
-        }
+        let first = self.choose_number(rng, None)?;
+        let second = self.choose_number(rng, Some(first))?;
+        let (a, b) = (first.min(second), first.max(second));
         let (ta, tb) = (self.tokens[a], self.tokens[b]);
         let text = format!(
             "{}{}{}{}{}",
@@ -712,6 +731,17 @@ mod tests {
         let value: f64 = scaled.text[4..scaled.text.len() - 1].parse().unwrap();
         let exponent = (value / 2.0).log10();
         assert!((exponent - exponent.round()).abs() < 1e-9 && exponent.abs() <= 6.0, "{scaled:?}");
+    }
+
+    #[test]
+    fn numbers_are_drawn_field_by_field() {
+        let table: Vec<String> = (0..100).map(|i| i.to_string()).collect();
+        let text = format!("(rows: [{}], dt: 5.5)", table.join(", "));
+        let hits = (0..200)
+            .filter_map(|s| Kind::EdgeNumber.apply(&text, &mut case_rng(s, 0)))
+            .filter(|m| m.description.contains("in `dt`"))
+            .count();
+        assert!((70..130).contains(&hits), "dt drawn {hits} times of 200");
     }
 
     #[test]

@@ -8,6 +8,7 @@
 mod bench;
 mod case;
 mod cpus;
+mod fuzz;
 mod hourglass_case;
 mod lammps;
 mod machine;
@@ -41,6 +42,15 @@ enum Command {
     /// process of its own; prints one JSON line.
     #[command(hide = true)]
     BenchHourglass(hourglass_case::HourglassArgs),
+    /// Fuzz test of scene and checkpoint input: thousands of mutants of the example scenes
+    /// (for `grainbond check`) and of checkpoints (for `grainbond resume`), each bounded in
+    /// time and run in a child process; every one must get an answer, never a panic, abort,
+    /// hang or NaN. Prints a table of outcomes and the failures with a case id each, writes
+    /// target/fuzz/report.md, and fails if any case failed. `--case ID` runs one case alone.
+    Fuzz(fuzz::FuzzArgs),
+    /// A batch of `fuzz` cases, in a process of its own; prints one JSON record a case.
+    #[command(hide = true)]
+    FuzzBatch(fuzz::BatchArgs),
     /// Validation against analytic solutions, MODEL.md and the seed paper's data, in a release
     /// build: contact laws, one bond, the hourglass against pull rate, the absolute stiffness
     /// reading, the time step, the strength scatter and the failure criteria. Prints a verdict
@@ -57,6 +67,8 @@ fn main() -> ExitCode {
         Command::Bench(args) => bench::run(&args),
         Command::BenchCase(args) => case::run(&args),
         Command::BenchHourglass(args) => hourglass_case::run(&args),
+        Command::Fuzz(args) => fuzz::run(&args),
+        Command::FuzzBatch(args) => fuzz::batch(&args),
         Command::Validate(args) => validate::run(&args),
     };
     match result {
