@@ -17,8 +17,9 @@ use std::time::Duration;
 const SCENE_CASES: usize = 300;
 /// Checkpoint mutants.
 const CHECKPOINT_CASES: usize = 100;
-/// A case's bound: the bases take milliseconds (the hourglass check about 0.1 s).
-const BOUND: Duration = Duration::from_secs(2);
+/// A case's bound: the bases answer in milliseconds, the slowest mutants that end (a resume
+/// with a shorter time step) in under 2 s; the margin is for a loaded machine.
+const BOUND: Duration = Duration::from_secs(5);
 /// The run stops after this many hangs (each keeps a core busy until the binary exits).
 const MAX_HANGS: usize = 3;
 /// The address space of this test binary: a case asking for more fails its allocation.

@@ -178,7 +178,7 @@ pub enum Kind {
     EdgeNumber,
     /// A number is multiplied by a random power of ten between 1e-6 and 1e6.
     ScaleNumber,
-    /// Two numbers trade places.
+    /// Two different numbers trade places.
     SwapNumbers,
     /// Delete an element of a list, tuple, struct or map.
     DeleteElement,
@@ -565,6 +565,9 @@ impl<'a> Parsed<'a> {
         let first = self.choose_number(rng, None)?;
         let second = self.choose_number(rng, Some(first))?;
         let (a, b) = (first.min(second), first.max(second));
+        if self.source(a) == self.source(b) {
+            return None; // swapping equal numbers changes nothing
+        }
         let (ta, tb) = (self.tokens[a], self.tokens[b]);
         let text = format!(
             "{}{}{}{}{}",

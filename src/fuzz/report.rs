@@ -54,7 +54,8 @@ pub struct FailureGroup<'a> {
 
 /// The failing cases grouped by signature: panics by location; hangs by base and the fields
 /// their mutations touched; NaN outputs by base and the printed line with its numbers masked;
-/// aborts by their reason with numbers masked; empty refusals by base. Most frequent first.
+/// aborts by their reason with numbers masked and the place the batch's backtrace names;
+/// empty refusals by base. Most frequent first.
 pub fn failure_groups(records: &[Record]) -> Vec<FailureGroup<'_>> {
     let mut groups: BTreeMap<String, FailureGroup<'_>> = BTreeMap::new();
     for r in records.iter().filter(|r| r.outcome.class().is_failure()) {
@@ -73,7 +74,10 @@ fn signature(r: &Record) -> String {
         Outcome::Panicked { location, .. } => format!("{class} at {location}"),
         Outcome::Hung(_) => format!("{class}: {} with {}", r.id.base, touched_fields(&r.mutations)),
         Outcome::NonFinite(line) => format!("{class}: {}: {}", r.id.base, mask_numbers(line)),
-        Outcome::Aborted(reason) => format!("{class}: {}", mask_numbers(reason.lines().next().unwrap_or_default())),
+        Outcome::Aborted(reason) => {
+            let (what, place) = reason.split_once(", in ").unwrap_or((reason, "no known place"));
+            format!("{class}: {} in {place}", mask_numbers(what))
+        }
         _ => format!("{class}: {}", r.id.base),
     }
 }

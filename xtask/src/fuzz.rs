@@ -5,15 +5,17 @@
 //! The cases run in batches in a child process (this binary again, `fuzz-batch`), one case at
 //! a time on a worker thread (`grainbond_suite::fuzz::harness`). The child writes each case's
 //! number to `target/fuzz/progress` before it runs it and prints one JSON record per case.
-//! Bounds: a case still running after `--timeout-ms` (default 2 s; the bases answer in
-//! milliseconds, the hourglass check in about 0.1 s) is a hang: the child records it and exits,
-//! which stops the stuck thread, and the parent starts a new child at the next case. The child's
-//! address space is limited to 4 GiB, so a case asking for absurd memory fails its allocation
-//! instead of pressing the machine; a child that dies (an abort: failed allocation, stack
-//! overflow) has its case in progress recorded as aborted, with the last line the child wrote
-//! to stderr, and the parent goes on after it. So a run takes about a millisecond a case plus
-//! its bound per hang: about a minute for the default 10,000 scenes and 1,000 checkpoints with
-//! no hang, each hang adding 2 s.
+//! Bounds: a case still running after `--timeout-ms` (default 5 s; the bases answer in
+//! milliseconds, the hourglass check in tens, the slowest mutants that end, resumes with a
+//! shorter time step, in under 2 s) is a hang: the child records it and exits, which stops the
+//! stuck thread, and the parent starts a new child at the next case. The child's address space
+//! is limited to 4 GiB, so that a case asking for absurd memory fails its allocation instead
+//! of pressing the machine; a child that dies (an abort: failed allocation, stack overflow)
+//! has its case in progress recorded as aborted, with the first line the child wrote to stderr
+//! and the first workspace frame of its backtrace, and the parent goes on after it. A run
+//! takes a few milliseconds a case (a resume up to a second or two) plus the bound per hang:
+//! about 70 s for the default 10,000 scenes and 1,000 checkpoints on 2 cores, each hang adding
+//! 5 s.
 //!
 //! Prints a table of outcomes per base and class and the distinct failures, each with a case id
 //! (`base@seed:index`) that reproduces it (`--case ID` runs it alone and writes its mutant to
@@ -48,7 +50,7 @@ pub struct FuzzArgs {
     #[arg(long, default_value_t = DEFAULT_SEED)]
     seed: u64,
     /// A case's wall-clock bound (ms): a case still running after it is a hang.
-    #[arg(long, default_value_t = 2_000)]
+    #[arg(long, default_value_t = 5_000)]
     timeout_ms: u64,
     /// Run one case (`base@seed:index`) alone, in this process, print what it did and write
     /// its mutant to target/fuzz/cases/.
