@@ -195,7 +195,9 @@ fn scrambled(scene: &Scene) -> Result<Scene> {
             motion: MotionSpec::Free,
         })
         .collect();
-    Ok(Scene { particles: vec![ParticleSource::Explicit(specs)], ..scene.clone() })
+    let mut scrambled = scene.clone();
+    scrambled.particles = vec![ParticleSource::Explicit(specs)];
+    Ok(scrambled)
 }
 
 /// The parts of a split run ([`CaseArgs::split`]), each measured on a thread and a 1-thread

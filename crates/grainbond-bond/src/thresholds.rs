@@ -40,11 +40,12 @@ impl Thresholds {
         Self { c_n: self.c_n * factor, c_s: self.c_s * factor, c_r: self.c_r * factor, c_o: self.c_o * factor }
     }
 
-    /// Checks that every threshold is positive (`+inf` allowed), naming the first that is not.
+    /// Checks that every threshold is positive (`+inf` allowed), naming the first that is not
+    /// and its value; NaN fails.
     pub fn validate(&self) -> Result<(), String> {
         for (name, value) in [("c_n", self.c_n), ("c_s", self.c_s), ("c_r", self.c_r), ("c_o", self.c_o)] {
             if value.is_nan() || value <= 0.0 {
-                return Err(format!("`{name}` must be positive (got {value})"));
+                return Err(format!("`{name}` must be positive, +inf for a mode that never breaks (got {value:?})"));
             }
         }
         Ok(())
@@ -87,10 +88,10 @@ impl ThresholdSpec {
         match *self {
             Self::FromStrength { strength, d_mean } => {
                 if !(strength > 0.0 && strength.is_finite()) {
-                    return Err(format!("`strength` must be positive and finite (got {strength})"));
+                    return Err(format!("`strength` must be positive and finite (got {strength:?})"));
                 }
                 if !(d_mean > 0.0 && d_mean.is_finite()) {
-                    return Err(format!("`d_mean` must be positive and finite (got {d_mean})"));
+                    return Err(format!("`d_mean` must be positive and finite (got {d_mean:?})"));
                 }
                 Ok(())
             }

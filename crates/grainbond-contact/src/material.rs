@@ -118,10 +118,14 @@ pub struct PairParameters {
 }
 
 impl ContactMaterial {
-    /// Checks every constant, naming the first field that is out of range.
+    /// Checks every constant, naming the first field that is out of range, its value and the
+    /// accepted range: stiffnesses, dampings and friction coefficients finite and
+    /// non-negative, `k_n` positive, a restitution in `(0, 1]`. NaN and infinities fail.
     pub fn validate(&self) -> Result<(), String> {
+        if !(self.k_n > 0.0 && self.k_n.is_finite()) {
+            return Err(format!("`k_n` must be positive and finite (got {:?})", self.k_n));
+        }
         let non_negative = [
-            ("k_n", self.k_n),
             ("k_t", self.k_t),
             ("k_r", self.k_r),
             ("k_o", self.k_o),
@@ -135,18 +139,15 @@ impl ContactMaterial {
         ];
         for (name, value) in non_negative {
             if !(value >= 0.0 && value.is_finite()) {
-                return Err(format!("`{name}` must be finite and non-negative (got {value})"));
+                return Err(format!("`{name}` must be finite and non-negative (got {value:?})"));
             }
-        }
-        if self.k_n <= 0.0 {
-            return Err(format!("`k_n` must be positive (got {})", self.k_n));
         }
         match self.normal_damping {
             NormalDamping::Restitution(e) if !(e > 0.0 && e <= 1.0) => {
-                Err(format!("`normal_damping`: restitution must lie in (0, 1] (got {e})"))
+                Err(format!("`normal_damping`: the restitution must lie in (0, 1] (got {e:?})"))
             }
             NormalDamping::Coefficient(g) if !(g >= 0.0 && g.is_finite()) => {
-                Err(format!("`normal_damping`: coefficient must be non-negative (got {g})"))
+                Err(format!("`normal_damping`: the coefficient must be finite and non-negative (got {g:?})"))
             }
             _ => Ok(()),
         }

@@ -303,6 +303,7 @@ impl HourglassSpec {
                 final_checkpoint: true,
                 plot: true,
             },
+            source: Default::default(),
         }
     }
 }

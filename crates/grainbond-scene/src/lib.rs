@@ -28,6 +28,7 @@ mod generate;
 mod hourglass;
 mod particles;
 mod scene;
+mod size;
 mod validate;
 
 pub use error::SceneError;

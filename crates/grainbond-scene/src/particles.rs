@@ -1,7 +1,7 @@
 //! Turning a scene's particle sources into particles.
 
 use crate::SceneError;
-use crate::generate::{lattice, random_in_axisymmetric, random_in_box, random_in_cylinder};
+use crate::generate::{lattice_spheres, random_in_axisymmetric, random_in_box, random_in_cylinder};
 use crate::scene::{MotionSpec, ParticleSource, Scene};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_integrate::Motion;
@@ -34,67 +34,70 @@ impl MotionSpec {
     }
 }
 
+/// A sphere `(centre, radius)` of a generated packing at rest, of material `material`.
+fn at_rest(material: usize) -> impl Fn((Vector, Real)) -> ParticleInit {
+    move |(position, radius)| ParticleInit {
+        position,
+        radius,
+        velocity: Vector::zeros(),
+        spin: Vector::zeros(),
+        material,
+        motion: Motion::Free,
+    }
+}
+
 impl Scene {
-    /// The index of a material, or an error naming `field`.
-    pub fn material_index(&self, name: &str, field: &str) -> Result<usize, String> {
-        self.materials
-            .keys()
-            .position(|k| k == name)
-            .ok_or_else(|| format!("{field}: unknown material `{name}` (known: {})", self.material_names().join(", ")))
+    /// The index of a material, or an error naming `field` (where the name was given) and the
+    /// known materials.
+    pub fn material_index(&self, name: &str, field: &str) -> Result<usize, SceneError> {
+        self.find_material(name).map_err(|reason| self.invalid(field, reason))
     }
 
     /// Generates every particle of the scene, in source order.
+    ///
+    /// It never panics nor aborts: it first counts the particles
+    /// ([`particle_count`](Self::particle_count)) and reserves their memory, refusing what
+    /// cannot be allocated, and the generators refuse what they cannot do. Memory the system
+    /// grants but does not have is another matter: call [`check_memory`](Self::check_memory)
+    /// first.
     pub fn build_particles(&self) -> Result<Vec<ParticleInit>, SceneError> {
-        let invalid = |field: String, reason: String| SceneError::Invalid { file: self.name.clone(), field, reason };
+        let total = self.particle_count()?;
         let mut out = Vec::new();
+        usize::try_from(total).ok().and_then(|n| out.try_reserve_exact(n).ok()).ok_or_else(|| {
+            self.invalid("particles", format!("cannot allocate memory for the {total} particles' initial states"))
+        })?;
         for (s, source) in self.particles.iter().enumerate() {
-            let at_rest = |material: usize| {
-                move |(position, radius): (Vector, Real)| ParticleInit {
-                    position,
-                    radius,
-                    velocity: Vector::zeros(),
-                    spin: Vector::zeros(),
-                    material,
-                    motion: Motion::Free,
-                }
+            let material = |name: &str| self.material_index(name, &format!("particles[{s}].material"));
+            let generated = |result: Result<Vec<(Vector, Real)>, String>| {
+                result.map_err(|reason| self.invalid(format!("particles[{s}]"), reason))
             };
             match source {
                 ParticleSource::Explicit(list) => {
                     for (k, p) in list.iter().enumerate() {
-                        let field = format!("particles[{s}][{k}].material");
-                        let material = self.material_index(&p.material, &field).map_err(|r| invalid(field, r))?;
                         out.push(ParticleInit {
                             position: p.position,
                             radius: p.radius,
                             velocity: p.velocity,
                             spin: p.spin,
-                            material,
+                            material: self.material_index(&p.material, &format!("particles[{s}][{k}].material"))?,
                             motion: p.motion.motion(),
                         });
                     }
                 }
                 ParticleSource::Lattice(spec) => {
-                    let field = format!("particles[{s}].material");
-                    let material = self.material_index(&spec.material, &field).map_err(|r| invalid(field, r))?;
-                    out.extend(lattice(spec).into_iter().map(at_rest(material)));
+                    out.extend(lattice_spheres(spec).map(at_rest(material(&spec.material)?)));
                 }
                 ParticleSource::RandomBox(spec) => {
-                    let field = format!("particles[{s}].material");
-                    let material = self.material_index(&spec.material, &field).map_err(|r| invalid(field, r))?;
-                    let spheres = random_in_box(spec).map_err(|r| invalid(format!("particles[{s}]"), r))?;
-                    out.extend(spheres.into_iter().map(at_rest(material)));
+                    let material = material(&spec.material)?;
+                    out.extend(generated(random_in_box(spec))?.into_iter().map(at_rest(material)));
                 }
                 ParticleSource::RandomAxisymmetric(spec) => {
-                    let field = format!("particles[{s}].material");
-                    let material = self.material_index(&spec.material, &field).map_err(|r| invalid(field, r))?;
-                    let spheres = random_in_axisymmetric(spec).map_err(|r| invalid(format!("particles[{s}]"), r))?;
-                    out.extend(spheres.into_iter().map(at_rest(material)));
+                    let material = material(&spec.material)?;
+                    out.extend(generated(random_in_axisymmetric(spec))?.into_iter().map(at_rest(material)));
                 }
                 ParticleSource::RandomCylinder(spec) => {
-                    let field = format!("particles[{s}].material");
-                    let material = self.material_index(&spec.material, &field).map_err(|r| invalid(field, r))?;
-                    let spheres = random_in_cylinder(spec).map_err(|r| invalid(format!("particles[{s}]"), r))?;
-                    out.extend(spheres.into_iter().map(at_rest(material)));
+                    let material = material(&spec.material)?;
+                    out.extend(generated(random_in_cylinder(spec))?.into_iter().map(at_rest(material)));
                 }
             }
         }

@@ -1,11 +1,13 @@
 //! The scene file format.
 
+use crate::SceneError;
 use grainbond_bond::BondMaterial;
 use grainbond_contact::ContactMaterial;
-use grainbond_geom::{ParticleId, Wall};
 use grainbond_geom::math::{Real, Vector};
+use grainbond_geom::{ParticleId, Wall};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::path::Path;
 
 /// A whole experiment: what is simulated, how, and what is recorded.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -16,12 +18,13 @@ pub struct Scene {
     /// Free text: where the scene comes from, what it shows.
     #[serde(default)]
     pub description: String,
-    /// Named materials; particles and walls refer to them by name.
+    /// Named materials; particles and walls refer to them by name (each name once).
+    #[serde(deserialize_with = "unique_keys")]
     pub materials: BTreeMap<String, Material>,
     /// Where the particles come from, in order (ids follow this order).
     pub particles: Vec<ParticleSource>,
-    /// Named walls.
-    #[serde(default)]
+    /// Named walls (each name once).
+    #[serde(default, deserialize_with = "unique_keys")]
     pub walls: BTreeMap<String, WallSpec>,
     /// Gravitational acceleration (m/s^2).
     #[serde(default = "default_gravity")]
@@ -53,6 +56,53 @@ pub struct Scene {
     /// Output files beyond `series.csv` and `summary.json`.
     #[serde(default)]
     pub output: OutputSettings,
+    /// Where the scene was read from (the file, or the label given to [`Scene::from_ron`]),
+    /// named by its errors; not written, and ignored by `==`.
+    #[serde(skip)]
+    pub(crate) source: Source,
+}
+
+/// Where a scene was read from, for its error messages. It is not part of the scene: a
+/// checkpoint does not carry it, and two scenes that differ only in it are equal.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Source(String);
+
+impl PartialEq for Source {
+    /// Always true: the source says where a scene came from, not what it is.
+    fn eq(&self, _: &Source) -> bool {
+        true
+    }
+}
+
+/// Reads a map refusing a name given twice (a map would otherwise keep the last silently).
+fn unique_keys<'de, D, V>(deserializer: D) -> Result<BTreeMap<String, V>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    V: Deserialize<'de>,
+{
+    /// Builds the map entry by entry.
+    struct Unique<V>(std::marker::PhantomData<V>);
+
+    impl<'de, V: Deserialize<'de>> serde::de::Visitor<'de> for Unique<V> {
+        type Value = BTreeMap<String, V>;
+
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a map of names to entries")
+        }
+
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+            let mut out = BTreeMap::new();
+            while let Some((name, value)) = map.next_entry::<String, V>()? {
+                if out.contains_key(&name) {
+                    return Err(serde::de::Error::custom(format!("the name `{name}` is given twice")));
+                }
+                out.insert(name, value);
+            }
+            Ok(out)
+        }
+    }
+
+    deserializer.deserialize_map(Unique(std::marker::PhantomData))
 }
 
 /// Output files beyond the series and the summary.
@@ -533,36 +583,68 @@ pub struct LoadStage {
 }
 
 impl Scene {
-    /// Reads a scene from RON text; `file` names it in errors, and data files it names are
-    /// read relative to the current directory.
-    pub fn from_ron(text: &str, file: &str) -> Result<Scene, crate::SceneError> {
-        Self::from_ron_in(text, file, std::path::Path::new("."))
+    /// Reads a scene from RON text; `file` names it in errors (it becomes its
+    /// [`source`](Self::source)), and data files it names are read relative to the current
+    /// directory.
+    pub fn from_ron(text: &str, file: &str) -> Result<Scene, SceneError> {
+        Self::from_ron_in(text, file, Path::new("."))
     }
 
-    /// Reads a scene from RON text whose data files lie relative to `base`.
-    pub fn from_ron_in(text: &str, file: &str, base: &std::path::Path) -> Result<Scene, crate::SceneError> {
-        let mut scene: Scene = ron::from_str(text).map_err(|e| crate::SceneError::Parse {
-            file: file.to_string(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            reason: e.code.to_string(),
-        })?;
-        scene.validate(file)?;
-        scene.load_strength_files(file, base)?;
+    /// Reads a scene from RON text whose data files lie relative to `base`; `file` names it in
+    /// errors.
+    pub fn from_ron_in(text: &str, file: &str, base: &Path) -> Result<Scene, SceneError> {
+        let mut scene: Scene = ron::from_str(text).map_err(|e| parse_error(text, file, &e))?;
+        scene.set_source(file);
+        scene.validate()?;
+        scene.load_strength_files(base)?;
         Ok(scene)
+    }
+
+    /// Reads and checks a scene file; its path becomes the scene's [`source`](Self::source).
+    pub fn from_file(path: &Path) -> Result<Scene, SceneError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SceneError::Read { file: file.clone(), reason: e.to_string() })?;
+        Self::from_ron_in(&text, &file, path.parent().unwrap_or(Path::new(".")))
+    }
+
+    /// Where the scene was read from, as its errors name it: the file of
+    /// [`from_file`](Self::from_file), the label given to [`from_ron`](Self::from_ron), the
+    /// one [`set_source`](Self::set_source) gave; empty for a scene built in code or read
+    /// back from a checkpoint (its errors then name the scene by its `name`).
+    pub fn source(&self) -> &str {
+        &self.source.0
+    }
+
+    /// Sets what the scene's errors name it by (e.g. the checkpoint a resumed scene came from).
+    pub fn set_source(&mut self, source: impl Into<String>) {
+        self.source = Source(source.into());
+    }
+
+    /// How errors name the scene: its source, or its name where it has none.
+    pub(crate) fn origin(&self) -> String {
+        match self.source() {
+            "" => format!("scene `{}`", self.name),
+            source => source.to_string(),
+        }
+    }
+
+    /// The error refusing `field` of this scene for `reason`.
+    pub(crate) fn invalid(&self, field: impl Into<String>, reason: impl Into<String>) -> SceneError {
+        SceneError::Invalid { file: self.origin(), field: field.into(), reason: reason.into() }
     }
 
     /// Replaces the strength of every bond material that names a `bond_strength_file` by
     /// the values of that file.
-    fn load_strength_files(&mut self, file: &str, base: &std::path::Path) -> Result<(), crate::SceneError> {
+    fn load_strength_files(&mut self, base: &Path) -> Result<(), SceneError> {
+        let origin = self.origin();
         for (name, material) in &mut self.materials {
             let (Some(path), Some(bond)) = (&material.bond_strength_file, &mut material.bond) else {
                 continue;
             };
             let path = base.join(path);
             let field = format!("materials.{name}.bond_strength_file");
-            let invalid =
-                |reason: String| crate::SceneError::Invalid { file: file.to_string(), field: field.clone(), reason };
+            let invalid = |reason: String| SceneError::Invalid { file: origin.clone(), field: field.clone(), reason };
             let text = std::fs::read_to_string(&path).map_err(|e| invalid(format!("{}: {e}", path.display())))?;
             let mut values = Vec::new();
             for (k, line) in text.lines().enumerate() {
@@ -575,7 +657,7 @@ impl Scene {
                     .map_err(|_| invalid(format!("{}:{}: `{line}` is not a number", path.display(), k + 1)))?;
                 if !(value > 0.0 && value.is_finite()) {
                     return Err(invalid(format!(
-                        "{}:{}: a strength must be positive (got {value})",
+                        "{}:{}: a strength must be positive and finite (got {value:?})",
                         path.display(),
                         k + 1
                     )));
@@ -590,16 +672,47 @@ impl Scene {
         Ok(())
     }
 
-    /// Reads and checks a scene file.
-    pub fn from_file(path: &std::path::Path) -> Result<Scene, crate::SceneError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| crate::SceneError::Read { file: file.clone(), reason: e.to_string() })?;
-        Self::from_ron_in(&text, &file, path.parent().unwrap_or(std::path::Path::new(".")))
-    }
-
     /// The material names in index order (particles refer to materials by this index).
     pub fn material_names(&self) -> Vec<&str> {
         self.materials.keys().map(String::as_str).collect()
     }
+}
+
+/// The longest excerpt of the text a parse error quotes, in characters either side of the
+/// error's column.
+const EXCERPT_REACH: usize = 30;
+
+/// A parse error of `text` read as `file`, quoting the text at the error's position: ron's
+/// messages (e.g. "Integer is out of bounds") name no field.
+fn parse_error(text: &str, file: &str, error: &ron::error::SpannedError) -> SceneError {
+    let (line, column) = (error.span.start.line, error.span.start.col);
+    let reason = match excerpt(text, line, column) {
+        Some(quote) => format!("{} (at `{quote}`)", error.code),
+        None if blank_from(text, line, column) => format!("{} (at the end of the text)", error.code),
+        None => error.code.to_string(),
+    };
+    SceneError::Parse { file: file.to_string(), line, column, reason }
+}
+
+/// Whether nothing but white space follows `line`:`column` (1-based) in `text`.
+fn blank_from(text: &str, line: usize, column: usize) -> bool {
+    let mut rows = text.lines().skip(line.saturating_sub(1));
+    let here = rows.next().is_none_or(|row| row.chars().skip(column.saturating_sub(1)).all(char::is_whitespace));
+    here && rows.all(|row| row.trim().is_empty())
+}
+
+/// The text of `line` around `column` (both 1-based, the column in characters), trimmed, at
+/// most [`EXCERPT_REACH`] characters either side (`...` where cut); `None` where the line is
+/// blank or past the end of the text.
+fn excerpt(text: &str, line: usize, column: usize) -> Option<String> {
+    let row: Vec<char> = text.lines().nth(line.checked_sub(1)?)?.chars().collect();
+    let at = column.saturating_sub(1).min(row.len());
+    let (from, to) = (at.saturating_sub(EXCERPT_REACH), (at + EXCERPT_REACH).min(row.len()));
+    let piece: String = row[from..to].iter().collect();
+    let piece = piece.trim().trim_end_matches(',').trim_end();
+    if piece.is_empty() {
+        return None;
+    }
+    let (open, close) = (if from > 0 { "..." } else { "" }, if to < row.len() { "..." } else { "" });
+    Some(format!("{open}{piece}{close}"))
 }

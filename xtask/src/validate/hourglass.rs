@@ -193,7 +193,8 @@ pub fn pull_scene(spec: &HourglassSpec, packing: &Packing) -> Result<Scene> {
     scene.stages.remove(0);
     scene.particles = vec![ParticleSource::Explicit(packing.particles.clone())];
     scene.output = quiet_output();
-    scene.validate("validate hourglass pull")?;
+    scene.set_source("validate hourglass pull");
+    scene.validate()?;
     Ok(scene)
 }
 
