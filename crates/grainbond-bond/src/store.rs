@@ -159,6 +159,27 @@ impl BondStore {
         Self::default()
     }
 
+    /// Checks a store read from a file against the `particles` it bonds: every index below
+    /// that count, every state finite (a threshold may be `+inf`, a mode that never breaks,
+    /// but not zero, negative or NaN).
+    pub fn check(&self, particles: usize) -> Result<(), String> {
+        let c = &self.columns;
+        for k in 0..c.i.len() {
+            if c.j[k] as usize >= particles {
+                return Err(format!("bond {k} ({}, {}) names a particle beyond the {particles}", c.i[k], c.j[k]));
+            }
+            let finite = |v: &Vector| v.iter().all(|x| x.is_finite());
+            if !(c.delta_0[k].is_finite() && finite(&c.xi_s[k]) && finite(&c.xi_r[k]) && finite(&c.xi_o[k])) {
+                return Err(format!("bond {k}: its springs are not finite"));
+            }
+            let t = &c.thresholds[k];
+            if ![t.c_n, t.c_s, t.c_r, t.c_o].iter().all(|&x| x > 0.0) {
+                return Err(format!("bond {k}: its thresholds {t:?} are not all positive"));
+            }
+        }
+        Ok(())
+    }
+
     /// A store of the bonds `(i, j, state)`, given in strictly increasing `(i, j)` with
     /// `i < j`; fails on the first pair out of order.
     pub fn from_pairs(bonds: impl IntoIterator<Item = (u32, u32, BondState)>) -> Result<Self, String> {

@@ -14,3 +14,10 @@ pub struct ContactHistory {
     /// Torsion spring `xi_o`, along the normal.
     pub torsion: Vector,
 }
+
+impl ContactHistory {
+    /// True while every spring is finite (a history read from a file is checked with it).
+    pub fn is_finite(&self) -> bool {
+        [self.tangential, self.rolling, self.torsion].iter().all(|v| v.iter().all(|c| c.is_finite()))
+    }
+}

@@ -2,6 +2,17 @@
 
 use thiserror::Error;
 
+/// What stopped a run from outside.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Error)]
+pub enum StopReason {
+    /// A signal (its number) set the run's stop flag.
+    #[error("stopped by signal {0}")]
+    Signal(usize),
+    /// The invocation took the steps it was allowed.
+    #[error("stopped after the {0} steps this invocation may take")]
+    StepLimit(u64),
+}
+
 /// Why a run could not start or had to stop.
 #[derive(Debug, Error)]
 pub enum RunError {
@@ -47,6 +58,17 @@ pub enum RunError {
         time: f64,
         /// What was wrong.
         reason: String,
+    },
+    /// A stop from outside (a signal, a bound on the steps) ended the run after a step; its
+    /// checkpoint and partial outputs were written where it had an output folder.
+    #[error("run stopped at step {step} (t = {time:e} s): {reason}")]
+    Stopped {
+        /// The last step taken.
+        step: u64,
+        /// Simulated time (s).
+        time: f64,
+        /// What stopped it.
+        reason: StopReason,
     },
     /// An output file could not be written.
     #[error(transparent)]

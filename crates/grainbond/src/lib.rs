@@ -27,8 +27,10 @@
 
 mod awake;
 mod blocks;
+mod check;
 mod contacts;
 mod error;
+mod machine;
 mod mixing;
 mod output;
 mod pairs;
@@ -36,13 +38,21 @@ mod particles;
 mod progress;
 mod record;
 mod run;
+mod run_length;
 mod traction;
 mod world;
 
 pub use awake::AwakeWorkers;
-pub use error::RunError;
+pub use check::{CheckOptions, CheckReport, TimeStepVerdict, check_scene};
+pub use error::{RunError, StopReason};
+pub use output::{remove_run_outputs, remove_temporaries, run_outputs};
 pub use particles::Particles;
+pub use progress::ProgressMode;
 pub use record::Recorder;
-pub use run::{BondSummary, Checkpoint, RunOutcome, StageReport, Summary, resume, run_scene};
+pub use run::{
+    BondSummary, Checkpoint, RunControl, RunOutcome, StageReport, Summary, resume, resume_with, run_scene,
+    run_scene_with,
+};
+pub use run_length::{MAX_STEPS, RunLength, stage_name};
 pub use traction::{LoadCurve, TractionResult};
-pub use world::{Bonds, Group, StabilityEstimate, World, WorldWall};
+pub use world::{Bonds, Group, ParticleState, StabilityEstimate, World, WorldWall};

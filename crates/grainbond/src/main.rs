@@ -1,10 +1,16 @@
 //! The `grainbond` command line.
 
-use clap::{Parser, Subcommand};
-use grainbond::{AwakeWorkers, Checkpoint, World, resume, run_scene};
+use clap::{Args, Parser, Subcommand};
+use grainbond::{
+    AwakeWorkers, CheckOptions, Checkpoint, ProgressMode, RunControl, RunError, StopReason, check_scene, resume_with,
+    run_scene_with,
+};
 use grainbond_scene::Scene;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::AtomicUsize;
+use std::time::Duration;
 
 /// grainbond: discrete element simulation of cemented granular materials.
 #[derive(Parser)]
@@ -17,14 +23,18 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a scene and write its results into the output folder: series.csv, summary.json,
-    /// broken_bonds.csv, force.svg/png of load stages, ParaView files if the scene asks.
-    /// Without a scene, runs the built-in hourglass traction test (data/scenes/hourglass.ron).
+    /// broken_bonds.csv, force.svg/png of load stages, ParaView files if the scene asks, and
+    /// checkpoint.ron. Without a scene, runs the built-in hourglass traction test
+    /// (data/scenes/hourglass.ron). Ctrl-C (SIGINT) or SIGTERM stops it after the step in
+    /// progress with a checkpoint and the partial results (exit status 130 or 143).
     Run {
         /// The scene file (RON); omit it for the built-in hourglass traction test.
         scene: Option<PathBuf>,
         /// Output folder (created if missing).
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        #[command(flatten)]
+        options: RunOptions,
     },
     /// Continue a run from its checkpoint (checkpoint.ron) to bitwise the same results as an
     /// uninterrupted run; writes into the checkpoint's folder unless --out says otherwise.
@@ -34,52 +44,136 @@ enum Command {
         /// Output folder; default: the checkpoint's folder.
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        options: RunOptions,
     },
-    /// Parse and check a scene: particle count, masses, critical and chosen time step.
+    /// Check a scene and give the verdict `run` will give, without writing anything: particle
+    /// count, masses, the critical and the chosen time step at the start and, after a dry run
+    /// of the stages up to the Bond stage (the pour of a packing, say), on the bonds it makes;
+    /// then the number of steps and the wall time of the run, at most. Exits non-zero where
+    /// `run` would refuse.
     Check {
         /// The scene file (RON).
         scene: PathBuf,
+        /// No dry run: judge the bonded step on bonds made on the initial configuration (an
+        /// estimate where the particles move before the Bond stage).
+        #[arg(long)]
+        quick: bool,
+        /// Stop the dry run after this many steps and judge the bonded step on the
+        /// configuration reached (an estimate).
+        #[arg(long, value_name = "STEPS")]
+        dry_run_steps: Option<u64>,
+        /// No progress lines on stderr.
+        #[arg(long)]
+        quiet: bool,
     },
+}
+
+/// The options of a run and a resume.
+#[derive(Args)]
+struct RunOptions {
+    /// Write into an output folder that holds another run's outputs, removing those first
+    /// (grainbond's own files only: summary.json, series.csv, broken_bonds.csv,
+    /// checkpoint.ron, force*.svg/png, vtk/*.pvd/vtu; nothing else is touched).
+    #[arg(long)]
+    force: bool,
+    /// No progress lines on stderr (by default: a line redrawn on a terminal, a plain line
+    /// every 5 s elsewhere).
+    #[arg(long)]
+    quiet: bool,
+    /// Wall-clock seconds between two checkpoints, so that a killed run can be resumed
+    /// (0: only the scene's own checkpoints).
+    #[arg(long, value_name = "SECONDS", default_value_t = 60.0)]
+    checkpoint_every: f64,
+}
+
+impl RunOptions {
+    fn progress(&self) -> ProgressMode {
+        if self.quiet { ProgressMode::Quiet } else { ProgressMode::Shown }
+    }
+
+    /// The run's control, stopped by SIGINT and SIGTERM.
+    fn control(&self) -> Result<RunControl, String> {
+        let every = self.checkpoint_every;
+        if !(every >= 0.0 && every.is_finite()) {
+            return Err(format!("--checkpoint-every: {every} is not a number of seconds (accepted: 0 or more)"));
+        }
+        Ok(RunControl {
+            stop: Some(stop_on_signals()?),
+            checkpoint_every: (every > 0.0).then(|| Duration::from_secs_f64(every)),
+            progress: self.progress(),
+            ..RunControl::default()
+        })
+    }
+}
+
+/// A flag that SIGINT sets to 2 and SIGTERM to 15.
+fn stop_on_signals() -> Result<Arc<AtomicUsize>, String> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let stop = Arc::new(AtomicUsize::new(0));
+    for signal in [SIGINT, SIGTERM] {
+        signal_hook::flag::register_usize(signal, Arc::clone(&stop), signal as usize)
+            .map_err(|e| format!("cannot watch for signal {signal}: {e}"))?;
+    }
+    Ok(stop)
+}
+
+/// Why the command failed: its message and exit status.
+struct Failure {
+    message: String,
+    status: u8,
+}
+
+impl From<String> for Failure {
+    fn from(message: String) -> Self {
+        Failure { message, status: 1 }
+    }
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run { scene, out } => run(scene.as_deref(), &out),
-        Command::Check { scene } => check(&scene),
-        Command::Resume { checkpoint, out } => {
-            let out = out.unwrap_or_else(|| checkpoint.parent().map_or_else(|| PathBuf::from("."), PathBuf::from));
-            resume_run(&checkpoint, &out)
+        Command::Run { scene, out, options } => run(scene.as_deref(), &out, &options),
+        Command::Check { scene, quick, dry_run_steps, quiet } => {
+            let progress = if quiet { ProgressMode::Quiet } else { ProgressMode::Shown };
+            let dry_run_steps = if quick { Some(0) } else { dry_run_steps };
+            check(&scene, &CheckOptions { dry_run_steps, progress }).map_err(Failure::from)
         }
+        Command::Resume { checkpoint, out, options } => resume_run(&checkpoint, out.as_deref(), &options),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("error: {message}");
-            ExitCode::FAILURE
+        Err(failure) => {
+            eprintln!("error: {}", failure.message);
+            ExitCode::from(failure.status)
         }
     }
 }
 
 /// The hourglass traction test the binary carries built in.
 const BUILT_IN_HOURGLASS: &str = include_str!("../../../data/scenes/hourglass.ron");
+const BUILT_IN_NAME: &str = "the built-in data/scenes/hourglass.ron";
 
-fn run(path: Option<&std::path::Path>, out: &std::path::Path) -> Result<(), String> {
+fn run(path: Option<&Path>, out: &Path, options: &RunOptions) -> Result<(), Failure> {
     let scene = match path {
         Some(path) => Scene::from_file(path),
-        None => Scene::from_ron(BUILT_IN_HOURGLASS, "built-in data/scenes/hourglass.ron"),
+        None => Scene::from_ron(BUILT_IN_HOURGLASS, BUILT_IN_NAME),
     }
     .map_err(|e| e.to_string())?;
-    let source = path.map_or("the built-in scene data/scenes/hourglass.ron".to_string(), |p| p.display().to_string());
-    println!("running {} ({source}) into {}", scene.name, out.display());
-    let outcome = in_awake_pool(|| run_scene(&scene, Some(out)))?
-        .map_err(|e| format!("{e} (partial results in {})", out.display()))?;
-    report(&outcome.summary, out);
-    Ok(())
+    let control = options.control()?;
+    prepare_output(out, options.force, None)?;
+    println!("running {} ({}) into {}", scene.name, scene.source(), out.display());
+    let outcome = in_awake_pool(|| run_scene_with(&scene, Some(out), &control))?;
+    finish(outcome, out)
 }
 
-fn resume_run(path: &std::path::Path, out: &std::path::Path) -> Result<(), String> {
+fn resume_run(path: &Path, out: Option<&Path>, options: &RunOptions) -> Result<(), Failure> {
     let checkpoint = Checkpoint::read(path).map_err(|e| e.to_string())?;
+    let home = path.parent().map_or_else(|| PathBuf::from("."), PathBuf::from);
+    let home = if home.as_os_str().is_empty() { PathBuf::from(".") } else { home };
+    let out = out.map_or_else(|| home.clone(), Path::to_path_buf);
+    let control = options.control()?;
+    prepare_output(&out, options.force, Some(&home))?;
     println!(
         "resuming {} at step {} (t = {:.4e} s) from {} into {}",
         checkpoint.scene.name,
@@ -88,10 +182,38 @@ fn resume_run(path: &std::path::Path, out: &std::path::Path) -> Result<(), Strin
         path.display(),
         out.display()
     );
-    let outcome = in_awake_pool(|| resume(checkpoint, Some(out)))?
-        .map_err(|e| format!("{e} (partial results in {})", out.display()))?;
-    report(&outcome.summary, out);
-    Ok(())
+    let outcome = in_awake_pool(|| resume_with(checkpoint, Some(&out), &control))?;
+    finish(outcome, &out)
+}
+
+/// Readies the output folder: removes the temporary files a killed run left there, and refuses
+/// one that holds another run's outputs unless `force` (which removes them). A resume may write
+/// into `own`, the folder of its checkpoint, whose outputs are its run's.
+fn prepare_output(out: &Path, force: bool, own: Option<&Path>) -> Result<(), String> {
+    let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    };
+    grainbond::remove_temporaries(out).map_err(|e| e.to_string())?;
+    if own.is_some_and(|own| same(own, out)) {
+        return Ok(());
+    }
+    let outputs = grainbond::run_outputs(out).map_err(|e| e.to_string())?;
+    if outputs.is_empty() {
+        return Ok(());
+    }
+    if force {
+        return grainbond::remove_run_outputs(out).map_err(|e| e.to_string());
+    }
+    let names: Vec<String> =
+        outputs.iter().take(4).map(|p| p.strip_prefix(out).unwrap_or(p).display().to_string()).collect();
+    let more = if outputs.len() > 4 { format!(" and {} more", outputs.len() - 4) } else { String::new() };
+    Err(format!(
+        "{}: holds the outputs of another run ({}{more}); choose another --out, or pass --force to remove \
+         grainbond's own files there (nothing else) first",
+        out.display(),
+        names.join(", ")
+    ))
 }
 
 /// Runs `job` in a rayon pool of the default size (`RAYON_NUM_THREADS`, or a thread a CPU)
@@ -102,9 +224,42 @@ fn in_awake_pool<T: Send>(job: impl FnOnce() -> T + Send) -> Result<T, String> {
     Ok(AwakeWorkers::install(&pool, job))
 }
 
-fn report(s: &grainbond::Summary, out: &std::path::Path) {
+/// Reports a run's end; a stopped run's exit status is that of a process the signal ended.
+fn finish(outcome: Result<grainbond::RunOutcome, RunError>, out: &Path) -> Result<(), Failure> {
+    let written = out.join("summary.json").is_file();
+    match outcome {
+        Ok(outcome) => {
+            report(&outcome.summary, out);
+            Ok(())
+        }
+        Err(error @ RunError::Stopped { .. }) => {
+            let checkpoint = out.join("checkpoint.ron");
+            // A shell reports a process a signal ended as 128 plus the signal.
+            let status = match error {
+                RunError::Stopped { reason: StopReason::Signal(signal), .. } => 128 + signal.min(127) as u8,
+                _ => 1,
+            };
+            Err(Failure {
+                message: format!(
+                    "{error}; partial results and a checkpoint in {}: continue with `grainbond resume {}`",
+                    out.display(),
+                    checkpoint.display()
+                ),
+                status,
+            })
+        }
+        Err(error) if written => Err(format!("{error} (partial results in {})", out.display()).into()),
+        Err(error) => Err(error.to_string().into()),
+    }
+}
+
+fn report(s: &grainbond::Summary, out: &Path) {
+    let timed = match s.resumed_from_step {
+        Some(from) => format!(" ({} resumed from step {from})", s.steps_timed),
+        None => String::new(),
+    };
     println!(
-        "{} particles, {} steps of {:.3e} s ({:.4e} s simulated) in {:.2} s: {:.3e} particle-steps/s",
+        "{} particles, {} steps{timed} of {:.3e} s ({:.4e} s simulated) in {:.2} s: {:.3e} particle-steps/s",
         s.particles, s.steps, s.time_step_s, s.simulated_time_s, s.wall_time_s, s.particle_steps_per_second
     );
     for t in &s.traction {
@@ -127,23 +282,47 @@ fn report(s: &grainbond::Summary, out: &std::path::Path) {
     println!("wrote the results into {}", out.display());
 }
 
-fn check(path: &std::path::Path) -> Result<(), String> {
+fn check(path: &Path, options: &CheckOptions) -> Result<(), String> {
     let scene = Scene::from_file(path).map_err(|e| e.to_string())?;
-    let world = World::build(&scene).map_err(|e| e.to_string())?;
-    let p = &world.particles;
-    let (min, max) = p.mass.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &m| (lo.min(m), hi.max(m)));
-    let estimate = world.stability();
+    let report = in_awake_pool(|| check_scene(&scene, options))?.map_err(|e| format!("REFUSED: {e}"))?;
+    let (min, max, total) = report.mass;
     println!("scene           {} ({})", scene.name, path.display());
-    println!("particles       {}", p.len());
-    println!("mass            min {min:.4e} kg, max {max:.4e} kg, total {:.4e} kg", p.mass.iter().sum::<f64>());
-    println!(
-        "critical step   {:.4e} s (stiffness {:.4e} N/m, lightest free particle {:.4e} kg, coordination {})",
-        estimate.critical, estimate.stiffness, estimate.mass, estimate.coordination
-    );
-    println!("time step       {:.4e} s = {:.3} x critical", world.dt, world.dt / estimate.critical);
-    match world.check_time_step(&scene) {
-        Ok(()) => println!("stability       ok (limit {} x critical)", scene.dt_safety),
-        Err(e) => println!("stability       REFUSED: {e}"),
+    println!("particles       {}", report.particles);
+    println!("mass            min {min:.4e} kg, max {max:.4e} kg, total {total:.4e} kg");
+    for v in &report.verdicts {
+        let s = &v.stability;
+        let estimated = if v.estimated { " (estimated: the dry run stopped before it)" } else { "" };
+        println!("time step at {}{estimated}: {} bonds", v.at, v.bonds);
+        println!(
+            "  critical      {:.4e} s (stiffness {:.4e} N/m, lightest free particle {:.4e} kg, coordination {})",
+            s.critical, s.stiffness, s.mass, s.coordination
+        );
+        println!("  chosen        {:.4e} s = {:.3} x critical, limit {:.4e} s: ok", v.dt, v.dt / s.critical, v.limit);
     }
+    if let Some((steps, wall)) = report.dry_run {
+        println!("dry run         {steps} steps in {wall:.2} s");
+    }
+    for &(k, steps) in &report.length.stages {
+        if steps > 0.0 {
+            println!("  {:<34} at most {steps:.3e} steps", grainbond::stage_name(k, &scene.stages[k]));
+        }
+    }
+    println!(
+        "run             at most {:.4e} steps, about {} of wall time at most ({:.3e} particle-steps/s here)",
+        report.steps,
+        duration(report.wall_time_s),
+        report.particle_steps_per_second
+    );
+    println!("verdict         ok: `grainbond run` accepts this scene");
     Ok(())
+}
+
+/// A wall time as people read it.
+fn duration(seconds: f64) -> String {
+    match seconds {
+        s if s < 120.0 => format!("{s:.1} s"),
+        s if s < 7200.0 => format!("{:.1} min", s / 60.0),
+        s if s < 172_800.0 => format!("{:.1} h", s / 3600.0),
+        s => format!("{:.1} days", s / 86_400.0),
+    }
 }

@@ -159,3 +159,115 @@ pub fn write_force_plot(title: &str, curve: &LoadCurve, result: &TractionResult,
     )?;
     grainbond_io::write_svg_and_png(&chart, stem)
 }
+
+/// Whether `name` is one of the files a run writes into its output folder (`vtk/` holds the
+/// ParaView ones): `summary.json`, `series.csv`, `broken_bonds.csv`, `checkpoint.ron`,
+/// `force.svg`/`.png` and `force_<k>.svg`/`.png`.
+fn is_run_output(name: &str) -> bool {
+    let plot = |stem: &str| stem == "force" || stem.strip_prefix("force_").is_some_and(|k| is_number(k));
+    matches!(name, "summary.json" | "series.csv" | "broken_bonds.csv" | "checkpoint.ron")
+        || name.strip_suffix(".svg").or_else(|| name.strip_suffix(".png")).is_some_and(plot)
+}
+
+/// Whether `name` is one of the ParaView files a run writes into `vtk/`.
+fn is_snapshot(name: &str) -> bool {
+    let frame = |stem: &str, kind: &str| stem.strip_prefix(kind).is_some_and(is_number);
+    matches!(name, "particles.pvd" | "bonds.pvd")
+        || name.strip_suffix(".vtu").is_some_and(|s| frame(s, "particles_") || frame(s, "bonds_"))
+}
+
+fn is_number(text: &str) -> bool {
+    !text.is_empty() && text.bytes().all(|b| b.is_ascii_digit())
+}
+
+/// Whether `name` is the temporary file an atomic write of one of a run's files leaves behind
+/// when the process is killed outright: `.<file>.<pid>-<n>.tmp`.
+fn is_temporary(name: &str, own: fn(&str) -> bool) -> bool {
+    let Some(inner) = name.strip_prefix('.').and_then(|n| n.strip_suffix(".tmp")) else { return false };
+    let Some((file, tag)) = inner.rsplit_once('.') else { return false };
+    let numbered = tag.split_once('-').is_some_and(|(pid, n)| is_number(pid) && is_number(n));
+    numbered && own(file)
+}
+
+/// The files of `dir` (and its `vtk/`) that `keep(name, own)` picks, `own` telling a run's
+/// outputs of that folder.
+fn files_in(dir: &Path, keep: impl Fn(&str, fn(&str) -> bool) -> bool) -> Result<Vec<PathBuf>, IoError> {
+    let mut found = Vec::new();
+    for (folder, own) in [(dir.to_path_buf(), is_run_output as fn(&str) -> bool), (dir.join("vtk"), is_snapshot)] {
+        let entries = match std::fs::read_dir(&folder) {
+            Ok(entries) => entries,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => continue,
+            Err(source) => return Err(IoError::Io { path: folder, source }),
+        };
+        for entry in entries {
+            let entry = entry.map_err(|source| IoError::Io { path: folder.clone(), source })?;
+            let name = entry.file_name();
+            if name.to_str().is_some_and(|name| keep(name, own)) && entry.path().is_file() {
+                found.push(entry.path());
+            }
+        }
+    }
+    found.sort();
+    Ok(found)
+}
+
+/// The outputs of a run that lie in `dir`, sorted (none if it does not exist).
+pub fn run_outputs(dir: &Path) -> Result<Vec<PathBuf>, IoError> {
+    files_in(dir, |name, own| own(name))
+}
+
+/// Removes the outputs of a run from `dir` (see [`run_outputs`]), its temporary files, and
+/// `vtk/` if that leaves it empty; nothing else.
+pub fn remove_run_outputs(dir: &Path) -> Result<(), IoError> {
+    for path in files_in(dir, |name, own| own(name) || is_temporary(name, own))? {
+        std::fs::remove_file(&path).map_err(|source| IoError::Io { path: path.clone(), source })?;
+    }
+    let vtk = dir.join("vtk");
+    if std::fs::read_dir(&vtk).is_ok_and(|mut entries| entries.next().is_none()) {
+        std::fs::remove_dir(&vtk).map_err(|source| IoError::Io { path: vtk, source })?;
+    }
+    Ok(())
+}
+
+/// Removes the temporary files that atomic writes of a run's outputs left in `dir` when an
+/// earlier process was killed outright.
+pub fn remove_temporaries(dir: &Path) -> Result<(), IoError> {
+    for path in files_in(dir, is_temporary)? {
+        std::fs::remove_file(&path).map_err(|source| IoError::Io { path: path.clone(), source })?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_runs_own_files_are_told_from_others() {
+        for own in ["summary.json", "series.csv", "force.png", "force_2.svg", "checkpoint.ron"] {
+            assert!(is_run_output(own), "{own}");
+        }
+        for other in ["notes.txt", "force_x.svg", "force_.png", "summary.json.bak", "scene.ron"] {
+            assert!(!is_run_output(other), "{other}");
+        }
+        assert!(is_snapshot("particles_00012.vtu") && is_snapshot("bonds.pvd") && !is_snapshot("mesh.vtu"));
+        assert!(is_temporary(".checkpoint.ron.4242-7.tmp", is_run_output));
+        assert!(!is_temporary(".checkpoint.ron.tmp", is_run_output));
+        assert!(!is_temporary(".notes.txt.4242-7.tmp", is_run_output));
+    }
+
+    #[test]
+    fn removing_a_runs_outputs_leaves_everything_else() {
+        let dir = tempfile::tempdir().unwrap();
+        let vtk = dir.path().join("vtk");
+        std::fs::create_dir(&vtk).unwrap();
+        for file in ["summary.json", "force.png", ".series.csv.12-0.tmp", "mine.txt", "vtk/bonds_00001.vtu"] {
+            std::fs::write(dir.path().join(file), "x").unwrap();
+        }
+        let outputs = run_outputs(dir.path()).unwrap();
+        assert_eq!(outputs.len(), 3, "{outputs:?}");
+        remove_run_outputs(dir.path()).unwrap();
+        let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(left, ["mine.txt"]);
+    }
+}

@@ -63,6 +63,28 @@ fn history_at(tangential: &[Vector], moments: &[[Vector; 2]], k: usize) -> Conta
     ContactHistory { tangential: tangential[k], rolling, torsion }
 }
 
+impl PairList {
+    /// Checks a list read from a file against the `particles` it pairs: pairs `i < j` below
+    /// that count, sorted and unique, and a finite history for each.
+    pub fn check(&self, particles: usize) -> Result<(), String> {
+        let springs = &self.springs;
+        let moments_fit = springs.moments.is_empty() || springs.moments.len() == self.pairs.len();
+        if springs.tangential.len() != self.pairs.len() || !moments_fit {
+            return Err(format!("{} pairs but {} histories", self.pairs.len(), springs.tangential.len()));
+        }
+        for (k, &[i, j]) in self.pairs.iter().enumerate() {
+            let after = k.checked_sub(1).is_none_or(|p| self.pairs[p] < [i, j]);
+            if !(i < j && (j as usize) < particles && after) {
+                return Err(format!("pair {k} ({i}, {j}) is out of range or out of order"));
+            }
+            if !springs.history(k).is_finite() {
+                return Err(format!("pair {k} ({i}, {j}): its history is not finite"));
+            }
+        }
+        Ok(())
+    }
+}
+
 impl PairSprings {
     /// The springs of the pairs' `histories`, in order, the moments kept `with_moments` only.
     fn from_histories(histories: impl ExactSizeIterator<Item = ContactHistory>, with_moments: bool) -> Self {

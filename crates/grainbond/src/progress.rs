@@ -1,19 +1,40 @@
-//! A one-line progress report on stderr for stages that take more than a second: stage,
-//! simulated time, steps per second and the time left. Quiet when stderr is not a terminal.
+//! Progress of the stages that take more than a second, on stderr: stage, simulated time, steps
+//! per second and the time left at most. On a terminal one line is redrawn in place; elsewhere
+//! (a batch job's log) a plain line is written every few seconds.
 
 use grainbond_geom::math::Real;
 use std::io::{IsTerminal, Write};
 use std::time::{Duration, Instant};
 
-/// How often the line is redrawn.
+/// How often the terminal line is redrawn.
 const REFRESH: Duration = Duration::from_millis(500);
+/// How often a log line is written when stderr is not a terminal.
+const LOG_INTERVAL: Duration = Duration::from_secs(5);
 /// A stage shows progress only after running this long.
 const QUIET_START: Duration = Duration::from_secs(1);
 
-/// The progress line of the stage in progress.
+/// Whether a run reports its progress.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ProgressMode {
+    /// Nothing on stderr (the library's default: tests and other programs embed runs).
+    #[default]
+    Quiet,
+    /// A line redrawn in place on a terminal, a plain line every few seconds elsewhere.
+    Shown,
+}
+
+/// Where progress lines go.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Sink {
+    Quiet,
+    Terminal,
+    Log,
+}
+
+/// The progress report of the stage in progress.
 #[derive(Debug)]
 pub struct Progress {
-    enabled: bool,
+    sink: Sink,
     label: String,
     /// Simulated time at the start of the stage and at its latest possible end (s).
     span: Option<(Real, Real)>,
@@ -23,16 +44,14 @@ pub struct Progress {
 }
 
 impl Progress {
-    /// A progress line, drawn only if stderr is a terminal.
-    pub fn new() -> Self {
-        Self {
-            enabled: std::io::stderr().is_terminal(),
-            label: String::new(),
-            span: None,
-            started: Instant::now(),
-            steps_at_start: 0,
-            last_draw: None,
-        }
+    /// A progress report in `mode`, on a terminal or as log lines, as stderr is.
+    pub fn new(mode: ProgressMode) -> Self {
+        let sink = match mode {
+            ProgressMode::Quiet => Sink::Quiet,
+            ProgressMode::Shown if std::io::stderr().is_terminal() => Sink::Terminal,
+            ProgressMode::Shown => Sink::Log,
+        };
+        Self { sink, label: String::new(), span: None, started: Instant::now(), steps_at_start: 0, last_draw: None }
     }
 
     /// Starts a stage: `span` is its simulated start and latest end, if known.
@@ -44,13 +63,14 @@ impl Progress {
         self.steps_at_start = step;
     }
 
-    /// Redraws the line if it is due.
+    /// Reports the stage's progress if it is due.
     pub fn update(&mut self, time: Real, step: u64) {
-        if !self.enabled || self.started.elapsed() < QUIET_START {
+        if self.sink == Sink::Quiet || self.started.elapsed() < QUIET_START {
             return;
         }
         let now = Instant::now();
-        if self.last_draw.is_some_and(|last| now - last < REFRESH) {
+        let every = if self.sink == Sink::Terminal { REFRESH } else { LOG_INTERVAL };
+        if self.last_draw.is_some_and(|last| now - last < every) {
             return;
         }
         self.last_draw = Some(now);
@@ -61,13 +81,19 @@ impl Progress {
             (done > 0.0).then(|| elapsed * (1.0 - done.min(1.0)) / done)
         });
         let eta = eta.map_or(String::new(), |s| format!(", at most {s:.0} s left"));
-        eprint!("\r{}: t = {time:.5e} s, {rate:.3e} steps/s{eta}\x1b[K", self.label);
-        let _ = std::io::stderr().flush();
+        let line = format!("{}: t = {time:.5e} s, {rate:.3e} steps/s{eta}", self.label);
+        let mut stderr = std::io::stderr();
+        // Progress is a courtesy: a closed stderr must not stop the run.
+        let _ = match self.sink {
+            Sink::Terminal => write!(stderr, "\r{line}\x1b[K"),
+            _ => writeln!(stderr, "{line}"),
+        };
+        let _ = stderr.flush();
     }
 
-    /// Ends the line of the stage.
+    /// Ends the stage's report (the terminal line is closed).
     pub fn finish(&mut self) {
-        if self.last_draw.take().is_some() {
+        if self.last_draw.take().is_some() && self.sink == Sink::Terminal {
             eprintln!();
         }
     }

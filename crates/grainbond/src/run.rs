@@ -1,8 +1,10 @@
 //! Running a scene's stages, with the watchdog, and writing its outputs.
 
-use crate::error::RunError;
+use crate::error::{RunError, StopReason};
 use crate::output::{Snapshots, write_broken_bonds, write_force_plot};
+use crate::progress::ProgressMode;
 use crate::record::Recorder;
+use crate::run_length::stage_name;
 use crate::traction::{LoadCurve, TractionResult};
 use crate::world::World;
 use grainbond_bond::BrokenCounts;
@@ -12,7 +14,9 @@ use grainbond_io::IoError;
 use grainbond_scene::{LoadEnd, LoadStage, Probe, Scene, SettleStage, Stage};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-use std::time::Instant;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
 
 /// Steps between two watchdog checks (and settling checks).
 const CHECK_INTERVAL: u64 = 10;
@@ -52,15 +56,19 @@ pub struct Summary {
     pub particles: usize,
     /// Time step (s).
     pub time_step_s: Real,
-    /// Critical time step estimate at the start (s).
+    /// Critical time step estimate at the start of the run (s), the same after a resume.
     pub critical_time_step_s: Real,
     /// Steps taken.
     pub steps: u64,
     /// Simulated time (s).
     pub simulated_time_s: Real,
-    /// Wall-clock time of the stepping (s).
+    /// The step a resumed run continued from; `None` for a run from its start.
+    pub resumed_from_step: Option<u64>,
+    /// Steps taken by this invocation: `steps` less `resumed_from_step`.
+    pub steps_timed: u64,
+    /// Wall-clock time of this invocation's stepping (s): of the resumed part only after a resume.
     pub wall_time_s: Real,
-    /// Particles times steps per wall-clock second.
+    /// Particles times `steps_timed` per wall-clock second.
     pub particle_steps_per_second: Real,
     /// Kinetic energy of the free particles at the end (J).
     pub final_kinetic_energy_j: Real,
@@ -158,6 +166,8 @@ struct RunnerState {
     traction: Vec<TractionResult>,
     warnings: Vec<String>,
     bonds_created: usize,
+    /// Critical time step estimate at the start of the run (s).
+    critical_time_step_s: Real,
 }
 
 /// A whole run at one instant: `grainbond resume` continues from it to bitwise the same
@@ -175,29 +185,107 @@ pub struct Checkpoint {
 }
 
 /// The checkpoint format this build writes and reads.
-const CHECKPOINT_FORMAT: u32 = 1;
+const CHECKPOINT_FORMAT: u32 = 2;
+
+/// How a run is watched and stopped from outside; the default watches nothing and is quiet.
+#[derive(Clone, Debug, Default)]
+pub struct RunControl {
+    /// Stops the run after the step it is in once it holds a value other than 0 (a signal
+    /// handler sets it): the run writes `checkpoint.ron` and its partial outputs and returns
+    /// [`RunError::Stopped`].
+    pub stop: Option<Arc<AtomicUsize>>,
+    /// Stops the run, as `stop` does, once this invocation has taken this many steps.
+    pub max_steps: Option<u64>,
+    /// Writes `checkpoint.ron` whenever this much wall-clock time has passed since the last
+    /// one, so that a run killed outright can be resumed.
+    pub checkpoint_every: Option<Duration>,
+    /// Whether progress is reported on stderr.
+    pub progress: ProgressMode,
+}
 
 impl Checkpoint {
-    /// Reads a checkpoint file.
+    /// Reads a checkpoint file and checks it ([`Checkpoint::from_ron`]).
     pub fn read(path: &Path) -> Result<Checkpoint, RunError> {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path)
             .map_err(|e| grainbond_scene::SceneError::Read { file: file.clone(), reason: e.to_string() })?;
-        let checkpoint: Checkpoint = ron::from_str(&text).map_err(|e| grainbond_scene::SceneError::Parse {
-            file: file.clone(),
+        Self::from_ron(&text, &file)
+    }
+
+    /// Reads a checkpoint from RON text (`file` names it in errors) and checks it as strictly
+    /// as a scene: its format, its scene, the world against that scene (counts, materials,
+    /// ids, groups, walls, interactions, a finite state) and where the run stands.
+    pub fn from_ron(text: &str, file: &str) -> Result<Checkpoint, RunError> {
+        let invalid = |field: &str, reason: String| -> RunError {
+            grainbond_scene::SceneError::Invalid { file: file.to_string(), field: field.to_string(), reason }.into()
+        };
+        let mut checkpoint: Checkpoint = ron::from_str(text).map_err(|e| grainbond_scene::SceneError::Parse {
+            file: file.to_string(),
             line: e.span.start.line,
             column: e.span.start.col,
             reason: e.code.to_string(),
         })?;
         if checkpoint.format != CHECKPOINT_FORMAT {
-            return Err(grainbond_scene::SceneError::Invalid {
-                file,
-                field: "format".into(),
-                reason: format!("checkpoint format {} is not this build's {CHECKPOINT_FORMAT}", checkpoint.format),
-            }
-            .into());
+            let reason = format!("checkpoint format {} is not this build's {CHECKPOINT_FORMAT}", checkpoint.format);
+            return Err(invalid("format", reason));
         }
+        checkpoint.scene.set_source(format!("{file} (its scene)"));
+        checkpoint.scene.validate()?;
+        checkpoint.world.check_against(&checkpoint.scene).map_err(|(field, reason)| invalid(&field, reason))?;
+        checkpoint.check_runner().map_err(|(field, reason)| invalid(&field, reason))?;
+        // The stability limit was judged where the run judges it; a resumed run goes on as
+        // the uninterrupted one would.
+        checkpoint.world.check_length(&checkpoint.scene, checkpoint.runner.stage)?;
         Ok(checkpoint)
+    }
+
+    /// Checks where the run stands against its scene and world.
+    fn check_runner(&self) -> Result<(), (String, String)> {
+        let (r, scene, world) = (&self.runner, &self.scene, &self.world);
+        let refuse = |field: &str, reason: String| Err((format!("runner.{field}"), reason));
+        let stages = scene.stages.len();
+        if r.stage > stages || r.reports.len() != r.stage {
+            return refuse("stage", format!("stage {} with {} reports of {stages} stages", r.stage, r.reports.len()));
+        }
+        let stage = scene.stages.get(r.stage);
+        let finite = |x: Real| x.is_finite();
+        let matches = match (&r.progress, stage) {
+            (Progress::Start, _) => true,
+            (Progress::Run { until }, Some(Stage::Run(_))) => finite(*until),
+            (Progress::Settle { start }, Some(Stage::Settle(_))) => finite(*start) && *start <= world.time,
+            (Progress::Load { start, origin, curve }, Some(Stage::Load(_))) => {
+                finite(*start) && *start <= world.time && origin.iter().all(|c| c.is_finite()) && curve.is_finite()
+            }
+            _ => false,
+        };
+        if !matches {
+            return refuse("progress", format!("does not fit stage {} or is not finite", r.stage));
+        }
+        if r.stage_first_step > world.step {
+            return refuse("stage_first_step", format!("{} lies after step {}", r.stage_first_step, world.step));
+        }
+        let loads = scene.stages[..r.stage].iter().filter(|s| matches!(s, Stage::Load(_))).count();
+        if r.curves.len() != loads || r.traction.len() != loads || !r.curves.iter().all(LoadCurve::is_finite) {
+            return refuse("curves", format!("{} curves for {loads} load stages done", r.curves.len()));
+        }
+        let columns = Recorder::new(&scene.record.probes, scene.record.interval).table.columns().len();
+        if let Some(k) = r.rows.iter().position(|row| row.len() != columns || !row.iter().all(|x| x.is_finite())) {
+            return refuse(&format!("rows[{k}]"), format!("is not {columns} finite values"));
+        }
+        let times = [r.recorder_next_time, r.next_snapshot, r.watchdog.budget];
+        if !times.iter().all(|t| t.is_finite()) || r.next_checkpoint.is_nan() || r.critical_time_step_s.is_nan() {
+            return refuse("next_times", "the times of the next row, snapshot, checkpoint or the energy budget".into());
+        }
+        let frames = |entries: &[(Real, String)], kind: &str| {
+            entries
+                .iter()
+                .enumerate()
+                .all(|(k, (time, file))| time.is_finite() && *file == format!("{kind}_{k:05}.vtu"))
+        };
+        if !frames(&r.particle_snapshots, "particles") || !frames(&r.bond_snapshots, "bonds") {
+            return refuse("particle_snapshots", "the ParaView frames are not the run's own files".into());
+        }
+        Ok(())
     }
 }
 
@@ -205,10 +293,15 @@ impl Checkpoint {
 struct Runner<'a> {
     scene: &'a Scene,
     out: Option<&'a Path>,
+    control: &'a RunControl,
     progress: crate::progress::Progress,
     recorder: Recorder,
     snapshots: Option<Snapshots>,
     state: RunnerState,
+    /// Steps taken by this invocation.
+    steps_taken: u64,
+    /// When the last checkpoint was written (or the run began).
+    last_checkpoint: Instant,
 }
 
 impl Runner<'_> {
@@ -217,13 +310,17 @@ impl Runner<'_> {
     /// them reads the velocities now.
     fn step(&mut self, world: &mut World) -> Result<(), RunError> {
         world.step_deferring_kick();
+        self.steps_taken += 1;
         self.state.watchdog.steps_since_check += 1;
         let due = self.recorder.is_due(world);
         let check = due || self.state.watchdog.steps_since_check >= CHECK_INTERVAL;
         let snapshot = self.snapshot_is_due(world);
         let checkpoint =
             self.scene.output.checkpoint_interval.filter(|_| world.has_reached(self.state.next_checkpoint));
-        if check || snapshot || checkpoint.is_some() {
+        // The wall clock is read at the watchdog's checks only.
+        let timed = check && self.control.checkpoint_every.is_some_and(|every| self.last_checkpoint.elapsed() >= every);
+        let stop = self.stop_reason();
+        if check || snapshot || checkpoint.is_some() || timed || stop.is_some() {
             world.finish_kick();
         }
         if check {
@@ -238,9 +335,22 @@ impl Runner<'_> {
         self.progress.update(world.time, world.step);
         if let Some(interval) = checkpoint {
             self.state.next_checkpoint = world.time + interval;
+        }
+        if checkpoint.is_some() || timed || stop.is_some() {
             self.write_checkpoint(world)?;
         }
-        Ok(())
+        match stop {
+            Some(reason) => Err(RunError::Stopped { step: world.step, time: world.time, reason }),
+            None => Ok(()),
+        }
+    }
+
+    /// Why the run must stop after this step, if it must.
+    fn stop_reason(&self) -> Option<StopReason> {
+        if let Some(signal) = self.control.stop.as_ref().map(|s| s.load(Ordering::Relaxed)).filter(|&s| s != 0) {
+            return Some(StopReason::Signal(signal));
+        }
+        self.control.max_steps.filter(|&most| self.steps_taken >= most).map(StopReason::StepLimit)
     }
 
     fn snapshot_is_due(&self, world: &World) -> bool {
@@ -276,20 +386,13 @@ impl Runner<'_> {
         let text =
             ron::to_string(&checkpoint).map_err(|e| IoError::Invalid { path: path.clone(), reason: e.to_string() })?;
         grainbond_io::write_atomically(&path, |w| w.write_all(text.as_bytes()))?;
+        self.last_checkpoint = Instant::now();
         Ok(())
     }
 
     /// Runs (or continues) stage `k`.
     fn run_stage(&mut self, k: usize, stage: &Stage, world: &mut World) -> Result<(), RunError> {
-        let kind = match stage {
-            Stage::Run(_) => "Run",
-            Stage::Settle(_) => "Settle",
-            Stage::Bond(_) => "Bond",
-            Stage::Assign(_) => "Assign",
-            Stage::Remove(_) => "Remove",
-            Stage::Load(_) => "Load",
-        };
-        let name = format!("stages[{k}] ({kind})");
+        let name = stage_name(k, stage);
         let failed = |reason: String| RunError::Stage { stage: name.clone(), reason };
         if matches!(self.state.progress, Progress::Start) {
             self.state.stage_first_step = world.step;
@@ -320,14 +423,15 @@ impl Runner<'_> {
             }
             Stage::Settle(settle) => self.settle(world, settle, &name)?,
             Stage::Bond(bond) => {
-                let material = &self.scene.materials[&bond.material];
-                let properties = material.bond.as_ref().expect("checked by Scene::validate");
-                let count =
-                    world.activate_bonds(properties, material.contact.stiffness, bond.tolerance).map_err(&failed)?;
+                let material = self.scene.materials.get(&bond.material);
+                let properties = material
+                    .and_then(|m| m.bond.as_ref().map(|b| (b, m.contact.stiffness)))
+                    .ok_or_else(|| failed(format!("the material `{}` has no bond properties", bond.material)))?;
+                let count = world.activate_bonds(properties.0, properties.1, bond.tolerance).map_err(&failed)?;
                 self.state.bonds_created = count;
                 // Bonds stiffen the network: an automatic step follows, a fixed one is checked.
                 world.dt = world.time_step_for(self.scene);
-                world.check_time_step(self.scene)?;
+                world.check_run(self.scene, k + 1)?;
                 let z = world.coordination();
                 let mean = z.iter().sum::<usize>() as Real / z.len().max(1) as Real;
                 format!("{count} bonds, mean coordination {mean:.2}, time step {:.4e} s", world.dt)
@@ -364,7 +468,7 @@ impl Runner<'_> {
         if matches!(self.state.progress, Progress::Start) {
             self.state.progress = Progress::Settle { start: world.time };
         }
-        let Progress::Settle { start } = self.state.progress else { unreachable!("set above") };
+        let Progress::Settle { start } = self.state.progress else { return Err(mismatched(name)) };
         let per_particle = |world: &World| world.kinetic_energy() / world.particles.free_count().max(1) as Real;
         // Check, then step: a run resumed from a checkpoint written after a step makes the
         // same checks.
@@ -391,7 +495,13 @@ impl Runner<'_> {
     }
 
     fn load(&mut self, world: &mut World, load: &LoadStage, name: &str) -> Result<String, RunError> {
-        let group = world.group(&load.group).expect("checked by Scene::validate").clone();
+        let group = world
+            .group(&load.group)
+            .ok_or_else(|| RunError::Stage {
+                stage: name.to_string(),
+                reason: format!("no group `{}` has been made", load.group),
+            })?
+            .clone();
         let velocity = world.group_velocity(&group).filter(|v| v.norm() > 0.0).ok_or_else(|| RunError::Stage {
             stage: name.to_string(),
             reason: format!("the group `{}` is empty or not driven", load.group),
@@ -406,7 +516,9 @@ impl Runner<'_> {
             self.state.progress = Progress::Load { start: world.time, origin, curve: LoadCurve::default() };
         }
         loop {
-            let Progress::Load { start, origin, curve } = &mut self.state.progress else { unreachable!("set above") };
+            let Progress::Load { start, origin, curve } = &mut self.state.progress else {
+                return Err(mismatched(name));
+            };
             let displacement = (world.group_displacement(&group) - *origin).dot(&direction);
             let time = world.time - *start;
             curve.push(displacement, time, world.group_force(&group).dot(&direction), drop_fraction);
@@ -415,7 +527,9 @@ impl Runner<'_> {
             }
             self.step(world)?;
         }
-        let Progress::Load { curve, .. } = std::mem::take(&mut self.state.progress) else { unreachable!("set above") };
+        let Progress::Load { curve, .. } = std::mem::take(&mut self.state.progress) else {
+            return Err(mismatched(name));
+        };
         let result = curve.result(&load.group, load.section_diameter, &load.until);
         let note = format!(
             "peak {:.4} N at {:.3e} m, residual {:.4} N{}",
@@ -430,19 +544,35 @@ impl Runner<'_> {
     }
 }
 
+/// The error of a stage whose progress is another kind's (a checkpoint's own check refuses one).
+fn mismatched(stage: &str) -> RunError {
+    RunError::Stage { stage: stage.to_string(), reason: "its progress belongs to another kind of stage".into() }
+}
+
 /// Runs every stage of `scene`; writes its outputs into `out` (if given), also when the
 /// watchdog stops the run: `series.csv`, `summary.json`, `broken_bonds.csv`, the force
 /// plots of load stages, `checkpoint.ron` and, if asked, ParaView snapshots.
 pub fn run_scene(scene: &Scene, out: Option<&Path>) -> Result<RunOutcome, RunError> {
+    run_scene_with(scene, out, &RunControl::default())
+}
+
+/// [`run_scene`], watched and stopped as `control` says.
+pub fn run_scene_with(scene: &Scene, out: Option<&Path>, control: &RunControl) -> Result<RunOutcome, RunError> {
     let world = World::from_scene(scene)?;
     check_probes(scene, &world)?;
-    let state = RunnerState {
+    let state = fresh_state(scene, &world);
+    finish(scene, execute(scene, world, state, out, control, Start::Fresh, scene.stages.len())?, out, None)
+}
+
+/// The runner's state at the start of a run.
+fn fresh_state(scene: &Scene, world: &World) -> RunnerState {
+    RunnerState {
         stage: 0,
         progress: Progress::Start,
         stage_first_step: 0,
         recorder_next_time: 0.0,
         rows: Vec::new(),
-        watchdog: Watchdog::new(&world),
+        watchdog: Watchdog::new(world),
         next_snapshot: 0.0,
         next_checkpoint: scene.output.checkpoint_interval.unwrap_or(Real::INFINITY),
         particle_snapshots: Vec::new(),
@@ -452,29 +582,73 @@ pub fn run_scene(scene: &Scene, out: Option<&Path>) -> Result<RunOutcome, RunErr
         traction: Vec::new(),
         warnings: Vec::new(),
         bonds_created: 0,
-    };
-    execute(scene, world, state, out, true)
+        critical_time_step_s: world.stability().critical,
+    }
 }
 
 /// Continues the run a checkpoint holds, writing into `out` (if given) as `run_scene` does.
 pub fn resume(checkpoint: Checkpoint, out: Option<&Path>) -> Result<RunOutcome, RunError> {
-    let Checkpoint { scene, mut world, runner, .. } = checkpoint;
-    world.restore();
-    execute(&scene, world, runner, out, false)
+    resume_with(checkpoint, out, &RunControl::default())
 }
 
-/// Runs the stages on a thread of rayon's pool: from there each parallel loop of a step starts
-/// with a cheap fork, while from outside the pool every one of them is queued into it and
-/// waited for through a lock (the 1,351-bead hourglass on 2 cores: pour 12.6 s against 10.2 s,
-/// 71,600 steps of pull 14.1 s against 11.7 s).
+/// [`resume`], watched and stopped as `control` says.
+pub fn resume_with(checkpoint: Checkpoint, out: Option<&Path>, control: &RunControl) -> Result<RunOutcome, RunError> {
+    let Checkpoint { scene, mut world, runner, .. } = checkpoint;
+    world.restore();
+    let from = world.step;
+    let execution = execute(&scene, world, runner, out, control, Start::Resumed, scene.stages.len())?;
+    finish(&scene, execution, out, Some(from))
+}
+
+/// Runs `scene`'s stages before `until` on `world`, fresh from its scene, without outputs: the
+/// world where it got to and how it ended (`check`'s dry run).
+pub(crate) fn dry_run(
+    scene: &Scene,
+    world: World,
+    control: &RunControl,
+    until: usize,
+) -> Result<(World, Result<(), RunError>), RunError> {
+    let state = fresh_state(scene, &world);
+    let execution = execute(scene, world, state, None, control, Start::Fresh, until)?;
+    Ok((execution.world, execution.result))
+}
+
+/// Whether a run starts afresh (its first row and snapshot are recorded) or resumes.
+#[derive(Clone, Copy, PartialEq)]
+enum Start {
+    Fresh,
+    Resumed,
+}
+
+/// What stepping through the stages left.
+struct Execution {
+    world: World,
+    state: RunnerState,
+    recorder: Recorder,
+    /// `Err` if a stage failed, the watchdog or a stop ended the run.
+    result: Result<(), RunError>,
+    /// Wall-clock time of the stepping (s).
+    wall_time: Real,
+    /// Steps this invocation took.
+    steps_taken: u64,
+}
+
+/// Runs stages from the runner's own up to (not including) `until` on a thread of rayon's
+/// pool: from there each parallel loop of a step starts with a cheap fork, while from outside
+/// the pool every one of them is queued into it and waited for through a lock (the 1,351-bead
+/// hourglass on 2 cores: pour 12.6 s against 10.2 s, 71,600 steps of pull 14.1 s against
+/// 11.7 s). Once the last stage is done, the final row is recorded and the final checkpoint
+/// written. Fails only where the run cannot begin (its output folder).
 fn execute(
     scene: &Scene,
     world: World,
     state: RunnerState,
     out: Option<&Path>,
-    fresh: bool,
-) -> Result<RunOutcome, RunError> {
-    rayon::scope(|_| execute_in_pool(scene, world, state, out, fresh))
+    control: &RunControl,
+    start: Start,
+    until: usize,
+) -> Result<Execution, RunError> {
+    rayon::scope(|_| execute_in_pool(scene, world, state, out, control, start, until))
 }
 
 fn execute_in_pool(
@@ -482,9 +656,10 @@ fn execute_in_pool(
     mut world: World,
     state: RunnerState,
     out: Option<&Path>,
-    fresh: bool,
-) -> Result<RunOutcome, RunError> {
-    let critical = world.stability().critical;
+    control: &RunControl,
+    start: Start,
+    until: usize,
+) -> Result<Execution, RunError> {
     if let Some(dir) = out {
         std::fs::create_dir_all(dir).map_err(|source| IoError::Io { path: dir.to_path_buf(), source })?;
     }
@@ -494,8 +669,18 @@ fn execute_in_pool(
     };
     let recorder =
         Recorder::from_state(&scene.record.probes, scene.record.interval, state.recorder_next_time, &state.rows)?;
-    let mut runner = Runner { scene, out, progress: crate::progress::Progress::new(), recorder, snapshots, state };
-    if fresh {
+    let mut runner = Runner {
+        scene,
+        out,
+        control,
+        progress: crate::progress::Progress::new(control.progress),
+        recorder,
+        snapshots,
+        state,
+        steps_taken: 0,
+        last_checkpoint: Instant::now(),
+    };
+    if start == Start::Fresh {
         runner.recorder.sample(&world, true)?;
         if runner.snapshot_is_due(&world) {
             runner.write_snapshot(&world)?;
@@ -503,7 +688,8 @@ fn execute_in_pool(
     }
     let started = Instant::now();
     let mut result = Ok(());
-    for (k, stage) in scene.stages.iter().enumerate().skip(runner.state.stage) {
+    let first = runner.state.stage;
+    for (k, stage) in scene.stages.iter().enumerate().take(until).skip(first) {
         result = runner.run_stage(k, stage, &mut world);
         if result.is_err() {
             break;
@@ -511,24 +697,43 @@ fn execute_in_pool(
     }
     world.finish_kick();
     runner.progress.finish();
-    if result.is_ok() {
-        runner.recorder.sample(&world, true)?;
-        if scene.output.final_checkpoint {
-            runner.write_checkpoint(&world)?;
+    if result.is_ok() && until == scene.stages.len() {
+        result = runner.recorder.sample(&world, true).map_err(RunError::from);
+        if result.is_ok() && scene.output.final_checkpoint {
+            result = runner.write_checkpoint(&world);
         }
     }
-    let wall_time = started.elapsed().as_secs_f64();
-    let state = runner.state;
-    let steps = world.step;
+    Ok(Execution {
+        world,
+        state: runner.state,
+        recorder: runner.recorder,
+        result,
+        wall_time: started.elapsed().as_secs_f64(),
+        steps_taken: runner.steps_taken,
+    })
+}
+
+/// The summary of an execution; its outputs written into `out` (if given), also after a
+/// failure, with what the run got to.
+fn finish(
+    scene: &Scene,
+    execution: Execution,
+    out: Option<&Path>,
+    resumed_from: Option<u64>,
+) -> Result<RunOutcome, RunError> {
+    let Execution { world, state, recorder, result, wall_time, steps_taken } = execution;
+    let particles = world.particles.len();
     let summary = Summary {
         scene: scene.name.clone(),
-        particles: world.particles.len(),
+        particles,
         time_step_s: world.dt,
-        critical_time_step_s: critical,
-        steps,
+        critical_time_step_s: state.critical_time_step_s,
+        steps: world.step,
         simulated_time_s: world.time,
+        resumed_from_step: resumed_from,
+        steps_timed: steps_taken,
         wall_time_s: wall_time,
-        particle_steps_per_second: world.particles.len() as Real * steps as Real / wall_time.max(1e-9),
+        particle_steps_per_second: particles as Real * steps_taken as Real / wall_time.max(1e-9),
         final_kinetic_energy_j: if result.is_ok() { world.kinetic_energy() } else { 0.0 },
         stages: state.reports,
         bonds: world.bonds.as_ref().map(|b| BondSummary {
@@ -542,7 +747,7 @@ fn execute_in_pool(
         error: result.as_ref().err().map(|e| e.to_string()),
     };
     if let Some(dir) = out {
-        runner.recorder.table.write(&dir.join("series.csv"))?;
+        recorder.table.write(&dir.join("series.csv"))?;
         grainbond_io::write_json(&dir.join("summary.json"), &summary)?;
         if world.bonds.is_some() {
             write_broken_bonds(&world, &dir.join("broken_bonds.csv"))?;
@@ -557,18 +762,22 @@ fn execute_in_pool(
         }
     }
     result?;
-    Ok(RunOutcome { summary, recorder: runner.recorder, curves: state.curves, world })
+    Ok(RunOutcome { summary, recorder, curves: state.curves, world })
 }
 
-fn check_probes(scene: &Scene, world: &World) -> Result<(), RunError> {
+pub(crate) fn check_probes(scene: &Scene, world: &World) -> Result<(), RunError> {
     for (k, probe) in scene.record.probes.iter().enumerate() {
-        if let Probe::ParticlePosition(i) | Probe::ParticleVelocity(i) | Probe::ParticleSpin(i) = probe
-            && i.index() >= world.particles.len()
+        if let Probe::ParticlePosition(id) | Probe::ParticleVelocity(id) | Probe::ParticleSpin(id) = probe
+            && world.slot(*id).is_none()
         {
             return Err(grainbond_scene::SceneError::Invalid {
-                file: scene.name.clone(),
+                file: scene.source().to_string(),
                 field: format!("record.probes[{k}]"),
-                reason: format!("particle {i} does not exist (the scene has {})", world.particles.len()),
+                reason: format!(
+                    "particle {id} does not exist (the scene has {}, ids 0 to {})",
+                    world.particles.len(),
+                    world.particles.len().saturating_sub(1)
+                ),
             }
             .into());
         }

@@ -54,6 +54,13 @@ pub struct TractionResult {
 }
 
 impl LoadCurve {
+    /// True while every value of the curve is finite (a curve read from a file is checked).
+    pub fn is_finite(&self) -> bool {
+        let values = [self.peak.0, self.peak.1, self.baseline, self.last_above, self.last_above_time, self.travel];
+        self.displacement.len() == self.force.len()
+            && self.displacement.iter().chain(&self.force).chain(&values).all(|x| x.is_finite())
+    }
+
     /// Adds one step's force at one displacement, `time` into the stage.
     pub fn push(&mut self, displacement: Real, time: Real, force: Real, drop_fraction: Option<Real>) {
         if self.force.is_empty() {

@@ -1,5 +1,7 @@
 //! The World: particle state, walls, the pair list with contact histories, and the clock.
 
+mod check;
+
 use crate::blocks::{Layout, Tally, Work, add_both_shares, add_first_share, in_blocks, list_inside};
 use crate::contacts::{CONTACT_CHUNK, Consecutive, Contacts};
 use crate::error::RunError;
@@ -91,6 +93,14 @@ fn id_of(ids: &[ParticleId], slot: usize) -> ParticleId {
 /// The slot of particle `id`, given the ids' slots (empty: every particle in its own).
 fn slot_of(slots: &[Slot], id: ParticleId) -> usize {
     slots.get(id.index()).map_or(id.index(), |s| s.index())
+}
+
+/// The contact materials of every pair of the scene's materials, `[a * n + b]`, and `n`.
+fn contact_table(scene: &Scene) -> (Vec<PreparedMaterial>, usize) {
+    let materials: Vec<&ContactMaterial> = scene.materials.values().map(|m| &m.contact).collect();
+    let n = materials.len();
+    let table = (0..n * n).map(|k| PreparedMaterial::new(mix(materials[k / n], materials[k % n]))).collect();
+    (table, n)
 }
 
 /// The slot of each id, given the id of each slot (empty: every particle in its own).
@@ -313,35 +323,39 @@ impl World {
         self.rebuild_bond_table();
     }
 
-    /// Builds the world of a scene and checks its time step against the stability limit.
+    /// Builds the world of a scene and judges its run ([`World::check_run`]): the time step
+    /// against the stability limit, the number of steps, the coordinates' resolution.
     pub fn from_scene(scene: &Scene) -> Result<World, RunError> {
         let world = Self::build(scene)?;
-        world.check_time_step(scene)?;
+        world.check_run(scene, 0)?;
         Ok(world)
     }
 
-    /// Builds the world of a scene, with the time step it asks for, without checking it.
+    /// Builds the world of a scene, with the time step it asks for, without judging it; a
+    /// scene whose estimated memory exceeds the machine's is refused before anything is
+    /// allocated.
     pub fn build(scene: &Scene) -> Result<World, RunError> {
+        if let Some(memory) = crate::machine::memory() {
+            scene.check_memory(memory)?;
+        }
         let init = scene.build_particles()?;
         let density: Vec<Real> = scene.materials.values().map(|m| m.density).collect();
         let particles = Particles::new(&init, &density);
         drop(init); // before the neighbour list and pair tables: it would add to the peak
-        let materials: Vec<&ContactMaterial> = scene.materials.values().map(|m| &m.contact).collect();
-        let material_count = materials.len();
-        let contact = (0..material_count * material_count)
-            .map(|k| PreparedMaterial::new(mix(materials[k / material_count], materials[k % material_count])))
-            .collect();
-        let walls: Vec<WorldWall> = scene
+        let (contact, material_count) = contact_table(scene);
+        let walls = scene
             .walls
             .iter()
-            .map(|(name, w)| WorldWall {
-                name: name.clone(),
-                shape: w.shape.clone(),
-                material: scene.material_index(&w.material, "walls").expect("checked by Scene::validate"),
-                velocity: w.velocity,
-                force: Vector::zeros(),
+            .map(|(name, w)| {
+                Ok(WorldWall {
+                    name: name.clone(),
+                    shape: w.shape.clone(),
+                    material: scene.material_index(&w.material, &format!("walls.{name}.material"))?,
+                    velocity: w.velocity,
+                    force: Vector::zeros(),
+                })
             })
-            .collect();
+            .collect::<Result<Vec<WorldWall>, grainbond_scene::SceneError>>()?;
         let max_diameter = 2.0 * particles.largest_radius();
         let skin = scene.neighbor.skin.unwrap_or(0.1 * max_diameter);
         let n = particles.len();

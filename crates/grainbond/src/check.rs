@@ -1,0 +1,168 @@
+//! `grainbond check`: the verdict `run` will give, before the run. The world is built and
+//! judged as `run` judges it ([`World::check_run`]); where a `Bond` stage will stiffen it, the
+//! stages up to that one are run first without outputs (a dry run: the pour a packing needs
+//! before it is bonded, say), so that the step is judged on the bonds that stage creates, as in
+//! the run. Then the steps of the rest are counted and their wall time estimated.
+
+use crate::error::RunError;
+use crate::progress::ProgressMode;
+use crate::run::{RunControl, dry_run};
+use crate::run_length::{RunLength, stage_name};
+use crate::world::{StabilityEstimate, World};
+use grainbond_geom::math::Real;
+use grainbond_scene::{Scene, Stage};
+use std::time::{Duration, Instant};
+
+/// How far `check` goes.
+#[derive(Clone, Debug, Default)]
+pub struct CheckOptions {
+    /// The most steps of the dry run up to the `Bond` stage; past them (and with `Some(0)`)
+    /// the bonds are made on the configuration the dry run reached, and the verdict on the
+    /// bonded step is an estimate. `None`: no bound.
+    pub dry_run_steps: Option<u64>,
+    /// Whether the dry run reports its progress.
+    pub progress: ProgressMode,
+}
+
+/// The time step as judged at one point of the run.
+#[derive(Clone, Debug)]
+pub struct TimeStepVerdict {
+    /// Where: `start`, or the `Bond` stage after which the step was judged.
+    pub at: String,
+    /// The time step (s).
+    pub dt: Real,
+    /// The critical step estimate and what it comes from.
+    pub stability: StabilityEstimate,
+    /// The largest accepted step, `dt_safety` times the critical step (s).
+    pub limit: Real,
+    /// Bonds made by then.
+    pub bonds: usize,
+    /// True when judged on bonds made early (a dry run stopped before its `Bond` stage).
+    pub estimated: bool,
+}
+
+/// What `check` found: the scene accepted, its size, the time step at every point it is
+/// judged, and how long the run takes.
+#[derive(Clone, Debug)]
+pub struct CheckReport {
+    /// Particles.
+    pub particles: usize,
+    /// Lightest, heaviest and total mass (kg).
+    pub mass: (Real, Real, Real),
+    /// The time step at the start and after the `Bond` stage.
+    pub verdicts: Vec<TimeStepVerdict>,
+    /// Steps the dry run took, and its wall time (s).
+    pub dry_run: Option<(u64, Real)>,
+    /// The steps of the stages left after the dry run, each at most.
+    pub length: RunLength,
+    /// Steps of the whole run at most: the dry run's and the rest's.
+    pub steps: Real,
+    /// Particle-steps per second measured here (on this machine, in this pool of threads).
+    pub particle_steps_per_second: Real,
+    /// The wall time the run takes at most, at that speed (s).
+    pub wall_time_s: Real,
+}
+
+/// Shortest stepping that measures the speed, where the dry run took less.
+const SPEED_SAMPLE: Duration = Duration::from_millis(300);
+
+/// Judges `scene` as `grainbond run` will (see the module documentation); `Err` is the
+/// refusal `run` would give.
+pub fn check_scene(scene: &Scene, options: &CheckOptions) -> Result<CheckReport, RunError> {
+    let world = World::from_scene(scene)?;
+    crate::run::check_probes(scene, &world)?;
+    let p = &world.particles;
+    let mass = p
+        .mass
+        .iter()
+        .fold((Real::INFINITY, 0.0, 0.0), |(lo, hi, sum): (Real, Real, Real), &m| (lo.min(m), hi.max(m), sum + m));
+    let mut verdicts = vec![verdict(&world, scene, "start".into(), false)];
+    let bond_stage = scene.stages.iter().enumerate().find_map(|(k, s)| match s {
+        Stage::Bond(b) => Some((k, b)),
+        _ => None,
+    });
+    let Some((bond, stage)) = bond_stage else {
+        let length = world.check_run(scene, 0)?;
+        let speed = measure_speed(&world, None);
+        return Ok(report(&world, mass, verdicts, None, length, 0, speed));
+    };
+    let control = RunControl { max_steps: options.dry_run_steps, progress: options.progress, ..RunControl::default() };
+    let started = Instant::now();
+    let (mut world, result) = dry_run(scene, world, &control, bond + 1)?;
+    let dry = (world.step, started.elapsed().as_secs_f64());
+    let name = stage_name(bond, &scene.stages[bond]);
+    let (length, estimated) = match result {
+        Ok(()) => (world.check_run(scene, bond + 1)?, false),
+        Err(RunError::Stopped { .. }) if world.bonds.is_none() => {
+            // Stopped before the Bond stage: bond the configuration reached, as it will be.
+            let material = scene.materials.get(&stage.material);
+            let (properties, reading) = material
+                .and_then(|m| m.bond.as_ref().map(|b| (b, m.contact.stiffness)))
+                .ok_or_else(|| RunError::Stage { stage: name.clone(), reason: "no bond properties".into() })?;
+            world.finish_kick();
+            world
+                .activate_bonds(properties, reading, stage.tolerance)
+                .map_err(|reason| RunError::Stage { stage: name.clone(), reason })?;
+            world.dt = world.time_step_for(scene);
+            (world.check_run(scene, bond + 1)?, true)
+        }
+        Err(error) => return Err(error),
+    };
+    verdicts.push(verdict(&world, scene, name, estimated));
+    let speed = measure_speed(&world, Some(dry));
+    Ok(report(&world, mass, verdicts, Some(dry), length, dry.0, speed))
+}
+
+fn verdict(world: &World, scene: &Scene, at: String, estimated: bool) -> TimeStepVerdict {
+    let stability = world.stability();
+    TimeStepVerdict {
+        at,
+        dt: world.dt,
+        stability,
+        limit: scene.dt_safety * stability.critical,
+        bonds: world.bonds.as_ref().map_or(0, |b| b.store.intact()),
+        estimated,
+    }
+}
+
+fn report(
+    world: &World,
+    mass: (Real, Real, Real),
+    verdicts: Vec<TimeStepVerdict>,
+    dry_run: Option<(u64, Real)>,
+    length: RunLength,
+    steps_taken: u64,
+    particle_steps_per_second: Real,
+) -> CheckReport {
+    let particles = world.particles.len();
+    let left = length.steps();
+    CheckReport {
+        particles,
+        mass,
+        verdicts,
+        dry_run,
+        steps: steps_taken as Real + left,
+        wall_time_s: if particles == 0 { 0.0 } else { left * particles as Real / particle_steps_per_second },
+        length,
+        particle_steps_per_second,
+    }
+}
+
+/// Particle-steps per second: the dry run's, or, where it took less than [`SPEED_SAMPLE`],
+/// those of a copy of `world` stepped that long.
+fn measure_speed(world: &World, dry_run: Option<(u64, Real)>) -> Real {
+    let n = world.particles.len() as Real;
+    if let Some((steps, wall)) = dry_run
+        && wall >= SPEED_SAMPLE.as_secs_f64()
+    {
+        return n * steps as Real / wall;
+    }
+    let mut copy = world.clone();
+    let started = Instant::now();
+    let mut steps = 0u64;
+    while started.elapsed() < SPEED_SAMPLE || steps < 10 {
+        copy.step();
+        steps += 1;
+    }
+    n * steps as Real / started.elapsed().as_secs_f64()
+}

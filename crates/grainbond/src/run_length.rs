@@ -1,0 +1,274 @@
+//! How long a run will be, judged before it steps: a time step that is positive, a number of
+//! steps a run can finish, a clock that still advances at the end, and motions whose steps are
+//! not lost to rounding. `run` judges at the start and after each `Bond` stage (where an
+//! automatic time step changes); `check` judges at the same points, so both give one verdict.
+
+use crate::error::RunError;
+use crate::world::World;
+use grainbond_geom::Wall;
+use grainbond_geom::math::{Real, Vector};
+use grainbond_scene::{LoadEnd, MotionSpec, ParticleSource, Scene, SceneError, Stage, TimeStep};
+
+/// The most steps a run may take. At 1e7 particle-steps a second, 1e12 steps of a single
+/// particle take a day; a count beyond it is a time step or a duration mistyped.
+pub const MAX_STEPS: Real = 1e12;
+
+/// The share of a step's move that the coordinates where it happens must resolve: moves
+/// rounded by more than this drift measurably over a load stage.
+const MOVE_RESOLUTION: Real = 1e-3;
+
+/// The share of its radius that a particle's coordinates must resolve: contact overlaps are
+/// a small fraction of a radius.
+const RADIUS_RESOLUTION: Real = 1e-6;
+
+/// The steps a run may still take, stage by stage: each an upper bound (a settle stage to its
+/// `max_time`, a load stage to its largest travel).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunLength {
+    /// `(stage index, steps at most)` of every stage from the next on.
+    pub stages: Vec<(usize, Real)>,
+}
+
+impl RunLength {
+    /// The steps of every stage together, at most.
+    pub fn steps(&self) -> Real {
+        self.stages.iter().map(|(_, n)| n).sum()
+    }
+}
+
+/// `stages[k] (Kind)`, as reports and errors name a stage.
+pub fn stage_name(k: usize, stage: &Stage) -> String {
+    let kind = match stage {
+        Stage::Run(_) => "Run",
+        Stage::Settle(_) => "Settle",
+        Stage::Bond(_) => "Bond",
+        Stage::Assign(_) => "Assign",
+        Stage::Remove(_) => "Remove",
+        Stage::Load(_) => "Load",
+    };
+    format!("stages[{k}] ({kind})")
+}
+
+/// The speed (m/s) at which the group `group` is driven when stage `k` begins, as the
+/// scene's `Assign` stages before it set it; `None` if none drives it.
+fn driven_speed(scene: &Scene, k: usize, group: &str) -> Option<Real> {
+    let mut speed = None;
+    for stage in &scene.stages[..k] {
+        if let Stage::Assign(assign) = stage
+            && assign.group == group
+        {
+            match assign.motion {
+                Some(MotionSpec::Driven(v)) => speed = Some(v.norm()),
+                Some(MotionSpec::Fixed | MotionSpec::Free) => speed = None,
+                None => {}
+            }
+        }
+    }
+    speed
+}
+
+fn invalid(scene: &Scene, field: String, reason: String) -> RunError {
+    SceneError::Invalid { file: scene.source().to_string(), field, reason }.into()
+}
+
+/// The steps stage `k` takes at most at time step `dt`, or why it would never end.
+fn stage_steps(scene: &Scene, k: usize, dt: Real) -> Result<Real, RunError> {
+    let name = stage_name(k, &scene.stages[k]);
+    Ok(match &scene.stages[k] {
+        Stage::Run(run) => run.duration / dt,
+        Stage::Settle(settle) => settle.max_time / dt,
+        Stage::Load(load) => {
+            let travel = match load.until {
+                LoadEnd::Time(t) => return Ok(t / dt),
+                LoadEnd::Displacement(d) | LoadEnd::Failure { max_displacement: d, .. } => d,
+            };
+            match driven_speed(scene, k, &load.group) {
+                Some(speed) if speed > 0.0 => travel / (speed * dt),
+                _ => {
+                    return Err(invalid(
+                        scene,
+                        format!("{name}.until"),
+                        format!(
+                            "the group `{}` is not driven at a speed above 0 m/s when the stage begins, so it never \
+                             travels the {travel:e} m the stage ends at",
+                            load.group
+                        ),
+                    ));
+                }
+            }
+        }
+        Stage::Bond(_) | Stage::Assign(_) | Stage::Remove(_) => 0.0,
+    })
+}
+
+/// Where the field path of a scene's particle `id` lies: `particles[s][k]` of an explicit
+/// list, `particles[s]` of a generated source.
+fn particle_field(scene: &Scene, id: usize) -> String {
+    let mut first = 0usize;
+    for (s, source) in scene.particles.iter().enumerate() {
+        let count = match source {
+            ParticleSource::Explicit(list) => list.len(),
+            ParticleSource::Lattice(l) => (l.counts.0 as usize) * (l.counts.1 as usize) * (l.counts.2 as usize),
+            ParticleSource::RandomBox(b) => b.count as usize,
+            ParticleSource::RandomCylinder(c) => c.count as usize,
+            ParticleSource::RandomAxisymmetric(a) => a.count as usize,
+        };
+        if id < first + count {
+            return match source {
+                ParticleSource::Explicit(_) => format!("particles[{s}][{}]", id - first),
+                _ => format!("particles[{s}]"),
+            };
+        }
+        first += count;
+    }
+    "particles".to_string()
+}
+
+/// The point a wall is placed by (m).
+fn wall_anchor(wall: &Wall) -> Vector {
+    match wall {
+        Wall::Plane(p) => p.point,
+        Wall::Cylinder(c) => c.origin,
+        Wall::Cone(c) => c.origin,
+    }
+}
+
+/// The largest coordinate magnitude of `x`.
+fn extent(x: &Vector) -> Real {
+    x.amax()
+}
+
+/// Refuses a move of `speed * dt` a step made `distance` from the origin, where the
+/// coordinates resolve `distance * EPSILON`, if rounding takes more than [`MOVE_RESOLUTION`]
+/// of it.
+fn check_move(scene: &Scene, field: String, speed: Real, dt: Real, distance: Real) -> Result<(), RunError> {
+    let step = speed * dt;
+    let resolution = distance * Real::EPSILON;
+    if speed == 0.0 || resolution <= MOVE_RESOLUTION * step {
+        return Ok(());
+    }
+    Err(invalid(
+        scene,
+        field,
+        format!(
+            "a move of {step:e} m a step ({speed:e} m/s at a time step of {dt:e} s) made {distance:e} m from the \
+             origin, where coordinates resolve {resolution:e} m, is lost to rounding (accepted: moves that the \
+             coordinates resolve to {MOVE_RESOLUTION:e} of a step, here within {:e} m of the origin): move the \
+             sample near the origin",
+            MOVE_RESOLUTION * step / Real::EPSILON
+        ),
+    ))
+}
+
+impl World {
+    /// Judges the rest of a run of `scene` from stage `next` on, at the present time step: the
+    /// step is positive and finite and within the stability limit ([`World::check_time_step`]),
+    /// and the run's length is one it can finish ([`World::check_length`]). Returns the steps
+    /// each stage may take.
+    pub fn check_run(&self, scene: &Scene, next: usize) -> Result<RunLength, RunError> {
+        self.check_step_is_positive(scene)?;
+        self.check_time_step(scene)?;
+        self.check_length(scene, next)
+    }
+
+    /// Refuses a time step that is zero (an automatic step can round to it), negative or not
+    /// finite.
+    fn check_step_is_positive(&self, scene: &Scene) -> Result<(), RunError> {
+        let dt = self.dt;
+        if !(dt > 0.0 && dt.is_finite()) {
+            let asked = match scene.time_step {
+                TimeStep::Fixed(dt) => format!("Fixed({dt:e})"),
+                TimeStep::Auto(f) => {
+                    format!("Auto({f:e}) of the critical step {:e} s", self.stability().critical)
+                }
+            };
+            return Err(invalid(
+                scene,
+                "time_step".into(),
+                format!("the time step {asked} is {dt:e} s (accepted: a positive, finite step)"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Judges the length of the rest of a run of `scene` from stage `next` on, at the present
+    /// time step: positive and finite; the stages take at most [`MAX_STEPS`] steps together;
+    /// the clock still advances at their end; every particle's coordinates resolve a millionth
+    /// of its radius; and no driven particle or moving wall (now, or driven by a later
+    /// `Assign`) loses its steps' moves to rounding. Returns the steps each stage may take.
+    pub fn check_length(&self, scene: &Scene, next: usize) -> Result<RunLength, RunError> {
+        self.check_step_is_positive(scene)?;
+        let dt = self.dt;
+        let mut length = RunLength { stages: Vec::new() };
+        for k in next..scene.stages.len() {
+            length.stages.push((k, stage_steps(scene, k, dt)?));
+        }
+        let steps = length.steps();
+        if !(steps <= MAX_STEPS) {
+            let (k, most) = length.stages.iter().copied().fold((next, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+            return Err(invalid(
+                scene,
+                stage_name(k, &scene.stages[k]),
+                format!(
+                    "the run would take {steps:e} steps at a time step of {dt:e} s, {most:e} of them in this stage \
+                     (accepted: at most {MAX_STEPS:e}): lengthen the time step or shorten the stage"
+                ),
+            ));
+        }
+        let end = self.time + steps * dt;
+        if !(end * Real::EPSILON <= MOVE_RESOLUTION * dt) {
+            return Err(invalid(
+                scene,
+                "time_step".into(),
+                format!(
+                    "the clock reaches {end:e} s, where a time step of {dt:e} s is lost to rounding (accepted: a \
+                     step above {:e} s there)",
+                    end * Real::EPSILON / MOVE_RESOLUTION
+                ),
+            ));
+        }
+        self.check_resolution(scene, dt, next)?;
+        Ok(length)
+    }
+
+    /// The coordinates' resolution against radii and against the moves of driven particles
+    /// and walls (see [`World::check_run`]).
+    fn check_resolution(&self, scene: &Scene, dt: Real, next: usize) -> Result<(), RunError> {
+        let p = &self.particles;
+        let mut farthest: Real = 0.0;
+        for slot in 0..p.len() {
+            let distance = extent(&p.position[slot]);
+            farthest = farthest.max(distance);
+            let id = self.id(grainbond_geom::Slot(slot as u32)).index();
+            if !(distance * Real::EPSILON <= RADIUS_RESOLUTION * p.radius[slot]) {
+                return Err(invalid(
+                    scene,
+                    particle_field(scene, id),
+                    format!(
+                        "particle {id} lies {distance:e} m from the origin, where coordinates resolve {:e} m, more \
+                         than {RADIUS_RESOLUTION:e} of its radius {:e} m (accepted: within {:e} m of the origin)",
+                        distance * Real::EPSILON,
+                        p.radius[slot],
+                        RADIUS_RESOLUTION * p.radius[slot] / Real::EPSILON
+                    ),
+                ));
+            }
+            if let grainbond_integrate::Motion::Driven(v) = p.motion[slot] {
+                check_move(scene, format!("{}.motion", particle_field(scene, id)), v.norm(), dt, distance)?;
+            }
+        }
+        for wall in &self.walls {
+            let field = format!("walls.{}.velocity", wall.name);
+            check_move(scene, field, wall.velocity.norm(), dt, extent(&wall_anchor(&wall.shape)))?;
+        }
+        for (k, stage) in scene.stages.iter().enumerate().skip(next) {
+            if let Stage::Assign(assign) = stage
+                && let Some(MotionSpec::Driven(v)) = assign.motion
+            {
+                let field = format!("{}.motion", stage_name(k, stage));
+                check_move(scene, field, v.norm(), dt, farthest)?;
+            }
+        }
+        Ok(())
+    }
+}
