@@ -25,19 +25,19 @@ const MAX_HANGS: usize = 3;
 /// The address space of this test binary: a case asking for more fails its allocation.
 const ADDRESS_SPACE_BYTES: u64 = 8 << 30;
 
-/// Runs `count` mutants of `bases` and fails with the table and the failures if any case did
-/// not get an answer.
+/// Runs `count` mutants of `bases`, prints the table of outcomes, and fails with the distinct
+/// failures (each with a reproducing case id) if any case did not get an answer.
 fn assert_every_case_answered(bases: &[Base], count: usize) {
     limit_address_space(ADDRESS_SPACE_BYTES).unwrap();
     let run = run_in_process(bases, count, DEFAULT_SEED, BOUND, MAX_HANGS, |_| {});
     eprintln!("{}", outcome_table(&run.records));
     let failures = run.records.iter().filter(|r| r.outcome.class().is_failure()).count();
+    let not_run =
+        if run.not_run > 0 { format!(" ({} not run after {MAX_HANGS} hangs)", run.not_run) } else { String::new() };
     assert!(
         failures == 0 && run.not_run == 0,
-        "{failures} of {} cases failed{}:\n\n{}\n{}",
+        "{failures} of {} cases did not get an answer{not_run} (outcomes above):\n{}",
         run.records.len(),
-        if run.not_run > 0 { format!(" ({} not run after {MAX_HANGS} hangs)", run.not_run) } else { String::new() },
-        outcome_table(&run.records),
         failure_list(&run.records)
     );
 }
