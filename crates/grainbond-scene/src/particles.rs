@@ -56,16 +56,14 @@ impl Scene {
     /// Generates every particle of the scene, in source order.
     ///
     /// It never panics nor aborts: it first counts the particles
-    /// ([`particle_count`](Self::particle_count)) and reserves their memory, refusing what
-    /// cannot be allocated, and the generators refuse what they cannot do. Memory the system
-    /// grants but does not have is another matter: call [`check_memory`](Self::check_memory)
-    /// first.
+    /// ([`particle_count`](Self::particle_count)), the generators refuse what they cannot do
+    /// (a fill no packing reaches, before placing any sphere), and the memory of each source's
+    /// particles is reserved before they are stored, refusing what cannot be allocated. Memory
+    /// the system grants but does not have is another matter: call
+    /// [`check_memory`](Self::check_memory) first.
     pub fn build_particles(&self) -> Result<Vec<ParticleInit>, SceneError> {
-        let total = self.particle_count()?;
+        self.particle_count()?;
         let mut out = Vec::new();
-        usize::try_from(total).ok().and_then(|n| out.try_reserve_exact(n).ok()).ok_or_else(|| {
-            self.invalid("particles", format!("cannot allocate memory for the {total} particles' initial states"))
-        })?;
         for (s, source) in self.particles.iter().enumerate() {
             let material = |name: &str| self.material_index(name, &format!("particles[{s}].material"));
             let generated = |result: Result<Vec<(Vector, Real)>, String>| {
@@ -73,6 +71,7 @@ impl Scene {
             };
             match source {
                 ParticleSource::Explicit(list) => {
+                    self.reserve(&mut out, list.len(), s)?;
                     for (k, p) in list.iter().enumerate() {
                         out.push(ParticleInit {
                             position: p.position,
@@ -85,22 +84,46 @@ impl Scene {
                     }
                 }
                 ParticleSource::Lattice(spec) => {
-                    out.extend(lattice_spheres(spec).map(at_rest(material(&spec.material)?)));
+                    let material = material(&spec.material)?;
+                    let (nx, ny, nz) = spec.counts;
+                    let count = u64::from(nx).saturating_mul(u64::from(ny)).saturating_mul(u64::from(nz));
+                    self.reserve(&mut out, usize::try_from(count).unwrap_or(usize::MAX), s)?;
+                    out.extend(lattice_spheres(spec).map(at_rest(material)));
                 }
                 ParticleSource::RandomBox(spec) => {
                     let material = material(&spec.material)?;
-                    out.extend(generated(random_in_box(spec))?.into_iter().map(at_rest(material)));
+                    self.extend_at_rest(&mut out, generated(random_in_box(spec))?, material, s)?;
                 }
                 ParticleSource::RandomAxisymmetric(spec) => {
                     let material = material(&spec.material)?;
-                    out.extend(generated(random_in_axisymmetric(spec))?.into_iter().map(at_rest(material)));
+                    self.extend_at_rest(&mut out, generated(random_in_axisymmetric(spec))?, material, s)?;
                 }
                 ParticleSource::RandomCylinder(spec) => {
                     let material = material(&spec.material)?;
-                    out.extend(generated(random_in_cylinder(spec))?.into_iter().map(at_rest(material)));
+                    self.extend_at_rest(&mut out, generated(random_in_cylinder(spec))?, material, s)?;
                 }
             }
         }
         Ok(out)
+    }
+
+    /// Reserves room in `out` for the `more` particles of source `s`, or refuses it.
+    fn reserve(&self, out: &mut Vec<ParticleInit>, more: usize, s: usize) -> Result<(), SceneError> {
+        out.try_reserve_exact(more).map_err(|_| {
+            self.invalid(format!("particles[{s}]"), format!("cannot allocate memory for its {more} particles"))
+        })
+    }
+
+    /// Appends the generated `spheres` of source `s`, at rest, of `material`.
+    fn extend_at_rest(
+        &self,
+        out: &mut Vec<ParticleInit>,
+        spheres: Vec<(Vector, Real)>,
+        material: usize,
+        s: usize,
+    ) -> Result<(), SceneError> {
+        self.reserve(out, spheres.len(), s)?;
+        out.extend(spheres.into_iter().map(at_rest(material)));
+        Ok(())
     }
 }
