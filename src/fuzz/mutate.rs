@@ -260,7 +260,7 @@ impl Kind {
     pub fn apply(self, text: &str, rng: &mut Pcg64) -> Option<Mutation> {
         let tokens = tokenize(text);
         let parsed = Parsed::new(text, &tokens);
-        match self {
+        let mutation = match self {
             Kind::DeleteField => parsed.delete_field(rng),
             Kind::DuplicateField => parsed.duplicate_field(rng),
             Kind::Retype => parsed.retype(rng),
@@ -271,7 +271,8 @@ impl Kind {
             Kind::DuplicateElement => parsed.duplicate_element(rng),
             Kind::Truncate => parsed.truncate(rng),
             Kind::Garbage => Some(parsed.garbage(rng)),
-        }
+        }?;
+        Some(Mutation { description: format!("{} {}", self.name(), mutation.description), ..mutation })
     }
 
     /// Draws a kind by weight.
@@ -500,7 +501,7 @@ impl<'a> Parsed<'a> {
         let field = *self.fields().choose(rng)?;
         Some(Mutation {
             text: self.replaced(field.start, self.end_with_comma(field), ""),
-            description: format!("delete-field `{}` {}", self.key(field.first), self.place(field.start)),
+            description: format!("`{}` {}", self.key(field.first), self.place(field.start)),
         })
     }
 
@@ -510,7 +511,7 @@ impl<'a> Parsed<'a> {
         let copy = format!("{}, ", &self.text[field.start..field.end]);
         Some(Mutation {
             text: self.replaced(field.start, field.start, &copy),
-            description: format!("duplicate-field `{}` {}", self.key(field.first), self.place(field.start)),
+            description: format!("`{}` {}", self.key(field.first), self.place(field.start)),
         })
     }
 
@@ -532,7 +533,7 @@ impl<'a> Parsed<'a> {
         };
         Some(Mutation {
             text: self.replaced(value.start, value.end, &new),
-            description: format!("retype {} -> {} {}", abbreviate(old), abbreviate(&new), self.place(value.start)),
+            description: format!("{} -> {} {}", abbreviate(old), abbreviate(&new), self.place(value.start)),
         })
     }
 
@@ -540,7 +541,7 @@ impl<'a> Parsed<'a> {
     fn edge_number(&self, rng: &mut Pcg64) -> Option<Mutation> {
         let k = self.choose_number(rng, None)?;
         let new = *EDGE_NUMBERS.choose(rng)?;
-        Some(self.number_replaced(k, new, "edge-number"))
+        Some(self.number_replaced(k, new))
     }
 
     /// [`Kind::ScaleNumber`].
@@ -548,15 +549,15 @@ impl<'a> Parsed<'a> {
         let k = self.choose_number(rng, None)?;
         let old: f64 = self.source(k).replace('_', "").parse().unwrap_or(1.0);
         let factor = 10f64.powi(rng.random_range(-6..=6));
-        Some(self.number_replaced(k, &format!("{:e}", old * factor), "scale-number"))
+        Some(self.number_replaced(k, &format!("{:e}", old * factor)))
     }
 
-    /// Number token `k` replaced by `new`, described under `name`.
-    fn number_replaced(&self, k: usize, new: &str, name: &str) -> Mutation {
+    /// Number token `k` replaced by `new`.
+    fn number_replaced(&self, k: usize, new: &str) -> Mutation {
         let t = self.tokens[k];
         Mutation {
             text: self.replaced(t.start, t.end, new),
-            description: format!("{name} {} -> {new} {}", self.source(k), self.place(t.start)),
+            description: format!("{} -> {new} {}", self.source(k), self.place(t.start)),
         }
     }
 
@@ -577,13 +578,8 @@ impl<'a> Parsed<'a> {
             self.source(a),
             &self.text[tb.end..]
         );
-        let description = format!(
-            "swap-numbers {} {} <-> {} {}",
-            self.source(a),
-            self.place(ta.start),
-            self.source(b),
-            self.place(tb.start)
-        );
+        let description =
+            format!("{} {} <-> {} {}", self.source(a), self.place(ta.start), self.source(b), self.place(tb.start));
         Some(Mutation { text, description })
     }
 
@@ -593,7 +589,7 @@ impl<'a> Parsed<'a> {
         let old = &self.text[element.start..element.end];
         Some(Mutation {
             text: self.replaced(element.start, self.end_with_comma(element), ""),
-            description: format!("delete-element {} {}", abbreviate(old), self.place(element.start)),
+            description: format!("{} {}", abbreviate(old), self.place(element.start)),
         })
     }
 
@@ -603,7 +599,7 @@ impl<'a> Parsed<'a> {
         let old = &self.text[element.start..element.end];
         Some(Mutation {
             text: self.replaced(element.start, element.start, &format!("{old}, ")),
-            description: format!("duplicate-element {} {}", abbreviate(old), self.place(element.start)),
+            description: format!("{} {}", abbreviate(old), self.place(element.start)),
         })
     }
 
@@ -622,7 +618,7 @@ impl<'a> Parsed<'a> {
             return None;
         }
         let at = self.boundary(rng, false);
-        Some(Mutation { text: self.text[..at].to_string(), description: format!("truncate {}", self.place(at)) })
+        Some(Mutation { text: self.text[..at].to_string(), description: self.place(at) })
     }
 
     /// [`Kind::Garbage`]: one to four pieces of [`GARBAGE`] inserted at a random char boundary.
@@ -630,7 +626,7 @@ impl<'a> Parsed<'a> {
         let at = self.boundary(rng, true);
         let count = rng.random_range(1..=4);
         let junk: String = (0..count).map(|_| GARBAGE[rng.random_range(0..GARBAGE.len())]).collect();
-        Mutation { text: self.replaced(at, at, &junk), description: format!("garbage {junk:?} {}", self.place(at)) }
+        Mutation { text: self.replaced(at, at, &junk), description: format!("{junk:?} {}", self.place(at)) }
     }
 }
 
