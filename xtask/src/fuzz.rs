@@ -77,7 +77,8 @@ impl BatchTarget {
     }
 }
 
-/// Options of the hidden `fuzz-batch`: cases `from..count` of a plan, one JSON record a line.
+/// Options of the hidden `fuzz-batch`: cases `from..count` of a plan, one JSON record a line
+/// (after [`RECORD_PREFIX`]).
 #[derive(Args, Clone, Debug)]
 pub struct BatchArgs {
     /// The bases.
@@ -102,6 +103,9 @@ pub struct BatchArgs {
     #[arg(long)]
     progress: PathBuf,
 }
+
+/// What starts a record's line in a batch's output.
+const RECORD_PREFIX: &str = "fuzz-record ";
 
 /// The exit status of a batch that stopped at a hung case (after printing its record).
 const HANG_EXIT: i32 = 75;
@@ -149,15 +153,16 @@ fn run_batches(target: BatchTarget, bases: &[Base], count: usize, args: &FuzzArg
     let progress = out.join("progress");
     let stderr_path = out.join("batch-stderr.txt");
     let mut records: Vec<Record> = Vec::with_capacity(count);
-    let mut report_at = 0;
+    let mut report_at = 1000;
     while records.len() < count {
+        let from = records.len();
         let _ = std::fs::remove_file(&progress);
         let mut child = Command::new(std::env::current_exe()?)
             .arg("fuzz-batch")
             .args(["--target", target.name()])
             .arg("--bases")
             .arg(out.join("bases"))
-            .args(["--count", &count.to_string(), "--from", &records.len().to_string()])
+            .args(["--count", &count.to_string(), "--from", &from.to_string()])
             .args(["--seed", &args.seed.to_string(), "--timeout-ms", &args.timeout_ms.to_string()])
             .arg("--progress")
             .arg(&progress)
@@ -167,7 +172,9 @@ fn run_batches(target: BatchTarget, bases: &[Base], count: usize, args: &FuzzArg
             .spawn()?;
         let stdout = child.stdout.take().ok_or("the batch has no stdout")?;
         for line in BufReader::new(stdout).lines() {
-            records.push(serde_json::from_str(&line?)?);
+            // Anything else the engine may print is not a record.
+            let Some(json) = line?.strip_prefix(RECORD_PREFIX).map(str::to_owned) else { continue };
+            records.push(serde_json::from_str(&json)?);
             if records.len() >= report_at {
                 println!("{target:?}: {} of {count} cases, {} failed", records.len(), failed(&records));
                 report_at += 1000;
@@ -175,6 +182,9 @@ fn run_batches(target: BatchTarget, bases: &[Base], count: usize, args: &FuzzArg
         }
         let status = child.wait()?;
         if status.success() || status.code() == Some(HANG_EXIT) {
+            if records.len() == from {
+                return Err(format!("a fuzz batch ended ({status}) without running a case").into());
+            }
             continue;
         }
         let died = Batch { bases, count, seed: args.seed, status };
@@ -237,7 +247,7 @@ pub fn batch(args: &BatchArgs) -> Result<()> {
     for (k, (base, index)) in plan(&bases, args.count).enumerate().skip(args.from) {
         std::fs::write(&args.progress, format!("{k}\n"))?;
         let record = run_case(&capture, base, args.seed, index, bound);
-        writeln!(stdout, "{}", serde_json::to_string(&record)?)?;
+        writeln!(stdout, "{RECORD_PREFIX}{}", serde_json::to_string(&record)?)?;
         stdout.flush()?;
         if matches!(record.outcome, Outcome::Hung(_)) {
             // The hung case's thread cannot be stopped but with the process.
