@@ -3,7 +3,10 @@
 //! This crate also generates particle packings (lattices, random non-overlapping spheres).
 //!
 //! Every field is documented on its type; unknown fields are rejected, and
-//! [`Scene::validate`] names the field and the reason of the first error it finds.
+//! [`Scene::validate`] checks every number (finite, in its physical range) and name, its
+//! refusal naming the scene's [`source`](Scene::source), the field, the bad value and the
+//! accepted range. [`Scene::particle_count`], [`Scene::memory_estimate`] and
+//! [`Scene::check_memory`] size a scene before [`Scene::build_particles`] allocates it.
 //!
 //! ```
 //! let text = r#"

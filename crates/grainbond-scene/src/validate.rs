@@ -10,6 +10,7 @@ use crate::scene::{
     AssignStage, Diameters, LatticeSpec, LoadEnd, LoadStage, MotionSpec, ParticleSource, ParticleSpec, Probe,
     RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec, Region, Scene, Selection, SettleStage, Stage, TimeStep,
 };
+use grainbond_contact::{ContactMaterial, NormalDamping};
 use grainbond_geom::math::{Real, Vector};
 
 /// A refused field, before the scene's source is added: its path and why.
@@ -298,7 +299,7 @@ impl Scene {
     /// The materials: density, contact and bond constants, and the constants all materials
     /// must share.
     fn check_materials(&self) -> Checked {
-        let Some(first) = self.materials.values().next().map(|m| &m.contact) else {
+        let Some((first_name, first)) = self.materials.iter().next().map(|(name, m)| (name, &m.contact)) else {
             return Err(fault("materials", "at least one material is needed (got none)"));
         };
         for (name, m) in &self.materials {
@@ -317,10 +318,21 @@ impl Scene {
                 && std::mem::discriminant(&m.contact.normal_damping) == std::mem::discriminant(&first.normal_damping)
                 && m.contact.normal_law == first.normal_law;
             if !shared {
+                let kinds = |c: &ContactMaterial| {
+                    let damping = match c.normal_damping {
+                        NormalDamping::Restitution(_) => "Restitution",
+                        NormalDamping::Coefficient(_) => "Coefficient",
+                    };
+                    format!("{:?}, {damping}, {:?}", c.stiffness, c.normal_law)
+                };
                 return Err(fault(
                     format!("materials.{name}.contact"),
-                    "all materials must share the stiffness reading, the normal damping kind and the normal law \
-                     (mixed pairs average the constants)",
+                    format!(
+                        "all materials must share the stiffness reading, the normal damping kind and the normal law \
+                         (mixed pairs average the constants): got {}, where `{first_name}` has {}",
+                        kinds(&m.contact),
+                        kinds(first)
+                    ),
                 ));
             }
         }

@@ -245,3 +245,14 @@ fn errors_of_a_scene_built_in_code_name_it_by_its_name() {
     let (a, b) = (Scene::from_ron(FULL, "a.ron").unwrap(), Scene::from_ron(FULL, "b.ron").unwrap());
     assert_eq!(a, b);
 }
+
+#[test]
+fn materials_that_cannot_be_mixed_are_refused_with_their_readings() {
+    let steel = r#""steel": (density: 7800.0, contact: (stiffness: Absolute)), "glass": (density"#;
+    let message = refusal(r#""glass": (density"#, steel);
+    assert_names(
+        &message,
+        "materials.steel.contact",
+        &["got Absolute, Restitution", "`glass` has Scaled, Restitution"],
+    );
+}
