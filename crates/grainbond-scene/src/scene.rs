@@ -294,10 +294,11 @@ pub struct RandomAxisymmetricSpec {
 }
 
 impl RandomAxisymmetricSpec {
-    /// The smallest radius of the profile over heights `[lo, hi]`, or `None` outside it.
+    /// The smallest radius of the profile over heights `[lo, hi]`, or `None` outside it (or
+    /// for a profile of fewer than two points).
     pub fn min_radius(&self, lo: Real, hi: Real) -> Option<Real> {
         let (first, last) = (self.profile.first()?.0, self.profile.last()?.0);
-        if lo < first || hi > last {
+        if self.profile.len() < 2 || lo < first || hi > last {
             return None;
         }
         let at = |z: Real| {

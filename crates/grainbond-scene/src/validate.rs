@@ -239,22 +239,49 @@ impl Scene {
         self.find_material(name).map(|_| ()).map_err(|reason| fault(field, reason))
     }
 
+    /// Every check, in the order of the file's fields.
     fn check_fields(&self) -> Checked {
         self.check_materials()?;
-        match self.particles.is_empty() {
-            true => return Err(fault("particles", "at least one particle source is needed (got none)")),
-            false => {
-                for (s, source) in self.particles.iter().enumerate() {
-                    self.check_source(source, &format!("particles[{s}]"))?;
-                }
-                self.count_particles()?;
-            }
+        self.check_particles()?;
+        self.check_walls()?;
+        self.check_settings()?;
+        if self.stages.is_empty() {
+            return Err(fault("stages", "at least one stage is needed (got none)"));
         }
+        self.check_stages()?;
+        self.check_record()?;
+        if let Some(interval) = self.output.vtk_interval {
+            in_range("output.vtk_interval", interval, DURATION)?;
+        }
+        if let Some(interval) = self.output.checkpoint_interval {
+            in_range("output.checkpoint_interval", interval, DURATION)?;
+        }
+        Ok(())
+    }
+
+    /// Every particle source, and their total count.
+    fn check_particles(&self) -> Checked {
+        if self.particles.is_empty() {
+            return Err(fault("particles", "at least one particle source is needed (got none)"));
+        }
+        for (s, source) in self.particles.iter().enumerate() {
+            self.check_source(source, &format!("particles[{s}]"))?;
+        }
+        self.count_particles().map(|_| ())
+    }
+
+    /// Every wall: its shape, velocity and material.
+    fn check_walls(&self) -> Checked {
         for (name, wall) in &self.walls {
             wall.shape.validate().map_err(|r| fault(format!("walls.{name}.shape"), r))?;
             bounded(&format!("walls.{name}.velocity"), &wall.velocity, MAX_SPEED, "m/s")?;
             self.known_material(&wall.material, &format!("walls.{name}.material"))?;
         }
+        Ok(())
+    }
+
+    /// Gravity, the time step, the neighbour search and the domain.
+    fn check_settings(&self) -> Checked {
         bounded("gravity", &self.gravity, MAX_GRAVITY, "m/s^2")?;
         match self.time_step {
             TimeStep::Fixed(dt) => in_range("time_step.Fixed", dt, TIME_STEP)?,
@@ -265,33 +292,28 @@ impl Scene {
             let range = Range::above(0.0, MAX_SKIN_DIAMETERS * self.largest_diameter(), "m");
             in_range("neighbor.skin", skin, range).map_err(|f| explain(f, "ten diameters of the largest particle"))?;
         }
-        if let Some(domain) = &self.domain {
-            check_region(domain, "domain")?;
+        match &self.domain {
+            Some(domain) => check_region(domain, "domain"),
+            None => Ok(()),
         }
+    }
+
+    /// The record: its interval, and the walls and groups its probes name.
+    fn check_record(&self) -> Checked {
         in_range("record.interval", self.record.interval, DURATION_OR_ZERO)?;
         for (k, probe) in self.record.probes.iter().enumerate() {
-            if let Probe::WallForce(wall) = probe
-                && !self.walls.contains_key(wall)
-            {
-                return Err(fault(format!("record.probes[{k}]"), format!("unknown wall `{wall}`")));
+            let field = format!("record.probes[{k}]");
+            match probe {
+                Probe::WallForce(wall) if !self.walls.contains_key(wall) => {
+                    return Err(fault(field, format!("unknown wall `{wall}`")));
+                }
+                Probe::GroupForce(group) | Probe::GroupDisplacement(group)
+                    if !self.stages.iter().any(|s| matches!(s, Stage::Assign(a) if &a.group == group)) =>
+                {
+                    return Err(fault(field, format!("no stage assigns the group `{group}`")));
+                }
+                _ => {}
             }
-        }
-        if self.stages.is_empty() {
-            return Err(fault("stages", "at least one stage is needed (got none)"));
-        }
-        self.check_stages()?;
-        for (k, probe) in self.record.probes.iter().enumerate() {
-            if let Probe::GroupForce(group) | Probe::GroupDisplacement(group) = probe
-                && !self.stages.iter().any(|s| matches!(s, Stage::Assign(a) if &a.group == group))
-            {
-                return Err(fault(format!("record.probes[{k}]"), format!("no stage assigns the group `{group}`")));
-            }
-        }
-        if let Some(interval) = self.output.vtk_interval {
-            in_range("output.vtk_interval", interval, DURATION)?;
-        }
-        if let Some(interval) = self.output.checkpoint_interval {
-            in_range("output.checkpoint_interval", interval, DURATION)?;
         }
         Ok(())
     }
@@ -453,6 +475,7 @@ impl Scene {
         }
     }
 
+    /// A selection, its fields under `field`, given the walls and groups at that point.
     fn check_selection(&self, selection: &Selection, walls: &[&str], groups: &[(&str, bool)], field: &str) -> Checked {
         match selection {
             Selection::Group(group) => match groups.iter().any(|(g, _)| g == group) {

@@ -180,4 +180,7 @@ fn the_generators_refuse_what_they_cannot_use() {
         seed: 0,
     };
     assert!(random_in_axisymmetric(&empty).is_err());
+    let single = RandomAxisymmetricSpec { profile: vec![(0.0, 0.1)], ..empty };
+    assert!(random_in_axisymmetric(&single).is_err());
+    assert_eq!(single.min_radius(0.0, 0.0), None);
 }
