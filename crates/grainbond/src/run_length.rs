@@ -179,7 +179,11 @@ impl World {
             let asked = match scene.time_step {
                 TimeStep::Fixed(dt) => format!("Fixed({dt:e})"),
                 TimeStep::Auto(f) => {
-                    format!("Auto({f:e}) of the critical step {:e} s", self.stability().critical)
+                    let s = self.stability();
+                    format!(
+                        "Auto({f:e}) of the critical step {:e} s (stiffness {:e} N/m, lightest free particle {:e} kg)",
+                        s.critical, s.stiffness, s.mass
+                    )
                 }
             };
             return Err(invalid(
