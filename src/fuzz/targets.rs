@@ -9,12 +9,10 @@
 use grainbond::{Checkpoint, Summary, World, resume};
 use grainbond_scene::Scene;
 use std::fmt::Write;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The file name refusals quote.
 const MUTANT_FILE: &str = "mutant.ron";
-
-/// The checkpoint format `grainbond resume` accepts (`Checkpoint::read` refuses any other).
-const CHECKPOINT_FORMAT: u32 = 1;
 
 /// `grainbond check` on a scene text: the lines it prints (particle count, masses, critical
 /// and chosen time step, stability verdict), or the reason it refuses the scene.
@@ -47,14 +45,7 @@ pub fn check_scene(text: &str) -> Result<String, String> {
 /// resumes, the run's summary), or the reason it refuses the checkpoint or stops the run.
 /// May not return today (see the module's documentation).
 pub fn resume_checkpoint(text: &str) -> Result<String, String> {
-    let checkpoint: Checkpoint = ron::from_str(text)
-        .map_err(|e| format!("{MUTANT_FILE}:{}:{}: {}", e.span.start.line, e.span.start.col, e.code))?;
-    if checkpoint.format != CHECKPOINT_FORMAT {
-        return Err(format!(
-            "{MUTANT_FILE}: format: checkpoint format {} is not this build's {CHECKPOINT_FORMAT}",
-            checkpoint.format
-        ));
-    }
+    let checkpoint = read_checkpoint(text)?;
     let mut out = format!(
         "resuming {} at step {} (t = {:.4e} s) from {MUTANT_FILE}\n",
         checkpoint.scene.name, checkpoint.world.step, checkpoint.world.time
@@ -62,6 +53,19 @@ pub fn resume_checkpoint(text: &str) -> Result<String, String> {
     let outcome = resume(checkpoint, None).map_err(|e| e.to_string())?;
     summary_lines(&outcome.summary, &mut out);
     Ok(out)
+}
+
+/// Reads a checkpoint text as `grainbond resume` reads its file (`Checkpoint::read`: parse,
+/// then the format version), through a temporary file; refusals name the file `mutant.ron`.
+fn read_checkpoint(text: &str) -> Result<Checkpoint, String> {
+    static NEXT: AtomicU64 = AtomicU64::new(0);
+    let name = format!("grainbond-fuzz-{}-{}.ron", std::process::id(), NEXT.fetch_add(1, Ordering::Relaxed));
+    let path = std::env::temp_dir().join(name);
+    std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    let checkpoint =
+        Checkpoint::read(&path).map_err(|e| e.to_string().replace(&path.display().to_string(), MUTANT_FILE));
+    let _ = std::fs::remove_file(&path);
+    checkpoint
 }
 
 /// The lines `grainbond` prints after a run, but the one naming the output folder.
