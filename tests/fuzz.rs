@@ -29,7 +29,7 @@ const ADDRESS_SPACE_BYTES: u64 = 8 << 30;
 /// failures (each with a reproducing case id) if any case did not get an answer.
 fn assert_every_case_answered(bases: &[Base], count: usize) {
     limit_address_space(ADDRESS_SPACE_BYTES).unwrap();
-    let run = run_in_process(bases, count, DEFAULT_SEED, BOUND, MAX_HANGS, |_| {});
+    let run = run_in_process(bases, count, DEFAULT_SEED, BOUND, MAX_HANGS).unwrap();
     eprintln!("{}", outcome_table(&run.records));
     let failures = run.records.iter().filter(|r| r.outcome.class().is_failure()).count();
     let not_run =

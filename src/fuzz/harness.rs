@@ -276,55 +276,74 @@ fn take_seen_panic() -> Option<SeenPanic> {
 /// The stack of a case's thread: the main thread's on Linux, where `grainbond check` runs.
 const CASE_STACK_BYTES: usize = 8 << 20;
 
-/// Runs `target` on `text` on a worker thread, in a one-thread rayon pool, under
-/// `catch_unwind`; waits at most `bound`. `None`: still running (the thread is left behind);
-/// `Some(Err(message))`: it panicked.
-fn run_bounded(target: Target, text: String, bound: Duration) -> Option<Result<Result<String, String>, String>> {
+/// How a bounded run of a target ended.
+enum Ending {
+    /// The target returned.
+    Returned(Result<String, String>),
+    /// The target panicked; the payload's message.
+    Panicked(String),
+    /// The target was still running at the bound (its thread is left behind).
+    StillRunning,
+}
+
+/// Runs `target` on `text` on a worker thread, in a one-thread rayon pool of its own, under
+/// `catch_unwind`, and waits at most `bound`; `Err` if the threads cannot be started.
+fn run_bounded(target: Target, text: String, bound: Duration) -> Result<Ending, String> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .stack_size(CASE_STACK_BYTES)
+        .build()
+        .map_err(|e| format!("cannot start a fuzz case's pool: {e}"))?;
     let (send, receive) = mpsc::channel();
     std::thread::Builder::new()
         .name("fuzz-case".into())
         .stack_size(CASE_STACK_BYTES)
         .spawn(move || {
-            let result = std::panic::catch_unwind(AssertUnwindSafe(|| {
-                let pool = rayon::ThreadPoolBuilder::new()
-                    .num_threads(1)
-                    .stack_size(CASE_STACK_BYTES)
-                    .build()
-                    .expect("a fuzz case needs a thread for its pool");
-                pool.install(|| target.run(&text))
-            }));
-            let _ = send.send(result.map_err(|payload| payload_message(payload.as_ref())));
+            let result = std::panic::catch_unwind(AssertUnwindSafe(|| pool.install(|| target.run(&text))));
+            let _ = send.send(match result {
+                Ok(returned) => Ending::Returned(returned),
+                Err(payload) => Ending::Panicked(payload_message(payload.as_ref())),
+            });
         })
-        .expect("a fuzz case needs a thread");
-    match receive.recv_timeout(bound) {
-        Ok(result) => Some(result),
-        Err(mpsc::RecvTimeoutError::Timeout) => None,
-        Err(mpsc::RecvTimeoutError::Disconnected) => Some(Err("the case's thread ended without an answer".into())),
-    }
+        .map_err(|e| format!("cannot start a fuzz case's thread: {e}"))?;
+    Ok(match receive.recv_timeout(bound) {
+        Ok(ending) => ending,
+        Err(mpsc::RecvTimeoutError::Timeout) => Ending::StillRunning,
+        Err(mpsc::RecvTimeoutError::Disconnected) => {
+            Ending::Panicked("the case's thread ended without an answer".into())
+        }
+    })
 }
 
 /// Makes and runs case `index` of `base` under `seed`, bounded by `bound`; the capture proves
-/// panics are being recorded.
-pub fn run_case(_capture: &PanicCapture, base: &Base, seed: u64, index: u64, bound: Duration) -> Record {
+/// panics are being recorded. `Err` if the case's threads cannot be started.
+pub fn run_case(
+    _capture: &PanicCapture,
+    base: &Base,
+    seed: u64,
+    index: u64,
+    bound: Duration,
+) -> Result<Record, String> {
     let id = CaseId { base: base.name.clone(), seed, index };
     let mutant = mutate::mutant(&base.text, seed, index);
     take_seen_panic();
     let started = Instant::now();
-    let outcome = match run_bounded(base.target, mutant.text, bound) {
-        None => Outcome::Hung(bound.as_millis() as u64),
-        Some(Ok(result)) => Outcome::of(&result),
-        Some(Err(payload)) => {
+    let outcome = match run_bounded(base.target, mutant.text, bound)? {
+        Ending::StillRunning => Outcome::Hung(bound.as_millis() as u64),
+        Ending::Returned(result) => Outcome::of(&result),
+        Ending::Panicked(payload) => {
             let seen = take_seen_panic().unwrap_or(SeenPanic { message: payload, location: "unknown location".into() });
             Outcome::Panicked { message: seen.message, location: seen.location }
         }
     };
-    Record { id, mutations: mutant.mutations, outcome, millis: started.elapsed().as_millis() as u64 }
+    Ok(Record { id, mutations: mutant.mutations, outcome, millis: started.elapsed().as_millis() as u64 })
 }
 
 /// The cases of a run of `count` mutants over `bases`, in order: base `k % n`, index `k / n`,
-/// so that every base gets its share and a longer run extends a shorter one.
+/// so that every base gets its share and a longer run extends a shorter one (no case without
+/// bases).
 pub fn plan(bases: &[Base], count: usize) -> impl Iterator<Item = (&Base, u64)> {
-    (0..count).map(move |k| (&bases[k % bases.len()], (k / bases.len()) as u64))
+    (0..if bases.is_empty() { 0 } else { count }).map(move |k| (&bases[k % bases.len()], (k / bases.len()) as u64))
 }
 
 /// The records of a run in this process, and how many planned cases it left out.
@@ -336,18 +355,17 @@ pub struct InProcessRun {
     pub not_run: usize,
 }
 
-/// Runs `count` mutants of `bases` under `seed` in this process, each bounded by `bound`,
-/// calling `before` with each case's id before it runs (to note it somewhere that survives an
-/// abort). Stops after `max_hangs` hangs: every hung case keeps a thread busy for the rest of
-/// the process, and later cases would then be timed on a busier machine.
+/// Runs `count` mutants of `bases` under `seed` in this process, each bounded by `bound`.
+/// Stops after `max_hangs` hangs: every hung case keeps a thread busy for the rest of the
+/// process, and later cases would then be timed on a busier machine. `Err` if a case's
+/// threads cannot be started.
 pub fn run_in_process(
     bases: &[Base],
     count: usize,
     seed: u64,
     bound: Duration,
     max_hangs: usize,
-    mut before: impl FnMut(&CaseId),
-) -> InProcessRun {
+) -> Result<InProcessRun, String> {
     let capture = PanicCapture::install();
     let mut records = Vec::new();
     let mut hangs = 0;
@@ -355,12 +373,11 @@ pub fn run_in_process(
         if hangs >= max_hangs {
             break;
         }
-        before(&CaseId { base: base.name.clone(), seed, index });
-        let record = run_case(&capture, base, seed, index, bound);
+        let record = run_case(&capture, base, seed, index, bound)?;
         hangs += usize::from(record.outcome.class() == Class::Hung);
         records.push(record);
     }
-    InProcessRun { not_run: count - records.len(), records }
+    Ok(InProcessRun { not_run: count - records.len(), records })
 }
 
 /// Limits this process's address space to `bytes` (Unix), so that a case asking for an
@@ -422,7 +439,7 @@ mod tests {
     fn a_garbage_scene_is_refused_in_bound() {
         let capture = PanicCapture::install();
         let base = Base { name: "garbage".into(), target: Target::Check, text: "Scene(".into() };
-        let record = run_case(&capture, &base, 1, 0, Duration::from_secs(10));
+        let record = run_case(&capture, &base, 1, 0, Duration::from_secs(10)).unwrap();
         assert_eq!(record.outcome.class(), Class::Refused, "{record:?}");
     }
 }

@@ -246,7 +246,7 @@ pub fn batch(args: &BatchArgs) -> Result<()> {
     let mut stdout = std::io::stdout().lock();
     for (k, (base, index)) in plan(&bases, args.count).enumerate().skip(args.from) {
         std::fs::write(&args.progress, format!("{k}\n"))?;
-        let record = run_case(&capture, base, args.seed, index, bound);
+        let record = run_case(&capture, base, args.seed, index, bound)?;
         writeln!(stdout, "{RECORD_PREFIX}{}", serde_json::to_string(&record)?)?;
         stdout.flush()?;
         if matches!(record.outcome, Outcome::Hung(_)) {
@@ -269,7 +269,7 @@ fn run_one(id: &CaseId, bases: &[Base], out: &Path, timeout_ms: u64) -> Result<(
     let file = cases.join(format!("{}-{}-{}.ron", id.base, id.seed, id.index));
     std::fs::write(&file, mutant(&base.text, id.seed, id.index).text)?;
     let capture = PanicCapture::install();
-    let record = run_case(&capture, base, id.seed, id.index, Duration::from_millis(timeout_ms));
+    let record = run_case(&capture, base, id.seed, id.index, Duration::from_millis(timeout_ms))?;
     drop(capture);
     let command = match base.target {
         Target::Check => "check",
