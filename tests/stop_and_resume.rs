@@ -12,32 +12,7 @@ use std::path::Path;
 use std::time::Duration;
 
 fn column() -> grainbond_scene::Scene {
-    common::scene(
-        r#"Scene(
-        name: "pulled column",
-        materials: { "glass": (
-            density: 2600.0,
-            contact: (normal_damping: Restitution(0.3)),
-            bond: Some((strength: Normal(mean: 0.42, std_dev: 0.2, floor: 0.05), strength_seed: 3)),
-        ) },
-        particles: [Lattice((origin: (0.002, 0.002, 0.002), spacing: 0.004, counts: (3, 3, 8), radius: 0.002, material: "glass"))],
-        walls: {
-            "bottom": (shape: Plane((point: (0.0, 0.0, 0.0), normal: (0.0, 0.0, 1.0))), material: "glass"),
-            "top": (shape: Plane((point: (0.0, 0.0, 0.032), normal: (0.0, 0.0, -1.0))), material: "glass"),
-        },
-        time_step: Auto(0.3),
-        record: (interval: 5e-5, probes: [GroupForce("top"), BondsBroken, KineticEnergy, ParticleVelocity(40)]),
-        stages: [
-            Bond((material: "glass", tolerance: 1e-9)),
-            Assign((group: "bottom", select: TouchingWall(wall: "bottom", tolerance: 1e-9), motion: Some(Fixed))),
-            Assign((group: "top", select: TouchingWall(wall: "top", tolerance: 1e-9), motion: Some(Driven((0.0, 0.001, 0.002))))),
-            Remove((walls: ["bottom", "top"])),
-            Load((group: "top", until: Displacement(6e-6))),
-            Run((duration: 5e-4)),
-        ],
-        output: (plot: true),
-    )"#,
-    )
+    common::resumable_column("(plot: true)")
 }
 
 fn read(dir: &Path, file: &str) -> Vec<u8> {
@@ -106,7 +81,8 @@ fn refusal(text: &str, corrupt: impl FnOnce(&mut Checkpoint)) -> String {
 #[test]
 fn corrupted_checkpoints_are_refused_naming_the_field() {
     let text = halfway();
-    let cases: [(&str, Box<dyn FnOnce(&mut Checkpoint)>); 8] = [
+    type Corruption = Box<dyn FnOnce(&mut Checkpoint)>;
+    let cases: [(&str, Corruption); 8] = [
         ("world.dt", Box::new(|c| c.world.dt = 0.0)),
         ("world.particles.position[5]", Box::new(|c| c.world.particles.position[5].x = f64::NAN)),
         ("world.particles.velocity", Box::new(|c| c.world.particles.velocity.pop().map(drop).unwrap())),

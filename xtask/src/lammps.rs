@@ -52,8 +52,8 @@ pub fn measure(
         steps = ((steps as f64) * 1.3 * seconds / result.loop_s.max(1e-3)).ceil() as u64;
         last = Some(result);
     }
-    let last = last.expect("at least one try ran");
-    Err(format!("LAMMPS loop time stayed below {seconds} s ({} s at {} steps)", last.loop_s, last.steps).into())
+    let tried = last.map_or(String::new(), |last| format!(" ({} s at {} steps)", last.loop_s, last.steps));
+    Err(format!("LAMMPS loop time stayed below {seconds} s{tried}").into())
 }
 
 fn run_once(script: &Path, case: Case, [nx, ny, nz]: [u32; 3], steps: u64) -> Result<LammpsResult> {

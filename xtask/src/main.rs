@@ -5,6 +5,10 @@
 //! `cargo xtask validate` checks the physics against analytic solutions, MODEL.md and the seed
 //! paper's data, and writes `target/validate/report.md`, `results.json` and figures.
 
+// A panic is no answer to bad input: errors are returned, and the few invariants left
+// carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
+#![deny(clippy::unwrap_used, clippy::expect_used)]
+
 mod bench;
 mod case;
 mod cpus;

@@ -59,6 +59,9 @@
 //! assert_eq!(outcome.breakage().map(|b| b.mode), Some(FailureMode::Tension));
 //! ```
 
+// A panic is no answer to bad input: errors are returned, and the few invariants left
+// carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
+#![deny(clippy::unwrap_used, clippy::expect_used)]
 #![warn(missing_docs)]
 
 pub mod criterion;

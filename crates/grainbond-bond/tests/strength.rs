@@ -209,7 +209,7 @@ fn a_bond_draws_the_same_strength_whatever_its_order_and_slots() {
                 ((ids.0.0.min(ids.1.0), ids.0.0.max(ids.1.0)), store.state(k).thresholds.c_n)
             })
             .collect();
-        by_pair.sort_by(|a, b| a.0.cmp(&b.0));
+        by_pair.sort_by_key(|(pair, _)| *pair);
         by_pair
     };
     let forward = strengths(&|id| id - 10);

@@ -29,6 +29,10 @@
 //! assert!((forces.force_i.z - 5.1e7 * 4e-3 * 1e-6).abs() < 1e-9);
 //! ```
 
+// A panic is no answer to bad input: errors are returned, and the few invariants left
+// carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
+#![deny(clippy::unwrap_used, clippy::expect_used)]
+
 mod frictional;
 mod history;
 pub mod lanes;

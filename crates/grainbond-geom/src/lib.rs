@@ -26,6 +26,10 @@
 //! assert_eq!(kin.normal_speed, -1.0);
 //! ```
 
+// A panic is no answer to bad input: errors are returned, and the few invariants left
+// carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
+#![deny(clippy::unwrap_used, clippy::expect_used)]
+
 mod bodies;
 mod id;
 pub mod isa;

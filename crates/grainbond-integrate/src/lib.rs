@@ -47,6 +47,10 @@
 //! assert!((dt_crit - 2.0 / (2.0 * 2.04e5 / m).sqrt()).abs() < 1e-18);
 //! ```
 
+// A panic is no answer to bad input: errors are returned, and the few invariants left
+// carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
+#![deny(clippy::unwrap_used, clippy::expect_used)]
+
 mod critical;
 mod motion;
 mod verlet;

@@ -131,6 +131,7 @@ impl Loads<'_> {
     /// What a kick by `h` adds to the velocities and spins of the four free particles from `i`
     /// on: `(F/m + g) h` and `T (h/I)`.
     #[inline(always)]
+    #[expect(clippy::expect_used, reason = "callers pass an `i` with `i + LANES <= len`")]
     fn increments_four<S: Isa>(&self, isa: S, i: usize, h: Real) -> (Run<S>, Run<S>) {
         let vectors = |x: &[Vector]| Run::load(isa, x[i..].first_chunk().expect("four particles"));
         let numbers = |x: &[Real]| {
@@ -220,6 +221,7 @@ pub fn kick_drift_predict(
                         let mut i = 0;
                         while i < position.len() {
                             if i + LANES <= position.len() && loads.all_free(i) {
+                                #[expect(clippy::expect_used, reason = "`i + LANES <= len` was tested")]
                                 let [x, v, w, pv, pw] = [
                                     &mut *position,
                                     &mut *velocity,

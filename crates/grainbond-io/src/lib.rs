@@ -75,6 +75,9 @@
 //! assert!(!out.path().join("bad.vtu").exists());
 //! ```
 
+// A panic is no answer to bad input: errors are returned, and the few invariants left
+// carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
+#![deny(clippy::unwrap_used, clippy::expect_used)]
 #![warn(missing_docs)]
 
 mod atomic;

@@ -73,6 +73,10 @@
 //! assert!(verlet.pairs().contains(&[0, 4]));
 //! ```
 
+// A panic is no answer to bad input: errors are returned, and the few invariants left
+// carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
+#![deny(clippy::unwrap_used, clippy::expect_used)]
+
 mod bounds;
 mod brute_force;
 mod criterion;

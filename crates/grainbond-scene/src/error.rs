@@ -36,3 +36,11 @@ pub enum SceneError {
         reason: String,
     },
 }
+
+impl SceneError {
+    /// The error ron's parser gave reading `text` as `file`, quoting the text at its position
+    /// (ron's messages, e.g. "Integer is out of bounds", name no field).
+    pub fn parse(text: &str, file: &str, error: &ron::error::SpannedError) -> Self {
+        crate::scene::parse_error(text, file, error)
+    }
+}

@@ -26,6 +26,10 @@
 //! assert_eq!(particles.len(), 2);
 //! ```
 
+// A panic is no answer to bad input: errors are returned, and the few invariants left
+// carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
+#![deny(clippy::unwrap_used, clippy::expect_used)]
+
 mod error;
 mod generate;
 mod hourglass;

@@ -685,7 +685,7 @@ const EXCERPT_REACH: usize = 30;
 
 /// A parse error of `text` read as `file`, quoting the text at the error's position: ron's
 /// messages (e.g. "Integer is out of bounds") name no field.
-fn parse_error(text: &str, file: &str, error: &ron::error::SpannedError) -> SceneError {
+pub(crate) fn parse_error(text: &str, file: &str, error: &ron::error::SpannedError) -> SceneError {
     let (line, column) = (error.span.start.line, error.span.start.col);
     let reason = match excerpt(text, line, column) {
         Some(quote) => format!("{} (at `{quote}`)", error.code),

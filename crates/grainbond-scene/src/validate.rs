@@ -267,7 +267,10 @@ impl Scene {
         for (s, source) in self.particles.iter().enumerate() {
             self.check_source(source, &format!("particles[{s}]"))?;
         }
-        self.count_particles().map(|_| ())
+        match self.count_particles()? {
+            0 => Err(fault("particles", "the sources give no particle (accepted: at least one)")),
+            _ => Ok(()),
+        }
     }
 
     /// Every wall: its shape, velocity and material.

@@ -14,14 +14,23 @@ use grainbond_scene::{Scene, Stage};
 use std::time::{Duration, Instant};
 
 /// How far `check` goes.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct CheckOptions {
     /// The most steps of the dry run up to the `Bond` stage; past them (and with `Some(0)`)
     /// the bonds are made on the configuration the dry run reached, and the verdict on the
-    /// bonded step is an estimate. `None`: no bound.
+    /// bonded step is an estimate. `None` (the default): no bound.
     pub dry_run_steps: Option<u64>,
     /// Whether the dry run reports its progress.
     pub progress: ProgressMode,
+    /// Where the dry run took less, how long a copy of the world is stepped to measure the
+    /// speed (default 0.3 s; at least one step is timed).
+    pub speed_sample: Duration,
+}
+
+impl Default for CheckOptions {
+    fn default() -> Self {
+        Self { dry_run_steps: None, progress: ProgressMode::Quiet, speed_sample: Duration::from_millis(300) }
+    }
 }
 
 /// The time step as judged at one point of the run.
@@ -63,9 +72,6 @@ pub struct CheckReport {
     pub wall_time_s: Real,
 }
 
-/// Shortest stepping that measures the speed, where the dry run took less.
-const SPEED_SAMPLE: Duration = Duration::from_millis(300);
-
 /// Judges `scene` as `grainbond run` will (see the module documentation); `Err` is the
 /// refusal `run` would give.
 pub fn check_scene(scene: &Scene, options: &CheckOptions) -> Result<CheckReport, RunError> {
@@ -83,7 +89,7 @@ pub fn check_scene(scene: &Scene, options: &CheckOptions) -> Result<CheckReport,
     });
     let Some((bond, stage)) = bond_stage else {
         let length = world.check_run(scene, 0)?;
-        let speed = measure_speed(&world, None);
+        let speed = measure_speed(&world, None, options.speed_sample);
         return Ok(report(&world, mass, verdicts, None, length, 0, speed));
     };
     let control = RunControl { max_steps: options.dry_run_steps, progress: options.progress, ..RunControl::default() };
@@ -109,7 +115,7 @@ pub fn check_scene(scene: &Scene, options: &CheckOptions) -> Result<CheckReport,
         Err(error) => return Err(error),
     };
     verdicts.push(verdict(&world, scene, name, estimated));
-    let speed = measure_speed(&world, Some(dry));
+    let speed = measure_speed(&world, Some(dry), options.speed_sample);
     Ok(report(&world, mass, verdicts, Some(dry), length, dry.0, speed))
 }
 
@@ -148,21 +154,73 @@ fn report(
     }
 }
 
-/// Particle-steps per second: the dry run's, or, where it took less than [`SPEED_SAMPLE`],
-/// those of a copy of `world` stepped that long.
-fn measure_speed(world: &World, dry_run: Option<(u64, Real)>) -> Real {
+/// Particle-steps per second: the dry run's, or, where it took less than `sample`, those of a
+/// copy of `world` stepped that long (one step at least).
+fn measure_speed(world: &World, dry_run: Option<(u64, Real)>, sample: Duration) -> Real {
     let n = world.particles.len() as Real;
     if let Some((steps, wall)) = dry_run
-        && wall >= SPEED_SAMPLE.as_secs_f64()
+        && steps > 0
+        && wall >= sample.as_secs_f64()
     {
         return n * steps as Real / wall;
     }
     let mut copy = world.clone();
     let started = Instant::now();
     let mut steps = 0u64;
-    while started.elapsed() < SPEED_SAMPLE || steps < 10 {
+    while steps == 0 || started.elapsed() < sample {
         copy.step();
         steps += 1;
     }
-    n * steps as Real / started.elapsed().as_secs_f64()
+    n * steps as Real / started.elapsed().as_secs_f64().max(1e-9)
+}
+
+impl CheckReport {
+    /// The lines `grainbond check` prints for `scene`.
+    pub fn lines(&self, scene: &Scene) -> String {
+        use std::fmt::Write;
+        let mut out = String::new();
+        // Writing into a String cannot fail.
+        let mut line = |text: String| {
+            let _ = writeln!(out, "{text}");
+        };
+        let (min, max, total) = self.mass;
+        line(format!("scene           {} ({})", scene.name, scene.source()));
+        line(format!("particles       {}", self.particles));
+        line(format!("mass            min {min:.4e} kg, max {max:.4e} kg, total {total:.4e} kg"));
+        for v in &self.verdicts {
+            let s = &v.stability;
+            let estimated = if v.estimated { " (estimated: the dry run stopped before it)" } else { "" };
+            line(format!("time step at {}{estimated}: {} bonds", v.at, v.bonds));
+            line(format!(
+                "  critical      {:.4e} s (stiffness {:.4e} N/m, lightest free particle {:.4e} kg, coordination {})",
+                s.critical, s.stiffness, s.mass, s.coordination
+            ));
+            let ratio = v.dt / s.critical;
+            line(format!("  chosen        {:.4e} s = {ratio:.3} x critical, limit {:.4e} s: ok", v.dt, v.limit));
+        }
+        if let Some((steps, wall)) = self.dry_run.filter(|(steps, _)| *steps > 0) {
+            line(format!("dry run         {steps} steps in {wall:.2} s"));
+        }
+        for &(k, steps) in self.length.stages.iter().filter(|(_, steps)| *steps > 0.0) {
+            line(format!("  {:<34} at most {steps:.3e} steps", stage_name(k, &scene.stages[k])));
+        }
+        line(format!(
+            "run             at most {:.4e} steps, about {} of wall time at most ({:.3e} particle-steps/s here)",
+            self.steps,
+            duration(self.wall_time_s),
+            self.particle_steps_per_second
+        ));
+        line("verdict         ok: `grainbond run` accepts this scene".into());
+        out
+    }
+}
+
+/// A wall time as people read it.
+fn duration(seconds: Real) -> String {
+    match seconds {
+        s if s < 120.0 => format!("{s:.1} s"),
+        s if s < 7200.0 => format!("{:.1} min", s / 60.0),
+        s if s < 172_800.0 => format!("{:.1} h", s / 3600.0),
+        s => format!("{:.1} days", s / 86_400.0),
+    }
 }

@@ -25,6 +25,10 @@
 //! assert!((highest_after_bounce - 0.004).abs() < 1e-5);
 //! ```
 
+// A panic is no answer to bad input: errors are returned, and the few invariants left
+// carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
+#![deny(clippy::unwrap_used, clippy::expect_used)]
+
 mod awake;
 mod blocks;
 mod check;

@@ -1,5 +1,9 @@
 //! The `grainbond` command line.
 
+// A panic is no answer to bad input: errors are returned, and the few invariants left
+// carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
+#![deny(clippy::unwrap_used, clippy::expect_used)]
+
 use clap::{Args, Parser, Subcommand};
 use grainbond::{
     AwakeWorkers, CheckOptions, Checkpoint, ProgressMode, RunControl, RunError, StopReason, check_scene, resume_with,
@@ -137,7 +141,7 @@ fn main() -> ExitCode {
         Command::Check { scene, quick, dry_run_steps, quiet } => {
             let progress = if quiet { ProgressMode::Quiet } else { ProgressMode::Shown };
             let dry_run_steps = if quick { Some(0) } else { dry_run_steps };
-            check(&scene, &CheckOptions { dry_run_steps, progress }).map_err(Failure::from)
+            check(&scene, &CheckOptions { dry_run_steps, progress, ..CheckOptions::default() }).map_err(Failure::from)
         }
         Command::Resume { checkpoint, out, options } => resume_run(&checkpoint, out.as_deref(), &options),
     };
@@ -253,76 +257,14 @@ fn finish(outcome: Result<grainbond::RunOutcome, RunError>, out: &Path) -> Resul
     }
 }
 
-fn report(s: &grainbond::Summary, out: &Path) {
-    let timed = match s.resumed_from_step {
-        Some(from) => format!(" ({} resumed from step {from})", s.steps_timed),
-        None => String::new(),
-    };
-    println!(
-        "{} particles, {} steps{timed} of {:.3e} s ({:.4e} s simulated) in {:.2} s: {:.3e} particle-steps/s",
-        s.particles, s.steps, s.time_step_s, s.simulated_time_s, s.wall_time_s, s.particle_steps_per_second
-    );
-    for t in &s.traction {
-        println!(
-            "traction of `{}`: peak {:.4} N at {:.3e} m, residual {:.4} N, F_M {:.4} N{}",
-            t.group,
-            t.peak_force_n,
-            t.displacement_at_peak_m,
-            t.residual_force_n,
-            t.strength_force_n,
-            t.sigma_m_kpa.map_or(String::new(), |s| format!(", sigma_M {s:.2} kPa"))
-        );
-    }
-    if let Some(b) = &s.bonds {
-        println!("bonds: {} created, {} intact, broken {:?}", b.created, b.intact, b.broken);
-    }
-    for w in &s.warnings {
-        println!("warning: {w}");
-    }
+fn report(summary: &grainbond::Summary, out: &Path) {
+    print!("{summary}");
     println!("wrote the results into {}", out.display());
 }
 
 fn check(path: &Path, options: &CheckOptions) -> Result<(), String> {
     let scene = Scene::from_file(path).map_err(|e| e.to_string())?;
     let report = in_awake_pool(|| check_scene(&scene, options))?.map_err(|e| format!("REFUSED: {e}"))?;
-    let (min, max, total) = report.mass;
-    println!("scene           {} ({})", scene.name, path.display());
-    println!("particles       {}", report.particles);
-    println!("mass            min {min:.4e} kg, max {max:.4e} kg, total {total:.4e} kg");
-    for v in &report.verdicts {
-        let s = &v.stability;
-        let estimated = if v.estimated { " (estimated: the dry run stopped before it)" } else { "" };
-        println!("time step at {}{estimated}: {} bonds", v.at, v.bonds);
-        println!(
-            "  critical      {:.4e} s (stiffness {:.4e} N/m, lightest free particle {:.4e} kg, coordination {})",
-            s.critical, s.stiffness, s.mass, s.coordination
-        );
-        println!("  chosen        {:.4e} s = {:.3} x critical, limit {:.4e} s: ok", v.dt, v.dt / s.critical, v.limit);
-    }
-    if let Some((steps, wall)) = report.dry_run {
-        println!("dry run         {steps} steps in {wall:.2} s");
-    }
-    for &(k, steps) in &report.length.stages {
-        if steps > 0.0 {
-            println!("  {:<34} at most {steps:.3e} steps", grainbond::stage_name(k, &scene.stages[k]));
-        }
-    }
-    println!(
-        "run             at most {:.4e} steps, about {} of wall time at most ({:.3e} particle-steps/s here)",
-        report.steps,
-        duration(report.wall_time_s),
-        report.particle_steps_per_second
-    );
-    println!("verdict         ok: `grainbond run` accepts this scene");
+    print!("{}", report.lines(&scene));
     Ok(())
-}
-
-/// A wall time as people read it.
-fn duration(seconds: f64) -> String {
-    match seconds {
-        s if s < 120.0 => format!("{s:.1} s"),
-        s if s < 7200.0 => format!("{:.1} min", s / 60.0),
-        s if s < 172_800.0 => format!("{:.1} h", s / 3600.0),
-        s => format!("{:.1} days", s / 86_400.0),
-    }
 }

@@ -164,7 +164,7 @@ pub fn write_force_plot(title: &str, curve: &LoadCurve, result: &TractionResult,
 /// ParaView ones): `summary.json`, `series.csv`, `broken_bonds.csv`, `checkpoint.ron`,
 /// `force.svg`/`.png` and `force_<k>.svg`/`.png`.
 fn is_run_output(name: &str) -> bool {
-    let plot = |stem: &str| stem == "force" || stem.strip_prefix("force_").is_some_and(|k| is_number(k));
+    let plot = |stem: &str| stem == "force" || stem.strip_prefix("force_").is_some_and(is_number);
     matches!(name, "summary.json" | "series.csv" | "broken_bonds.csv" | "checkpoint.ron")
         || name.strip_suffix(".svg").or_else(|| name.strip_suffix(".png")).is_some_and(plot)
 }

@@ -86,6 +86,46 @@ pub struct Summary {
     pub error: Option<String>,
 }
 
+impl std::fmt::Display for Summary {
+    /// The lines the command line prints after a run: steps and throughput, each load stage's
+    /// result, the bonds, the warnings.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let timed = match self.resumed_from_step {
+            Some(from) => format!(" ({} resumed from step {from})", self.steps_timed),
+            None => String::new(),
+        };
+        writeln!(
+            f,
+            "{} particles, {} steps{timed} of {:.3e} s ({:.4e} s simulated) in {:.2} s: {:.3e} particle-steps/s",
+            self.particles,
+            self.steps,
+            self.time_step_s,
+            self.simulated_time_s,
+            self.wall_time_s,
+            self.particle_steps_per_second
+        )?;
+        for t in &self.traction {
+            writeln!(
+                f,
+                "traction of `{}`: peak {:.4} N at {:.3e} m, residual {:.4} N, F_M {:.4} N{}",
+                t.group,
+                t.peak_force_n,
+                t.displacement_at_peak_m,
+                t.residual_force_n,
+                t.strength_force_n,
+                t.sigma_m_kpa.map_or(String::new(), |s| format!(", sigma_M {s:.2} kPa"))
+            )?;
+        }
+        if let Some(b) = &self.bonds {
+            writeln!(f, "bonds: {} created, {} intact, broken {:?}", b.created, b.intact, b.broken)?;
+        }
+        for w in &self.warnings {
+            writeln!(f, "warning: {w}")?;
+        }
+        Ok(())
+    }
+}
+
 /// A finished run: its summary, recorded series, load curves and final state.
 #[derive(Debug)]
 pub struct RunOutcome {
@@ -219,12 +259,8 @@ impl Checkpoint {
         let invalid = |field: &str, reason: String| -> RunError {
             grainbond_scene::SceneError::Invalid { file: file.to_string(), field: field.to_string(), reason }.into()
         };
-        let mut checkpoint: Checkpoint = ron::from_str(text).map_err(|e| grainbond_scene::SceneError::Parse {
-            file: file.to_string(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            reason: e.code.to_string(),
-        })?;
+        let mut checkpoint: Checkpoint =
+            ron::from_str(text).map_err(|e| grainbond_scene::SceneError::parse(text, file, &e))?;
         if checkpoint.format != CHECKPOINT_FORMAT {
             let reason = format!("checkpoint format {} is not this build's {CHECKPOINT_FORMAT}", checkpoint.format);
             return Err(invalid("format", reason));
@@ -244,7 +280,7 @@ impl Checkpoint {
         let (r, scene, world) = (&self.runner, &self.scene, &self.world);
         let refuse = |field: &str, reason: String| Err((format!("runner.{field}"), reason));
         let stages = scene.stages.len();
-        if r.stage > stages || r.reports.len() != r.stage {
+        if r.stage > stages || r.reports.len() != r.stage || !r.reports.iter().all(|s| s.end_time_s.is_finite()) {
             return refuse("stage", format!("stage {} with {} reports of {stages} stages", r.stage, r.reports.len()));
         }
         let stage = scene.stages.get(r.stage);
@@ -265,7 +301,9 @@ impl Checkpoint {
             return refuse("stage_first_step", format!("{} lies after step {}", r.stage_first_step, world.step));
         }
         let loads = scene.stages[..r.stage].iter().filter(|s| matches!(s, Stage::Load(_))).count();
-        if r.curves.len() != loads || r.traction.len() != loads || !r.curves.iter().all(LoadCurve::is_finite) {
+        let finite_results =
+            r.curves.iter().all(LoadCurve::is_finite) && r.traction.iter().all(TractionResult::is_finite);
+        if r.curves.len() != loads || r.traction.len() != loads || !finite_results {
             return refuse("curves", format!("{} curves for {loads} load stages done", r.curves.len()));
         }
         let columns = Recorder::new(&scene.record.probes, scene.record.interval).table.columns().len();

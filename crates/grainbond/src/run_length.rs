@@ -208,7 +208,7 @@ impl World {
             length.stages.push((k, stage_steps(scene, k, dt)?));
         }
         let steps = length.steps();
-        if !(steps <= MAX_STEPS) {
+        if steps.is_nan() || steps > MAX_STEPS {
             let (k, most) = length.stages.iter().copied().fold((next, 0.0), |a, b| if b.1 > a.1 { b } else { a });
             return Err(invalid(
                 scene,
@@ -220,7 +220,7 @@ impl World {
             ));
         }
         let end = self.time + steps * dt;
-        if !(end * Real::EPSILON <= MOVE_RESOLUTION * dt) {
+        if end.is_nan() || end * Real::EPSILON > MOVE_RESOLUTION * dt {
             return Err(invalid(
                 scene,
                 "time_step".into(),
@@ -244,7 +244,7 @@ impl World {
             let distance = extent(&p.position[slot]);
             farthest = farthest.max(distance);
             let id = self.id(grainbond_geom::Slot(slot as u32)).index();
-            if !(distance * Real::EPSILON <= RADIUS_RESOLUTION * p.radius[slot]) {
+            if distance * Real::EPSILON > RADIUS_RESOLUTION * p.radius[slot] {
                 return Err(invalid(
                     scene,
                     particle_field(scene, id),

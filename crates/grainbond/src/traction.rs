@@ -53,6 +53,14 @@ pub struct TractionResult {
     pub failed: bool,
 }
 
+impl TractionResult {
+    /// True while every number of the result is finite (a result read from a file is checked).
+    pub fn is_finite(&self) -> bool {
+        let values = [self.peak_force_n, self.displacement_at_peak_m, self.residual_force_n, self.strength_force_n];
+        values.iter().chain(&[self.displacement_m]).chain(self.sigma_m_kpa.as_ref()).all(|x| x.is_finite())
+    }
+}
+
 impl LoadCurve {
     /// True while every value of the curve is finite (a curve read from a file is checked).
     pub fn is_finite(&self) -> bool {

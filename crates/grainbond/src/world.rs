@@ -890,6 +890,7 @@ impl World {
                     let inside = list_inside(range.clone(), crossing_bonds, &mut listed);
                     broke.extend(slice.advance(inside, &pass, &mut evaluated[..inside.len()]));
                     let mut inside = evaluated.iter();
+                    #[expect(clippy::expect_used, reason = "the block table gives a slot to every bond it lists")]
                     for k in range {
                         let (i, j) = slice.pair(k);
                         let i = i as usize - first;
@@ -915,6 +916,7 @@ impl World {
             bonds.store.mark_broken(*k, breakage.mode);
             let (i, j) = bonds.store.pair(*k);
             let (a, b) = (i as usize, j as usize);
+            #[expect(clippy::expect_used, reason = "the law broke it on this geometry, at these positions")]
             let geometry = sphere_sphere(p.position[a], p.radius[a], p.position[b], p.radius[b])
                 .expect("a bond that broke had a geometry");
             let (id_a, id_b) = (id_of(&self.ids, a), id_of(&self.ids, b));

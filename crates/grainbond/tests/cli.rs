@@ -25,9 +25,7 @@ fn uninterrupted() -> &'static Path {
     static DIR: OnceLock<tempfile::TempDir> = OnceLock::new();
     DIR.get_or_init(|| {
         let dir = tempfile::tempdir().unwrap();
-        let mut run = Command::new(GRAINBOND);
-        run.arg("run").arg(slow_pull()).arg("--out").arg(dir.path()).arg("--quiet");
-        assert!(run.stdout(Stdio::null()).status().unwrap().success());
+        assert!(run_slow_pull(dir.path()).arg("--quiet").status().unwrap().success());
         dir
     })
     .path()
@@ -40,6 +38,13 @@ fn assert_same_outputs(dir: &Path) {
     }
 }
 
+/// `grainbond run` of the slow pull into `dir`, its stdout dropped.
+fn run_slow_pull(dir: &Path) -> Command {
+    let mut run = Command::new(GRAINBOND);
+    run.arg("run").arg(slow_pull()).arg("--out").arg(dir).stdout(Stdio::null());
+    run
+}
+
 fn resume(dir: &Path) {
     let mut resume = Command::new(GRAINBOND);
     resume.arg("resume").arg(dir.join("checkpoint.ron")).arg("--quiet");
@@ -49,15 +54,7 @@ fn resume(dir: &Path) {
 #[test]
 fn ctrl_c_leaves_partial_outputs_and_a_checkpoint_that_resumes_to_the_same_outputs() {
     let dir = tempfile::tempdir().unwrap();
-    let mut child = Command::new(GRAINBOND)
-        .arg("run")
-        .arg(slow_pull())
-        .arg("--out")
-        .arg(dir.path())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = run_slow_pull(dir.path()).stderr(Stdio::piped()).spawn().unwrap();
     // Off a terminal, progress comes as plain lines; the first of the last stage starts it.
     let mut stderr = BufReader::new(child.stderr.take().unwrap());
     let mut lines = Vec::new();
@@ -86,15 +83,7 @@ fn ctrl_c_leaves_partial_outputs_and_a_checkpoint_that_resumes_to_the_same_outpu
 #[test]
 fn a_run_killed_outright_resumes_from_its_wall_clock_checkpoint() {
     let dir = tempfile::tempdir().unwrap();
-    let mut child = Command::new(GRAINBOND)
-        .arg("run")
-        .arg(slow_pull())
-        .arg("--out")
-        .arg(dir.path())
-        .args(["--quiet", "--checkpoint-every", "0.2"])
-        .stdout(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut child = run_slow_pull(dir.path()).args(["--quiet", "--checkpoint-every", "0.2"]).spawn().unwrap();
     let started = Instant::now();
     let checkpoint = dir.path().join("checkpoint.ron");
     while !(checkpoint.is_file() && started.elapsed() > Duration::from_millis(1500)) {

@@ -22,7 +22,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         "Head-on collisions of two 4 mm glass beads at 0.1 m/s (k = 2.04e5 N/m, m_ij = m/2)",
         &["law", "requested e", "dt", "measured e", "analytic e", "error", "duration (s)", "pi/omega (s)", "error"],
     );
-    let mut points = json!([]);
+    let mut points = Vec::new();
     let (mut linear, mut cut) = (Vec::new(), Vec::new());
     for e in RESTITUTIONS {
         let (_, _, omega) = oscillator(e);
@@ -79,7 +79,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         ]);
         linear.push((e, measured));
         cut.push((e, measured_cut));
-        points.as_array_mut().expect("an array").push(json!({
+        points.push(json!({
             "e": e, "linear_e": measured, "linear_duration_s": duration, "contact_time_s": t_c,
             "repulsive_only_e": measured_cut, "repulsive_only_analytic_e": expected_cut,
         }));
