@@ -104,11 +104,17 @@ pub fn check_scene(scene: &Scene, options: &CheckOptions) -> Result<CheckReport,
             let material = scene.materials.get(&stage.material);
             let (properties, reading) = material
                 .and_then(|m| m.bond.as_ref().map(|b| (b, m.contact.stiffness)))
-                .ok_or_else(|| RunError::Stage { stage: name.clone(), reason: "no bond properties".into() })?;
+                .ok_or_else(|| RunError::Stage {
+                    file: scene.source().into(),
+                    stage: name.clone(),
+                    reason: "no bond properties".into(),
+                })?;
             world.finish_kick();
-            world
-                .activate_bonds(properties, reading, stage.tolerance)
-                .map_err(|reason| RunError::Stage { stage: name.clone(), reason })?;
+            world.activate_bonds(properties, reading, stage.tolerance).map_err(|reason| RunError::Stage {
+                file: scene.source().into(),
+                stage: name.clone(),
+                reason,
+            })?;
             world.dt = world.time_step_for(scene);
             (world.check_run(scene, bond + 1)?, true)
         }

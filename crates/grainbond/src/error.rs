@@ -21,11 +21,13 @@ pub enum RunError {
     Scene(#[from] grainbond_scene::SceneError),
     /// The time step exceeds the stability limit.
     #[error(
-        "time step {dt:e} s is above the stability limit {limit:e} s ({safety} x the critical step {critical:e} s \
-         for stiffness {stiffness:e} N/m, mass {mass:e} kg, coordination {coordination}); lower `time_step` or set \
-         `allow_unstable_dt: true`"
+        "{file}: `time_step`: the time step {dt:e} s is above the stability limit {limit:e} s ({safety} x the \
+         critical step {critical:e} s for stiffness {stiffness:e} N/m, mass {mass:e} kg, coordination \
+         {coordination}); lower `time_step` or set `allow_unstable_dt: true`"
     )]
     UnstableTimeStep {
+        /// The scene's file.
+        file: String,
         /// The requested step (s).
         dt: f64,
         /// The largest accepted step (s).
@@ -42,8 +44,10 @@ pub enum RunError {
         coordination: usize,
     },
     /// A stage cannot be carried out.
-    #[error("{stage}: {reason}")]
+    #[error("{file}: {stage}: {reason}")]
     Stage {
+        /// The scene's file.
+        file: String,
         /// The stage, as `stages[k] (Kind)`.
         stage: String,
         /// Why.

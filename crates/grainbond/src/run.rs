@@ -431,7 +431,7 @@ impl Runner<'_> {
     /// Runs (or continues) stage `k`.
     fn run_stage(&mut self, k: usize, stage: &Stage, world: &mut World) -> Result<(), RunError> {
         let name = stage_name(k, stage);
-        let failed = |reason: String| RunError::Stage { stage: name.clone(), reason };
+        let failed = |reason: String| RunError::Stage { file: self.scene.source().into(), stage: name.clone(), reason };
         if matches!(self.state.progress, Progress::Start) {
             self.state.stage_first_step = world.step;
         }
@@ -506,7 +506,7 @@ impl Runner<'_> {
         if matches!(self.state.progress, Progress::Start) {
             self.state.progress = Progress::Settle { start: world.time };
         }
-        let Progress::Settle { start } = self.state.progress else { return Err(mismatched(name)) };
+        let Progress::Settle { start } = self.state.progress else { return Err(mismatched(self.scene, name)) };
         let per_particle = |world: &World| world.kinetic_energy() / world.particles.free_count().max(1) as Real;
         // Check, then step: a run resumed from a checkpoint written after a step makes the
         // same checks.
@@ -536,11 +536,13 @@ impl Runner<'_> {
         let group = world
             .group(&load.group)
             .ok_or_else(|| RunError::Stage {
+                file: self.scene.source().into(),
                 stage: name.to_string(),
                 reason: format!("no group `{}` has been made", load.group),
             })?
             .clone();
         let velocity = world.group_velocity(&group).filter(|v| v.norm() > 0.0).ok_or_else(|| RunError::Stage {
+            file: self.scene.source().into(),
             stage: name.to_string(),
             reason: format!("the group `{}` is empty or not driven", load.group),
         })?;
@@ -555,7 +557,7 @@ impl Runner<'_> {
         }
         loop {
             let Progress::Load { start, origin, curve } = &mut self.state.progress else {
-                return Err(mismatched(name));
+                return Err(mismatched(self.scene, name));
             };
             let displacement = (world.group_displacement(&group) - *origin).dot(&direction);
             let time = world.time - *start;
@@ -566,7 +568,7 @@ impl Runner<'_> {
             self.step(world)?;
         }
         let Progress::Load { curve, .. } = std::mem::take(&mut self.state.progress) else {
-            return Err(mismatched(name));
+            return Err(mismatched(self.scene, name));
         };
         let result = curve.result(&load.group, load.section_diameter, &load.until);
         let note = format!(
@@ -583,8 +585,9 @@ impl Runner<'_> {
 }
 
 /// The error of a stage whose progress is another kind's (a checkpoint's own check refuses one).
-fn mismatched(stage: &str) -> RunError {
-    RunError::Stage { stage: stage.to_string(), reason: "its progress belongs to another kind of stage".into() }
+fn mismatched(scene: &Scene, stage: &str) -> RunError {
+    let reason = "its progress belongs to another kind of stage".into();
+    RunError::Stage { file: scene.source().into(), stage: stage.to_string(), reason }
 }
 
 /// Runs every stage of `scene`; writes its outputs into `out` (if given), also when the

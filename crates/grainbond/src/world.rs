@@ -407,6 +407,7 @@ impl World {
         let limit = scene.dt_safety * estimate.critical;
         if self.dt > limit && !scene.allow_unstable_dt {
             return Err(RunError::UnstableTimeStep {
+                file: scene.source().to_string(),
                 dt: self.dt,
                 limit,
                 critical: estimate.critical,

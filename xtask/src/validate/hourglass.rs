@@ -12,7 +12,7 @@ use super::Context;
 use super::cache;
 use super::result::{Findings, Table, Test};
 use crate::Result;
-use grainbond::{Checkpoint, RunOutcome, TractionResult, resume, run_scene};
+use grainbond::{Checkpoint, ProgressMode, RunControl, RunOutcome, TractionResult, resume_with, run_scene_with};
 use grainbond_bond::BrokenCounts;
 use grainbond_io::{Chart, HLine, PvdCollection, Series, SeriesStyle};
 use grainbond_scene::{
@@ -156,7 +156,7 @@ pub fn packing(ctx: &Context, spec: &HourglassSpec) -> Result<Rc<Packing>> {
                 spec.bead_count()
             ));
             cache::claim(&dir, key.as_deref())?;
-            let outcome = run_scene(&pour, Some(&dir))?;
+            let outcome = run_scene_with(&pour, Some(&dir), &shown())?;
             let w = &outcome.world;
             let p = &w.particles;
             let material = pour.material_names().first().map(|s| s.to_string()).ok_or("no material")?;
@@ -206,6 +206,11 @@ pub fn with_load_end(mut scene: Scene, until: LoadEnd) -> Scene {
         }
     }
     scene
+}
+
+/// The long runs of the validation show their progress (on a terminal, or every 5 s in a log).
+fn shown() -> RunControl {
+    RunControl { progress: ProgressMode::Shown, ..RunControl::default() }
 }
 
 /// Checkpoints for resuming, no plots or snapshots.
@@ -340,11 +345,11 @@ fn pull_in(ctx: &Context, dir: &Path, label: &str, scene: &Scene) -> Result<Pull
     let outcome = if valid && checkpoint.is_file() {
         let c = Checkpoint::read(&checkpoint)?;
         ctx.progress(format!("{label}: resuming from its checkpoint at t = {:.4} s", c.world.time));
-        resume(c, Some(dir))?
+        resume_with(c, Some(dir), &shown())?
     } else {
         ctx.progress(format!("{label}: running"));
         cache::claim(dir, key.as_deref())?;
-        run_scene(scene, Some(dir))?
+        run_scene_with(scene, Some(dir), &shown())?
     };
     let p = pull_from(&outcome, scene)?;
     grainbond_io::write_json(&record, &p)?;
