@@ -287,7 +287,8 @@ impl Checkpoint {
         let finite = |x: Real| x.is_finite();
         let matches = match (&r.progress, stage) {
             (Progress::Start, _) => true,
-            (Progress::Run { until }, Some(Stage::Run(_))) => finite(*until),
+            // A run stage ends at most its duration from now (its steps are counted so).
+            (Progress::Run { until }, Some(Stage::Run(run))) => finite(*until) && *until - world.time <= run.duration,
             (Progress::Settle { start }, Some(Stage::Settle(_))) => finite(*start) && *start <= world.time,
             (Progress::Load { start, origin, curve }, Some(Stage::Load(_))) => {
                 finite(*start) && *start <= world.time && origin.iter().all(|c| c.is_finite()) && curve.is_finite()
