@@ -169,6 +169,22 @@ pub enum ParticleSource {
     RandomAxisymmetric(RandomAxisymmetricSpec),
 }
 
+impl ParticleSource {
+    /// How many particles the source gives; `None` for a lattice whose count overflows `u64`.
+    pub fn count(&self) -> Option<u64> {
+        match self {
+            ParticleSource::Explicit(list) => u64::try_from(list.len()).ok(),
+            ParticleSource::Lattice(l) => {
+                let (nx, ny, nz) = l.counts;
+                u64::from(nx).checked_mul(u64::from(ny)).and_then(|n| n.checked_mul(u64::from(nz)))
+            }
+            ParticleSource::RandomBox(b) => Some(u64::from(b.count)),
+            ParticleSource::RandomCylinder(c) => Some(u64::from(c.count)),
+            ParticleSource::RandomAxisymmetric(a) => Some(u64::from(a.count)),
+        }
+    }
+}
+
 /// One particle given explicitly.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -32,12 +32,11 @@ const BYTES_PER_INITIAL_STATE: u64 = std::mem::size_of::<ParticleInit>() as u64;
 /// the reordered copy (32 B).
 const BYTES_PER_INSERTED_SPHERE: u64 = 156;
 
-/// The particles of the lattice of source `s` of `counts` spheres a side, refused beyond
-/// [`MAX_PARTICLES`].
-fn lattice_count((nx, ny, nz): (u32, u32, u32), s: usize) -> Result<Option<u64>, Fault> {
-    let count = u64::from(nx).checked_mul(u64::from(ny)).and_then(|n| n.checked_mul(u64::from(nz)));
+/// Refuses the lattice of source `s` of `counts` spheres a side, holding `count`
+/// ([`ParticleSource::count`]), beyond [`MAX_PARTICLES`].
+fn check_lattice((nx, ny, nz): (u32, u32, u32), count: Option<u64>, s: usize) -> Result<(), Fault> {
     match count {
-        Some(n) if n <= MAX_PARTICLES => Ok(Some(n)),
+        Some(n) if n <= MAX_PARTICLES => Ok(()),
         _ => Err(Fault {
             field: format!("particles[{s}].counts"),
             reason: format!(
@@ -76,12 +75,14 @@ impl Scene {
     pub(crate) fn count_particles(&self) -> Result<u64, Fault> {
         let mut total: u64 = 0;
         for (s, source) in self.particles.iter().enumerate() {
-            let (count, field) = match source {
-                ParticleSource::Explicit(list) => (u64::try_from(list.len()).ok(), format!("particles[{s}]")),
-                ParticleSource::Lattice(l) => (lattice_count(l.counts, s)?, format!("particles[{s}].counts")),
-                ParticleSource::RandomBox(b) => (Some(u64::from(b.count)), format!("particles[{s}].count")),
-                ParticleSource::RandomCylinder(c) => (Some(u64::from(c.count)), format!("particles[{s}].count")),
-                ParticleSource::RandomAxisymmetric(a) => (Some(u64::from(a.count)), format!("particles[{s}].count")),
+            let count = source.count();
+            let field = match source {
+                ParticleSource::Explicit(_) => format!("particles[{s}]"),
+                ParticleSource::Lattice(l) => {
+                    check_lattice(l.counts, count, s)?;
+                    format!("particles[{s}].counts")
+                }
+                _ => format!("particles[{s}].count"),
             };
             let sum = count.and_then(|n| total.checked_add(n)).filter(|&n| n <= MAX_PARTICLES);
             total = sum.ok_or_else(|| Fault {

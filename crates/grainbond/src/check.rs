@@ -6,7 +6,7 @@
 
 use crate::error::RunError;
 use crate::progress::ProgressMode;
-use crate::run::{RunControl, dry_run};
+use crate::run::{RunControl, bond_stage, dry_run};
 use crate::run_length::{RunLength, stage_name};
 use crate::world::{StabilityEstimate, World};
 use grainbond_geom::math::Real;
@@ -75,7 +75,9 @@ pub struct CheckReport {
 /// Judges `scene` as `grainbond run` will (see the module documentation); `Err` is the
 /// refusal `run` would give.
 pub fn check_scene(scene: &Scene, options: &CheckOptions) -> Result<CheckReport, RunError> {
-    let world = World::from_scene(scene)?;
+    // As `World::from_scene` builds and judges the world for a run, keeping the length.
+    let world = World::build(scene)?;
+    let length = world.check_run(scene, 0)?;
     crate::run::check_probes(scene, &world)?;
     let p = &world.particles;
     let mass = p
@@ -83,12 +85,11 @@ pub fn check_scene(scene: &Scene, options: &CheckOptions) -> Result<CheckReport,
         .iter()
         .fold((Real::INFINITY, 0.0, 0.0), |(lo, hi, sum): (Real, Real, Real), &m| (lo.min(m), hi.max(m), sum + m));
     let mut verdicts = vec![verdict(&world, scene, "start".into(), false)];
-    let bond_stage = scene.stages.iter().enumerate().find_map(|(k, s)| match s {
+    let first_bond = scene.stages.iter().enumerate().find_map(|(k, s)| match s {
         Stage::Bond(b) => Some((k, b)),
         _ => None,
     });
-    let Some((bond, stage)) = bond_stage else {
-        let length = world.check_run(scene, 0)?;
+    let Some((bond, stage)) = first_bond else {
         let speed = measure_speed(&world, None, options.speed_sample);
         return Ok(report(&world, mass, verdicts, None, length, 0, speed));
     };
@@ -98,26 +99,10 @@ pub fn check_scene(scene: &Scene, options: &CheckOptions) -> Result<CheckReport,
     let dry = (world.step, started.elapsed().as_secs_f64());
     let name = stage_name(bond, &scene.stages[bond]);
     let (length, estimated) = match result {
-        Ok(()) => (world.check_run(scene, bond + 1)?, false),
-        Err(RunError::Stopped { .. }) if world.bonds.is_none() => {
-            // Stopped before the Bond stage: bond the configuration reached, as it will be.
-            let material = scene.materials.get(&stage.material);
-            let (properties, reading) = material
-                .and_then(|m| m.bond.as_ref().map(|b| (b, m.contact.stiffness)))
-                .ok_or_else(|| RunError::Stage {
-                    file: scene.source().into(),
-                    stage: name.clone(),
-                    reason: "no bond properties".into(),
-                })?;
-            world.finish_kick();
-            world.activate_bonds(properties, reading, stage.tolerance).map_err(|reason| RunError::Stage {
-                file: scene.source().into(),
-                stage: name.clone(),
-                reason,
-            })?;
-            world.dt = world.time_step_for(scene);
-            (world.check_run(scene, bond + 1)?, true)
-        }
+        // The Bond stage judged the run; what is left of it is counted here.
+        Ok(()) => (world.check_length(scene, bond + 1)?, false),
+        // Stopped before the Bond stage: bond the configuration reached, as the run will.
+        Err(RunError::Stopped { .. }) if world.bonds.is_none() => (bond_stage(scene, bond, stage, &mut world)?.1, true),
         Err(error) => return Err(error),
     };
     verdicts.push(verdict(&world, scene, name, estimated));

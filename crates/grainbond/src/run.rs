@@ -4,14 +4,14 @@ use crate::error::{RunError, StopReason};
 use crate::output::{Snapshots, write_broken_bonds, write_force_plot};
 use crate::progress::ProgressMode;
 use crate::record::Recorder;
-use crate::run_length::stage_name;
+use crate::run_length::{RunLength, stage_name};
 use crate::traction::{LoadCurve, TractionResult};
 use crate::world::World;
 use grainbond_bond::BrokenCounts;
 use grainbond_geom::math::Real;
 use grainbond_geom::math::Vector;
 use grainbond_io::IoError;
-use grainbond_scene::{LoadEnd, LoadStage, Probe, Scene, SettleStage, Stage};
+use grainbond_scene::{BondStage, LoadEnd, LoadStage, Probe, Scene, SettleStage, Stage};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::sync::Arc;
@@ -462,15 +462,8 @@ impl Runner<'_> {
             }
             Stage::Settle(settle) => self.settle(world, settle, &name)?,
             Stage::Bond(bond) => {
-                let material = self.scene.materials.get(&bond.material);
-                let properties = material
-                    .and_then(|m| m.bond.as_ref().map(|b| (b, m.contact.stiffness)))
-                    .ok_or_else(|| failed(format!("the material `{}` has no bond properties", bond.material)))?;
-                let count = world.activate_bonds(properties.0, properties.1, bond.tolerance).map_err(&failed)?;
+                let (count, _) = bond_stage(self.scene, k, bond, world)?;
                 self.state.bonds_created = count;
-                // Bonds stiffen the network: an automatic step follows, a fixed one is checked.
-                world.dt = world.time_step_for(self.scene);
-                world.check_run(self.scene, k + 1)?;
                 let z = world.coordination();
                 let mean = z.iter().sum::<usize>() as Real / z.len().max(1) as Real;
                 format!("{count} bonds, mean coordination {mean:.2}, time step {:.4e} s", world.dt)
@@ -583,6 +576,29 @@ impl Runner<'_> {
         self.state.traction.push(result);
         Ok(note)
     }
+}
+
+/// Carries out `bond`, stage `k` of `scene`, on `world`: bonds as its material says, takes the
+/// time step the bonded network asks for (an automatic step follows, a fixed one is judged)
+/// and judges the rest of the run at it. Returns the bonds made and the steps left.
+pub(crate) fn bond_stage(
+    scene: &Scene,
+    k: usize,
+    bond: &BondStage,
+    world: &mut World,
+) -> Result<(usize, RunLength), RunError> {
+    let failed = |reason: String| RunError::Stage {
+        file: scene.source().into(),
+        stage: stage_name(k, &scene.stages[k]),
+        reason,
+    };
+    let material = scene.materials.get(&bond.material);
+    let (properties, reading) = material
+        .and_then(|m| m.bond.as_ref().map(|b| (b, m.contact.stiffness)))
+        .ok_or_else(|| failed(format!("the material `{}` has no bond properties", bond.material)))?;
+    let count = world.activate_bonds(properties, reading, bond.tolerance).map_err(failed)?;
+    world.dt = world.time_step_for(scene);
+    Ok((count, world.check_run(scene, k + 1)?))
 }
 
 /// The error of a stage whose progress is another kind's (a checkpoint's own check refuses one).

@@ -104,16 +104,11 @@ fn stage_steps(scene: &Scene, k: usize, dt: Real) -> Result<Real, RunError> {
 /// Where the field path of a scene's particle `id` lies: `particles[s][k]` of an explicit
 /// list, `particles[s]` of a generated source.
 fn particle_field(scene: &Scene, id: usize) -> String {
-    let mut first = 0usize;
+    let mut first = 0u64;
+    let id = id as u64;
     for (s, source) in scene.particles.iter().enumerate() {
-        let count = match source {
-            ParticleSource::Explicit(list) => list.len(),
-            ParticleSource::Lattice(l) => (l.counts.0 as usize) * (l.counts.1 as usize) * (l.counts.2 as usize),
-            ParticleSource::RandomBox(b) => b.count as usize,
-            ParticleSource::RandomCylinder(c) => c.count as usize,
-            ParticleSource::RandomAxisymmetric(a) => a.count as usize,
-        };
-        if id < first + count {
+        let count = source.count().unwrap_or(u64::MAX);
+        if id - first < count {
             return match source {
                 ParticleSource::Explicit(_) => format!("particles[{s}][{}]", id - first),
                 _ => format!("particles[{s}]"),

@@ -654,7 +654,7 @@ impl World {
     }
 
     /// The slot of particle `id`, one of the world's own (its groups' members, its logs' pairs:
-    /// `World::validate` checks them when a world is read).
+    /// a world read from a checkpoint is checked against its scene first).
     pub(crate) fn slot_index(&self, id: ParticleId) -> usize {
         slot_of(&self.slots, id)
     }
@@ -1163,7 +1163,10 @@ impl World {
             Selection::All => (0..p.len() as u32).map(ParticleId).collect(),
             Selection::Ids(ids) => {
                 if let Some(bad) = ids.iter().find(|i| i.index() >= p.len()) {
-                    return Err(format!("particle {bad} does not exist (ids run from 0 to {})", p.len() - 1));
+                    return Err(format!(
+                        "particle {bad} does not exist (ids run from 0 to {})",
+                        p.len().saturating_sub(1)
+                    ));
                 }
                 let mut chosen = ids.clone();
                 chosen.sort_unstable();

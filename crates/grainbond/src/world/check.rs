@@ -41,23 +41,20 @@ fn expected_particles(scene: &Scene) -> Result<Vec<Expected>, Refusal> {
             Diameters::Constant(d) => (0.5 * d, 0.5 * d),
             Diameters::Uniform(lo, hi) => (0.5 * lo, 0.5 * hi),
         };
-        let (count, material, radius) = match source {
+        let (material, radius) = match source {
             ParticleSource::Explicit(list) => {
                 for p in list {
                     expected.push(Expected { material: material(&p.material)?, radius: (p.radius, p.radius) });
                 }
                 continue;
             }
-            ParticleSource::Lattice(l) => {
-                let (nx, ny, nz) = l.counts;
-                let count = u64::from(nx) * u64::from(ny) * u64::from(nz);
-                (count, material(&l.material)?, (l.radius, l.radius))
-            }
-            ParticleSource::RandomBox(b) => (u64::from(b.count), material(&b.material)?, range(&b.diameters)),
-            ParticleSource::RandomCylinder(c) => (u64::from(c.count), material(&c.material)?, range(&c.diameters)),
-            ParticleSource::RandomAxisymmetric(a) => (u64::from(a.count), material(&a.material)?, range(&a.diameters)),
+            ParticleSource::Lattice(l) => (material(&l.material)?, (l.radius, l.radius)),
+            ParticleSource::RandomBox(b) => (material(&b.material)?, range(&b.diameters)),
+            ParticleSource::RandomCylinder(c) => (material(&c.material)?, range(&c.diameters)),
+            ParticleSource::RandomAxisymmetric(a) => (material(&a.material)?, range(&a.diameters)),
         };
-        for _ in 0..count {
+        // The scene's count was checked before (at most u32::MAX in all).
+        for _ in 0..source.count().unwrap_or(0) {
             expected.push(Expected { material, radius });
         }
     }
