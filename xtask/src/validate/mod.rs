@@ -14,6 +14,7 @@ mod cache;
 mod calibration;
 mod contact;
 mod criterion;
+mod cross_code;
 mod dt_sweep;
 mod grips;
 mod hourglass;
@@ -74,6 +75,8 @@ pub enum CheckName {
     Grips,
     /// Is sigma_M with C = 0.42 N inside the experiments' range; the C that gives 30 kPa.
     Calibration,
+    /// grainbond against LAMMPS on the same samples: one bond, and the hourglass with `--full`.
+    CrossCode,
 }
 
 impl CheckName {
@@ -95,6 +98,7 @@ impl CheckName {
             CheckName::Criterion => criterion::run(ctx),
             CheckName::Grips => grips::run(ctx),
             CheckName::Calibration => calibration::run(ctx),
+            CheckName::CrossCode => cross_code::run(ctx),
         }
     }
 }

@@ -1,0 +1,399 @@
+//! A grainbond sample as a LAMMPS run (GRANULAR + BPM packages), for the cross-code check:
+//! a data file (`atom_style bpm/sphere`), the `bond_coeff` lines of `bond_style bpm/rotational`
+//! (one bond type a bond, so every bond keeps its own constants), and the input script
+//! `data/lammps/pull.in`, which holds both grips, then drives one at a constant velocity and
+//! writes the pulling force and the intact bonds every step.
+//!
+//! The mapping (MODEL.md sections 3 and 4 against `bond_bpm_rotational.cpp`, 22Jul2025):
+//! - bonds: `Kr = k_n^b`, `Ks = k_s^b` (N/m, `normalize no`), bending `Kb = a_ij a'_ij k_r^b`
+//!   and torsion `Kt = a_ij^2 k_o^b` (N m/rad: grainbond's moment is `a_ij k xi` with
+//!   `xi = a'_ij theta` or `a_ij psi`), `Fcr = C_n`, `Fcs = C_s`, `Tcb = C_r`, `Tct = C_o`; the
+//!   break rule of bpm/rotational is grainbond's `LinearSum` (`Fr/Fcr + |Fs|/Fcs + |Tb|/Tcb +
+//!   |Tt|/Tct >= 1`, `Fr` signed, tension positive), `smooth no`. Only undamped bonds referred to
+//!   creation map: bpm/rotational takes the geometry of its first run as the stress-free state.
+//! - contacts: `gran/hooke/history` has one `Kn`, `Kt` and `gamma_n` for all pairs, so they are
+//!   grainbond's pair values at the mean pair factor and mean reduced mass of the bonded pairs;
+//!   `limit_damping` makes it repulsive only; no tangential damping, one friction coefficient,
+//!   no rolling or twisting resistance (grainbond's `mu_r = mu_o = 0` give none either).
+
+use crate::Result;
+use grainbond::World;
+use grainbond_bond::{BondReference, Criterion};
+use grainbond_contact::{ContactMaterial, NormalDamping, NormalLaw, restitution_damping_factor};
+use grainbond_geom::Slot;
+use grainbond_geom::math::Vector;
+use serde::Serialize;
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+/// The input script (`data/lammps/pull.in`), copied into every run folder.
+const TEMPLATE: &str = include_str!("../../data/lammps/pull.in");
+
+/// A bond counts as loaded at export above this fraction of its tensile strength.
+const STRESS_FREE: f64 = 1e-9;
+
+/// `gran/hooke/history`'s constants for a grainbond contact material.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct ContactMapping {
+    /// Normal stiffness `Kn` (N/m).
+    pub kn: f64,
+    /// Tangential stiffness `Kt` (N/m).
+    pub kt: f64,
+    /// Normal damping `gamma_n` (1/s): LAMMPS's dashpot is `m_eff gamma_n v_n`.
+    pub gamma_n: f64,
+    /// Coulomb friction `xmu`.
+    pub mu: f64,
+    /// Mean pair factor of the bonded pairs (`4 a_i a_j/(a_i + a_j)`, m; 1 when absolute).
+    pub pair_factor: f64,
+    /// Mean reduced mass of the bonded pairs (kg).
+    pub reduced_mass: f64,
+}
+
+/// `bond_style bpm/rotational` coefficients of one bond (SI units).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct BondCoefficients {
+    /// Normal stiffness `Kr` (N/m).
+    pub kr: f64,
+    /// Shear stiffness `Ks` (N/m).
+    pub ks: f64,
+    /// Torsion stiffness `Kt` (N m/rad).
+    pub kt: f64,
+    /// Bending stiffness `Kb` (N m/rad).
+    pub kb: f64,
+    /// Tensile strength `Fcr` (N).
+    pub fcr: f64,
+    /// Shear strength `Fcs` (N).
+    pub fcs: f64,
+    /// Torsion strength `Tct` (N m).
+    pub tct: f64,
+    /// Bending strength `Tcb` (N m).
+    pub tcb: f64,
+}
+
+/// A grainbond world written for LAMMPS.
+#[derive(Clone, Debug, Serialize)]
+pub struct Sample {
+    /// Atoms.
+    pub atoms: usize,
+    /// Atoms of the held and of the driven grip.
+    pub grips: [usize; 2],
+    /// Intact bonds, each its own bond type.
+    pub bonds: Vec<BondCoefficients>,
+    /// The contact constants.
+    pub contact: ContactMapping,
+    /// Time step (s).
+    pub dt: f64,
+    /// Gravity's magnitude (m/s^2, along -z).
+    pub gravity: f64,
+    #[serde(skip)]
+    data: String,
+    #[serde(skip)]
+    coeffs: String,
+}
+
+/// Writes `world` as a LAMMPS sample: the members of group `held` become atom type 2, of
+/// `driven` type 3, the others type 1; the box leaves `margin` (m) around the particles.
+/// Fails on what LAMMPS cannot be given the same way (see the module documentation).
+pub fn export(world: &World, contact: &ContactMaterial, [held, driven]: [&str; 2], margin: f64) -> Result<Sample> {
+    let p = &world.particles;
+    let n = p.len();
+    let mut kind = vec![1u8; n];
+    let mut grips = [0usize; 2];
+    for (k, (name, mark)) in [(held, 2u8), (driven, 3u8)].into_iter().enumerate() {
+        let group = world.group(name).ok_or_else(|| format!("the world has no group `{name}`"))?;
+        for &id in &group.members {
+            let slot = world.slot(id).ok_or_else(|| format!("group `{name}` names a missing particle"))?.index();
+            if kind[slot] != 1 {
+                return Err(format!("particle {} is in both grips", id.index()).into());
+            }
+            kind[slot] = mark;
+            grips[k] += 1;
+        }
+    }
+    if world.gravity.x != 0.0 || world.gravity.y != 0.0 || world.gravity.z > 0.0 {
+        return Err(format!("the template takes gravity along -z, not {:?}", world.gravity).into());
+    }
+    let bonds = world.bonds.as_ref().ok_or("the world has no bonds to export")?;
+    let material = &bonds.material;
+    if material.criterion != Criterion::LinearSum {
+        return Err(format!("bpm/rotational breaks on the linear sum; the bonds use {:?}", material.criterion).into());
+    }
+    if material.reference != BondReference::Creation {
+        return Err("bpm/rotational's bonds are stress-free at their first run: the reference must be Creation".into());
+    }
+    if [material.gamma_n, material.gamma_s, material.gamma_r, material.gamma_o].iter().any(|g| *g != 0.0) {
+        return Err("the export maps undamped bonds only (bpm/rotational's dampers differ from grainbond's)".into());
+    }
+    let id = |slot: u32| world.id(Slot(slot)).index() + 1;
+    let (mut lines, mut coefficients) = (String::new(), Vec::new());
+    let (mut factors, mut masses) = (0.0, 0.0);
+    for k in 0..bonds.store.len() {
+        if bonds.store.is_broken(k) {
+            continue;
+        }
+        let (i, j) = bonds.store.pair(k);
+        let (a_i, a_j) = (p.radius[i as usize], p.radius[j as usize]);
+        let state = bonds.store.state(k);
+        let distance = (p.position[i as usize] - p.position[j as usize]).norm();
+        let params = material.pair_parameters(bonds.reading, a_i, a_j);
+        let t = state.thresholds;
+        let stretch = params.k_n * (distance - (a_i + a_j - state.delta_0));
+        let springs = state.xi_s.norm() + state.xi_r.norm() + state.xi_o.norm();
+        if stretch.abs() > STRESS_FREE * t.c_n || springs != 0.0 {
+            return Err(format!(
+                "bond {}-{} is loaded (f_n = {stretch:e} N, springs {springs:e} m): bpm/rotational takes the first \
+                 run's geometry as stress-free, so export the world where the bonds were made",
+                id(i),
+                id(j)
+            )
+            .into());
+        }
+        let a_ij = a_i * a_j / (a_i + a_j);
+        let (c_i, c_j) = (a_i - 0.5 * state.delta_0, a_j - 0.5 * state.delta_0);
+        let corrected = c_i * c_j / (c_i + c_j);
+        coefficients.push(BondCoefficients {
+            kr: params.k_n,
+            ks: params.k_s,
+            kt: a_ij * a_ij * params.k_o,
+            kb: a_ij * corrected * params.k_r,
+            fcr: t.c_n,
+            fcs: t.c_s,
+            tct: t.c_o,
+            tcb: t.c_r,
+        });
+        writeln!(lines, "{} {} {} {}", coefficients.len(), coefficients.len(), id(i), id(j))?;
+        factors += bonds.reading.pair_factor(a_i, Some(a_j));
+        masses += p.mass[i as usize] * p.mass[j as usize] / (p.mass[i as usize] + p.mass[j as usize]);
+    }
+    if coefficients.is_empty() {
+        return Err("the world has no intact bond".into());
+    }
+    let bonded = coefficients.len() as f64;
+    let contact = contact_mapping(contact, factors / bonded, masses / bonded)?;
+    let (lo, hi) = bounds(world, margin);
+    let mut data = format!(
+        "LAMMPS data file: grainbond sample at t = {:e} s (xtask/src/lammps_export.rs)\n\n{n} atoms\n3 atom types\n{} \
+         bonds\n{} bond types\n\n{:e} {:e} xlo xhi\n{:e} {:e} ylo yhi\n{:e} {:e} zlo zhi\n\nAtoms # bpm/sphere\n\n",
+        world.time,
+        coefficients.len(),
+        coefficients.len(),
+        lo.x,
+        hi.x,
+        lo.y,
+        hi.y,
+        lo.z,
+        hi.z
+    );
+    // One molecule: the sample. Columns: id molecule type diameter density x y z.
+    for s in 0..n {
+        let (a, x) = (p.radius[s], p.position[s]);
+        let density = p.mass[s] / (4.0 / 3.0 * PI * a * a * a);
+        writeln!(data, "{} 1 {} {:e} {:e} {:e} {:e} {:e}", id(s as u32), kind[s], 2.0 * a, density, x.x, x.y, x.z)?;
+    }
+    data.push_str("\nVelocities\n\n");
+    for s in 0..n {
+        let (v, w) = (p.velocity[s], p.spin[s]);
+        writeln!(data, "{} {:e} {:e} {:e} {:e} {:e} {:e}", id(s as u32), v.x, v.y, v.z, w.x, w.y, w.z)?;
+    }
+    data.push_str("\nBonds\n\n");
+    data.push_str(&lines);
+    let mut coeffs = String::new();
+    for (k, c) in coefficients.iter().enumerate() {
+        // Then the four dampers, all zero.
+        writeln!(
+            coeffs,
+            "bond_coeff {} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} 0 0 0 0",
+            k + 1,
+            c.kr,
+            c.ks,
+            c.kt,
+            c.kb,
+            c.fcr,
+            c.fcs,
+            c.tct,
+            c.tcb
+        )?;
+    }
+    Ok(Sample { atoms: n, grips, bonds: coefficients, contact, dt: world.dt, gravity: -world.gravity.z, data, coeffs })
+}
+
+/// The contact constants at the mean bonded pair (`factor`, m; `reduced_mass`, kg).
+fn contact_mapping(c: &ContactMaterial, factor: f64, reduced_mass: f64) -> Result<ContactMapping> {
+    if c.mu_s != c.mu_d || c.mu_r != 0.0 || c.mu_o != 0.0 || c.gamma_t != 0.0 {
+        return Err("gran/hooke/history has one friction coefficient, no rolling or twisting resistance and the \
+                    export no tangential damping: the material needs mu_s = mu_d, mu_r = mu_o = 0, gamma_t = 0"
+            .into());
+    }
+    if c.normal_law != NormalLaw::RepulsiveOnly {
+        return Err("the template's contact is repulsive only (limit_damping)".into());
+    }
+    let kn = c.k_n * factor;
+    let gamma = match c.normal_damping {
+        NormalDamping::Restitution(e) => restitution_damping_factor(e) * (reduced_mass * kn).sqrt(),
+        NormalDamping::Coefficient(g) => g,
+    };
+    Ok(ContactMapping {
+        kn,
+        kt: c.k_t * factor,
+        gamma_n: gamma / reduced_mass,
+        mu: c.mu_s,
+        pair_factor: factor,
+        reduced_mass,
+    })
+}
+
+/// The box: the particles' extent with `margin` beyond the largest radius.
+fn bounds(world: &World, margin: f64) -> (Vector, Vector) {
+    let p = &world.particles;
+    let pad = Vector::repeat(p.largest_radius() + margin);
+    let (mut lo, mut hi) = (Vector::repeat(f64::INFINITY), Vector::repeat(f64::NEG_INFINITY));
+    for x in &p.position {
+        lo = lo.inf(x);
+        hi = hi.sup(x);
+    }
+    (lo - pad, hi + pad)
+}
+
+/// How the exported sample is loaded.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Pull {
+    /// Steps with both grips held.
+    pub relax_steps: u64,
+    /// Steps with the driven grip moving.
+    pub steps: u64,
+    /// Grip speed (m/s).
+    pub speed: f64,
+    /// Unit direction of the drive.
+    pub direction: [f64; 3],
+}
+
+/// One output step of the pull.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Point {
+    /// Grip travel `v t` (m).
+    pub travel: f64,
+    /// Pulling force along the drive (N).
+    pub force: f64,
+    /// Intact bonds.
+    pub bonds: usize,
+}
+
+/// What LAMMPS gave.
+#[derive(Clone, Debug, Serialize)]
+pub struct Run {
+    /// Every step of the pull, the first at zero travel.
+    pub points: Vec<Point>,
+    /// LAMMPS's `Loop time` of both runs (s).
+    pub loop_s: f64,
+    /// Wall time of the process (s).
+    pub wall_s: f64,
+}
+
+/// A LAMMPS binary of the peers' venv.
+pub struct Lammps {
+    exe: PathBuf,
+    lib: PathBuf,
+}
+
+impl Lammps {
+    /// The `lmp` of the venv `$LAMMPS_VENV` (default `~/.cache/grainbond-peers/lammps-venv`, which
+    /// /work/shared/peers/lammps/run.sh installs); `None` when there is none.
+    pub fn locate() -> Result<Option<Lammps>> {
+        let venv = match std::env::var_os("LAMMPS_VENV") {
+            Some(v) => PathBuf::from(v),
+            None => PathBuf::from(std::env::var_os("HOME").ok_or("HOME is not set")?)
+                .join(".cache/grainbond-peers/lammps-venv"),
+        };
+        let python = venv.join("bin/python");
+        if !python.is_file() {
+            return Ok(None);
+        }
+        let output = Command::new(&python)
+            .args(["-c", "import lammps,os;print(os.path.join(os.path.dirname(lammps.__file__),'lmp'))"])
+            .output()
+            .map_err(|e| format!("cannot start {}: {e}", python.display()))?;
+        let exe = PathBuf::from(String::from_utf8_lossy(&output.stdout).trim());
+        Ok((output.status.success() && exe.is_file()).then(|| Lammps { exe, lib: venv.join("lib") }))
+    }
+
+    /// The binary.
+    pub fn exe(&self) -> &Path {
+        &self.exe
+    }
+
+    /// Writes `sample`, its coefficients and the script into `dir` and runs LAMMPS on one core.
+    pub fn run(&self, sample: &Sample, pull: &Pull, dir: &Path) -> Result<Run> {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        for (name, text) in
+            [("sample.data", sample.data.as_str()), ("coeffs.in", &sample.coeffs), ("pull.in", TEMPLATE)]
+        {
+            std::fs::write(dir.join(name), text).map_err(|e| format!("{}: {e}", dir.join(name).display()))?;
+        }
+        let c = &sample.contact;
+        let [ex, ey, ez] = pull.direction;
+        let vars = [
+            ("data", "sample.data".to_string()),
+            ("coeffs", "coeffs.in".into()),
+            ("out", "pull.txt".into()),
+            ("dt", format!("{:e}", sample.dt)),
+            // Half the smallest bead's radius: bonds and contacts move microns between rebuilds.
+            ("skin", "5e-4".into()),
+            ("relax", pull.relax_steps.to_string()),
+            ("steps", pull.steps.to_string()),
+            ("v", format!("{:e}", pull.speed)),
+            ("ex", format!("{ex:e}")),
+            ("ey", format!("{ey:e}")),
+            ("ez", format!("{ez:e}")),
+            ("g", format!("{:e}", sample.gravity)),
+            ("kn", format!("{:e}", c.kn)),
+            ("kt", format!("{:e}", c.kt)),
+            ("gn", format!("{:e}", c.gamma_n)),
+            ("mu", format!("{:e}", c.mu)),
+        ];
+        let mut args = vec!["-in".to_string(), "pull.in".into(), "-log".into(), "log.lammps".into()];
+        args.extend(["-screen".into(), "none".into()]);
+        for (name, value) in vars {
+            args.extend(["-var".into(), name.into(), value]);
+        }
+        std::fs::write(dir.join("command.txt"), format!("{} {}\n", self.exe.display(), args.join(" ")))?;
+        let started = Instant::now();
+        let status = Command::new(&self.exe)
+            .args(&args)
+            .current_dir(dir)
+            .env("OMP_NUM_THREADS", "1")
+            .env("LD_LIBRARY_PATH", &self.lib)
+            .status()
+            .map_err(|e| format!("cannot start {}: {e}", self.exe.display()))?;
+        let wall_s = started.elapsed().as_secs_f64();
+        let log = std::fs::read_to_string(dir.join("log.lammps")).unwrap_or_default();
+        if !status.success() {
+            let error = log.lines().filter(|l| l.starts_with("ERROR")).collect::<Vec<_>>().join(" | ");
+            return Err(format!("LAMMPS failed ({status}) in {}: {error}", dir.display()).into());
+        }
+        let loop_s = log
+            .lines()
+            .filter_map(|l| l.strip_prefix("Loop time of ")?.split_whitespace().next()?.parse::<f64>().ok())
+            .sum();
+        Ok(Run { points: read_points(&dir.join("pull.txt"))?, loop_s, wall_s })
+    }
+}
+
+/// The `travel force bonds` lines of the script's output.
+fn read_points(path: &Path) -> Result<Vec<Point>> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut points = Vec::new();
+    for (k, line) in text.lines().enumerate().filter(|(_, l)| !l.starts_with('#')) {
+        let bad = || format!("{} line {}: expected `travel force bonds`, got `{line}`", path.display(), k + 1);
+        let mut words = line.split_whitespace();
+        let mut next = || words.next().ok_or_else(bad);
+        let (travel, force, bonds) = (next()?.parse()?, next()?.parse()?, next()?.parse::<f64>()?);
+        points.push(Point { travel, force, bonds: bonds as usize });
+    }
+    if points.is_empty() {
+        return Err(format!("{}: no output step", path.display()).into());
+    }
+    Ok(points)
+}

@@ -1,0 +1,542 @@
+//! `cross-code`: grainbond against LAMMPS 22Jul2025 (GRANULAR + BPM packages) on the same
+//! samples, exported by `xtask/src/lammps_export.rs`: two bonded beads in pure tension and pure
+//! shear (both profiles), and the built-in hourglass sample (`--full`), both codes under the
+//! linear-sum criterion (bpm/rotational's break rule), a constant strength, the same packing,
+//! bonds, time step, grips and pull rate. Both force curves go through grainbond's own
+//! `LoadCurve` (peak, residual, failure rule), so F_M and sigma_M are read the same way.
+
+#[path = "../lammps_export.rs"]
+mod lammps_export;
+
+use super::Context;
+use super::hourglass::{self, QUASI_STATIC};
+use super::result::{Findings, Table, Test, Verdict, quantity};
+use crate::Result;
+use grainbond::{LoadCurve, TractionResult, World, run_scene};
+use grainbond_bond::Criterion;
+use grainbond_geom::math::Vector;
+use grainbond_io::{Chart, Series, SeriesStyle};
+use grainbond_scene::{HourglassSpec, LoadEnd, Material, OutputSettings, Scene, Stage};
+use lammps_export::{Lammps, Pull, Run, Sample};
+use serde_json::json;
+
+/// Grip speed of every pull (m/s): the rate the hourglass checks take as quasi-static.
+const V: f64 = QUASI_STATIC;
+/// Time step of the two-bead pulls (s): single-bond's quick step, a 2e-5 N force step.
+const PAIR_DT: f64 = 1e-7;
+/// Bead radius of the two-bead pulls (m).
+const A: f64 = 2e-3;
+/// Tolerances: sigma_M and the peak force, the broken bonds, the single bond.
+const TOL_SIGMA: f64 = 0.03;
+const TOL_BROKEN: f64 = 0.10;
+const TOL_BOND: f64 = 0.03;
+/// Travel of the curves kept for the figure and the table (m).
+const CURVE_KEEP: f64 = 1e-4;
+
+/// One code's pull, read by grainbond's `LoadCurve`.
+struct Side {
+    traction: TractionResult,
+    /// Stored points (travel m, force N), up to `CURVE_KEEP`.
+    curve: Vec<(f64, f64)>,
+    broken_before: usize,
+    broken_in_load: usize,
+    /// Slope of the rise (N/m), between a fifth and four fifths of the peak.
+    slope: Option<f64>,
+    wall_s: f64,
+}
+
+/// The hourglass material (Table 1, scaled stiffness) with the linear-sum criterion.
+fn linear_sum(spec: &mut HourglassSpec) {
+    spec.bond.criterion = Criterion::LinearSum;
+}
+
+/// No checkpoints, plots or snapshots.
+fn silent() -> OutputSettings {
+    OutputSettings { vtk_interval: None, checkpoint_interval: None, final_checkpoint: false, plot: false }
+}
+
+/// Two touching 4 mm beads of the hourglass material, bonded, the lower held, the upper held
+/// then driven along `direction` until the bond has failed.
+fn pair_scene(direction: Vector) -> Result<Scene> {
+    let mut spec = HourglassSpec::default();
+    linear_sum(&mut spec);
+    let material = Material {
+        density: spec.density,
+        contact: spec.contact.clone(),
+        bond: Some(spec.bond.clone()),
+        bond_strength_file: None,
+    };
+    let glass = ron::to_string(&material)?;
+    let v = V * direction;
+    let text = format!(
+        r#"Scene(
+    name: "cross-code bond pair",
+    materials: {{ "glass": {glass} }},
+    particles: [Explicit([
+        (position: (0.0, 0.0, 0.0), radius: {A:e}, material: "glass"),
+        (position: (0.0, 0.0, {:e}), radius: {A:e}, material: "glass"),
+    ])],
+    gravity: (0.0, 0.0, -9.81),
+    time_step: Fixed({PAIR_DT:e}),
+    record: (interval: 1.0, probes: []),
+    stages: [
+        Bond((material: "glass", tolerance: 1e-9)),
+        Assign((group: "lower", select: Ids([0]), motion: Some(Fixed))),
+        Assign((group: "upper", select: Ids([1]), motion: Some(Fixed))),
+        Assign((group: "upper", select: Group("upper"), motion: Some(Driven(({:e}, {:e}, {:e}))))),
+        Load((group: "upper", until: Failure(drop_fraction: 0.1, confirm_displacement: 2e-6, max_displacement: 1e-5))),
+    ],
+    output: (final_checkpoint: false, plot: false),
+)"#,
+        2.0 * A,
+        v.x,
+        v.y,
+        v.z
+    );
+    Ok(Scene::from_ron(&text, "cross-code bond pair")?)
+}
+
+/// The world of `scene` where its bonds were made and both grips are held: the stages before
+/// the first `Run` or driven assignment.
+fn export_world(scene: &Scene) -> Result<World> {
+    let mut head = scene.clone();
+    let end = head
+        .stages
+        .iter()
+        .position(|s| match s {
+            Stage::Run(_) | Stage::Load(_) => true,
+            Stage::Assign(a) => matches!(a.motion, Some(grainbond_scene::MotionSpec::Driven(_))),
+            _ => false,
+        })
+        .ok_or("the scene never runs or drives a grip")?;
+    head.stages.truncate(end);
+    head.output = silent();
+    Ok(run_scene(&head, None)?.world)
+}
+
+/// The `Failure` end of `scene`'s load stage, its section diameter.
+fn load_end(scene: &Scene) -> Result<(LoadEnd, Option<f64>)> {
+    scene
+        .stages
+        .iter()
+        .find_map(|s| match s {
+            Stage::Load(l) => Some((l.until.clone(), l.section_diameter)),
+            _ => None,
+        })
+        .ok_or_else(|| "the scene has no load stage".into())
+}
+
+/// LAMMPS's points through grainbond's `LoadCurve`, stopped where grainbond's load stage would.
+fn lammps_side(sample: &Sample, run: &Run, until: &LoadEnd, diameter: Option<f64>) -> Result<Side> {
+    let drop = match until {
+        LoadEnd::Failure { drop_fraction, .. } => Some(*drop_fraction),
+        _ => None,
+    };
+    let mut curve = LoadCurve::default();
+    let mut last = 0;
+    for (k, p) in run.points.iter().enumerate() {
+        let time = p.travel / V;
+        curve.push(p.travel, time, p.force, drop);
+        last = k;
+        if curve.finished(until, p.travel, time) {
+            break;
+        }
+    }
+    let start = run.points.first().ok_or("LAMMPS gave no point")?.bonds;
+    let traction = curve.result("driven", diameter, until);
+    Ok(Side {
+        slope: slope(&curve.displacement, &curve.force, &traction),
+        curve: kept(&curve.displacement, &curve.force),
+        traction,
+        broken_before: sample.bonds.len().saturating_sub(start),
+        broken_in_load: start.saturating_sub(run.points[last].bonds),
+        wall_s: run.wall_s,
+    })
+}
+
+fn kept(d: &[f64], f: &[f64]) -> Vec<(f64, f64)> {
+    d.iter().zip(f).take_while(|(d, _)| **d <= CURVE_KEEP).map(|(d, f)| (*d, *f)).collect()
+}
+
+/// Least-squares slope of the force against travel before the peak, where the rise above the
+/// first force lies between 20 % and 80 % of the peak's.
+fn slope(d: &[f64], f: &[f64], t: &TractionResult) -> Option<f64> {
+    let base = *f.first()?;
+    let rise = t.peak_force_n - base;
+    let points: Vec<(f64, f64)> = d
+        .iter()
+        .zip(f)
+        .filter(|(x, y)| **x <= t.displacement_at_peak_m && (**y - base) >= 0.2 * rise && (**y - base) <= 0.8 * rise)
+        .map(|(x, y)| (*x, *y))
+        .collect();
+    let n = points.len() as f64;
+    if n < 3.0 {
+        return None;
+    }
+    let (mx, my) = (points.iter().map(|p| p.0).sum::<f64>() / n, points.iter().map(|p| p.1).sum::<f64>() / n);
+    let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    (sxx > 0.0).then(|| sxy / sxx)
+}
+
+/// The force of `curve` at travel `d`, linear between stored points.
+fn force_at(curve: &[(f64, f64)], d: f64) -> Option<f64> {
+    let k = curve.iter().position(|p| p.0 >= d)?;
+    if k == 0 {
+        return Some(curve[0].1);
+    }
+    let ((d0, f0), (d1, f1)) = (curve[k - 1], curve[k]);
+    Some(f0 + (f1 - f0) * (d - d0) / (d1 - d0).max(f64::MIN_POSITIVE))
+}
+
+/// A pull of two bonded beads in both codes.
+fn pair(ctx: &Context, lammps: &Lammps, name: &str, direction: Vector) -> Result<(Side, Side, Sample)> {
+    ctx.progress(format!("bond pair in {name}: grainbond"));
+    let scene = pair_scene(direction)?;
+    let (until, diameter) = load_end(&scene)?;
+    let world = export_world(&scene)?;
+    let margin = 1e-3;
+    let sample = lammps_export::export(&world, &scene.materials["glass"].contact, ["lower", "upper"], margin)?;
+    let outcome = run_scene(&scene, None)?;
+    let traction = outcome.summary.traction.first().ok_or("no load stage result")?.clone();
+    let curve = outcome.curves.first().ok_or("no load curve")?;
+    let broken = outcome.world.bonds.as_ref().map_or(0, |b| b.broken.len());
+    let grainbond = Side {
+        slope: slope(&curve.displacement, &curve.force, &traction),
+        curve: kept(&curve.displacement, &curve.force),
+        traction,
+        broken_before: 0,
+        broken_in_load: broken,
+        wall_s: outcome.summary.wall_time_s,
+    };
+    ctx.progress(format!("bond pair in {name}: LAMMPS"));
+    let steps = (max_travel(&until) / (V * PAIR_DT)).ceil() as u64 + 1;
+    let pull = Pull { relax_steps: 0, steps, speed: V, direction: [direction.x, direction.y, direction.z] };
+    let run = lammps.run(&sample, &pull, &ctx.out.join("runs").join(ctx.check_name()).join(format!("pair-{name}")))?;
+    Ok((grainbond, lammps_side(&sample, &run, &until, diameter)?, sample))
+}
+
+fn max_travel(until: &LoadEnd) -> f64 {
+    match until {
+        LoadEnd::Failure { max_displacement, .. } | LoadEnd::Displacement(max_displacement) => *max_displacement,
+        LoadEnd::Time(t) => t * V,
+    }
+}
+
+/// The hourglass in both codes: grainbond's pull of the packing of seed 1, and LAMMPS on the
+/// world of that pull where its bonds were made.
+fn sample_pull(ctx: &Context, lammps: &Lammps) -> Result<(Side, Side, Sample, hourglass::Pull)> {
+    let mut spec = HourglassSpec { pull_velocity: V, ..HourglassSpec::default() };
+    linear_sum(&mut spec);
+    let packing = hourglass::packing(ctx, &spec)?;
+    let scene = hourglass::pull_scene(&spec, &packing)?;
+    let (until, diameter) = load_end(&scene)?;
+    let p = hourglass::shared_pull(ctx, &format!("seed{}-LinearSum-{}", spec.seed, hourglass::rate_label(V)), &scene)?;
+    let world = export_world(&scene)?;
+    let material = scene.material_names().first().map(|s| s.to_string()).ok_or("no material")?;
+    // A centimetre of box beyond the beads: the grip travels at most a millimetre.
+    let sample = lammps_export::export(&world, &scene.materials[&material].contact, ["lower", "upper"], 1e-2)?;
+    let relax_steps = ((p.load_start_s - world.time) / world.dt).round() as u64;
+    let steps = (max_travel(&until) / (V * world.dt)).ceil() as u64 + 1;
+    ctx.progress(format!(
+        "hourglass in LAMMPS: {} beads, {} bonds, {relax_steps} steps held, then up to {steps} pulling (about a minute)",
+        sample.atoms,
+        sample.bonds.len()
+    ));
+    let pull = Pull { relax_steps, steps, speed: V, direction: [0.0, 0.0, 1.0] };
+    let run = lammps.run(&sample, &pull, &ctx.out.join("runs").join(ctx.check_name()).join("hourglass"))?;
+    let lammps_side = lammps_side(&sample, &run, &until, diameter)?;
+    let t = &p.traction;
+    let grainbond = Side {
+        slope: None,
+        curve: p.curve.clone(),
+        traction: t.clone(),
+        broken_before: p.broken_before_load,
+        broken_in_load: (p.broken.total() as usize).saturating_sub(p.broken_before_load),
+        wall_s: p.wall_s,
+    };
+    Ok((grainbond, lammps_side, sample, p))
+}
+
+fn side_row(label: &str, s: &Side) -> Vec<String> {
+    let t = &s.traction;
+    vec![
+        label.into(),
+        format!("{:.4}", t.peak_force_n),
+        format!("{:.4}", t.residual_force_n),
+        format!("{:.4}", t.strength_force_n),
+        t.sigma_m_kpa.map_or("-".into(), |x| format!("{x:.3}")),
+        format!("{:.3}", t.displacement_at_peak_m * 1e6),
+        s.slope.map_or("-".into(), |k| quantity(k, "N/m")),
+        format!("{}", s.broken_before),
+        format!("{}", s.broken_in_load),
+        format!("{:.1}", t.displacement_m * 1e6),
+        if t.failed { "yes".into() } else { "no (travel limit)".into() },
+        format!("{:.1}", s.wall_s),
+    ]
+}
+
+const SIDE_HEADER: [&str; 12] = [
+    "run",
+    "peak (N)",
+    "residual (N)",
+    "F_M (N)",
+    "sigma_M (kPa)",
+    "travel at peak (um)",
+    "slope (20-80 % of the rise)",
+    "bonds broken before the pull",
+    "bonds broken in the pull",
+    "travel (um)",
+    "failure confirmed",
+    "wall (s)",
+];
+
+/// Both curves at a dozen travels up to twice the later peak.
+fn curve_table(caption: String, g: &Side, l: &Side) -> Table {
+    let mut table = Table::new(caption, &["travel (um)", "grainbond F (N)", "LAMMPS F (N)", "difference"]);
+    let end = (2.0 * g.traction.displacement_at_peak_m.max(l.traction.displacement_at_peak_m)).min(CURVE_KEEP);
+    for k in 0..=12 {
+        let d = end * k as f64 / 12.0;
+        let (a, b) = (force_at(&g.curve, d), force_at(&l.curve, d));
+        let cell = |x: Option<f64>| x.map_or("-".into(), |x| format!("{x:.4}"));
+        let diff = match (a, b) {
+            (Some(a), Some(b)) => format!("{:+.4} N", a - b),
+            _ => "-".into(),
+        };
+        table.row(vec![format!("{:.2}", d * 1e6), cell(a), cell(b), diff]);
+    }
+    table
+}
+
+fn series(name: &str, s: &Side) -> Series {
+    Series::new(name, s.curve.iter().map(|(d, f)| (d * 1e6, *f)).collect(), SeriesStyle::Line)
+}
+
+fn unavailable() -> Findings {
+    Findings {
+        title: "grainbond against LAMMPS".into(),
+        summary: "LAMMPS is not installed: nothing compared".into(),
+        method: String::new(),
+        tests: vec![Test::holds(
+            "LAMMPS available",
+            "/work/shared/peers/lammps/run.sh installs LAMMPS 22Jul2025 (GRANULAR + BPM) into \
+             ~/.cache/grainbond-peers/lammps-venv ($LAMMPS_VENV to use another venv)",
+            "an lmp binary in the venv",
+            "none found: run /work/shared/peers/lammps/run.sh 2 2 2 1 10 once to install it",
+            false,
+        )],
+        tables: Vec::new(),
+        figures: Vec::new(),
+        notes: Vec::new(),
+        data: serde_json::Value::Null,
+    }
+}
+
+pub fn run(ctx: &Context) -> Result<Findings> {
+    let Some(lammps) = Lammps::locate()? else {
+        return Ok(unavailable());
+    };
+    let reference = |what: &str| {
+        format!(
+            "LAMMPS 22Jul2025 ({}) on the export: gran/hooke/history + bpm/rotational, linear sum, {what}",
+            lammps.exe().display()
+        )
+    };
+    let mut tests = vec![Test::holds(
+        "LAMMPS available",
+        "the peers' venv",
+        "an lmp binary",
+        lammps.exe().display().to_string(),
+        true,
+    )];
+    let mut tables = Vec::new();
+    let mut figures = Vec::new();
+    let mut data = serde_json::Map::new();
+
+    let mut pairs = Table::new(
+        format!("Two bonded 4 mm beads, lower held, upper driven at {V:e} m/s, dt = {PAIR_DT:e} s"),
+        &SIDE_HEADER,
+    );
+    let mut chart = Chart::new("One bond, grainbond against LAMMPS", "grip travel (um)", "pulling force (N)");
+    for (name, direction) in [("tension", Vector::z()), ("shear", Vector::x())] {
+        let (g, l, sample) = pair(ctx, &lammps, name, direction)?;
+        let what = format!("two beads in pure {name}, dt = {PAIR_DT:e} s, v = {V:e} m/s");
+        tests.push(Test::relative(
+            format!("{name}: break force F_M"),
+            reference(&what),
+            l.traction.strength_force_n,
+            g.traction.strength_force_n,
+            "N",
+            TOL_BOND,
+        ));
+        if let (Some(kg), Some(kl)) = (g.slope, l.slope) {
+            tests.push(Test::relative(
+                format!("{name}: stiffness (slope of the rise)"),
+                reference(&what),
+                kl,
+                kg,
+                "N/m",
+                TOL_BOND,
+            ));
+        }
+        pairs.row(side_row(&format!("{name}, grainbond"), &g));
+        pairs.row(side_row(&format!("{name}, LAMMPS"), &l));
+        chart.series.push(series(&format!("{name}, grainbond"), &g));
+        chart.series.push(series(&format!("{name}, LAMMPS"), &l));
+        data.insert(
+            name.into(),
+            json!({"grainbond": g.traction, "lammps": l.traction, "bond": sample.bonds.first(),
+            "slope_n_m": {"grainbond": g.slope, "lammps": l.slope}}),
+        );
+    }
+    tables.push(pairs);
+    figures.push(ctx.figure(&chart, "cross_code_bond", "One bond in tension and in shear, grainbond and LAMMPS")?);
+
+    let mut notes = vec![
+        "bpm/rotational's bonds are total-rotation springs (the relative orientation of the two beads, Wang & Mora \
+         2009); grainbond's are incremental (xi += v dt, rotated into the present geometry). They agree to first order \
+         in the rotations, which stay below 1e-3 rad here."
+            .into(),
+        "bpm/rotational puts the shear arm at half the bond length on both beads, grainbond at the corrected radii a'_i, \
+         a'_j: for unequal beads (3.2-4.8 mm) the shear that relative rotation gives and its torque share differ."
+            .into(),
+        "gran/hooke/history has one Kn, Kt and gamma_n: contacts get grainbond's values at the mean bonded pair, where \
+         grainbond scales them pair by pair (k = 4 k a_i a_j/(a_i + a_j), gamma_n from e = 0.3 and the pair's mass). \
+         Bonded pairs have no contact in either code; contacts act only between beads that touch anew or whose bond \
+         broke."
+            .into(),
+    ];
+    if ctx.full {
+        let (g, l, sample, p) = sample_pull(ctx, &lammps)?;
+        let what = format!(
+            "the hourglass of pour seed 1 ({} beads, {} bonds, C = 0.42 N constant), v = {V:e} m/s, dt = {:e} s, same \
+             F_M rule",
+            sample.atoms,
+            sample.bonds.len(),
+            sample.dt
+        );
+        let sigma = |s: &Side| s.traction.sigma_m_kpa.ok_or("the load stage has no section diameter");
+        tests.push(Test::relative("hourglass: sigma_M", reference(&what), sigma(&l)?, sigma(&g)?, "kPa", TOL_SIGMA));
+        tests.push(Test::relative(
+            "hourglass: peak force",
+            reference(&what),
+            l.traction.peak_force_n,
+            g.traction.peak_force_n,
+            "N",
+            TOL_SIGMA,
+        ));
+        tests.push(Test::relative(
+            "hourglass: bonds broken in the pull",
+            reference(&what),
+            l.broken_in_load as f64,
+            g.broken_in_load as f64,
+            "",
+            TOL_BROKEN,
+        ));
+        tests.push(Test::compare(
+            "hourglass: travel at the peak",
+            reference(&what),
+            l.traction.displacement_at_peak_m,
+            g.traction.displacement_at_peak_m,
+            "m",
+        ));
+        let mut table = Table::new(format!("The hourglass, {what}"), &SIDE_HEADER);
+        table.row(side_row("grainbond", &g));
+        table.row(side_row("LAMMPS", &l));
+        tables.push(table);
+        tables.push(curve_table("The hourglass's pulling force at the same travels".into(), &g, &l));
+        let c = &sample.contact;
+        let mut mapping = Table::new("The LAMMPS constants of the export", &["constant", "value"]);
+        let k = &sample.bonds;
+        let range = |f: fn(&lammps_export::BondCoefficients) -> f64| {
+            let (lo, hi) = k.iter().map(f).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+            format!("{} to {}", quantity(lo, ""), quantity(hi, ""))
+        };
+        for (name, value) in [
+            ("bond types (one a bond)", format!("{}", k.len())),
+            ("Kr = k_n^b (N/m)", range(|b| b.kr)),
+            ("Ks = k_s^b (N/m)", range(|b| b.ks)),
+            ("Kb = a_ij a'_ij k_r^b (N m/rad)", range(|b| b.kb)),
+            ("Kt = a_ij^2 k_o^b (N m/rad)", range(|b| b.kt)),
+            ("Fcr, Fcs (N)", format!("{}, {}", range(|b| b.fcr), range(|b| b.fcs))),
+            ("Tcb, Tct (N m)", format!("{}, {}", range(|b| b.tcb), range(|b| b.tct))),
+            ("contact Kn, Kt (N/m)", format!("{}, {}", quantity(c.kn, ""), quantity(c.kt, ""))),
+            ("contact gamma_n (1/s), mu", format!("{}, {}", quantity(c.gamma_n, ""), c.mu)),
+            ("grips: held, driven atoms", format!("{}, {}", sample.grips[0], sample.grips[1])),
+        ] {
+            mapping.row(vec![name.into(), value]);
+        }
+        tables.push(mapping);
+        let mut chart = Chart::new(
+            "Hourglass traction test, grainbond against LAMMPS",
+            "upper grip travel (um)",
+            "pulling force F_z (N)",
+        );
+        chart.series.push(series("grainbond", &g));
+        chart.series.push(series("LAMMPS", &l));
+        figures.push(ctx.figure(
+            &chart,
+            "cross_code_hourglass",
+            format!("Pulling force against grip travel, pour seed 1, linear sum, {V:e} m/s, both codes"),
+        )?);
+        data.insert(
+            "hourglass".into(),
+            json!({"grainbond": g.traction, "lammps": l.traction,
+            "broken": {"grainbond": [g.broken_before, g.broken_in_load], "lammps": [l.broken_before, l.broken_in_load]},
+            "contact": sample.contact, "bonds": sample.bonds.len(), "steps": p.steps}),
+        );
+    } else {
+        notes.push(
+            "The hourglass comparison runs with `--full` (about two minutes: the grainbond pull and LAMMPS).".into(),
+        );
+    }
+    let failed = tests.iter().filter(|t| t.verdict == Verdict::Fail).count();
+    Ok(Findings {
+        title: "grainbond against LAMMPS".into(),
+        summary: format!("{} of {} cross-code quantities within tolerance", tests.len() - failed, tests.len()),
+        method: format!(
+            "The same samples in both codes. grainbond runs its scene; `xtask/src/lammps_export.rs` writes the world \
+             where the bonds were made (both grips held) as a LAMMPS data file (atom_style bpm/sphere, one bond type a \
+             bond) and `data/lammps/pull.in` holds the grips for the scene's relaxation, then moves the driven grip at \
+             {V:e} m/s (fix move) with the same time step, printing the pulling force (-sum of the forces on the grip + \
+             its weight) and the intact bonds every step. Both force curves go through grainbond's LoadCurve: peak, \
+             residual, F_M = peak - residual, sigma_M = F_M/(pi/4 D^2), the load stage's failure rule. Mapping: Kr = \
+             k_n^b, Ks = k_s^b, Kb = a_ij a'_ij k_r^b, Kt = a_ij^2 k_o^b, Fcr = C_n, Fcs = C_s, Tcb = C_r, Tct = C_o, \
+             no damping, smooth no; bpm/rotational breaks when Fr/Fcr + |Fs|/Fcs + |Tb|/Tcb + |Tt|/Tct >= 1, \
+             grainbond's LinearSum. Tolerances: sigma_M and the peak {:.0} %, broken bonds {:.0} %, one bond {:.0} %.",
+            100.0 * TOL_SIGMA,
+            100.0 * TOL_BROKEN,
+            100.0 * TOL_BOND
+        ),
+        tests,
+        tables,
+        figures,
+        notes,
+        data: serde_json::Value::Object(data),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_slope_of_a_ramp_is_its_stiffness() {
+        let d: Vec<f64> = (0..100).map(|k| k as f64 * 1e-8).collect();
+        let f: Vec<f64> = d.iter().map(|x| 1e-3 + 2e5 * x).collect();
+        let t = TractionResult {
+            group: "g".into(),
+            peak_force_n: *f.last().unwrap(),
+            displacement_at_peak_m: *d.last().unwrap(),
+            residual_force_n: 0.0,
+            strength_force_n: 0.0,
+            sigma_m_kpa: None,
+            displacement_m: 1e-6,
+            failed: false,
+        };
+        assert!((slope(&d, &f, &t).unwrap() / 2e5 - 1.0).abs() < 1e-9);
+        let curve: Vec<(f64, f64)> = d.iter().copied().zip(f.iter().copied()).collect();
+        assert!((force_at(&curve, 0.5e-8).unwrap() - (1e-3 + 1e-3)).abs() < 1e-12);
+        assert!(force_at(&curve, 1.0).is_none());
+    }
+}
