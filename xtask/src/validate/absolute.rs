@@ -62,19 +62,26 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     }
     let (_, _, scaled_bonded) = critical[0];
     let (_, _, absolute_bonded) = critical[1];
-    tests.push(Test::holds(
-        "Table 1's dt under the scaled reading",
-        "within the scene's dt_safety 1.3 of the bonded bound (docs/decisions.md)",
-        "dt <= 1.3 dt_crit",
+    tests.push(Test::info(
+        "Table 1's dt under the scaled reading against the engine's bonded bound",
+        "the engine's bound is a Gershgorin bound, below the true limit; whether the step is stable is judged \
+         by the relaxation run below",
+        "-",
         format!("dt = {:.2} dt_crit", scaled.time_step / scaled_bonded),
-        scaled.time_step <= 1.3 * scaled_bonded,
     ));
+    // The model's own estimate (MODEL.md 5) for the stiffest pair, two 4 mm beads, in the engine's
+    // absence: under the absolute reading Table 1's dt must lie above it.
+    let formula_critical = 2.0 / (2.0 * 5.1e7 / m).sqrt();
     tests.push(Test::holds(
         "Table 1's dt under the absolute reading",
-        "MODEL.md 4: about three times above the critical step",
-        "dt > dt_crit",
-        format!("dt = {:.1} dt_crit (bonded bound)", absolute.time_step / absolute_bonded),
-        absolute.time_step > absolute_bonded,
+        "MODEL.md 5: dt_crit = 2/sqrt(2k/m) for two 4 mm beads, k = 5.1e7 N/m",
+        format!("dt > {}", quantity(formula_critical, "s")),
+        format!(
+            "dt = {:.2} x the formula's step ({:.1} x the engine's bonded bound)",
+            absolute.time_step / formula_critical,
+            absolute.time_step / absolute_bonded
+        ),
+        absolute.time_step > formula_critical,
     ));
     ctx.progress("the absolute reading at Table 1's dt (must be refused)");
     let refusal = run_scene(&pull_scene(&absolute, &packing)?, None);
@@ -113,7 +120,20 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             scene = stable(scene);
         }
         ctx.progress(format!("{name} reading: bonding the packing as settled, 10 ms of relaxation"));
-        let outcome = run_scene(&scene, None)?;
+        let outcome = run_scene(&scene, None);
+        if name == "scaled" {
+            tests.push(Test::holds(
+                "Table 1's dt under the scaled reading keeps the bonded packing stable",
+                "energy balance: the watchdog stops a run whose kinetic energy exceeds 10 x the energy it received",
+                "10 ms of relaxation without divergence",
+                match &outcome {
+                    Ok(o) => format!("ran {} steps", o.summary.steps),
+                    Err(e) => format!("{e}"),
+                },
+                outcome.is_ok(),
+            ));
+        }
+        let outcome = outcome?;
         let bonds = outcome.summary.bonds.as_ref().ok_or("no bonds")?;
         relaxation.row(vec![
             name.into(),

@@ -13,7 +13,7 @@
 
 use super::Context;
 use super::hourglass::{
-    EXPERIMENT_KPA, PAPER_MAX_KPA, POUR_SEEDS, PULL_HEADER, QUASI_STATIC, bookkeeping_test, describe, load_end,
+    EXPERIMENT_KPA, EXPERIMENT_RANGE_KPA, POUR_SEEDS, PULL_HEADER, QUASI_STATIC, bookkeeping_test, describe, load_end,
     packing, pull_row, pull_scene, shared_pull, sigma, with_load_end,
 };
 use super::result::{Findings, Table, Test};
@@ -25,9 +25,6 @@ use serde_json::json;
 /// The single-bond measurement (MODEL.md 7): mean and standard deviation (N).
 const MEASURED_MEAN: f64 = 0.421;
 const MEASURED_SD: f64 = 0.225;
-/// The experiments' range (kPa): about 30 kPa with a large spread; read here as 30 kPa within
-/// the paper's largest simulated value, 35 kPa, on either side: 25 to 35 kPa.
-const RANGE_KPA: (f64, f64) = (2.0 * EXPERIMENT_KPA - PAPER_MAX_KPA, PAPER_MAX_KPA);
 /// Most evaluations of the search.
 const MAX_EVALUATIONS: usize = 10;
 
@@ -140,16 +137,21 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         Ok(sum / seeds.len() as f64)
     };
     let s0 = evaluate(c0)?;
-    let inside = (RANGE_KPA.0..=RANGE_KPA.1).contains(&s0);
-    let mut tests = vec![Test::info(
-        format!("quasi-static sigma_M with C = {c0} N"),
-        format!(
-            "the experiments' range: about 30 kPa, read as {} to {} kPa (the paper's simulations reached 35 kPa)",
-            RANGE_KPA.0, RANGE_KPA.1
-        ),
-        format!("{} to {} kPa", RANGE_KPA.0, RANGE_KPA.1),
-        format!("{s0:.2} kPa: {}", if inside { "inside" } else { "outside" }),
-    )];
+    let inside = (EXPERIMENT_RANGE_KPA.0..=EXPERIMENT_RANGE_KPA.1).contains(&s0);
+    let mut tests = vec![
+        Test::holds(
+            format!("quasi-static sigma_M of the Table 1 model (C = {c0} N)"),
+            format!(
+                "the experiments: about 30 kPa with a large spread, read as {} to {} kPa (MODEL.md 7; the paper's \
+                 simulations reached 35 kPa)",
+                EXPERIMENT_RANGE_KPA.0, EXPERIMENT_RANGE_KPA.1
+            ),
+            format!("{} to {} kPa", EXPERIMENT_RANGE_KPA.0, EXPERIMENT_RANGE_KPA.1),
+            format!("{s0:.2} kPa, {:.2} of 30 kPa", s0 / EXPERIMENT_KPA),
+            inside,
+        )
+        .against_experiment(),
+    ];
     let evaluations = if inside {
         vec![(c0, s0)]
     } else {
@@ -158,21 +160,27 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     };
     let (c, s) = *evaluations.last().ok_or("no evaluation")?;
     tests.extend(bookkeeping_test(&all));
-    tests.push(Test::relative(
+    tests.push(Test::info(
         "sigma_M at the calibrated C",
-        format!("the experiment's {EXPERIMENT_KPA} kPa, the search's tolerance"),
-        EXPERIMENT_KPA,
-        s,
-        "kPa",
-        tolerance,
+        format!("the search stops within {} % of the experiment's {EXPERIMENT_KPA} kPa", 100.0 * tolerance),
+        format!("{EXPERIMENT_KPA} kPa"),
+        format!("{s:.2} kPa after {} evaluations", evaluations.len()),
     ));
-    tests.push(Test::compare(
-        "calibrated bond strength C",
-        format!("single paraffin bond, measured: {MEASURED_MEAN} +/- {MEASURED_SD} N (MODEL.md 7)"),
-        MEASURED_MEAN,
-        c,
-        "N",
-    ));
+    let z = (c - MEASURED_MEAN) / MEASURED_SD;
+    tests.push(
+        Test::within(
+            "calibrated bond strength C against the measured single-bond strength",
+            format!(
+                "single paraffin bond, measured: {MEASURED_MEAN} +/- {MEASURED_SD} N (MODEL.md 7); within 2 sd; the \
+                 error is in sd"
+            ),
+            (MEASURED_MEAN, c),
+            "N",
+            MEASURED_SD,
+            2.0,
+        )
+        .against_experiment(),
+    );
     let mut search = Table::new(
         "The search: each row a full hourglass run",
         &["evaluation", "C (N)", "sigma_M (kPa)", "sigma_M / 30 kPa"],
@@ -189,12 +197,11 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         title: "Calibration of the bond strength against the experiment".into(),
         summary: format!(
             "with C = {c0} N sigma_M = {s0:.2} kPa ({} the experiments' {}-{} kPa); C = {c:.3} N gives {s:.2} kPa, \
-             {:.1} times the measured {MEASURED_MEAN} N ({:+.1} sd)",
+             {:.1} times the measured {MEASURED_MEAN} N ({z:+.1} sd)",
             if inside { "inside" } else { "outside" },
-            RANGE_KPA.0,
-            RANGE_KPA.1,
+            EXPERIMENT_RANGE_KPA.0,
+            EXPERIMENT_RANGE_KPA.1,
             c / MEASURED_MEAN,
-            (c - MEASURED_MEAN) / MEASURED_SD
         ),
         method: format!(
             "{} sigma_M is the mean over pour seeds {seeds:?}, each run with every bond at strength C and its thresholds from it (C_n = C, \
@@ -211,6 +218,14 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         tables: vec![search, runs],
         figures: Vec::new(),
         notes: vec![
+            format!(
+                "Against the experiment: with the measured mean strength the model gives {:.2} of the experiments' \
+                 30 kPa, and the strength that reaches 30 kPa lies {z:+.1} sd from the measured mean, where the \
+                 measured bonds themselves scatter within about 2 sd. The bond strength alone does not close the \
+                 gap; the candidates (grips, packing and coordination, criterion, scatter, the missing damage law) \
+                 are listed with their checks' findings in the report's section \"The model against the experiment\".",
+                s0 / EXPERIMENT_KPA
+            ),
             "Every force of the model but gravity scales with C when the thresholds do and the stiffness does not: \
              the bonds stretch C/k before breaking, so the peak travel grows with C while the weight hanging on \
              the grip does not. sigma_M is therefore close to, not exactly, proportional to C."
@@ -222,7 +237,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
                 .into(),
         ],
         data: json!({
-            "c_n": c0, "sigma_m_kpa": s0, "inside": inside, "range_kpa": RANGE_KPA,
+            "c_n": c0, "sigma_m_kpa": s0, "inside": inside, "range_kpa": EXPERIMENT_RANGE_KPA,
             "calibrated_c_n": c, "calibrated_sigma_m_kpa": s,
             "evaluations": evaluations.iter().map(|(c, s)| json!({"c_n": c, "sigma_m_kpa": s})).collect::<Vec<_>>(),
         }),

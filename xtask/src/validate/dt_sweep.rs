@@ -2,16 +2,23 @@
 //! engine's critical step (MODEL.md section 5), for a spinning bonded pair and a small bonded
 //! lattice; where the integration really becomes unstable; and the guard that refuses a step
 //! above the critical one.
+//!
+//! The error is judged against velocity Verlet's own analysis: for a linear system it is of
+//! second order in dt, and it is bounded. Each normal mode of frequency omega keeps
+//! `E' = E_kin + (1 - q) E_pot` exactly, with `q = (omega dt)^2/4`, so the energy of the whole
+//! system stays within `q/(1 - q)` of its start for the fastest mode's `q` (below the stability
+//! limit `omega dt < 2`). The pair's fastest frequency is known (`omega^2 = 7 k_s/m`); the
+//! lattice's lies below the engine's Gershgorin bound `2/dt_crit`, which gives a looser bound.
 
 use super::Context;
-use super::math::bead_mass;
+use super::math::{bead_mass, log_log_slope};
 use super::result::{Findings, Table, Test, Verdict};
 use crate::Result;
 use grainbond::{RunError, World, run_scene};
 use grainbond_bond::bond_energy;
 use grainbond_geom::sphere_sphere;
 use grainbond_io::{Chart, HLine, Series, SeriesStyle};
-use grainbond_scene::{Scene, Stage};
+use grainbond_scene::{HourglassSpec, Scene, Stage};
 use rand::{Rng, SeedableRng};
 use serde_json::json;
 use std::f64::consts::PI;
@@ -22,10 +29,23 @@ const A: f64 = 2e-3;
 /// Pair spring of two 4 mm beads under the scaled reading (N/m).
 const K: f64 = 5.1e7 * 2.0 * A;
 
+/// The largest time-step fraction of the fit of the error's order: well inside the asymptotic
+/// range (omega dt below 0.4 for the pair).
+const ASYMPTOTIC: f64 = 0.2;
+
 /// A test system: its particles (RON entries).
 struct System {
     name: &'static str,
     particles: String,
+    /// Its fastest frequency, or an upper bound on it (rad/s); `None`: the engine's bound.
+    omega_max: Option<f64>,
+}
+
+/// Velocity Verlet's bound on the relative energy error of a linear system whose fastest mode
+/// has `omega dt` (module docs); `None` at or beyond the stability limit.
+fn verlet_bound(omega_dt: f64) -> Option<f64> {
+    let q = 0.25 * omega_dt * omega_dt;
+    (q < 1.0).then(|| q / (1.0 - q))
 }
 
 fn bead(x: [f64; 3], v: [f64; 3], w: [f64; 3]) -> String {
@@ -47,9 +67,10 @@ fn systems() -> Vec<System> {
         let (v, w) = (random(1e-3), random(0.5));
         lattice += &bead(x, v, w);
     }
+    let omega = (7.0 * K / bead_mass(A)).sqrt();
     vec![
-        System { name: "spinning bonded pair", particles: pair },
-        System { name: "bonded 3x3x3 lattice, random velocities and spins", particles: lattice },
+        System { name: "spinning bonded pair", particles: pair, omega_max: Some(omega) },
+        System { name: "bonded 3x3x3 lattice, random velocities and spins", particles: lattice, omega_max: None },
     ]
 }
 
@@ -158,9 +179,11 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     chart.y_log = true;
     chart.hlines.push(HLine::new(format!("diverged (drawn at {DIVERGED:e})"), DIVERGED));
     let mut data = Vec::new();
+    let mut data_rows = Vec::new();
     for system in systems() {
         let critical = bonded_world(&scene(&system, 1e-9, false, duration)?)?.stability().critical;
         ctx.progress(format!("{}: dt_crit = {critical:.4e} s", system.name));
+        let omega_max = system.omega_max.unwrap_or(2.0 / critical);
         let (mut stable, mut diverged) = (Vec::new(), Vec::new());
         let mut all_below_critical_stable = true;
         let (mut missed, mut false_alarms) = (0, 0);
@@ -215,12 +238,57 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             format!("{missed} missed of {} diverging", diverged.len()),
             missed == 0,
         ));
-        tests.push(Test::info(
+        tests.push(Test::holds(
             format!("{}: watchdog stops of runs that stayed bounded", system.name),
-            "kinetic energy above 10 x the energy received",
+            "a stable run receives no energy: the watchdog (kinetic energy above 10 x the energy received) stays quiet",
             "0",
             format!("{false_alarms}"),
+            false_alarms == 0,
         ));
+        let asymptotic: Vec<(f64, f64)> = stable.iter().copied().filter(|&(f, _)| f <= ASYMPTOTIC).collect();
+        let order = log_log_slope(&asymptotic).ok_or("fewer than two stable steps in the asymptotic range")?;
+        tests.push(Test::relative(
+            format!("{}: order of the energy error in dt", system.name),
+            format!(
+                "velocity Verlet is of second order: slope of ln(error) against ln(dt) over dt <= {ASYMPTOTIC} dt_crit"
+            ),
+            2.0,
+            order,
+            "",
+            0.1,
+        ));
+        let bound_source = if system.omega_max.is_some() {
+            "q/(1-q), q = (omega dt)^2/4, omega^2 = 7 k_s/m"
+        } else {
+            "q/(1-q), q = (omega dt)^2/4, omega = 2/dt_crit (Gershgorin: above the fastest mode)"
+        };
+        let (mut worst_ratio, mut judged) = (0.0_f64, 0);
+        for &(f, e) in &stable {
+            if let Some(bound) = verlet_bound(omega_max * f * critical) {
+                worst_ratio = worst_ratio.max(e / bound);
+                judged += 1;
+            }
+        }
+        tests.push(Test::holds(
+            format!("{}: energy error within Verlet's bound at every stable dt below the limit", system.name),
+            bound_source,
+            "error / bound <= 1",
+            format!("largest error / bound {worst_ratio:.3} over {judged} steps"),
+            judged > 0 && worst_ratio <= 1.0,
+        ));
+        let builtin = HourglassSpec::default().time_step;
+        let fraction = builtin / critical;
+        let error = energy_error(&system, fraction, critical, duration)?;
+        let bound = verlet_bound(omega_max * builtin);
+        tests.push(Test::holds(
+            format!("{}: energy error at the built-in scene's dt = {builtin:e} s ({fraction:.3} dt_crit)", system.name),
+            bound_source,
+            bound.map_or("stable".into(), |b| format!("stable, error <= {b:.3e}")),
+            error.map_or("diverged".into(), |e| format!("{e:.3e}")),
+            matches!((error, bound), (Some(e), Some(b)) if e <= b) || (error.is_some() && bound.is_none()),
+        ));
+        data_rows.push(json!({"system": system.name, "order": order, "worst_error_over_bound": worst_ratio,
+            "builtin_dt_s": builtin, "builtin_fraction": fraction, "builtin_error": error, "builtin_bound": bound}));
         if system.name.starts_with("spinning") {
             tests.push(Test::relative(
                 "spinning bonded pair: onset of instability",
@@ -266,10 +334,15 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         "Largest relative energy error against dt / dt_crit; diverged runs drawn on the top line",
     )?;
     let passed = tests.iter().filter(|t| t.verdict == Verdict::Pass).count();
-    let judged = tests.iter().filter(|t| t.verdict != Verdict::Info).count();
+    let judged = tests.iter().filter(|t| matches!(t.verdict, Verdict::Pass | Verdict::Fail)).count();
+    let orders: Vec<String> =
+        data_rows.iter().map(|r| format!("{:.3}", r["order"].as_f64().unwrap_or(f64::NAN))).collect();
     Ok(Findings {
         title: "Time step: energy error, stability limit and the step guard".into(),
-        summary: format!("{passed} of {judged} time-step tests hold"),
+        summary: format!(
+            "{passed} of {judged} time-step tests hold; energy error of order {} in dt (pair, lattice)",
+            orders.join(", ")
+        ),
         method: format!(
             "Two undamped bonded systems of 4 mm glass beads (Table 1's bond, scaled stiffness, no gravity): a \
              pair with one bead spinning at 5 rad/s across the bond, which excites the fastest mode (shear \
@@ -280,12 +353,14 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              of the four springs of every bond. A broken bond, a relative error above {DIVERGED:e} or a non-finite \
              state counts as diverged; the onset is then bisected to {bisections} halvings. The same runs through `run_scene` \
              show whether the watchdog stops them, and dt = 1.01 and 0.99 dt_crit without allow_unstable_dt \
-             whether the guard refuses and accepts."
+             whether the guard refuses and accepts. The error is judged against Verlet's analysis (module docs): \
+             its order from the slope over dt <= {ASYMPTOTIC} dt_crit (2 within 10 %), its size against \
+             q/(1-q) at every stable step below the limit and at the built-in scene's step."
         ),
         tests,
         tables: vec![table],
         figures: vec![figure],
         notes: Vec::new(),
-        data: json!(data),
+        data: json!({"systems": data, "judged": data_rows}),
     })
 }

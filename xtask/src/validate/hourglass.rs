@@ -38,6 +38,11 @@ pub const POUR_SEEDS: [u64; 3] = [1, 2, 3];
 /// The experiment's expected sample strength and the paper's largest simulated one (kPa).
 pub const EXPERIMENT_KPA: f64 = 30.0;
 pub const PAPER_MAX_KPA: f64 = 35.0;
+/// The experiments' range (kPa): about 30 kPa with a large spread; read as 30 kPa within the
+/// paper's largest simulated value, 35 kPa, on either side: 25 to 35 kPa.
+pub const EXPERIMENT_RANGE_KPA: (f64, f64) = (2.0 * EXPERIMENT_KPA - PAPER_MAX_KPA, PAPER_MAX_KPA);
+/// How far sigma_M at the quasi-static rate may lie from the slowest rate's.
+pub const QUASI_STATIC_TOLERANCE: f64 = 0.05;
 /// Simulated time between the ParaView snapshots of the Figure 6 pull (s): a micron of travel
 /// at the quasi-static rate.
 const FIGURE6_INTERVAL: f64 = 1e-3;
@@ -567,22 +572,28 @@ pub fn run(ctx: &Context) -> Result<Findings> {
                 whole.output = quiet_output();
                 let reference = pull(ctx, "builtin-seed1-v1e-2", &whole)?;
                 all.push(("builtin-seed1-v1e-2".into(), reference.clone()));
-                tests.push(Test::relative(
-                    "peak force of the pull from the settled packing",
-                    "HourglassSpec::default().scene() run whole (pour included), v = 1e-2 m/s",
-                    reference.traction.peak_force_n,
-                    p.traction.peak_force_n,
-                    "N",
-                    1e-9,
-                ));
-                tests.push(Test::relative(
-                    "sigma_M of the pull from the settled packing",
-                    "the same whole run",
-                    sigma(&reference)?,
-                    s,
-                    "kPa",
-                    1e-9,
-                ));
+                tests.push(
+                    Test::relative(
+                        "peak force of the pull from the settled packing",
+                        "HourglassSpec::default().scene() run whole (pour included), v = 1e-2 m/s",
+                        reference.traction.peak_force_n,
+                        p.traction.peak_force_n,
+                        "N",
+                        1e-9,
+                    )
+                    .against_engine(),
+                );
+                tests.push(
+                    Test::relative(
+                        "sigma_M of the pull from the settled packing",
+                        "the same whole run",
+                        sigma(&reference)?,
+                        s,
+                        "kPa",
+                        1e-9,
+                    )
+                    .against_engine(),
+                );
             }
         }
         seed_points.push(points);
@@ -631,20 +642,29 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         ),
     ));
     let quasi = means.iter().find(|(v, _)| *v == QUASI_STATIC).map(|m| m.1).ok_or("no quasi-static rate")?;
-    tests.push(Test::compare(
-        format!("sigma_M at the rate the other checks take as quasi-static, {QUASI_STATIC:e} m/s"),
-        format!("sigma_M at the slowest rate, {slowest_rate:e} m/s"),
-        slowest,
-        quasi,
-        "kPa",
-    ));
-    tests.push(Test::compare(
-        format!("sigma_M at the slowest rate, {slowest_rate:e} m/s"),
-        "experiment, small device, d = 4 mm, 1 % paraffin: about 30 kPa (MODEL.md 7)",
-        EXPERIMENT_KPA,
-        slowest,
-        "kPa",
-    ));
+    tests.push(
+        Test::relative(
+            format!("sigma_M at the rate the other checks take as quasi-static, {QUASI_STATIC:e} m/s"),
+            format!("sigma_M at the slowest rate, {slowest_rate:e} m/s (mean over the pour seeds)"),
+            slowest,
+            quasi,
+            "kPa",
+            QUASI_STATIC_TOLERANCE,
+        )
+        .against_engine(),
+    );
+    let (low, high) = EXPERIMENT_RANGE_KPA;
+    tests.push(
+        Test::holds(
+            format!("sigma_M of the Table 1 model at the slowest rate, {slowest_rate:e} m/s"),
+            "experiment, small device, d = 4 mm, 1 % paraffin: about 30 kPa with a large spread (MODEL.md 7), \
+             read as 25 to 35 kPa",
+            format!("{low} to {high} kPa"),
+            format!("{slowest:.2} kPa, {:.2} of 30 kPa", slowest / EXPERIMENT_KPA),
+            (low..=high).contains(&slowest),
+        )
+        .against_experiment(),
+    );
     let fastest = means.iter().cloned().fold((0.0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
     tests.push(Test::compare(
         format!("largest sigma_M (at {:e} m/s)", fastest.0),
@@ -735,13 +755,14 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             slowest / EXPERIMENT_KPA
         ),
         method: format!(
-            "{} Rates {rates:?} m/s, pour seeds {seeds:?}.{profile_note} No tolerance against the experiment: the \
-             paper reports the rate dependence without a converged value; the report says how far each rate is \
-             from 30 kPa. Figure 6 (bond normal forces, positive in tension, before and after the failure) is \
+            "{} Rates {rates:?} m/s, pour seeds {seeds:?}.{profile_note} The slowest rate's sigma_M is the model's \
+             quasi-static strength and is judged against the experiments' 25 to 35 kPa; the rate the other \
+             checks pull at, {QUASI_STATIC:e} m/s, must give sigma_M within {} % of it. Figure 6 (bond normal forces, positive in tension, before and after the failure) is \
              written for ParaView as {}/figure6_bonds.pvd (bonds_before_failure.vtu, bonds_after_failure.vtu; \
              the particles beside them), from snapshots every {FIGURE6_INTERVAL} s of the pull of seed {} at \
              {QUASI_STATIC:e} m/s.",
             describe(&base),
+            100.0 * QUASI_STATIC_TOLERANCE,
             figure6_dir.display(),
             seeds[0]
         ),

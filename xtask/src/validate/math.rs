@@ -74,6 +74,16 @@ pub fn histogram(values: &[f64], lo: f64, width: f64, bins: usize) -> (Vec<usize
     (counts, below, above)
 }
 
+/// The least-squares slope of `ln y` against `ln x`: the order `p` of `y ~ x^p`.
+pub fn log_log_slope(points: &[(f64, f64)]) -> Option<f64> {
+    let logs: Vec<(f64, f64)> = points.iter().map(|(x, y)| (x.ln(), y.ln())).collect();
+    let n = logs.len() as f64;
+    let (mx, my) = (logs.iter().map(|p| p.0).sum::<f64>() / n, logs.iter().map(|p| p.1).sum::<f64>() / n);
+    let sxx: f64 = logs.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = logs.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    (logs.len() >= 2 && sxx > 0.0).then(|| sxy / sxx)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -100,5 +110,12 @@ mod tests {
         let (m, s) = truncated_normal_moments(0.0, 1.0, 0.0);
         assert!((m - (2.0 / std::f64::consts::PI).sqrt()).abs() < 1e-6);
         assert!((s - (1.0 - 2.0 / std::f64::consts::PI).sqrt()).abs() < 1e-6);
+    }
+
+    #[test]
+    fn log_log_slope_reads_the_power_of_a_power_law() {
+        let points: Vec<(f64, f64)> = [0.1, 0.2, 0.5, 1.0].iter().map(|&x| (x, 3.0 * x * x)).collect();
+        assert!((log_log_slope(&points).unwrap() - 2.0).abs() < 1e-12);
+        assert!(log_log_slope(&points[..1]).is_none());
     }
 }

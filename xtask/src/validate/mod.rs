@@ -4,8 +4,13 @@
 //! Every check runs in a release build: a dev-built `validate` builds `xtask --release` and runs
 //! itself again with that binary (as `bench` does); a release-built one runs the checks itself.
 //! Each check can run alone (`cargo xtask validate contact`); the report keeps the latest result
-//! of every check, stamped with the commit and date it ran on, and the exit status is non-zero
-//! when a check run now fails a tolerance. Hourglass runs are kept in `target/validate/runs/`
+//! of every check, stamped with the commit and date it ran on.
+//!
+//! Every test names what its expectation rests on (`result::Basis`): an independent reference
+//! (PASS or FAIL), the experiment (PASS or FAIL, counted apart), the engine itself (CONSISTENT or
+//! INCONSISTENT), or nothing (MEASURED). The exit status is non-zero when a check run now fails
+//! an independent reference or is inconsistent; a FAIL against the experiment is the model's
+//! finding, printed and counted, and does not fail the command. Hourglass runs are kept in `target/validate/runs/`
 //! with checkpoints: an interrupted `--full` resumes where it stopped, and a finished run of
 //! the same engine state and scene is reused (`--fresh` runs everything again).
 
@@ -30,7 +35,7 @@ use crate::Result;
 use crate::machine::{Layout, Machine};
 use clap::{Args, ValueEnum};
 use grainbond_io::{Chart, write_svg_and_png};
-use result::{CheckResult, Figure, Findings, Verdict};
+use result::{CheckResult, Figure, Findings, Tally, experiment_lines};
 use std::path::PathBuf;
 use std::process::Command;
 use std::time::Instant;
@@ -202,9 +207,25 @@ pub fn run(args: &ValidateArgs) -> Result<()> {
     }
     let wall_s = started.elapsed().as_secs_f64();
     report::write(&out, &machine, ctx.profile(), wall_s, &results)?;
+    println!("tests: {}", Tally::of(&results).line());
+    let experiment = experiment_lines(&results);
+    if !experiment.is_empty() {
+        println!("the model against the experiment (why: report.md, \"The model against the experiment\"):");
+        for line in experiment {
+            println!("  {line}");
+        }
+    }
     println!("validation took {wall_s:.0} s; wrote {}", out.join("report.md").display());
-    let failed: Vec<&str> = results.iter().filter(|r| r.verdict == Verdict::Fail).map(|r| r.name.as_str()).collect();
-    if failed.is_empty() { Ok(()) } else { Err(format!("failed: {}", failed.join(", ")).into()) }
+    let failed: Vec<&str> = results
+        .iter()
+        .filter(|r| r.findings.tests.iter().any(|t| t.engine_failure()))
+        .map(|r| r.name.as_str())
+        .collect();
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("failed against an independent reference or inconsistent: {}", failed.join(", ")).into())
+    }
 }
 
 impl Findings {

@@ -1,7 +1,7 @@
 //! `report.md` and `results.json`: the latest result of every check.
 
 use super::CheckName;
-use super::result::{CheckResult, Table};
+use super::result::{CheckResult, Table, Tally, Verdict, experiment_lines};
 use crate::Result;
 use crate::machine::Machine;
 use clap::ValueEnum;
@@ -93,6 +93,45 @@ fn tolerance(x: f64) -> String {
     }
 }
 
+/// Where the model's gap to the experiment may come from, and the check that measures each.
+const GAP_CANDIDATES: [(&str, &str); 4] = [
+    ("the grips: the paper's grips stretch the bonds between held and driven beads at the neck", "grips"),
+    ("the packing: its solid fraction and coordination against Rumpf's estimate", "rumpf"),
+    ("the failure criterion: how the four loads of a bond combine", "criterion"),
+    ("the strength scatter: the weakest bonds fail first", "strength-scatter"),
+];
+
+/// The tests against the experiment, and the candidates for a gap with what their checks found.
+fn experiment_section(s: &mut String, checks: &[CheckResult]) {
+    let lines = experiment_lines(checks);
+    if lines.is_empty() {
+        return;
+    }
+    let failing = checks
+        .iter()
+        .flat_map(|c| &c.findings.tests)
+        .filter(|t| t.basis == super::result::Basis::Experiment && t.verdict == Verdict::Fail)
+        .count();
+    let _ = writeln!(s, "## The model against the experiment\n");
+    let _ = writeln!(s, "{failing} of {} tests against the experiment fail:\n", lines.len());
+    for line in &lines {
+        let _ = writeln!(s, "- {line}");
+    }
+    let _ = writeln!(s, "\nCandidates for the gap, each with what its check found:\n");
+    for (candidate, check) in GAP_CANDIDATES {
+        let found = checks
+            .iter()
+            .find(|c| c.name == check)
+            .map_or("not run".to_string(), |c| format!("{} ({})", c.findings.summary, c.verdict.label()));
+        let _ = writeln!(s, "- {candidate}: [{check}](#{check}): {found}");
+    }
+    let _ = writeln!(
+        s,
+        "- damage: the bonds are brittle (they carry their full load until the criterion is met, then nothing); a \
+         progressive damage law is not part of the model yet.\n"
+    );
+}
+
 fn markdown(r: &Results) -> String {
     let l = &r.latest;
     let mut s = String::new();
@@ -125,6 +164,16 @@ fn markdown(r: &Results) -> String {
         ]);
     }
     table(&mut s, &summary);
+    let _ = writeln!(
+        s,
+        "Tests over every check: {}. PASS and FAIL rest on a reference outside the engine (an analytic solution, a \
+         conservation law, a threshold of the model's formulas, another code) or on the experiment; CONSISTENT and \
+         INCONSISTENT compare the engine with itself (another path, setting or resolution); MEASURED is a finding \
+         with no expectation. `cargo xtask validate` exits non-zero on a FAIL against an independent reference or an \
+         INCONSISTENT; a FAIL against the experiment is the model's finding.\n",
+        Tally::of(&r.checks).line()
+    );
+    experiment_section(&mut s, &r.checks);
     for c in &r.checks {
         let _ = writeln!(s, "<a id=\"{}\"></a>\n## {}: {} ({})\n", c.name, c.name, c.findings.title, c.verdict.label());
         let _ = writeln!(

@@ -2,25 +2,65 @@
 
 use serde::{Deserialize, Serialize};
 
+/// What a test's expectation rests on: it decides which verdicts the test can reach.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Basis {
+    /// A reference outside the engine: an analytic solution, a conservation law, a threshold of
+    /// the model's formulas, another code. PASS or FAIL.
+    #[default]
+    Independent,
+    /// The experiment: PASS or FAIL, counted apart, since a FAIL is the model's finding (its
+    /// parameters and its physics against the laboratory) and not a fault of the engine.
+    Experiment,
+    /// The engine against itself (another path, another setting, a reused state): CONSISTENT
+    /// or INCONSISTENT.
+    Engine,
+    /// No expectation: the value is MEASURED and reported.
+    Measurement,
+}
+
 /// The verdict of one test or of a whole check.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "UPPERCASE")]
 pub enum Verdict {
-    /// Within its tolerance.
+    /// Within its tolerance of an independent reference or the experiment.
     Pass,
-    /// Outside its tolerance.
+    /// Outside its tolerance of an independent reference or the experiment.
     Fail,
-    /// Reported without a tolerance.
-    Info,
+    /// The engine agrees with itself within the tolerance.
+    Consistent,
+    /// The engine disagrees with itself beyond the tolerance.
+    Inconsistent,
+    /// A finding reported with no expectation.
+    Measured,
 }
 
 impl Verdict {
-    /// `PASS`, `FAIL` or `INFO`.
+    /// `PASS`, `FAIL`, `CONSISTENT`, `INCONSISTENT` or `MEASURED`.
     pub fn label(self) -> &'static str {
         match self {
             Verdict::Pass => "PASS",
             Verdict::Fail => "FAIL",
-            Verdict::Info => "INFO",
+            Verdict::Consistent => "CONSISTENT",
+            Verdict::Inconsistent => "INCONSISTENT",
+            Verdict::Measured => "MEASURED",
+        }
+    }
+
+    /// Every verdict, from the worst to the least telling: a check takes the first its tests
+    /// reach.
+    pub const ORDER: [Verdict; 5] =
+        [Verdict::Fail, Verdict::Inconsistent, Verdict::Pass, Verdict::Consistent, Verdict::Measured];
+
+    /// The verdict of a test of `basis` that holds (`ok`) or not.
+    fn of(basis: Basis, ok: bool) -> Self {
+        match (basis, ok) {
+            (Basis::Independent | Basis::Experiment, true) => Verdict::Pass,
+            (Basis::Independent | Basis::Experiment, false) => Verdict::Fail,
+            (Basis::Engine, true) => Verdict::Consistent,
+            (Basis::Engine, false) => Verdict::Inconsistent,
+            (Basis::Measurement, _) => Verdict::Measured,
         }
     }
 }
@@ -40,6 +80,9 @@ pub struct Test {
     pub error: Option<f64>,
     /// Tolerance on `|error|`; `None` for a yes/no statement or a reported value.
     pub tolerance: Option<f64>,
+    /// What the expectation rests on.
+    #[serde(default)]
+    pub basis: Basis,
     /// The verdict.
     pub verdict: Verdict,
 }
@@ -82,7 +125,7 @@ impl Test {
         Self::numeric(quantity_name, reference, (expected, measured), unit, error, Some(tolerance))
     }
 
-    /// `measured` beside `expected`, reported without a tolerance.
+    /// `measured` beside `expected`, reported without a tolerance (MEASURED).
     pub fn compare(
         quantity_name: impl Into<String>,
         reference: impl Into<String>,
@@ -94,8 +137,8 @@ impl Test {
         Self::numeric(quantity_name, reference, (expected, measured), unit, error, None)
     }
 
-    /// A numeric quantity with its `error`: passes when `|error| <= tolerance`, informs only
-    /// without a tolerance.
+    /// A numeric quantity with its `error` against an independent reference: passes when
+    /// `|error| <= tolerance`; MEASURED without a tolerance.
     fn numeric(
         quantity_name: impl Into<String>,
         reference: impl Into<String>,
@@ -104,11 +147,7 @@ impl Test {
         error: f64,
         tolerance: Option<f64>,
     ) -> Self {
-        let verdict = match tolerance {
-            Some(t) if error.abs() <= t => Verdict::Pass,
-            Some(_) => Verdict::Fail,
-            None => Verdict::Info,
-        };
+        let basis = if tolerance.is_some() { Basis::Independent } else { Basis::Measurement };
         Self {
             quantity: quantity_name.into(),
             reference: reference.into(),
@@ -116,11 +155,13 @@ impl Test {
             measured: quantity(measured, unit),
             error: error.is_finite().then_some(error),
             tolerance,
-            verdict,
+            basis,
+            verdict: Verdict::of(basis, tolerance.is_some_and(|t| error.abs() <= t)),
         }
     }
 
-    /// A statement that holds or not (`expected` says what must happen, `measured` what did).
+    /// A statement that holds or not against an independent reference (`expected` says what
+    /// must happen, `measured` what did).
     pub fn holds(
         quantity_name: impl Into<String>,
         reference: impl Into<String>,
@@ -128,18 +169,17 @@ impl Test {
         measured: impl Into<String>,
         ok: bool,
     ) -> Self {
-        let verdict = if ok { Verdict::Pass } else { Verdict::Fail };
-        Self::text(quantity_name, reference, expected, measured, verdict)
+        Self::text(quantity_name, reference, expected, measured, Basis::Independent, ok)
     }
 
-    /// A reported value without a reference to pass or fail against.
+    /// A reported value with no expectation to pass or fail against (MEASURED).
     pub fn info(
         quantity_name: impl Into<String>,
         reference: impl Into<String>,
         expected: impl Into<String>,
         measured: impl Into<String>,
     ) -> Self {
-        Self::text(quantity_name, reference, expected, measured, Verdict::Info)
+        Self::text(quantity_name, reference, expected, measured, Basis::Measurement, true)
     }
 
     /// A quantity given as text, with no numeric error.
@@ -148,7 +188,8 @@ impl Test {
         reference: impl Into<String>,
         expected: impl Into<String>,
         measured: impl Into<String>,
-        verdict: Verdict,
+        basis: Basis,
+        ok: bool,
     ) -> Self {
         Self {
             quantity: quantity_name.into(),
@@ -157,7 +198,36 @@ impl Test {
             measured: measured.into(),
             error: None,
             tolerance: None,
-            verdict,
+            basis,
+            verdict: Verdict::of(basis, ok),
+        }
+    }
+
+    /// The same test with the engine as its reference: CONSISTENT or INCONSISTENT.
+    pub fn against_engine(self) -> Self {
+        self.rebased(Basis::Engine)
+    }
+
+    /// The same test with the experiment as its reference: PASS or FAIL, counted apart.
+    pub fn against_experiment(self) -> Self {
+        self.rebased(Basis::Experiment)
+    }
+
+    fn rebased(mut self, basis: Basis) -> Self {
+        let ok = matches!(self.verdict, Verdict::Pass | Verdict::Consistent);
+        if self.basis != Basis::Measurement {
+            self.basis = basis;
+            self.verdict = Verdict::of(basis, ok);
+        }
+        self
+    }
+
+    /// A failure that is the engine's: FAIL against an independent reference, or INCONSISTENT.
+    pub fn engine_failure(&self) -> bool {
+        match self.verdict {
+            Verdict::Fail => self.basis != Basis::Experiment,
+            Verdict::Inconsistent => true,
+            _ => false,
         }
     }
 }
@@ -207,7 +277,7 @@ pub struct CheckResult {
     pub date_utc: String,
     /// Wall time of the check (s).
     pub wall_s: f64,
-    /// The verdict: FAIL if any test failed, PASS if all with a tolerance passed, else INFO.
+    /// The worst verdict of its tests, in the order of [`Verdict::ORDER`].
     pub verdict: Verdict,
     /// What the check found.
     #[serde(flatten)]
@@ -236,14 +306,65 @@ pub struct Findings {
 }
 
 impl Findings {
-    /// The check's verdict from its tests.
+    /// The check's verdict: the worst of its tests' (a check without tests is MEASURED).
     pub fn verdict(&self) -> Verdict {
-        if self.tests.iter().any(|t| t.verdict == Verdict::Fail) {
-            Verdict::Fail
-        } else if self.tests.iter().any(|t| t.verdict == Verdict::Pass) {
-            Verdict::Pass
-        } else {
-            Verdict::Info
-        }
+        Verdict::ORDER.into_iter().find(|v| self.tests.iter().any(|t| t.verdict == *v)).unwrap_or(Verdict::Measured)
     }
+}
+
+/// The tests' verdicts counted over checks.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Tally {
+    /// PASS against an independent reference or the experiment.
+    pub pass: usize,
+    /// FAIL against an independent reference (the engine's failures).
+    pub fail: usize,
+    /// FAIL against the experiment (the model's findings).
+    pub fail_experiment: usize,
+    /// CONSISTENT.
+    pub consistent: usize,
+    /// INCONSISTENT.
+    pub inconsistent: usize,
+    /// MEASURED.
+    pub measured: usize,
+}
+
+impl Tally {
+    /// The counts over every test of `checks`.
+    pub fn of<'a>(checks: impl IntoIterator<Item = &'a CheckResult>) -> Self {
+        let mut tally = Tally::default();
+        for test in checks.into_iter().flat_map(|c| &c.findings.tests) {
+            let count = match (test.verdict, test.basis) {
+                (Verdict::Pass, _) => &mut tally.pass,
+                (Verdict::Fail, Basis::Experiment) => &mut tally.fail_experiment,
+                (Verdict::Fail, _) => &mut tally.fail,
+                (Verdict::Consistent, _) => &mut tally.consistent,
+                (Verdict::Inconsistent, _) => &mut tally.inconsistent,
+                (Verdict::Measured, _) => &mut tally.measured,
+            };
+            *count += 1;
+        }
+        tally
+    }
+
+    /// `12 PASS, 1 FAIL, 2 FAIL against the experiment, 5 CONSISTENT, 0 INCONSISTENT, 9 MEASURED`.
+    pub fn line(&self) -> String {
+        format!(
+            "{} PASS, {} FAIL, {} FAIL against the experiment, {} CONSISTENT, {} INCONSISTENT, {} MEASURED",
+            self.pass, self.fail, self.fail_experiment, self.consistent, self.inconsistent, self.measured
+        )
+    }
+}
+
+/// The model against the experiment in words: one line for every test against the experiment
+/// (`check: quantity: measured against expected, PASS or FAIL`).
+pub fn experiment_lines<'a>(checks: impl IntoIterator<Item = &'a CheckResult>) -> Vec<String> {
+    checks
+        .into_iter()
+        .flat_map(|c| c.findings.tests.iter().map(move |t| (c, t)))
+        .filter(|(_, t)| t.basis == Basis::Experiment)
+        .map(|(c, t)| {
+            format!("{}: {}: {} against {} ({})", c.name, t.quantity, t.measured, t.expected, t.verdict.label())
+        })
+        .collect()
 }

@@ -114,6 +114,15 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     }
     let mut tests = bookkeeping_test(&all).into_iter().collect::<Vec<_>>();
     let (ratio, _) = mean_sd(&ratios);
+    let largest = ratios.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    tests.push(Test::holds(
+        "sigma_M below Rumpf's estimate, every seed",
+        "Rumpf as an upper bound: every bond the section cuts carries its full strength C along the pull at once; \
+         shear, bending, the neck's stress concentration and bonds failing one by one can only lower the strength",
+        "0 < sigma_M / Rumpf <= 1",
+        format!("{}", ratios.iter().map(|r| format!("{r:.3}")).collect::<Vec<_>>().join(", ")),
+        ratios.iter().all(|&r| r > 0.0) && largest <= 1.0,
+    ));
     tests.push(Test::compare(
         format!("quasi-static sigma_M ({QUASI_STATIC:e} m/s), mean over seeds {seeds:?}"),
         "Rumpf: phi z C / (pi d^2), phi and z of the same packings, C = 0.42 N, d = 4 mm",
@@ -132,9 +141,10 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              C/d^2, one bond per d^2; a unit test checks it). Measured here on the settled packing: phi is the \
              volume of the beads (exact sphere-slab intersections) within one mean diameter of the neck plane \
              over the device's volume there, z = 2 N_bonds/N_beads of the bonding, d = {} mm the mean diameter, \
-             C = {c} N. sigma_M is the hourglass at {QUASI_STATIC:e} m/s. {} No tolerance: Rumpf's estimate \
-             assumes every cut bond fails at once in pure tension; the ratio says how far the hourglass is from \
-             that (bonds loaded in shear, the neck's stress concentration, failure progressing bond by bond).",
+             C = {c} N. sigma_M is the hourglass at {QUASI_STATIC:e} m/s. {} Rumpf's estimate assumes every cut \
+             bond fails at once in pure tension: an upper bound, judged on every seed; the ratio itself is \
+             measured and says how far the hourglass is from that (bonds loaded in shear, the neck's stress \
+             concentration, failure progressing bond by bond).",
             d * 1e3,
             describe(&base)
         ),

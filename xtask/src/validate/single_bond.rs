@@ -8,7 +8,7 @@ use super::math::{bead_mass, log_space, mean_sd, normal_cdf, normal_pdf, truncat
 use super::result::{Findings, Table, Test, Verdict, quantity};
 use crate::Result;
 use grainbond::{World, run_scene};
-use grainbond_bond::{FailureMode, StrengthDistribution};
+use grainbond_bond::{BrokenBond, Criterion, FailureMode, StrengthDistribution};
 use grainbond_geom::ParticleId;
 use grainbond_geom::math::Vector;
 use grainbond_io::{Chart, Marker, Series, SeriesStyle};
@@ -16,7 +16,8 @@ use grainbond_scene::Scene;
 use serde_json::json;
 
 const A: f64 = 2e-3;
-const C: f64 = 0.42;
+/// The bond strength of the single-bond tests (N).
+pub const C: f64 = 0.42;
 const D_MEAN: f64 = 4e-3;
 /// Scaled pair stiffness of two 4 mm beads, `4 k a a/(2a)`, for `k_n = k_s = 5.1e7 N/m^2`.
 const K_BOND: f64 = 5.1e7 * 2.0 * A;
@@ -30,8 +31,20 @@ const PAPER_DT: f64 = 5.6e-6;
 
 /// A scene of beads (RON particle entries) of the paper's glass with a Table 1 bond.
 fn scene(name: &str, particles: &str, gravity: bool, dt: f64, stages: &str) -> Result<Scene> {
+    scene_with(name, particles, (gravity, Criterion::Paraboloid), dt, stages)
+}
+
+/// [`scene`] with the bond's failure `criterion`.
+fn scene_with(
+    name: &str,
+    particles: &str,
+    (gravity, criterion): (bool, Criterion),
+    dt: f64,
+    stages: &str,
+) -> Result<Scene> {
     let g = if gravity { -9.81 } else { 0.0 };
-    let glass = crate::case::table1_glass(C, D_MEAN);
+    let glass =
+        crate::case::table1_glass(C, D_MEAN).replace("criterion: Paraboloid", &format!("criterion: {criterion:?}"));
     let text = format!(
         r#"Scene(
     name: "{name}",
@@ -57,6 +70,12 @@ fn bead(z: f64, spin: Vector) -> String {
 /// Lower bead held, upper bead driven at `velocity`, until the bond has failed: (F_M, travel at
 /// the peak, the failure mode).
 fn driven_pair(velocity: Vector, dt: f64) -> Result<(f64, f64, Option<FailureMode>)> {
+    let (force, travel, broken) = driven_pair_with(velocity, dt, Criterion::Paraboloid)?;
+    Ok((force, travel, broken.map(|b| b.mode)))
+}
+
+/// [`driven_pair`] under `criterion`, with the record of the broken bond.
+pub fn driven_pair_with(velocity: Vector, dt: f64, criterion: Criterion) -> Result<(f64, f64, Option<BrokenBond>)> {
     let particles = bead(0.0, Vector::zeros()) + &bead(2.0 * A, Vector::zeros());
     let stages = format!(
         "Bond((material: \"glass\", tolerance: 1e-9)),
@@ -65,10 +84,10 @@ fn driven_pair(velocity: Vector, dt: f64) -> Result<(f64, f64, Option<FailureMod
          Load((group: \"upper\", until: Failure(drop_fraction: 0.1, confirm_displacement: 2e-6, max_displacement: 2e-5)))",
         velocity.x, velocity.y, velocity.z
     );
-    let outcome = run_scene(&scene("driven pair", &particles, true, dt, &stages)?, None)?;
+    let outcome = run_scene(&scene_with("driven pair", &particles, (true, criterion), dt, &stages)?, None)?;
     let traction = outcome.summary.traction.first().ok_or("no load stage result")?;
-    let mode = outcome.world.bonds.as_ref().and_then(|b| b.broken.first()).map(|b| b.mode);
-    Ok((traction.strength_force_n, traction.displacement_at_peak_m, mode))
+    let broken = outcome.world.bonds.as_ref().and_then(|b| b.broken.first()).copied();
+    Ok((traction.strength_force_n, traction.displacement_at_peak_m, broken))
 }
 
 /// Two free beads counter-rotating about `axis` (bending about x, torsion about z = n) until the

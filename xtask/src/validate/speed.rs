@@ -3,7 +3,11 @@
 //! wall time each costs.
 
 use super::Context;
-use super::hourglass::{PULL_HEADER, bookkeeping_test, describe, packing, pull, pull_row, pull_scene, sigma};
+use super::hourglass::{
+    POUR_SEEDS, PULL_HEADER, bookkeeping_test, describe, packing as packing_of, pull, pull_row, pull_scene,
+    shared_pull, sigma,
+};
+use super::math::mean_sd;
 use super::result::{Findings, Table, Test};
 use crate::Result;
 use grainbond_io::{Chart, Series, SeriesStyle};
@@ -35,7 +39,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let skins: Vec<Option<f64>> = if ctx.full { vec![None, Some(0.025), Some(0.4)] } else { vec![None, Some(0.4)] };
     let spec = HourglassSpec { pull_velocity: RATE, ..HourglassSpec::default() };
     let d_max = spec.diameters.max();
-    let packing = packing(ctx, &spec)?;
+    let packing = packing_of(ctx, &spec)?;
     let mut settings = vec![Setting { fraction: None, skin: None }];
     for &skin in &skins {
         settings.extend(fractions.iter().map(|&f| Setting { fraction: Some(f), skin }));
@@ -107,24 +111,44 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         let mut same = results.iter().filter(|(s, _, _)| s.fraction == Some(f)).map(|r| r.1);
         let Some(first) = same.next() else { continue };
         for s in same {
-            tests.push(Test::relative(
-                format!("sigma_M at {f} dt_crit with another skin"),
-                "the default skin at the same step: the neighbour list only proposes candidates",
-                first,
-                s,
-                "kPa",
-                1e-9,
-            ));
+            tests.push(
+                Test::relative(
+                    format!("sigma_M at {f} dt_crit with another skin"),
+                    "the default skin at the same step: the neighbour list only proposes candidates",
+                    first,
+                    s,
+                    "kPa",
+                    1e-9,
+                )
+                .against_engine(),
+            );
         }
     }
     let builtin = &results[0];
-    tests.push(Test::compare(
-        format!("sigma_M at Table 1's dt ({builtin_ratio:.2} dt_crit), the built-in scene's setting"),
-        format!("dt = {smallest} dt_crit, default skin"),
-        reference,
-        builtin.1,
-        "kPa",
-    ));
+    // The band: the packing's own scatter at this rate. A step error within it does not change
+    // what a sample of this size tells; the other pour seeds' pulls are hourglass-rate's.
+    let mut by_seed = vec![builtin.1];
+    for &seed in &POUR_SEEDS[1..] {
+        let spec = HourglassSpec { seed, ..spec.clone() };
+        let p = shared_pull(ctx, &format!("seed{seed}-builtin"), &pull_scene(&spec, &*packing_of(ctx, &spec)?)?)?;
+        by_seed.push(sigma(&p)?);
+    }
+    let (mean, sd) = mean_sd(&by_seed);
+    let scatter = sd / mean;
+    tests.push(
+        Test::relative(
+            format!("sigma_M at Table 1's dt ({builtin_ratio:.2} dt_crit), the built-in scene's setting"),
+            format!(
+                "dt = {smallest} dt_crit, default skin; band: the seed-to-seed scatter of sigma_M at {RATE:e} m/s \
+                 (sd/mean over pour seeds {POUR_SEEDS:?}: {by_seed:.2?} kPa)"
+            ),
+            reference,
+            builtin.1,
+            "kPa",
+            scatter,
+        )
+        .against_engine(),
+    );
     for (name, points) in series {
         chart.series.push(Series::new(name, points, SeriesStyle::LineAndPoints));
     }
