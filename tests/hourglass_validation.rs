@@ -2,7 +2,9 @@
 //! small hourglass (neck 8 mm) filled with a simple-cubic lattice of 2 mm beads instead of a
 //! pour, so that it runs in seconds.
 //! - the force-displacement curve of its pull (hourglass-rate, the paper's Figure 5) is
-//!   snapshotted;
+//!   snapshotted, and its first peak checked against the grip bonds that fail there: the drop at
+//!   the peak is n C and it comes at C/k^b of travel; pulled ten times slower, the slope drops
+//!   there by n k^b (MODEL.md section 4);
 //! - the neighbour skin changes the cost, never the result (speed-accuracy): the curve is
 //!   bitwise the same with three skins;
 //! - the paper's grips put held and driven beads side by side at the neck plane, the grips kept
@@ -14,7 +16,13 @@ use grainbond_bond::BondMaterial;
 use grainbond_geom::math::Vector;
 use grainbond_scene::{Diameters, HourglassSpec, LoadEnd, MotionSpec, ParticleSource, ParticleSpec, Scene, Stage};
 
+/// Bead radius (m).
 const A: f64 = 1e-3;
+/// Table 1's bond stiffness constant (N/m^2, the scaled reading) and strength (N).
+const K_N: f64 = 5.1e7;
+const C: f64 = 0.42;
+/// Normal damping of the bonds (N s/m).
+const GAMMA_N: f64 = 0.2;
 
 fn spec() -> HourglassSpec {
     HourglassSpec {
@@ -31,7 +39,7 @@ fn spec() -> HourglassSpec {
         pull_velocity: 1e-2,
         // Table 1's bonds are undamped: the few beads left hanging on a grip of so small a
         // sample ring at +-1 N after the failure, longer than the test should run.
-        bond: BondMaterial { gamma_n: 0.2, gamma_s: 0.2, ..BondMaterial::default() },
+        bond: BondMaterial { gamma_n: GAMMA_N, gamma_s: GAMMA_N, ..BondMaterial::default() },
         ..HourglassSpec::default()
     }
 }
@@ -120,24 +128,97 @@ fn curve_text(outcome: &RunOutcome) -> String {
     text
 }
 
+/// The bond's normal spring constant (N/m), MODEL.md section 4 in the scaled reading:
+/// `k^b = 4 k_n a_i a_j / (a_i + a_j)` for two beads of radius `A`.
+fn bond_stiffness() -> f64 {
+    4.0 * K_N * A * A / (A + A)
+}
+
+/// The grip bonds, counted on the gripped world: those that tie the driven grip to the rest,
+/// and of them those whose other bead is in the held grip.
+fn grip_bonds(spec: &HourglassSpec) -> (usize, usize) {
+    let outcome = gripped(spec);
+    let w = &outcome.world;
+    let (lower, upper) = (&w.group("lower").unwrap().members, &w.group("upper").unwrap().members);
+    let leaving: Vec<_> = w
+        .bond_forces()
+        .iter()
+        .map(|([i, j], _)| (w.id(*i), w.id(*j)))
+        .filter(|(i, j)| upper.contains(i) != upper.contains(j))
+        .collect();
+    let held = leaving.iter().filter(|(i, j)| lower.contains(i) || lower.contains(j)).count();
+    (leaving.len(), held)
+}
+
+/// The fall of the force at the first peak (N): the peak, less the first stored force after it.
+fn drop_at_peak(outcome: &RunOutcome) -> f64 {
+    let curve = &outcome.curves[0];
+    let (peak, at) = curve.peak;
+    let after = curve.displacement.iter().position(|&d| d > at).unwrap();
+    peak - curve.force[after]
+}
+
+/// The first peak is where the weakest section fails. In this lattice the paper's grips hold the
+/// neck layer's four corner beads and drive those of the layer above, bonded to them straight
+/// across: those four bonds are stretched by the grip's whole travel, every other bond of the
+/// sample by a part of it (through free beads), so with one strength for all they are the
+/// weakest section and break first, at C/k^b of travel. The rest of the sample carries the rest
+/// of the peak: the 24 other grip bonds lead into free beads, and their load goes on rising.
+/// Both ends of those four bonds move as prescribed, so their failure moves no free bead: the
+/// force drops by exactly what they carried, n (k^b d + gamma_n v) with d within one stored
+/// point (10 nm, 0.25 % of C/k^b) of C/k^b, less the rest's rise over that point (0.2 %); the
+/// damping adds 0.5 % at 1 cm/s, so 1 % holds the drop to n C.
 #[test]
 fn the_tiny_hourglass_pulls_apart_and_its_curve_is_pinned() {
     let spec = spec();
+    let (leaving, held) = grip_bonds(&spec);
+    assert_eq!((leaving, held), (28, 4), "grip bonds leaving the driven grip, and of them to the held one");
     let outcome = run_scene(&scene(&spec), None).unwrap();
     let t = &outcome.summary.traction[0];
     assert!(t.failed, "the tiny hourglass did not fail within 100 um: {t:?}");
-    // The paper's grips hold the neck layer's corner beads and drive those of the layer above,
-    // bonded to them straight across: those bonds are stretched by the grip's travel itself and
-    // break first, at C/k^b of travel (MODEL.md 4: k^b = 4 k_n a a/(a + a) for two 1 mm beads).
-    let k_bond = 4.0 * 5.1e7 * A * A / (2.0 * A);
-    let stretch = 0.42 / k_bond;
+    let stretch = C / bond_stiffness();
     assert!(
         (t.displacement_at_peak_m / stretch - 1.0).abs() < 0.01,
         "peak at {} m, C/k = {stretch} m",
         t.displacement_at_peak_m
     );
-    assert!(t.peak_force_n > 4.0 * 0.42, "peak {} N: the four corner bonds at least", t.peak_force_n);
+    let strength = held as f64 * C;
+    let drop = drop_at_peak(&outcome);
+    assert!(
+        (drop / strength - 1.0).abs() < 0.01,
+        "the peak {} N drops by {drop} N, n C = {strength} N",
+        t.peak_force_n
+    );
     insta::assert_snapshot!("tiny_hourglass_force_curve", curve_text(&outcome));
+}
+
+/// Pulled at 1 mm/s the sample's elastic wave crosses it in a tenth of a micron of travel: the
+/// free beads follow quasi-statically, the rest of the sample is a linear spring whose slope the
+/// break of the four bonds between the grips leaves alone, and the slope drops there by their
+/// stiffness n k^b: within 1 %, as the rest stays linear to its strain (4 um over 2 mm bonds, 0.2 %).
+#[test]
+fn at_a_quasi_static_pull_the_grip_bonds_stiffness_leaves_the_slope_at_the_peak() {
+    let spec = HourglassSpec { pull_velocity: 1e-3, ..spec() };
+    let (_, held) = grip_bonds(&spec);
+    let outcome = run_scene(&scene(&spec), None).unwrap();
+    let curve = &outcome.curves[0];
+    let at = curve.peak.1;
+    let slope = |from: f64, to: f64| {
+        let (d, f): (Vec<f64>, Vec<f64>) =
+            curve.displacement.iter().zip(&curve.force).filter(|&(&d, _)| (from..=to).contains(&d)).unzip();
+        grainbond_suite::contact_cases::slope(&d, &f)
+    };
+    // Half a micron on each side of the peak, the second failure (near 6 um) well beyond.
+    let (before, after) = (slope(at - 5e-7, at), slope(at + 1e-8, at + 5e-7));
+    let stiffness = held as f64 * bond_stiffness();
+    assert!(
+        ((before - after) / stiffness - 1.0).abs() < 0.01,
+        "slope {before} N/m before the peak, {after} N/m after: n k^b = {stiffness} N/m"
+    );
+    // And the force still drops by n C, the damping now a twentieth of a percent of it.
+    let strength = held as f64 * C;
+    let drop = drop_at_peak(&outcome);
+    assert!((drop / strength - 1.0).abs() < 0.01, "drop {drop} N, n C = {strength} N");
 }
 
 #[test]

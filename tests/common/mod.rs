@@ -44,3 +44,19 @@ pub fn resumable_column(output: &str) -> Scene {
     )"#
     ))
 }
+
+/// Least-squares slope (N/m) of a load curve's force against travel on its rise to the peak,
+/// where the force has risen from its first value by 20 % to 80 % of the peak's rise: clear of
+/// the start-up transient and of the bonds' failure.
+pub fn rising_slope(curve: &grainbond::LoadCurve) -> f64 {
+    let base = curve.force[0];
+    let (peak, at_peak) = curve.peak;
+    let (d, f): (Vec<f64>, Vec<f64>) = curve
+        .displacement
+        .iter()
+        .zip(&curve.force)
+        .filter(|&(&d, &f)| d <= at_peak && (0.2..=0.8).contains(&((f - base) / (peak - base))))
+        .unzip();
+    assert!(d.len() >= 3, "{} points on the rise", d.len());
+    grainbond_suite::contact_cases::slope(&d, &f)
+}
