@@ -202,7 +202,7 @@ pub fn run(args: &ValidateArgs) -> Result<()> {
         let t0 = Instant::now();
         let findings = check.run(&ctx).unwrap_or_else(|e| Findings::error(&name, &e.to_string()));
         let result = CheckResult::stamp(&name, findings, &ctx, &machine, t0.elapsed().as_secs_f64());
-        println!("{} {name}: {} ({:.0} s)", result.verdict.label(), result.findings.summary, result.wall_s);
+        println!("{} {name}: {} ({:.0} s)", result.label(), result.findings.summary, result.wall_s);
         results.push(result);
     }
     let wall_s = started.elapsed().as_secs_f64();

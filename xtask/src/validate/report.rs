@@ -122,7 +122,7 @@ fn experiment_section(s: &mut String, checks: &[CheckResult]) {
         let found = checks
             .iter()
             .find(|c| c.name == check)
-            .map_or("not run".to_string(), |c| format!("{} ({})", c.findings.summary, c.verdict.label()));
+            .map_or("not run".to_string(), |c| format!("{} ({})", c.findings.summary, c.label()));
         let _ = writeln!(s, "- {candidate}: [{check}](#{check}): {found}");
     }
     let _ = writeln!(
@@ -155,7 +155,7 @@ fn markdown(r: &Results) -> String {
     for c in &r.checks {
         summary.row(vec![
             format!("[{}](#{})", c.name, c.name),
-            c.verdict.label().into(),
+            c.label(),
             c.findings.summary.clone(),
             c.profile.clone(),
             format!("`{}`", c.commit),
@@ -175,7 +175,7 @@ fn markdown(r: &Results) -> String {
     );
     experiment_section(&mut s, &r.checks);
     for c in &r.checks {
-        let _ = writeln!(s, "<a id=\"{}\"></a>\n## {}: {} ({})\n", c.name, c.name, c.findings.title, c.verdict.label());
+        let _ = writeln!(s, "<a id=\"{}\"></a>\n## {}: {} ({})\n", c.name, c.name, c.findings.title, c.label());
         let _ = writeln!(
             s,
             "*{} profile, commit `{}`, {} (UTC), {:.0} s.* {}\n",
@@ -194,7 +194,7 @@ fn markdown(r: &Results) -> String {
                 t.measured.clone(),
                 percent(t.error),
                 t.tolerance.map_or(String::new(), tolerance),
-                t.verdict.label().into(),
+                t.label(),
             ]);
         }
         table(&mut s, &tests);

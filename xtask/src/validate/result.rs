@@ -222,6 +222,14 @@ impl Test {
         self
     }
 
+    /// The verdict's label, with `(experiment)` for a test against the experiment.
+    pub fn label(&self) -> String {
+        match self.basis {
+            Basis::Experiment => format!("{} (experiment)", self.verdict.label()),
+            _ => self.verdict.label().into(),
+        }
+    }
+
     /// A failure that is the engine's: FAIL against an independent reference, or INCONSISTENT.
     pub fn engine_failure(&self) -> bool {
         match self.verdict {
@@ -282,6 +290,19 @@ pub struct CheckResult {
     /// What the check found.
     #[serde(flatten)]
     pub findings: Findings,
+}
+
+impl CheckResult {
+    /// The verdict's label, `FAIL against the experiment` where every failing test is one.
+    pub fn label(&self) -> String {
+        let failing = self.findings.tests.iter().filter(|t| t.verdict == Verdict::Fail);
+        let all_experiment = failing.clone().all(|t| t.basis == Basis::Experiment);
+        if self.verdict == Verdict::Fail && all_experiment && failing.count() > 0 {
+            "FAIL against the experiment".into()
+        } else {
+            self.verdict.label().into()
+        }
+    }
 }
 
 /// What a check returns before the driver stamps it with time and commit.

@@ -120,7 +120,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         "Rumpf as an upper bound: every bond the section cuts carries its full strength C along the pull at once; \
          shear, bending, the neck's stress concentration and bonds failing one by one can only lower the strength",
         "0 < sigma_M / Rumpf <= 1",
-        format!("{}", ratios.iter().map(|r| format!("{r:.3}")).collect::<Vec<_>>().join(", ")),
+        ratios.iter().map(|r| format!("{r:.3}")).collect::<Vec<_>>().join(", "),
         ratios.iter().all(|&r| r > 0.0) && largest <= 1.0,
     ));
     tests.push(Test::compare(
