@@ -150,12 +150,14 @@ pub fn frictional_contact_lanes<S: Isa>(
         NormalLaw::RepulsiveOnly => linear.max(splat(0.0)),
         NormalLaw::Linear => linear,
     };
-    // A spring of stiffness k and damping gamma limited to (mu_static f_n, mu_slide f_n).
+    // A spring of stiffness k and damping gamma limited to (mu_static, mu_slide) max(f_n, 0),
+    // as the scalar laws form it: a lane in tension carries no friction.
+    let compression = f_n.max(splat(0.0));
     let spring = |axis, stiffness, damping, mu_static: Real, mu_slide: Real| SpringLawLanes {
         axis,
         stiffness,
         damping: splat(damping),
-        limit: Some((splat(mu_static) * f_n, splat(mu_slide) * f_n)),
+        limit: Some((splat(mu_static) * compression, splat(mu_slide) * compression)),
     };
     let tangential = spring(SpringAxis::Tangent, params.k_t, m.gamma_t, m.mu_s, m.mu_d);
     let f_t = tangential.update(&mut history.tangential, n, &drift.tangential, &current.tangential, dt);

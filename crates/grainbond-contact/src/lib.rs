@@ -6,9 +6,10 @@
 //!
 //! - [`normal`]: `f_n = max(0, k_n delta - gamma_n (v_c . n))`, repulsive only (or the
 //!   purely linear law, selectable);
-//! - [`tangential`]: incremental spring `xi_t` with Coulomb limit `mu_s f_n` (slides at `mu_d f_n`);
-//! - [`rolling`]: the same from the rolling velocity, limit `mu_r f_n`;
-//! - [`torsion`]: the same from the spin velocity, limit `mu_o f_n`, `xi_o` kept along `n`.
+//! - [`tangential`]: incremental spring `xi_t` with Coulomb limit `mu_s max(f_n, 0)` (slides at
+//!   `mu_d max(f_n, 0)`), so a contact in tension carries no friction;
+//! - [`rolling`]: the same from the rolling velocity, limit `mu_r max(f_n, 0)`;
+//! - [`torsion`]: the same from the spin velocity, limit `mu_o max(f_n, 0)`, `xi_o` kept along `n`.
 //!
 //! [`frictional_contact`] composes them into forces and torques on both bodies. Stiffness
 //! follows the per-material reading of MODEL.md section 4 ([`StiffnessReading`]), shared with

@@ -1,14 +1,16 @@
 //! Rolling resistance: a quasi-force from the rolling velocity (MODEL.md section 3).
 //!
-//! `f_r = -k_r xi_r - gamma_r v_r`, limited to `mu_r f_n`. Torques: `a_ij n x f_r` on `i`,
+//! `f_r = -k_r xi_r - gamma_r v_r`, limited to `mu_r max(f_n, 0)` (none in tension). Torques: `a_ij n x f_r` on `i`,
 //! `-a_ij n x f_r` on `j`.
 
 use crate::material::PairParameters;
 use crate::spring::{SpringAxis, SpringLaw};
 use grainbond_geom::math::Real;
 
-/// The rolling spring of a contact carrying normal force `f_n`.
+/// The rolling spring of a contact carrying normal force `f_n` (positive in compression).
 pub fn rolling_spring(params: &PairParameters, f_n: Real) -> SpringLaw {
+    // As for the tangential spring: no resistance in tension, never a negative limit.
+    let f_n = f_n.max(0.0);
     SpringLaw {
         axis: SpringAxis::Tangent,
         stiffness: params.k_r,

@@ -54,8 +54,9 @@ pub struct SpringLaw {
     pub stiffness: Real,
     /// Viscous damping `gamma` (N s/m).
     pub damping: Real,
-    /// `(f_static, f_slide)`: the trial force may not exceed `f_static`; when it does, the
-    /// spring slides at `f_slide`. `None` for an unlimited spring (an intact bond).
+    /// `(f_static, f_slide)`, both non-negative (Coulomb limits `mu max(f_n, 0)`): the trial
+    /// force may not exceed `f_static`; when it does, the spring slides at `f_slide`. `None` for
+    /// an unlimited spring (an intact bond).
     pub limit: Option<(Real, Real)>,
 }
 
@@ -76,7 +77,7 @@ impl SpringLaw {
         };
         // Squared lengths decide (a square root only for a spring that slides).
         let magnitude_squared = trial.norm_squared();
-        if f_static >= 0.0 && magnitude_squared <= f_static * f_static {
+        if magnitude_squared <= f_static * f_static {
             return trial;
         }
         let force = trial * (f_slide / magnitude_squared.sqrt());
@@ -128,7 +129,7 @@ impl<S: Isa> SpringLawLanes<S> {
             return trial;
         };
         let magnitude_squared = trial.norm_squared();
-        let sticks = f_static.ge(0.0).and(magnitude_squared.le(f_static * f_static));
+        let sticks = magnitude_squared.le(f_static * f_static);
         if sticks.all() {
             return trial;
         }
@@ -176,10 +177,24 @@ mod tests {
     }
 
     #[test]
-    fn a_limit_below_zero_slides_whatever_the_force() {
-        // A normal law that may pull (NormalLaw::Linear) gives f_n < 0, hence a negative limit:
-        // no trial force satisfies |f| <= f_static, however small.
-        let (force, _) = step(&limited(-2.0, -1.5), Vector::new(1e-6, 0.0, 0.0), Vector::zeros());
-        assert!((force - Vector::new(1.5, 0.0, 0.0)).norm() < 1e-12, "{force:?}");
+    fn a_contact_in_tension_carries_no_friction() {
+        // A normal law that may pull (NormalLaw::Linear) gives f_n < 0: every limit is
+        // mu max(f_n, 0) = 0, so the springs slide at zero force (never at a negative one, which
+        // would push along the slip) and are set back to -gamma v / k.
+        use crate::{ContactMaterial, rolling::rolling_spring, tangential::tangential_spring, torsion::torsion_spring};
+        let material =
+            ContactMaterial { mu_r: 0.1, mu_o: 0.1, gamma_t: 0.5, gamma_r: 0.2, gamma_o: 0.2, ..Default::default() };
+        let params = material.pair_parameters(2e-3, Some(2e-3), 3.5e-5);
+        let (xi, v) = (Vector::new(1e-6, -2e-6, 0.0), Vector::new(0.3, 0.1, 0.0));
+        for law in [tangential_spring(&params, -2.0), rolling_spring(&params, -2.0), torsion_spring(&params, -2.0)] {
+            assert_eq!(law.limit, Some((0.0, 0.0)), "{law:?}");
+            let (xi, v) = match law.axis {
+                SpringAxis::Tangent => (xi, v),
+                SpringAxis::Normal => (Vector::new(0.0, 0.0, 1e-6), Vector::new(0.0, 0.0, -0.3)),
+            };
+            let (force, spring) = step(&law, xi, v);
+            assert_eq!(force, Vector::zeros(), "{law:?}");
+            assert!((spring + law.damping * v / law.stiffness).norm() < 1e-18, "{spring:?}");
+        }
     }
 }
