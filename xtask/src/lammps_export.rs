@@ -25,12 +25,12 @@ use grainbond_geom::math::Vector;
 use serde::Serialize;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::time::Instant;
 
-/// The input script (`data/lammps/pull.in`), copied into every run folder.
-const TEMPLATE: &str = include_str!("../../data/lammps/pull.in");
+// Loaded through a `#[path]` (validate/cross_code.rs), so the folder is named.
+#[path = "lammps_export/run.rs"]
+mod run;
+
+pub use run::{Lammps, Pull, Run};
 
 /// A bond counts as loaded at export above this fraction of its tensile strength.
 const STRESS_FREE: f64 = 1e-9;
@@ -50,6 +50,17 @@ pub struct ContactMapping {
     pub pair_factor: f64,
     /// Mean reduced mass of the bonded pairs (kg).
     pub reduced_mass: f64,
+    /// grainbond's smallest and largest pair `k_n` over the bonded pairs (N/m).
+    pub kn_range: [f64; 2],
+}
+
+impl ContactMapping {
+    /// The same contact with normal stiffness `kn` (N/m): `Kt` in the same ratio, `gamma_n` for
+    /// the same restitution at the same mass (it goes as `sqrt(Kn)`).
+    pub fn with_kn(&self, kn: f64) -> ContactMapping {
+        let ratio = kn / self.kn;
+        ContactMapping { kn, kt: self.kt * ratio, gamma_n: self.gamma_n * ratio.sqrt(), ..*self }
+    }
 }
 
 /// `bond_style bpm/rotational` coefficients of one bond (SI units).
@@ -94,6 +105,13 @@ pub struct Sample {
     coeffs: String,
 }
 
+impl Sample {
+    /// The same sample with other contact constants.
+    pub fn with_contact(&self, contact: ContactMapping) -> Sample {
+        Sample { contact, ..self.clone() }
+    }
+}
+
 /// Writes `world` as a LAMMPS sample: the members of group `held` become atom type 2, of
 /// `driven` type 3, the others type 1; the box leaves `margin` (m) around the particles.
 /// Fails on what LAMMPS cannot be given the same way (see the module documentation).
@@ -130,6 +148,7 @@ pub fn export(world: &World, contact: &ContactMaterial, [held, driven]: [&str; 2
     let id = |slot: u32| world.id(Slot(slot)).index() + 1;
     let (mut lines, mut coefficients) = (String::new(), Vec::new());
     let (mut factors, mut masses) = (0.0, 0.0);
+    let mut factor_range = [f64::INFINITY, f64::NEG_INFINITY];
     for k in 0..bonds.store.len() {
         if bonds.store.is_broken(k) {
             continue;
@@ -165,14 +184,16 @@ pub fn export(world: &World, contact: &ContactMaterial, [held, driven]: [&str; 2
             tcb: t.c_r,
         });
         writeln!(lines, "{} {} {} {}", coefficients.len(), coefficients.len(), id(i), id(j))?;
-        factors += bonds.reading.pair_factor(a_i, Some(a_j));
+        let factor = bonds.reading.pair_factor(a_i, Some(a_j));
+        factors += factor;
+        factor_range = [factor_range[0].min(factor), factor_range[1].max(factor)];
         masses += p.mass[i as usize] * p.mass[j as usize] / (p.mass[i as usize] + p.mass[j as usize]);
     }
     if coefficients.is_empty() {
         return Err("the world has no intact bond".into());
     }
     let bonded = coefficients.len() as f64;
-    let contact = contact_mapping(contact, factors / bonded, masses / bonded)?;
+    let contact = contact_mapping(contact, factors / bonded, masses / bonded, factor_range)?;
     let (lo, hi) = bounds(world, margin);
     let mut data = format!(
         "LAMMPS data file: grainbond sample at t = {:e} s (xtask/src/lammps_export.rs)\n\n{n} atoms\n3 atom types\n{} \
@@ -188,10 +209,10 @@ pub fn export(world: &World, contact: &ContactMaterial, [held, driven]: [&str; 2
         hi.z
     );
     // One molecule: the sample. Columns: id molecule type diameter density x y z.
-    for s in 0..n {
+    for (s, kind) in kind.iter().enumerate() {
         let (a, x) = (p.radius[s], p.position[s]);
         let density = p.mass[s] / (4.0 / 3.0 * PI * a * a * a);
-        writeln!(data, "{} 1 {} {:e} {:e} {:e} {:e} {:e}", id(s as u32), kind[s], 2.0 * a, density, x.x, x.y, x.z)?;
+        writeln!(data, "{} 1 {kind} {:e} {:e} {:e} {:e} {:e}", id(s as u32), 2.0 * a, density, x.x, x.y, x.z)?;
     }
     data.push_str("\nVelocities\n\n");
     for s in 0..n {
@@ -220,8 +241,9 @@ pub fn export(world: &World, contact: &ContactMaterial, [held, driven]: [&str; 2
     Ok(Sample { atoms: n, grips, bonds: coefficients, contact, dt: world.dt, gravity: -world.gravity.z, data, coeffs })
 }
 
-/// The contact constants at the mean bonded pair (`factor`, m; `reduced_mass`, kg).
-fn contact_mapping(c: &ContactMaterial, factor: f64, reduced_mass: f64) -> Result<ContactMapping> {
+/// The contact constants at the mean bonded pair (`factor`, m; `reduced_mass`, kg), the pair
+/// factors ranging over `range`.
+fn contact_mapping(c: &ContactMaterial, factor: f64, reduced_mass: f64, range: [f64; 2]) -> Result<ContactMapping> {
     if c.mu_s != c.mu_d || c.mu_r != 0.0 || c.mu_o != 0.0 || c.gamma_t != 0.0 {
         return Err("gran/hooke/history has one friction coefficient, no rolling or twisting resistance and the \
                     export no tangential damping: the material needs mu_s = mu_d, mu_r = mu_o = 0, gamma_t = 0"
@@ -242,6 +264,7 @@ fn contact_mapping(c: &ContactMaterial, factor: f64, reduced_mass: f64) -> Resul
         mu: c.mu_s,
         pair_factor: factor,
         reduced_mass,
+        kn_range: range.map(|f| c.k_n * f),
     })
 }
 
@@ -255,145 +278,4 @@ fn bounds(world: &World, margin: f64) -> (Vector, Vector) {
         hi = hi.sup(x);
     }
     (lo - pad, hi + pad)
-}
-
-/// How the exported sample is loaded.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct Pull {
-    /// Steps with both grips held.
-    pub relax_steps: u64,
-    /// Steps with the driven grip moving.
-    pub steps: u64,
-    /// Grip speed (m/s).
-    pub speed: f64,
-    /// Unit direction of the drive.
-    pub direction: [f64; 3],
-}
-
-/// One output step of the pull.
-#[derive(Clone, Copy, Debug, Serialize)]
-pub struct Point {
-    /// Grip travel `v t` (m).
-    pub travel: f64,
-    /// Pulling force along the drive (N).
-    pub force: f64,
-    /// Intact bonds.
-    pub bonds: usize,
-}
-
-/// What LAMMPS gave.
-#[derive(Clone, Debug, Serialize)]
-pub struct Run {
-    /// Every step of the pull, the first at zero travel.
-    pub points: Vec<Point>,
-    /// LAMMPS's `Loop time` of both runs (s).
-    pub loop_s: f64,
-    /// Wall time of the process (s).
-    pub wall_s: f64,
-}
-
-/// A LAMMPS binary of the peers' venv.
-pub struct Lammps {
-    exe: PathBuf,
-    lib: PathBuf,
-}
-
-impl Lammps {
-    /// The `lmp` of the venv `$LAMMPS_VENV` (default `~/.cache/grainbond-peers/lammps-venv`, which
-    /// /work/shared/peers/lammps/run.sh installs); `None` when there is none.
-    pub fn locate() -> Result<Option<Lammps>> {
-        let venv = match std::env::var_os("LAMMPS_VENV") {
-            Some(v) => PathBuf::from(v),
-            None => PathBuf::from(std::env::var_os("HOME").ok_or("HOME is not set")?)
-                .join(".cache/grainbond-peers/lammps-venv"),
-        };
-        let python = venv.join("bin/python");
-        if !python.is_file() {
-            return Ok(None);
-        }
-        let output = Command::new(&python)
-            .args(["-c", "import lammps,os;print(os.path.join(os.path.dirname(lammps.__file__),'lmp'))"])
-            .output()
-            .map_err(|e| format!("cannot start {}: {e}", python.display()))?;
-        let exe = PathBuf::from(String::from_utf8_lossy(&output.stdout).trim());
-        Ok((output.status.success() && exe.is_file()).then(|| Lammps { exe, lib: venv.join("lib") }))
-    }
-
-    /// The binary.
-    pub fn exe(&self) -> &Path {
-        &self.exe
-    }
-
-    /// Writes `sample`, its coefficients and the script into `dir` and runs LAMMPS on one core.
-    pub fn run(&self, sample: &Sample, pull: &Pull, dir: &Path) -> Result<Run> {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        for (name, text) in
-            [("sample.data", sample.data.as_str()), ("coeffs.in", &sample.coeffs), ("pull.in", TEMPLATE)]
-        {
-            std::fs::write(dir.join(name), text).map_err(|e| format!("{}: {e}", dir.join(name).display()))?;
-        }
-        let c = &sample.contact;
-        let [ex, ey, ez] = pull.direction;
-        let vars = [
-            ("data", "sample.data".to_string()),
-            ("coeffs", "coeffs.in".into()),
-            ("out", "pull.txt".into()),
-            ("dt", format!("{:e}", sample.dt)),
-            // Half the smallest bead's radius: bonds and contacts move microns between rebuilds.
-            ("skin", "5e-4".into()),
-            ("relax", pull.relax_steps.to_string()),
-            ("steps", pull.steps.to_string()),
-            ("v", format!("{:e}", pull.speed)),
-            ("ex", format!("{ex:e}")),
-            ("ey", format!("{ey:e}")),
-            ("ez", format!("{ez:e}")),
-            ("g", format!("{:e}", sample.gravity)),
-            ("kn", format!("{:e}", c.kn)),
-            ("kt", format!("{:e}", c.kt)),
-            ("gn", format!("{:e}", c.gamma_n)),
-            ("mu", format!("{:e}", c.mu)),
-        ];
-        let mut args = vec!["-in".to_string(), "pull.in".into(), "-log".into(), "log.lammps".into()];
-        args.extend(["-screen".into(), "none".into()]);
-        for (name, value) in vars {
-            args.extend(["-var".into(), name.into(), value]);
-        }
-        std::fs::write(dir.join("command.txt"), format!("{} {}\n", self.exe.display(), args.join(" ")))?;
-        let started = Instant::now();
-        let status = Command::new(&self.exe)
-            .args(&args)
-            .current_dir(dir)
-            .env("OMP_NUM_THREADS", "1")
-            .env("LD_LIBRARY_PATH", &self.lib)
-            .status()
-            .map_err(|e| format!("cannot start {}: {e}", self.exe.display()))?;
-        let wall_s = started.elapsed().as_secs_f64();
-        let log = std::fs::read_to_string(dir.join("log.lammps")).unwrap_or_default();
-        if !status.success() {
-            let error = log.lines().filter(|l| l.starts_with("ERROR")).collect::<Vec<_>>().join(" | ");
-            return Err(format!("LAMMPS failed ({status}) in {}: {error}", dir.display()).into());
-        }
-        let loop_s = log
-            .lines()
-            .filter_map(|l| l.strip_prefix("Loop time of ")?.split_whitespace().next()?.parse::<f64>().ok())
-            .sum();
-        Ok(Run { points: read_points(&dir.join("pull.txt"))?, loop_s, wall_s })
-    }
-}
-
-/// The `travel force bonds` lines of the script's output.
-fn read_points(path: &Path) -> Result<Vec<Point>> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut points = Vec::new();
-    for (k, line) in text.lines().enumerate().filter(|(_, l)| !l.starts_with('#')) {
-        let bad = || format!("{} line {}: expected `travel force bonds`, got `{line}`", path.display(), k + 1);
-        let mut words = line.split_whitespace();
-        let mut next = || words.next().ok_or_else(bad);
-        let (travel, force, bonds) = (next()?.parse()?, next()?.parse()?, next()?.parse::<f64>()?);
-        points.push(Point { travel, force, bonds: bonds as usize });
-    }
-    if points.is_empty() {
-        return Err(format!("{}: no output step", path.display()).into());
-    }
-    Ok(points)
 }

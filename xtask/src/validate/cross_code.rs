@@ -16,7 +16,7 @@ use grainbond::{LoadCurve, TractionResult, World, run_scene};
 use grainbond_bond::Criterion;
 use grainbond_geom::math::Vector;
 use grainbond_io::{Chart, Series, SeriesStyle};
-use grainbond_scene::{HourglassSpec, LoadEnd, Material, OutputSettings, Scene, Stage};
+use grainbond_scene::{Diameters, HourglassSpec, LoadEnd, Material, OutputSettings, Scene, Stage};
 use lammps_export::{Lammps, Pull, Run, Sample};
 use serde_json::json;
 
@@ -30,6 +30,8 @@ const A: f64 = 2e-3;
 const TOL_SIGMA: f64 = 0.03;
 const TOL_BROKEN: f64 = 0.10;
 const TOL_BOND: f64 = 0.03;
+/// Bead diameter of the equal-bead hourglass (m): the built-in sample's mean.
+const EQUAL_D: f64 = 4e-3;
 /// Travel of the curves kept for the figure and the table (m).
 const CURVE_KEEP: f64 = 1e-4;
 
@@ -39,7 +41,11 @@ struct Side {
     /// Stored points (travel m, force N), up to `CURVE_KEEP`.
     curve: Vec<(f64, f64)>,
     broken_before: usize,
+    /// Bonds broken in the load stage, to its end.
     broken_in_load: usize,
+    /// Travel (m) at which each bond of the pull broke, over the whole run (LAMMPS runs on past
+    /// the end of its load stage).
+    broken_at: Vec<f64>,
     /// Slope of the rise (N/m), between a fifth and four fifths of the peak.
     slope: Option<f64>,
     wall_s: f64,
@@ -150,6 +156,11 @@ fn lammps_side(sample: &Sample, run: &Run, until: &LoadEnd, diameter: Option<f64
         traction,
         broken_before: sample.bonds.len().saturating_sub(start),
         broken_in_load: start.saturating_sub(run.points[last].bonds),
+        broken_at: run
+            .points
+            .windows(2)
+            .flat_map(|w| std::iter::repeat_n(w[1].travel, w[0].bonds.saturating_sub(w[1].bonds)))
+            .collect(),
         wall_s: run.wall_s,
     })
 }
@@ -200,13 +211,15 @@ fn pair(ctx: &Context, lammps: &Lammps, name: &str, direction: Vector) -> Result
     let outcome = run_scene(&scene, None)?;
     let traction = outcome.summary.traction.first().ok_or("no load stage result")?.clone();
     let curve = outcome.curves.first().ok_or("no load curve")?;
-    let broken = outcome.world.bonds.as_ref().map_or(0, |b| b.broken.len());
+    let broken: Vec<f64> =
+        outcome.world.bonds.as_ref().map_or(Vec::new(), |b| b.broken.iter().map(|x| x.time * V).collect());
     let grainbond = Side {
         slope: slope(&curve.displacement, &curve.force, &traction),
         curve: kept(&curve.displacement, &curve.force),
         traction,
         broken_before: 0,
-        broken_in_load: broken,
+        broken_in_load: broken.len(),
+        broken_at: broken,
         wall_s: outcome.summary.wall_time_s,
     };
     ctx.progress(format!("bond pair in {name}: LAMMPS"));
@@ -223,39 +236,115 @@ fn max_travel(until: &LoadEnd) -> f64 {
     }
 }
 
-/// The hourglass in both codes: grainbond's pull of the packing of seed 1, and LAMMPS on the
-/// world of that pull where its bonds were made.
-fn sample_pull(ctx: &Context, lammps: &Lammps) -> Result<(Side, Side, Sample, hourglass::Pull)> {
-    let mut spec = HourglassSpec { pull_velocity: V, ..HourglassSpec::default() };
+/// The hourglass of `diameters` in both codes: grainbond's pull of pour seed 1, and LAMMPS on the
+/// world of that pull where its bonds were made. The built-in beads pull from the packing the
+/// other hourglass checks share; other beads run their scene whole, pour included.
+fn sample_pull(ctx: &Context, lammps: &Lammps, diameters: Diameters, label: &str) -> Result<Hourglass> {
+    let mut spec = HourglassSpec { pull_velocity: V, diameters, ..HourglassSpec::default() };
     linear_sum(&mut spec);
-    let packing = hourglass::packing(ctx, &spec)?;
-    let scene = hourglass::pull_scene(&spec, &packing)?;
+    let scene = if spec.diameters == HourglassSpec::default().diameters {
+        hourglass::pull_scene(&spec, &*hourglass::packing(ctx, &spec)?)?
+    } else {
+        let mut whole = hourglass::with_load_end(spec.scene(), hourglass::load_end(V));
+        whole.output = hourglass::quiet_output();
+        whole
+    };
     let (until, diameter) = load_end(&scene)?;
-    let p = hourglass::shared_pull(ctx, &format!("seed{}-LinearSum-{}", spec.seed, hourglass::rate_label(V)), &scene)?;
+    let p = hourglass::shared_pull(
+        ctx,
+        &format!("{label}-seed{}-LinearSum-{}", spec.seed, hourglass::rate_label(V)),
+        &scene,
+    )?;
     let world = export_world(&scene)?;
     let material = scene.material_names().first().map(|s| s.to_string()).ok_or("no material")?;
-    // A centimetre of box beyond the beads: the grip travels at most a millimetre.
+    // A centimetre of box beyond the beads; the box grows with beads that fall off (boundary m).
     let sample = lammps_export::export(&world, &scene.materials[&material].contact, ["lower", "upper"], 1e-2)?;
     let relax_steps = ((p.load_start_s - world.time) / world.dt).round() as u64;
     let steps = (max_travel(&until) / (V * world.dt)).ceil() as u64 + 1;
     ctx.progress(format!(
-        "hourglass in LAMMPS: {} beads, {} bonds, {relax_steps} steps held, then up to {steps} pulling (about a minute)",
+        "hourglass ({label}) in LAMMPS: {} beads, {} bonds, {relax_steps} steps held, then {steps} pulling (about \
+         half a minute)",
         sample.atoms,
         sample.bonds.len()
     ));
     let pull = Pull { relax_steps, steps, speed: V, direction: [0.0, 0.0, 1.0] };
-    let run = lammps.run(&sample, &pull, &ctx.out.join("runs").join(ctx.check_name()).join("hourglass"))?;
-    let lammps_side = lammps_side(&sample, &run, &until, diameter)?;
-    let t = &p.traction;
+    let run =
+        lammps.run(&sample, &pull, &ctx.out.join("runs").join(ctx.check_name()).join(format!("hourglass-{label}")))?;
+    let lammps = lammps_side(&sample, &run, &until, diameter)?;
     let grainbond = Side {
         slope: None,
         curve: p.curve.clone(),
-        traction: t.clone(),
+        traction: p.traction.clone(),
         broken_before: p.broken_before_load,
         broken_in_load: (p.broken.total() as usize).saturating_sub(p.broken_before_load),
+        broken_at: broken_travels(ctx, &scene, p.load_start_s)?,
         wall_s: p.wall_s,
     };
-    Ok((grainbond, lammps_side, sample, p))
+    Ok(Hourglass { grainbond, lammps, sample, pull, loop_s: run.loop_s, until, diameter })
+}
+
+/// The hourglass in both codes.
+struct Hourglass {
+    grainbond: Side,
+    lammps: Side,
+    sample: Sample,
+    /// How LAMMPS pulled it.
+    pull: Pull,
+    /// LAMMPS's loop time (s).
+    loop_s: f64,
+    /// The load stage's end and section diameter.
+    until: LoadEnd,
+    diameter: Option<f64>,
+}
+
+/// Pull steps of the contact-stiffness probes: 17 um of travel, past every peak seen here.
+const PROBE_STEPS: u64 = 3000;
+
+/// LAMMPS's peak force on the export of `h` with the contacts' `Kn` at grainbond's smallest and
+/// largest pair value: how much the one-`Kn` contact of gran/hooke/history can matter.
+fn contact_probe(ctx: &Context, lammps: &Lammps, h: &Hourglass) -> Result<[f64; 2]> {
+    let mut peaks = [0.0; 2];
+    for (k, (name, kn)) in
+        [("min", h.sample.contact.kn_range[0]), ("max", h.sample.contact.kn_range[1])].into_iter().enumerate()
+    {
+        ctx.progress(format!("hourglass in LAMMPS with the contact Kn = {kn:.4e} N/m ({name} of the pairs)"));
+        let sample = h.sample.with_contact(h.sample.contact.with_kn(kn));
+        let pull = Pull { steps: PROBE_STEPS, ..h.pull };
+        let dir = ctx.out.join("runs").join(ctx.check_name()).join(format!("hourglass-kn-{name}"));
+        let side = lammps_side(&sample, &lammps.run(&sample, &pull, &dir)?, &h.until, h.diameter)?;
+        peaks[k] = side.traction.peak_force_n;
+    }
+    Ok(peaks)
+}
+
+/// The travels (m) at which the bonds of grainbond's pull of `scene` broke in its load stage,
+/// from the `broken_bonds.csv` of its run folder (`hourglass::shared_pull`'s).
+fn broken_travels(ctx: &Context, scene: &Scene, load_start: f64) -> Result<Vec<f64>> {
+    let name = format!("{:016x}", super::cache::fnv1a(&serde_json::to_vec(scene)?));
+    let path = ctx.out.join("runs").join("shared").join(name).join("broken_bonds.csv");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut lines = text.lines();
+    let column = lines
+        .next()
+        .and_then(|h| h.split(',').position(|c| c == "time_s"))
+        .ok_or_else(|| format!("{}: no time_s column", path.display()))?;
+    let mut travels = Vec::new();
+    for line in lines {
+        let time: f64 = line
+            .split(',')
+            .nth(column)
+            .and_then(|t| t.parse().ok())
+            .ok_or_else(|| format!("{}: unreadable line `{line}`", path.display()))?;
+        if time > load_start {
+            travels.push((time - load_start) * V);
+        }
+    }
+    Ok(travels)
+}
+
+/// Bonds of `s` broken by travel `d`.
+fn broken_by(s: &Side, d: f64) -> usize {
+    s.broken_at.iter().filter(|x| **x <= d).count()
 }
 
 fn side_row(label: &str, s: &Side) -> Vec<String> {
@@ -291,25 +380,63 @@ const SIDE_HEADER: [&str; 12] = [
     "wall (s)",
 ];
 
-/// Both curves at a dozen travels up to twice the later peak.
+/// Both curves and broken-bond counts: eight travels up to twice the later peak, six more to
+/// the end of the longer load stage.
 fn curve_table(caption: String, g: &Side, l: &Side) -> Table {
-    let mut table = Table::new(caption, &["travel (um)", "grainbond F (N)", "LAMMPS F (N)", "difference"]);
-    let end = (2.0 * g.traction.displacement_at_peak_m.max(l.traction.displacement_at_peak_m)).min(CURVE_KEEP);
-    for k in 0..=12 {
-        let d = end * k as f64 / 12.0;
+    let mut table = Table::new(
+        caption,
+        &["travel (um)", "grainbond F (N)", "LAMMPS F (N)", "difference", "grainbond broken", "LAMMPS broken"],
+    );
+    let near = 2.0 * g.traction.displacement_at_peak_m.max(l.traction.displacement_at_peak_m);
+    let end = g.traction.displacement_m.max(l.traction.displacement_m).min(CURVE_KEEP).max(near);
+    let travels = (0..=8).map(|k| near * k as f64 / 8.0).chain((1..=6).map(|k| near + (end - near) * k as f64 / 6.0));
+    for d in travels {
         let (a, b) = (force_at(&g.curve, d), force_at(&l.curve, d));
         let cell = |x: Option<f64>| x.map_or("-".into(), |x| format!("{x:.4}"));
         let diff = match (a, b) {
             (Some(a), Some(b)) => format!("{:+.4} N", a - b),
             _ => "-".into(),
         };
-        table.row(vec![format!("{:.2}", d * 1e6), cell(a), cell(b), diff]);
+        let count = |s: &Side| if d <= s.traction.displacement_m { format!("{}", broken_by(s, d)) } else { "-".into() };
+        table.row(vec![format!("{:.2}", d * 1e6), cell(a), cell(b), diff, count(g), format!("{}", broken_by(l, d))]);
     }
     table
 }
 
 fn series(name: &str, s: &Side) -> Series {
     Series::new(name, s.curve.iter().map(|(d, f)| (d * 1e6, *f)).collect(), SeriesStyle::Line)
+}
+
+/// The LAMMPS constants of an export, as ranges over the bonds.
+fn mapping_table(sample: &Sample) -> Table {
+    let c = &sample.contact;
+    let k = &sample.bonds;
+    let range = |f: fn(&lammps_export::BondCoefficients) -> f64| {
+        let (lo, hi) = k.iter().map(f).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+        format!("{} to {}", quantity(lo, ""), quantity(hi, ""))
+    };
+    let mut mapping = Table::new("The LAMMPS constants of the built-in sample's export", &["constant", "value"]);
+    for (name, value) in [
+        ("bond types (one a bond)", format!("{}", k.len())),
+        ("Kr = k_n^b (N/m)", range(|b| b.kr)),
+        ("Ks = k_s^b (N/m)", range(|b| b.ks)),
+        ("Kb = a_ij a'_ij k_r^b (N m/rad)", range(|b| b.kb)),
+        ("Kt = a_ij^2 k_o^b (N m/rad)", range(|b| b.kt)),
+        ("Fcr, Fcs (N)", format!("{}, {}", range(|b| b.fcr), range(|b| b.fcs))),
+        ("Tcb, Tct (N m)", format!("{}, {}", range(|b| b.tcb), range(|b| b.tct))),
+        (
+            "contact Kn = Kt (N/m): grainbond's at the mean bonded pair factor",
+            format!("{}, {} (factor {} m)", quantity(c.kn, ""), quantity(c.kt, ""), quantity(c.pair_factor, "")),
+        ),
+        (
+            "contact gamma_n (1/s) from e at the mean reduced mass, mu",
+            format!("{} ({} kg), {}", quantity(c.gamma_n, ""), quantity(c.reduced_mass, ""), c.mu),
+        ),
+        ("grips: held, driven atoms", format!("{}, {}", sample.grips[0], sample.grips[1])),
+    ] {
+        mapping.row(vec![name.into(), value]);
+    }
+    mapping
 }
 
 fn unavailable() -> Findings {
@@ -395,10 +522,12 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let mut notes = vec![
         "bpm/rotational's bonds are total-rotation springs (the relative orientation of the two beads, Wang & Mora \
          2009); grainbond's are incremental (xi += v dt, rotated into the present geometry). They agree to first order \
-         in the rotations, which stay below 1e-3 rad here."
+         in the rotations."
             .into(),
-        "bpm/rotational puts the shear arm at half the bond length on both beads, grainbond at the corrected radii a'_i, \
-         a'_j: for unequal beads (3.2-4.8 mm) the shear that relative rotation gives and its torque share differ."
+        "bpm/rotational puts the shear arm at half the bond length on both beads (Fsp = -Ks r theta/2, Ts = r Fs/2 in \
+         bond_bpm_rotational.cpp), grainbond at the corrected radii a'_i, a'_j (MODEL.md 2 and 4): for unequal beads \
+         the shear a rotation gives (a'_i w_i against r w_i/2) and the shear force's torque on each bead differ. No \
+         bpm/rotational coefficient sets that arm, so no mapping removes it."
             .into(),
         "gran/hooke/history has one Kn, Kt and gamma_n: contacts get grainbond's values at the mean bonded pair, where \
          grainbond scales them pair by pair (k = 4 k a_i a_j/(a_i + a_j), gamma_n from e = 0.3 and the pair's mass). \
@@ -407,16 +536,17 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             .into(),
     ];
     if ctx.full {
-        let (g, l, sample, p) = sample_pull(ctx, &lammps)?;
+        let built_in = sample_pull(ctx, &lammps, HourglassSpec::default().diameters, "built-in")?;
+        let (g, l, sample) = (&built_in.grainbond, &built_in.lammps, &built_in.sample);
         let what = format!(
-            "the hourglass of pour seed 1 ({} beads, {} bonds, C = 0.42 N constant), v = {V:e} m/s, dt = {:e} s, same \
-             F_M rule",
+            "the hourglass of pour seed 1 ({} beads of 3.2-4.8 mm, {} bonds, C = 0.42 N constant), v = {V:e} m/s, dt \
+             = {:e} s, same F_M rule",
             sample.atoms,
             sample.bonds.len(),
             sample.dt
         );
         let sigma = |s: &Side| s.traction.sigma_m_kpa.ok_or("the load stage has no section diameter");
-        tests.push(Test::relative("hourglass: sigma_M", reference(&what), sigma(&l)?, sigma(&g)?, "kPa", TOL_SIGMA));
+        tests.push(Test::relative("hourglass: sigma_M", reference(&what), sigma(l)?, sigma(g)?, "kPa", TOL_SIGMA));
         tests.push(Test::relative(
             "hourglass: peak force",
             reference(&what),
@@ -425,14 +555,45 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             "N",
             TOL_SIGMA,
         ));
+        // Counted to the same travel, the end of the shorter load stage: the stages end by the
+        // same rule on curves that ring differently after the failure, and bonds keep breaking
+        // slowly in the fragments (both counts to each stage's own end are reported below).
+        let common = g.traction.displacement_m.min(l.traction.displacement_m);
         tests.push(Test::relative(
-            "hourglass: bonds broken in the pull",
+            format!(
+                "hourglass: bonds broken in the pull, to {:.1} um of travel (the shorter load stage)",
+                common * 1e6
+            ),
             reference(&what),
-            l.broken_in_load as f64,
-            g.broken_in_load as f64,
+            broken_by(l, common) as f64,
+            broken_by(g, common) as f64,
             "",
             TOL_BROKEN,
         ));
+        tests.push(Test::compare(
+            "hourglass: bonds broken in the pull, each to the end of its own load stage",
+            format!(
+                "{} (grainbond's stage ended at {:.1} um, LAMMPS's at {:.1} um)",
+                reference(&what),
+                g.traction.displacement_m * 1e6,
+                l.traction.displacement_m * 1e6
+            ),
+            l.broken_in_load as f64,
+            g.broken_in_load as f64,
+            "",
+        ));
+        let [low, high] = contact_probe(ctx, &lammps, &built_in)?;
+        for (name, peak, kn) in
+            [("smallest", low, sample.contact.kn_range[0]), ("largest", high, sample.contact.kn_range[1])]
+        {
+            tests.push(Test::compare(
+                format!("LAMMPS's peak force with the contact Kn at grainbond's {name} pair value, {kn:.4e} N/m"),
+                format!("LAMMPS at the mean pair value {:.4e} N/m (the export's)", sample.contact.kn),
+                l.traction.peak_force_n,
+                peak,
+                "N",
+            ));
+        }
         tests.push(Test::compare(
             "hourglass: travel at the peak",
             reference(&what),
@@ -440,54 +601,130 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             g.traction.displacement_at_peak_m,
             "m",
         ));
-        let mut table = Table::new(format!("The hourglass, {what}"), &SIDE_HEADER);
-        table.row(side_row("grainbond", &g));
-        table.row(side_row("LAMMPS", &l));
+        // The same with equal beads, where bpm/rotational's shear arm (half the bond) and
+        // grainbond's (the corrected radius) coincide: what is left there is not that difference.
+        let equal = sample_pull(ctx, &lammps, Diameters::Constant(EQUAL_D), "equal-beads")?;
+        let what_equal = format!(
+            "the hourglass of {} equal {} mm beads (pour seed 1, {} bonds), otherwise the same",
+            equal.sample.atoms,
+            EQUAL_D * 1e3,
+            equal.sample.bonds.len()
+        );
+        let (ge, le) = (&equal.grainbond, &equal.lammps);
+        tests.push(Test::compare("equal beads: sigma_M", reference(&what_equal), sigma(le)?, sigma(ge)?, "kPa"));
+        tests.push(Test::compare(
+            "equal beads: peak force",
+            reference(&what_equal),
+            le.traction.peak_force_n,
+            ge.traction.peak_force_n,
+            "N",
+        ));
+        let common = ge.traction.displacement_m.min(le.traction.displacement_m);
+        tests.push(Test::compare(
+            format!(
+                "equal beads: bonds broken in the pull, to {:.1} um of travel (the shorter load stage)",
+                common * 1e6
+            ),
+            reference(&what_equal),
+            broken_by(le, common) as f64,
+            broken_by(ge, common) as f64,
+            "",
+        ));
+        tests.push(Test::compare(
+            "equal beads: bonds broken in the pull, each to the end of its own load stage",
+            reference(&what_equal),
+            le.broken_in_load as f64,
+            ge.broken_in_load as f64,
+            "",
+        ));
+        let mut table = Table::new(format!("The hourglass, {what}; and with equal beads"), &SIDE_HEADER);
+        table.row(side_row("grainbond", g));
+        table.row(side_row(&format!("LAMMPS (loop {:.0} s)", built_in.loop_s), l));
+        table.row(side_row("equal beads, grainbond", ge));
+        table.row(side_row(&format!("equal beads, LAMMPS (loop {:.0} s)", equal.loop_s), le));
         tables.push(table);
-        tables.push(curve_table("The hourglass's pulling force at the same travels".into(), &g, &l));
-        let c = &sample.contact;
-        let mut mapping = Table::new("The LAMMPS constants of the export", &["constant", "value"]);
-        let k = &sample.bonds;
-        let range = |f: fn(&lammps_export::BondCoefficients) -> f64| {
-            let (lo, hi) = k.iter().map(f).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-            format!("{} to {}", quantity(lo, ""), quantity(hi, ""))
-        };
-        for (name, value) in [
-            ("bond types (one a bond)", format!("{}", k.len())),
-            ("Kr = k_n^b (N/m)", range(|b| b.kr)),
-            ("Ks = k_s^b (N/m)", range(|b| b.ks)),
-            ("Kb = a_ij a'_ij k_r^b (N m/rad)", range(|b| b.kb)),
-            ("Kt = a_ij^2 k_o^b (N m/rad)", range(|b| b.kt)),
-            ("Fcr, Fcs (N)", format!("{}, {}", range(|b| b.fcr), range(|b| b.fcs))),
-            ("Tcb, Tct (N m)", format!("{}, {}", range(|b| b.tcb), range(|b| b.tct))),
-            ("contact Kn, Kt (N/m)", format!("{}, {}", quantity(c.kn, ""), quantity(c.kt, ""))),
-            ("contact gamma_n (1/s), mu", format!("{}, {}", quantity(c.gamma_n, ""), c.mu)),
-            ("grips: held, driven atoms", format!("{}, {}", sample.grips[0], sample.grips[1])),
-        ] {
-            mapping.row(vec![name.into(), value]);
-        }
-        tables.push(mapping);
+        tables.push(curve_table("The hourglass's pulling force at the same travels".into(), g, l));
+        tables.push(curve_table("The same with equal beads".into(), ge, le));
+        tables.push(mapping_table(sample));
         let mut chart = Chart::new(
             "Hourglass traction test, grainbond against LAMMPS",
             "upper grip travel (um)",
             "pulling force F_z (N)",
         );
-        chart.series.push(series("grainbond", &g));
-        chart.series.push(series("LAMMPS", &l));
+        chart.series.push(series("grainbond", g));
+        chart.series.push(series("LAMMPS", l));
+        chart.series.push(series("equal beads, grainbond", ge));
+        chart.series.push(series("equal beads, LAMMPS", le));
         figures.push(ctx.figure(
             &chart,
             "cross_code_hourglass",
             format!("Pulling force against grip travel, pour seed 1, linear sum, {V:e} m/s, both codes"),
         )?);
-        data.insert(
-            "hourglass".into(),
-            json!({"grainbond": g.traction, "lammps": l.traction,
-            "broken": {"grainbond": [g.broken_before, g.broken_in_load], "lammps": [l.broken_before, l.broken_in_load]},
-            "contact": sample.contact, "bonds": sample.bonds.len(), "steps": p.steps}),
-        );
+        let part = |g: &Side, l: &Side| {
+            let peak = g.traction.peak_force_n;
+            g.curve
+                .iter()
+                .find(|(d, f)| force_at(&l.curve, *d).is_some_and(|x| (x - f).abs() > 0.01 * peak))
+                .map(|p| p.0)
+        };
+        let um = |d: Option<f64>| d.map_or("nowhere".into(), |d| format!("at {:.2} um", d * 1e6));
+        notes.push(format!(
+            "Equal beads isolate the shear arm (half the bond and the corrected radius coincide there): the peak forces \
+             agree to {:+.3} % and the curves part by more than 1 % of the peak only {} of travel, after the first \
+             bonds broke. With the built-in 3.2-4.8 mm beads they part {} and already differ at rest after the 10 ms \
+             relaxation ({:.4} N in grainbond, {:.4} N in LAMMPS): what separates the built-in sample's peaks \
+             ({:+.2} %) is the shear arm of unequal beads, a model difference.",
+            100.0 * (ge.traction.peak_force_n / le.traction.peak_force_n - 1.0),
+            um(part(ge, le)),
+            um(part(g, l)),
+            g.curve.first().map_or(f64::NAN, |p| p.1),
+            l.curve.first().map_or(f64::NAN, |p| p.1),
+            100.0 * (g.traction.peak_force_n / l.traction.peak_force_n - 1.0),
+        ));
+        notes.push(format!(
+            "The contact is not it: LAMMPS's peak moves by {:+.2} % and {:+.2} % when its one Kn = Kt (and gamma_n with \
+             them) take grainbond's smallest and largest pair value, {:.4e} and {:.4e} N/m, instead of the mean \
+             bonded pair's {:.4e} N/m.",
+            100.0 * (low / l.traction.peak_force_n - 1.0),
+            100.0 * (high / l.traction.peak_force_n - 1.0),
+            sample.contact.kn_range[0],
+            sample.contact.kn_range[1],
+            sample.contact.kn,
+        ));
+        notes.push(format!(
+            "sigma_M also takes the residual: the mean force after the failure, from where the force last stood above \
+             a quarter of the peak's rise to the end of the load stage. After the failure the fragments move \
+             differently in the two codes (with equal beads too), so the stages end at different travels ({:.1} um in \
+             grainbond, {:.1} um in LAMMPS; equal beads {:.1} and {:.1} um) over different means ({:.3} and {:.3} N; \
+             {:.3} and {:.3} N): sigma_M differs by {:+.2} % with equal beads, whose peaks agree. The broken bonds are \
+             compared to the same travel for that reason; bonds keep breaking slowly in the fragments (LAMMPS, run on \
+             to {:.0} um, ends at {} broken).",
+            g.traction.displacement_m * 1e6,
+            l.traction.displacement_m * 1e6,
+            ge.traction.displacement_m * 1e6,
+            le.traction.displacement_m * 1e6,
+            g.traction.residual_force_n,
+            l.traction.residual_force_n,
+            ge.traction.residual_force_n,
+            le.traction.residual_force_n,
+            100.0 * (sigma(ge)? / sigma(le)? - 1.0),
+            built_in.pull.steps as f64 * V * sample.dt * 1e6,
+            l.broken_at.len(),
+        ));
+        for (name, h) in [("hourglass", &built_in), ("equal_beads", &equal)] {
+            data.insert(
+                name.into(),
+                json!({"grainbond": h.grainbond.traction, "lammps": h.lammps.traction,
+                "broken_before_and_in_pull": {"grainbond": [h.grainbond.broken_before, h.grainbond.broken_in_load],
+                "lammps": [h.lammps.broken_before, h.lammps.broken_in_load]}, "contact": h.sample.contact,
+                "bonds": h.sample.bonds.len(), "lammps_loop_s": h.loop_s}),
+            );
+        }
     } else {
         notes.push(
-            "The hourglass comparison runs with `--full` (about two minutes: the grainbond pull and LAMMPS).".into(),
+            "The hourglass comparison runs with `--full` (about three minutes: two pours, two grainbond pulls, two \
+             LAMMPS runs)."
+                .into(),
         );
     }
     let failed = tests.iter().filter(|t| t.verdict == Verdict::Fail).count();
