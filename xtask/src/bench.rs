@@ -47,7 +47,7 @@ pub struct BenchArgs {
     /// Lattice sizes LAMMPS runs, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "10000,100000")]
     lammps_sizes: Vec<u32>,
-    /// The LAMMPS runner; default `../shared/peers/lammps/run.sh` beside the workspace.
+    /// The LAMMPS runner; default `benches/lammps/run.sh` in the workspace.
     #[arg(long)]
     lammps_script: Option<PathBuf>,
     /// Paired rounds for the targets at N = 1e5: grainbond on 1 and 2 threads and LAMMPS back
@@ -212,7 +212,7 @@ fn lammps_script(args: &BenchArgs, workspace: &Path) -> std::result::Result<Path
     if args.no_lammps {
         return Err("skipped (--no-lammps)".into());
     }
-    let script = args.lammps_script.clone().unwrap_or_else(|| workspace.join("../shared/peers/lammps/run.sh"));
+    let script = args.lammps_script.clone().unwrap_or_else(|| workspace.join("benches/lammps/run.sh"));
     match script.is_file() {
         true => Ok(script),
         false => Err(format!("not run: {} does not exist", script.display())),

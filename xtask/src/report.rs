@@ -345,7 +345,7 @@ fn lammps_section(r: &Results, s: &mut String) {
     let _ = writeln!(s, "\n## LAMMPS\n");
     let _ = writeln!(
         s,
-        "`../shared/peers/lammps/run.sh NX NY NZ BONDED STEPS` (LAMMPS 22Jul2025 from PyPI, one MPI rank, \
+        "`benches/lammps/run.sh NX NY NZ BONDED STEPS` (LAMMPS 22Jul2025 from PyPI, one MPI rank, \
          gran/hooke/history with k_n = 5.1e7 N/m, bpm/rotational bonds, dt = 1e-7 s); throughput from its `Loop \
          time` (setup excluded), steps chosen for at least {} s of it.\n",
         r.min_seconds
