@@ -35,9 +35,9 @@
 //! [`BrokenBond`] records each failure.
 //!
 //! ```
+//! use grainbond_bond::contact::StiffnessReading;
+//! use grainbond_bond::geom::{math::Vector, sphere_sphere};
 //! use grainbond_bond::{bond_interaction, BondMaterial, BondOutcome, BondState, FailureMode};
-//! use grainbond_contact::StiffnessReading;
-//! use grainbond_geom::{math::Vector, sphere_sphere};
 //!
 //! // Two 4 mm glass beads bonded at 1 um overlap, with the paper's constants (C = 0.42 N).
 //! let material = BondMaterial::default();
@@ -63,6 +63,11 @@
 // carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
 #![deny(clippy::unwrap_used, clippy::expect_used)]
 #![warn(missing_docs)]
+
+/// The geometry and contact crates the bond's API is written in, so that a user of this
+/// crate alone can name their types.
+pub use grainbond_contact as contact;
+pub use grainbond_geom as geom;
 
 pub mod criterion;
 mod kernel;

@@ -16,8 +16,8 @@
 //! the bond law so that one material gives one reading.
 //!
 //! ```
+//! use grainbond_contact::geom::{math::Vector, sphere_sphere};
 //! use grainbond_contact::{frictional_contact, ContactHistory, ContactMaterial};
-//! use grainbond_geom::{math::Vector, sphere_sphere};
 //!
 //! let material = ContactMaterial::default();
 //! // Two 2 mm glass beads, 1 um overlap, at rest.
@@ -33,6 +33,10 @@
 // A panic is no answer to bad input: errors are returned, and the few invariants left
 // carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
 #![deny(clippy::unwrap_used, clippy::expect_used)]
+
+/// The geometry crate the contact laws are written in, so that a user of this crate alone can
+/// name its types.
+pub use grainbond_geom as geom;
 
 mod frictional;
 mod history;
