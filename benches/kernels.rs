@@ -13,7 +13,7 @@ use grainbond_scene::{LatticeSpec, lattice};
 use std::hint::black_box;
 use std::time::Duration;
 
-/// 4 mm glass beads (MODEL.md section 6).
+/// 4 mm glass beads (docs/model.md section 6).
 const RADIUS: f64 = 0.002;
 const DT: f64 = 1e-7;
 

@@ -1,4 +1,4 @@
-//! The analytic contact cases (MODEL.md section 3, Luding 2008) shared by the workspace tests
+//! The analytic contact cases (docs/model.md section 3, Luding 2008) shared by the workspace tests
 //! (`tests/collision.rs`, `tests/friction.rs`) and `cargo xtask validate contact`: each sets
 //! up a scene, runs it through the engine's public API and returns what it measured.
 

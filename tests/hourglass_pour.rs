@@ -1,4 +1,4 @@
-//! Pins the pour of the hourglass scene (issue: stages and outputs, MODEL.md section 6): the
+//! Pins the pour of the hourglass scene (issue: stages and outputs, docs/model.md section 6): the
 //! built-in device is filled with 1,000-1,500 beads that settle under gravity with no overlap
 //! above 1 % of the smaller radius of any touching pair, and stay inside the two cones.
 

@@ -4,7 +4,7 @@
 //! - the force-displacement curve of its pull (hourglass-rate, the paper's Figure 5) is
 //!   snapshotted, and its first peak checked against the grip bonds that fail there: the drop at
 //!   the peak is n C and it comes at C/k^b of travel; pulled ten times slower, the slope drops
-//!   there by n k^b (MODEL.md section 4);
+//!   there by n k^b (docs/model.md section 4);
 //! - the neighbour skin changes the cost, never the result (speed-accuracy): the curve is
 //!   bitwise the same with three skins;
 //! - the paper's grips put held and driven beads side by side at the neck plane, the grips kept
@@ -128,7 +128,7 @@ fn curve_text(outcome: &RunOutcome) -> String {
     text
 }
 
-/// The bond's normal spring constant (N/m), MODEL.md section 4 in the scaled reading:
+/// The bond's normal spring constant (N/m), docs/model.md section 4 in the scaled reading:
 /// `k^b = 4 k_n a_i a_j / (a_i + a_j)` for two beads of radius `A`.
 fn bond_stiffness() -> f64 {
     4.0 * K_N * A * A / (A + A)

@@ -1,11 +1,11 @@
 //! Pins a small traction test end to end (issue: stages and outputs): a bonded column of 300
 //! beads between two plates, bottom layer held, top layer pulled, plates removed.
 //! - pulled slowly enough to stay quasi-static, the column behaves as 25 chains of 11 bonds:
-//!   its force rises with the slope 25 k^b / 11 and peaks at 25 C (MODEL.md section 4), each
+//!   its force rises with the slope 25 k^b / 11 and peaks at 25 C (docs/model.md section 4), each
 //!   counted from the world and checked against the analytic number within 1 %;
 //! - every bond that broke is in broken_bonds.csv, and the summary counts match the log;
 //! - once the pull stops and the motion dies down, the pulling forces on the held and the
-//!   pulled group balance the weight of the column (Newton's third law, MODEL.md section 6);
+//!   pulled group balance the weight of the column (Newton's third law, docs/model.md section 6);
 //! - the ParaView files are valid VTK XML: read back with an independent XML parser, the
 //!   point and cell counts and every data array's length agree.
 
@@ -73,7 +73,7 @@ fn height_and_weight(world: &World, group: &str) -> (f64, f64) {
     (z / members.len() as f64, mass * 9.81)
 }
 
-/// The bond's normal spring constant (N/m), MODEL.md section 4 in the scaled reading:
+/// The bond's normal spring constant (N/m), docs/model.md section 4 in the scaled reading:
 /// `k^b = 4 k_n a_i a_j / (a_i + a_j)` for two beads of radius `A`.
 fn bond_stiffness() -> f64 {
     4.0 * K_N * A * A / (A + A)

@@ -4,7 +4,7 @@
 //! `data/lammps/pull.in`, which holds both grips, then drives one at a constant velocity and
 //! writes the pulling force and the intact bonds every step.
 //!
-//! The mapping (MODEL.md sections 3 and 4 against `bond_bpm_rotational.cpp`, 22Jul2025):
+//! The mapping (docs/model.md sections 3 and 4 against `bond_bpm_rotational.cpp`, 22Jul2025):
 //! - bonds: `Kr = k_n^b`, `Ks = k_s^b` (N/m, `normalize no`), bending `Kb = a_ij a'_ij k_r^b`
 //!   and torsion `Kt = a_ij^2 k_o^b` (N m/rad: grainbond's moment is `a_ij k xi` with
 //!   `xi = a'_ij theta` or `a_ij psi`), `Fcr = C_n`, `Fcs = C_s`, `Tcb = C_r`, `Tct = C_o`; the

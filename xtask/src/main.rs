@@ -2,7 +2,7 @@
 //!
 //! `cargo xtask bench` measures whole-engine throughput on bonded and unbonded lattices, next
 //! to LAMMPS, and writes `target/bench/report.md`, `results.json` and a throughput chart.
-//! `cargo xtask validate` checks the physics against analytic solutions, MODEL.md and the seed
+//! `cargo xtask validate` checks the physics against analytic solutions, docs/model.md and the seed
 //! paper's data, and writes `target/validate/report.md`, `results.json` and figures.
 
 // A panic is no answer to bad input: errors are returned, and the few invariants left
@@ -55,7 +55,7 @@ enum Command {
     /// A batch of `fuzz` cases, in a process of its own; prints one JSON record a case.
     #[command(hide = true)]
     FuzzBatch(fuzz::BatchArgs),
-    /// Validation against analytic solutions, MODEL.md and the seed paper's data, in a release
+    /// Validation against analytic solutions, docs/model.md and the seed paper's data, in a release
     /// build: contact laws, one bond, the hourglass against pull rate, the absolute stiffness
     /// reading, the time step, the strength scatter and the failure criteria. Prints a verdict
     /// per check, writes target/validate/report.md, results.json and figures, and fails if a

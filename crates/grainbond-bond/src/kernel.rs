@@ -3,7 +3,7 @@
 //!
 //! The bonds of a pass come as a list; its intact bonds go four at a time (marked ones skipped)
 //! through the lanes of [`grainbond_geom::lanes`]: the
-//! geometry and kinematics of MODEL.md section 2 and the springs of
+//! geometry and kinematics of docs/model.md section 2 and the springs of
 //! [`grainbond_contact::SpringLawLanes`], then the loads of [`bond_step`] spelled lane by lane
 //! with the very operations of the scalar code in the same order, so each lane's result is
 //! bitwise the scalar one (a test holds them to it).

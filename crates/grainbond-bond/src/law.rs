@@ -1,5 +1,5 @@
 //! The bond law: forces and torques of an intact bond, and the step at which it breaks
-//! (MODEL.md section 4).
+//! (docs/model.md section 4).
 //!
 //! With `n` from `j` to `i`, `delta` the overlap and the relative velocities of
 //! [`PairKinematics`]:

@@ -1,4 +1,4 @@
-//! Solid bonds of grainbond: cemented pairs of spheres (MODEL.md section 4).
+//! Solid bonds of grainbond: cemented pairs of spheres (docs/model.md section 4).
 //!
 //! A bond joins two spheres `i`, `j` from the instant cohesion is activated until it breaks;
 //! it is never re-formed. With `n` the unit normal from `j` to `i`, `delta` the overlap,

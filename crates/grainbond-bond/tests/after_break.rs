@@ -1,4 +1,4 @@
-//! Pins what happens after a bond breaks (MODEL.md section 4): the breaking step reports no
+//! Pins what happens after a bond breaks (docs/model.md section 4): the breaking step reports no
 //! bond force, the break is logged at the contact point, and from then on the pair is an
 //! ordinary frictional contact with fresh springs (`grainbond_contact::frictional_contact`).
 //! Pulled apart, then pushed back together with some sliding and pulled apart again, it only

@@ -1,5 +1,5 @@
 //! Pins the details of the bond law on one general configuration (unequal spheres, every
-//! velocity and spin non-zero, strained springs): the force and torque expressions of MODEL.md
+//! velocity and spin non-zero, strained springs): the force and torque expressions of docs/model.md
 //! section 4 and their balance (action-reaction and angular momentum about the pair), every
 //! damper dissipating, the yield seeing only the elastic parts, the touching reference, the
 //! side-effect-free `bond_single`, the stored spring energy, and the break log's contact point.

@@ -1,4 +1,4 @@
-//! Pins the paraboloid's compression hardening (MODEL.md section 4, "compression raises the
+//! Pins the paraboloid's compression hardening (docs/model.md section 4, "compression raises the
 //! shear and moment capacity"): a bond first compressed to `f_n = -p C_n` and then sheared at
 //! constant distance breaks at `|f_s| = C_s sqrt(1 - f_n/C_n) = C_s sqrt(1 + p)` within 0.5 %,
 //! its normal force unchanged by the shear.

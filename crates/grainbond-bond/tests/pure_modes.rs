@@ -1,4 +1,4 @@
-//! Pins the pure modes of one bond (MODEL.md section 4), for each of the three criteria and for
+//! Pins the pure modes of one bond (docs/model.md section 4), for each of the three criteria and for
 //! an equal and an unequal pair: pure tension (i pulled straight away from j) breaks at
 //! `f_n = C_n`, pure shear (i orbits j at constant distance, no spin) at `|f_s| = C_s`, pure
 //! bending (the spheres counter-rotate about a tangent axis) at `|M_r| = C_r`, pure torsion
@@ -8,7 +8,7 @@
 //! (test 8).
 //!
 //! Nothing compared against is read from the crate under test: every slope and threshold is
-//! derived here from MODEL.md.
+//! derived here from docs/model.md.
 //!
 //! - Stiffness (section 4, "Stiffness", the `scaled` reading the engine takes for the paper's
 //!   scenes): `k^b = 4 k a_i a_j / (a_i + a_j)` from Table 1's constants (section 6),
@@ -34,7 +34,7 @@ use grainbond_contact::StiffnessReading;
 use grainbond_geom::math::{Real, Vector};
 use std::fmt::Write;
 
-/// Table 1 (MODEL.md section 6): the material constants, N/m^2 under the scaled reading.
+/// Table 1 (docs/model.md section 6): the material constants, N/m^2 under the scaled reading.
 const K_N: Real = 5.1e7;
 const K_S: Real = 5.1e7;
 const K_R: Real = 0.1 * K_N;
@@ -60,7 +60,7 @@ enum Mode {
     Torsion,
 }
 
-/// One pure mode of one pair, derived from MODEL.md.
+/// One pure mode of one pair, derived from docs/model.md.
 struct Expected {
     /// Load (N or N m) per unit displacement (m or rad).
     slope: Real,
@@ -73,7 +73,7 @@ struct Expected {
 }
 
 /// The slope and threshold of `mode` for the pair `(a_i, a_j)` created at
-/// [`CREATION_OVERLAP`], from MODEL.md (see the file's doc).
+/// [`CREATION_OVERLAP`], from docs/model.md (see the file's doc).
 ///
 /// Tolerances (observed: some 1e-14 and 4e-10): shear, bending and torsion load incremental
 /// springs, which add one `v dt` a step; each addition rounds by about 1e-16 of the spring, so

@@ -1,4 +1,4 @@
-//! Pins a single bond pulled slowly apart in pure tension (MODEL.md section 4): the normal
+//! Pins a single bond pulled slowly apart in pure tension (docs/model.md section 4): the normal
 //! force rises with slope `k_n^b` (scaled and absolute readings, equal and unequal spheres),
 //! points back along `-n` on `i`, the bond breaks at the first step with `f_n >= C_n` (within
 //! 0.5 %), and afterwards the pair is a frictional contact that exerts nothing once separated.

@@ -1,4 +1,4 @@
-//! Pins the torsion pitfall of MODEL.md section 4: the torsion spring lives along the normal
+//! Pins the torsion pitfall of docs/model.md section 4: the torsion spring lives along the normal
 //! and accumulates. A twist held at a fixed angle keeps a constant torsion moment over 10,000
 //! steps (a spring projected onto the tangent plane would lose it at once), and a twisted pair
 //! turned rigidly through 90 degrees carries the same moment along its new normal.

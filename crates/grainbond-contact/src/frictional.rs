@@ -25,7 +25,7 @@ pub struct ContactForces {
 }
 
 /// Advances the springs of a touching pair (`geometry.overlap > 0`) by `dt` and returns its
-/// forces and torques (MODEL.md section 3), for one relative motion of the pair over the step.
+/// forces and torques (docs/model.md section 3), for one relative motion of the pair over the step.
 pub fn frictional_contact(
     geometry: &PairGeometry,
     kinematics: &PairKinematics,

@@ -4,7 +4,7 @@ use grainbond_geom::math::Vector;
 use serde::{Deserialize, Serialize};
 
 /// Elastic displacements of a contact's three springs (m). They live as long as the pair
-/// overlaps and start at zero for a new contact (MODEL.md section 3).
+/// overlaps and start at zero for a new contact (docs/model.md section 3).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ContactHistory {
     /// Tangential (sliding) spring `xi_t`, in the tangent plane.

@@ -1,4 +1,4 @@
-//! Frictional contact laws of grainbond (MODEL.md section 3, after Luding 2008).
+//! Frictional contact laws of grainbond (docs/model.md section 3, after Luding 2008).
 //!
 //! One law per file, each a pure function of the pair geometry
 //! ([`grainbond_geom::PairGeometry`]), its relative kinematics, the pair's parameters and
@@ -12,7 +12,7 @@
 //! - [`torsion`]: the same from the spin velocity, limit `mu_o max(f_n, 0)`, `xi_o` kept along `n`.
 //!
 //! [`frictional_contact`] composes them into forces and torques on both bodies. Stiffness
-//! follows the per-material reading of MODEL.md section 4 ([`StiffnessReading`]), shared with
+//! follows the per-material reading of docs/model.md section 4 ([`StiffnessReading`]), shared with
 //! the bond law so that one material gives one reading.
 //!
 //! ```

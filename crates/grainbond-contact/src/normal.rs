@@ -1,4 +1,4 @@
-//! Normal law: linear spring-dashpot (MODEL.md section 3).
+//! Normal law: linear spring-dashpot (docs/model.md section 3).
 //!
 //! `f_n = max(0, k_n delta - gamma_n (v_c . n))` for [`NormalLaw::RepulsiveOnly`];
 //! without the `max` for [`NormalLaw::Linear`]. The force on `i` is `f_n n`.

@@ -1,4 +1,4 @@
-//! Normal damping from a coefficient of restitution (MODEL.md section 3, "Restitution").
+//! Normal damping from a coefficient of restitution (docs/model.md section 3, "Restitution").
 
 use grainbond_geom::math::Real;
 use std::f64::consts::PI;

@@ -1,4 +1,4 @@
-//! Rolling resistance: a quasi-force from the rolling velocity (MODEL.md section 3).
+//! Rolling resistance: a quasi-force from the rolling velocity (docs/model.md section 3).
 //!
 //! `f_r = -k_r xi_r - gamma_r v_r`, limited to `mu_r max(f_n, 0)` (none in tension). Torques: `a_ij n x f_r` on `i`,
 //! `-a_ij n x f_r` on `j`.

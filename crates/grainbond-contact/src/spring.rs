@@ -1,7 +1,7 @@
 //! The incremental spring shared by the tangential, rolling and torsion laws (and, without a
 //! Coulomb limit, by the bond's shear, bending and torsion springs).
 //!
-//! Each step (MODEL.md section 3): rotate the stored displacement `xi` into the current
+//! Each step (docs/model.md section 3): rotate the stored displacement `xi` into the current
 //! geometry, increment it by `v dt`, form the trial force `f = -k xi - gamma v`; if a limit
 //! `f_max` is given and `|f| > f_max`, the spring slides: `f = f_slide t` with `t = f/|f|`,
 //! and `xi = -(f + gamma v)/k`.

@@ -1,4 +1,4 @@
-//! The stiffness reading of a material (MODEL.md section 4, "Stiffness").
+//! The stiffness reading of a material (docs/model.md section 4, "Stiffness").
 
 use grainbond_geom::isa::Isa;
 use grainbond_geom::lanes::F;
@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 /// How a material's stiffness constants turn into the spring constant of one pair.
 ///
 /// The seed paper writes `k_n^b = 4 k_n r_i r_j/(r_i + r_j)` with `k_n = 5.1e7` "N/m"; read
-/// literally that is not a stiffness. MODEL.md takes `k_n` as a modulus-like constant in
+/// literally that is not a stiffness. docs/model.md takes `k_n` as a modulus-like constant in
 /// N/m^2 (`Scaled`, the default for the paper's scenes) and keeps the literal spring
 /// constant (`Absolute`) selectable.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]

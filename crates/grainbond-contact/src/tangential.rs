@@ -1,4 +1,4 @@
-//! Tangential (sliding) law: incremental spring with Coulomb limit (MODEL.md section 3).
+//! Tangential (sliding) law: incremental spring with Coulomb limit (docs/model.md section 3).
 //!
 //! `f_t = -k_t xi_t - gamma_t v_t`, limited to `mu_s max(f_n, 0)`, sliding at `mu_d max(f_n, 0)`:
 //! a contact in tension (a [`NormalLaw::Linear`](crate::NormalLaw::Linear) that pulls) carries

@@ -1,4 +1,4 @@
-//! Torsion resistance: a quasi-force from the relative spin about the normal (MODEL.md
+//! Torsion resistance: a quasi-force from the relative spin about the normal (docs/model.md
 //! section 3).
 //!
 //! `f_o = -k_o xi_o - gamma_o v_o`, with `xi_o` kept along `n`, limited to `mu_o max(f_n, 0)`

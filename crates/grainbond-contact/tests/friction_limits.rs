@@ -1,4 +1,4 @@
-//! Property test of the Coulomb limits (MODEL.md section 3, issue #33 item 5): over many random
+//! Property test of the Coulomb limits (docs/model.md section 3, issue #33 item 5): over many random
 //! states (geometry, relative kinematics, stored springs, parameters; seeded, so every run
 //! draws the same) of every law (tangential, rolling, torsion) under both normal laws:
 //!
@@ -190,7 +190,7 @@ struct Coverage {
 }
 
 /// One spring of one law, stepped from `xi` through the public [`SpringLaw`], checked against
-/// MODEL.md section 3 written out here: the trial force `-k (R(xi) + v_d dt) - gamma v_c`
+/// docs/model.md section 3 written out here: the trial force `-k (R(xi) + v_d dt) - gamma v_c`
 /// sticks while `|trial| <= mu_static max(f_n, 0)` and slides at `mu_slide max(f_n, 0)` along it
 /// otherwise. Returns the force and the spring after the step.
 #[allow(clippy::too_many_arguments)]

@@ -1,4 +1,4 @@
-//! The geometry and relative kinematics of one interacting pair (MODEL.md section 2).
+//! The geometry and relative kinematics of one interacting pair (docs/model.md section 2).
 
 use crate::math::{Real, Vector};
 
@@ -33,7 +33,7 @@ pub struct PairForces {
     pub torque_j: Vector,
 }
 
-/// Relative velocities of `i` against `j` at the contact point (MODEL.md section 2).
+/// Relative velocities of `i` against `j` at the contact point (docs/model.md section 2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PairKinematics {
     /// `v_c`, the relative velocity of the contact point.

@@ -1,4 +1,4 @@
-//! The hourglass traction test of the seed paper (MODEL.md section 6), as a scene.
+//! The hourglass traction test of the seed paper (docs/model.md section 6), as a scene.
 //!
 //! Two truncated cones joined at their narrow ends (the neck) are filled by pouring beads
 //! under gravity with frictional contacts only; once settled, cohesion is activated, the
@@ -251,7 +251,7 @@ impl HourglassSpec {
         ]);
         Scene {
             name: format!("hourglass traction, D = {} mm, v = {} m/s", self.neck_diameter * 1e3, self.pull_velocity),
-            description: "The seed paper's hourglass traction test (MODEL.md section 6, Table 1): pour, settle, \
+            description: "The seed paper's hourglass traction test (docs/model.md section 6, Table 1): pour, settle, \
                           bond, grip, remove the walls, pull until the sample has failed."
                 .into(),
             materials: BTreeMap::from([(

@@ -435,7 +435,7 @@ pub enum Stage {
     Run(RunStage),
     /// Let the particles settle (frictional only) until their kinetic energy is negligible.
     Settle(SettleStage),
-    /// Activate cohesion: bond every pair whose overlap exceeds `-tolerance` (MODEL.md 4).
+    /// Activate cohesion: bond every pair whose overlap exceeds `-tolerance` (docs/model.md 4).
     Bond(BondStage),
     /// Put particles into a named group and optionally set how the group moves.
     Assign(AssignStage),
@@ -586,7 +586,7 @@ pub enum LoadEnd {
     },
 }
 
-/// Drive a group and measure its pulling force (MODEL.md section 6).
+/// Drive a group and measure its pulling force (docs/model.md section 6).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LoadStage {

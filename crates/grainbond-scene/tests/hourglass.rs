@@ -1,4 +1,4 @@
-//! Pins the hourglass scene (MODEL.md section 6): `data/scenes/hourglass.ron`, the scene the
+//! Pins the hourglass scene (docs/model.md section 6): `data/scenes/hourglass.ron`, the scene the
 //! binary carries built in, is exactly what `HourglassSpec::default()` builds (run with
 //! `GRAINBOND_BLESS=1` to rewrite the file after a deliberate change), and the pour is sized
 //! to the paper's "over a thousand" beads: 1,000-1,500 at a solid fraction of 0.6.
@@ -14,7 +14,7 @@ fn data_file() -> std::path::PathBuf {
 fn the_data_file_is_the_default_spec() {
     let built = HourglassSpec::default().scene();
     if std::env::var_os("GRAINBOND_BLESS").is_some() {
-        let header = "// The hourglass traction test of the seed paper (MODEL.md section 6, Table 1), built by\n\
+        let header = "// The hourglass traction test of the seed paper (docs/model.md section 6, Table 1), built by\n\
                       // grainbond_scene::HourglassSpec::default(); the grainbond binary carries it built in.\n";
         let text = ron::ser::to_string_pretty(&built, ron::ser::PrettyConfig::default()).unwrap();
         std::fs::write(data_file(), format!("{header}{text}\n")).unwrap();

@@ -1,5 +1,5 @@
 //! The force-displacement curve of a load stage and the sample strength it gives
-//! (MODEL.md section 6): `F_M` = peak minus residual force, `sigma_M = F_M / (pi/4 D^2)`.
+//! (docs/model.md section 6): `F_M` = peak minus residual force, `sigma_M = F_M / (pi/4 D^2)`.
 
 use grainbond_geom::math::Real;
 use grainbond_scene::LoadEnd;

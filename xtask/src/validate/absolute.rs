@@ -1,5 +1,5 @@
 //! `absolute-reading`: the literal reading of Table 1's stiffness, k = 5.1e7 N/m for every pair
-//! (MODEL.md section 4, "Stiffness"): its critical step against Table 1's dt, the engine's
+//! (docs/model.md section 4, "Stiffness"): its critical step against Table 1's dt, the engine's
 //! refusal of that dt, and the hourglass pulled at a stable step beside the scaled reading.
 
 use super::Context;
@@ -34,7 +34,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         &[
             "reading",
             "k_n of a 4 mm pair (N/m)",
-            "MODEL.md 5: 2/sqrt(2k/m), 4 mm pair",
+            "docs/model.md 5: 2/sqrt(2k/m), 4 mm pair",
             "engine bound, unbonded",
             "engine bound, bonded",
             "Table 1's dt / bonded bound",
@@ -69,12 +69,12 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         "-",
         format!("dt = {:.2} dt_crit", scaled.time_step / scaled_bonded),
     ));
-    // The model's own estimate (MODEL.md 5) for the stiffest pair, two 4 mm beads, in the engine's
+    // The model's own estimate (docs/model.md 5) for the stiffest pair, two 4 mm beads, in the engine's
     // absence: under the absolute reading Table 1's dt must lie above it.
     let formula_critical = 2.0 / (2.0 * 5.1e7 / m).sqrt();
     tests.push(Test::holds(
         "Table 1's dt under the absolute reading",
-        "MODEL.md 5: dt_crit = 2/sqrt(2k/m) for two 4 mm beads, k = 5.1e7 N/m",
+        "docs/model.md 5: dt_crit = 2/sqrt(2k/m) for two 4 mm beads, k = 5.1e7 N/m",
         format!("dt > {}", quantity(formula_critical, "s")),
         format!(
             "dt = {:.2} x the formula's step ({:.1} x the engine's bonded bound)",
@@ -92,7 +92,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     };
     tests.push(Test::holds(
         "the engine refuses Table 1's dt under the absolute reading",
-        "MODEL.md 5: refuse dt above dt_safety x dt_crit unless allow_unstable_dt",
+        "docs/model.md 5: refuse dt above dt_safety x dt_crit unless allow_unstable_dt",
         "RunError::UnstableTimeStep",
         if refused { "refused".to_string() } else { message.clone() },
         refused,

@@ -22,7 +22,7 @@ use grainbond_bond::ThresholdSpec;
 use grainbond_scene::{HourglassSpec, LoadEnd};
 use serde_json::json;
 
-/// The single-bond measurement (MODEL.md 7): mean and standard deviation (N).
+/// The single-bond measurement (docs/model.md 7): mean and standard deviation (N).
 const MEASURED_MEAN: f64 = 0.421;
 const MEASURED_SD: f64 = 0.225;
 /// Most evaluations of the search.
@@ -142,7 +142,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         Test::holds(
             format!("quasi-static sigma_M of the Table 1 model (C = {c0} N)"),
             format!(
-                "the experiments: about 30 kPa with a large spread, read as {} to {} kPa (MODEL.md 7; the paper's \
+                "the experiments: about 30 kPa with a large spread, read as {} to {} kPa (docs/model.md 7; the paper's \
                  simulations reached 35 kPa)",
                 EXPERIMENT_RANGE_KPA.0, EXPERIMENT_RANGE_KPA.1
             ),
@@ -171,7 +171,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         Test::within(
             "calibrated bond strength C against the measured single-bond strength",
             format!(
-                "single paraffin bond, measured: {MEASURED_MEAN} +/- {MEASURED_SD} N (MODEL.md 7); within 2 sd; the \
+                "single paraffin bond, measured: {MEASURED_MEAN} +/- {MEASURED_SD} N (docs/model.md 7); within 2 sd; the \
                  error is in sd"
             ),
             (MEASURED_MEAN, c),
@@ -205,7 +205,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         ),
         method: format!(
             "{} sigma_M is the mean over pour seeds {seeds:?}, each run with every bond at strength C and its thresholds from it (C_n = C, \
-             C_s = C/2, C_r = C_o = 2 d_mean C, MODEL.md 4), stiffness unchanged, pulled at {QUASI_STATIC:e} m/s \
+             C_s = C/2, C_r = C_o = 2 d_mean C, docs/model.md 4), stiffness unchanged, pulled at {QUASI_STATIC:e} m/s \
              x C/0.42 N with the failure's confirmation travel (10 um) and travel limit scaled by C/0.42 N as \
              well: a bond breaks after C/k of stretch, so this is the quasi-static pull at 0.42 N (see \
              hourglass-rate) at the same dimensionless rate and in the same number of steps; only the weight \

@@ -1,5 +1,5 @@
 //! `contact`: the frictional contact laws against rigid-body and oscillator solutions
-//! (MODEL.md section 3, Luding 2008), run by the cases of
+//! (docs/model.md section 3, Luding 2008), run by the cases of
 //! `grainbond_suite::contact_cases`, which `tests/collision.rs` and `tests/friction.rs` run too.
 
 use super::Context;
@@ -31,7 +31,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         let (measured, duration) = head_on(e, "Linear", t_c / linear_steps)?;
         tests.push(Test::relative(
             format!("linear law: restitution, e = {e}"),
-            "requested e (MODEL.md 3, exact for the linear law)",
+            "requested e (docs/model.md 3, exact for the linear law)",
             e,
             measured,
             "",
@@ -140,7 +140,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         summary: format!("{} of {} contact quantities within 1 % of their formulas", tests.len() - failed, tests.len()),
         method: format!(
             "Two 4 mm glass beads (scaled stiffness, k = 2.04e5 N/m) collide head-on at 0.1 m/s with the linear \
-             spring-dashpot law (dt = t_c/{linear_steps}) and with MODEL.md's repulsive-only law (dt = \
+             spring-dashpot law (dt = t_c/{linear_steps}) and with the repulsive-only law of docs/model.md (dt = \
              t_c/{cut_steps}: its kink at release makes the error first order in dt). Restitution and duration \
              are compared with the damped linear oscillator; the repulsive-only law with its own analytic release \
              speed. A bead on a floor (dt = {fraction} of the critical step), thrown without spin, must start \

@@ -1,4 +1,4 @@
-//! `criterion`: the hourglass under the three failure criteria of the bond (MODEL.md section 4:
+//! `criterion`: the hourglass under the three failure criteria of the bond (docs/model.md section 4:
 //! the paraboloid, and the linear sum and independent limits kept selectable): sigma_M and the
 //! share of bonds broken in each mode, same packing; and one bond under a combined load where
 //! tension dominates, whose break load each criterion gives in closed form.
@@ -141,7 +141,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
                 None => reference = Some(s),
                 Some(paraboloid) => tests.push(Test::compare(
                     format!("sigma_M, {criterion:?} at {v:e} m/s"),
-                    "the paraboloid (MODEL.md 4's criterion), same packing and rate",
+                    "the paraboloid (the criterion of docs/model.md 4), same packing and rate",
                     paraboloid,
                     s,
                     "kPa",

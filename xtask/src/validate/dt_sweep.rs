@@ -1,5 +1,5 @@
 //! `dt-sweep`: velocity Verlet's energy error against the time step, from 0.02 to 1.5 times the
-//! engine's critical step (MODEL.md section 5), for a spinning bonded pair and a small bonded
+//! engine's critical step (docs/model.md section 5), for a spinning bonded pair and a small bonded
 //! lattice; where the integration really becomes unstable; and the guard that refuses a step
 //! above the critical one.
 //!
@@ -226,14 +226,14 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         ctx.progress(format!("{}: unstable from {onset:.4} dt_crit", system.name));
         tests.push(Test::holds(
             format!("{}: stable at every dt <= dt_crit", system.name),
-            "MODEL.md 5: the estimate must not lie above the stability limit",
+            "docs/model.md 5: the estimate must not lie above the stability limit",
             "no divergence for dt/dt_crit <= 1",
             if all_below_critical_stable { "none diverged".to_string() } else { "diverged below dt_crit".into() },
             all_below_critical_stable,
         ));
         tests.push(Test::holds(
             format!("{}: the watchdog stops every diverging run", system.name),
-            "MODEL.md 5: stop with a clear error on runaway energy",
+            "docs/model.md 5: stop with a clear error on runaway energy",
             "0 missed",
             format!("{missed} missed of {} diverging", diverged.len()),
             missed == 0,
@@ -316,7 +316,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             };
             tests.push(Test::holds(
                 format!("{}: dt = {fraction} dt_crit without allow_unstable_dt", system.name),
-                "MODEL.md 5: refuse dt > safety x dt_crit (safety 1)",
+                "docs/model.md 5: refuse dt > safety x dt_crit (safety 1)",
                 if allowed { "runs" } else { "refused" },
                 what,
                 ok,

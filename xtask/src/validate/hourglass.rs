@@ -1,4 +1,4 @@
-//! The paper's hourglass traction test (MODEL.md section 6): one settled packing per pour seed,
+//! The paper's hourglass traction test (docs/model.md section 6): one settled packing per pour seed,
 //! reused for every pull, and `hourglass-rate`, sigma_M against the pull rate.
 //!
 //! The pour (the `Settle` stage of `HourglassSpec::scene()`) is run once per seed; its settled
@@ -429,7 +429,7 @@ pub const PULL_HEADER: [&str; 13] = [
 /// The method paragraph shared by the hourglass checks.
 pub fn describe(spec: &HourglassSpec) -> String {
     format!(
-        "`HourglassSpec::default()` (MODEL.md 6, Table 1, scaled stiffness): {} beads of 3.2-4.8 mm poured into \
+        "`HourglassSpec::default()` (docs/model.md 6, Table 1, scaled stiffness): {} beads of 3.2-4.8 mm poured into \
          the two cones (neck D = {} mm, ends {} mm, each cone {} mm) until settled, bonded (C = 0.42 N), beads \
          within {} mm of the lower cone held, of the upper one driven, walls removed, 10 ms of relaxation, then the \
          pull until the force's rise above its value at rest stays below 25 % of the peak's over 10 um of travel and 3 ms, \
@@ -657,7 +657,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     tests.push(
         Test::holds(
             format!("sigma_M of the Table 1 model at the slowest rate, {slowest_rate:e} m/s"),
-            "experiment, small device, d = 4 mm, 1 % paraffin: about 30 kPa with a large spread (MODEL.md 7), \
+            "experiment, small device, d = 4 mm, 1 % paraffin: about 30 kPa with a large spread (docs/model.md 7), \
              read as 25 to 35 kPa",
             format!("{low} to {high} kPa"),
             format!("{slowest:.2} kPa, {:.2} of 30 kPa", slowest / EXPERIMENT_KPA),

@@ -1,4 +1,4 @@
-//! `cargo xtask validate`: the engine against analytic solutions, MODEL.md and the seed paper's
+//! `cargo xtask validate`: the engine against analytic solutions, docs/model.md and the seed paper's
 //! measurements, with a verdict per check, `target/validate/report.md` and `results.json`.
 //!
 //! Every check runs in a release build: a dev-built `validate` builds `xtask --release` and runs

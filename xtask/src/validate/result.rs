@@ -70,7 +70,7 @@ impl Verdict {
 pub struct Test {
     /// What is measured.
     pub quantity: String,
-    /// Where the expected value comes from (formula, MODEL.md section, data).
+    /// Where the expected value comes from (formula, docs/model.md section, data).
     pub reference: String,
     /// The expected value, formatted with its unit.
     pub expected: String,

@@ -1,5 +1,5 @@
 //! `strength-scatter`: sigma_M of the hourglass with every bond at the mean strength against
-//! bonds drawn from the measured scatter (MODEL.md sections 4 and 7: 421 +- 225 mN), same packing.
+//! bonds drawn from the measured scatter (docs/model.md sections 4 and 7: 421 +- 225 mN), same packing.
 
 use super::Context;
 use super::hourglass::{

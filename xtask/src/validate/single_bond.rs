@@ -1,4 +1,4 @@
-//! `single-bond`: the solid bond of MODEL.md section 4 between two 4 mm glass beads in the
+//! `single-bond`: the solid bond of docs/model.md section 4 between two 4 mm glass beads in the
 //! World: the break load of each pure mode against its threshold, the tension break force
 //! against pull rate, a three-bead chain against its analytic oscillator, and the bond
 //! strength scatter against the measured 421 +- 225 mN.
@@ -208,7 +208,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         let symbol = if name == "tension" { "C_n = C" } else { "C_s = C/2" };
         tests.push(Test::relative(
             format!("{name}: F_M (peak - residual) of the driven bead"),
-            format!("{symbol} (MODEL.md 4)"),
+            format!("{symbol} (docs/model.md 4)"),
             threshold,
             force,
             "N",
@@ -254,7 +254,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         let symbol = if name == "bending" { "C_r" } else { "C_o" };
         tests.push(Test::relative(
             format!("{name}: largest torque on a bead while intact"),
-            format!("{symbol} = 2 d_mean C (MODEL.md 4)"),
+            format!("{symbol} = 2 d_mean C (docs/model.md 4)"),
             c_moment,
             moment,
             "N m",
@@ -438,14 +438,14 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     ));
     tests.push(Test::compare(
         "sampled strengths: mean against the experiment",
-        "single paraffin bonds, 4 mm beads, 1 % paraffin (MODEL.md 7)",
+        "single paraffin bonds, 4 mm beads, 1 % paraffin (docs/model.md 7)",
         0.421,
         sample_mean,
         "N",
     ));
     tests.push(Test::compare(
         "sampled strengths: sd against the experiment",
-        "MODEL.md 7: 225 mN",
+        "docs/model.md 7: 225 mN",
         0.225,
         sample_sd,
         "N",

@@ -1,4 +1,4 @@
-//! Failure criteria: when the elastic loads of a bond break it (MODEL.md section 4).
+//! Failure criteria: when the elastic loads of a bond break it (docs/model.md section 4).
 //!
 //! Every criterion maps the elastic loads ([`BondLoads`]) and the bond's [`Thresholds`] to a
 //! yield function `g` (the bond breaks at the first step where `g >= 0`) and the dominant

@@ -1,4 +1,4 @@
-//! The paraboloid yield surface (Delenne et al. 2004, extended with torsion; MODEL.md section 4).
+//! The paraboloid yield surface (Delenne et al. 2004, extended with torsion; docs/model.md section 4).
 //!
 //! `g = f_n/C_n + (|f_s|/C_s)^2 + (|M_r|/C_r)^2 + (|M_o|/C_o)^2 - 1`: pure tension breaks at
 //! `f_n = C_n`, and compression (`f_n < 0`) raises the shear and moment capacity, e.g.
