@@ -1,4 +1,4 @@
-//! A bond material and the constants it gives one bonded pair (MODEL.md section 4).
+//! A bond material and the constants it gives one bonded pair (docs/model.md section 4).
 
 use crate::criterion::Criterion;
 use crate::state::BondState;
@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 /// Where a bond's normal force vanishes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum BondReference {
-    /// Stress-free at creation: `delta_0` is the overlap when the bond forms (MODEL.md's law).
+    /// Stress-free at creation: `delta_0` is the overlap when the bond forms (the law of docs/model.md section 4).
     #[default]
     Creation,
     /// Stress-free at touching: `delta_0 = 0`, so a bond created overlapping starts in

@@ -1,4 +1,4 @@
-//! Bond-to-bond variation of strength (MODEL.md section 4; the experiment: mean 421 mN,
+//! Bond-to-bond variation of strength (docs/model.md section 4; the experiment: mean 421 mN,
 //! standard deviation 225 mN).
 //!
 //! A scene draws each bond's strength `C_b` (N) from a [`StrengthDistribution`] with a fixed

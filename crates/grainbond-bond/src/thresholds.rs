@@ -1,4 +1,4 @@
-//! The four strengths of a bond and the two ways a scene gives them (MODEL.md section 4).
+//! The four strengths of a bond and the two ways a scene gives them (docs/model.md section 4).
 //!
 //! From one strength `C` and the mean particle diameter `d_mean` (the seed's relation, read as
 //! `C = C_n = 2 C_s = C_r/(2 d_mean) = C_o/(2 d_mean)`):

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum NormalDamping {
     /// The coefficient of restitution `e` in `(0, 1]`; `gamma_n` follows per pair from its
-    /// stiffness and reduced mass (MODEL.md section 3).
+    /// stiffness and reduced mass (docs/model.md section 3).
     Restitution(Real),
     /// The damping coefficient `gamma_n` itself (N s/m).
     Coefficient(Real),
@@ -18,7 +18,7 @@ pub enum NormalDamping {
 /// Which normal law acts at the end of a contact.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum NormalLaw {
-    /// `f_n = max(0, k delta - gamma v_n)`: never attractive (MODEL.md's law).
+    /// `f_n = max(0, k delta - gamma v_n)`: never attractive (the law of docs/model.md section 3).
     #[default]
     RepulsiveOnly,
     /// `f_n = k delta - gamma v_n` while `delta > 0`: the dashpot may pull at the end of a
@@ -26,7 +26,7 @@ pub enum NormalLaw {
     Linear,
 }
 
-/// The frictional contact properties of one material (MODEL.md section 3).
+/// The frictional contact properties of one material (docs/model.md section 3).
 ///
 /// Stiffnesses are read according to `stiffness`: in N/m^2 for `Scaled`, N/m for `Absolute`.
 /// Defaults are the seed paper's Table 1 (glass beads): `k_n = k_t = 5.1e7`,

@@ -3,7 +3,7 @@
 //!
 //! Everything here is a pure function of positions, radii and velocities; the force laws
 //! (`grainbond-contact`, `grainbond-bond`) are built on [`PairGeometry`] and
-//! [`PairKinematics`]. The definitions follow MODEL.md section 2 (Luding 2008):
+//! [`PairKinematics`]. The definitions follow docs/model.md section 2 (Luding 2008):
 //!
 //! ```text
 //! d = x_i - x_j,  n = d/|d|  (from j to i),  delta = a_i + a_j - |d|

@@ -1,5 +1,5 @@
 //! Walls: infinite planes, cylinders and truncated cones, each with a side that holds the
-//! particles (MODEL.md section 3, "Walls").
+//! particles (docs/model.md section 3, "Walls").
 
 use crate::math::{Real, Vector};
 use crate::pair::PairGeometry;
