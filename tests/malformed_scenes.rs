@@ -122,7 +122,7 @@ fn a_nan_wall_normal_is_refused() {
     // A NaN compares false: the wall used to pass the unit-vector test and stay inert.
     let text =
         STAGED.replace("normal: (0.0, 0.0, 1.0)", "normal: (0.0, 0.0, NaN)").replace("STAGES", "Run((duration: 1e-3))");
-    assert_names(&error_of(&text), "walls.floor.shape", &["`normal`", "unit vector", "NaN"]);
+    assert_names(&error_of(&text), "walls.floor.shape.normal", &["unit vector", "NaN"]);
 }
 
 #[test]

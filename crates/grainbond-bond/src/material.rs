@@ -6,8 +6,8 @@ use crate::store::BondStore;
 use crate::strength::StrengthDistribution;
 use crate::thresholds::ThresholdSpec;
 use grainbond_contact::StiffnessReading;
-use grainbond_geom::ParticleId;
 use grainbond_geom::math::Real;
+use grainbond_geom::{InvalidParameter, ParticleId};
 use serde::{Deserialize, Serialize};
 
 /// Where a bond's normal force vanishes.
@@ -114,10 +114,10 @@ pub struct BondParameters {
 
 impl BondMaterial {
     /// Checks every constant, naming the first field that is out of range (a nested field as
-    /// `thresholds: ...` or `strength: ...`), its value and the accepted range: `k_n` positive
+    /// `thresholds.c_n` or `strength.mean`), its value and the accepted range: `k_n` positive
     /// and finite, the other stiffnesses and the dampings finite and non-negative. NaN and
     /// infinities fail.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), InvalidParameter> {
         let non_negative = [
             ("k_s", self.k_s),
             ("k_r", self.k_r),
@@ -128,15 +128,15 @@ impl BondMaterial {
             ("gamma_o", self.gamma_o),
         ];
         if !(self.k_n > 0.0 && self.k_n.is_finite()) {
-            return Err(format!("`k_n` must be positive and finite (got {:?})", self.k_n));
+            return Err(InvalidParameter::new("k_n", self.k_n, "positive and finite"));
         }
         for (name, value) in non_negative {
             if !(value >= 0.0 && value.is_finite()) {
-                return Err(format!("`{name}` must be finite and non-negative (got {value:?})"));
+                return Err(InvalidParameter::new(name, value, "finite and non-negative"));
             }
         }
-        self.thresholds.validate().map_err(|e| format!("thresholds: {e}"))?;
-        self.strength.validate().map_err(|e| format!("strength: {e}"))
+        self.thresholds.validate().map_err(|e| e.within("thresholds"))?;
+        self.strength.validate().map_err(|e| e.within("strength"))
     }
 
     /// The constants of a bond between spheres of radii `a_i` and `a_j` (m), the stiffness

@@ -10,8 +10,8 @@
 //! seed and the pair, then draws as the law says (Box-Muller for the normal law, the inverse
 //! CDF for Weibull), the same on every platform.
 
-use grainbond_geom::ParticleId;
 use grainbond_geom::math::Real;
+use grainbond_geom::{InvalidParameter, ParticleId};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
@@ -52,12 +52,12 @@ pub enum StrengthDistribution {
 
 impl StrengthDistribution {
     /// Checks the parameters, naming the first that is wrong.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), InvalidParameter> {
         let positive = |name: &str, value: Real| {
             if value > 0.0 && value.is_finite() {
                 Ok(())
             } else {
-                Err(format!("`{name}` must be positive and finite (got {value})"))
+                Err(InvalidParameter::new(name, value, "positive and finite"))
             }
         };
         match self {
@@ -65,11 +65,11 @@ impl StrengthDistribution {
             Self::Normal { mean, std_dev, floor } => {
                 positive("mean", *mean)?;
                 if !(*std_dev >= 0.0 && std_dev.is_finite()) {
-                    return Err(format!("`std_dev` must be non-negative and finite (got {std_dev})"));
+                    return Err(InvalidParameter::new("std_dev", std_dev, "non-negative and finite"));
                 }
                 positive("floor", *floor)?;
                 if floor >= mean {
-                    return Err(format!("`floor` must lie below `mean` (got {floor} >= {mean})"));
+                    return Err(InvalidParameter::new("floor", floor, format!("below `mean` ({mean:?})")));
                 }
                 Ok(())
             }
@@ -81,15 +81,15 @@ impl StrengthDistribution {
                 if mean.is_finite() {
                     Ok(())
                 } else {
-                    Err(format!("`shape` is too small (got {shape}): the mean overflows"))
+                    Err(InvalidParameter::new("shape", shape, "large enough that the mean does not overflow"))
                 }
             }
             Self::Samples { values } => {
                 if values.is_empty() {
-                    return Err("`values` must hold at least one strength".to_owned());
+                    return Err(InvalidParameter::new("values", values, "at least one strength"));
                 }
                 match values.iter().position(|v| !(*v > 0.0 && v.is_finite())) {
-                    Some(k) => Err(format!("`values[{k}]` must be positive and finite (got {})", values[k])),
+                    Some(k) => Err(InvalidParameter::new(format!("values[{k}]"), values[k], "positive and finite")),
                     None => Ok(()),
                 }
             }
@@ -109,7 +109,7 @@ impl StrengthDistribution {
     }
 
     /// The draws of `seed`, after checking the parameters.
-    pub fn draws(&self, seed: u64) -> Result<StrengthDraw<'_>, String> {
+    pub fn draws(&self, seed: u64) -> Result<StrengthDraw<'_>, InvalidParameter> {
         self.validate()?;
         Ok(StrengthDraw { distribution: self, mean: self.nominal_mean(), seed })
     }

@@ -10,6 +10,7 @@
 //! or each threshold on its own. A bond whose strength `C_b` is drawn from a distribution
 //! gets all four scaled by `C_b / C_mean` ([`Thresholds::scaled`]), so their ratios are kept.
 
+use grainbond_geom::InvalidParameter;
 use grainbond_geom::math::Real;
 use serde::{Deserialize, Serialize};
 
@@ -42,10 +43,10 @@ impl Thresholds {
 
     /// Checks that every threshold is positive (`+inf` allowed), naming the first that is not
     /// and its value; NaN fails.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), InvalidParameter> {
         for (name, value) in [("c_n", self.c_n), ("c_s", self.c_s), ("c_r", self.c_r), ("c_o", self.c_o)] {
             if value.is_nan() || value <= 0.0 {
-                return Err(format!("`{name}` must be positive, +inf for a mode that never breaks (got {value:?})"));
+                return Err(InvalidParameter::new(name, value, "positive, +inf for a mode that never breaks"));
             }
         }
         Ok(())
@@ -84,14 +85,14 @@ impl ThresholdSpec {
     }
 
     /// Checks the parameters, naming the first that is wrong.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), InvalidParameter> {
         match *self {
             Self::FromStrength { strength, d_mean } => {
                 if !(strength > 0.0 && strength.is_finite()) {
-                    return Err(format!("`strength` must be positive and finite (got {strength:?})"));
+                    return Err(InvalidParameter::new("strength", strength, "positive and finite"));
                 }
                 if !(d_mean > 0.0 && d_mean.is_finite()) {
-                    return Err(format!("`d_mean` must be positive and finite (got {d_mean:?})"));
+                    return Err(InvalidParameter::new("d_mean", d_mean, "positive and finite"));
                 }
                 Ok(())
             }

@@ -1,11 +1,12 @@
 //! Pins the validation of bond materials: the paper's defaults (Table 1) are valid and read
 //! from an empty scene entry, every bad parameter is refused with an error naming its field
-//! (nested ones under `thresholds:` or `strength:`), unknown fields are refused, and bonds are
+//! (nested ones as `thresholds.c_n` or `strength.mean`), unknown fields are refused, and bonds are
 //! not created from an invalid material.
 
+use grainbond_bond::geom::InvalidParameter;
 use grainbond_bond::{BondMaterial, BondReference, Criterion, StrengthDistribution, ThresholdSpec, Thresholds};
 
-fn error(material: BondMaterial) -> String {
+fn error(material: BondMaterial) -> InvalidParameter {
     material.validate().unwrap_err()
 }
 
@@ -43,73 +44,65 @@ fn unknown_fields_are_refused() {
 fn each_bad_field_is_named() {
     let d = BondMaterial::default;
     let cases: Vec<(BondMaterial, &str)> = vec![
-        (BondMaterial { k_n: 0.0, ..d() }, "`k_n`"),
-        (BondMaterial { k_s: -1.0, ..d() }, "`k_s`"),
-        (BondMaterial { k_r: f64::NAN, ..d() }, "`k_r`"),
-        (BondMaterial { k_o: f64::INFINITY, ..d() }, "`k_o`"),
-        (BondMaterial { gamma_n: -1.0, ..d() }, "`gamma_n`"),
-        (BondMaterial { gamma_s: -1.0, ..d() }, "`gamma_s`"),
-        (BondMaterial { gamma_r: f64::NAN, ..d() }, "`gamma_r`"),
-        (BondMaterial { gamma_o: -0.5, ..d() }, "`gamma_o`"),
+        (BondMaterial { k_n: 0.0, ..d() }, "k_n"),
+        (BondMaterial { k_s: -1.0, ..d() }, "k_s"),
+        (BondMaterial { k_r: f64::NAN, ..d() }, "k_r"),
+        (BondMaterial { k_o: f64::INFINITY, ..d() }, "k_o"),
+        (BondMaterial { gamma_n: -1.0, ..d() }, "gamma_n"),
+        (BondMaterial { gamma_s: -1.0, ..d() }, "gamma_s"),
+        (BondMaterial { gamma_r: f64::NAN, ..d() }, "gamma_r"),
+        (BondMaterial { gamma_o: -0.5, ..d() }, "gamma_o"),
         (
             BondMaterial { thresholds: ThresholdSpec::FromStrength { strength: -0.42, d_mean: 4e-3 }, ..d() },
-            "thresholds: `strength`",
+            "thresholds.strength",
         ),
         (
             BondMaterial { thresholds: ThresholdSpec::FromStrength { strength: 0.42, d_mean: 0.0 }, ..d() },
-            "thresholds: `d_mean`",
+            "thresholds.d_mean",
         ),
         (
             BondMaterial {
                 thresholds: ThresholdSpec::Explicit(Thresholds { c_n: 1.0, c_s: 1.0, c_r: 1.0, c_o: 0.0 }),
                 ..d()
             },
-            "thresholds: `c_o`",
+            "thresholds.c_o",
         ),
         (
             BondMaterial {
                 thresholds: ThresholdSpec::Explicit(Thresholds { c_n: 1.0, c_s: f64::NAN, c_r: 1.0, c_o: 1.0 }),
                 ..d()
             },
-            "thresholds: `c_s`",
+            "thresholds.c_s",
         ),
         (
             BondMaterial { strength: StrengthDistribution::Normal { mean: 0.0, std_dev: 0.1, floor: 0.01 }, ..d() },
-            "strength: `mean`",
+            "strength.mean",
         ),
         (
             BondMaterial { strength: StrengthDistribution::Normal { mean: 0.4, std_dev: -0.1, floor: 0.01 }, ..d() },
-            "strength: `std_dev`",
+            "strength.std_dev",
         ),
         (
             BondMaterial { strength: StrengthDistribution::Normal { mean: 0.4, std_dev: 0.1, floor: 0.0 }, ..d() },
-            "strength: `floor`",
+            "strength.floor",
         ),
         (
             BondMaterial { strength: StrengthDistribution::Normal { mean: 0.4, std_dev: 0.1, floor: 0.5 }, ..d() },
-            "strength: `floor`",
+            "strength.floor",
         ),
-        (
-            BondMaterial { strength: StrengthDistribution::Weibull { scale: 0.0, shape: 4.0 }, ..d() },
-            "strength: `scale`",
-        ),
-        (
-            BondMaterial { strength: StrengthDistribution::Weibull { scale: 0.4, shape: -4.0 }, ..d() },
-            "strength: `shape`",
-        ),
-        (
-            BondMaterial { strength: StrengthDistribution::Weibull { scale: 0.4, shape: 1e-3 }, ..d() },
-            "strength: `shape`",
-        ),
-        (BondMaterial { strength: StrengthDistribution::Samples { values: vec![] }, ..d() }, "strength: `values`"),
+        (BondMaterial { strength: StrengthDistribution::Weibull { scale: 0.0, shape: 4.0 }, ..d() }, "strength.scale"),
+        (BondMaterial { strength: StrengthDistribution::Weibull { scale: 0.4, shape: -4.0 }, ..d() }, "strength.shape"),
+        (BondMaterial { strength: StrengthDistribution::Weibull { scale: 0.4, shape: 1e-3 }, ..d() }, "strength.shape"),
+        (BondMaterial { strength: StrengthDistribution::Samples { values: vec![] }, ..d() }, "strength.values"),
         (
             BondMaterial { strength: StrengthDistribution::Samples { values: vec![0.3, -0.1] }, ..d() },
-            "strength: `values[1]`",
+            "strength.values[1]",
         ),
     ];
     for (material, field) in cases {
-        let message = error(material);
-        assert!(message.starts_with(field), "expected an error on {field}, got: {message}");
+        let error = error(material);
+        assert_eq!(error.field, field, "expected an error on {field}, got: {error}");
+        assert!(error.to_string().starts_with(&format!("`{field}` must be")), "{error}");
     }
 }
 

@@ -2,6 +2,7 @@
 
 use crate::restitution::restitution_damping_factor;
 use crate::stiffness::StiffnessReading;
+use grainbond_geom::InvalidParameter;
 use grainbond_geom::math::Real;
 use serde::{Deserialize, Serialize};
 
@@ -121,9 +122,9 @@ impl ContactMaterial {
     /// Checks every constant, naming the first field that is out of range, its value and the
     /// accepted range: stiffnesses, dampings and friction coefficients finite and
     /// non-negative, `k_n` positive, a restitution in `(0, 1]`. NaN and infinities fail.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), InvalidParameter> {
         if !(self.k_n > 0.0 && self.k_n.is_finite()) {
-            return Err(format!("`k_n` must be positive and finite (got {:?})", self.k_n));
+            return Err(InvalidParameter::new("k_n", self.k_n, "positive and finite"));
         }
         let non_negative = [
             ("k_t", self.k_t),
@@ -139,16 +140,18 @@ impl ContactMaterial {
         ];
         for (name, value) in non_negative {
             if !(value >= 0.0 && value.is_finite()) {
-                return Err(format!("`{name}` must be finite and non-negative (got {value:?})"));
+                return Err(InvalidParameter::new(name, value, "finite and non-negative"));
             }
         }
         match self.normal_damping {
             NormalDamping::Restitution(e) if !(e > 0.0 && e <= 1.0) => {
-                Err(format!("`normal_damping`: the restitution must lie in (0, 1] (got {e:?})"))
+                Err(InvalidParameter::new("normal_damping", self.normal_damping, "a restitution in (0, 1]"))
             }
-            NormalDamping::Coefficient(g) if !(g >= 0.0 && g.is_finite()) => {
-                Err(format!("`normal_damping`: the coefficient must be finite and non-negative (got {g:?})"))
-            }
+            NormalDamping::Coefficient(g) if !(g >= 0.0 && g.is_finite()) => Err(InvalidParameter::new(
+                "normal_damping",
+                self.normal_damping,
+                "a coefficient finite and non-negative",
+            )),
             _ => Ok(()),
         }
     }

@@ -32,6 +32,7 @@
 
 mod bodies;
 mod id;
+mod invalid;
 pub mod isa;
 pub mod lanes;
 pub mod math;
@@ -43,6 +44,7 @@ mod wall;
 
 pub use bodies::Bodies;
 pub use id::{ParticleId, Slot};
+pub use invalid::InvalidParameter;
 pub use pair::{PairForces, PairGeometry, PairKinematics};
 pub use sphere_axisymmetric::{sphere_cone, sphere_cylinder};
 pub use sphere_plane::sphere_plane;

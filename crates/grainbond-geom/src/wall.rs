@@ -1,6 +1,7 @@
 //! Walls: infinite planes, cylinders and truncated cones, each with a side that holds the
 //! particles (docs/model.md section 3, "Walls").
 
+use crate::InvalidParameter;
 use crate::math::{Real, Vector};
 use crate::pair::PairGeometry;
 use crate::{sphere_cone, sphere_cylinder, sphere_plane};
@@ -101,7 +102,7 @@ impl Wall {
     /// Checks the shape's parameters, naming the first that is wrong, its value and the
     /// accepted range: points finite, axes and normals unit vectors (a NaN fails), radii
     /// positive and finite, extents ordered and finite.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), InvalidParameter> {
         match self {
             Wall::Plane(p) => {
                 finite(&p.point, "point")?;
@@ -111,11 +112,11 @@ impl Wall {
                 finite(&c.origin, "origin")?;
                 unit(&c.axis, "axis")?;
                 if !(c.radius > 0.0 && c.radius.is_finite()) {
-                    return Err(format!("`radius` must be positive and finite (got {:?})", c.radius));
+                    return Err(InvalidParameter::new("radius", c.radius, "positive and finite"));
                 }
                 match c.extent {
                     Some((lo, hi)) if !(lo < hi && lo.is_finite() && hi.is_finite()) => {
-                        Err(format!("`extent` must be (min, max), both finite, with min < max (got ({lo:?}, {hi:?}))"))
+                        Err(InvalidParameter::new("extent", (lo, hi), "(min, max), both finite, with min < max"))
                     }
                     _ => Ok(()),
                 }
@@ -124,13 +125,14 @@ impl Wall {
                 finite(&c.origin, "origin")?;
                 unit(&c.axis, "axis")?;
                 if !(c.s0 < c.s1 && c.s0.is_finite() && c.s1.is_finite()) {
-                    return Err(format!("`s0` must be below `s1`, both finite (got {:?} and {:?})", c.s0, c.s1));
+                    return Err(InvalidParameter::new("s0, s1", (c.s0, c.s1), "finite with s0 < s1"));
                 }
                 let radius = |r: Real| r >= 0.0 && r.is_finite();
                 if !(radius(c.r0) && radius(c.r1) && c.r0.max(c.r1) > 0.0) {
-                    return Err(format!(
-                        "`r0`, `r1` must be finite and non-negative, not both zero (got {:?} and {:?})",
-                        c.r0, c.r1
+                    return Err(InvalidParameter::new(
+                        "r0, r1",
+                        (c.r0, c.r1),
+                        "finite and non-negative, not both zero",
                     ));
                 }
                 Ok(())
@@ -148,21 +150,25 @@ fn written(v: &Vector) -> String {
 }
 
 /// That `v`, the field `name`, is a unit vector: the test is written so that NaN fails it.
-fn unit(v: &Vector, name: &str) -> Result<(), String> {
+fn unit(v: &Vector, name: &str) -> Result<(), InvalidParameter> {
     let length = v.norm();
     if (length - 1.0).abs() <= UNIT_TOLERANCE {
         Ok(())
     } else {
-        Err(format!(
-            "`{name}` must be a unit vector, of length 1 within 1e-9 (got {}, of length {length:?})",
-            written(v)
-        ))
+        Err(InvalidParameter {
+            field: name.into(),
+            value: format!("{}, of length {length:?}", written(v)),
+            accepted: "a unit vector, of length 1 within 1e-9".into(),
+        })
     }
 }
 
 /// That every component of `v`, the field `name`, is finite.
-fn finite(v: &Vector, name: &str) -> Result<(), String> {
-    if v.iter().all(|c| c.is_finite()) { Ok(()) } else { Err(format!("`{name}` must be finite (got {})", written(v))) }
+fn finite(v: &Vector, name: &str) -> Result<(), InvalidParameter> {
+    match v.iter().all(|c| c.is_finite()) {
+        true => Ok(()),
+        false => Err(InvalidParameter { field: name.into(), value: written(v), accepted: "finite".into() }),
+    }
 }
 
 #[cfg(test)]
@@ -181,27 +187,27 @@ mod tests {
     fn a_nan_or_non_unit_normal_is_refused_with_its_value() {
         assert!(plane(Vector::z()).validate().is_ok());
         let error = plane(Vector::new(f64::NAN, 0.0, 1.0)).validate().unwrap_err();
-        assert!(error.contains("`normal`") && error.contains("NaN") && error.contains("unit vector"), "{error}");
+        assert!(error.field == "normal" && error.value.contains("NaN") && error.accepted.contains("unit vector"));
         let error = plane(Vector::new(0.0, 0.0, 2.0)).validate().unwrap_err();
-        assert!(error.contains("length 2.0"), "{error}");
+        assert!(error.value.contains("length 2.0"), "{error}");
         let error = plane(Vector::new(0.0, f64::INFINITY, 0.0)).validate().unwrap_err();
-        assert!(error.contains("inf"), "{error}");
+        assert!(error.value.contains("inf"), "{error}");
     }
 
     #[test]
     fn curved_walls_refuse_nan_axes_and_infinite_radii() {
         assert!(cone(Vector::z(), 1.0).validate().is_ok());
         let error = cone(Vector::repeat(f64::NAN), 1.0).validate().unwrap_err();
-        assert!(error.contains("`axis`") && error.contains("NaN"), "{error}");
+        assert!(error.field == "axis" && error.value.contains("NaN"), "{error}");
         let error = cone(Vector::z(), f64::INFINITY).validate().unwrap_err();
-        assert!(error.contains("`r0`") && error.contains("inf"), "{error}");
+        assert!(error.field == "r0, r1" && error.value.contains("inf"), "{error}");
         let cylinder = |radius: Real, origin: Vector| {
             Wall::Cylinder(Cylinder { origin, axis: Vector::x(), radius, extent: None, side: Side::Outside })
         };
         assert!(cylinder(1.0, Vector::zeros()).validate().is_ok());
         let error = cylinder(f64::NAN, Vector::zeros()).validate().unwrap_err();
-        assert!(error.contains("`radius`") && error.contains("NaN"), "{error}");
+        assert!(error.field == "radius" && error.value.contains("NaN"), "{error}");
         let error = cylinder(1.0, Vector::new(0.0, f64::NAN, 0.0)).validate().unwrap_err();
-        assert!(error.contains("`origin`") && error.contains("NaN"), "{error}");
+        assert!(error.field == "origin" && error.value.contains("NaN"), "{error}");
     }
 }

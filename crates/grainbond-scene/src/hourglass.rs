@@ -13,7 +13,7 @@ use crate::scene::{
 use grainbond_bond::BondMaterial;
 use grainbond_contact::{ContactMaterial, NormalDamping, StiffnessReading};
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{Cone, Cylinder, Plane, Side, Wall};
+use grainbond_geom::{Cone, Cylinder, InvalidParameter, Plane, Side, Wall};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
@@ -117,7 +117,7 @@ impl HourglassSpec {
 
     /// Checks the parameters a scene cannot check once built: the device's proportions and
     /// the grip clearance, which must leave beads to grip in both cones.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), InvalidParameter> {
         let positive = [
             ("neck_diameter", self.neck_diameter),
             ("base_diameter", self.base_diameter),
@@ -129,20 +129,17 @@ impl HourglassSpec {
         ];
         for (name, value) in positive {
             if !(value.is_finite() && value > 0.0) {
-                return Err(format!("hourglass: {name} must be positive and finite, got {value}"));
+                return Err(InvalidParameter::new(name, value, "positive and finite").within("hourglass"));
             }
         }
-        if !(self.grip_tolerance.is_finite() && self.grip_tolerance >= 0.0) {
-            return Err(format!("hourglass: grip_tolerance must be zero or positive, got {}", self.grip_tolerance));
-        }
-        if !(self.grip_clearance.is_finite() && self.grip_clearance >= 0.0) {
-            return Err(format!("hourglass: grip_clearance must be zero or positive, got {}", self.grip_clearance));
+        for (name, value) in [("grip_tolerance", self.grip_tolerance), ("grip_clearance", self.grip_clearance)] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(InvalidParameter::new(name, value, "zero or positive").within("hourglass"));
+            }
         }
         if self.grip_clearance >= self.cone_height {
-            return Err(format!(
-                "hourglass: grip_clearance {} m leaves no bead to grip in cones {} m high",
-                self.grip_clearance, self.cone_height
-            ));
+            let accepted = format!("below the cone height, {} m, to leave beads to grip", self.cone_height);
+            return Err(InvalidParameter::new("grip_clearance", self.grip_clearance, accepted).within("hourglass"));
         }
         Ok(())
     }

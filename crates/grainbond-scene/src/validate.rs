@@ -11,6 +11,7 @@ use crate::scene::{
     RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec, Region, Scene, Selection, SettleStage, Stage, TimeStep,
 };
 use grainbond_contact::{ContactMaterial, NormalDamping};
+use grainbond_geom::InvalidParameter;
 use grainbond_geom::math::{Real, Vector};
 
 /// A refused field, before the scene's source is added: its path and why.
@@ -27,6 +28,11 @@ type Checked = Result<(), Fault>;
 /// The refusal of `field` for `reason`.
 fn fault(field: impl Into<String>, reason: impl Into<String>) -> Fault {
     Fault { field: field.into(), reason: reason.into() }
+}
+
+/// The refusal of a lower crate's parameter `error`, its field nested under `parent`.
+fn nested(parent: String, error: InvalidParameter) -> Fault {
+    fault(format!("{parent}.{}", error.field), format!("must be {} (got {})", error.accepted, error.value))
 }
 
 /// An interval of accepted values, with the unit the messages give it in.
@@ -276,7 +282,7 @@ impl Scene {
     /// Every wall: its shape, velocity and material.
     fn check_walls(&self) -> Checked {
         for (name, wall) in &self.walls {
-            wall.shape.validate().map_err(|r| fault(format!("walls.{name}.shape"), r))?;
+            wall.shape.validate().map_err(|e| nested(format!("walls.{name}.shape"), e))?;
             bounded(&format!("walls.{name}.velocity"), &wall.velocity, MAX_SPEED, "m/s")?;
             self.known_material(&wall.material, &format!("walls.{name}.material"))?;
         }
@@ -329,9 +335,9 @@ impl Scene {
         };
         for (name, m) in &self.materials {
             in_range(&format!("materials.{name}.density"), m.density, DENSITY)?;
-            m.contact.validate().map_err(|r| fault(format!("materials.{name}.contact"), r))?;
+            m.contact.validate().map_err(|e| nested(format!("materials.{name}.contact"), e))?;
             if let Some(bond) = &m.bond {
-                bond.validate().map_err(|r| fault(format!("materials.{name}.bond"), r))?;
+                bond.validate().map_err(|e| nested(format!("materials.{name}.bond"), e))?;
             }
             if m.bond_strength_file.is_some() && m.bond.is_none() {
                 return Err(fault(

@@ -78,7 +78,7 @@ fn bad_hourglass_parameters_are_refused_with_their_name() {
     ];
     for (spec, field) in bad {
         let error = spec.validate().unwrap_err();
-        assert!(error.contains(field), "{error}");
+        assert_eq!(error.field, format!("hourglass.{field}"), "{error}");
     }
     HourglassSpec::default().validate().unwrap();
 }

@@ -65,7 +65,7 @@ fn the_full_scene_is_valid_and_builds() {
 #[test]
 fn a_nan_wall_normal_is_refused() {
     let message = refusal("normal: (0.0, 0.0, 1.0))), material", "normal: (NaN, 0.0, 1.0))), material");
-    assert_names(&message, "walls.floor.shape", &["`normal`", "unit vector", "NaN"]);
+    assert_names(&message, "walls.floor.shape.normal", &["unit vector", "NaN"]);
 }
 
 #[test]
@@ -83,7 +83,7 @@ fn nan_cylinder_bases_and_origins_are_refused() {
     let message = refusal("base: (0.3, 0.0, 0.0)", "base: (0.3, NaN, 0.0)");
     assert_names(&message, "particles[2].base", &["NaN", "finite", "1e6 m"]);
     let message = refusal("origin: (0.3, 0.0, 0.0)", "origin: (inf, 0.0, 0.0)");
-    assert_names(&message, "walls.tube.shape", &["`origin`", "inf"]);
+    assert_names(&message, "walls.tube.shape.origin", &["inf"]);
 }
 
 #[test]
@@ -135,15 +135,15 @@ fn numbers_out_of_their_range_are_refused_with_value_and_range() {
 #[test]
 fn material_constants_are_refused_with_their_value() {
     let message = refusal("(density: 2600.0, bond", "(density: 2600.0, contact: (k_t: NaN), bond");
-    assert_names(&message, "materials.glass.contact", &["`k_t`", "NaN", "non-negative"]);
+    assert_names(&message, "materials.glass.contact.k_t", &["NaN", "non-negative"]);
     let message = refusal("bond: Some(())", "bond: Some((gamma_n: inf))");
-    assert_names(&message, "materials.glass.bond", &["`gamma_n`", "inf"]);
+    assert_names(&message, "materials.glass.bond.gamma_n", &["inf"]);
     let message =
         refusal("bond: Some(())", "bond: Some((thresholds: Explicit((c_n: NaN, c_s: 1.0, c_r: 1.0, c_o: 1.0))))");
-    assert_names(&message, "materials.glass.bond", &["thresholds: `c_n`", "NaN", "positive"]);
+    assert_names(&message, "materials.glass.bond.thresholds.c_n", &["NaN", "positive"]);
     let message =
         refusal("(density: 2600.0, bond", "(density: 2600.0, contact: (normal_damping: Restitution(NaN)), bond");
-    assert_names(&message, "materials.glass.contact", &["restitution", "NaN", "(0, 1]"]);
+    assert_names(&message, "materials.glass.contact.normal_damping", &["restitution", "NaN", "(0, 1]"]);
 }
 
 #[test]
