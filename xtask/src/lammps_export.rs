@@ -99,8 +99,10 @@ pub struct Sample {
     pub dt: f64,
     /// Gravity's magnitude (m/s^2, along -z).
     pub gravity: f64,
+    /// The data file's text.
     #[serde(skip)]
     data: String,
+    /// The `bond_coeff` lines.
     #[serde(skip)]
     coeffs: String,
 }

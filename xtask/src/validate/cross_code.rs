@@ -271,8 +271,9 @@ fn sample_pull(ctx: &Context, lammps: &Lammps, diameters: Diameters, label: &str
     let run =
         lammps.run(&sample, &pull, &ctx.out.join("runs").join(ctx.check_name()).join(format!("hourglass-{label}")))?;
     let lammps = lammps_side(&sample, &run, &until, diameter)?;
+    let (d, f): (Vec<f64>, Vec<f64>) = p.curve.iter().copied().unzip();
     let grainbond = Side {
-        slope: None,
+        slope: slope(&d, &f, &p.traction),
         curve: p.curve.clone(),
         traction: p.traction.clone(),
         broken_before: p.broken_before_load,
@@ -403,8 +404,10 @@ fn curve_table(caption: String, g: &Side, l: &Side) -> Table {
     table
 }
 
-fn series(name: &str, s: &Side) -> Series {
-    Series::new(name, s.curve.iter().map(|(d, f)| (d * 1e6, *f)).collect(), SeriesStyle::Line)
+/// `s`'s curve to travel `until` (m), in microns.
+fn series(name: &str, s: &Side, until: f64) -> Series {
+    let points = s.curve.iter().take_while(|(d, _)| *d <= until).map(|(d, f)| (d * 1e6, *f)).collect();
+    Series::new(name, points, SeriesStyle::Line)
 }
 
 /// The LAMMPS constants of an export, as ranges over the bonds.
@@ -508,8 +511,8 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         }
         pairs.row(side_row(&format!("{name}, grainbond"), &g));
         pairs.row(side_row(&format!("{name}, LAMMPS"), &l));
-        chart.series.push(series(&format!("{name}, grainbond"), &g));
-        chart.series.push(series(&format!("{name}, LAMMPS"), &l));
+        chart.series.push(series(&format!("{name}, grainbond"), &g, CURVE_KEEP));
+        chart.series.push(series(&format!("{name}, LAMMPS"), &l, CURVE_KEEP));
         data.insert(
             name.into(),
             json!({"grainbond": g.traction, "lammps": l.traction, "bond": sample.bonds.first(),
@@ -646,20 +649,27 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         tables.push(curve_table("The hourglass's pulling force at the same travels".into(), g, l));
         tables.push(curve_table("The same with equal beads".into(), ge, le));
         tables.push(mapping_table(sample));
-        let mut chart = Chart::new(
-            "Hourglass traction test, grainbond against LAMMPS",
-            "upper grip travel (um)",
-            "pulling force F_z (N)",
-        );
-        chart.series.push(series("grainbond", g));
-        chart.series.push(series("LAMMPS", l));
-        chart.series.push(series("equal beads, grainbond", ge));
-        chart.series.push(series("equal beads, LAMMPS", le));
-        figures.push(ctx.figure(
-            &chart,
-            "cross_code_hourglass",
-            format!("Pulling force against grip travel, pour seed 1, linear sum, {V:e} m/s, both codes"),
-        )?);
+        for (stem, beads, g, l) in
+            [("cross_code_hourglass", "3.2-4.8 mm beads", g, l), ("cross_code_equal_beads", "equal 4 mm beads", ge, le)]
+        {
+            // The peak and the failure; after it both curves ring about the residual.
+            let until = 3.0 * g.traction.displacement_at_peak_m.max(l.traction.displacement_at_peak_m);
+            let mut chart = Chart::new(
+                format!("Hourglass traction test, {beads}: grainbond against LAMMPS"),
+                "upper grip travel (um)",
+                "pulling force F_z (N)",
+            );
+            chart.series.push(series("grainbond", g, until));
+            chart.series.push(series("LAMMPS", l, until));
+            figures.push(ctx.figure(
+                &chart,
+                stem,
+                format!(
+                    "Pulling force against grip travel to three times the later peak's travel, {beads}, pour seed 1, \
+                     linear sum, {V:e} m/s, both codes"
+                ),
+            )?);
+        }
         let part = |g: &Side, l: &Side| {
             let peak = g.traction.peak_force_n;
             g.curve
@@ -672,8 +682,8 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             "Equal beads isolate the shear arm (half the bond and the corrected radius coincide there): the peak forces \
              agree to {:+.3} % and the curves part by more than 1 % of the peak only {} of travel, after the first \
              bonds broke. With the built-in 3.2-4.8 mm beads they part {} and already differ at rest after the 10 ms \
-             relaxation ({:.4} N in grainbond, {:.4} N in LAMMPS): what separates the built-in sample's peaks \
-             ({:+.2} %) is the shear arm of unequal beads, a model difference.",
+             relaxation ({:.4} N in grainbond, {:.4} N in LAMMPS): by elimination, what separates the built-in \
+             sample's peaks ({:+.2} %) is the shear arm of unequal beads, a model difference.",
             100.0 * (ge.traction.peak_force_n / le.traction.peak_force_n - 1.0),
             um(part(ge, le)),
             um(part(g, l)),
@@ -682,7 +692,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             100.0 * (g.traction.peak_force_n / l.traction.peak_force_n - 1.0),
         ));
         notes.push(format!(
-            "The contact is not it: LAMMPS's peak moves by {:+.2} % and {:+.2} % when its one Kn = Kt (and gamma_n with \
+            "The one-Kn contact is not what separates them: LAMMPS's peak moves by {:+.2} % and {:+.2} % when its one Kn = Kt (and gamma_n with \
              them) take grainbond's smallest and largest pair value, {:.4e} and {:.4e} N/m, instead of the mean \
              bonded pair's {:.4e} N/m.",
             100.0 * (low / l.traction.peak_force_n - 1.0),
