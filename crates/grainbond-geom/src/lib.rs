@@ -14,6 +14,11 @@
 //!
 //! A wall is a body of infinite radius and mass: `a'_ij = a'_i`, `a_ij = a_i`.
 //!
+//! Two more pure descriptions sit here so that the crates above need nothing but geometry for
+//! them: how a body moves ([`Motion`]: free, fixed, driven; `grainbond-integrate` acts on it)
+//! and the Z-order [`morton_order`] of a point set (`grainbond-neighbor` and the scene's
+//! packing generators sort along it), over the [`bounds`] of the points.
+//!
 //! ```
 //! use grainbond_geom::{sphere_sphere, math::Vector};
 //!
@@ -31,11 +36,14 @@
 #![deny(clippy::unwrap_used, clippy::expect_used)]
 
 mod bodies;
+pub mod bounds;
 mod id;
 mod invalid;
 pub mod isa;
 pub mod lanes;
 pub mod math;
+mod morton;
+mod motion;
 mod pair;
 mod sphere_axisymmetric;
 mod sphere_plane;
@@ -45,6 +53,8 @@ mod wall;
 pub use bodies::Bodies;
 pub use id::{ParticleId, Slot};
 pub use invalid::InvalidParameter;
+pub use morton::morton_order;
+pub use motion::Motion;
 pub use pair::{PairForces, PairGeometry, PairKinematics};
 pub use sphere_axisymmetric::{sphere_cone, sphere_cylinder};
 pub use sphere_plane::sphere_plane;

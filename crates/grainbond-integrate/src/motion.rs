@@ -1,30 +1,9 @@
-//! How a particle moves.
+//! How the particles move: the motion of each, as the kernels read it.
 
-use grainbond_geom::math::Vector;
+// `Motion` lives in `grainbond-geom`, so that a scene can name it without the integrator;
+// re-exported here, so that every path to it keeps working.
+pub use grainbond_geom::Motion;
 use serde::{Deserialize, Serialize};
-
-/// The kinematic state of a particle (MODEL.md section 1).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub enum Motion {
-    /// Moves under the forces on it and gravity.
-    #[default]
-    Free,
-    /// Held at rest: zero velocity and spin.
-    Fixed,
-    /// Moves at a prescribed velocity (m/s) without spinning.
-    Driven(Vector),
-}
-
-impl Motion {
-    /// The prescribed velocity, or `None` for a free particle.
-    pub fn prescribed_velocity(&self) -> Option<Vector> {
-        match self {
-            Motion::Free => None,
-            Motion::Fixed => Some(Vector::zeros()),
-            Motion::Driven(velocity) => Some(*velocity),
-        }
-    }
-}
 
 /// The motion of every particle, with a byte a particle that says whether it is free: the
 /// kernels read that (four particles in four bytes) and the motion itself only for the fixed

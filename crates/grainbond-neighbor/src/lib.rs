@@ -77,15 +77,15 @@
 // carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
 #![deny(clippy::unwrap_used, clippy::expect_used)]
 
-mod bounds;
 mod brute_force;
 mod criterion;
 mod linked_cells;
-mod morton;
 mod verlet;
 
 pub use brute_force::brute_force_pairs;
 pub use criterion::within_cutoff;
 pub use linked_cells::{LinkedCells, MAX_CELLS_PER_PARTICLE, linked_cell_pairs};
-pub use morton::morton_order;
+// The order is a pure function of the positions, so it lives in `grainbond-geom` (where the
+// scene's generators take it from); re-exported where it always was.
+pub use grainbond_geom::morton_order;
 pub use verlet::VerletList;

@@ -1,7 +1,7 @@
 //! Linked-cell search: bin particles into cubic cells, test adjacent cells only.
 
-use crate::bounds::{bounding_box, frame_scale};
 use crate::criterion::within_cutoff;
+use grainbond_geom::bounds::{bounding_box, frame_scale};
 use nalgebra::Vector3;
 
 /// Upper bound on the number of grid cells per particle.
@@ -122,6 +122,8 @@ impl LinkedCells {
         if positions.len() < 2 || reach.is_nan() || reach <= 0.0 {
             return;
         }
+        // A non-finite position is left out of the box; binned wherever the clamp puts it, it
+        // pairs with nothing, as `within_cutoff` compares with `<`.
         let Some((lo, hi)) = bounding_box(positions) else {
             return;
         };

@@ -11,7 +11,7 @@
 
 use crate::scene::{Diameters, LatticeSpec, RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec};
 use grainbond_geom::math::{Real, Vector};
-use grainbond_neighbor::morton_order;
+use grainbond_geom::morton_order;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use std::f64::consts::PI;

@@ -3,8 +3,8 @@
 use crate::SceneError;
 use crate::generate::{lattice_spheres, random_in_axisymmetric, random_in_box, random_in_cylinder};
 use crate::scene::{MotionSpec, ParticleSource, Scene};
+use grainbond_geom::Motion;
 use grainbond_geom::math::{Real, Vector};
-use grainbond_integrate::Motion;
 
 /// The initial state of one particle.
 #[derive(Clone, Debug, PartialEq)]

@@ -6,7 +6,7 @@
 //! refuse what they cannot do: quickly, with a reason.
 
 use grainbond_geom::math::{Real, Vector};
-use grainbond_neighbor::morton_order;
+use grainbond_geom::morton_order;
 use grainbond_scene::{
     Diameters, RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec, Scene, random_in_axisymmetric, random_in_box,
     random_in_cylinder,

@@ -1,6 +1,12 @@
 //! The grainbond driver: the [`World`] that glues geometry, contact laws, neighbour search and
 //! integrator into a running simulation, the stages of a scene, and the `grainbond` binary.
 //!
+//! The binary is the feature `cli`, on by default, which brings the command line's own
+//! dependencies (clap, signal-hook). A program that uses this crate as a library can take
+//! `grainbond = { version = "...", default-features = false }` and get the World, the stages
+//! and the runs without them: `cargo tree -p grainbond --no-default-features -e normal` lists
+//! no clap.
+//!
 //! ```
 //! use grainbond::World;
 //! use grainbond_scene::Scene;
