@@ -527,10 +527,10 @@ pub fn run(ctx: &Context) -> Result<Findings> {
          2009); grainbond's are incremental (xi += v dt, rotated into the present geometry). They agree to first order \
          in the rotations."
             .into(),
-        "bpm/rotational puts the shear arm at half the bond length on both beads (Fsp = -Ks r theta/2, Ts = r Fs/2 in \
-         bond_bpm_rotational.cpp), grainbond at the corrected radii a'_i, a'_j (MODEL.md 2 and 4): for unequal beads \
-         the shear a rotation gives (a'_i w_i against r w_i/2) and the shear force's torque on each bead differ. No \
-         bpm/rotational coefficient sets that arm, so no mapping removes it."
+        "bpm/rotational puts the shear arm at half the bond length on both beads (Fsp = -Ks r theta/2, Ts = r Fs/2 \
+         in bond_bpm_rotational.cpp), grainbond at the corrected radii a'_i, a'_j (docs/model.md 2 and 4): for \
+         unequal beads the shear a rotation gives (a'_i w_i against r w_i/2) and the shear force's torque on each bead \
+         differ. No bpm/rotational coefficient sets that arm, so no mapping removes it."
             .into(),
         "gran/hooke/history has one Kn, Kt and gamma_n: contacts get grainbond's values at the mean bonded pair, where \
          grainbond scales them pair by pair (k = 4 k a_i a_j/(a_i + a_j), gamma_n from e = 0.3 and the pair's mass). \
@@ -679,10 +679,10 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         };
         let um = |d: Option<f64>| d.map_or("nowhere".into(), |d| format!("at {:.2} um", d * 1e6));
         notes.push(format!(
-            "Equal beads isolate the shear arm (half the bond and the corrected radius coincide there): the peak forces \
-             agree to {:+.3} % and the curves part by more than 1 % of the peak only {} of travel, after the first \
-             bonds broke. With the built-in 3.2-4.8 mm beads they part {} and already differ at rest after the 10 ms \
-             relaxation ({:.4} N in grainbond, {:.4} N in LAMMPS): by elimination, what separates the built-in \
+            "Equal beads isolate the shear arm (half the bond and the corrected radius coincide there): the peak \
+             forces agree to {:+.3} % and the curves part by more than 1 % of the peak only {} of travel, after the \
+             first bonds broke. With the built-in 3.2-4.8 mm beads they part {} and already differ at rest after the \
+             10 ms relaxation ({:.4} N in grainbond, {:.4} N in LAMMPS): by elimination, what separates the built-in \
              sample's peaks ({:+.2} %) is the shear arm of unequal beads, a model difference.",
             100.0 * (ge.traction.peak_force_n / le.traction.peak_force_n - 1.0),
             um(part(ge, le)),
@@ -692,9 +692,9 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             100.0 * (g.traction.peak_force_n / l.traction.peak_force_n - 1.0),
         ));
         notes.push(format!(
-            "The one-Kn contact is not what separates them: LAMMPS's peak moves by {:+.2} % and {:+.2} % when its one Kn = Kt (and gamma_n with \
-             them) take grainbond's smallest and largest pair value, {:.4e} and {:.4e} N/m, instead of the mean \
-             bonded pair's {:.4e} N/m.",
+            "The one-Kn contact is not what separates them: LAMMPS's peak moves by {:+.2} % and {:+.2} % when its \
+             one Kn = Kt (and gamma_n with them) take grainbond's smallest and largest pair value, {:.4e} and \
+             {:.4e} N/m, instead of the mean bonded pair's {:.4e} N/m.",
             100.0 * (low / l.traction.peak_force_n - 1.0),
             100.0 * (high / l.traction.peak_force_n - 1.0),
             sample.contact.kn_range[0],
@@ -743,14 +743,15 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         summary: format!("{} of {} cross-code quantities within tolerance", tests.len() - failed, tests.len()),
         method: format!(
             "The same samples in both codes. grainbond runs its scene; `xtask/src/lammps_export.rs` writes the world \
-             where the bonds were made (both grips held) as a LAMMPS data file (atom_style bpm/sphere, one bond type a \
-             bond) and `data/lammps/pull.in` holds the grips for the scene's relaxation, then moves the driven grip at \
-             {V:e} m/s (fix move) with the same time step, printing the pulling force (-sum of the forces on the grip + \
-             its weight) and the intact bonds every step. Both force curves go through grainbond's LoadCurve: peak, \
-             residual, F_M = peak - residual, sigma_M = F_M/(pi/4 D^2), the load stage's failure rule. Mapping: Kr = \
-             k_n^b, Ks = k_s^b, Kb = a_ij a'_ij k_r^b, Kt = a_ij^2 k_o^b, Fcr = C_n, Fcs = C_s, Tcb = C_r, Tct = C_o, \
-             no damping, smooth no; bpm/rotational breaks when Fr/Fcr + |Fs|/Fcs + |Tb|/Tcb + |Tt|/Tct >= 1, \
-             grainbond's LinearSum. Tolerances: sigma_M and the peak {:.0} %, broken bonds {:.0} %, one bond {:.0} %.",
+             where the bonds were made (both grips held) as a LAMMPS data file (atom_style bpm/sphere, one bond type \
+             a bond) and `data/lammps/pull.in` holds the grips for the scene's relaxation, then moves the driven grip \
+             at {V:e} m/s (fix move) with the same time step, printing the pulling force (-sum of the forces on the \
+             grip + its weight) and the intact bonds every step. Both force curves go through grainbond's LoadCurve: \
+             peak, residual, F_M = peak - residual, sigma_M = F_M/(pi/4 D^2), the load stage's failure rule. Mapping: \
+             Kr = k_n^b, Ks = k_s^b, Kb = a_ij a'_ij k_r^b, Kt = a_ij^2 k_o^b, Fcr = C_n, Fcs = C_s, Tcb = C_r, \
+             Tct = C_o, no damping, smooth no; bpm/rotational breaks when Fr/Fcr + |Fs|/Fcs + |Tb|/Tcb + |Tt|/Tct >= \
+             1, grainbond's LinearSum. Tolerances: sigma_M and the peak {:.0} %, broken bonds {:.0} %, one bond \
+             {:.0} %.",
             100.0 * TOL_SIGMA,
             100.0 * TOL_BROKEN,
             100.0 * TOL_BOND
