@@ -1,4 +1,4 @@
-//! LAMMPS on the same lattice, through the peers' `run.sh` (GRANULAR + BPM packages, one MPI
+//! LAMMPS on the same lattice, through `benches/lammps/run.sh` (GRANULAR + BPM packages, one MPI
 //! rank): `run.sh NX NY NZ BONDED STEPS` prints `lammps N=... steps=... loop=...s
 //! particle-steps/s=...`.
 

@@ -26,8 +26,6 @@ use serde::Serialize;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 
-// Loaded through a `#[path]` (validate/cross_code.rs), so the folder is named.
-#[path = "lammps_export/run.rs"]
 mod run;
 
 pub use run::{Lammps, Pull, Run};

@@ -15,6 +15,7 @@ mod cpus;
 mod fuzz;
 mod hourglass_case;
 mod lammps;
+mod lammps_export;
 mod machine;
 mod paired;
 mod report;

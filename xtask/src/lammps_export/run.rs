@@ -1,4 +1,5 @@
-//! Running LAMMPS on an exported [`Sample`]: the peers' binary, the script, its output.
+//! Running LAMMPS on an exported [`Sample`]: the binary `benches/lammps/run.sh` installs, the
+//! script, its output.
 
 use super::Sample;
 use crate::Result;
@@ -45,7 +46,7 @@ pub struct Run {
     pub wall_s: f64,
 }
 
-/// A LAMMPS binary of the peers' venv.
+/// A LAMMPS binary of the venv `benches/lammps/run.sh` installs.
 pub struct Lammps {
     exe: PathBuf,
     lib: PathBuf,
@@ -53,7 +54,7 @@ pub struct Lammps {
 
 impl Lammps {
     /// The `lmp` of the venv `$LAMMPS_VENV` (default `~/.cache/grainbond-peers/lammps-venv`, which
-    /// /work/shared/peers/lammps/run.sh installs); `None` when there is none.
+    /// benches/lammps/run.sh installs); `None` when there is none.
     pub fn locate() -> Result<Option<Lammps>> {
         let venv = match std::env::var_os("LAMMPS_VENV") {
             Some(v) => PathBuf::from(v),

@@ -5,19 +5,16 @@
 //! bonds, time step, grips and pull rate. Both force curves go through grainbond's own
 //! `LoadCurve` (peak, residual, failure rule), so F_M and sigma_M are read the same way.
 
-#[path = "../lammps_export.rs"]
-mod lammps_export;
-
 use super::Context;
 use super::hourglass::{self, QUASI_STATIC};
 use super::result::{Findings, Table, Test, Verdict, quantity};
 use crate::Result;
+use crate::lammps_export::{self, Lammps, Pull, Run, Sample};
 use grainbond::{LoadCurve, TractionResult, World, run_scene};
 use grainbond_bond::Criterion;
 use grainbond_geom::math::Vector;
 use grainbond_io::{Chart, Series, SeriesStyle};
 use grainbond_scene::{Diameters, HourglassSpec, LoadEnd, Material, OutputSettings, Scene, Stage};
-use lammps_export::{Lammps, Pull, Run, Sample};
 use serde_json::json;
 
 /// Grip speed of every pull (m/s): the rate the hourglass checks take as quasi-static.
@@ -449,10 +446,10 @@ fn unavailable() -> Findings {
         method: String::new(),
         tests: vec![Test::holds(
             "LAMMPS available",
-            "/work/shared/peers/lammps/run.sh installs LAMMPS 22Jul2025 (GRANULAR + BPM) into \
+            "benches/lammps/run.sh installs LAMMPS 22Jul2025 (GRANULAR + BPM) into \
              ~/.cache/grainbond-peers/lammps-venv ($LAMMPS_VENV to use another venv)",
             "an lmp binary in the venv",
-            "none found: run /work/shared/peers/lammps/run.sh 2 2 2 1 10 once to install it",
+            "none found: run benches/lammps/run.sh 2 2 2 1 10 once to install it",
             false,
         )],
         tables: Vec::new(),
@@ -472,13 +469,8 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             lammps.exe().display()
         )
     };
-    let mut tests = vec![Test::holds(
-        "LAMMPS available",
-        "the peers' venv",
-        "an lmp binary",
-        lammps.exe().display().to_string(),
-        true,
-    )];
+    // That LAMMPS is there is a precondition, not a verdict: only its absence is a test (FAIL).
+    let mut tests = Vec::new();
     let mut tables = Vec::new();
     let mut figures = Vec::new();
     let mut data = serde_json::Map::new();
