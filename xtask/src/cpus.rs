@@ -15,7 +15,9 @@
 //! round also measures the loop on every CPU at once, and quotes that bound too.
 //!
 //! Pinning sets this thread's affinity, which the processes it starts inherit; on systems
-//! other than Linux nothing is measured or pinned.
+//! other than Linux nothing is measured or pinned. It calls `sched_setaffinity` itself because
+//! a round pins to a set of CPUs (and back to all), which `core_affinity` (one core a thread)
+//! cannot express.
 
 use crate::Result;
 

@@ -22,6 +22,7 @@
 use crate::Result;
 use crate::case::Case;
 use serde::Serialize;
+use statrs::statistics::{Data, Median};
 
 /// One round of one case: the figures taken back to back (particle-steps/s).
 #[derive(Clone, Debug, Serialize)]
@@ -137,13 +138,8 @@ pub fn run(rounds: usize, counts: [u32; 3], engines: &Engines) -> Result<Paired>
 
 /// The median of `values` (the mean of the middle two for an even count); `None` if empty.
 pub fn median(values: impl IntoIterator<Item = f64>) -> Option<f64> {
-    let mut v: Vec<f64> = values.into_iter().collect();
-    if v.is_empty() {
-        return None;
-    }
-    v.sort_by(f64::total_cmp);
-    let mid = v.len() / 2;
-    Some(if v.len() % 2 == 1 { v[mid] } else { 0.5 * (v[mid - 1] + v[mid]) })
+    let values: Vec<f64> = values.into_iter().collect();
+    (!values.is_empty()).then(|| Data::new(values).median())
 }
 
 #[cfg(test)]

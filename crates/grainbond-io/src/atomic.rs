@@ -1,10 +1,8 @@
 //! All-or-nothing file replacement: write a temporary sibling, sync it, rename it over the target.
 
-use std::ffi::OsString;
-use std::fs::{self, File, OpenOptions};
+use std::fs::File;
 use std::io::{self, BufWriter, Write};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::path::Path;
 
 use crate::IoError;
 
@@ -25,7 +23,8 @@ impl From<io::Error> for Abort {
 /// Writes `path` completely or not at all.
 ///
 /// `write` receives a buffered writer on a fresh temporary file in the same directory as `path`
-/// (named `.<file name>.<pid>-<n>.tmp`). When it returns `Ok`, the data is flushed and synced
+/// (named `.<file name>.<6 random letters or digits>.tmp`, [`TEMPORARY_TAG`] characters). When
+/// it returns `Ok`, the data is flushed and synced
 /// to disk and the temporary file is renamed over `path` in one step, so readers see either the
 /// old file or the complete new one, never a truncated one. When `write` fails (or panics), or
 /// any step fails, the temporary file is removed and `path` is left as it was.
@@ -64,60 +63,31 @@ pub(crate) fn write_atomically_with(
         _ => Path::new("."),
     };
 
-    let (file, temp) = create_temp(directory, file_name).map_err(io_error)?;
-    let guard = TempGuard { path: temp, armed: true };
-    let mut writer = BufWriter::new(file);
+    let mut prefix = std::ffi::OsString::from(".");
+    prefix.push(file_name);
+    prefix.push(".");
+    // The temporary file is removed when dropped, unless persisted: on every early return.
+    let temp = tempfile::Builder::new()
+        .prefix(&prefix)
+        .suffix(".tmp")
+        .rand_bytes(TEMPORARY_TAG)
+        .tempfile_in(directory)
+        .map_err(io_error)?;
+    let mut writer = BufWriter::new(temp);
     match write(&mut writer) {
         Ok(()) => {}
         Err(Abort::Io(source)) => return Err(io_error(source)),
         Err(Abort::Rejected(error)) => return Err(error),
     }
-    let file = writer.into_inner().map_err(|error| io_error(error.into_error()))?;
-    file.sync_all().map_err(io_error)?;
-    drop(file);
-    guard.persist(path).map_err(io_error)?;
+    let temp = writer.into_inner().map_err(|error| io_error(error.into_error()))?;
+    temp.as_file().sync_all().map_err(io_error)?;
+    temp.persist(path).map_err(|error| io_error(error.error))?;
     sync_directory(directory).map_err(io_error)
 }
 
-/// Creates a new, previously non-existent temporary file next to the target.
-fn create_temp(directory: &Path, file_name: &std::ffi::OsStr) -> io::Result<(File, PathBuf)> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    loop {
-        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-        let mut name = OsString::from(".");
-        name.push(file_name);
-        name.push(format!(".{}-{n}.tmp", std::process::id()));
-        let temp = directory.join(name);
-        match OpenOptions::new().write(true).create_new(true).open(&temp) {
-            Ok(file) => return Ok((file, temp)),
-            Err(error) if error.kind() == io::ErrorKind::AlreadyExists => continue,
-            Err(error) => return Err(error),
-        }
-    }
-}
-
-/// Removes the temporary file on drop unless it was renamed onto the target.
-struct TempGuard {
-    path: PathBuf,
-    armed: bool,
-}
-
-impl TempGuard {
-    fn persist(mut self, target: &Path) -> io::Result<()> {
-        fs::rename(&self.path, target)?;
-        self.armed = false;
-        Ok(())
-    }
-}
-
-impl Drop for TempGuard {
-    fn drop(&mut self) {
-        if self.armed {
-            // Best effort: the original error is what the caller needs to see.
-            let _ = fs::remove_file(&self.path);
-        }
-    }
-}
+/// Random letters and digits in a temporary file's name: a run tells its own temporaries left by
+/// a killed write by this tag.
+pub const TEMPORARY_TAG: usize = 6;
 
 /// Makes the rename itself durable (Unix: sync the directory entry).
 #[cfg(unix)]

@@ -89,7 +89,7 @@ mod plot;
 mod vtk;
 mod xml;
 
-pub use atomic::write_atomically;
+pub use atomic::{TEMPORARY_TAG, write_atomically};
 pub use csv::{CsvValue, SeriesTable, write_csv};
 pub use error::IoError;
 pub use json::write_json;

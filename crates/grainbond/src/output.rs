@@ -181,12 +181,12 @@ fn is_number(text: &str) -> bool {
 }
 
 /// Whether `name` is the temporary file an atomic write of one of a run's files leaves behind
-/// when the process is killed outright: `.<file>.<pid>-<n>.tmp`.
+/// when the process is killed outright: `.<file>.<tag>.tmp` ([`grainbond_io::TEMPORARY_TAG`]).
 fn is_temporary(name: &str, own: fn(&str) -> bool) -> bool {
     let Some(inner) = name.strip_prefix('.').and_then(|n| n.strip_suffix(".tmp")) else { return false };
     let Some((file, tag)) = inner.rsplit_once('.') else { return false };
-    let numbered = tag.split_once('-').is_some_and(|(pid, n)| is_number(pid) && is_number(n));
-    numbered && own(file)
+    let tagged = tag.len() == grainbond_io::TEMPORARY_TAG && tag.chars().all(|c| c.is_ascii_alphanumeric());
+    tagged && own(file)
 }
 
 /// The files of `dir` (and its `vtk/`) that `keep(name, own)` picks, `own` telling a run's
@@ -251,9 +251,10 @@ mod tests {
             assert!(!is_run_output(other), "{other}");
         }
         assert!(is_snapshot("particles_00012.vtu") && is_snapshot("bonds.pvd") && !is_snapshot("mesh.vtu"));
-        assert!(is_temporary(".checkpoint.ron.4242-7.tmp", is_run_output));
+        assert!(is_temporary(".checkpoint.ron.a7Kx02.tmp", is_run_output));
         assert!(!is_temporary(".checkpoint.ron.tmp", is_run_output));
-        assert!(!is_temporary(".notes.txt.4242-7.tmp", is_run_output));
+        assert!(!is_temporary(".checkpoint.ron.a7-x02.tmp", is_run_output));
+        assert!(!is_temporary(".notes.txt.a7Kx02.tmp", is_run_output));
     }
 
     #[test]
@@ -261,7 +262,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let vtk = dir.path().join("vtk");
         std::fs::create_dir(&vtk).unwrap();
-        for file in ["summary.json", "force.png", ".series.csv.12-0.tmp", "mine.txt", "vtk/bonds_00001.vtu"] {
+        for file in ["summary.json", "force.png", ".series.csv.Zq81bT.tmp", "mine.txt", "vtk/bonds_00001.vtu"] {
             std::fs::write(dir.path().join(file), "x").unwrap();
         }
         let outputs = run_outputs(dir.path()).unwrap();

@@ -1,46 +1,24 @@
 //! Small numerical helpers of the checks.
 
-use std::f64::consts::PI;
+use statrs::distribution::{Continuous, ContinuousCDF, Normal};
+use statrs::statistics::Statistics;
 
 pub use grainbond_suite::contact_cases::bead_mass;
 
-/// Mean and (sample) standard deviation.
+/// Mean and sample standard deviation (zero for a single value).
 pub fn mean_sd(values: &[f64]) -> (f64, f64) {
-    let n = values.len() as f64;
-    let mean = values.iter().sum::<f64>() / n;
-    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
-    (mean, var.sqrt())
-}
-
-/// The complementary error function (Numerical Recipes' `erfcc`, relative error below 1.2e-7).
-pub fn erfc(x: f64) -> f64 {
-    let z = x.abs();
-    let t = 1.0 / (1.0 + 0.5 * z);
-    let poly = [
-        -1.265_512_23,
-        1.000_023_68,
-        0.374_091_96,
-        0.096_784_18,
-        -0.186_288_06,
-        0.278_868_07,
-        -1.135_203_98,
-        1.488_515_87,
-        -0.822_152_23,
-        0.170_872_77,
-    ];
-    let series = poly.iter().rev().fold(0.0, |acc, c| c + t * acc);
-    let ans = t * (-z * z + series).exp();
-    if x >= 0.0 { ans } else { 2.0 - ans }
+    let sd = if values.len() > 1 { values.std_dev() } else { 0.0 };
+    (values.mean(), sd)
 }
 
 /// The standard normal density.
 pub fn normal_pdf(x: f64) -> f64 {
-    (-0.5 * x * x).exp() / (2.0 * PI).sqrt()
+    Normal::standard().pdf(x)
 }
 
 /// The standard normal distribution function.
 pub fn normal_cdf(x: f64) -> f64 {
-    0.5 * erfc(-x / std::f64::consts::SQRT_2)
+    Normal::standard().cdf(x)
 }
 
 /// Mean and standard deviation of the normal law `N(mean, sd)` truncated below at `floor`.
