@@ -1,4 +1,4 @@
-//! Time integration of grainbond (MODEL.md section 5): velocity Verlet for the translation
+//! Time integration of grainbond (docs/model.md section 5): velocity Verlet for the translation
 //! and rotation of spheres, with fixed and driven particles, and the critical time step.
 //!
 //! One step of velocity Verlet, as the driver runs it:
@@ -55,6 +55,6 @@ mod critical;
 mod motion;
 mod verlet;
 
-pub use critical::critical_time_step;
+pub use critical::{Spheres, SpringConstants, StabilityRows, critical_time_step};
 pub use motion::{Motion, Motions};
 pub use verlet::{drift, kick, kick_drift_predict};

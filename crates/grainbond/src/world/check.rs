@@ -2,7 +2,8 @@
 //! materials, ids, groups, walls, interactions, and a finite state, so that a corrupted
 //! checkpoint, or one whose scene belongs to another run, is refused rather than run.
 
-use super::{World, contact_table, inverse};
+use super::build::contact_table;
+use super::{World, inverse};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_integrate::Motion;
 use grainbond_scene::{Diameters, ParticleSource, Scene, Stage};

@@ -1,0 +1,122 @@
+//! Groups and selections: the particles a scene's selection takes, named groups of them,
+//! their motion, and what a group measures (pulling force, displacement).
+
+use super::{World, id_of, slot_of};
+use grainbond_geom::ParticleId;
+use grainbond_geom::math::{Real, Vector};
+use grainbond_integrate::Motion;
+use grainbond_scene::Selection;
+use serde::{Deserialize, Serialize};
+
+/// A named set of particles.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Group {
+    /// Its name in the scene.
+    pub name: String,
+    /// Member particle ids, increasing.
+    pub members: Vec<ParticleId>,
+    /// Mean position of the members when the group was made (m).
+    pub reference_position: Vector,
+}
+
+impl World {
+    /// The ids of the particles a selection takes, increasing.
+    pub fn select(&self, selection: &Selection) -> Result<Vec<ParticleId>, String> {
+        let p = &self.particles;
+        let ids_where = |keep: &dyn Fn(usize) -> bool| {
+            let mut ids: Vec<ParticleId> = (0..p.len()).filter(|&s| keep(s)).map(|s| id_of(&self.ids, s)).collect();
+            ids.sort_unstable();
+            ids
+        };
+        Ok(match selection {
+            Selection::All => (0..p.len() as u32).map(ParticleId).collect(),
+            Selection::Ids(ids) => {
+                if let Some(bad) = ids.iter().find(|i| i.index() >= p.len()) {
+                    return Err(format!(
+                        "particle {bad} does not exist (ids run from 0 to {})",
+                        p.len().saturating_sub(1)
+                    ));
+                }
+                let mut chosen = ids.clone();
+                chosen.sort_unstable();
+                chosen.dedup();
+                chosen
+            }
+            Selection::TouchingWall { wall, tolerance } => {
+                let wall = self
+                    .walls
+                    .iter()
+                    .find(|w| &w.name == wall)
+                    .ok_or_else(|| format!("the wall `{wall}` is not part of the run"))?;
+                ids_where(&|i| {
+                    wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|c| c.overlap > -tolerance)
+                })
+            }
+            Selection::Group(name) => {
+                self.group(name).ok_or_else(|| format!("no group `{name}` exists yet"))?.members.clone()
+            }
+            Selection::Region(region) => ids_where(&|i| region.contains(&p.position[i])),
+            Selection::AllOf(parts) => {
+                let mut chosen: Vec<ParticleId> = (0..p.len() as u32).map(ParticleId).collect();
+                for part in parts {
+                    let taken = self.select(part)?;
+                    chosen.retain(|i| taken.binary_search(i).is_ok());
+                }
+                chosen
+            }
+        })
+    }
+
+    /// The slots of a group's members, in the order of their ids.
+    fn member_slots<'a>(&'a self, group: &'a Group) -> impl Iterator<Item = usize> + 'a {
+        group.members.iter().map(|&id| slot_of(&self.slots, id))
+    }
+
+    /// Makes (or replaces) the group `name` of `members` (increasing ids).
+    pub fn assign_group(&mut self, name: &str, members: Vec<ParticleId>) {
+        let p = &self.particles;
+        let sum: Vector = members.iter().map(|&id| p.position[slot_of(&self.slots, id)]).sum();
+        let reference_position = if members.is_empty() { Vector::zeros() } else { sum / members.len() as Real };
+        self.groups.retain(|g| g.name != name);
+        self.groups.push(Group { name: name.to_string(), members, reference_position });
+    }
+
+    /// The group called `name`.
+    pub fn group(&self, name: &str) -> Option<&Group> {
+        self.groups.iter().find(|g| g.name == name)
+    }
+
+    /// Sets the motion of particles, e.g. a group's.
+    pub fn set_motion(&mut self, members: &[ParticleId], motion: Motion) {
+        self.finish_kick();
+        for &id in members {
+            let i = slot_of(&self.slots, id);
+            self.particles.motion.set(i, motion);
+            if let Some(v) = motion.prescribed_velocity() {
+                self.particles.velocity[i] = v;
+                self.particles.spin[i] = Vector::zeros();
+            }
+        }
+    }
+
+    /// The prescribed velocity of a group: that of its first member, if driven.
+    pub fn group_velocity(&self, group: &Group) -> Option<Vector> {
+        self.member_slots(group).next().and_then(|i| self.particles.motion[i].prescribed_velocity())
+    }
+
+    /// The pulling force of a group (docs/model.md section 6): minus the interaction forces on its
+    /// members, plus their weight, `-sum(F_i) - sum(m_i) g` (N), summed in id order.
+    pub fn group_force(&self, group: &Group) -> Vector {
+        let p = &self.particles;
+        self.member_slots(group).map(|i| -p.force[i] - p.mass[i] * self.gravity).sum()
+    }
+
+    /// Mean displacement of a group's members since it was made (m).
+    pub fn group_displacement(&self, group: &Group) -> Vector {
+        if group.members.is_empty() {
+            return Vector::zeros();
+        }
+        let sum: Vector = self.member_slots(group).map(|i| self.particles.position[i]).sum();
+        sum / group.members.len() as Real - group.reference_position
+    }
+}

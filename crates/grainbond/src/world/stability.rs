@@ -1,0 +1,149 @@
+//! The time step of a World against its stability limit: gathering every touching pair's,
+//! bond's and wall contact's springs, and the masses and levers they join, for the block
+//! Gershgorin bound of `grainbond_integrate` ([`StabilityRows`]); the coordination numbers.
+
+use super::{Bonds, World};
+use crate::error::RunError;
+use grainbond_contact::{ContactMaterial, pair_stiffness};
+use grainbond_geom::math::Real;
+use grainbond_integrate::{Motion, Spheres, SpringConstants, StabilityRows};
+use grainbond_scene::{Scene, TimeStep};
+
+/// The critical time step estimate and what it was computed from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StabilityEstimate {
+    /// `dt_crit = 2/omega_max` (s), see [`World::stability`].
+    pub critical: Real,
+    /// Stiffest pair spring `k` (N/m).
+    pub stiffness: Real,
+    /// Lightest free particle `m` (kg).
+    pub mass: Real,
+    /// Largest coordination `z` (at least 1).
+    pub coordination: usize,
+}
+
+impl World {
+    /// The time step the scene asks for in the current configuration: `Fixed(dt)`, or
+    /// `Auto(f)` = `f` times the critical step now.
+    pub fn time_step_for(&self, scene: &Scene) -> Real {
+        match scene.time_step {
+            TimeStep::Fixed(dt) => dt,
+            TimeStep::Auto(fraction) => fraction * self.stability().critical,
+        }
+    }
+
+    /// Refuses a time step above `dt_safety` times the critical estimate, unless the scene
+    /// allows it.
+    pub fn check_time_step(&self, scene: &Scene) -> Result<(), RunError> {
+        let estimate = self.stability();
+        let limit = scene.dt_safety * estimate.critical;
+        if self.dt > limit && !scene.allow_unstable_dt {
+            return Err(RunError::UnstableTimeStep {
+                file: scene.source().to_string(),
+                dt: self.dt,
+                limit,
+                critical: estimate.critical,
+                safety: scene.dt_safety,
+                stiffness: estimate.stiffness,
+                mass: estimate.mass,
+                coordination: estimate.coordination,
+            });
+        }
+        Ok(())
+    }
+
+    /// The critical time step of the current configuration (docs/model.md section 5): the
+    /// block Gershgorin bound of [`StabilityRows`] over every touching pair, intact bond and
+    /// wall contact, with its floor of one contact of the stiffest springs between two
+    /// lightest particles.
+    pub fn stability(&self) -> StabilityEstimate {
+        let p = &self.particles;
+        let a_max = p.largest_radius();
+        let contact_springs = |m: &ContactMaterial, a_i: Real, a_j: Option<Real>| {
+            let k = |c| pair_stiffness(c, m.stiffness, a_i, a_j);
+            let moment = |c, mu: Real| if mu > 0.0 { k(c) } else { 0.0 };
+            SpringConstants {
+                normal: k(m.k_n),
+                tangential: k(m.k_t),
+                rolling: moment(m.k_r, m.mu_r).max(moment(m.k_o, m.mu_o)),
+            }
+        };
+        let bond_springs = |b: &Bonds, a_i: Real, a_j: Real| {
+            let k = |c| pair_stiffness(c, b.reading, a_i, Some(a_j));
+            SpringConstants {
+                normal: k(b.material.k_n),
+                tangential: k(b.material.k_s),
+                rolling: k(b.material.k_r).max(k(b.material.k_o)),
+            }
+        };
+        let stiffness = self
+            .contact
+            .iter()
+            .map(|m| contact_springs(m.material(), a_max, Some(a_max)))
+            .chain(self.bonds.iter().map(|b| bond_springs(b, a_max, a_max)))
+            .fold(SpringConstants::default(), SpringConstants::max);
+        let free = |i: usize| p.motion[i] == Motion::Free;
+        let lightest = (0..p.len()).filter(|&i| free(i)).min_by(|&a, &b| p.mass[a].total_cmp(&p.mass[b]));
+        let lightest = lightest.unwrap_or(0);
+        let mass = p.mass.get(lightest).copied().unwrap_or(1.0);
+
+        let spheres = Spheres { mass: &p.mass, inv_inertia: &p.inv_inertia, radius: &p.radius, motion: &p.motion };
+        let mut rows = StabilityRows::new(p.len());
+        for &[i, j] in &self.pairs.pairs {
+            let (a, b) = (i as usize, j as usize);
+            if (p.position[a] - p.position[b]).norm() < p.radius[a] + p.radius[b] {
+                let m = self.contact[p.material[a] * self.material_count + p.material[b]].material();
+                rows.add(&spheres, a, Some(b), &contact_springs(m, p.radius[a], Some(p.radius[b])));
+            }
+        }
+        if let Some(bonds) = &self.bonds {
+            for k in (0..bonds.store.len()).filter(|&k| !bonds.store.is_broken(k)) {
+                let (i, j) = bonds.store.pair(k);
+                let (a, b) = (i as usize, j as usize);
+                rows.add(&spheres, a, Some(b), &bond_springs(bonds, p.radius[a], p.radius[b]));
+            }
+        }
+        for wall in &self.walls {
+            for i in 0..p.len() {
+                if wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|c| c.overlap > 0.0) {
+                    let m = self.contact[p.material[i] * self.material_count + wall.material].material();
+                    rows.add(&spheres, i, None, &contact_springs(m, p.radius[i], None));
+                }
+            }
+        }
+        let critical = rows.critical_time_step(&spheres, lightest, &stiffness);
+        let coordination = self.coordination().into_iter().max().unwrap_or(0).max(1);
+        StabilityEstimate { critical, stiffness: stiffness.normal.max(stiffness.tangential), mass, coordination }
+    }
+
+    /// Interacting neighbours (touching particles, intact bonds and walls) of every particle.
+    pub fn coordination(&self) -> Vec<usize> {
+        let p = &self.particles;
+        let mut z = vec![0; p.len()];
+        for &[i, j] in &self.pairs.pairs {
+            let touching =
+                (p.position[i as usize] - p.position[j as usize]).norm() < p.radius[i as usize] + p.radius[j as usize];
+            if touching {
+                z[i as usize] += 1;
+                z[j as usize] += 1;
+            }
+        }
+        if let Some(bonds) = &self.bonds {
+            for k in 0..bonds.store.len() {
+                if !bonds.store.is_broken(k) {
+                    let (i, j) = bonds.store.pair(k);
+                    z[i as usize] += 1;
+                    z[j as usize] += 1;
+                }
+            }
+        }
+        for wall in &self.walls {
+            for (i, zi) in z.iter_mut().enumerate() {
+                if wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|c| c.overlap > 0.0) {
+                    *zi += 1;
+                }
+            }
+        }
+        z
+    }
+}
