@@ -3,6 +3,8 @@
 //!
 //! `cargo bench --bench kernels`; the whole-engine throughput is `cargo xtask bench`.
 
+#![expect(missing_docs, reason = "criterion_group! defines an undocumented public function")]
+
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use grainbond_bond::{BondMaterial, BondState, bond_interaction};
 use grainbond_contact::{ContactHistory, ContactMaterial, StiffnessReading, frictional_contact};

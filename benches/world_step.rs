@@ -3,6 +3,8 @@
 //!
 //! `cargo bench --bench world_step`; criterion's throughput is then particle-steps per second.
 
+#![expect(missing_docs, reason = "criterion_group! defines an undocumented public function")]
+
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use grainbond::{World, run_scene};
 use grainbond_scene::Scene;

@@ -383,6 +383,7 @@ pub fn run_in_process(
 /// Limits this process's address space to `bytes` (Unix), so that a case asking for an
 /// absurd amount of memory fails its allocation (an abort) instead of pushing the machine
 /// into swap or the out-of-memory killer; a no-op elsewhere.
+#[allow(unsafe_code, reason = "setrlimit through libc")]
 pub fn limit_address_space(bytes: u64) -> Result<(), String> {
     #[cfg(unix)]
     {

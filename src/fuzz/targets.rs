@@ -27,7 +27,7 @@ pub fn check_scene(text: &str) -> Result<String, String> {
 }
 
 /// `grainbond resume` on a checkpoint text, writing no files: the lines it prints (where it
-/// resumes, the run's summary; a run stopped at [`RESUME_STEPS`] says so), or the reason it
+/// resumes, the run's summary; a run stopped at `RESUME_STEPS` says so), or the reason it
 /// refuses the checkpoint or stops the run.
 pub fn resume_checkpoint(text: &str) -> Result<String, String> {
     let checkpoint = Checkpoint::from_ron(text, MUTANT_FILE).map_err(|e| e.to_string())?;

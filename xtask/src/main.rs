@@ -11,6 +11,7 @@
 
 mod bench;
 mod case;
+#[allow(unsafe_code, reason = "sched_getaffinity and sched_setaffinity through libc")]
 mod cpus;
 mod fuzz;
 mod hourglass_case;

@@ -62,7 +62,8 @@
 // A panic is no answer to bad input: errors are returned, and the few invariants left
 // carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
 #![deny(clippy::unwrap_used, clippy::expect_used)]
-#![warn(missing_docs)]
+// No unsafe code here: the SIMD and prefetch intrinsics live in grainbond-geom.
+#![forbid(unsafe_code)]
 
 /// The geometry and contact crates the bond's API is written in, so that a user of this
 /// crate alone can name their types.

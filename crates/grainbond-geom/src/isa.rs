@@ -126,11 +126,12 @@ impl Build {
     pub fn run<R>(self, body: impl FnOnce() -> R) -> R {
         match self.0 {
             Tier::Baseline => body(),
-            // SAFETY: a `Build` of these tiers exists only where the processor has their
-            // instructions (`Build::widest`).
             #[cfg(target_arch = "x86_64")]
+            // SAFETY: a `Build` of this tier exists only where the processor has its
+            // instructions (`Build::widest`).
             Tier::Avx2 => unsafe { avx2(body) },
             #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above.
             Tier::Avx512 => unsafe { avx512(body) },
         }
     }
@@ -320,12 +321,14 @@ mod avx2 {
     /// The lanes as a register (the same 256 bits).
     #[inline(always)]
     fn reg(lanes: [Real; LANES]) -> __m256d {
+        // SAFETY: in a method of an `Avx2`, so the processor has AVX2 (the note above `mod avx2`).
         unsafe { transmute::<[Real; LANES], __m256d>(lanes) }
     }
 
     /// The register as lanes.
     #[inline(always)]
     fn lanes(reg: __m256d) -> [Real; LANES] {
+        // SAFETY: in a method of an `Avx2`, so the processor has AVX2 (the note above `mod avx2`).
         unsafe { transmute::<__m256d, [Real; LANES]>(reg) }
     }
 
@@ -333,6 +336,7 @@ mod avx2 {
         ($name:ident, $intrinsic:ident) => {
             #[inline(always)]
             fn $name(self, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES] {
+                // SAFETY: in a method of an `Avx2`, so the processor has AVX2 (the note above `mod avx2`).
                 unsafe { lanes($intrinsic(reg(a), reg(b))) }
             }
         };
@@ -341,6 +345,7 @@ mod avx2 {
         ($name:ident, $predicate:ident) => {
             #[inline(always)]
             fn $name(self, a: [Real; LANES], b: [Real; LANES]) -> __m256d {
+                // SAFETY: in a method of an `Avx2`, so the processor has AVX2 (the note above `mod avx2`).
                 unsafe { _mm256_cmp_pd::<$predicate>(reg(a), reg(b)) }
             }
         };
@@ -358,26 +363,32 @@ mod avx2 {
         compare!(eq, _CMP_EQ_OQ);
         #[inline(always)]
         fn sqrt(self, a: [Real; LANES]) -> [Real; LANES] {
+            // SAFETY: in a method of an `Avx2`, so the processor has AVX2 (the note above `mod avx2`).
             unsafe { lanes(_mm256_sqrt_pd(reg(a))) }
         }
         #[inline(always)]
         fn neg(self, a: [Real; LANES]) -> [Real; LANES] {
+            // SAFETY: in a method of an `Avx2`, so the processor has AVX2 (the note above `mod avx2`).
             unsafe { lanes(_mm256_xor_pd(reg(a), _mm256_set1_pd(-0.0))) }
         }
         #[inline(always)]
         fn and(self, a: __m256d, b: __m256d) -> __m256d {
+            // SAFETY: in a method of an `Avx2`, so the processor has AVX2 (the note above `mod avx2`).
             unsafe { _mm256_and_pd(a, b) }
         }
         #[inline(always)]
         fn all(self, mask: __m256d) -> bool {
+            // SAFETY: in a method of an `Avx2`, so the processor has AVX2 (the note above `mod avx2`).
             unsafe { _mm256_movemask_pd(mask) == 0b1111 }
         }
         #[inline(always)]
         fn bits(self, mask: __m256d) -> u32 {
+            // SAFETY: in a method of an `Avx2`, so the processor has AVX2 (the note above `mod avx2`).
             unsafe { _mm256_movemask_pd(mask) as u32 }
         }
         #[inline(always)]
         fn select(self, mask: __m256d, a: [Real; LANES], b: [Real; LANES]) -> [Real; LANES] {
+            // SAFETY: in a method of an `Avx2`, so the processor has AVX2 (the note above `mod avx2`).
             unsafe { lanes(_mm256_blendv_pd(reg(b), reg(a), mask)) }
         }
         #[inline(always)]
@@ -385,11 +396,13 @@ mod avx2 {
             // (x, y) of the four vectors, two 128-bit loads a register, then interleaved.
             #[inline(always)]
             fn xy_of(lo: &Vector, hi: &Vector) -> __m256d {
+                // SAFETY: in a method of an `Avx2`, so the processor has AVX2 (the note above `mod avx2`).
                 unsafe {
                     let low = _mm256_castpd128_pd256(_mm_loadu_pd(lo.as_ptr()));
                     _mm256_insertf128_pd::<1>(low, _mm_loadu_pd(hi.as_ptr()))
                 }
             }
+            // SAFETY: in a method of an `Avx2`, so the processor has AVX2 (the note above `mod avx2`).
             unsafe {
                 let (ac, bd) = (xy_of(a, c), xy_of(b, d));
                 [lanes(_mm256_unpacklo_pd(ac, bd)), lanes(_mm256_unpackhi_pd(ac, bd)), [a.z, b.z, c.z, d.z]]
@@ -399,18 +412,21 @@ mod avx2 {
         fn load_run(self, vectors: &[Vector; LANES]) -> [[Real; LANES]; 3] {
             let at = vectors.as_ptr().cast::<Real>();
             // In bounds: the four vectors are twelve `Real`s in a row (`VECTOR_IS_THREE_REALS`).
+            // SAFETY: in a method of an `Avx2`, so the processor has AVX2 (the note above `mod avx2`).
             unsafe { std::array::from_fn(|r| lanes(_mm256_loadu_pd(at.add(LANES * r)))) }
         }
         #[inline(always)]
         fn store_run(self, run: [[Real; LANES]; 3], vectors: &mut [Vector; LANES]) {
             let at = vectors.as_mut_ptr().cast::<Real>();
             for (r, four) in run.into_iter().enumerate() {
+                // SAFETY: in a method of an `Avx2`, so the processor has AVX2 (the note above `mod avx2`).
                 unsafe { _mm256_storeu_pd(at.add(LANES * r), reg(four)) }
             }
         }
         #[inline(always)]
         fn spread(self, a: [Real; LANES]) -> [[Real; LANES]; 3] {
             // Lanes (0 0 0 1), (1 1 2 2), (2 3 3 3) of `a`, two bits an index.
+            // SAFETY: in a method of an `Avx2`, so the processor has AVX2 (the note above `mod avx2`).
             unsafe {
                 let a = reg(a);
                 [

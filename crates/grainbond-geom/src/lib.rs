@@ -35,10 +35,12 @@
 // carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
 #![deny(clippy::unwrap_used, clippy::expect_used)]
 
+#[allow(unsafe_code, reason = "a cache prefetch intrinsic (`prefetch`)")]
 mod bodies;
 pub mod bounds;
 mod id;
 mod invalid;
+#[allow(unsafe_code, reason = "the SIMD intrinsics behind the lanes, run only where the processor has them")]
 pub mod isa;
 pub mod lanes;
 pub mod math;

@@ -3,7 +3,7 @@
 use crate::math::Vector;
 use serde::{Deserialize, Serialize};
 
-/// The kinematic state of a particle (MODEL.md section 1): free, held at rest, or driven. It
+/// The kinematic state of a particle (docs/model.md section 1): free, held at rest, or driven. It
 /// lives here, below the integrator that acts on it, so that a scene can say how its particles
 /// move without depending on the integrator.
 ///

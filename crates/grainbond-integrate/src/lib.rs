@@ -50,6 +50,8 @@
 // A panic is no answer to bad input: errors are returned, and the few invariants left
 // carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
 #![deny(clippy::unwrap_used, clippy::expect_used)]
+// No unsafe code here: the SIMD and prefetch intrinsics live in grainbond-geom.
+#![forbid(unsafe_code)]
 
 mod critical;
 mod motion;
