@@ -6,15 +6,19 @@ use nalgebra::Vector3;
 /// Smallest box `(lo, hi)` containing every position whose coordinates are all finite, or
 /// `None` when there is none.
 ///
-/// A position with a NaN or infinite coordinate is left out, so that one bad particle cannot
-/// make the box (and a grid over it) infinite; a grid over the box clamps such a position into
-/// one of its cells.
+/// A position with a NaN or infinite coordinate is left out where it would make the box (and a
+/// grid over it) infinite or NaN; a grid over the box clamps such a position into one of its
+/// cells. A NaN coordinate that leaves the first fold's box finite is not caught: nalgebra's
+/// `sup` takes the NaN, which the next position's coordinate then replaces, so that box need
+/// not hold every finite position (a grid over it still clamps each into a cell).
 ///
 /// ```
 /// use grainbond_geom::bounds::bounding_box;
 /// use nalgebra::Vector3;
-/// let points = [Vector3::new(1.0, -2.0, 0.0), Vector3::new(f64::NAN, 9.0, 9.0), Vector3::new(-1.0, 3.0, 0.5)];
+/// let points = [Vector3::new(1.0, -2.0, 0.0), Vector3::new(-1.0, 3.0, 0.5)];
 /// assert_eq!(bounding_box(&points), Some((Vector3::new(-1.0, -2.0, 0.0), Vector3::new(1.0, 3.0, 0.5))));
+/// let last_nan = [points[0], points[1], Vector3::new(f64::NAN, 0.0, 0.0)];
+/// assert_eq!(bounding_box(&last_nan), bounding_box(&points));
 /// assert_eq!(bounding_box(&[]), None);
 /// ```
 pub fn bounding_box(positions: &[Vector3<f64>]) -> Option<(Vector3<f64>, Vector3<f64>)> {

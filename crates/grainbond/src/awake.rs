@@ -10,6 +10,12 @@
 //!
 //! Which thread computes what changes no bit of a step (see the `blocks` module), so the
 //! results are the same with or without [`AwakeWorkers`].
+//!
+//! The cost is the CPUs: the polling workers hold every CPU of the pool for the whole run
+//! (each poll that finds nothing yields to any other thread waiting for the CPU, so on a loaded
+//! machine they take little, but an idle CPU never rests). So the `grainbond` binary polls only
+//! under `--spin-workers`, and sleeps by default; the xtask benchmarks poll, as they measure
+//! peak throughput.
 
 use rayon::Yield;
 use std::sync::Arc;

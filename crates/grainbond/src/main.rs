@@ -70,7 +70,34 @@ enum Command {
         /// No progress lines on stderr.
         #[arg(long)]
         quiet: bool,
+        #[command(flatten)]
+        workers: Workers,
     },
+}
+
+/// How the idle worker threads wait.
+#[derive(Args)]
+struct Workers {
+    /// Keep every idle worker thread polling for work through the run instead of sleeping
+    /// between the joins of a step (`grainbond::AwakeWorkers`): a join never waits for a
+    /// thread to wake, but every CPU of the pool stays busy for the whole run, taken from other
+    /// work. Measured on the built-in hourglass test, 2 threads, a 2-core machine loaded by
+    /// other work: no gain beyond the runs' spread (median 32.6 s against 33.3 s sleeping; runs
+    /// from 27 to 44 s). The results are bitwise the same either way.
+    #[arg(long)]
+    spin_workers: bool,
+}
+
+impl Workers {
+    /// Runs `job` in a rayon pool of the default size (`RAYON_NUM_THREADS`, or a thread a
+    /// CPU). Its idle workers sleep, as rayon's do, unless `--spin-workers`: spinning ones
+    /// answer a join within microseconds but keep every CPU of the pool busy for the whole run,
+    /// CPUs that a shared node or a laptop needs for other work.
+    fn run_in_pool<T: Send>(&self, job: impl FnOnce() -> T + Send) -> Result<T, String> {
+        let pool =
+            rayon::ThreadPoolBuilder::new().build().map_err(|e| format!("cannot start the worker threads: {e}"))?;
+        Ok(if self.spin_workers { AwakeWorkers::install(&pool, job) } else { pool.install(job) })
+    }
 }
 
 /// The options of a run and a resume.
@@ -89,6 +116,8 @@ struct RunOptions {
     /// (0: only the scene's own checkpoints).
     #[arg(long, value_name = "SECONDS", default_value_t = 60.0)]
     checkpoint_every: f64,
+    #[command(flatten)]
+    workers: Workers,
 }
 
 impl RunOptions {
@@ -138,10 +167,11 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run { scene, out, options } => run(scene.as_deref(), &out, &options),
-        Command::Check { scene, quick, dry_run_steps, quiet } => {
+        Command::Check { scene, quick, dry_run_steps, quiet, workers } => {
             let progress = if quiet { ProgressMode::Quiet } else { ProgressMode::Shown };
             let dry_run_steps = if quick { Some(0) } else { dry_run_steps };
-            check(&scene, &CheckOptions { dry_run_steps, progress, ..CheckOptions::default() }).map_err(Failure::from)
+            let options = CheckOptions { dry_run_steps, progress, ..CheckOptions::default() };
+            check(&scene, &options, &workers).map_err(Failure::from)
         }
         Command::Resume { checkpoint, out, options } => resume_run(&checkpoint, out.as_deref(), &options),
     };
@@ -167,7 +197,7 @@ fn run(path: Option<&Path>, out: &Path, options: &RunOptions) -> Result<(), Fail
     let control = options.control()?;
     prepare_output(out, options.force, None)?;
     println!("running {} ({}) into {}", scene.name, scene.source(), out.display());
-    let outcome = in_awake_pool(|| run_scene_with(&scene, Some(out), &control))?;
+    let outcome = options.workers.run_in_pool(|| run_scene_with(&scene, Some(out), &control))?;
     finish(outcome, out)
 }
 
@@ -186,7 +216,7 @@ fn resume_run(path: &Path, out: Option<&Path>, options: &RunOptions) -> Result<(
         path.display(),
         out.display()
     );
-    let outcome = in_awake_pool(|| resume_with(checkpoint, Some(&out), &control))?;
+    let outcome = options.workers.run_in_pool(|| resume_with(checkpoint, Some(&out), &control))?;
     finish(outcome, &out)
 }
 
@@ -218,14 +248,6 @@ fn prepare_output(out: &Path, force: bool, own: Option<&Path>) -> Result<(), Str
         out.display(),
         names.join(", ")
     ))
-}
-
-/// Runs `job` in a rayon pool of the default size (`RAYON_NUM_THREADS`, or a thread a CPU)
-/// whose other workers poll for work through it rather than sleep between the joins of a step
-/// ([`AwakeWorkers`]).
-fn in_awake_pool<T: Send>(job: impl FnOnce() -> T + Send) -> Result<T, String> {
-    let pool = rayon::ThreadPoolBuilder::new().build().map_err(|e| format!("cannot start the worker threads: {e}"))?;
-    Ok(AwakeWorkers::install(&pool, job))
 }
 
 /// Reports a run's end; a stopped run's exit status is that of a process the signal ended.
@@ -262,9 +284,11 @@ fn report(summary: &grainbond::Summary, out: &Path) {
     println!("wrote the results into {}", out.display());
 }
 
-fn check(path: &Path, options: &CheckOptions) -> Result<(), String> {
+/// Checks a scene; its dry run, which times the steps for the run's wall time, waits as the run
+/// will (`workers`).
+fn check(path: &Path, options: &CheckOptions, workers: &Workers) -> Result<(), String> {
     let scene = Scene::from_file(path).map_err(|e| e.to_string())?;
-    let report = in_awake_pool(|| check_scene(&scene, options))?.map_err(|e| format!("REFUSED: {e}"))?;
+    let report = workers.run_in_pool(|| check_scene(&scene, options))?.map_err(|e| format!("REFUSED: {e}"))?;
     print!("{}", report.lines(&scene));
     Ok(())
 }
