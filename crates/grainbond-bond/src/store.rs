@@ -21,8 +21,6 @@ use grainbond_geom::{Bodies, PairForces, PairGeometry, PairKinematics};
 use serde::{Deserialize, Serialize, Serializer};
 use std::ops::Range;
 
-/// Below this many bonds the parallel loop of [`BondStore::interact_all`] runs on one thread.
-const PARALLEL_GRAIN: usize = 512;
 
 /// Bonds listed at a time by [`BondStore::interact_all`].
 const LISTED_CHUNK: usize = 64;
@@ -316,13 +314,13 @@ impl BondStore {
     }
 
     /// Advances every intact bond by one step of the law of `material` (read under `reading`),
-    /// in parallel (rayon) and deterministically, four at a time where they are intact
-    /// (bitwise the scalar law, AVX2 when the processor has it): `bodies` gives the pairs'
-    /// positions, radii and motion over the step. `out[k]` gets bond `k`'s [`PairForces`].
-    /// Returns the bonds that broke at this step, `(k, breakage)` in index order, and marks
-    /// them, so the log and the counts do not depend on the thread count (the list allocates
-    /// only on a step where a bond breaks). A driver that sums forces as it goes advances
-    /// parts of the store through [`BondStore::slice_mut`] instead.
+    /// four at a time where they are intact (bitwise the scalar law, AVX2 when the processor
+    /// has it): `bodies` gives the pairs' positions, radii and motion over the step. `out[k]`
+    /// gets bond `k`'s [`PairForces`]. Returns the bonds that broke at this step,
+    /// `(k, breakage)` in index order, and marks them (the list allocates only on a step where
+    /// a bond breaks). The pass runs on the calling thread: a driver that spreads it over
+    /// threads advances disjoint parts of the store through [`BondStore::slice_mut`] and
+    /// [`BondSlice::split_at`], with the same results bit for bit.
     pub fn interact_all(
         &mut self,
         bodies: &Bodies,
@@ -333,7 +331,7 @@ impl BondStore {
     ) -> Vec<(usize, Breakage)> {
         out.resize(self.len(), PairForces::default());
         let pass = BondPass { bodies: *bodies, material, reading, dt };
-        let broke = advance_in_parallel(self.slice_mut(), &pass, out);
+        let broke = advance_in_order(self.slice_mut(), &pass, out);
         for (k, breakage) in &broke {
             self.mark_broken(*k, breakage.mode);
         }
@@ -544,23 +542,13 @@ impl<'a> BondSlice<'a> {
     }
 }
 
-/// Advances every bond of `slice` into `out` (its slots), halving the work across rayon's
-/// threads down to [`PARALLEL_GRAIN`] bonds; the breakages come back in index order.
-fn advance_in_parallel(mut slice: BondSlice, pass: &BondPass, out: &mut [PairForces]) -> Vec<(usize, Breakage)> {
-    if slice.i.len() <= PARALLEL_GRAIN {
-        let mut broke = Vec::new();
-        for (first, out) in slice.range().step_by(LISTED_CHUNK).zip(out.chunks_mut(LISTED_CHUNK)) {
-            let listed: [u32; LISTED_CHUNK] = std::array::from_fn(|m| (first + m) as u32);
-            broke.extend(slice.advance(&listed[..out.len()], pass, out));
-        }
-        return broke;
+/// Advances every bond of `slice` into `out` (its slots), [`LISTED_CHUNK`] bonds at a time;
+/// the breakages come back in index order.
+fn advance_in_order(mut slice: BondSlice, pass: &BondPass, out: &mut [PairForces]) -> Vec<(usize, Breakage)> {
+    let mut broke = Vec::new();
+    for (first, out) in slice.range().step_by(LISTED_CHUNK).zip(out.chunks_mut(LISTED_CHUNK)) {
+        let listed: [u32; LISTED_CHUNK] = std::array::from_fn(|m| (first + m) as u32);
+        broke.extend(slice.advance(&listed[..out.len()], pass, out));
     }
-    let half = slice.i.len() / 2;
-    let at = slice.start + half;
-    let (first, second) = slice.split_at(at);
-    let (out_first, out_second) = out.split_at_mut(half);
-    let (mut broke, broke_second) =
-        rayon::join(|| advance_in_parallel(first, pass, out_first), || advance_in_parallel(second, pass, out_second));
-    broke.extend(broke_second);
     broke
 }

@@ -332,7 +332,7 @@ mod tests {
         }
     }
 
-    /// MODEL.md section 5's half kick of one particle, written out.
+    /// The half kick of docs/model.md section 5 for one particle, written out.
     fn kicked(s: &Sample, k: usize, v: Vector, w: Vector, g: Vector, h: Real) -> (Vector, Vector) {
         match s.motion[k] {
             Motion::Free => (v + (s.force[k] * s.inv_mass[k] + g) * h, w + s.torque[k] * (s.inv_inertia[k] * h)),
