@@ -65,7 +65,7 @@ struct Polls {
 
 impl AwakeWorkers {
     /// Sets every worker of the current pool but the calling one polling; waits (at most
-    /// [`TAKE_UP`]) until they all are.
+    /// `TAKE_UP`) until they all are.
     pub fn start() -> AwakeWorkers {
         let threads = rayon::current_num_threads();
         if threads < 2 {

@@ -196,7 +196,7 @@ fn run(path: Option<&Path>, out: &Path, options: &RunOptions) -> Result<(), Fail
     .map_err(|e| e.to_string())?;
     let control = options.control()?;
     prepare_output(out, options.force, None)?;
-    println!("running {} ({}) into {}", scene.name, scene.source(), out.display());
+    say(format_args!("running {} ({}) into {}\n", scene.name, scene.source(), out.display()));
     let outcome = options.workers.run_in_pool(|| run_scene_with(&scene, Some(out), &control))?;
     finish(outcome, out)
 }
@@ -208,14 +208,14 @@ fn resume_run(path: &Path, out: Option<&Path>, options: &RunOptions) -> Result<(
     let out = out.map_or_else(|| home.clone(), Path::to_path_buf);
     let control = options.control()?;
     prepare_output(&out, options.force, Some(&home))?;
-    println!(
-        "resuming {} at step {} (t = {:.4e} s) from {} into {}",
+    say(format_args!(
+        "resuming {} at step {} (t = {:.4e} s) from {} into {}\n",
         checkpoint.scene.name,
         checkpoint.world.step,
         checkpoint.world.time,
         path.display(),
         out.display()
-    );
+    ));
     let outcome = options.workers.run_in_pool(|| resume_with(checkpoint, Some(&out), &control))?;
     finish(outcome, &out)
 }
@@ -280,8 +280,15 @@ fn finish(outcome: Result<grainbond::RunOutcome, RunError>, out: &Path) -> Resul
 }
 
 fn report(summary: &grainbond::Summary, out: &Path) {
-    print!("{summary}");
-    println!("wrote the results into {}", out.display());
+    say(format_args!("{summary}wrote the results into {}\n", out.display()));
+}
+
+/// Writes `text` to stdout. The messages there only tell what the files hold: a reader that
+/// went away (`grainbond run | head -1`, a closed pipe) must not stop the run, so a failed
+/// write is dropped where `print!` would panic.
+fn say(text: std::fmt::Arguments) {
+    use std::io::Write;
+    let _ = std::io::stdout().lock().write_fmt(text);
 }
 
 /// Checks a scene; its dry run, which times the steps for the run's wall time, waits as the run
@@ -289,6 +296,6 @@ fn report(summary: &grainbond::Summary, out: &Path) {
 fn check(path: &Path, options: &CheckOptions, workers: &Workers) -> Result<(), String> {
     let scene = Scene::from_file(path).map_err(|e| e.to_string())?;
     let report = workers.run_in_pool(|| check_scene(&scene, options))?.map_err(|e| format!("REFUSED: {e}"))?;
-    print!("{}", report.lines(&scene));
+    say(format_args!("{}", report.lines(&scene)));
     Ok(())
 }
