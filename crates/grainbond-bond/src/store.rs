@@ -21,7 +21,6 @@ use grainbond_geom::{Bodies, PairForces, PairGeometry, PairKinematics};
 use serde::{Deserialize, Serialize, Serializer};
 use std::ops::Range;
 
-
 /// Bonds listed at a time by [`BondStore::interact_all`].
 const LISTED_CHUNK: usize = 64;
 
