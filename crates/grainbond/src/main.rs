@@ -81,9 +81,10 @@ struct Workers {
     /// Keep every idle worker thread polling for work through the run instead of sleeping
     /// between the joins of a step (`grainbond::AwakeWorkers`): a join never waits for a
     /// thread to wake, but every CPU of the pool stays busy for the whole run, taken from other
-    /// work. Measured on the built-in hourglass test, 2 threads, a 2-core machine loaded by
-    /// other work: no gain beyond the runs' spread (median 32.6 s against 33.3 s sleeping; runs
-    /// from 27 to 44 s). The results are bitwise the same either way.
+    /// work. Measured on the built-in hourglass test, 2 threads, a 2-core machine shared with
+    /// other work: no gain beyond the runs' spread (median 17.0 s against 16.5 s sleeping, runs
+    /// from 16.1 to 17.5 s), for 19.4 s of CPU time against 16.7 s (up to 29.4 s). The results
+    /// are bitwise the same either way.
     #[arg(long)]
     spin_workers: bool,
 }
