@@ -121,7 +121,8 @@ pub struct PairParameters {
 impl ContactMaterial {
     /// Checks every constant, naming the first field that is out of range, its value and the
     /// accepted range: stiffnesses, dampings and friction coefficients finite and
-    /// non-negative, `k_n` positive, a restitution in `(0, 1]`. NaN and infinities fail.
+    /// non-negative, `mu_d` at most `mu_s`, `k_n` positive, a restitution in `(0, 1]`. NaN and
+    /// infinities fail.
     pub fn validate(&self) -> Result<(), InvalidParameter> {
         if !(self.k_n > 0.0 && self.k_n.is_finite()) {
             return Err(InvalidParameter::new("k_n", self.k_n, "positive and finite"));
@@ -142,6 +143,10 @@ impl ContactMaterial {
             if !(value >= 0.0 && value.is_finite()) {
                 return Err(InvalidParameter::new(name, value, "finite and non-negative"));
             }
+        }
+        // A sliding contact cannot carry more than a sticking one: the Coulomb limit is mu_s.
+        if self.mu_d > self.mu_s {
+            return Err(InvalidParameter::new("mu_d", self.mu_d, format!("at most mu_s ({:?})", self.mu_s)));
         }
         match self.normal_damping {
             NormalDamping::Restitution(e) if !(e > 0.0 && e <= 1.0) => {

@@ -136,6 +136,9 @@ fn numbers_out_of_their_range_are_refused_with_value_and_range() {
 fn material_constants_are_refused_with_their_value() {
     let message = refusal("(density: 2600.0, bond", "(density: 2600.0, contact: (k_t: NaN), bond");
     assert_names(&message, "materials.glass.contact.k_t", &["NaN", "non-negative"]);
+    // Dynamic friction above static (here the default mu_d = 0.3 against mu_s = 0.1).
+    let message = refusal("(density: 2600.0, bond", "(density: 2600.0, contact: (mu_s: 0.1), bond");
+    assert_names(&message, "materials.glass.contact.mu_d", &["0.3", "at most mu_s (0.1)"]);
     let message = refusal("bond: Some(())", "bond: Some((gamma_n: inf))");
     assert_names(&message, "materials.glass.bond.gamma_n", &["inf"]);
     let message =
