@@ -1,0 +1,269 @@
+//! The runner: steps a world through a scene's stages, with the watchdog, the records, the
+//! snapshots, checkpoints and the stop requests.
+
+use super::{
+    CHECK_INTERVAL, CHECKPOINT_FORMAT, Checkpoint, Progress, RunControl, RunnerState, StageReport, bond_stage,
+    mismatched,
+};
+use crate::error::{RunError, StopReason};
+use crate::output::Snapshots;
+use crate::record::Recorder;
+use crate::run_length::stage_name;
+use crate::traction::LoadCurve;
+use crate::world::World;
+use grainbond_geom::math::Real;
+use grainbond_io::IoError;
+use grainbond_scene::{LoadEnd, LoadStage, Scene, SettleStage, Stage};
+use std::path::Path;
+use std::sync::atomic::Ordering;
+use std::time::Instant;
+
+/// Everything a run keeps besides the world.
+pub(super) struct Runner<'a> {
+    pub(super) scene: &'a Scene,
+    pub(super) out: Option<&'a Path>,
+    pub(super) control: &'a RunControl,
+    pub(super) progress: crate::progress::Progress,
+    pub(super) recorder: Recorder,
+    pub(super) snapshots: Option<Snapshots>,
+    pub(super) state: RunnerState,
+    /// Steps taken by this invocation.
+    pub(super) steps_taken: u64,
+    /// When the last checkpoint was written (or the run began).
+    pub(super) last_checkpoint: Instant,
+}
+
+impl Runner<'_> {
+    /// One step with the watchdog, the probes, the snapshots and the checkpoints. The step's
+    /// closing half kick is left to the next one ([`World::step_deferring_kick`]) unless one of
+    /// them reads the velocities now.
+    pub(super) fn step(&mut self, world: &mut World) -> Result<(), RunError> {
+        world.step_deferring_kick();
+        self.steps_taken += 1;
+        self.state.watchdog.steps_since_check += 1;
+        let due = self.recorder.is_due(world);
+        let check = due || self.state.watchdog.steps_since_check >= CHECK_INTERVAL;
+        let snapshot = self.snapshot_is_due(world);
+        let checkpoint =
+            self.scene.output.checkpoint_interval.filter(|_| world.has_reached(self.state.next_checkpoint));
+        // The wall clock is read at the watchdog's checks only.
+        let timed = check && self.control.checkpoint_every.is_some_and(|every| self.last_checkpoint.elapsed() >= every);
+        let stop = self.stop_reason();
+        if check || snapshot || checkpoint.is_some() || timed || stop.is_some() {
+            world.finish_kick();
+        }
+        if check {
+            self.state.watchdog.check(world)?;
+        }
+        if due {
+            self.recorder.sample(world, true)?;
+        }
+        if snapshot {
+            self.write_snapshot(world)?;
+        }
+        self.progress.update(world.time, world.step);
+        if let Some(interval) = checkpoint {
+            self.state.next_checkpoint = world.time + interval;
+        }
+        if checkpoint.is_some() || timed || stop.is_some() {
+            self.write_checkpoint(world)?;
+        }
+        match stop {
+            Some(reason) => Err(RunError::Stopped { step: world.step, time: world.time, reason }),
+            None => Ok(()),
+        }
+    }
+
+    /// Why the run must stop after this step, if it must.
+    pub(super) fn stop_reason(&self) -> Option<StopReason> {
+        if let Some(signal) = self.control.stop.as_ref().map(|s| s.load(Ordering::Relaxed)).filter(|&s| s != 0) {
+            return Some(StopReason::Signal(signal));
+        }
+        self.control.max_steps.filter(|&most| self.steps_taken >= most).map(StopReason::StepLimit)
+    }
+
+    pub(super) fn snapshot_is_due(&self, world: &World) -> bool {
+        self.snapshots.is_some()
+            && self.scene.output.vtk_interval.is_some()
+            && world.has_reached(self.state.next_snapshot)
+    }
+
+    pub(super) fn write_snapshot(&mut self, world: &World) -> Result<(), RunError> {
+        if let (Some(snapshots), Some(interval)) = (&mut self.snapshots, self.scene.output.vtk_interval) {
+            snapshots.write(world)?;
+            self.state.next_snapshot = world.time + interval;
+        }
+        Ok(())
+    }
+
+    /// Writes `checkpoint.ron` into the output folder (atomically).
+    pub(super) fn write_checkpoint(&mut self, world: &World) -> Result<(), RunError> {
+        let Some(dir) = self.out else {
+            return Ok(());
+        };
+        (self.state.recorder_next_time, self.state.rows) = self.recorder.state();
+        if let Some(snapshots) = &self.snapshots {
+            (self.state.particle_snapshots, self.state.bond_snapshots) = snapshots.entries();
+        }
+        let checkpoint = Checkpoint {
+            format: CHECKPOINT_FORMAT,
+            scene: self.scene.clone(),
+            world: world.clone(),
+            runner: self.state.clone(),
+        };
+        let path = dir.join("checkpoint.ron");
+        let text =
+            ron::to_string(&checkpoint).map_err(|e| IoError::Invalid { path: path.clone(), reason: e.to_string() })?;
+        grainbond_io::write_atomically(&path, |w| w.write_all(text.as_bytes()))?;
+        self.last_checkpoint = Instant::now();
+        Ok(())
+    }
+
+    /// Runs (or continues) stage `k`.
+    pub(super) fn run_stage(&mut self, k: usize, stage: &Stage, world: &mut World) -> Result<(), RunError> {
+        let name = stage_name(k, stage);
+        let failed = |reason: String| RunError::Stage { file: self.scene.source().into(), stage: name.clone(), reason };
+        if matches!(self.state.progress, Progress::Start) {
+            self.state.stage_first_step = world.step;
+        }
+        let latest_end = match stage {
+            Stage::Run(run) => Some(run.duration),
+            Stage::Settle(settle) => Some(settle.max_time),
+            Stage::Load(load) => match load.until {
+                LoadEnd::Time(t) => Some(t),
+                LoadEnd::Displacement(d) | LoadEnd::Failure { max_displacement: d, .. } => {
+                    world.group(&load.group).and_then(|g| world.group_velocity(g)).map(|v| d / v.norm())
+                }
+            },
+            _ => None,
+        };
+        self.progress.start(&name, latest_end.map(|d| (world.time, world.time + d)), world.step);
+        let note = match stage {
+            Stage::Run(run) => {
+                if matches!(self.state.progress, Progress::Start) {
+                    self.state.progress = Progress::Run { until: world.time + run.duration };
+                }
+                while let Progress::Run { until } = self.state.progress
+                    && !world.has_reached(until)
+                {
+                    self.step(world)?;
+                }
+                format!("ran {} s", run.duration)
+            }
+            Stage::Settle(settle) => self.settle(world, settle, &name)?,
+            Stage::Bond(bond) => {
+                let (count, _) = bond_stage(self.scene, k, bond, world)?;
+                self.state.bonds_created = count;
+                let z = world.coordination();
+                let mean = z.iter().sum::<usize>() as Real / z.len().max(1) as Real;
+                format!("{count} bonds, mean coordination {mean:.2}, time step {:.4e} s", world.dt)
+            }
+            Stage::Assign(assign) => {
+                let mut members = world.select(&assign.select).map_err(&failed)?;
+                for excluded in &assign.exclude {
+                    let group = world.group(excluded).ok_or_else(|| failed(format!("no group `{excluded}`")))?;
+                    members.retain(|i| group.members.binary_search(i).is_err());
+                }
+                if let Some(motion) = assign.motion {
+                    world.set_motion(&members, motion.motion());
+                }
+                let note = format!("{} particles in `{}`", members.len(), assign.group);
+                world.assign_group(&assign.group, members);
+                note
+            }
+            Stage::Remove(remove) => {
+                world.remove_walls(&remove.walls);
+                format!("removed {}", remove.walls.join(", "))
+            }
+            Stage::Load(load) => self.load(world, load, &name)?,
+        };
+        world.finish_kick();
+        self.progress.finish();
+        let steps = world.step - self.state.stage_first_step;
+        self.state.reports.push(StageReport { stage: name, end_time_s: world.time, steps, note });
+        self.state.progress = Progress::Start;
+        self.state.stage = k + 1;
+        Ok(())
+    }
+
+    pub(super) fn settle(&mut self, world: &mut World, settle: &SettleStage, name: &str) -> Result<String, RunError> {
+        if matches!(self.state.progress, Progress::Start) {
+            self.state.progress = Progress::Settle { start: world.time };
+        }
+        let Progress::Settle { start } = self.state.progress else { return Err(mismatched(self.scene, name)) };
+        let per_particle = |world: &World| world.kinetic_energy() / world.particles.free_count().max(1) as Real;
+        // Check, then step: a run resumed from a checkpoint written after a step makes the
+        // same checks.
+        loop {
+            let elapsed = world.time - start;
+            if world.step.is_multiple_of(CHECK_INTERVAL) && elapsed >= settle.min_time {
+                world.finish_kick();
+                let energy = per_particle(world);
+                if energy < settle.kinetic_energy_per_particle {
+                    return Ok(format!("settled after {elapsed:.4} s ({energy:.3e} J per particle)"));
+                }
+            }
+            if elapsed >= settle.max_time {
+                world.finish_kick();
+                let energy = per_particle(world);
+                self.state.warnings.push(format!(
+                    "{name}: not settled after max_time = {} s ({energy:.3e} J per particle, threshold {:.3e})",
+                    settle.max_time, settle.kinetic_energy_per_particle
+                ));
+                return Ok(format!("stopped at max_time, {energy:.3e} J per particle"));
+            }
+            self.step(world)?;
+        }
+    }
+
+    pub(super) fn load(&mut self, world: &mut World, load: &LoadStage, name: &str) -> Result<String, RunError> {
+        let group = world
+            .group(&load.group)
+            .ok_or_else(|| RunError::Stage {
+                file: self.scene.source().into(),
+                stage: name.to_string(),
+                reason: format!("no group `{}` has been made", load.group),
+            })?
+            .clone();
+        let velocity = world.group_velocity(&group).filter(|v| v.norm() > 0.0).ok_or_else(|| RunError::Stage {
+            file: self.scene.source().into(),
+            stage: name.to_string(),
+            reason: format!("the group `{}` is empty or not driven", load.group),
+        })?;
+        let direction = velocity.normalize();
+        let drop_fraction = match load.until {
+            LoadEnd::Failure { drop_fraction, .. } => Some(drop_fraction),
+            _ => None,
+        };
+        if matches!(self.state.progress, Progress::Start) {
+            let origin = world.group_displacement(&group);
+            self.state.progress = Progress::Load { start: world.time, origin, curve: LoadCurve::default() };
+        }
+        loop {
+            let Progress::Load { start, origin, curve } = &mut self.state.progress else {
+                return Err(mismatched(self.scene, name));
+            };
+            let displacement = (world.group_displacement(&group) - *origin).dot(&direction);
+            let time = world.time - *start;
+            curve.push(displacement, time, world.group_force(&group).dot(&direction), drop_fraction);
+            if curve.finished(&load.until, displacement, time) {
+                break;
+            }
+            self.step(world)?;
+        }
+        let Progress::Load { curve, .. } = std::mem::take(&mut self.state.progress) else {
+            return Err(mismatched(self.scene, name));
+        };
+        let result = curve.result(&load.group, load.section_diameter, &load.until);
+        let note = format!(
+            "peak {:.4} N at {:.3e} m, residual {:.4} N{}",
+            result.peak_force_n,
+            result.displacement_at_peak_m,
+            result.residual_force_n,
+            result.sigma_m_kpa.map_or(String::new(), |s| format!(", sigma_M {s:.2} kPa"))
+        );
+        self.state.curves.push(curve);
+        self.state.traction.push(result);
+        Ok(note)
+    }
+}
