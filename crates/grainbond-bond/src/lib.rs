@@ -86,8 +86,8 @@ pub use law::{
     bond_single,
 };
 pub use log::BrokenBond;
-pub use material::{BondMaterial, BondParameters, BondReference, BondSite};
+pub use material::{BondError, BondMaterial, BondParameters, BondReference, BondSite};
 pub use state::BondState;
-pub use store::{BondPass, BondSlice, BondStore, BrokenCounts};
+pub use store::{BondPass, BondSlice, BondStore, BrokenCounts, StoreError};
 pub use strength::{StrengthDistribution, StrengthDraw};
 pub use thresholds::{ThresholdSpec, Thresholds};

@@ -2,7 +2,7 @@
 
 use crate::criterion::Criterion;
 use crate::state::BondState;
-use crate::store::BondStore;
+use crate::store::{BondStore, StoreError};
 use crate::strength::StrengthDistribution;
 use crate::thresholds::ThresholdSpec;
 use grainbond_contact::StiffnessReading;
@@ -161,7 +161,7 @@ impl BondMaterial {
     /// instant cohesion is activated): `delta_0` from [`reference`](Self::reference), thresholds
     /// drawn for each pair of particle ids from [`strength`](Self::strength) with
     /// [`strength_seed`](Self::strength_seed). Fails on an invalid material or unsorted pairs.
-    pub fn create_bonds(&self, sites: impl IntoIterator<Item = impl Into<BondSite>>) -> Result<BondStore, String> {
+    pub fn create_bonds(&self, sites: impl IntoIterator<Item = impl Into<BondSite>>) -> Result<BondStore, BondError> {
         self.validate()?;
         let mean = self.thresholds.thresholds();
         let draws = self.strength.draws(self.strength_seed)?;
@@ -170,6 +170,40 @@ impl BondMaterial {
             let factor = draws.factor(site.ids.0, site.ids.1);
             (i, j, BondState::new(self.reference.delta_0(site.overlap), mean.scaled(factor)))
         }))
+        .map_err(BondError::Store)
+    }
+}
+
+/// Why bonds could not be made: the material is out of range, or the sites are not sorted.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BondError {
+    /// A constant of the material ([`BondMaterial::validate`]).
+    Material(InvalidParameter),
+    /// The sites ([`BondStore::from_pairs`]).
+    Store(StoreError),
+}
+
+impl From<InvalidParameter> for BondError {
+    fn from(error: InvalidParameter) -> Self {
+        BondError::Material(error)
+    }
+}
+
+impl std::fmt::Display for BondError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            BondError::Material(error) => error.fmt(f),
+            BondError::Store(error) => error.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for BondError {}
+
+/// For the callers that gather refusals as text (a scene's bond stage).
+impl From<BondError> for String {
+    fn from(error: BondError) -> Self {
+        error.to_string()
     }
 }
 

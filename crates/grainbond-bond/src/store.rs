@@ -113,10 +113,85 @@ impl Serialize for BondStore {
     }
 }
 
-impl TryFrom<Columns> for BondStore {
-    type Error = String;
+/// A bond store that does not hold together: which bond, and why.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StoreError {
+    /// A column of another length than `i`'s.
+    ColumnLength {
+        /// The column.
+        column: &'static str,
+        /// Its entries.
+        len: usize,
+        /// The entries of `i`.
+        expected: usize,
+    },
+    /// A pair `(i, j)` without `i < j`.
+    Unordered {
+        /// The pair.
+        pair: (u32, u32),
+    },
+    /// A pair that does not come strictly after the one before it.
+    OutOfOrder {
+        /// The pair.
+        pair: (u32, u32),
+        /// The pair before it.
+        after: (u32, u32),
+    },
+    /// A bond naming a particle beyond those it bonds.
+    ParticleBeyond {
+        /// The bond's index.
+        bond: usize,
+        /// Its pair.
+        pair: (u32, u32),
+        /// The number of particles.
+        particles: usize,
+    },
+    /// A bond whose reference overlap or springs are not finite.
+    NotFinite {
+        /// The bond's index.
+        bond: usize,
+    },
+    /// A bond with a threshold that is not positive.
+    Thresholds {
+        /// The bond's index.
+        bond: usize,
+        /// Its thresholds.
+        thresholds: Thresholds,
+    },
+}
 
-    fn try_from(columns: Columns) -> Result<Self, String> {
+impl std::fmt::Display for StoreError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::ColumnLength { column, len, expected } => {
+                write!(f, "`{column}` has {len} entries, `i` has {expected}")
+            }
+            Self::Unordered { pair: (i, j) } => write!(f, "bond ({i}, {j}) must have i < j"),
+            Self::OutOfOrder { pair: (i, j), after: (a, b) } => write!(f, "bond ({i}, {j}) must come after ({a}, {b})"),
+            Self::ParticleBeyond { bond, pair: (i, j), particles } => {
+                write!(f, "bond {bond} ({i}, {j}) names a particle beyond the {particles}")
+            }
+            Self::NotFinite { bond } => write!(f, "bond {bond}: its springs are not finite"),
+            Self::Thresholds { bond, thresholds } => {
+                write!(f, "bond {bond}: its thresholds {thresholds:?} are not all positive")
+            }
+        }
+    }
+}
+
+impl std::error::Error for StoreError {}
+
+/// For the callers that gather refusals as text (a checkpoint's).
+impl From<StoreError> for String {
+    fn from(error: StoreError) -> Self {
+        error.to_string()
+    }
+}
+
+impl TryFrom<Columns> for BondStore {
+    type Error = StoreError;
+
+    fn try_from(columns: Columns) -> Result<Self, StoreError> {
         let n = columns.i.len();
         let lengths = [
             ("j", columns.j.len()),
@@ -127,8 +202,8 @@ impl TryFrom<Columns> for BondStore {
             ("thresholds", columns.thresholds.len()),
             ("broken", columns.broken.len()),
         ];
-        if let Some((name, len)) = lengths.iter().find(|(_, len)| *len != n) {
-            return Err(format!("`{name}` has {len} entries, `i` has {n}"));
+        if let Some(&(column, len)) = lengths.iter().find(|(_, len)| *len != n) {
+            return Err(StoreError::ColumnLength { column, len, expected: n });
         }
         for k in 0..n {
             let previous = k.checked_sub(1).map(|p| (columns.i[p], columns.j[p]));
@@ -140,12 +215,12 @@ impl TryFrom<Columns> for BondStore {
 }
 
 /// Checks that `(i, j)` has `i < j` and comes strictly after `previous`.
-fn check_order(previous: Option<(u32, u32)>, i: u32, j: u32) -> Result<(), String> {
+fn check_order(previous: Option<(u32, u32)>, i: u32, j: u32) -> Result<(), StoreError> {
     if i >= j {
-        return Err(format!("bond ({i}, {j}) must have i < j"));
+        return Err(StoreError::Unordered { pair: (i, j) });
     }
     match previous {
-        Some(last) if last >= (i, j) => Err(format!("bond ({i}, {j}) must come after ({}, {})", last.0, last.1)),
+        Some(last) if last >= (i, j) => Err(StoreError::OutOfOrder { pair: (i, j), after: last }),
         _ => Ok(()),
     }
 }
@@ -159,19 +234,19 @@ impl BondStore {
     /// Checks a store read from a file against the `particles` it bonds: every index below
     /// that count, every state finite (a threshold may be `+inf`, a mode that never breaks,
     /// but not zero, negative or NaN).
-    pub fn check(&self, particles: usize) -> Result<(), String> {
+    pub fn check(&self, particles: usize) -> Result<(), StoreError> {
         let c = &self.columns;
         for k in 0..c.i.len() {
             if c.j[k] as usize >= particles {
-                return Err(format!("bond {k} ({}, {}) names a particle beyond the {particles}", c.i[k], c.j[k]));
+                return Err(StoreError::ParticleBeyond { bond: k, pair: (c.i[k], c.j[k]), particles });
             }
             let finite = |v: &Vector| v.iter().all(|x| x.is_finite());
             if !(c.delta_0[k].is_finite() && finite(&c.xi_s[k]) && finite(&c.xi_r[k]) && finite(&c.xi_o[k])) {
-                return Err(format!("bond {k}: its springs are not finite"));
+                return Err(StoreError::NotFinite { bond: k });
             }
             let t = &c.thresholds[k];
             if ![t.c_n, t.c_s, t.c_r, t.c_o].iter().all(|&x| x > 0.0) {
-                return Err(format!("bond {k}: its thresholds {t:?} are not all positive"));
+                return Err(StoreError::Thresholds { bond: k, thresholds: *t });
             }
         }
         Ok(())
@@ -179,7 +254,7 @@ impl BondStore {
 
     /// A store of the bonds `(i, j, state)`, given in strictly increasing `(i, j)` with
     /// `i < j`; fails on the first pair out of order.
-    pub fn from_pairs(bonds: impl IntoIterator<Item = (u32, u32, BondState)>) -> Result<Self, String> {
+    pub fn from_pairs(bonds: impl IntoIterator<Item = (u32, u32, BondState)>) -> Result<Self, StoreError> {
         let bonds = bonds.into_iter();
         let mut store = Self::new();
         store.reserve(bonds.size_hint().0);
@@ -196,7 +271,7 @@ impl BondStore {
     }
 
     /// Appends the bond `(i, j)`, which must have `i < j` and come after the last bond.
-    pub fn push(&mut self, i: u32, j: u32, state: BondState) -> Result<(), String> {
+    pub fn push(&mut self, i: u32, j: u32, state: BondState) -> Result<(), StoreError> {
         let c = &mut self.columns;
         let last = c.i.last().copied().zip(c.j.last().copied());
         check_order(last, i, j)?;

@@ -3,7 +3,7 @@
 //! the law, marked broken in O(1) and counted by mode, removed lazily in one order-keeping pass,
 //! and serialised (RON, as in a checkpoint) and restored bitwise, with the order checked on load.
 
-use grainbond_bond::{BondMaterial, BondState, BondStore, FailureMode, Thresholds};
+use grainbond_bond::{BondMaterial, BondState, BondStore, FailureMode, StoreError, Thresholds};
 use grainbond_contact::StiffnessReading;
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::sphere_sphere;
@@ -41,9 +41,10 @@ fn bonds_are_sorted_and_out_of_order_pairs_are_refused() {
 
     let state = BondState::new(0.0, thresholds());
     let err = BondStore::from_pairs([(0, 2, state), (0, 1, state)]).unwrap_err();
-    assert!(err.contains("(0, 1)") && err.contains("(0, 2)"), "{err}");
+    assert_eq!(err, StoreError::OutOfOrder { pair: (0, 1), after: (0, 2) });
+    assert_eq!(err.to_string(), "bond (0, 1) must come after (0, 2)");
     assert!(BondStore::from_pairs([(0, 1, state), (0, 1, state)]).is_err(), "duplicates");
-    assert!(BondStore::from_pairs([(2, 1, state)]).unwrap_err().contains("i < j"));
+    assert_eq!(BondStore::from_pairs([(2, 1, state)]).unwrap_err(), StoreError::Unordered { pair: (2, 1) });
     let mut store = BondStore::new();
     assert!(store.is_empty());
     store.push(1, 5, state).unwrap();

@@ -4,7 +4,9 @@
 //! not created from an invalid material.
 
 use grainbond_bond::geom::InvalidParameter;
-use grainbond_bond::{BondMaterial, BondReference, Criterion, StrengthDistribution, ThresholdSpec, Thresholds};
+use grainbond_bond::{
+    BondError, BondMaterial, BondReference, Criterion, StoreError, StrengthDistribution, ThresholdSpec, Thresholds,
+};
 
 fn error(material: BondMaterial) -> InvalidParameter {
     material.validate().unwrap_err()
@@ -110,9 +112,12 @@ fn each_bad_field_is_named() {
 fn no_bonds_from_an_invalid_material() {
     let material =
         BondMaterial { strength: StrengthDistribution::Samples { values: vec![] }, ..BondMaterial::default() };
-    assert!(material.create_bonds([(0, 1, 0.0)]).unwrap_err().contains("values"));
+    let BondError::Material(error) = material.create_bonds([(0, 1, 0.0)]).unwrap_err() else {
+        panic!("an invalid material is a material error")
+    };
+    assert_eq!(error.field, "strength.values");
     assert!(material.strength.draws(1).is_err());
     // Unsorted pairs are refused too.
     let err = BondMaterial::default().create_bonds([(1, 2, 0.0), (0, 1, 0.0)]).unwrap_err();
-    assert!(err.contains("must come after"), "{err}");
+    assert!(matches!(err, BondError::Store(StoreError::OutOfOrder { .. })), "{err}");
 }
