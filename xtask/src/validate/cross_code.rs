@@ -341,6 +341,45 @@ fn broken_travels(ctx: &Context, scene: &Scene, load_start: f64) -> Result<Vec<f
 }
 
 /// Bonds of `s` broken by travel `d`.
+/// grainbond's pull `g` against LAMMPS's `l` on one sample (`reference` names it): sigma_M, the
+/// peak and the broken bonds, within their tolerances where `judged`, else measured.
+fn compare_pulls(sample: &str, reference: &str, g: &Side, l: &Side, judged: bool) -> Result<Vec<Test>> {
+    let test = |quantity: String, (expected, measured): (f64, f64), unit: &str, tolerance: f64| match judged {
+        true => Test::relative(quantity, reference, expected, measured, unit, tolerance),
+        false => Test::compare(quantity, reference, expected, measured, unit),
+    };
+    // Counted to the same travel, the end of the shorter load stage: the stages end by the
+    // same rule on curves that ring differently after the failure, and bonds keep breaking
+    // slowly in the fragments (both counts to each stage's own end are reported too).
+    let common = g.traction.displacement_m.min(l.traction.displacement_m);
+    Ok(vec![
+        test(format!("{sample}: sigma_M"), (sigma(l)?, sigma(g)?), "kPa", TOL_SIGMA),
+        test(format!("{sample}: peak force"), (l.traction.peak_force_n, g.traction.peak_force_n), "N", TOL_SIGMA),
+        test(
+            format!("{sample}: bonds broken in the pull, to {:.1} um of travel (the shorter load stage)", common * 1e6),
+            (broken_by(l, common) as f64, broken_by(g, common) as f64),
+            "",
+            TOL_BROKEN,
+        ),
+        Test::compare(
+            format!("{sample}: bonds broken in the pull, each to the end of its own load stage"),
+            format!(
+                "{reference} (grainbond's stage ended at {:.1} um, LAMMPS's at {:.1} um)",
+                g.traction.displacement_m * 1e6,
+                l.traction.displacement_m * 1e6
+            ),
+            l.broken_in_load as f64,
+            g.broken_in_load as f64,
+            "",
+        ),
+    ])
+}
+
+/// The pull's sigma_M (kPa).
+fn sigma(s: &Side) -> Result<f64> {
+    Ok(s.traction.sigma_m_kpa.ok_or("the load stage has no section diameter")?)
+}
+
 fn broken_by(s: &Side, d: f64) -> usize {
     s.broken_at.iter().filter(|x| **x <= d).count()
 }
@@ -540,43 +579,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             sample.bonds.len(),
             sample.dt
         );
-        let sigma = |s: &Side| s.traction.sigma_m_kpa.ok_or("the load stage has no section diameter");
-        tests.push(Test::relative("hourglass: sigma_M", reference(&what), sigma(l)?, sigma(g)?, "kPa", TOL_SIGMA));
-        tests.push(Test::relative(
-            "hourglass: peak force",
-            reference(&what),
-            l.traction.peak_force_n,
-            g.traction.peak_force_n,
-            "N",
-            TOL_SIGMA,
-        ));
-        // Counted to the same travel, the end of the shorter load stage: the stages end by the
-        // same rule on curves that ring differently after the failure, and bonds keep breaking
-        // slowly in the fragments (both counts to each stage's own end are reported below).
-        let common = g.traction.displacement_m.min(l.traction.displacement_m);
-        tests.push(Test::relative(
-            format!(
-                "hourglass: bonds broken in the pull, to {:.1} um of travel (the shorter load stage)",
-                common * 1e6
-            ),
-            reference(&what),
-            broken_by(l, common) as f64,
-            broken_by(g, common) as f64,
-            "",
-            TOL_BROKEN,
-        ));
-        tests.push(Test::compare(
-            "hourglass: bonds broken in the pull, each to the end of its own load stage",
-            format!(
-                "{} (grainbond's stage ended at {:.1} um, LAMMPS's at {:.1} um)",
-                reference(&what),
-                g.traction.displacement_m * 1e6,
-                l.traction.displacement_m * 1e6
-            ),
-            l.broken_in_load as f64,
-            g.broken_in_load as f64,
-            "",
-        ));
+        tests.extend(compare_pulls("hourglass", &reference(&what), g, l, true)?);
         let [low, high] = contact_probe(ctx, &lammps, &built_in)?;
         for (name, peak, kn) in
             [("smallest", low, sample.contact.kn_range[0]), ("largest", high, sample.contact.kn_range[1])]
@@ -606,32 +609,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             equal.sample.bonds.len()
         );
         let (ge, le) = (&equal.grainbond, &equal.lammps);
-        tests.push(Test::compare("equal beads: sigma_M", reference(&what_equal), sigma(le)?, sigma(ge)?, "kPa"));
-        tests.push(Test::compare(
-            "equal beads: peak force",
-            reference(&what_equal),
-            le.traction.peak_force_n,
-            ge.traction.peak_force_n,
-            "N",
-        ));
-        let common = ge.traction.displacement_m.min(le.traction.displacement_m);
-        tests.push(Test::compare(
-            format!(
-                "equal beads: bonds broken in the pull, to {:.1} um of travel (the shorter load stage)",
-                common * 1e6
-            ),
-            reference(&what_equal),
-            broken_by(le, common) as f64,
-            broken_by(ge, common) as f64,
-            "",
-        ));
-        tests.push(Test::compare(
-            "equal beads: bonds broken in the pull, each to the end of its own load stage",
-            reference(&what_equal),
-            le.broken_in_load as f64,
-            ge.broken_in_load as f64,
-            "",
-        ));
+        tests.extend(compare_pulls("equal beads", &reference(&what_equal), ge, le, false)?);
         let mut table = Table::new(format!("The hourglass, {what}; and with equal beads"), &SIDE_HEADER);
         table.row(side_row("grainbond", g));
         table.row(side_row(&format!("LAMMPS (loop {:.0} s)", built_in.loop_s), l));
