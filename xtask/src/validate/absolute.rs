@@ -50,18 +50,19 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         world.activate_bonds(&spec.bond, spec.contact.stiffness, 0.0)?;
         let bonded = world.stability().critical;
         let k = pair_stiffness(spec.contact.k_n, spec.contact.stiffness, 2e-3, Some(2e-3));
+        let formula = 2.0 / (2.0 * k / m).sqrt();
         steps.row(vec![
             name.into(),
             quantity(k, ""),
-            quantity(2.0 / (2.0 * k / m).sqrt(), "s"),
+            quantity(formula, "s"),
             quantity(unbonded, "s"),
             quantity(bonded, "s"),
             format!("{:.2}", spec.time_step / bonded),
         ]);
-        critical.push((name, unbonded, bonded));
+        critical.push((name, unbonded, bonded, formula));
     }
-    let (_, _, scaled_bonded) = critical[0];
-    let (_, _, absolute_bonded) = critical[1];
+    let (_, _, scaled_bonded, _) = critical[0];
+    let (_, _, absolute_bonded, formula_critical) = critical[1];
     tests.push(Test::info(
         "Table 1's dt under the scaled reading against the engine's bonded bound",
         "the engine's bound is a Gershgorin bound, below the true limit; whether the step is stable is judged \
@@ -70,8 +71,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         format!("dt = {:.2} dt_crit", scaled.time_step / scaled_bonded),
     ));
     // The model's own estimate (docs/model.md 5) for the stiffest pair, two 4 mm beads, in the engine's
-    // absence: under the absolute reading Table 1's dt must lie above it.
-    let formula_critical = 2.0 / (2.0 * 5.1e7 / m).sqrt();
+    // absence (the table's formula column): under the absolute reading Table 1's dt must lie above it.
     tests.push(Test::holds(
         "Table 1's dt under the absolute reading",
         "docs/model.md 5: dt_crit = 2/sqrt(2k/m) for two 4 mm beads, k = 5.1e7 N/m",
@@ -238,7 +238,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
                 .into(),
         ],
         data: json!({
-            "critical_steps_s": critical.iter().map(|(n, u, b)| json!({"reading": n, "unbonded": u, "bonded": b})).collect::<Vec<_>>(),
+            "critical_steps_s": critical.iter().map(|(n, u, b, _)| json!({"reading": n, "unbonded": u, "bonded": b})).collect::<Vec<_>>(),
             "refused": refused,
             "relaxation": relaxed,
             "pulls": compared,

@@ -180,6 +180,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     chart.hlines.push(HLine::new(format!("diverged (drawn at {DIVERGED:e})"), DIVERGED));
     let mut data = Vec::new();
     let mut data_rows = Vec::new();
+    let mut orders = Vec::new();
     for system in systems() {
         let critical = bonded_world(&scene(&system, 1e-9, false, duration)?)?.stability().critical;
         ctx.progress(format!("{}: dt_crit = {critical:.4e} s", system.name));
@@ -287,6 +288,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             error.map_or("diverged".into(), |e| format!("{e:.3e}")),
             matches!((error, bound), (Some(e), Some(b)) if e <= b) || (error.is_some() && bound.is_none()),
         ));
+        orders.push(format!("{order:.3}"));
         data_rows.push(json!({"system": system.name, "order": order, "worst_error_over_bound": worst_ratio,
             "builtin_dt_s": builtin, "builtin_fraction": fraction, "builtin_error": error, "builtin_bound": bound}));
         if system.name.starts_with("spinning") {
@@ -335,8 +337,6 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     )?;
     let passed = tests.iter().filter(|t| t.verdict == Verdict::Pass).count();
     let judged = tests.iter().filter(|t| matches!(t.verdict, Verdict::Pass | Verdict::Fail)).count();
-    let orders: Vec<String> =
-        data_rows.iter().map(|r| format!("{:.3}", r["order"].as_f64().unwrap_or(f64::NAN))).collect();
     Ok(Findings {
         title: "Time step: energy error, stability limit and the step guard".into(),
         summary: format!(
