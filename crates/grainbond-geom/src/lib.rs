@@ -61,4 +61,4 @@ pub use pair::{PairForces, PairGeometry, PairKinematics};
 pub use sphere_axisymmetric::{sphere_cone, sphere_cylinder};
 pub use sphere_plane::sphere_plane;
 pub use sphere_sphere::{sphere_sphere, spheres_touch, touching_spheres};
-pub use wall::{Cone, Cylinder, Plane, Side, Wall, WallContact};
+pub use wall::{Cone, Cylinder, Plane, Side, UNIT_TOLERANCE, Wall, WallContact};

@@ -141,8 +141,9 @@ impl Wall {
     }
 }
 
-/// How far a wall's unit vector may differ in length from 1.
-const UNIT_TOLERANCE: Real = 1e-9;
+/// How far a unit vector given as input (a wall's axis or normal, a region's normal) may differ in
+/// length from 1.
+pub const UNIT_TOLERANCE: Real = 1e-9;
 
 /// A vector as the messages write it.
 fn written(v: &Vector) -> String {

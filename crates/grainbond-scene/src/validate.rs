@@ -11,8 +11,8 @@ use crate::scene::{
     RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec, Region, Scene, Selection, SettleStage, Stage, TimeStep,
 };
 use grainbond_contact::{ContactMaterial, NormalDamping};
-use grainbond_geom::InvalidParameter;
 use grainbond_geom::math::{Real, Vector};
+use grainbond_geom::{InvalidParameter, UNIT_TOLERANCE};
 
 /// A refused field, before the scene's source is added: its path and why.
 pub(crate) struct Fault {
@@ -118,8 +118,6 @@ const MAX_SKIN_DIAMETERS: Real = 10.0;
 /// gap of one diameter (beyond, it would join second neighbours and the pair list would grow
 /// towards every pair).
 const MAX_BOND_GAP_DIAMETERS: Real = 1.0;
-/// How far a unit vector's length may differ from 1.
-const UNIT_TOLERANCE: Real = 1e-9;
 
 /// A vector as the messages write it.
 pub(crate) fn vector(v: &Vector) -> String {
