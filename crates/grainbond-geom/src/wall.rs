@@ -99,6 +99,15 @@ impl Wall {
         }
     }
 
+    /// The point the wall moves by: a plane's `point`, a cylinder's or cone's `origin` (m).
+    pub fn anchor(&self) -> Vector {
+        match self {
+            Wall::Plane(plane) => plane.point,
+            Wall::Cylinder(cylinder) => cylinder.origin,
+            Wall::Cone(cone) => cone.origin,
+        }
+    }
+
     /// Checks the shape's parameters, naming the first that is wrong, its value and the
     /// accepted range: points finite, axes and normals unit vectors (a NaN fails), radii
     /// positive and finite, extents ordered and finite.

@@ -6,6 +6,7 @@ mod read;
 mod settings;
 mod sources;
 mod stages;
+mod walls;
 
 pub(crate) use read::parse_error;
 pub use settings::{Material, NeighborSettings, OutputSettings, Probe, Record, TimeStep, WallSpec};
@@ -15,6 +16,10 @@ pub use sources::{
 };
 pub use stages::{
     AssignStage, BondStage, HoldStage, LoadEnd, LoadStage, Region, RemoveStage, RunStage, Selection, SettleStage, Stage,
+};
+pub use walls::{
+    CompressEnd, CompressStage, PlaceWallStage, ServoSpec, ServoTarget, StressMeasure, WallArea, WallMotion,
+    WallMotionStage,
 };
 
 use crate::SceneError;

@@ -9,9 +9,10 @@
 mod packings;
 mod stages;
 mod values;
+mod walls;
 
 use crate::SceneError;
-use crate::scene::{ParticleSource, ParticleSpec, Probe, Scene, Stage, TimeStep};
+use crate::scene::{ParticleSource, ParticleSpec, Probe, Region, Scene, Stage, TimeStep};
 use grainbond_contact::{ContactMaterial, NormalDamping};
 use grainbond_geom::InvalidParameter;
 use grainbond_geom::math::Real;
@@ -143,7 +144,27 @@ impl Scene {
                 Probe::WallForce(wall) if !self.walls.contains_key(wall) => {
                     return Err(fault(field, format!("unknown wall `{wall}`")));
                 }
-                Probe::GroupForce(group) | Probe::GroupDisplacement(group)
+                Probe::WallPosition(wall) if !self.walls.contains_key(wall) => {
+                    return Err(fault(field, format!("unknown wall `{wall}`")));
+                }
+                Probe::WallStress(wall, area) => {
+                    let walls: Vec<&str> = self.walls.keys().map(String::as_str).collect();
+                    self.check_plane(wall, &walls, &field)?;
+                    self.check_area(area, &walls, &field)?;
+                }
+                Probe::WallStrain(a, b) => {
+                    let walls: Vec<&str> = self.walls.keys().map(String::as_str).collect();
+                    self.check_plane(a, &walls, &field)?;
+                    self.check_plane(b, &walls, &field)?;
+                }
+                Probe::Stress(region) | Probe::Porosity(region) => {
+                    check_region(region, &field)?;
+                    if matches!(region, Region::HalfSpace { .. }) {
+                        return Err(fault(field, "needs a region of finite volume, a Box or a Ball (got a HalfSpace)"));
+                    }
+                }
+                Probe::Coordination(region) => check_region(region, &field)?,
+                Probe::GroupForce(group) | Probe::GroupDisplacement(group) | Probe::GroupStrain(group)
                     if !self.stages.iter().any(|s| matches!(s, Stage::Assign(a) if &a.group == group)) =>
                 {
                     return Err(fault(field, format!("no stage assigns the group `{group}`")));

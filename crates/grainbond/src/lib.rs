@@ -63,9 +63,9 @@ pub use particles::Particles;
 pub use progress::ProgressMode;
 pub use record::Recorder;
 pub use run::{
-    BondSummary, Checkpoint, HoldResult, RunControl, RunOutcome, StageReport, Summary, resume, resume_with, run_scene,
-    run_scene_with,
+    BondSummary, Checkpoint, CompressionCurve, CompressionResult, HoldResult, RunControl, RunOutcome, StageReport,
+    Summary, resume, resume_with, run_scene, run_scene_with,
 };
 pub use run_length::{MAX_STEPS, RunLength, stage_name};
 pub use traction::{LoadCurve, TractionResult};
-pub use world::{Bonds, Group, ParticleState, StabilityEstimate, World, WorldWall};
+pub use world::{Bonds, Group, ParticleState, StabilityEstimate, WallDrive, World, WorldWall, voigt};

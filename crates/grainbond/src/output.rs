@@ -1,6 +1,7 @@
 //! Files a run writes beside `series.csv` and `summary.json`: ParaView snapshots of
 //! particles and bonds, the broken-bond log, and the force-displacement plot.
 
+use crate::run::{CompressionCurve, CompressionResult};
 use crate::traction::{LoadCurve, TractionResult};
 use crate::world::World;
 use grainbond_bond::FailureMode;
@@ -165,13 +166,52 @@ pub fn write_force_plot(title: &str, curve: &LoadCurve, result: &TractionResult,
     grainbond_io::write_svg_and_png(&chart, stem)
 }
 
+/// Writes a compression stage's curve as CSV: strain, stress and, where measured, lateral
+/// strain and confinement.
+pub fn write_stress_strain(curve: &CompressionCurve, path: &Path) -> Result<(), IoError> {
+    let lateral = curve.lateral_strain.len() == curve.strain.len();
+    let confined = curve.confinement.len() == curve.strain.len();
+    let mut header = vec!["axial_strain", "stress_pa"];
+    header.extend(lateral.then_some("lateral_strain"));
+    header.extend(confined.then_some("confinement_pa"));
+    let rows = (0..curve.strain.len()).map(|k| {
+        let mut row: Vec<CsvValue> = vec![curve.strain[k].into(), curve.stress[k].into()];
+        row.extend(lateral.then(|| curve.lateral_strain[k].into()));
+        row.extend(confined.then(|| curve.confinement[k].into()));
+        row
+    });
+    write_csv(path, &header, rows)
+}
+
+/// Writes `stem.svg` and `stem.png`: a compression stage's stress against strain, its peak
+/// marked.
+pub fn write_stress_strain_plot(
+    title: &str,
+    curve: &CompressionCurve,
+    result: &CompressionResult,
+    stem: &Path,
+) -> Result<(), IoError> {
+    use grainbond_io::{Chart, Marker, Series, SeriesStyle};
+    let mut chart = Chart::new(title, "axial strain (%)", "stress (kPa)");
+    let points = curve.strain.iter().zip(&curve.stress).map(|(e, s)| (100.0 * e, 1e-3 * s)).collect();
+    chart.series.push(Series::new("simulation", points, SeriesStyle::Line));
+    let peak = format!("peak {:.4} kPa", 1e-3 * result.peak_stress_pa);
+    chart.markers.push(Marker::new(peak, 100.0 * result.strain_at_peak, 1e-3 * result.peak_stress_pa));
+    grainbond_io::write_svg_and_png(&chart, stem)
+}
+
 /// Whether `name` is one of the files a run writes into its output folder (`vtk/` holds the
 /// ParaView ones): `summary.json`, `series.csv`, `broken_bonds.csv`, `checkpoint.ron`,
-/// `force.svg`/`.png` and `force_<k>.svg`/`.png`.
+/// `force.svg`/`.png` and `force_<k>.svg`/`.png`, `stress_strain.csv`/`.svg`/`.png` and
+/// `stress_strain_<k>.*`.
 fn is_run_output(name: &str) -> bool {
-    let plot = |stem: &str| stem == "force" || stem.strip_prefix("force_").is_some_and(is_number);
+    let numbered = |stem: &str, kind: &str| {
+        stem == kind || stem.strip_prefix(kind).and_then(|s| s.strip_prefix('_')).is_some_and(is_number)
+    };
+    let plot = |stem: &str| numbered(stem, "force") || numbered(stem, "stress_strain");
     matches!(name, "summary.json" | "series.csv" | "broken_bonds.csv" | "checkpoint.ron")
         || name.strip_suffix(".svg").or_else(|| name.strip_suffix(".png")).is_some_and(plot)
+        || name.strip_suffix(".csv").is_some_and(|stem| numbered(stem, "stress_strain"))
 }
 
 /// Whether `name` is one of the ParaView files a run writes into `vtk/`.

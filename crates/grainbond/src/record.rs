@@ -1,10 +1,10 @@
 //! Probes: the columns of `series.csv`, sampled at the scene's interval.
 
-use crate::world::World;
+use crate::world::{World, voigt};
 use grainbond_geom::ParticleId;
 use grainbond_geom::math::{Real, Vector};
 use grainbond_io::{IoError, SeriesTable};
-use grainbond_scene::Probe;
+use grainbond_scene::{Probe, Region};
 
 /// Samples the scene's probes into a table.
 #[derive(Clone, Debug)]
@@ -18,6 +18,21 @@ pub struct Recorder {
 
 fn vector_columns(name: &str) -> [String; 3] {
     [format!("{name}_x"), format!("{name}_y"), format!("{name}_z")]
+}
+
+/// The six columns of a symmetric tensor, in Voigt order.
+fn tensor_columns(name: &str) -> [String; 6] {
+    ["xx", "yy", "zz", "yz", "xz", "xy"].map(|c| format!("{name}_{c}"))
+}
+
+/// A region as a column name reads it: its kind and numbers.
+fn region_label(region: &Region) -> String {
+    let v = |v: &Vector| format!("{}_{}_{}", v.x, v.y, v.z);
+    match region {
+        Region::Box { min, max } => format!("box_{}_{}", v(min), v(max)),
+        Region::Ball { center, radius } => format!("ball_{}_{radius}", v(center)),
+        Region::HalfSpace { point, normal } => format!("halfspace_{}_{}", v(point), v(normal)),
+    }
 }
 
 impl Recorder {
@@ -36,6 +51,13 @@ impl Recorder {
                 Probe::GroupDisplacement(g) => columns.extend(vector_columns(&format!("displacement_m:{g}"))),
                 Probe::BondsIntact => columns.push("bonds_intact".into()),
                 Probe::BondsBroken => columns.push("bonds_broken".into()),
+                Probe::WallPosition(wall) => columns.extend(vector_columns(&format!("wall_position_m:{wall}"))),
+                Probe::WallStress(wall, _) => columns.push(format!("wall_stress_pa:{wall}")),
+                Probe::WallStrain(a, b) => columns.push(format!("wall_strain:{a}:{b}")),
+                Probe::GroupStrain(g) => columns.extend(tensor_columns(&format!("strain:{g}"))),
+                Probe::Stress(region) => columns.extend(tensor_columns(&format!("stress_pa:{}", region_label(region)))),
+                Probe::Porosity(region) => columns.push(format!("porosity:{}", region_label(region))),
+                Probe::Coordination(region) => columns.push(format!("coordination:{}", region_label(region))),
             }
         }
         Self { probes: probes.to_vec(), interval, next_time: 0.0, table: SeriesTable::new(columns) }
@@ -95,6 +117,22 @@ impl Recorder {
                 }
                 Probe::BondsIntact => row.push(world.bonds.as_ref().map_or(0, |b| b.store.intact()) as Real),
                 Probe::BondsBroken => row.push(world.bonds.as_ref().map_or(0, |b| b.broken.len()) as Real),
+                // A wall taken out of the run reads zero, as a group not made yet does.
+                Probe::WallPosition(name) => {
+                    vector(&mut row, world.wall(name).map_or(Vector::zeros(), |w| w.shape.anchor()))
+                }
+                Probe::WallStress(name, area) => row.push(world.wall_stress(name, area).unwrap_or(0.0)),
+                Probe::WallStrain(a, b) => row.push(world.wall_strain(a, b).unwrap_or(0.0)),
+                // A group that spans no volume (or is not made yet) reads zero.
+                Probe::GroupStrain(name) => {
+                    let strain = world.group(name).and_then(|g| world.group_strain(g)).unwrap_or_default();
+                    row.extend_from_slice(&voigt(&strain));
+                }
+                Probe::Stress(region) => {
+                    row.extend_from_slice(&voigt(&world.love_weber_stress(region).unwrap_or_default()))
+                }
+                Probe::Porosity(region) => row.push(world.porosity(region).unwrap_or(0.0)),
+                Probe::Coordination(region) => row.push(world.region_coordination(region)),
             }
         }
         self.table.push_row(&row)

@@ -1,7 +1,7 @@
 //! Running a scene's stages, with the watchdog, and writing its outputs.
 
 use crate::error::RunError;
-use crate::output::{Snapshots, write_broken_bonds, write_force_plot};
+use crate::output::{Snapshots, write_broken_bonds, write_force_plot, write_stress_strain, write_stress_strain_plot};
 use crate::record::Recorder;
 use crate::run_length::{RunLength, stage_name};
 use crate::traction::{LoadCurve, TractionResult};
@@ -20,6 +20,7 @@ const CHECK_INTERVAL: u64 = 10;
 const RUNAWAY_FACTOR: Real = 10.0;
 
 mod checkpoint;
+mod compress;
 mod hold;
 mod runner;
 mod summary;
@@ -28,6 +29,7 @@ use runner::Runner;
 
 use checkpoint::CHECKPOINT_FORMAT;
 pub use checkpoint::{Checkpoint, RunControl};
+pub use compress::{CompressionCurve, CompressionResult};
 pub use hold::HoldResult;
 pub use summary::{BondSummary, RunOutcome, StageReport, Summary};
 
@@ -78,6 +80,8 @@ enum Progress {
     Load { start: Real, origin: Vector, curve: LoadCurve },
     /// A hold stage.
     Hold(hold::Holding),
+    /// A compression stage, its curve so far.
+    Compress(CompressionCurve),
 }
 
 /// Everything of a run but the world, as a checkpoint stores it.
@@ -101,6 +105,12 @@ struct RunnerState {
     /// The results of the hold stages done (absent from a checkpoint of a scene without any).
     #[serde(default)]
     holds: Vec<HoldResult>,
+    /// The curves and results of the compression stages done (absent from a checkpoint of a
+    /// scene without any).
+    #[serde(default)]
+    compression_curves: Vec<CompressionCurve>,
+    #[serde(default)]
+    compressions: Vec<CompressionResult>,
     warnings: Vec<String>,
     bonds_created: usize,
     /// Critical time step estimate at the start of the run (s).
@@ -168,6 +178,8 @@ fn fresh_state(scene: &Scene, world: &World) -> RunnerState {
         curves: Vec::new(),
         traction: Vec::new(),
         holds: Vec::new(),
+        compression_curves: Vec::new(),
+        compressions: Vec::new(),
         warnings: Vec::new(),
         bonds_created: 0,
         critical_time_step_s: world.stability().critical,
@@ -331,6 +343,7 @@ fn finish(
         }),
         traction: state.traction,
         holds: state.holds,
+        compression: state.compressions,
         particles_lost: world.lost.len(),
         warnings: state.warnings,
         error: result.as_ref().err().map(|e| e.to_string()),
@@ -347,6 +360,13 @@ fn finish(
                 if curve.force.len() >= 2 {
                     write_force_plot(&scene.name, curve, traction, &stem)?;
                 }
+            }
+        }
+        for (k, (curve, result)) in state.compression_curves.iter().zip(&summary.compression).enumerate() {
+            let stem = if k == 0 { dir.join("stress_strain") } else { dir.join(format!("stress_strain_{k}")) };
+            write_stress_strain(curve, &stem.with_extension("csv"))?;
+            if scene.output.plot && curve.strain.len() >= 2 {
+                write_stress_strain_plot(&scene.name, curve, result, &stem)?;
             }
         }
     }

@@ -7,7 +7,9 @@ use crate::error::RunError;
 use crate::world::World;
 use grainbond_geom::Wall;
 use grainbond_geom::math::{Real, Vector};
-use grainbond_scene::{LoadEnd, MotionSpec, ParticleSource, Scene, SceneError, Stage, TimeStep};
+use grainbond_scene::{
+    CompressEnd, LoadEnd, MotionSpec, ParticleSource, Scene, SceneError, Stage, TimeStep, WallMotion,
+};
 
 /// The most steps a run may take. At 1e7 particle-steps a second, 1e12 steps of a single
 /// particle take a day; a count beyond it is a time step or a duration mistyped.
@@ -46,6 +48,9 @@ pub fn stage_name(k: usize, stage: &Stage) -> String {
         Stage::Remove(_) => "Remove",
         Stage::Load(_) => "Load",
         Stage::Hold(_) => "Hold",
+        Stage::WallMotion(_) => "WallMotion",
+        Stage::PlaceWall(_) => "PlaceWall",
+        Stage::Compress(_) => "Compress",
     };
     format!("stages[{k}] ({kind})")
 }
@@ -99,8 +104,57 @@ fn stage_steps(scene: &Scene, k: usize, dt: Real) -> Result<Real, RunError> {
                 }
             }
         }
-        Stage::Bond(_) | Stage::Assign(_) | Stage::Remove(_) => 0.0,
+        Stage::Compress(compress) => {
+            let (CompressEnd::Strain(strain) | CompressEnd::Failure { max_strain: strain, .. }) = compress.until;
+            let gap = wall_gap(scene, &compress.wall, &compress.opposite);
+            let speed = wall_speed(scene, k, &compress.wall) + wall_speed(scene, k, &compress.opposite);
+            if speed <= 0.0 {
+                return Err(invalid(
+                    scene,
+                    format!("{name}.wall"),
+                    format!(
+                        "neither `{}` nor `{}` is set moving by an earlier WallMotion stage, so the sample is never \
+                         compressed",
+                        compress.wall, compress.opposite
+                    ),
+                ));
+            }
+            strain * gap / (speed * dt)
+        }
+        Stage::Bond(_) | Stage::Assign(_) | Stage::Remove(_) | Stage::WallMotion(_) | Stage::PlaceWall(_) => 0.0,
     })
+}
+
+/// The gap between two plane walls where the scene puts them (m): the most a sample between
+/// them spans, which placing a wall only shortens.
+fn wall_gap(scene: &Scene, a: &str, b: &str) -> Real {
+    match (scene.walls.get(a).map(|w| &w.shape), scene.walls.get(b).map(|w| &w.shape)) {
+        (Some(Wall::Plane(pa)), Some(Wall::Plane(pb))) => (pb.point - pa.point).dot(&pa.normal).abs(),
+        _ => 0.0,
+    }
+}
+
+/// The speed along its normal (m/s) at which the plane wall `name` moves when stage `k` begins,
+/// as the scene and its WallMotion stages before `k` set it; a servo's largest speed.
+fn wall_speed(scene: &Scene, k: usize, name: &str) -> Real {
+    let Some(spec) = scene.walls.get(name) else { return 0.0 };
+    let Wall::Plane(plane) = &spec.shape else { return 0.0 };
+    let mut speed = spec.velocity.dot(&plane.normal).abs();
+    for stage in &scene.stages[..k] {
+        match stage {
+            Stage::WallMotion(m) if m.wall == name => {
+                speed = match &m.motion {
+                    WallMotion::Velocity(v) => v.dot(&plane.normal).abs(),
+                    // A ramp ends before the stage may: it counts as a wall at rest.
+                    WallMotion::Ramp { .. } => 0.0,
+                    WallMotion::Servo(servo) => servo.max_speed,
+                }
+            }
+            Stage::PlaceWall(p) if p.wall == name => speed = 0.0,
+            _ => {}
+        }
+    }
+    speed
 }
 
 /// Where the field path of a scene's particle `id` lies: `particles[s][k]` of an explicit
@@ -119,15 +173,6 @@ fn particle_field(scene: &Scene, id: usize) -> String {
         first += count;
     }
     "particles".to_string()
-}
-
-/// The point a wall is placed by (m).
-fn wall_anchor(wall: &Wall) -> Vector {
-    match wall {
-        Wall::Plane(p) => p.point,
-        Wall::Cylinder(c) => c.origin,
-        Wall::Cone(c) => c.origin,
-    }
 }
 
 /// The largest coordinate magnitude of `x`.
@@ -260,11 +305,17 @@ impl World {
         }
         for wall in &self.walls {
             let field = format!("walls.{}.velocity", wall.name);
-            check_move(scene, field, wall.velocity.norm(), dt, extent(&wall_anchor(&wall.shape)))?;
+            check_move(scene, field, wall.velocity.norm(), dt, extent(&wall.shape.anchor()))?;
         }
         for (k, stage) in scene.stages.iter().enumerate().skip(next) {
             if let Stage::Assign(assign) = stage
                 && let Some(MotionSpec::Driven(v)) = assign.motion
+            {
+                let field = format!("{}.motion", stage_name(k, stage));
+                check_move(scene, field, v.norm(), dt, farthest)?;
+            }
+            if let Stage::WallMotion(m) = stage
+                && let WallMotion::Velocity(v) = m.motion
             {
                 let field = format!("{}.motion", stage_name(k, stage));
                 check_move(scene, field, v.norm(), dt, farthest)?;

@@ -14,12 +14,15 @@ mod energy;
 mod groups;
 mod resort;
 mod stability;
+mod stress;
+mod wall_motion;
 mod walls;
 
 pub use bonds::Bonds;
 pub use groups::Group;
 pub use stability::StabilityEstimate;
-pub use walls::WorldWall;
+pub use stress::voigt;
+pub use walls::{WallDrive, WorldWall};
 
 use crate::blocks::{Layout, Work};
 use crate::pairs::{PairList, unbonded};
@@ -204,9 +207,7 @@ impl World {
         let (f, t, g, dt) = (&mut p.force, &mut p.torque, self.gravity, self.dt);
         let (m, i, motion, closing) = (&p.inv_mass, &p.inv_inertia, &p.motion, self.kick_pending);
         let drifted = kick_drift_predict(x, v, w, pv, pw, f, t, m, i, motion, g, dt, closing);
-        for wall in &mut self.walls {
-            wall.shape.translate(wall.velocity * self.dt);
-        }
+        self.drive_walls();
         self.time += self.dt;
         self.step += 1;
         self.update_neighbors(Some(drifted));

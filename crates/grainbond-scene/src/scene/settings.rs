@@ -1,6 +1,7 @@
 //! The scene's materials, walls and run settings: the time step, the neighbour search, what is
 //! recorded and which output files are written.
 
+use crate::scene::{Region, WallArea};
 use grainbond_bond::BondMaterial;
 use grainbond_contact::ContactMaterial;
 use grainbond_geom::math::{Real, Vector};
@@ -114,6 +115,26 @@ pub enum Probe {
     BondsIntact,
     /// Broken bonds.
     BondsBroken,
+    /// Position of a named wall: its plane's point, its axis origin (m; x, y, z columns).
+    WallPosition(String),
+    /// Normal stress the particles exert on a plane wall over an area (Pa, compression positive).
+    WallStress(String, WallArea),
+    /// Axial strain between two plane walls: the relative shortening of their gap since the
+    /// last `Compress` stage began (before any: since the run began), compression positive.
+    WallStrain(String, String),
+    /// Best-fit strain of a group's particles since the group was made: the symmetric part of
+    /// the displacement gradient fitted to their displacements by least squares, compression
+    /// positive (xx, yy, zz, yz, xz, xy columns).
+    GroupStrain(String),
+    /// Mean stress of the particles whose centre lies in a region (Love-Weber: the sum over
+    /// their contacts and bonds of branch vector times force, over the region's volume; Pa,
+    /// compression positive; xx, yy, zz, yz, xz, xy columns). A box or a ball.
+    Stress(Region),
+    /// Porosity of a region: one less the volume of the particles inside it over its volume.
+    Porosity(Region),
+    /// Coordination of a region: contacts and intact bonds between particles per particle whose
+    /// centre lies in it (walls left out).
+    Coordination(Region),
 }
 
 /// Output files beyond the series and the summary.

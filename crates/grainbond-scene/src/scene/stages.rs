@@ -1,6 +1,6 @@
 //! The stages of a run, and the selections and regions they take particles by.
 
-use crate::scene::MotionSpec;
+use crate::scene::{CompressStage, MotionSpec, PlaceWallStage, WallMotionStage};
 use grainbond_geom::ParticleId;
 use grainbond_geom::math::{Real, Vector};
 use serde::{Deserialize, Serialize};
@@ -22,6 +22,12 @@ pub enum Stage {
     Load(LoadStage),
     /// Hold a driven group's pulling force by a servo (a creep test).
     Hold(HoldStage),
+    /// Set how a wall moves from now on: a velocity, a ramp, a servo.
+    WallMotion(WallMotionStage),
+    /// Put a plane wall against the particles (a platen onto a settled sample).
+    PlaceWall(PlaceWallStage),
+    /// Load a sample between walls and measure its stress-strain curve and strength.
+    Compress(CompressStage),
 }
 
 /// Run for a fixed simulated time.

@@ -50,6 +50,12 @@ impl Scene {
                 }
                 Stage::Load(load) => check_load(load, &at("Load"), &groups)?,
                 Stage::Hold(hold) => check_hold(hold, &at("Hold"), &groups)?,
+                Stage::WallMotion(motion) => self.check_wall_motion(motion, &at("WallMotion"), &walls)?,
+                Stage::PlaceWall(place) => {
+                    self.check_place_wall(place, &at("PlaceWall"), &walls)?;
+                    self.check_selection(&place.against, &walls, &groups, &format!("{}.against", at("PlaceWall")))?;
+                }
+                Stage::Compress(compress) => self.check_compress(compress, &at("Compress"), &walls, &groups)?,
             }
         }
         Ok(())

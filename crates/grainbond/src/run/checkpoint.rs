@@ -1,7 +1,7 @@
 //! A whole run at one instant, as `checkpoint.ron` stores it, read back and checked; and how a
 //! run is watched and stopped from outside.
 
-use super::{HoldResult, Progress, RunnerState};
+use super::{CompressionCurve, CompressionResult, HoldResult, Progress, RunnerState};
 use crate::error::RunError;
 use crate::progress::ProgressMode;
 use crate::record::Recorder;
@@ -99,6 +99,7 @@ impl Checkpoint {
                 finite(*start) && *start <= world.time && origin.iter().all(|c| c.is_finite()) && curve.is_finite()
             }
             (Progress::Hold(holding), Some(Stage::Hold(_))) => holding.fits(world.time),
+            (Progress::Compress(curve), Some(Stage::Compress(_))) => curve.is_finite(),
             _ => false,
         };
         if !matches {
@@ -116,6 +117,15 @@ impl Checkpoint {
         let holds = scene.stages[..r.stage].iter().filter(|s| matches!(s, Stage::Hold(_))).count();
         if r.holds.len() != holds || !r.holds.iter().all(HoldResult::is_finite) {
             return refuse("holds", format!("{} results for {holds} hold stages done", r.holds.len()));
+        }
+        let compressions = scene.stages[..r.stage].iter().filter(|s| matches!(s, Stage::Compress(_))).count();
+        let finite = r.compression_curves.iter().all(CompressionCurve::is_finite)
+            && r.compressions.iter().all(CompressionResult::is_finite);
+        if r.compression_curves.len() != compressions || r.compressions.len() != compressions || !finite {
+            return refuse(
+                "compressions",
+                format!("{} results for {compressions} compression stages done", r.compressions.len()),
+            );
         }
         let columns = Recorder::new(&scene.record.probes, scene.record.interval).table.columns().len();
         if let Some(k) = r.rows.iter().position(|row| row.len() != columns || !row.iter().all(|x| x.is_finite())) {

@@ -178,6 +178,20 @@ impl Runner<'_> {
             }
             Stage::Load(load) => self.load(world, load, &name)?,
             Stage::Hold(hold) => self.hold(world, hold, &name)?,
+            Stage::WallMotion(stage) => {
+                if !world.set_wall_motion(&stage.wall, &stage.motion) {
+                    return Err(failed(format!("the wall `{}` is not in the run", stage.wall)));
+                }
+                format!("`{}` moves by {:?}", stage.wall, stage.motion)
+            }
+            Stage::PlaceWall(place) => {
+                let members = world.select(&place.against).map_err(|e| failed(e.to_string()))?;
+                let moved = world.place_wall(&place.wall, &members, place.gap).ok_or_else(|| {
+                    failed(format!("`{}` is not a plane in the run, or the selection is empty", place.wall))
+                })?;
+                format!("`{}` moved {moved:.6e} m along its normal", place.wall)
+            }
+            Stage::Compress(compress) => self.compress(world, compress, &name)?,
         };
         world.finish_kick();
         self.progress.finish();

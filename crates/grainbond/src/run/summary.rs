@@ -1,6 +1,6 @@
 //! What a run reports: the stages, the bonds, the summary and the finished outcome.
 
-use super::HoldResult;
+use super::{CompressionResult, HoldResult};
 use crate::record::Recorder;
 use crate::traction::{LoadCurve, TractionResult};
 use crate::world::World;
@@ -66,6 +66,9 @@ pub struct Summary {
     /// The result of each hold stage (left out where there is none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub holds: Vec<HoldResult>,
+    /// The result of each compression stage (left out where there is none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub compression: Vec<CompressionResult>,
     /// Free particles held because they left the scene's domain.
     pub particles_lost: usize,
     /// Things the user should know (a settle stage that hit its time limit, ...).
@@ -106,6 +109,9 @@ impl std::fmt::Display for Summary {
         }
         for h in &self.holds {
             writeln!(f, "hold of `{}`: {}", h.group, h.outcome())?;
+        }
+        for c in &self.compression {
+            writeln!(f, "compression by `{}`: {}", c.wall, c.outcome())?;
         }
         if let Some(b) = &self.bonds {
             writeln!(f, "bonds: {} created, {} intact, broken {:?}", b.created, b.intact, b.broken)?;

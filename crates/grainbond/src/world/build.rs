@@ -1,7 +1,7 @@
 //! Building a World from a scene: its particles, walls and contact materials, the neighbour
 //! list and pairs of the first configuration, its time step and first forces.
 
-use super::{Scratch, World, WorldWall};
+use super::{Scratch, World, WorldWall, wall_motion::WallDrive};
 use crate::error::RunError;
 use crate::mixing::mix;
 use crate::pairs::PairList;
@@ -50,6 +50,8 @@ impl World {
                     material: scene.material_index(&w.material, &format!("walls.{name}.material"))?,
                     velocity: w.velocity,
                     force: Vector::zeros(),
+                    drive: WallDrive::Constant,
+                    reference: w.shape.anchor(),
                 })
             })
             .collect::<Result<Vec<WorldWall>, grainbond_scene::SceneError>>()?;

@@ -18,6 +18,10 @@ pub struct Group {
     pub members: Vec<ParticleId>,
     /// Mean position of the members when the group was made (m).
     pub reference_position: Vector,
+    /// Each member's position when the group was made, in the order of `members` (m); absent
+    /// from older checkpoints, whose groups then measure no strain.
+    #[serde(default)]
+    pub reference_positions: Vec<Vector>,
 }
 
 impl World {
@@ -74,10 +78,11 @@ impl World {
     /// Makes (or replaces) the group `name` of `members` (increasing ids).
     pub fn assign_group(&mut self, name: &str, members: Vec<ParticleId>) {
         let p = &self.particles;
-        let sum: Vector = members.iter().map(|&id| p.position[slot_of(&self.slots, id)]).sum();
+        let reference_positions: Vec<Vector> = members.iter().map(|&id| p.position[slot_of(&self.slots, id)]).collect();
+        let sum: Vector = reference_positions.iter().sum();
         let reference_position = if members.is_empty() { Vector::zeros() } else { sum / members.len() as Real };
         self.groups.retain(|g| g.name != name);
-        self.groups.push(Group { name: name.to_string(), members, reference_position });
+        self.groups.push(Group { name: name.to_string(), members, reference_position, reference_positions });
     }
 
     /// The group called `name`.
@@ -108,6 +113,35 @@ impl World {
     pub fn group_force(&self, group: &Group) -> Vector {
         let p = &self.particles;
         self.member_slots(group).map(|i| -p.force[i] - p.mass[i] * self.gravity).sum()
+    }
+
+    /// The best-fit strain of a group's members since it was made, compression positive: the
+    /// symmetric part of the displacement gradient `G` that minimises
+    /// `sum |u_k - u_mean - G (X_k - X_mean)|^2` over their displacements `u_k` from their
+    /// reference positions `X_k`, `G = (sum u' X'^T)(sum X' X'^T)^-1`. `None` where the
+    /// reference positions span less than a volume (fewer than four members, or all in a plane).
+    pub fn group_strain(&self, group: &Group) -> Option<nalgebra::Matrix3<Real>> {
+        let reference = &group.reference_positions;
+        if reference.len() != group.members.len() || reference.len() < 4 {
+            return None;
+        }
+        let now: Vec<Vector> = self.member_slots(group).map(|i| self.particles.position[i]).collect();
+        let count = reference.len() as Real;
+        let x_mean: Vector = reference.iter().sum::<Vector>() / count;
+        let u_mean: Vector = now.iter().zip(reference).map(|(x, x0)| x - x0).sum::<Vector>() / count;
+        let (mut ux, mut xx) = (nalgebra::Matrix3::zeros(), nalgebra::Matrix3::zeros());
+        for (x, x0) in now.iter().zip(reference) {
+            let (u, r) = (x - x0 - u_mean, x0 - x_mean);
+            ux += u * r.transpose();
+            xx += r * r.transpose();
+        }
+        // A spread below a millionth of the largest direction's is taken as flat.
+        let eigen = xx.symmetric_eigenvalues();
+        if eigen.min() <= 1e-12 * eigen.max() {
+            return None;
+        }
+        let gradient = ux * xx.try_inverse()?;
+        Some((gradient + gradient.transpose()).map(|x| 0.0 - x) / 2.0)
     }
 
     /// Mean displacement of a group's members since it was made (m).

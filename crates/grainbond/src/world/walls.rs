@@ -1,6 +1,7 @@
 //! The walls of a World: their state, the wall pass (every particle's contacts with every
 //! wall, into slots), the forces on the walls summed from those slots, and taking walls out.
 
+pub use super::wall_motion::WallDrive;
 use super::{World, id_of, resize_to_fit};
 use crate::particles::Particles;
 use grainbond_contact::{ContactHistory, PreparedMaterial, frictional_contact_over_step};
@@ -18,10 +19,17 @@ pub struct WorldWall {
     pub shape: Wall,
     /// Material index.
     pub material: usize,
-    /// Prescribed translation velocity (m/s).
+    /// Translation velocity over the last step, as its drive set it (m/s).
     pub velocity: Vector,
     /// Force the particles exerted on it in the last evaluation (N).
     pub force: Vector,
+    /// What sets its velocity each step (absent from older checkpoints: a constant velocity).
+    #[serde(default)]
+    pub drive: WallDrive,
+    /// Its anchor (a plane's point, an axis origin) when the strain of the walls was last
+    /// referred (m): at the start of the run and of each compression stage.
+    #[serde(default)]
+    pub reference: Vector,
 }
 
 /// Below this many items a parallel loop runs on one thread: splitting costs more.
