@@ -26,14 +26,16 @@ pub enum WallMotion {
 /// A servo wall: each step a plane wall moves along its normal at
 ///
 /// ```text
-/// v = clamp(gain (N_target - N) / (K dt), -max_speed, max_speed)
+/// v = clamp(gain (N_target - N) / (K dt + C), -max_speed, max_speed)
 /// ```
 ///
 /// towards the particles (positive along the normal), with `N` the compressive normal force the
-/// particles exert on it and `K` the summed normal contact stiffness of the particles touching it
-/// (the stiffest the wall can feel); without a touching particle it advances at `max_speed`. The
-/// force error decays by a factor `1 - gain K_s/K` a step on a sample of stiffness `K_s <= K`:
-/// stable for `0 < gain < 2`, without overshoot for `gain <= 1`.
+/// particles exert on it, `K` and `C` the summed normal stiffness and damping coefficient of the
+/// contacts of the particles touching it (the stiffest response the wall can meet: a speed `v`
+/// adds at most `(K dt + C) v` to the force over a step); without a touching particle it
+/// advances at `max_speed`. The force error decays by a factor
+/// `1 - gain (K_s dt + C)/(K dt + C)` a step on a sample of stiffness `K_s <= K`: stable for
+/// `0 < gain < 2`, without overshoot for `gain <= 1`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ServoSpec {
