@@ -1,7 +1,6 @@
 //! Errors of scene reading and checking, and of the packing generators.
 
 use crate::generate::ATTEMPTS_PER_PACKING;
-use crate::scene::Diameters;
 use grainbond_geom::math::{Real, Vector};
 use thiserror::Error;
 
@@ -58,9 +57,15 @@ pub enum PackingError {
     /// A radius profile without points.
     #[error("the profile has no points")]
     EmptyProfile,
-    /// Diameters that are not positive and finite, or a uniform range with `min > max`.
-    #[error("the diameters must be positive and finite, min <= max (got {0:?})")]
-    Diameters(Diameters),
+    /// Diameters out of their range or inconsistent (a uniform range with `min > max`, a sieve
+    /// curve whose fractions decrease, ...), as a scene's check refuses them.
+    #[error("`{field}`: {reason}")]
+    Diameters {
+        /// The field, e.g. `diameters.sigma_ln` or `diameters.Sieve[2].fraction`.
+        field: String,
+        /// Why its value is refused, with the value.
+        reason: String,
+    },
     /// A region that is not finite, or of no positive extent or volume.
     #[error(
         "the region must be finite with a positive extent (got corners ({:?}, {:?}, {:?}) and ({:?}, {:?}, {:?}))",

@@ -10,7 +10,7 @@
 //! centre, the whole packing [`ATTEMPTS_PER_PACKING`] draws a sphere on average).
 
 use crate::PackingError;
-use crate::scene::{Diameters, LatticeSpec, RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec};
+use crate::scene::{DiameterDraw, Diameters, LatticeSpec, RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::morton_order;
 use rand::{Rng, SeedableRng};
@@ -67,7 +67,7 @@ pub(crate) fn lattice_spheres(spec: &LatticeSpec) -> impl Iterator<Item = (Vecto
 pub fn random_in_box(spec: &RandomBoxSpec) -> Result<Vec<(Vector, Real)>, PackingError> {
     let extent = spec.max - spec.min;
     let region = Region { lo: spec.min, hi: spec.max, volume: extent.product() };
-    insert(spec.count, spec.diameters, spec.seed, &region, |rng, radius| {
+    insert(spec.count, &spec.diameters, spec.seed, &region, |rng, radius| {
         let inner = extent - Vector::repeat(2.0 * radius);
         if inner.min() < 0.0 {
             return Proposal::Never;
@@ -85,7 +85,7 @@ pub fn random_in_cylinder(spec: &RandomCylinderSpec) -> Result<Vec<(Vector, Real
     let lo = spec.base - Vector::new(spec.radius, spec.radius, 0.0);
     let hi = spec.base + Vector::new(spec.radius, spec.radius, spec.height);
     let region = Region { lo, hi, volume: PI * spec.radius * spec.radius * spec.height };
-    insert(spec.count, spec.diameters, spec.seed, &region, |rng, radius| {
+    insert(spec.count, &spec.diameters, spec.seed, &region, |rng, radius| {
         let (ring, height) = (spec.radius - radius, spec.height - 2.0 * radius);
         if ring < 0.0 || height < 0.0 {
             return Proposal::Never;
@@ -107,7 +107,7 @@ pub fn random_in_axisymmetric(spec: &RandomAxisymmetricSpec) -> Result<Vec<(Vect
     let lo = spec.base + Vector::new(-r_max, -r_max, z_lo);
     let hi = spec.base + Vector::new(r_max, r_max, z_hi);
     let region = Region { lo, hi, volume: profile_volume(&spec.profile) };
-    insert(spec.count, spec.diameters, spec.seed, &region, |rng, radius| {
+    insert(spec.count, &spec.diameters, spec.seed, &region, |rng, radius| {
         // Draw in the enclosing cylinder; a centre where the sphere does not fit the local
         // profile is a miss.
         let z = z_lo + radius + (z_hi - z_lo - 2.0 * radius) * rng.random::<Real>();
@@ -154,7 +154,7 @@ enum Proposal {
 /// draw counts as an attempt, a miss as much as a candidate that overlaps.
 fn insert(
     count: u32,
-    diameters: Diameters,
+    diameters: &Diameters,
     seed: u64,
     region: &Region,
     propose: impl Fn(&mut Pcg64, Real) -> Proposal,
@@ -162,16 +162,13 @@ fn insert(
     check_inputs(diameters, region)?;
     check_fill(count, diameters, region.volume)?;
     let mut rng = Pcg64::seed_from_u64(seed);
+    let draw = DiameterDraw::new(diameters);
     let mut grid = InsertionGrid::new(region, diameters.max(), count)?;
     let mut placed: Vec<(Vector, Real)> = Vec::new();
     placed.try_reserve_exact(count as usize).map_err(|_| PackingError::Memory { count })?;
     let mut budget = u64::from(count) * ATTEMPTS_PER_PACKING;
     for n in 0..count {
-        let radius = 0.5
-            * match diameters {
-                Diameters::Constant(d) => d,
-                Diameters::Uniform(min, max) => min + (max - min) * rng.random::<Real>(),
-            };
+        let radius = 0.5 * draw.draw(&mut rng);
         let (mut accepted, mut fitted) = (None, false);
         for _ in 0..ATTEMPTS_PER_SPHERE {
             if budget == 0 {
@@ -213,16 +210,12 @@ fn does_not_fit(radius: Real) -> PackingError {
 }
 
 /// Refuses diameters and regions the generators cannot work with (a scene's are checked
-/// before; these functions are public and may be given anything).
-fn check_inputs(diameters: Diameters, region: &Region) -> Result<(), PackingError> {
+/// before, by the same check of the diameters; these functions are public and may be given
+/// anything).
+fn check_inputs(diameters: &Diameters, region: &Region) -> Result<(), PackingError> {
     let positive = |d: Real| d > 0.0 && d.is_finite();
-    let ok = match diameters {
-        Diameters::Constant(d) => positive(d),
-        Diameters::Uniform(min, max) => positive(min) && positive(max) && min <= max,
-    };
-    if !ok {
-        return Err(PackingError::Diameters(diameters));
-    }
+    crate::validate::check_diameters(diameters, "diameters")
+        .map_err(|f| PackingError::Diameters { field: f.field, reason: f.reason })?;
     let extent = region.hi - region.lo;
     let finite = region.lo.iter().chain(region.hi.iter()).all(|c| c.is_finite());
     if !(finite && extent.iter().all(|&e| e > 0.0 && e.is_finite()) && positive(region.volume)) {
@@ -233,11 +226,8 @@ fn check_inputs(diameters: Diameters, region: &Region) -> Result<(), PackingErro
 
 /// Refuses up front a packing whose spheres, even all of the smallest diameter, would fill
 /// more than [`MAX_FILL`] of the region.
-fn check_fill(count: u32, diameters: Diameters, volume: Real) -> Result<(), PackingError> {
-    let d_min = match diameters {
-        Diameters::Constant(d) => d,
-        Diameters::Uniform(min, _) => min,
-    };
+fn check_fill(count: u32, diameters: &Diameters, volume: Real) -> Result<(), PackingError> {
+    let d_min = diameters.min();
     let fraction = count as Real * PI / 6.0 * d_min.powi(3) / volume;
     if fraction > MAX_FILL {
         return Err(PackingError::Overfilled { count, d_min, fraction, volume });

@@ -103,11 +103,7 @@ impl HourglassSpec {
 
     /// Mean bead volume (m^3): `pi/6 <d^3>`.
     pub fn mean_bead_volume(&self) -> Real {
-        let mean_cube = match self.diameters {
-            Diameters::Constant(d) => d.powi(3),
-            Diameters::Uniform(lo, hi) => (hi.powi(4) - lo.powi(4)) / (4.0 * (hi - lo)),
-        };
-        PI / 6.0 * mean_cube
+        PI / 6.0 * self.diameters.mean_cube()
     }
 
     /// Number of beads that fill the device at `solid_fraction`.
@@ -264,7 +260,7 @@ impl HourglassSpec {
                 base: Vector::zeros(),
                 profile: vec![(0.0, rb), (h, r), (2.0 * h, rb), (2.0 * h + funnel_height, rb)],
                 count,
-                diameters: self.diameters,
+                diameters: self.diameters.clone(),
                 material: "glass".into(),
                 seed: self.seed,
             })],

@@ -2,6 +2,7 @@
 //! part of the file: the particle sources ([`ParticleSource`]), the materials, walls and run
 //! settings, the stages, and the reading of the RON text.
 
+mod diameters;
 mod read;
 mod settings;
 mod sources;
@@ -9,8 +10,10 @@ mod stages;
 
 pub(crate) use read::parse_error;
 pub use settings::{Material, NeighborSettings, OutputSettings, Probe, Record, TimeStep, WallSpec};
+pub(crate) use diameters::{DiameterDraw, normal, standard_scores};
+pub use diameters::Diameters;
 pub use sources::{
-    Diameters, LatticeSpec, MotionSpec, ParticleSource, ParticleSpec, RandomAxisymmetricSpec, RandomBoxSpec,
+    LatticeSpec, MotionSpec, ParticleSource, ParticleSpec, RandomAxisymmetricSpec, RandomBoxSpec,
     RandomCylinderSpec,
 };
 pub use stages::{

@@ -6,11 +6,13 @@
 //! grids, step counts) stays finite and non-zero. The checks of the generated particle sources
 //! are in `packings`, those of the stage sequence in `stages`.
 
+mod diameters;
 mod packings;
 mod stages;
 mod values;
 
 use crate::SceneError;
+pub(crate) use diameters::check_diameters;
 use crate::scene::{ParticleSource, ParticleSpec, Probe, Scene, Stage, TimeStep};
 use grainbond_contact::{ContactMaterial, NormalDamping};
 use grainbond_geom::InvalidParameter;

@@ -56,6 +56,7 @@ fn brute_force_box(spec: &RandomBoxSpec) -> Vec<(Vector, Real)> {
             * match spec.diameters {
                 Diameters::Constant(d) => d,
                 Diameters::Uniform(min, max) => min + (max - min) * rng.random::<Real>(),
+                ref other => panic!("the brute-force insertion draws constant and uniform diameters, not {other:?}"),
             };
         let inner = extent - Vector::repeat(2.0 * radius);
         let accepted = (0..10_000).find_map(|_| {
@@ -184,7 +185,7 @@ fn the_generators_refuse_what_they_cannot_use() {
         message(&cases[0]),
         "the region must be finite with a positive extent (got corners (NaN, 0.0, 0.0) and (0.1, 0.1, 0.1))"
     );
-    assert_eq!(message(&cases[4]), "the diameters must be positive and finite, min <= max (got Uniform(0.02, 0.01))");
+    assert_eq!(message(&cases[4]), "`diameters`: needs min <= max (got Uniform(0.02, 0.01))");
     let too_large = glass_box(Vector::zeros(), Vector::new(1.0, 1.0, 0.1), 1, Diameters::Constant(0.2), 1);
     assert_eq!(random_in_box(&too_large).unwrap_err(), PackingError::DoesNotFit { diameter: 0.2 });
     assert_eq!(message(&too_large), "a sphere of diameter 0.2 does not fit in the region");

@@ -1,6 +1,7 @@
 //! Where a scene's particles come from: particles listed one by one, lattices and random
 //! packings, and how each particle moves.
 
+use super::Diameters;
 use grainbond_geom::math::{Real, Vector};
 use serde::{Deserialize, Serialize};
 
@@ -71,33 +72,6 @@ pub struct LatticeSpec {
     pub radius: Real,
     /// Material name.
     pub material: String,
-}
-
-/// Sphere diameters of a generated packing.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub enum Diameters {
-    /// All the same (m).
-    Constant(Real),
-    /// Uniform in `[min, max]` (m).
-    Uniform(Real, Real),
-}
-
-impl Diameters {
-    /// The largest diameter.
-    pub fn max(&self) -> Real {
-        match *self {
-            Diameters::Constant(d) => d,
-            Diameters::Uniform(_, max) => max,
-        }
-    }
-
-    /// The mean diameter.
-    pub fn mean(&self) -> Real {
-        match *self {
-            Diameters::Constant(d) => d,
-            Diameters::Uniform(min, max) => 0.5 * (min + max),
-        }
-    }
 }
 
 /// Random non-overlapping spheres in an axis-aligned box (sequential random insertion).

@@ -1,25 +1,11 @@
 //! The checks of the particle sources a scene generates: lattices and random packings (their
 //! regions and diameters).
 
-use super::values::{DIAMETER, LENGTH, MAX_COORDINATE, RADIUS, Range, coordinates, in_range, number, vector};
+use super::diameters::check_diameters;
+use super::values::{LENGTH, MAX_COORDINATE, RADIUS, Range, coordinates, in_range, number, vector};
 use super::{Checked, Fault, fault};
-use crate::scene::{Diameters, LatticeSpec, RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec};
+use crate::scene::{LatticeSpec, RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec};
 use grainbond_geom::math::{Real, Vector};
-
-/// The diameters of a generated packing.
-fn check_diameters(d: &Diameters, field: &str) -> Checked {
-    match *d {
-        Diameters::Constant(d) => in_range(field, d, DIAMETER),
-        Diameters::Uniform(min, max) => {
-            in_range(&format!("{field}.min"), min, DIAMETER)?;
-            in_range(&format!("{field}.max"), max, DIAMETER)?;
-            match min <= max {
-                true => Ok(()),
-                false => Err(fault(field, format!("needs min <= max (got Uniform({min:?}, {max:?}))"))),
-            }
-        }
-    }
-}
 
 /// A lattice, its fields under `at`.
 pub(super) fn check_lattice(l: &LatticeSpec, at: &str) -> Checked {
