@@ -17,7 +17,7 @@
 //! | time series CSV | [`SeriesTable`] |
 //! | mixed-type CSV log (e.g. broken bonds) | [`write_csv`] with [`CsvValue`] |
 //! | JSON (parameters, summaries) | [`write_json`] |
-//! | ParaView unstructured grid `.vtu` | [`VtuFile`] with [`DataValues`] |
+//! | ParaView unstructured grid `.vtu` (base64 appended data or text) | [`VtuFile`] with [`DataValues`], [`VtkEncoding`] |
 //! | ParaView time series `.pvd` | [`PvdCollection`] |
 //! | SVG and PNG line charts | [`Chart`], [`write_svg`], [`write_png`], [`write_svg_and_png`], [`force_displacement_chart`] |
 //!
@@ -98,4 +98,4 @@ pub use plot::{
     Chart, HLine, Marker, SVG_SIZE, Series, SeriesStyle, force_displacement_chart, write_png, write_svg,
     write_svg_and_png,
 };
-pub use vtk::{DataValues, PvdCollection, VtuFile};
+pub use vtk::{DataValues, PvdCollection, VtkEncoding, VtuFile};

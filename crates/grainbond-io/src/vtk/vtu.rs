@@ -1,76 +1,40 @@
-//! [`VtuFile`]: a VTK XML unstructured grid (`.vtu`) of points, vertex/line cells and named
-//! data arrays.
+//! [`VtuFile`]: a VTK XML unstructured grid (`.vtu`) of points, vertex/line/triangle cells and
+//! named data arrays, its arrays in base64 appended data (the default) or as text.
 
 use std::collections::HashSet;
 use std::io::{self, Write};
 use std::path::Path;
 
+use super::base64::{encode, encoded_len};
+use super::data::{DataValues, check_vec3_finite};
 use crate::IoError;
 use crate::atomic::write_atomically;
-use crate::number::{check_finite, format_f64};
 use crate::xml::{escape_attribute, forbidden_char};
 
 /// VTK cell type id of a single-point cell.
 const VTK_VERTEX: u8 = 1;
 /// VTK cell type id of a two-point line segment.
 const VTK_LINE: u8 = 3;
+/// VTK cell type id of a triangle.
+const VTK_TRIANGLE: u8 = 5;
 
-/// The values of one named data array: one entry per point (point data) or per cell (cell
-/// data).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum DataValues<'a> {
-    /// Scalars written as `Float64` (radius, force, damage, ...); must be finite.
-    F64(&'a [f64]),
-    /// Scalars written as `Int32` (signed flags, ...).
-    I32(&'a [i32]),
-    /// Scalars written as `UInt32` (group ids, counts, ...).
-    U32(&'a [u32]),
-    /// 3-vectors written as `Float64` with three components (velocity, force vector, ...);
-    /// must be finite.
-    Vec3(&'a [[f64; 3]]),
-}
+/// Bytes of the header before each array's data in the appended section: its byte count as
+/// a `UInt64` (the file's `header_type`).
+const HEADER_BYTES: usize = 8;
 
-impl DataValues<'_> {
-    /// Number of entries (tuples), i.e. the point or cell count the array must match.
-    pub fn len(&self) -> usize {
-        match self {
-            DataValues::F64(v) => v.len(),
-            DataValues::I32(v) => v.len(),
-            DataValues::U32(v) => v.len(),
-            DataValues::Vec3(v) => v.len(),
-        }
-    }
-
-    /// Whether the array has no entries.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    fn vtk_type(&self) -> &'static str {
-        match self {
-            DataValues::F64(_) | DataValues::Vec3(_) => "Float64",
-            DataValues::I32(_) => "Int32",
-            DataValues::U32(_) => "UInt32",
-        }
-    }
-
-    /// Checks that float arrays hold only finite values; `what` names the array.
-    fn check_finite(&self, path: &Path, what: impl FnOnce() -> String) -> Result<(), IoError> {
-        match self {
-            DataValues::F64(v) => check_finite(path, what, v.iter().copied()),
-            DataValues::Vec3(v) => check_vec3_finite(path, what, v),
-            DataValues::I32(_) | DataValues::U32(_) => Ok(()),
-        }
-    }
-
-    fn write_values(&self, w: &mut dyn Write) -> io::Result<()> {
-        match self {
-            DataValues::F64(v) => write_scalars(w, v.iter().map(|x| format_f64(*x))),
-            DataValues::I32(v) => write_scalars(w, v.iter()),
-            DataValues::U32(v) => write_scalars(w, v.iter()),
-            DataValues::Vec3(v) => write_vec3(w, v),
-        }
-    }
+/// How a `.vtu` file holds its arrays.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum VtkEncoding {
+    /// Raw little-endian bytes in one `<AppendedData encoding="base64">` section at the end of
+    /// the file, each array a `UInt64` byte count then its data, both base64-encoded (apart,
+    /// as VTK's own writer does); each `DataArray` gives its `offset` in characters from the
+    /// section's leading `_`. Floats keep their exact bits; a third of the size of the text
+    /// and far quicker to write. The default.
+    #[default]
+    Base64,
+    /// Text (`format="ascii"`), each float in its shortest round-trip form: for diffing and
+    /// reading by eye.
+    Ascii,
 }
 
 /// A named array as stored in the grid.
@@ -84,12 +48,14 @@ struct NamedArray<'a> {
 ///
 /// Cells are numbered vertices first (when [`vertex_per_point`](Self::vertex_per_point) is
 /// set, cell `i` is the vertex at point `i`), then the line cells in the order given to
-/// [`lines`](Self::lines). Cell data arrays need one value per cell in that order.
+/// [`lines`](Self::lines), then the triangles of [`triangles`](Self::triangles). Cell data
+/// arrays need one value per cell in that order. The arrays go into base64 appended data
+/// unless [`encoding`](Self::encoding) asks for text ([`VtkEncoding`]).
 ///
 /// Nothing is checked until [`write`](Self::write), which validates everything first (finite
-/// coordinates and float values, line indices within the point count, each array's length
-/// equal to the point or cell count, unique non-empty names) and writes nothing when any check
-/// fails.
+/// coordinates and float values, line and triangle indices within the point count, each
+/// array's length equal to the point or cell count, unique non-empty names) and writes nothing
+/// when any check fails.
 ///
 /// ```
 /// use grainbond_io::{DataValues, VtuFile};
@@ -131,14 +97,30 @@ pub struct VtuFile<'a> {
     points: &'a [[f64; 3]],
     vertex_per_point: bool,
     lines: &'a [[u32; 2]],
+    triangles: &'a [[u32; 3]],
     point_data: Vec<NamedArray<'a>>,
     cell_data: Vec<NamedArray<'a>>,
+    encoding: VtkEncoding,
 }
 
 impl<'a> VtuFile<'a> {
     /// A grid over `points` (x, y, z), with no cells and no data yet.
     pub fn new(points: &'a [[f64; 3]]) -> Self {
-        VtuFile { points, vertex_per_point: false, lines: &[], point_data: Vec::new(), cell_data: Vec::new() }
+        VtuFile {
+            points,
+            vertex_per_point: false,
+            lines: &[],
+            triangles: &[],
+            point_data: Vec::new(),
+            cell_data: Vec::new(),
+            encoding: VtkEncoding::default(),
+        }
+    }
+
+    /// How the arrays are written: base64 appended data by default, or text.
+    pub fn encoding(&mut self, encoding: VtkEncoding) -> &mut Self {
+        self.encoding = encoding;
+        self
     }
 
     /// Adds one vertex cell (`VTK_VERTEX`) per point, so ParaView renders the points (e.g.
@@ -154,13 +136,21 @@ impl<'a> VtuFile<'a> {
         self
     }
 
+    /// Sets the triangle cells (`VTK_TRIANGLE`), each three point indices counter-clockwise
+    /// about its normal (e.g. the facets of a wall).
+    pub fn triangles(&mut self, triangles: &'a [[u32; 3]]) -> &mut Self {
+        self.triangles = triangles;
+        self
+    }
+
     /// Adds a named point data array (one entry per point).
     pub fn point_data(&mut self, name: impl Into<String>, values: DataValues<'a>) -> &mut Self {
         self.point_data.push(NamedArray { name: name.into(), values });
         self
     }
 
-    /// Adds a named cell data array (one entry per cell: vertices first, then lines).
+    /// Adds a named cell data array (one entry per cell: vertices first, then lines, then
+    /// triangles).
     pub fn cell_data(&mut self, name: impl Into<String>, values: DataValues<'a>) -> &mut Self {
         self.cell_data.push(NamedArray { name: name.into(), values });
         self
@@ -171,9 +161,9 @@ impl<'a> VtuFile<'a> {
         self.points.len()
     }
 
-    /// Number of cells: the vertex cells (if any) plus the line cells.
+    /// Number of cells: the vertex cells (if any), the line cells and the triangles.
     pub fn number_of_cells(&self) -> usize {
-        self.vertex_count() + self.lines.len()
+        self.vertex_count() + self.lines.len() + self.triangles.len()
     }
 
     fn vertex_count(&self) -> usize {
@@ -191,10 +181,11 @@ impl<'a> VtuFile<'a> {
         let invalid = |reason| IoError::Invalid { path: path.to_path_buf(), reason };
         check_vec3_finite(path, || "points".to_owned(), self.points)?;
         let n_points = self.points.len();
-        if let Some((line, point)) = self.lines.iter().enumerate().find_map(|(i, pair)| {
-            pair.iter().find(|&&p| usize::try_from(p).map_or(true, |p| p >= n_points)).map(|&p| (i, p))
-        }) {
-            return Err(invalid(format!("line {line} refers to point {point}, but there are only {n_points} points")));
+        let outside = |cell: &[u32]| cell.iter().find(|&&p| usize::try_from(p).map_or(true, |p| p >= n_points)).copied();
+        let lines = self.lines.iter().enumerate().map(|(i, c)| ("line", i, outside(c)));
+        let triangles = self.triangles.iter().enumerate().map(|(i, c)| ("triangle", i, outside(c)));
+        if let Some((kind, k, Some(point))) = lines.chain(triangles).find(|c| c.2.is_some()) {
+            return Err(invalid(format!("{kind} {k} refers to point {point}, but there are only {n_points} points")));
         }
         for (section, arrays, expected) in
             [("point data", &self.point_data, n_points), ("cell data", &self.cell_data, self.number_of_cells())]
@@ -225,7 +216,39 @@ impl<'a> VtuFile<'a> {
         Ok(())
     }
 
+    /// The cells' `connectivity`, `offsets` and `types`.
+    fn cells(&self) -> (Vec<i64>, Vec<i64>, Vec<u8>) {
+        let vertices = self.vertex_count();
+        let mut connectivity: Vec<i64> = (0..vertices as i64).collect();
+        connectivity.extend(self.lines.iter().flatten().chain(self.triangles.iter().flatten()).map(|&p| i64::from(p)));
+        let mut offsets: Vec<i64> = (1..=vertices as i64).collect();
+        let mut end = vertices as i64;
+        for size in std::iter::repeat_n(2, self.lines.len()).chain(std::iter::repeat_n(3, self.triangles.len())) {
+            end += size;
+            offsets.push(end);
+        }
+        let mut types = vec![VTK_VERTEX; vertices];
+        types.extend(std::iter::repeat_n(VTK_LINE, self.lines.len()));
+        types.extend(std::iter::repeat_n(VTK_TRIANGLE, self.triangles.len()));
+        (connectivity, offsets, types)
+    }
+
     fn write_xml(&self, w: &mut dyn Write) -> io::Result<()> {
+        let (connectivity, offsets, types) = self.cells();
+        let named = |section, arrays: &[NamedArray<'a>]| -> Vec<Array<'a>> {
+            arrays.iter().map(|a| Array { section, name: escape_attribute(&a.name), values: a.values }).collect()
+        };
+        let mut arrays = named(Section::PointData, &self.point_data);
+        arrays.extend(named(Section::CellData, &self.cell_data));
+        arrays.push(Array { section: Section::Points, name: "Points".into(), values: DataValues::Vec3(self.points) });
+        for (name, values) in [
+            ("connectivity", DataValues::I64(&connectivity)),
+            ("offsets", DataValues::I64(&offsets)),
+            ("types", DataValues::U8(&types)),
+        ] {
+            arrays.push(Array { section: Section::Cells, name: name.into(), values });
+        }
+
         writeln!(w, r#"<?xml version="1.0"?>"#)?;
         writeln!(
             w,
@@ -238,85 +261,71 @@ impl<'a> VtuFile<'a> {
             self.number_of_points(),
             self.number_of_cells()
         )?;
-        for (tag, arrays) in [("PointData", &self.point_data), ("CellData", &self.cell_data)] {
-            writeln!(w, "      <{tag}>")?;
-            for array in arrays {
-                let components = match array.values {
-                    DataValues::Vec3(_) => r#" NumberOfComponents="3""#,
-                    _ => "",
+        let mut offset = 0;
+        for section in [Section::PointData, Section::CellData, Section::Points, Section::Cells] {
+            writeln!(w, "      <{}>", section.tag())?;
+            for array in arrays.iter().filter(|a| a.section == section) {
+                let components = match array.values.components() {
+                    1 => String::new(),
+                    n => format!(r#" NumberOfComponents="{n}""#),
                 };
-                write_array(w, array.values.vtk_type(), &escape_attribute(&array.name), components, |w| {
-                    array.values.write_values(w)
-                })?;
+                let start = format!(r#"        <DataArray type="{}" Name="{}"{components}"#, array.values.vtk_type(), array.name);
+                match self.encoding {
+                    VtkEncoding::Ascii => {
+                        writeln!(w, r#"{start} format="ascii">"#)?;
+                        array.values.write_ascii(w)?;
+                        writeln!(w, "        </DataArray>")?;
+                    }
+                    VtkEncoding::Base64 => {
+                        writeln!(w, r#"{start} format="appended" offset="{offset}"/>"#)?;
+                        offset += encoded_len(HEADER_BYTES) + encoded_len(array.values.byte_len());
+                    }
+                }
             }
-            writeln!(w, "      </{tag}>")?;
+            writeln!(w, "      </{}>", section.tag())?;
         }
-
-        writeln!(w, "      <Points>")?;
-        write_array(w, "Float64", "Points", r#" NumberOfComponents="3""#, |w| write_vec3(w, self.points))?;
-        writeln!(w, "      </Points>")?;
-
-        let vertex_count = self.vertex_count();
-        writeln!(w, "      <Cells>")?;
-        write_array(w, "Int64", "connectivity", "", |w| {
-            let vertices = (0..vertex_count).map(|i| i as u64);
-            let lines = self.lines.iter().flatten().map(|&p| u64::from(p));
-            write_scalars(w, vertices.chain(lines))
-        })?;
-        write_array(w, "Int64", "offsets", "", |w| {
-            let vertices = (1..=vertex_count).map(|i| i as u64);
-            let lines = (1..=self.lines.len()).map(|i| (vertex_count + 2 * i) as u64);
-            write_scalars(w, vertices.chain(lines))
-        })?;
-        write_array(w, "UInt8", "types", "", |w| {
-            let vertices = std::iter::repeat_n(VTK_VERTEX, vertex_count);
-            let lines = std::iter::repeat_n(VTK_LINE, self.lines.len());
-            write_scalars(w, vertices.chain(lines))
-        })?;
-        writeln!(w, "      </Cells>")?;
         writeln!(w, "    </Piece>")?;
         writeln!(w, "  </UnstructuredGrid>")?;
+        if self.encoding == VtkEncoding::Base64 {
+            write!(w, "  <AppendedData encoding=\"base64\">\n   _")?;
+            let (mut bytes, mut text) = (Vec::new(), Vec::new());
+            for array in &arrays {
+                bytes.clear();
+                text.clear();
+                encode(&(array.values.byte_len() as u64).to_le_bytes(), &mut text);
+                array.values.extend_bytes(&mut bytes);
+                encode(&bytes, &mut text);
+                w.write_all(&text)?;
+            }
+            writeln!(w, "\n  </AppendedData>")?;
+        }
         writeln!(w, "</VTKFile>")
     }
 }
 
-/// Checks 3-vectors for finiteness; the error index is the tuple (point/cell) index.
-fn check_vec3_finite(path: &Path, what: impl FnOnce() -> String, values: &[[f64; 3]]) -> Result<(), IoError> {
-    match values.iter().enumerate().find_map(|(i, v)| v.iter().find(|x| !x.is_finite()).map(|&x| (i, x))) {
-        None => Ok(()),
-        Some((index, value)) => Err(IoError::NonFinite { path: path.to_path_buf(), what: what(), index, value }),
-    }
+/// The sections of a piece that hold data arrays, in the order of the file.
+#[derive(Clone, Copy, PartialEq)]
+enum Section {
+    PointData,
+    CellData,
+    Points,
+    Cells,
 }
 
-/// Writes one ASCII `DataArray` element; `escaped_name` must already be attribute-escaped.
-fn write_array(
-    w: &mut dyn Write,
-    vtk_type: &str,
-    escaped_name: &str,
-    extra_attributes: &str,
-    values: impl FnOnce(&mut dyn Write) -> io::Result<()>,
-) -> io::Result<()> {
-    writeln!(w, r#"        <DataArray type="{vtk_type}" Name="{escaped_name}"{extra_attributes} format="ascii">"#)?;
-    values(w)?;
-    writeln!(w, "        </DataArray>")
-}
-
-/// Scalars, space-separated, eight to a line.
-fn write_scalars<T: std::fmt::Display>(w: &mut dyn Write, values: impl IntoIterator<Item = T>) -> io::Result<()> {
-    for (i, value) in values.into_iter().enumerate() {
-        let separator = if i % 8 == 0 { "          " } else { " " };
-        if i > 0 && i % 8 == 0 {
-            writeln!(w)?;
+impl Section {
+    fn tag(self) -> &'static str {
+        match self {
+            Section::PointData => "PointData",
+            Section::CellData => "CellData",
+            Section::Points => "Points",
+            Section::Cells => "Cells",
         }
-        write!(w, "{separator}{value}")?;
     }
-    writeln!(w)
 }
 
-/// 3-vectors, one tuple per line.
-fn write_vec3(w: &mut dyn Write, values: &[[f64; 3]]) -> io::Result<()> {
-    for [x, y, z] in values {
-        writeln!(w, "          {} {} {}", format_f64(*x), format_f64(*y), format_f64(*z))?;
-    }
-    Ok(())
+/// One array of the file: where it goes, its name (attribute-escaped) and its values.
+struct Array<'a> {
+    section: Section,
+    name: String,
+    values: DataValues<'a>,
 }
