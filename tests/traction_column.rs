@@ -48,7 +48,7 @@ fn column(stages: &str, vtk: &str) -> Scene {
             Remove((walls: ["bottom", "top"])),
             {stages}
         ],
-        output: (vtk_interval: {vtk}, plot: false, final_checkpoint: false),
+        output: (vtk_interval: {vtk}, vtk_format: Ascii, plot: false, final_checkpoint: false),
     )"#
     ))
 }
@@ -133,7 +133,9 @@ fn pulled_column_fails_and_logs_every_broken_bond() {
     check_vtk(dir.path(), 300);
 }
 
-/// Reads every .vtu of the run with roxmltree and checks the VTK XML structure.
+/// Reads every .vtu of the run (text, `vtk_format: Ascii`) with roxmltree and checks the VTK
+/// XML structure: the particle and bond frames over the particles, the walls' (two planes,
+/// each a square of two triangles) while the walls are there.
 fn check_vtk(dir: &std::path::Path, particles: usize) {
     let vtk = dir.join("vtk");
     let mut frames = 0;
@@ -142,7 +144,8 @@ fn check_vtk(dir: &std::path::Path, particles: usize) {
         if path.extension().is_none_or(|e| e != "vtu") {
             continue;
         }
-        frames += 1;
+        let wall = path.file_name().unwrap().to_str().unwrap().starts_with("wall_");
+        frames += usize::from(!wall);
         let text = std::fs::read_to_string(&path).unwrap();
         let doc = roxmltree::Document::parse(&text).unwrap();
         let root = doc.root_element();
@@ -151,7 +154,8 @@ fn check_vtk(dir: &std::path::Path, particles: usize) {
         let piece = doc.descendants().find(|n| n.has_tag_name("Piece")).unwrap();
         let points: usize = piece.attribute("NumberOfPoints").unwrap().parse().unwrap();
         let cells: usize = piece.attribute("NumberOfCells").unwrap().parse().unwrap();
-        assert_eq!(points, particles, "{}", path.display());
+        let expected = if wall { (4, 2) } else { (particles, cells) };
+        assert_eq!((points, cells), expected, "{}", path.display());
         for array in doc.descendants().filter(|n| n.has_tag_name("DataArray")) {
             let parent = array.parent_element().unwrap().tag_name().name();
             let components: usize = array.attribute("NumberOfComponents").map_or(1, |c| c.parse().unwrap());

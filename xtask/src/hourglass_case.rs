@@ -79,8 +79,13 @@ fn measure(args: &HourglassArgs) -> Result<HourglassResult> {
         })
         .ok_or("the hourglass drives no grip before its Load stage")?;
     scene.stages.truncate(drive);
-    scene.output =
-        OutputSettings { vtk_interval: None, checkpoint_interval: None, final_checkpoint: false, plot: false };
+    scene.output = OutputSettings {
+        vtk_interval: None,
+        checkpoint_interval: None,
+        final_checkpoint: false,
+        plot: false,
+        ..Default::default()
+    };
     let mut world = run_scene(&scene, None)?.world;
     let setup_s = setup.elapsed().as_secs_f64();
 

@@ -91,6 +91,10 @@ impl Default for HourglassSpec {
 /// insertion to place every bead, dense enough that the fall is short.
 const INSERTION_FRACTION: Real = 0.2;
 
+/// Simulated time between the ParaView snapshots of the hourglass (s): about ten frames over
+/// its 0.28 s.
+const VTK_INTERVAL: Real = 0.04;
+
 /// The group of the beads kept out of the grips by `grip_clearance`.
 const NECK_GROUP: &str = "neck";
 
@@ -290,12 +294,9 @@ impl HourglassSpec {
                 ],
             },
             stages,
-            output: OutputSettings {
-                vtk_interval: None,
-                checkpoint_interval: None,
-                final_checkpoint: true,
-                plot: true,
-            },
+            // ParaView frames every 0.04 s: the pour (from 0 to 0.24 s), the bonded sample
+            // hanging without its walls (0.28 s) and the parted sample at the end (about 0.284 s).
+            output: OutputSettings { vtk_interval: Some(VTK_INTERVAL), ..OutputSettings::default() },
             source: Default::default(),
         }
     }

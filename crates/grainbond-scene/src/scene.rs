@@ -8,13 +8,12 @@ mod settings;
 mod sources;
 mod stages;
 
-pub(crate) use read::parse_error;
-pub use settings::{Material, NeighborSettings, OutputSettings, Probe, Record, TimeStep, WallSpec};
-pub(crate) use diameters::{DiameterDraw, normal, standard_scores};
 pub use diameters::Diameters;
+pub(crate) use diameters::{DiameterDraw, normal, standard_scores};
+pub(crate) use read::parse_error;
+pub use settings::{Material, NeighborSettings, OutputSettings, Probe, Record, TimeStep, VtkFormat, WallSpec};
 pub use sources::{
-    LatticeSpec, MotionSpec, ParticleSource, ParticleSpec, RandomAxisymmetricSpec, RandomBoxSpec,
-    RandomCylinderSpec,
+    LatticeSpec, MotionSpec, ParticleSource, ParticleSpec, RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec,
 };
 pub use stages::{
     AssignStage, BondStage, HoldStage, LoadEnd, LoadStage, Region, RemoveStage, RunStage, Selection, SettleStage, Stage,

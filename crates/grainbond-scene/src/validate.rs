@@ -12,8 +12,8 @@ mod stages;
 mod values;
 
 use crate::SceneError;
-pub(crate) use diameters::check_diameters;
 use crate::scene::{ParticleSource, ParticleSpec, Probe, Scene, Stage, TimeStep};
+pub(crate) use diameters::check_diameters;
 use grainbond_contact::{ContactMaterial, NormalDamping};
 use grainbond_geom::InvalidParameter;
 use grainbond_geom::math::Real;

@@ -84,7 +84,13 @@ fn log_normal_draws_follow_the_truncated_law() {
     let mu4: Real = (0..=steps)
         .map(|k| {
             let z = a + h * k as Real;
-            let weight = if k == 0 || k == steps { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 };
+            let weight = if k == 0 || k == steps {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             weight * (z - z_mean).powi(4) * normal.pdf(z)
         })
         .sum::<Real>()
@@ -197,5 +203,8 @@ fn bad_laws_are_refused_naming_the_field_and_the_value() {
     // The generators, given the same, refuse it the same way.
     let spec = dilute_box(Diameters::Sieve(vec![(2e-3, 0.0), (3e-3, 0.9)]), 10, 1);
     let message = random_in_box(&spec).unwrap_err().to_string();
-    assert_eq!(message, "`diameters.Sieve[1].fraction`: must be 1 (got 0.9): the last point is the coarsest grain, which everything passes");
+    assert_eq!(
+        message,
+        "`diameters.Sieve[1].fraction`: must be 1 (got 0.9): the last point is the coarsest grain, which everything passes"
+    );
 }

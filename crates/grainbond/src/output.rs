@@ -1,11 +1,15 @@
 //! Files a run writes beside `series.csv` and `summary.json`: ParaView snapshots of
-//! particles and bonds, the broken-bond log, and the force-displacement plot.
+//! particles, bonds and walls, the broken-bond log, and the force-displacement plot.
+
+mod snapshots;
+mod wall_surface;
+
+pub use snapshots::{GROUPS_FILE, Snapshots, WALLS_FILE, wall_frame};
 
 use crate::traction::{LoadCurve, TractionResult};
 use crate::world::World;
 use grainbond_bond::FailureMode;
-use grainbond_geom::Slot;
-use grainbond_io::{CsvValue, DataValues, IoError, PvdCollection, VtuFile, write_csv};
+use grainbond_io::{CsvValue, IoError, write_csv};
 use std::path::{Path, PathBuf};
 
 /// The name of a failure mode in files.
@@ -15,100 +19,6 @@ pub fn mode_name(mode: FailureMode) -> &'static str {
         FailureMode::Shear => "shear",
         FailureMode::Bending => "bending",
         FailureMode::Torsion => "torsion",
-    }
-}
-
-/// The `(time, file)` entries of a ParaView collection.
-pub type CollectionEntries = Vec<(f64, String)>;
-
-/// ParaView time series of particles (`particles.pvd`) and bonds (`bonds.pvd`).
-#[derive(Debug)]
-pub struct Snapshots {
-    dir: PathBuf,
-    particles: PvdCollection,
-    bonds: PvdCollection,
-}
-
-impl Snapshots {
-    /// Starts both collections in `dir/vtk`.
-    pub fn create(dir: &Path) -> Result<Self, IoError> {
-        let dir = dir.join("vtk");
-        std::fs::create_dir_all(&dir).map_err(|source| IoError::Io { path: dir.clone(), source })?;
-        Ok(Self {
-            particles: PvdCollection::create(dir.join("particles.pvd"))?,
-            bonds: PvdCollection::create(dir.join("bonds.pvd"))?,
-            dir,
-        })
-    }
-
-    /// Continues collections in `dir/vtk` that already list these `(time, file)` entries (a
-    /// resumed run); with no entries, starts them afresh.
-    pub fn resume(dir: &Path, particles: &[(f64, String)], bonds: &[(f64, String)]) -> Result<Self, IoError> {
-        let mut snapshots = Self::create(dir)?;
-        for (time, file) in particles {
-            snapshots.particles.add(*time, &snapshots.dir.join(file))?;
-        }
-        for (time, file) in bonds {
-            snapshots.bonds.add(*time, &snapshots.dir.join(file))?;
-        }
-        Ok(snapshots)
-    }
-
-    /// The entries of both collections, for a checkpoint.
-    pub fn entries(&self) -> (CollectionEntries, CollectionEntries) {
-        let list = |c: &PvdCollection| c.entries().map(|(t, f)| (t, f.to_string())).collect();
-        (list(&self.particles), list(&self.bonds))
-    }
-
-    /// Writes one snapshot: particles (id, radius, velocity, group, broken-bond count) as vertices,
-    /// intact bonds as lines with their normal force (positive in tension), shear force and g.
-    pub fn write(&mut self, world: &World) -> Result<(), IoError> {
-        let p = &world.particles;
-        let frame = self.particles.len();
-        let points: Vec<[f64; 3]> = p.position.iter().map(|x| [x.x, x.y, x.z]).collect();
-        let velocity: Vec<[f64; 3]> = p.velocity.iter().map(|v| [v.x, v.y, v.z]).collect();
-        let mut group = vec![0u32; p.len()];
-        for (g, members) in world.groups.iter().enumerate() {
-            for &id in &members.members {
-                group[world.slot_index(id)] = g as u32 + 1;
-            }
-        }
-        let mut broken_count = vec![0u32; p.len()];
-        let (mut lines, mut normal, mut shear, mut g, mut damage) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        let ids: Vec<u32> = (0..p.len() as u32).map(|s| world.id(Slot(s)).0).collect();
-        if let Some(bonds) = &world.bonds {
-            for b in &bonds.broken {
-                broken_count[world.slot_index(b.i)] += 1;
-                broken_count[world.slot_index(b.j)] += 1;
-            }
-            for ([i, j], forces) in world.bond_forces() {
-                lines.push([i.0, j.0]);
-                normal.push(forces.normal);
-                shear.push(forces.shear.norm());
-                g.push(forces.g);
-                damage.push(forces.damage);
-            }
-        }
-        let file = self.dir.join(format!("particles_{frame:05}.vtu"));
-        VtuFile::new(&points)
-            .vertex_per_point()
-            .point_data("id", DataValues::U32(&ids))
-            .point_data("radius_m", DataValues::F64(&p.radius))
-            .point_data("velocity_m_s", DataValues::Vec3(&velocity))
-            .point_data("group", DataValues::U32(&group))
-            .point_data("broken_bonds", DataValues::U32(&broken_count))
-            .write(&file)?;
-        self.particles.add(world.time, &file)?;
-        let file = self.dir.join(format!("bonds_{frame:05}.vtu"));
-        VtuFile::new(&points)
-            .lines(&lines)
-            .cell_data("normal_force_n", DataValues::F64(&normal))
-            .cell_data("shear_force_n", DataValues::F64(&shear))
-            .cell_data("g", DataValues::F64(&g))
-            .cell_data("damage", DataValues::F64(&damage))
-            .write(&file)?;
-        self.bonds.add(world.time, &file)
     }
 }
 
@@ -174,11 +84,16 @@ fn is_run_output(name: &str) -> bool {
         || name.strip_suffix(".svg").or_else(|| name.strip_suffix(".png")).is_some_and(plot)
 }
 
-/// Whether `name` is one of the ParaView files a run writes into `vtk/`.
+/// Whether `name` is one of the ParaView files a run writes into `vtk/`: the collections
+/// `particles.pvd`, `bonds.pvd` and `wall_<k>.pvd`, their frames, and the legends.
 fn is_snapshot(name: &str) -> bool {
     let frame = |stem: &str, kind: &str| stem.strip_prefix(kind).is_some_and(is_number);
-    matches!(name, "particles.pvd" | "bonds.pvd")
-        || name.strip_suffix(".vtu").is_some_and(|s| frame(s, "particles_") || frame(s, "bonds_"))
+    let wall_frame = |stem: &str| {
+        stem.strip_prefix("wall_").and_then(|s| s.split_once('_')).is_some_and(|(k, n)| is_number(k) && is_number(n))
+    };
+    matches!(name, "particles.pvd" | "bonds.pvd" | GROUPS_FILE | WALLS_FILE)
+        || name.strip_suffix(".pvd").is_some_and(|s| frame(s, "wall_"))
+        || name.strip_suffix(".vtu").is_some_and(|s| frame(s, "particles_") || frame(s, "bonds_") || wall_frame(s))
 }
 
 fn is_number(text: &str) -> bool {
@@ -256,6 +171,8 @@ mod tests {
             assert!(!is_run_output(other), "{other}");
         }
         assert!(is_snapshot("particles_00012.vtu") && is_snapshot("bonds.pvd") && !is_snapshot("mesh.vtu"));
+        assert!(is_snapshot("wall_2.pvd") && is_snapshot("wall_2_00012.vtu") && is_snapshot("groups.csv"));
+        assert!(!is_snapshot("wall_x.pvd") && !is_snapshot("wall_2_.vtu") && !is_snapshot("wall_2.vtu"));
         assert!(is_temporary(".checkpoint.ron.a7Kx02.tmp", is_run_output));
         assert!(!is_temporary(".checkpoint.ron.tmp", is_run_output));
         assert!(!is_temporary(".checkpoint.ron.a7-x02.tmp", is_run_output));

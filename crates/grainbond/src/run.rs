@@ -95,6 +95,10 @@ struct RunnerState {
     next_checkpoint: Real,
     particle_snapshots: Vec<(Real, String)>,
     bond_snapshots: Vec<(Real, String)>,
+    /// The frames of each wall's collection (absent from a checkpoint from before walls were
+    /// drawn).
+    #[serde(default)]
+    wall_snapshots: Vec<Vec<(Real, String)>>,
     reports: Vec<StageReport>,
     curves: Vec<LoadCurve>,
     traction: Vec<TractionResult>,
@@ -138,7 +142,8 @@ fn mismatched(scene: &Scene, stage: &str) -> RunError {
 
 /// Runs every stage of `scene`; writes its outputs into `out` (if given), also when the
 /// watchdog stops the run: `series.csv`, `summary.json`, `broken_bonds.csv`, the force
-/// plots of load stages, `checkpoint.ron` and, if asked, ParaView snapshots.
+/// plots of load stages, `checkpoint.ron` and, if asked, ParaView snapshots (the last at the
+/// end of a complete run).
 pub fn run_scene(scene: &Scene, out: Option<&Path>) -> Result<RunOutcome, RunError> {
     run_scene_with(scene, out, &RunControl::default())
 }
@@ -164,6 +169,7 @@ fn fresh_state(scene: &Scene, world: &World) -> RunnerState {
         next_checkpoint: scene.output.checkpoint_interval.unwrap_or(Real::INFINITY),
         particle_snapshots: Vec::new(),
         bond_snapshots: Vec::new(),
+        wall_snapshots: Vec::new(),
         reports: Vec::new(),
         curves: Vec::new(),
         traction: Vec::new(),
@@ -252,7 +258,11 @@ fn execute_in_pool(
         std::fs::create_dir_all(dir).map_err(|source| IoError::Io { path: dir.to_path_buf(), source })?;
     }
     let snapshots = match (out, scene.output.vtk_interval) {
-        (Some(dir), Some(_)) => Some(Snapshots::resume(dir, &state.particle_snapshots, &state.bond_snapshots)?),
+        (Some(dir), Some(_)) => {
+            let walls: Vec<String> = scene.walls.keys().cloned().collect();
+            let (particles, bonds) = (&state.particle_snapshots, &state.bond_snapshots);
+            Some(Snapshots::resume(dir, scene.output.vtk_format, &walls, particles, bonds, &state.wall_snapshots)?)
+        }
         _ => None,
     };
     let recorder =
@@ -287,6 +297,9 @@ fn execute_in_pool(
     runner.progress.finish();
     if result.is_ok() && until == scene.stages.len() {
         result = runner.recorder.sample(&world, true).map_err(RunError::from);
+        if result.is_ok() {
+            result = runner.write_final_snapshot(&world);
+        }
         if result.is_ok() && scene.output.final_checkpoint {
             result = runner.write_checkpoint(&world);
         }

@@ -59,7 +59,13 @@ fn bpm_bond(spec: &mut HourglassSpec) {
 
 /// No checkpoints, plots or snapshots.
 fn silent() -> OutputSettings {
-    OutputSettings { vtk_interval: None, checkpoint_interval: None, final_checkpoint: false, plot: false }
+    OutputSettings {
+        vtk_interval: None,
+        checkpoint_interval: None,
+        final_checkpoint: false,
+        plot: false,
+        ..Default::default()
+    }
 }
 
 /// Two touching 4 mm beads of the hourglass material, bonded, the lower held, the upper held

@@ -134,8 +134,13 @@ pub fn packing(ctx: &Context, spec: &HourglassSpec) -> Result<Rc<Packing>> {
     }
     pour.stages.truncate(1);
     pour.record = Record { interval: 1e-2, probes: vec![Probe::KineticEnergy] };
-    pour.output =
-        OutputSettings { vtk_interval: None, checkpoint_interval: None, final_checkpoint: false, plot: false };
+    pour.output = OutputSettings {
+        vtk_interval: None,
+        checkpoint_interval: None,
+        final_checkpoint: false,
+        plot: false,
+        ..Default::default()
+    };
     let id = cache::fnv1a(&serde_json::to_vec(&pour)?);
     if let Some(p) = ctx.packings.borrow().get(&id) {
         return Ok(p.clone());
@@ -225,6 +230,7 @@ pub fn quiet_output() -> OutputSettings {
         checkpoint_interval: Some(CHECKPOINT_INTERVAL),
         final_checkpoint: false,
         plot: false,
+        ..Default::default()
     }
 }
 

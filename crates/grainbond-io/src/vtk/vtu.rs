@@ -28,8 +28,9 @@ pub enum VtkEncoding {
     /// Raw little-endian bytes in one `<AppendedData encoding="base64">` section at the end of
     /// the file, each array a `UInt64` byte count then its data, both base64-encoded (apart,
     /// as VTK's own writer does); each `DataArray` gives its `offset` in characters from the
-    /// section's leading `_`. Floats keep their exact bits; a third of the size of the text
-    /// and far quicker to write. The default.
+    /// section's leading `_`. Floats keep their exact bits, in 10.7 characters against up to
+    /// 24 as text (the hourglass's particle frames are 37 % smaller, its bond frames 21 %:
+    /// their Int64 connectivity takes more room than short decimal indices). The default.
     #[default]
     Base64,
     /// Text (`format="ascii"`), each float in its shortest round-trip form: for diffing and
@@ -181,7 +182,8 @@ impl<'a> VtuFile<'a> {
         let invalid = |reason| IoError::Invalid { path: path.to_path_buf(), reason };
         check_vec3_finite(path, || "points".to_owned(), self.points)?;
         let n_points = self.points.len();
-        let outside = |cell: &[u32]| cell.iter().find(|&&p| usize::try_from(p).map_or(true, |p| p >= n_points)).copied();
+        let outside =
+            |cell: &[u32]| cell.iter().find(|&&p| usize::try_from(p).map_or(true, |p| p >= n_points)).copied();
         let lines = self.lines.iter().enumerate().map(|(i, c)| ("line", i, outside(c)));
         let triangles = self.triangles.iter().enumerate().map(|(i, c)| ("triangle", i, outside(c)));
         if let Some((kind, k, Some(point))) = lines.chain(triangles).find(|c| c.2.is_some()) {
@@ -269,7 +271,11 @@ impl<'a> VtuFile<'a> {
                     1 => String::new(),
                     n => format!(r#" NumberOfComponents="{n}""#),
                 };
-                let start = format!(r#"        <DataArray type="{}" Name="{}"{components}"#, array.values.vtk_type(), array.name);
+                let start = format!(
+                    r#"        <DataArray type="{}" Name="{}"{components}"#,
+                    array.values.vtk_type(),
+                    array.name
+                );
                 match self.encoding {
                     VtkEncoding::Ascii => {
                         writeln!(w, r#"{start} format="ascii">"#)?;

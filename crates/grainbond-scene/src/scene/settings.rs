@@ -120,8 +120,12 @@ pub enum Probe {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct OutputSettings {
-    /// Simulated time between ParaView snapshots (s); `None` writes none.
+    /// Simulated time between ParaView snapshots (s), in `(0, 1e9]`; `None` (the default)
+    /// writes none. With snapshots on, the first is taken at the start and the last at the
+    /// end of the run, whatever the interval.
     pub vtk_interval: Option<Real>,
+    /// How the snapshots' `.vtu` files hold their arrays; default `Binary`.
+    pub vtk_format: VtkFormat,
     /// Simulated time between checkpoints (s); `None` writes only the final one.
     pub checkpoint_interval: Option<Real>,
     /// Write a checkpoint at the end of the run.
@@ -132,6 +136,24 @@ pub struct OutputSettings {
 
 impl Default for OutputSettings {
     fn default() -> Self {
-        Self { vtk_interval: None, checkpoint_interval: None, final_checkpoint: true, plot: true }
+        Self {
+            vtk_interval: None,
+            vtk_format: VtkFormat::default(),
+            checkpoint_interval: None,
+            final_checkpoint: true,
+            plot: true,
+        }
     }
+}
+
+/// How a ParaView `.vtu` file holds its arrays.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum VtkFormat {
+    /// Raw little-endian bytes, base64-encoded in the file's appended data: every float
+    /// exact, and smaller than `Ascii` (the hourglass's nine frames: 2.4 MB against 3.8 MB).
+    /// The default.
+    #[default]
+    Binary,
+    /// Text, every float in its shortest round-trip form: for diffing and reading by eye.
+    Ascii,
 }

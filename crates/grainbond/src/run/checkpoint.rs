@@ -134,6 +134,17 @@ impl Checkpoint {
         if !frames(&r.particle_snapshots, "particles") || !frames(&r.bond_snapshots, "bonds") {
             return refuse("particle_snapshots", "the ParaView frames are not the run's own files".into());
         }
+        // Each wall's frames: some of the snapshots', in order, while the wall was there.
+        let wall_frames = |k: usize, entries: &[(Real, String)]| {
+            let mut snapshots = r.particle_snapshots.iter().enumerate();
+            entries
+                .iter()
+                .all(|(time, file)| snapshots.any(|(n, (t, _))| t == time && *file == crate::output::wall_frame(k, n)))
+        };
+        let walls_fit = r.wall_snapshots.is_empty() || r.wall_snapshots.len() == scene.walls.len();
+        if !walls_fit || !r.wall_snapshots.iter().enumerate().all(|(k, e)| wall_frames(k, e)) {
+            return refuse("wall_snapshots", "the ParaView frames of the walls are not the run's own files".into());
+        }
         Ok(())
     }
 }

@@ -96,6 +96,14 @@ impl Runner<'_> {
         Ok(())
     }
 
+    /// Writes the snapshot of the end of the run, unless the last one was taken then.
+    pub(super) fn write_final_snapshot(&mut self, world: &World) -> Result<(), RunError> {
+        match &self.snapshots {
+            Some(snapshots) if snapshots.last_time() != Some(world.time) => self.write_snapshot(world),
+            _ => Ok(()),
+        }
+    }
+
     /// Writes `checkpoint.ron` into the output folder (atomically).
     pub(super) fn write_checkpoint(&mut self, world: &World) -> Result<(), RunError> {
         let Some(dir) = self.out else {
@@ -104,6 +112,7 @@ impl Runner<'_> {
         (self.state.recorder_next_time, self.state.rows) = self.recorder.state();
         if let Some(snapshots) = &self.snapshots {
             (self.state.particle_snapshots, self.state.bond_snapshots) = snapshots.entries();
+            self.state.wall_snapshots = snapshots.wall_entries();
         }
         let checkpoint = Checkpoint {
             format: CHECKPOINT_FORMAT,

@@ -38,10 +38,7 @@ fn expected_particles(scene: &Scene) -> Result<Vec<Expected>, Refusal> {
         let material = |name: &str| {
             scene.material_index(name, &format!("particles[{s}].material")).map_err(|e| refuse("scene", e.to_string()))
         };
-        let range = |d: &Diameters| match *d {
-            Diameters::Constant(d) => (0.5 * d, 0.5 * d),
-            Diameters::Uniform(lo, hi) => (0.5 * lo, 0.5 * hi),
-        };
+        let range = |d: &Diameters| (0.5 * d.min(), 0.5 * d.max());
         let (material, radius) = match source {
             ParticleSource::Explicit(list) => {
                 for p in list {

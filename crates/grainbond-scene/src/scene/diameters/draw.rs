@@ -61,10 +61,13 @@ impl<'a> DiameterDraw<'a> {
                     .collect();
                 let total: Real = shares.iter().sum();
                 let mut sum = 0.0;
-                let mut below: Vec<Real> = shares.iter().map(|s| {
-                    sum += s;
-                    sum / total
-                }).collect();
+                let mut below: Vec<Real> = shares
+                    .iter()
+                    .map(|s| {
+                        sum += s;
+                        sum / total
+                    })
+                    .collect();
                 if let Some(last) = below.last_mut() {
                     *last = 1.0;
                 }
