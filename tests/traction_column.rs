@@ -131,6 +131,17 @@ fn pulled_column_fails_and_logs_every_broken_bond() {
     assert_eq!(bonds.created - bonds.intact, logged);
 
     check_vtk(dir.path(), 300);
+    // The last frame is the end of the run, whatever the interval; the legends name the group
+    // numbers and the walls, drawn in the first frame only (removed before the first step).
+    let vtk = dir.path().join("vtk");
+    let read = |file: &str| std::fs::read_to_string(vtk.join(file)).unwrap();
+    let frames = read("particles.pvd");
+    let last = frames.lines().rfind(|l| l.contains("<DataSet")).unwrap();
+    let time: f64 = last.split("timestep=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap();
+    assert_eq!(time, outcome.summary.simulated_time_s);
+    assert_eq!(read("groups.csv"), "group,name\n0,none\n1,bottom\n2,top\n");
+    assert_eq!(read("walls.csv"), "wall,name,collection\n0,bottom,wall_0.pvd\n1,top,wall_1.pvd\n");
+    assert_eq!(read("wall_1.pvd").matches("<DataSet").count(), 1);
 }
 
 /// Reads every .vtu of the run (text, `vtk_format: Ascii`) with roxmltree and checks the VTK

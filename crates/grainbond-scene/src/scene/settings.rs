@@ -122,7 +122,12 @@ pub enum Probe {
 pub struct OutputSettings {
     /// Simulated time between ParaView snapshots (s), in `(0, 1e9]`; `None` (the default)
     /// writes none. With snapshots on, the first is taken at the start and the last at the
-    /// end of the run, whatever the interval.
+    /// end of the run, whatever the interval. Each writes into `vtk/` the particles (point
+    /// fields `id`, `radius_m`, `velocity_m_s`, `group`, `broken_bonds`; `group` is the
+    /// number of the last group made that holds the particle, 0 for none, and `groups.csv`
+    /// names each number), the intact bonds as lines (`normal_force_n`, `shear_force_n`, `g`,
+    /// `damage`) and each wall still in the run as a surface where it is (`wall_<k>.pvd`, `k`
+    /// its index among the walls in name order, `walls.csv` naming it).
     pub vtk_interval: Option<Real>,
     /// How the snapshots' `.vtu` files hold their arrays; default `Binary`.
     pub vtk_format: VtkFormat,
