@@ -88,7 +88,7 @@ mod tests {
         assert!((cdf(-3.0) - 0.001_349_898_031_630_095).abs() < 1e-17);
         assert!((quantile(0.975) - 1.959_963_984_540_054).abs() < 1e-14);
         assert!((quantile(1e-10) + 6.361_340_902_404_056).abs() < 1e-12);
-        assert!((mass(8.0, 9.0) - 6.219_831_985_865_830e-16).abs() < 1e-28);
+        assert!((mass(8.0, 9.0) - 6.219_831_985_865_83e-16).abs() < 1e-28);
         assert_eq!((quantile(0.0), quantile(1.0)), (Real::NEG_INFINITY, Real::INFINITY));
         for p in [1e-300, 1e-5, 0.02, 0.3, 0.5, 0.77, 0.99] {
             assert!((cdf(quantile(p)) / p - 1.0).abs() < 1e-13, "{p}");
