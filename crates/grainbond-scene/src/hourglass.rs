@@ -91,6 +91,10 @@ impl Default for HourglassSpec {
 /// insertion to place every bead, dense enough that the fall is short.
 const INSERTION_FRACTION: Real = 0.2;
 
+/// Simulated time between the ParaView snapshots of the hourglass (s): about ten frames over
+/// its 0.28 s.
+const VTK_INTERVAL: Real = 0.04;
+
 /// The group of the beads kept out of the grips by `grip_clearance`.
 const NECK_GROUP: &str = "neck";
 
@@ -103,11 +107,7 @@ impl HourglassSpec {
 
     /// Mean bead volume (m^3): `pi/6 <d^3>`.
     pub fn mean_bead_volume(&self) -> Real {
-        let mean_cube = match self.diameters {
-            Diameters::Constant(d) => d.powi(3),
-            Diameters::Uniform(lo, hi) => (hi.powi(4) - lo.powi(4)) / (4.0 * (hi - lo)),
-        };
-        PI / 6.0 * mean_cube
+        PI / 6.0 * self.diameters.mean_cube()
     }
 
     /// Number of beads that fill the device at `solid_fraction`.
@@ -264,7 +264,7 @@ impl HourglassSpec {
                 base: Vector::zeros(),
                 profile: vec![(0.0, rb), (h, r), (2.0 * h, rb), (2.0 * h + funnel_height, rb)],
                 count,
-                diameters: self.diameters,
+                diameters: self.diameters.clone(),
                 material: "glass".into(),
                 seed: self.seed,
             })],
@@ -294,12 +294,9 @@ impl HourglassSpec {
                 ],
             },
             stages,
-            output: OutputSettings {
-                vtk_interval: None,
-                checkpoint_interval: None,
-                final_checkpoint: true,
-                plot: true,
-            },
+            // ParaView frames every 0.04 s: the pour (from 0 to 0.24 s), the bonded sample
+            // hanging without its walls (0.28 s) and the parted sample at the end (about 0.284 s).
+            output: OutputSettings { vtk_interval: Some(VTK_INTERVAL), ..OutputSettings::default() },
             source: Default::default(),
         }
     }

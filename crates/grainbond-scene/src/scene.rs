@@ -2,17 +2,19 @@
 //! part of the file: the particle sources ([`ParticleSource`]), the materials, walls and run
 //! settings, the stages, and the reading of the RON text.
 
+mod diameters;
 mod read;
 mod settings;
 mod sources;
 mod stages;
 mod walls;
 
+pub use diameters::Diameters;
+pub(crate) use diameters::{DiameterDraw, normal, standard_scores};
 pub(crate) use read::parse_error;
-pub use settings::{Material, NeighborSettings, OutputSettings, Probe, Record, TimeStep, WallSpec};
+pub use settings::{Material, NeighborSettings, OutputSettings, Probe, Record, TimeStep, VtkFormat, WallSpec};
 pub use sources::{
-    Diameters, LatticeSpec, MotionSpec, ParticleSource, ParticleSpec, RandomAxisymmetricSpec, RandomBoxSpec,
-    RandomCylinderSpec,
+    LatticeSpec, MotionSpec, ParticleSource, ParticleSpec, RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec,
 };
 pub use stages::{
     AssignStage, BondStage, HoldStage, LoadEnd, LoadStage, Region, RemoveStage, RunStage, Selection, SettleStage, Stage,

@@ -6,6 +6,7 @@
 //! grids, step counts) stays finite and non-zero. The checks of the generated particle sources
 //! are in `packings`, those of the stage sequence in `stages`.
 
+mod diameters;
 mod packings;
 mod stages;
 mod values;
@@ -13,6 +14,7 @@ mod walls;
 
 use crate::SceneError;
 use crate::scene::{ParticleSource, ParticleSpec, Probe, Region, Scene, Stage, TimeStep};
+pub(crate) use diameters::check_diameters;
 use grainbond_contact::{ContactMaterial, NormalDamping};
 use grainbond_geom::InvalidParameter;
 use grainbond_geom::math::Real;

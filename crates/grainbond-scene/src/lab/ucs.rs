@@ -132,7 +132,7 @@ impl UcsSpec {
                 radius: r,
                 height: self.pour_height,
                 count: self.count,
-                diameters: self.diameters,
+                diameters: self.diameters.clone(),
                 material: "glass".into(),
                 seed: self.seed,
             })],
