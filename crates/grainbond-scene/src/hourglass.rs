@@ -10,6 +10,7 @@ use crate::scene::{
     RandomAxisymmetricSpec, Record, Region, RemoveStage, RunStage, Scene, Selection, SettleStage, Stage, TimeStep,
     WallSpec,
 };
+use crate::BondPairs;
 use grainbond_bond::BondMaterial;
 use grainbond_contact::{ContactMaterial, NormalDamping, StiffnessReading};
 use grainbond_geom::math::{Real, Vector};
@@ -215,7 +216,7 @@ impl HourglassSpec {
                 min_time: 0.1,
                 max_time: 1.5,
             }),
-            Stage::Bond(BondStage { material: "glass".into(), tolerance: 0.0 }),
+            Stage::Bond(BondStage { material: "glass".into(), tolerance: 0.0, pairs: BondPairs::Touching }),
         ];
         stages.extend(neck_stage);
         stages.extend([

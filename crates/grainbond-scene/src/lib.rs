@@ -35,6 +35,7 @@
 mod error;
 mod generate;
 mod hourglass;
+mod import;
 mod particles;
 mod scene;
 mod size;
@@ -43,5 +44,9 @@ mod validate;
 pub use error::{PackingError, SceneError};
 pub use generate::{lattice, random_in_axisymmetric, random_in_box, random_in_cylinder};
 pub use hourglass::{HourglassSpec, failure_end};
+pub use import::{
+    BondListFile, BondPairs, CsvSource, Imported, ImportedParticle, LammpsDataSource, PACKING_COLUMNS, bond_list_csv,
+    packing_csv,
+};
 pub use particles::ParticleInit;
 pub use scene::*;

@@ -53,7 +53,8 @@ impl Scene {
         self.find_material(name).map_err(|error| self.invalid(field, error.to_string()))
     }
 
-    /// Generates every particle of the scene, in source order.
+    /// Generates every particle of the scene, in source order (the order of
+    /// [`particle_ids`](Self::particle_ids), which gives their ids).
     ///
     /// It never panics nor aborts: it first counts the particles
     /// ([`particle_count`](Self::particle_count)), the generators refuse what they cannot do
@@ -90,6 +91,8 @@ impl Scene {
                     self.reserve(&mut out, usize::try_from(count).unwrap_or(usize::MAX), s)?;
                     out.extend(lattice_spheres(spec).map(at_rest(material)));
                 }
+                ParticleSource::Csv(c) => self.extend_imported(&mut out, &c.imported.particles, s)?,
+                ParticleSource::LammpsData(l) => self.extend_imported(&mut out, &l.imported.particles, s)?,
                 ParticleSource::RandomBox(spec) => {
                     let material = material(&spec.material)?;
                     self.extend_at_rest(&mut out, generated(random_in_box(spec))?, material, s)?;
@@ -124,6 +127,27 @@ impl Scene {
     ) -> Result<(), SceneError> {
         self.reserve(out, spheres.len(), s)?;
         out.extend(spheres.into_iter().map(at_rest(material)));
+        Ok(())
+    }
+
+    /// Appends the imported `particles` of source `s`.
+    fn extend_imported(
+        &self,
+        out: &mut Vec<ParticleInit>,
+        particles: &[crate::ImportedParticle],
+        s: usize,
+    ) -> Result<(), SceneError> {
+        self.reserve(out, particles.len(), s)?;
+        for (k, p) in particles.iter().enumerate() {
+            out.push(ParticleInit {
+                position: p.position,
+                radius: p.radius,
+                velocity: p.velocity,
+                spin: p.spin,
+                material: self.material_index(&p.material, &format!("particles[{s}].imported.particles[{k}].material"))?,
+                motion: p.motion.motion(),
+            });
+        }
         Ok(())
     }
 }

@@ -112,7 +112,10 @@ impl Scene {
             .particles
             .iter()
             .map(|source| match source {
-                ParticleSource::Explicit(_) | ParticleSource::Lattice(_) => 0,
+                ParticleSource::Explicit(_)
+                | ParticleSource::Lattice(_)
+                | ParticleSource::Csv(_)
+                | ParticleSource::LammpsData(_) => 0,
                 ParticleSource::RandomBox(b) => u64::from(b.count),
                 ParticleSource::RandomCylinder(c) => u64::from(c.count),
                 ParticleSource::RandomAxisymmetric(a) => u64::from(a.count),

@@ -6,6 +6,7 @@
 //! grids, step counts) stays finite and non-zero. The checks of the generated particle sources
 //! are in `packings`, those of the stage sequence in `stages`.
 
+mod imported;
 mod packings;
 mod stages;
 mod values;
@@ -102,7 +103,7 @@ impl Scene {
         }
         match self.count_particles()? {
             0 => Err(fault("particles", "the sources give no particle (accepted: at least one)")),
-            _ => Ok(()),
+            _ => self.check_ids(),
         }
     }
 
@@ -144,9 +145,10 @@ impl Scene {
                     return Err(fault(field, format!("unknown wall `{wall}`")));
                 }
                 Probe::GroupForce(group) | Probe::GroupDisplacement(group)
-                    if !self.stages.iter().any(|s| matches!(s, Stage::Assign(a) if &a.group == group)) =>
+                    if !self.stages.iter().any(|s| matches!(s, Stage::Assign(a) if &a.group == group))
+                        && !self.imported_particles().any(|p| p.group.as_ref() == Some(group)) =>
                 {
-                    return Err(fault(field, format!("no stage assigns the group `{group}`")));
+                    return Err(fault(field, format!("no stage assigns the group `{group}`, nor an imported file")));
                 }
                 _ => {}
             }
@@ -205,6 +207,8 @@ impl Scene {
             ParticleSource::RandomBox(b) => b.diameters.max(),
             ParticleSource::RandomCylinder(c) => c.diameters.max(),
             ParticleSource::RandomAxisymmetric(a) => a.diameters.max(),
+            ParticleSource::Csv(c) => 2.0 * c.imported.particles.iter().map(|p| p.radius).fold(0.0, Real::max),
+            ParticleSource::LammpsData(l) => 2.0 * l.imported.particles.iter().map(|p| p.radius).fold(0.0, Real::max),
         };
         self.particles.iter().map(source).fold(0.0, Real::max)
     }
@@ -233,6 +237,17 @@ impl Scene {
             ParticleSource::RandomAxisymmetric(a) => {
                 check_axisymmetric(a, at)?;
                 &a.material
+            }
+            ParticleSource::Csv(c) => {
+                self.check_imported(&c.imported, at)?;
+                &c.material
+            }
+            ParticleSource::LammpsData(l) => {
+                for (atom_type, material) in &l.types {
+                    self.known_material(material, &format!("{at}.types[{atom_type}]"))?;
+                }
+                self.check_imported(&l.imported, at)?;
+                &l.material
             }
         };
         self.known_material(material, &format!("{at}.material"))

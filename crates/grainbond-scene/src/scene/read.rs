@@ -19,6 +19,7 @@ impl Scene {
     pub fn from_ron_in(text: &str, file: &str, base: &Path) -> Result<Scene, SceneError> {
         let mut scene: Scene = ron::from_str(text).map_err(|e| parse_error(text, file, &e))?;
         scene.set_source(file);
+        scene.load_imports(base)?;
         scene.validate()?;
         scene.load_strength_files(base)?;
         Ok(scene)

@@ -1,6 +1,7 @@
 //! Where a scene's particles come from: particles listed one by one, lattices and random
 //! packings, and how each particle moves.
 
+use crate::import::{CsvSource, LammpsDataSource};
 use grainbond_geom::math::{Real, Vector};
 use serde::{Deserialize, Serialize};
 
@@ -18,10 +19,16 @@ pub enum ParticleSource {
     /// Random non-overlapping spheres in an upright solid of revolution (axis along z) with a
     /// piecewise-linear radius profile: cones, hourglasses, funnels.
     RandomAxisymmetric(RandomAxisymmetricSpec),
+    /// Particles read from a CSV table, their ids kept (see [`CsvSource`]).
+    Csv(CsvSource),
+    /// Particles and bonds read from a LAMMPS data file, their ids kept (see
+    /// [`LammpsDataSource`]).
+    LammpsData(LammpsDataSource),
 }
 
 impl ParticleSource {
-    /// How many particles the source gives; `None` for a lattice whose count overflows `u64`.
+    /// How many particles the source gives (an imported source: those its file gave when the
+    /// scene was read); `None` for a lattice whose count overflows `u64`.
     pub fn count(&self) -> Option<u64> {
         match self {
             ParticleSource::Explicit(list) => u64::try_from(list.len()).ok(),
@@ -32,6 +39,8 @@ impl ParticleSource {
             ParticleSource::RandomBox(b) => Some(u64::from(b.count)),
             ParticleSource::RandomCylinder(c) => Some(u64::from(c.count)),
             ParticleSource::RandomAxisymmetric(a) => Some(u64::from(a.count)),
+            ParticleSource::Csv(c) => u64::try_from(c.imported.particles.len()).ok(),
+            ParticleSource::LammpsData(l) => u64::try_from(l.imported.particles.len()).ok(),
         }
     }
 }

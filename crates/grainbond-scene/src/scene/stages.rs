@@ -54,6 +54,11 @@ pub struct BondStage {
     /// Pairs with overlap above `-tolerance` (m) are bonded.
     #[serde(default)]
     pub tolerance: Real,
+    /// Which pairs are bonded: `Touching` (default: every pair within `tolerance`), the pairs a
+    /// CSV file lists (`Csv((file: "bonds.csv"))`) or the bonds of the scene's LAMMPS data
+    /// files (`LammpsData`), each of which must lie within `tolerance`.
+    #[serde(default)]
+    pub pairs: crate::import::BondPairs,
 }
 
 /// Which particles a selection takes.

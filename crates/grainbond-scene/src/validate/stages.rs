@@ -12,7 +12,8 @@ impl Scene {
     /// material it names exists at that point of the sequence.
     pub(super) fn check_stages(&self) -> Checked {
         let mut walls: Vec<&str> = self.walls.keys().map(String::as_str).collect();
-        let mut groups: Vec<(&str, bool)> = Vec::new();
+        let imported = self.imported_groups();
+        let mut groups: Vec<(&str, bool)> = imported.iter().map(|(g, _)| (g.as_str(), false)).collect();
         for (k, stage) in self.stages.iter().enumerate() {
             let at = |kind: &str| format!("stages[{k}] ({kind})");
             match stage {
@@ -30,6 +31,7 @@ impl Scene {
                     let gap = Range::closed(0.0, MAX_BOND_GAP_DIAMETERS * self.largest_diameter(), "m");
                     in_range(&format!("{}.tolerance", at("Bond")), bond.tolerance, gap)
                         .map_err(|f| explain(f, "one diameter of the largest particle"))?;
+                    self.check_bond_pairs(&bond.pairs, &format!("{}.pairs", at("Bond")))?;
                 }
                 Stage::Assign(assign) => {
                     self.check_assign(assign, &at("Assign"), &walls, &groups)?;
