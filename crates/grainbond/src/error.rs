@@ -2,6 +2,7 @@
 
 use grainbond_bond::BondError;
 use grainbond_geom::ParticleId;
+use grainbond_geom::math::Real;
 use thiserror::Error;
 
 /// What stopped a run from outside.
@@ -79,18 +80,25 @@ pub enum RunError {
     /// An output file could not be written.
     #[error(transparent)]
     Output(#[from] grainbond_io::IoError),
+    /// The scene's bonded state cannot be exported in the format asked for (the reason).
+    #[error("cannot export: {0}")]
+    Export(String),
 }
 
 /// Why [`World::select`](crate::World::select) could not take its particles.
 #[derive(Clone, Debug, PartialEq, Eq, Error)]
 pub enum SelectionError {
     /// The selection names an id the run does not hold.
-    #[error("particle {id} does not exist (ids run from 0 to {})", .count.saturating_sub(1))]
+    #[error("particle {id} does not exist (ids run from {first} to {last}{})", if *.gaps { ", with gaps" } else { "" })]
     UnknownParticle {
         /// The id named.
         id: ParticleId,
-        /// The particles of the run, whose ids run from 0 below it.
-        count: usize,
+        /// The smallest id of the run.
+        first: ParticleId,
+        /// The largest.
+        last: ParticleId,
+        /// Whether some ids between them are not the run's (imported ids may leave gaps).
+        gaps: bool,
     },
     /// The selection takes the particles touching a wall (its name) that the run does not have.
     #[error("the wall `{0}` is not part of the run")]
@@ -109,4 +117,21 @@ pub enum BondingError {
     /// The bond material refused to bond the pairs (its message, and the error as the source).
     #[error("{0}")]
     Bonds(#[from] BondError),
+    /// A listed bond names a particle the world does not hold.
+    #[error("the listed bond names particle {0}, which the run does not hold")]
+    UnknownParticle(ParticleId),
+    /// A listed pair lies farther apart than the stage's tolerance.
+    #[error(
+        "the listed pair {i},{j} lies {gap:e} m apart, beyond the Bond stage's tolerance of {tolerance:e} m          (accepted: an overlap above -tolerance, the gap the model bonds across, docs/model.md section 4)"
+    )]
+    TooFar {
+        /// One particle's id.
+        i: ParticleId,
+        /// The other's.
+        j: ParticleId,
+        /// The gap between their surfaces (m).
+        gap: Real,
+        /// The stage's tolerance (m).
+        tolerance: Real,
+    },
 }

@@ -42,6 +42,7 @@ mod blocks;
 mod check;
 mod contacts;
 mod error;
+pub mod export;
 mod machine;
 mod mixing;
 mod output;

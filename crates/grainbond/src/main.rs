@@ -4,6 +4,7 @@
 // carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
 #![deny(clippy::unwrap_used, clippy::expect_used)]
 
+mod cli_export;
 mod cli_sweep;
 
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};
@@ -75,6 +76,12 @@ enum Command {
         #[command(flatten)]
         workers: Workers,
     },
+    /// Export a scene's bonded state: its stages up to and including its Bond stage run dry (as
+    /// `check` runs them), then the particles and bonds written into DIR, as CSV tables the
+    /// scene importers read (--csv: particles.csv, bonds.csv) or as a LAMMPS run (--lammps:
+    /// sample.data, coeffs.in and the input script in.sample, whose opening comment states the
+    /// mapping and where the codes differ).
+    Export(cli_export::ExportArgs),
     /// Run a scene over a grid of values of its fields, a parametric study: every combination
     /// of the --set values (and --seeds), the runs in parallel, each on one thread, into
     /// --out: the runs' outputs in runs/<name>/, one row per run in sweep.csv (its values and
@@ -186,6 +193,7 @@ fn main() -> ExitCode {
             check(&scene, &options, &workers).map_err(Failure::from)
         }
         Command::Resume { checkpoint, out, options } => resume_run(&checkpoint, out.as_deref(), &options),
+        Command::Export(args) => cli_export::export(&args).map_err(Failure::from),
         Command::Sweep(args) => stop_on_signals().map_err(Failure::from).and_then(|stop| {
             let matches = matches.subcommand_matches("sweep").unwrap_or(&matches);
             cli_sweep::sweep(&args, matches, stop).map_err(|(message, status)| Failure { message, status })

@@ -9,7 +9,8 @@ use crate::world::World;
 use grainbond_geom::math::Real;
 use grainbond_geom::math::Vector;
 use grainbond_io::IoError;
-use grainbond_scene::{BondStage, Probe, Scene};
+use grainbond_geom::ParticleId;
+use grainbond_scene::{BondPairs, BondStage, Probe, Scene};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::time::Instant;
@@ -125,7 +126,14 @@ pub(crate) fn bond_stage(
     let (properties, reading) = material
         .and_then(|m| m.bond.as_ref().map(|b| (b, m.contact.stiffness)))
         .ok_or_else(|| failed(format!("the material `{}` has no bond properties", bond.material)))?;
-    let count = world.activate_bonds(properties, reading, bond.tolerance).map_err(|e| failed(e.to_string()))?;
+    let listed = |pairs: &[[ParticleId; 2]], file: &str, world: &mut World| {
+        world.activate_listed_bonds(properties, reading, pairs, bond.tolerance).map_err(|e| failed(format!("{file}: {e}")))
+    };
+    let count = match &bond.pairs {
+        BondPairs::Touching => world.activate_bonds(properties, reading, bond.tolerance).map_err(|e| failed(e.to_string())),
+        BondPairs::Csv(list) => listed(&list.listed, &list.file, world),
+        BondPairs::LammpsData => listed(&scene.lammps_bonds(), "the LAMMPS data files' bonds", world),
+    }?;
     world.dt = world.time_step_for(scene);
     Ok((count, world.check_run(scene, k + 1)?))
 }
@@ -362,11 +370,7 @@ pub(crate) fn check_probes(scene: &Scene, world: &World) -> Result<(), RunError>
             return Err(grainbond_scene::SceneError::Invalid {
                 file: scene.source().to_string(),
                 field: format!("record.probes[{k}]"),
-                reason: format!(
-                    "particle {id} does not exist (the scene has {}, ids 0 to {})",
-                    world.particles.len(),
-                    world.particles.len().saturating_sub(1)
-                ),
+                reason: format!("{} (the scene has {} particles)", world.unknown_particle(*id), world.particles.len()),
             }
             .into());
         }

@@ -7,7 +7,7 @@ use crate::error::RunError;
 use crate::world::World;
 use grainbond_geom::Wall;
 use grainbond_geom::math::{Real, Vector};
-use grainbond_scene::{LoadEnd, MotionSpec, ParticleSource, Scene, SceneError, Stage, TimeStep};
+use grainbond_scene::{LoadEnd, MotionSpec, Scene, SceneError, Stage, TimeStep};
 
 /// The most steps a run may take. At 1e7 particle-steps a second, 1e12 steps of a single
 /// particle take a day; a count beyond it is a time step or a duration mistyped.
@@ -103,23 +103,6 @@ fn stage_steps(scene: &Scene, k: usize, dt: Real) -> Result<Real, RunError> {
     })
 }
 
-/// Where the field path of a scene's particle `id` lies: `particles[s][k]` of an explicit
-/// list, `particles[s]` of a generated source.
-fn particle_field(scene: &Scene, id: usize) -> String {
-    let mut first = 0u64;
-    let id = id as u64;
-    for (s, source) in scene.particles.iter().enumerate() {
-        let count = source.count().unwrap_or(u64::MAX);
-        if id - first < count {
-            return match source {
-                ParticleSource::Explicit(_) => format!("particles[{s}][{}]", id - first),
-                _ => format!("particles[{s}]"),
-            };
-        }
-        first += count;
-    }
-    "particles".to_string()
-}
 
 /// The point a wall is placed by (m).
 fn wall_anchor(wall: &Wall) -> Vector {
@@ -240,11 +223,11 @@ impl World {
         for slot in 0..p.len() {
             let distance = extent(&p.position[slot]);
             farthest = farthest.max(distance);
-            let id = self.id(grainbond_geom::Slot(slot as u32)).index();
+            let id = self.id(grainbond_geom::Slot(slot as u32));
             if distance * Real::EPSILON > RADIUS_RESOLUTION * p.radius[slot] {
                 return Err(invalid(
                     scene,
-                    particle_field(scene, id),
+                    scene.particle_field(id),
                     format!(
                         "particle {id} lies {distance:e} m from the origin, where coordinates resolve {:e} m, more \
                          than {RADIUS_RESOLUTION:e} of its radius {:e} m (accepted: within {:e} m of the origin)",
@@ -255,7 +238,7 @@ impl World {
                 ));
             }
             if let grainbond_integrate::Motion::Driven(v) = p.motion[slot] {
-                check_move(scene, format!("{}.motion", particle_field(scene, id)), v.norm(), dt, distance)?;
+                check_move(scene, format!("{}.motion", scene.particle_field(id)), v.norm(), dt, distance)?;
             }
         }
         for wall in &self.walls {

@@ -12,6 +12,7 @@ mod check;
 mod contact_pass;
 mod energy;
 mod groups;
+mod ids;
 mod resort;
 mod stability;
 mod walls;
@@ -26,30 +27,12 @@ use crate::pairs::{PairList, unbonded};
 use crate::particles::Particles;
 use grainbond_contact::{ContactHistory, PreparedMaterial};
 use grainbond_geom::math::{Real, Vector};
-use grainbond_geom::{PairForces, ParticleId, Slot, spheres_touch};
+use grainbond_geom::{PairForces, ParticleId, spheres_touch};
+use ids::{IdIndex, id_of};
 use grainbond_integrate::{Motion, kick, kick_drift_predict};
 use grainbond_neighbor::VerletList;
 use grainbond_scene::Region;
 use serde::{Deserialize, Serialize};
-
-/// The id of the particle in slot `slot`, given the slots' ids (empty: every particle in its own).
-fn id_of(ids: &[ParticleId], slot: usize) -> ParticleId {
-    ids.get(slot).copied().unwrap_or(ParticleId(slot as u32))
-}
-
-/// The slot of particle `id`, given the ids' slots (empty: every particle in its own).
-fn slot_of(slots: &[Slot], id: ParticleId) -> usize {
-    slots.get(id.index()).map_or(id.index(), |s| s.index())
-}
-
-/// The slot of each id, given the id of each slot (empty: every particle in its own).
-fn inverse(ids: &[ParticleId]) -> Vec<Slot> {
-    let mut slots = vec![Slot(0); ids.len()];
-    for (slot, id) in ids.iter().enumerate() {
-        slots[id.index()] = Slot(slot as u32);
-    }
-    slots
-}
 
 /// One particle's state, looked up by id ([`World::particle`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -135,13 +118,14 @@ pub struct World {
     /// Particles held because they left the domain (their ids), in the order they left.
     #[serde(default)]
     pub lost: Vec<ParticleId>,
-    /// The id (index in the scene) of the particle in each slot, once the particles have been
-    /// reordered along the Morton curve; empty while every particle is in its own slot.
+    /// The id (name in the scene) of the particle in each slot, once the particles have been
+    /// reordered along the Morton curve or where the scene's ids are not `0..N-1`; empty while
+    /// every particle `k` is id `k` in slot `k`.
     #[serde(default)]
     ids: Vec<ParticleId>,
-    /// The slot of each particle id, the inverse of `ids` (empty with it).
+    /// Where each id is stored, rebuilt from `ids`.
     #[serde(skip)]
-    slots: Vec<Slot>,
+    index: IdIndex,
     /// Whether the velocities and spins wait for the last step's closing half kick
     /// ([`World::step_deferring_kick`]); written only then, so other checkpoints read as before.
     #[serde(default, skip_serializing_if = "is_false")]
@@ -167,7 +151,7 @@ impl World {
     /// Rebuilds what a deserialised world does not carry: the neighbour list (the contact
     /// histories are kept by pair) and the scratch arrays.
     pub fn restore(&mut self) {
-        self.slots = inverse(&self.ids);
+        self.index = IdIndex::new(&self.ids);
         self.neighbors = VerletList::new(self.skin);
         self.predicted_velocity = self.particles.velocity.clone();
         self.predicted_spin = self.particles.spin.clone();
@@ -236,22 +220,6 @@ impl World {
     /// ([`World::step_deferring_kick`]).
     pub fn kick_pending(&self) -> bool {
         self.kick_pending
-    }
-
-    /// The id (index in the scene) of the particle in slot `slot`.
-    pub fn id(&self, slot: Slot) -> ParticleId {
-        id_of(&self.ids, slot.index())
-    }
-
-    /// The slot particle `id` is stored in now; `None` for an id the scene does not have.
-    pub fn slot(&self, id: ParticleId) -> Option<Slot> {
-        (id.index() < self.particles.len()).then(|| Slot(slot_of(&self.slots, id) as u32))
-    }
-
-    /// The slot of particle `id`, one of the world's own (its groups' members, its logs' pairs:
-    /// a world read from a checkpoint is checked against its scene first).
-    pub(crate) fn slot_index(&self, id: ParticleId) -> usize {
-        slot_of(&self.slots, id)
     }
 
     /// The state of particle `id`; `None` for an id the scene does not have.

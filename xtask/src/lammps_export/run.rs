@@ -82,7 +82,7 @@ impl Lammps {
     pub fn run(&self, sample: &Sample, pull: &Pull, dir: &Path) -> Result<Run> {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         for (name, text) in
-            [("sample.data", sample.data.as_str()), ("coeffs.in", &sample.coeffs), ("pull.in", TEMPLATE)]
+            [("sample.data", sample.data()), ("coeffs.in", sample.coeffs()), ("pull.in", TEMPLATE)]
         {
             std::fs::write(dir.join(name), text).map_err(|e| format!("{}: {e}", dir.join(name).display()))?;
         }

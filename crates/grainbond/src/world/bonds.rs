@@ -6,7 +6,7 @@ use crate::blocks::Work;
 use crate::error::BondingError;
 use grainbond_bond::{BondForces, BondMaterial, BondSite, BondStore, BrokenBond, bond_single};
 use grainbond_contact::StiffnessReading;
-use grainbond_geom::Slot;
+use grainbond_geom::{ParticleId, Slot};
 use grainbond_geom::math::Real;
 use grainbond_neighbor::linked_cell_pairs;
 use serde::{Deserialize, Serialize};
@@ -47,16 +47,58 @@ impl World {
         let ids = &self.ids;
         let sites = pairs.iter().map(|&[i, j]| {
             let (a, b) = (i as usize, j as usize);
-            let overlap = p.radius[a] + p.radius[b] - (p.position[a] - p.position[b]).norm();
-            BondSite { slots: (i, j), ids: (id_of(ids, a), id_of(ids, b)), overlap }
+            BondSite { slots: (i, j), ids: (id_of(ids, a), id_of(ids, b)), overlap: self.overlap(a, b) }
         });
         let store = material.create_bonds(sites)?;
+        Ok(self.install_bonds(store, material, reading))
+    }
+
+    /// Bonds the pairs of ids `pairs` (each once), every one of which must lie within
+    /// `tolerance` (overlap above `-tolerance`, the rule [`World::activate_bonds`] bonds by), with
+    /// `material` read under `reading`; returns the number of bonds. Refused, the world left
+    /// unbonded, where cohesion is active, an id is not the world's, or a pair lies farther
+    /// apart ([`BondingError::TooFar`]).
+    pub fn activate_listed_bonds(
+        &mut self,
+        material: &BondMaterial,
+        reading: StiffnessReading,
+        pairs: &[[ParticleId; 2]],
+        tolerance: Real,
+    ) -> Result<usize, BondingError> {
+        if self.bonds.is_some() {
+            return Err(BondingError::AlreadyActive);
+        }
+        let mut sites = Vec::with_capacity(pairs.len());
+        for &[i, j] in pairs {
+            let slot = |id| self.slot(id).map(|s| s.0).ok_or(BondingError::UnknownParticle(id));
+            let (a, b) = (slot(i)?, slot(j)?);
+            let overlap = self.overlap(a as usize, b as usize);
+            if !(overlap > -tolerance) {
+                return Err(BondingError::TooFar { i, j, gap: -overlap, tolerance });
+            }
+            let ((a, i), (b, j)) = if a < b { ((a, i), (b, j)) } else { ((b, j), (a, i)) };
+            sites.push(BondSite { slots: (a, b), ids: (i, j), overlap });
+        }
+        sites.sort_unstable_by_key(|site| site.slots);
+        self.scratch = Scratch::default();
+        let store = material.create_bonds(sites)?;
+        Ok(self.install_bonds(store, material, reading))
+    }
+
+    /// The overlap of the particles in slots `a` and `b` (m), negative for a gap.
+    fn overlap(&self, a: usize, b: usize) -> Real {
+        let p = &self.particles;
+        p.radius[a] + p.radius[b] - (p.position[a] - p.position[b]).norm()
+    }
+
+    /// Makes `store` the world's bonds, of `material` read under `reading`; returns their number.
+    fn install_bonds(&mut self, store: BondStore, material: &BondMaterial, reading: StiffnessReading) -> usize {
         let count = store.len();
         self.bonds = Some(Bonds { store, material: material.clone(), reading, broken: Vec::new() });
         self.rebuild_bond_table();
         self.refresh_pairs();
         self.evaluate_forces();
-        Ok(count)
+        count
     }
 
     /// The current forces of every intact bond, for output (evaluated without advancing it).

@@ -1,7 +1,7 @@
 //! Building a World from a scene: its particles, walls and contact materials, the neighbour
 //! list and pairs of the first configuration, its time step and first forces.
 
-use super::{Scratch, World, WorldWall};
+use super::{IdIndex, Scratch, World, WorldWall};
 use crate::error::RunError;
 use crate::mixing::mix;
 use crate::pairs::PairList;
@@ -30,12 +30,17 @@ impl World {
 
     /// Builds the world of a scene, with the time step it asks for, without judging it; a
     /// scene whose estimated memory exceeds the machine's is refused before anything is
-    /// allocated.
+    /// allocated. The groups its imported particles name are made, in the order they first
+    /// appear, as Assign stages would make them.
     pub fn build(scene: &Scene) -> Result<World, RunError> {
         if let Some(memory) = crate::machine::memory() {
             scene.check_memory(memory)?;
         }
         let init = scene.build_particles()?;
+        let mut ids = scene.particle_ids()?;
+        if ids.iter().enumerate().all(|(k, id)| id.index() == k) {
+            ids = Vec::new();
+        }
         let density: Vec<Real> = scene.materials.values().map(|m| m.density).collect();
         let particles = Particles::new(&init, &density);
         drop(init); // before the neighbour list and pair tables: it would add to the peak
@@ -78,10 +83,13 @@ impl World {
             groups: Vec::new(),
             domain: scene.domain.clone(),
             lost: Vec::new(),
-            ids: Vec::new(),
-            slots: Vec::new(),
+            index: IdIndex::new(&ids),
+            ids,
             kick_pending: false,
         };
+        for (name, members) in scene.imported_groups() {
+            world.assign_group(&name, members);
+        }
         world.update_neighbors(None);
         world.dt = world.time_step_for(scene);
         world.evaluate_forces();

@@ -3,7 +3,8 @@
 //! checkpoint, or one whose scene belongs to another run, is refused rather than run.
 
 use super::build::contact_table;
-use super::{World, inverse};
+use super::{IdIndex, World};
+use grainbond_geom::ParticleId;
 use grainbond_geom::math::{Real, Vector};
 use grainbond_integrate::Motion;
 use grainbond_scene::{Diameters, ParticleSource, Scene, Stage};
@@ -49,6 +50,17 @@ fn expected_particles(scene: &Scene) -> Result<Vec<Expected>, Refusal> {
                 }
                 continue;
             }
+            ParticleSource::Csv(_) | ParticleSource::LammpsData(_) => {
+                let imported = match source {
+                    ParticleSource::Csv(c) => &c.imported.particles,
+                    ParticleSource::LammpsData(l) => &l.imported.particles,
+                    _ => continue,
+                };
+                for p in imported {
+                    expected.push(Expected { material: material(&p.material)?, radius: (p.radius, p.radius) });
+                }
+                continue;
+            }
             ParticleSource::Lattice(l) => (material(&l.material)?, (l.radius, l.radius)),
             ParticleSource::RandomBox(b) => (material(&b.material)?, range(&b.diameters)),
             ParticleSource::RandomCylinder(c) => (material(&c.material)?, range(&c.diameters)),
@@ -71,11 +83,14 @@ impl World {
         if count != n as u64 {
             return Err(refuse("world.particles", format!("holds {n} particles, the scene {count}")));
         }
-        self.check_particles(scene)?;
-        self.check_ids()?;
+        let ids = scene.particle_ids().map_err(|e| refuse("scene", e.to_string()))?;
+        self.check_ids(&ids)?;
+        let index = IdIndex::new(&self.ids);
+        let slot = |id: ParticleId| index.slot(id, n);
+        self.check_particles(scene, &ids, &slot)?;
         self.check_walls(scene)?;
-        self.check_interactions(scene)?;
-        self.check_groups(scene)?;
+        self.check_interactions(scene, &slot)?;
+        self.check_groups(scene, &slot)?;
         if !(self.dt > 0.0 && self.dt.is_finite()) {
             return Err(refuse("world.dt", format!("{:e} is not a positive, finite time step", self.dt)));
         }
@@ -94,7 +109,13 @@ impl World {
         Ok(())
     }
 
-    fn check_particles(&self, scene: &Scene) -> Result<(), Refusal> {
+    /// The particles' state against the scene's (`ids` its ids, `slot` where each is stored).
+    fn check_particles(
+        &self,
+        scene: &Scene,
+        ids: &[ParticleId],
+        slot: &dyn Fn(ParticleId) -> Option<usize>,
+    ) -> Result<(), Refusal> {
         let p = &self.particles;
         let n = p.len();
         let lengths = [
@@ -118,9 +139,10 @@ impl World {
         }
         let expected = expected_particles(scene)?;
         let density: Vec<Real> = scene.materials.values().map(|m| m.density).collect();
-        let slots = inverse(&self.ids);
-        for (id, expected) in expected.iter().enumerate() {
-            let i = slots.get(id).map_or(id, |s| s.index());
+        for (&id, expected) in ids.iter().zip(&expected) {
+            let Some(i) = slot(id) else {
+                return Err(refuse("world.ids", format!("holds no particle {id} of the scene")));
+            };
             let at = |field: &str| format!("world.particles.{field}[{i}] (particle {id})");
             for (name, v) in [("position", &p.position[i]), ("velocity", &p.velocity[i]), ("spin", &p.spin[i])] {
                 if !finite(v) {
@@ -156,18 +178,26 @@ impl World {
         Ok(())
     }
 
-    fn check_ids(&self) -> Result<(), Refusal> {
-        if self.ids.is_empty() {
-            return Ok(());
-        }
+    /// That the slots' ids are the scene's ids `ids`, each once (empty: the scene's ids are
+    /// `0..N-1`, each in its own slot).
+    fn check_ids(&self, ids: &[ParticleId]) -> Result<(), Refusal> {
         let n = self.particles.len();
+        if self.ids.is_empty() {
+            return match ids.iter().enumerate().all(|(k, id)| id.index() == k) {
+                true => Ok(()),
+                false => Err(refuse("world.ids", "is empty, but the scene's ids are not 0 to N-1")),
+            };
+        }
         if self.ids.len() != n {
             return Err(refuse("world.ids", format!("has {} entries for {n} particles", self.ids.len())));
         }
+        let mut scene_ids = ids.to_vec();
+        scene_ids.sort_unstable();
         let mut seen = vec![false; n];
         for (slot, id) in self.ids.iter().enumerate() {
-            if id.index() >= n || std::mem::replace(&mut seen[id.index()], true) {
-                return Err(refuse(format!("world.ids[{slot}]"), format!("{id} is out of range or repeated")));
+            let rank = scene_ids.binary_search(id);
+            if rank.map_or(true, |r| std::mem::replace(&mut seen[r], true)) {
+                return Err(refuse(format!("world.ids[{slot}]"), format!("{id} is not an id of the scene or repeated")));
             }
         }
         Ok(())
@@ -201,7 +231,7 @@ impl World {
         Ok(())
     }
 
-    fn check_interactions(&self, scene: &Scene) -> Result<(), Refusal> {
+    fn check_interactions(&self, scene: &Scene, slot: &dyn Fn(ParticleId) -> Option<usize>) -> Result<(), Refusal> {
         let n = self.particles.len();
         self.pairs.check(n).map_err(|e| refuse("world.pairs", e.to_string()))?;
         let Some(bonds) = &self.bonds else { return Ok(()) };
@@ -215,29 +245,30 @@ impl World {
         if !same {
             return Err(refuse("world.bonds.material", "is not the bond material of the scene's Bond stage"));
         }
-        if let Some(k) = bonds.broken.iter().position(|b| b.i.index() >= n || b.j.index() >= n || b.i >= b.j) {
+        if let Some(k) = bonds.broken.iter().position(|b| slot(b.i).is_none() || slot(b.j).is_none() || b.i >= b.j) {
             return Err(refuse(format!("world.bonds.broken[{k}]"), "names particles out of range"));
         }
         Ok(())
     }
 
-    fn check_groups(&self, scene: &Scene) -> Result<(), Refusal> {
-        let n = self.particles.len();
+    fn check_groups(&self, scene: &Scene, slot: &dyn Fn(ParticleId) -> Option<usize>) -> Result<(), Refusal> {
+        let imported = scene.imported_groups();
         for (g, group) in self.groups.iter().enumerate() {
             let at = format!("world.groups[{g}] (`{}`)", group.name);
-            let assigned = scene.stages.iter().any(|s| matches!(s, Stage::Assign(a) if a.group == group.name));
+            let assigned = scene.stages.iter().any(|s| matches!(s, Stage::Assign(a) if a.group == group.name))
+                || imported.iter().any(|(name, _)| *name == group.name);
             if !assigned || self.groups[..g].iter().any(|other| other.name == group.name) {
                 return Err(refuse(at, "is not a group the scene assigns, or is listed twice"));
             }
             let increasing = group.members.windows(2).all(|w| w[0] < w[1]);
-            if !increasing || group.members.last().is_some_and(|id| id.index() >= n) {
+            if !increasing || group.members.iter().any(|&id| slot(id).is_none()) {
                 return Err(refuse(at, "its members are not increasing ids of the scene's particles"));
             }
             if !finite(&group.reference_position) {
                 return Err(refuse(at, "its reference position is not finite"));
             }
         }
-        if let Some(k) = self.lost.iter().position(|id| id.index() >= n) {
+        if let Some(k) = self.lost.iter().position(|&id| slot(id).is_none()) {
             return Err(refuse(format!("world.lost[{k}]"), "names a particle out of range"));
         }
         Ok(())

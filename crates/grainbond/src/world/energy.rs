@@ -1,18 +1,12 @@
 //! What the records read of a World's energy balance: kinetic and elastic energy, and the
 //! power its surroundings put in.
 
-use super::{World, slot_of};
-use grainbond_geom::ParticleId;
+use super::World;
 use grainbond_geom::math::Real;
 use grainbond_geom::touching_spheres;
 use grainbond_integrate::Motion;
 
 impl World {
-    /// The slots of particles in id order.
-    fn slots_by_id(&self) -> impl Iterator<Item = usize> + '_ {
-        (0..self.particles.len() as u32).map(|id| slot_of(&self.slots, ParticleId(id)))
-    }
-
     /// Kinetic energy (translation and rotation) of the free particles (J), summed in id order
     /// so that it does not depend on where the particles are stored.
     pub fn kinetic_energy(&self) -> Real {

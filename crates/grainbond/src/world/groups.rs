@@ -1,7 +1,7 @@
 //! Groups and selections: the particles a scene's selection takes, named groups of them,
 //! their motion, and what a group measures (pulling force, displacement).
 
-use super::{World, id_of, slot_of};
+use super::{World, id_of};
 use crate::error::SelectionError;
 use grainbond_geom::ParticleId;
 use grainbond_geom::math::{Real, Vector};
@@ -31,10 +31,10 @@ impl World {
             ids
         };
         Ok(match selection {
-            Selection::All => (0..p.len() as u32).map(ParticleId).collect(),
+            Selection::All => self.particle_ids().collect(),
             Selection::Ids(ids) => {
-                if let Some(&id) = ids.iter().find(|i| i.index() >= p.len()) {
-                    return Err(SelectionError::UnknownParticle { id, count: p.len() });
+                if let Some(&id) = ids.iter().find(|&&i| self.slot(i).is_none()) {
+                    return Err(self.unknown_particle(id));
                 }
                 let mut chosen = ids.clone();
                 chosen.sort_unstable();
@@ -56,7 +56,7 @@ impl World {
             }
             Selection::Region(region) => ids_where(&|i| region.contains(&p.position[i])),
             Selection::AllOf(parts) => {
-                let mut chosen: Vec<ParticleId> = (0..p.len() as u32).map(ParticleId).collect();
+                let mut chosen: Vec<ParticleId> = self.particle_ids().collect();
                 for part in parts {
                     let taken = self.select(part)?;
                     chosen.retain(|i| taken.binary_search(i).is_ok());
@@ -68,13 +68,13 @@ impl World {
 
     /// The slots of a group's members, in the order of their ids.
     fn member_slots<'a>(&'a self, group: &'a Group) -> impl Iterator<Item = usize> + 'a {
-        group.members.iter().map(|&id| slot_of(&self.slots, id))
+        group.members.iter().map(|&id| self.slot_index(id))
     }
 
     /// Makes (or replaces) the group `name` of `members` (increasing ids).
     pub fn assign_group(&mut self, name: &str, members: Vec<ParticleId>) {
         let p = &self.particles;
-        let sum: Vector = members.iter().map(|&id| p.position[slot_of(&self.slots, id)]).sum();
+        let sum: Vector = members.iter().map(|&id| p.position[self.slot_index(id)]).sum();
         let reference_position = if members.is_empty() { Vector::zeros() } else { sum / members.len() as Real };
         self.groups.retain(|g| g.name != name);
         self.groups.push(Group { name: name.to_string(), members, reference_position });
@@ -89,7 +89,7 @@ impl World {
     pub fn set_motion(&mut self, members: &[ParticleId], motion: Motion) {
         self.finish_kick();
         for &id in members {
-            let i = slot_of(&self.slots, id);
+            let i = self.slot_index(id);
             self.particles.motion.set(i, motion);
             if let Some(v) = motion.prescribed_velocity() {
                 self.particles.velocity[i] = v;

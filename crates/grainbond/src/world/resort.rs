@@ -1,7 +1,7 @@
 //! The Morton re-sort: when the particles lie scattered in memory, storing them along the
 //! Morton curve and carrying everything kept by slot along, ids unchanged.
 
-use super::{World, id_of, inverse};
+use super::{IdIndex, World, id_of};
 use crate::particles::permute;
 use grainbond_geom::math::Real;
 use grainbond_neighbor::{VerletList, morton_order};
@@ -53,7 +53,7 @@ impl World {
             .flat_map(|&old| self.wall_histories[old as usize * walls..(old as usize + 1) * walls].iter().copied())
             .collect();
         self.ids = order.iter().map(|&old| id_of(&self.ids, old as usize)).collect();
-        self.slots = inverse(&self.ids);
+        self.index = IdIndex::new(&self.ids);
         if let Some(bonds) = &mut self.bonds {
             bonds.store.renumber(&new_index);
         }
