@@ -122,7 +122,8 @@ pub enum BondingError {
     UnknownParticle(ParticleId),
     /// A listed pair lies farther apart than the stage's tolerance.
     #[error(
-        "the listed pair {i},{j} lies {gap:e} m apart, beyond the Bond stage's tolerance of {tolerance:e} m          (accepted: an overlap above -tolerance, the gap the model bonds across, docs/model.md section 4)"
+        "the listed pair {i},{j} lies {gap:e} m apart, beyond the Bond stage's tolerance of {tolerance:e} m \
+         (accepted: an overlap above -tolerance, the gap the model bonds across, docs/model.md section 4)"
     )]
     TooFar {
         /// One particle's id.

@@ -151,7 +151,7 @@ impl World {
     /// Rebuilds what a deserialised world does not carry: the neighbour list (the contact
     /// histories are kept by pair) and the scratch arrays.
     pub fn restore(&mut self) {
-        self.index = IdIndex::new(&self.ids);
+        self.index_ids();
         self.neighbors = VerletList::new(self.skin);
         self.predicted_velocity = self.particles.velocity.clone();
         self.predicted_spin = self.particles.spin.clone();

@@ -73,6 +73,7 @@ impl Checkpoint {
         checkpoint.scene.set_source(format!("{file} (its scene)"));
         checkpoint.scene.validate()?;
         checkpoint.world.check_against(&checkpoint.scene).map_err(|(field, reason)| invalid(&field, reason))?;
+        checkpoint.world.index_ids();
         checkpoint.check_runner().map_err(|(field, reason)| invalid(&field, reason))?;
         // The stability limit was judged where the run judges it; a resumed run goes on as
         // the uninterrupted one would.

@@ -63,6 +63,12 @@ impl IdIndex {
 }
 
 impl World {
+    /// Rebuilds where each id is stored from the slots' ids (a world read from a checkpoint,
+    /// checked against its scene, before it answers by id).
+    pub(crate) fn index_ids(&mut self) {
+        self.index = IdIndex::new(&self.ids);
+    }
+
     /// The id of the particle in slot `slot`.
     pub fn id(&self, slot: Slot) -> ParticleId {
         id_of(&self.ids, slot.index())
