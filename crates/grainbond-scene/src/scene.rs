@@ -34,7 +34,8 @@ pub struct Scene {
     /// Named materials; particles and walls refer to them by name (each name once).
     #[serde(deserialize_with = "unique_keys")]
     pub materials: BTreeMap<String, Material>,
-    /// Where the particles come from, in order (ids follow this order).
+    /// Where the particles come from, in order: imported particles keep the ids their files
+    /// give, the others take the ids after the largest id so far ([`Scene::particle_ids`]).
     pub particles: Vec<ParticleSource>,
     /// Named walls (each name once).
     #[serde(default, deserialize_with = "unique_keys")]

@@ -1,5 +1,5 @@
 //! `cross-code`: grainbond against LAMMPS 22Jul2025 (GRANULAR + BPM packages) on the same
-//! samples, exported by `xtask/src/lammps_export.rs`: two bonded beads in pure tension and pure
+//! samples, exported by `grainbond::export::lammps`: two bonded beads in pure tension and pure
 //! shear (both profiles), and the built-in hourglass sample (`--full`), both codes under the
 //! linear-sum criterion (bpm/rotational's break rule) and bpm/rotational's shear arm (grainbond's
 //! midpoint contact point), a constant strength, the same packing,
@@ -35,8 +35,8 @@ const EQUAL_D: f64 = 4e-3;
 const CURVE_KEEP: f64 = 1e-4;
 
 /// One code's pull, read by grainbond's `LoadCurve`.
-struct Side {
-    traction: TractionResult,
+pub(super) struct Side {
+    pub(super) traction: TractionResult,
     /// Stored points (travel m, force N), up to `CURVE_KEEP`.
     curve: Vec<(f64, f64)>,
     broken_before: usize,
@@ -46,7 +46,7 @@ struct Side {
     /// the end of its load stage).
     broken_at: Vec<f64>,
     /// Slope of the rise (N/m), between a fifth and four fifths of the peak.
-    slope: Option<f64>,
+    pub(super) slope: Option<f64>,
     wall_s: f64,
 }
 
@@ -64,7 +64,7 @@ fn silent() -> OutputSettings {
 
 /// Two touching 4 mm beads of the hourglass material, bonded, the lower held, the upper held
 /// then driven along `direction` until the bond has failed.
-fn pair_scene(direction: Vector) -> Result<Scene> {
+pub(super) fn pair_scene(direction: Vector) -> Result<Scene> {
     let mut spec = HourglassSpec::default();
     bpm_bond(&mut spec);
     let material = Material {
@@ -203,13 +203,24 @@ fn force_at(curve: &[(f64, f64)], d: f64) -> Option<f64> {
 
 /// A pull of two bonded beads in both codes.
 fn pair(ctx: &Context, lammps: &Lammps, name: &str, direction: Vector) -> Result<(Side, Side, Sample)> {
-    ctx.progress(format!("bond pair in {name}: grainbond"));
-    let scene = pair_scene(direction)?;
-    let (until, diameter) = load_end(&scene)?;
-    let world = export_world(&scene)?;
+    pull_both(ctx, lammps, &format!("pair-{name}"), &pair_scene(direction)?, direction)
+}
+
+/// The pull of `scene` (bonds, then grips `lower` and `upper` held, then `upper` driven along
+/// `direction` by a load stage) in both codes, LAMMPS's run in the folder `name`.
+pub(super) fn pull_both(
+    ctx: &Context,
+    lammps: &Lammps,
+    name: &str,
+    scene: &Scene,
+    direction: Vector,
+) -> Result<(Side, Side, Sample)> {
+    ctx.progress(format!("{name}: grainbond"));
+    let (until, diameter) = load_end(scene)?;
+    let world = export_world(scene)?;
     let margin = 1e-3;
     let sample = lammps_export::export(&world, &scene.materials["glass"].contact, ["lower", "upper"], margin)?;
-    let outcome = run_scene(&scene, None)?;
+    let outcome = run_scene(scene, None)?;
     let traction = outcome.summary.traction.first().ok_or("no load stage result")?.clone();
     let curve = outcome.curves.first().ok_or("no load curve")?;
     let broken: Vec<f64> =
@@ -223,10 +234,10 @@ fn pair(ctx: &Context, lammps: &Lammps, name: &str, direction: Vector) -> Result
         broken_at: broken,
         wall_s: outcome.summary.wall_time_s,
     };
-    ctx.progress(format!("bond pair in {name}: LAMMPS"));
-    let steps = (max_travel(&until) / (V * PAIR_DT)).ceil() as u64 + 1;
+    ctx.progress(format!("{name}: LAMMPS"));
+    let steps = (max_travel(&until) / (V * sample.dt)).ceil() as u64 + 1;
     let pull = Pull { relax_steps: 0, steps, speed: V, direction: [direction.x, direction.y, direction.z] };
-    let run = lammps.run(&sample, &pull, &ctx.out.join("runs").join(ctx.check_name()).join(format!("pair-{name}")))?;
+    let run = lammps.run(&sample, &pull, &ctx.out.join("runs").join(ctx.check_name()).join(name))?;
     Ok((grainbond, lammps_side(&sample, &run, &until, diameter)?, sample))
 }
 
@@ -495,7 +506,7 @@ fn mapping_table(sample: &Sample) -> Table {
     mapping
 }
 
-fn unavailable() -> Findings {
+pub(super) fn unavailable() -> Findings {
     Findings {
         title: "grainbond against LAMMPS".into(),
         summary: "LAMMPS is not installed: nothing compared".into(),
@@ -744,7 +755,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         title: "grainbond against LAMMPS".into(),
         summary: format!("{} of {} cross-code quantities within tolerance", tests.len() - failed, tests.len()),
         method: format!(
-            "The same samples in both codes. grainbond runs its scene; `xtask/src/lammps_export.rs` writes the world \
+            "The same samples in both codes. grainbond runs its scene; `grainbond::export::lammps` writes the world \
              where the bonds were made (both grips held) as a LAMMPS data file (atom_style bpm/sphere, one bond type \
              a bond) and `data/lammps/pull.in` holds the grips for the scene's relaxation, then moves the driven grip \
              at {V:e} m/s (fix move) with the same time step, printing the pulling force (-sum of the forces on the \

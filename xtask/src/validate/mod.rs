@@ -24,6 +24,7 @@ mod damage;
 mod dt_sweep;
 mod grips;
 mod hourglass;
+mod lammps;
 mod math;
 mod parametric;
 mod report;
@@ -88,6 +89,9 @@ pub enum CheckName {
     CrossCode,
     /// The sweep: the hourglass-rate table again, and sigma_M over C, k_s/k_n and coordination.
     Parametric,
+    /// The LAMMPS export and import against LAMMPS: one bond, and a bonded lattice read from a
+    /// LAMMPS data file.
+    Lammps,
 }
 
 impl CheckName {
@@ -112,6 +116,7 @@ impl CheckName {
             CheckName::Damage => damage::run(ctx),
             CheckName::CrossCode => cross_code::run(ctx),
             CheckName::Parametric => parametric::run(ctx),
+            CheckName::Lammps => lammps::run(ctx),
         }
     }
 }
