@@ -1,8 +1,9 @@
 //! Particle identities and storage slots, as distinct types so that no API can mix them up.
 //!
-//! A [`ParticleId`] is a particle's index in its scene (the order of the scene's particle
-//! sources): the name scene files, selections, probes and outputs use, fixed for the whole
-//! run. A [`Slot`] is where the particle is stored now; a driver may store the particles
+//! A [`ParticleId`] is a particle's name in its scene: the name scene files, selections,
+//! probes and outputs use, fixed for the whole run. A scene numbers its particles `0..N-1` in
+//! the order of its sources, but for particles imported from a file, which keep the ids the file
+//! gives (gaps allowed; the sources after them continue past the largest id). A [`Slot`] is where the particle is stored now; a driver may store the particles
 //! again in another order (along a space-filling curve, say), which moves slots, never ids.
 //!
 //! ```
@@ -19,7 +20,7 @@
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-/// A particle's index in its scene: stable for the whole run, whatever the storage order.
+/// A particle's name in its scene: stable for the whole run, whatever the storage order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(transparent)]
 pub struct ParticleId(pub u32);
@@ -30,7 +31,7 @@ pub struct ParticleId(pub u32);
 pub struct Slot(pub u32);
 
 impl ParticleId {
-    /// The id as an index.
+    /// The id as a number (an index into per-particle arrays only where the ids are `0..N-1`).
     pub fn index(self) -> usize {
         self.0 as usize
     }
