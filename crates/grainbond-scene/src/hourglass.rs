@@ -5,12 +5,12 @@
 //! beads touching the lower cone are held, those touching the upper cone are pulled upward,
 //! the walls are removed, and the pulling force is recorded until the sample has failed.
 
+use crate::BondPairs;
 use crate::scene::{
     AssignStage, BondStage, Diameters, LoadEnd, LoadStage, Material, MotionSpec, OutputSettings, ParticleSource, Probe,
     RandomAxisymmetricSpec, Record, Region, RemoveStage, RunStage, Scene, Selection, SettleStage, Stage, TimeStep,
     WallSpec,
 };
-use crate::BondPairs;
 use grainbond_bond::BondMaterial;
 use grainbond_contact::{ContactMaterial, NormalDamping, StiffnessReading};
 use grainbond_geom::math::{Real, Vector};

@@ -149,6 +149,13 @@ pub enum BondPairs {
     LammpsData,
 }
 
+impl BondPairs {
+    /// Whether the stage bonds the touching pairs (the default, left out when written).
+    pub fn is_touching(&self) -> bool {
+        *self == BondPairs::Touching
+    }
+}
+
 /// A CSV file of bonded pairs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -188,7 +195,12 @@ impl Scene {
                     let text = read(self, &field, &path)?;
                     let material = |atom_type| l.types.get(&atom_type).unwrap_or(&l.material).clone();
                     let parsed = lammps::read_data(&text, &path.display().to_string(), &material);
-                    (path, parsed.map(|(imported, lines)| (imported, lines.into_iter().map(|(l, d)| (l, Some(d))).collect())))
+                    (
+                        path,
+                        parsed.map(|(imported, lines)| {
+                            (imported, lines.into_iter().map(|(l, d)| (l, Some(d))).collect())
+                        }),
+                    )
                 }
                 _ => {
                     let count = source.count().unwrap_or(0);
@@ -265,13 +277,14 @@ impl Scene {
             let mut found = None;
             let mut k = 0usize;
             let count = source.count().unwrap_or(0);
-            if ids.source(self, s, source, count, |given| {
-                if given == id && found.is_none() {
-                    found = Some(k);
-                }
-                k += 1;
-            })
-            .is_err()
+            if ids
+                .source(self, s, source, count, |given| {
+                    if given == id && found.is_none() {
+                        found = Some(k);
+                    }
+                    k += 1;
+                })
+                .is_err()
             {
                 break;
             }

@@ -144,7 +144,8 @@ impl Scene {
                 radius: p.radius,
                 velocity: p.velocity,
                 spin: p.spin,
-                material: self.material_index(&p.material, &format!("particles[{s}].imported.particles[{k}].material"))?,
+                material: self
+                    .material_index(&p.material, &format!("particles[{s}].imported.particles[{k}].material"))?,
                 motion: p.motion.motion(),
             });
         }

@@ -6,10 +6,10 @@ use crate::record::Recorder;
 use crate::run_length::{RunLength, stage_name};
 use crate::traction::{LoadCurve, TractionResult};
 use crate::world::World;
+use grainbond_geom::ParticleId;
 use grainbond_geom::math::Real;
 use grainbond_geom::math::Vector;
 use grainbond_io::IoError;
-use grainbond_geom::ParticleId;
 use grainbond_scene::{BondPairs, BondStage, Probe, Scene};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -127,10 +127,14 @@ pub(crate) fn bond_stage(
         .and_then(|m| m.bond.as_ref().map(|b| (b, m.contact.stiffness)))
         .ok_or_else(|| failed(format!("the material `{}` has no bond properties", bond.material)))?;
     let listed = |pairs: &[[ParticleId; 2]], file: &str, world: &mut World| {
-        world.activate_listed_bonds(properties, reading, pairs, bond.tolerance).map_err(|e| failed(format!("{file}: {e}")))
+        world
+            .activate_listed_bonds(properties, reading, pairs, bond.tolerance)
+            .map_err(|e| failed(format!("{file}: {e}")))
     };
     let count = match &bond.pairs {
-        BondPairs::Touching => world.activate_bonds(properties, reading, bond.tolerance).map_err(|e| failed(e.to_string())),
+        BondPairs::Touching => {
+            world.activate_bonds(properties, reading, bond.tolerance).map_err(|e| failed(e.to_string()))
+        }
         BondPairs::Csv(list) => listed(&list.listed, &list.file, world),
         BondPairs::LammpsData => listed(&scene.lammps_bonds(), "the LAMMPS data files' bonds", world),
     }?;

@@ -103,7 +103,6 @@ fn stage_steps(scene: &Scene, k: usize, dt: Real) -> Result<Real, RunError> {
     })
 }
 
-
 /// The point a wall is placed by (m).
 fn wall_anchor(wall: &Wall) -> Vector {
     match wall {

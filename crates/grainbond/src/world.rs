@@ -28,10 +28,10 @@ use crate::particles::Particles;
 use grainbond_contact::{ContactHistory, PreparedMaterial};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{PairForces, ParticleId, spheres_touch};
-use ids::{IdIndex, id_of};
 use grainbond_integrate::{Motion, kick, kick_drift_predict};
 use grainbond_neighbor::VerletList;
 use grainbond_scene::Region;
+use ids::{IdIndex, id_of};
 use serde::{Deserialize, Serialize};
 
 /// One particle's state, looked up by id ([`World::particle`]).

@@ -126,8 +126,11 @@ fn bad_imports_are_refused_naming_file_line_and_value() {
     let message = refusal(&chain_scene("Touching"), &[("packing.csv", &bad_radius)]);
     assert!(message.ends_with(&format!("{csv}:6: id 7: radius: must lie in [1e-9, 1000] m (got -0.002)")), "{message}");
     let sand = "id,x,y,z,radius,material\n1,0,0,0,0.002,glass\n2,0.004,0,0,0.002,sand\n";
-    let message = refusal(&chain_scene("Touching"), &[("packing.csv", &sand)]);
-    assert!(message.ends_with(&format!("{csv}:3: id 2: material: unknown material `sand` (known: glass)")), "{message}");
+    let message = refusal(&chain_scene("Touching"), &[("packing.csv", sand)]);
+    assert!(
+        message.ends_with(&format!("{csv}:3: id 2: material: unknown material `sand` (known: glass)")),
+        "{message}"
+    );
     let list = dir.path().join("bonds.csv").display().to_string();
     let listed = chain_scene(r#"Csv((file: "bonds.csv"))"#);
     assert_eq!(
@@ -196,14 +199,16 @@ fn lammps_material() -> String {
     let mut spec = HourglassSpec::default();
     spec.bond.criterion = grainbond_bond::Criterion::LinearSum;
     spec.bond.contact_point = grainbond_geom::ContactPoint::Midpoint;
-    let material = Material { density: spec.density, contact: spec.contact, bond: Some(spec.bond), bond_strength_file: None };
+    let material =
+        Material { density: spec.density, contact: spec.contact, bond: Some(spec.bond), bond_strength_file: None };
     ron::to_string(&material).unwrap()
 }
 
 #[test]
 fn a_lammps_export_reads_back_with_its_ids_positions_and_bonds() {
     let dir = tempfile::tempdir().unwrap();
-    let scene = scene_in(dir.path(), &LATTICE.replace("(density: 2600.0, bond: Some(()))", &lammps_material()), &[]).unwrap();
+    let scene =
+        scene_in(dir.path(), &LATTICE.replace("(density: 2600.0, bond: Some(()))", &lammps_material()), &[]).unwrap();
     let world = bonded_state(&scene).unwrap();
     write_lammps(&world, &scene, &dir.path().join("lammps")).unwrap();
     let script = std::fs::read_to_string(dir.path().join("lammps/in.sample")).unwrap();

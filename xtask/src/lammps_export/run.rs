@@ -81,9 +81,7 @@ impl Lammps {
     /// Writes `sample`, its coefficients and the script into `dir` and runs LAMMPS on one core.
     pub fn run(&self, sample: &Sample, pull: &Pull, dir: &Path) -> Result<Run> {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        for (name, text) in
-            [("sample.data", sample.data()), ("coeffs.in", sample.coeffs()), ("pull.in", TEMPLATE)]
-        {
+        for (name, text) in [("sample.data", sample.data()), ("coeffs.in", sample.coeffs()), ("pull.in", TEMPLATE)] {
             std::fs::write(dir.join(name), text).map_err(|e| format!("{}: {e}", dir.join(name).display()))?;
         }
         let c = &sample.contact;

@@ -29,7 +29,8 @@ fn material() -> Result<String> {
     let mut spec = HourglassSpec::default();
     spec.bond.criterion = Criterion::LinearSum;
     spec.bond.contact_point = ContactPoint::Midpoint;
-    let material = Material { density: spec.density, contact: spec.contact, bond: Some(spec.bond), bond_strength_file: None };
+    let material =
+        Material { density: spec.density, contact: spec.contact, bond: Some(spec.bond), bond_strength_file: None };
     Ok(ron::to_string(&material)?)
 }
 
@@ -95,7 +96,8 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let Some(lammps) = Lammps::locate()? else {
         return Ok(unavailable());
     };
-    let reference = format!("LAMMPS ({}) on the same sample: gran/hooke/history + bpm/rotational", lammps.exe().display());
+    let reference =
+        format!("LAMMPS ({}) on the same sample: gran/hooke/history + bpm/rotational", lammps.exe().display());
     let (g, l, _) = pull_both(ctx, &lammps, "bond", &pair_scene(Vector::z())?, Vector::z())?;
     let mut tests = compare("one bond in tension", &reference, &g, &l);
     let (gc, lc, sample) = pull_both(ctx, &lammps, "column", &imported_column(ctx)?, Vector::z())?;
@@ -103,7 +105,12 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let failed = tests.iter().filter(|t| t.verdict == Verdict::Fail).count();
     Ok(Findings {
         title: "LAMMPS export and import against LAMMPS".into(),
-        summary: format!("{} of {} quantities within {:.0} % of LAMMPS", tests.len() - failed, tests.len(), 100.0 * TOL),
+        summary: format!(
+            "{} of {} quantities within {:.0} % of LAMMPS",
+            tests.len() - failed,
+            tests.len(),
+            100.0 * TOL
+        ),
         method: format!(
             "Two bonded 4 mm beads pulled apart, and a {}x{}x{} bonded lattice of them written by `grainbond export \
              --lammps`, read back by a `LammpsData` source (its bonds by `pairs: LammpsData`), its bottom layer held \

@@ -177,8 +177,10 @@ pub(super) fn read_bond_list(
 /// A name fit for a CSV field: no comma, `#` or line break, no space at either end.
 fn plain(name: &str, what: &str) -> Result<(), String> {
     match name.contains([',', '#', '\n', '\r']) || name.trim() != name {
-        true => Err(format!("the {what} name `{name}` cannot be written in CSV (it holds a comma, `#`, a line \
-                             break or spaces at an end)")),
+        true => Err(format!(
+            "the {what} name `{name}` cannot be written in CSV (it holds a comma, `#`, a line \
+                             break or spaces at an end)"
+        )),
         false => Ok(()),
     }
 }
@@ -296,7 +298,10 @@ mod tests {
             read_bond_list("i,j\n5,2\n1,9\n", "b.csv", &|_| true).unwrap(),
             [[ParticleId(1), ParticleId(9)], [ParticleId(2), ParticleId(5)]]
         );
-        assert_eq!(read_bond_list("i,j\n3,3\n", "b.csv", &|_| true).unwrap_err(), "b.csv:2: the pair 3,3 bonds a particle to itself");
+        assert_eq!(
+            read_bond_list("i,j\n3,3\n", "b.csv", &|_| true).unwrap_err(),
+            "b.csv:2: the pair 3,3 bonds a particle to itself"
+        );
         assert_eq!(
             read_bond_list("i,j\n1,2\n2,1\n", "b.csv", &|_| true).unwrap_err(),
             "b.csv:3: the pair 2,1 is given twice (first at b.csv:2)"

@@ -65,9 +65,7 @@ impl Row<'_> {
     }
 
     fn integer(&self, c: usize) -> Result<u32, String> {
-        self.line.fields[c]
-            .parse()
-            .map_err(|_| self.bad(c, &format!("is not an integer from 0 to {}", u32::MAX)))
+        self.line.fields[c].parse().map_err(|_| self.bad(c, &format!("is not an integer from 0 to {}", u32::MAX)))
     }
 
     fn number(&self, c: usize) -> Result<Real, String> {
@@ -104,7 +102,11 @@ fn section_rows<'a>(
                 Some(e) => format!("{} or {} (with image flags)", columns.len(), columns.len() + e),
                 None => columns.len().to_string(),
             };
-            Err(format!("{at}: {n} fields in the {} section (accepted: {accepted}: {})", section.keyword, columns.join(" ")))
+            Err(format!(
+                "{at}: {n} fields in the {} section (accepted: {accepted}: {})",
+                section.keyword,
+                columns.join(" ")
+            ))
         })
         .collect()
 }

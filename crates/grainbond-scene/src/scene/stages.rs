@@ -57,7 +57,7 @@ pub struct BondStage {
     /// Which pairs are bonded: `Touching` (default: every pair within `tolerance`), the pairs a
     /// CSV file lists (`Csv((file: "bonds.csv"))`) or the bonds of the scene's LAMMPS data
     /// files (`LammpsData`), each of which must lie within `tolerance`.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "crate::import::BondPairs::is_touching")]
     pub pairs: crate::import::BondPairs,
 }
 

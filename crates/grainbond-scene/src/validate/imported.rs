@@ -30,7 +30,7 @@ impl Scene {
         let material = self.find_material(&p.material).map_err(|e| format!("id {}: material: {e}", p.id))?;
         let expected = self.materials.values().nth(material).map_or(Real::NAN, |m| m.density);
         match density {
-            Some(density) if !((density - expected).abs() <= DENSITY_TOLERANCE * expected) => Err(format!(
+            Some(density) if (density - expected).abs() > DENSITY_TOLERANCE * expected => Err(format!(
                 "id {}: density {density:?} kg/m^3 is not the {expected:?} kg/m^3 of its material `{}` (grainbond \
                  takes densities from materials; accepted: within a relative {DENSITY_TOLERANCE:e})",
                 p.id, p.material
@@ -42,7 +42,8 @@ impl Scene {
     /// What a source imported, its fields under `at` (`particles[2]`).
     pub(super) fn check_imported(&self, imported: &Imported, at: &str) -> Checked {
         for (k, p) in imported.particles.iter().enumerate() {
-            self.check_imported_particle(p, None).map_err(|reason| fault(format!("{at}.imported.particles[{k}]"), reason))?;
+            self.check_imported_particle(p, None)
+                .map_err(|reason| fault(format!("{at}.imported.particles[{k}]"), reason))?;
         }
         let ids: HashSet<ParticleId> = imported.particles.iter().map(|p| p.id).collect();
         check_pairs(&imported.bonds, &|id| ids.contains(&id), &format!("{at}.imported.bonds"))
@@ -95,7 +96,9 @@ fn check_pairs(pairs: &[[ParticleId; 2]], known: &dyn Fn(ParticleId) -> bool, at
         if !(known(i) && known(j)) || i >= j || (k > 0 && pairs[k - 1] >= [i, j]) {
             return Err(fault(
                 format!("{at}[{k}]"),
-                format!("the pair {i},{j} is not one of two ids of the scene, the smaller first, after the pair before"),
+                format!(
+                    "the pair {i},{j} is not one of two ids of the scene, the smaller first, after the pair before"
+                ),
             ));
         }
     }

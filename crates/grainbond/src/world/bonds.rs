@@ -6,8 +6,8 @@ use crate::blocks::Work;
 use crate::error::BondingError;
 use grainbond_bond::{BondForces, BondMaterial, BondSite, BondStore, BrokenBond, bond_single};
 use grainbond_contact::StiffnessReading;
-use grainbond_geom::{ParticleId, Slot};
 use grainbond_geom::math::Real;
+use grainbond_geom::{ParticleId, Slot};
 use grainbond_neighbor::linked_cell_pairs;
 use serde::{Deserialize, Serialize};
 
@@ -73,7 +73,7 @@ impl World {
             let slot = |id| self.slot(id).map(|s| s.0).ok_or(BondingError::UnknownParticle(id));
             let (a, b) = (slot(i)?, slot(j)?);
             let overlap = self.overlap(a as usize, b as usize);
-            if !(overlap > -tolerance) {
+            if overlap <= -tolerance {
                 return Err(BondingError::TooFar { i, j, gap: -overlap, tolerance });
             }
             let ((a, i), (b, j)) = if a < b { ((a, i), (b, j)) } else { ((b, j), (a, i)) };

@@ -197,7 +197,10 @@ impl World {
         for (slot, id) in self.ids.iter().enumerate() {
             let rank = scene_ids.binary_search(id);
             if rank.map_or(true, |r| std::mem::replace(&mut seen[r], true)) {
-                return Err(refuse(format!("world.ids[{slot}]"), format!("{id} is not an id of the scene or repeated")));
+                return Err(refuse(
+                    format!("world.ids[{slot}]"),
+                    format!("{id} is not an id of the scene or repeated"),
+                ));
             }
         }
         Ok(())
