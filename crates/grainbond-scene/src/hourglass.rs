@@ -5,6 +5,7 @@
 //! beads touching the lower cone are held, those touching the upper cone are pulled upward,
 //! the walls are removed, and the pulling force is recorded until the sample has failed.
 
+use crate::BondPairs;
 use crate::scene::{
     AssignStage, BondStage, Diameters, LoadEnd, LoadStage, Material, MotionSpec, OutputSettings, ParticleSource, Probe,
     RandomAxisymmetricSpec, Record, Region, RemoveStage, RunStage, Scene, Selection, SettleStage, Stage, TimeStep,
@@ -215,7 +216,7 @@ impl HourglassSpec {
                 min_time: 0.1,
                 max_time: 1.5,
             }),
-            Stage::Bond(BondStage { material: "glass".into(), tolerance: 0.0 }),
+            Stage::Bond(BondStage { material: "glass".into(), tolerance: 0.0, pairs: BondPairs::Touching }),
         ];
         stages.extend(neck_stage);
         stages.extend([

@@ -7,6 +7,7 @@
 //! are in `packings`, those of the stage sequence in `stages`.
 
 mod diameters;
+mod imported;
 mod packings;
 mod stages;
 mod values;
@@ -105,7 +106,7 @@ impl Scene {
         }
         match self.count_particles()? {
             0 => Err(fault("particles", "the sources give no particle (accepted: at least one)")),
-            _ => Ok(()),
+            _ => self.check_ids(),
         }
     }
 
@@ -167,9 +168,10 @@ impl Scene {
                 }
                 Probe::Coordination(region) => check_region(region, &field)?,
                 Probe::GroupForce(group) | Probe::GroupDisplacement(group) | Probe::GroupStrain(group)
-                    if !self.stages.iter().any(|s| matches!(s, Stage::Assign(a) if &a.group == group)) =>
+                    if !self.stages.iter().any(|s| matches!(s, Stage::Assign(a) if &a.group == group))
+                        && !self.imported_particles().any(|p| p.group.as_ref() == Some(group)) =>
                 {
-                    return Err(fault(field, format!("no stage assigns the group `{group}`")));
+                    return Err(fault(field, format!("no stage assigns the group `{group}`, nor an imported file")));
                 }
                 _ => {}
             }
@@ -228,6 +230,8 @@ impl Scene {
             ParticleSource::RandomBox(b) => b.diameters.max(),
             ParticleSource::RandomCylinder(c) => c.diameters.max(),
             ParticleSource::RandomAxisymmetric(a) => a.diameters.max(),
+            ParticleSource::Csv(c) => 2.0 * c.imported.particles.iter().map(|p| p.radius).fold(0.0, Real::max),
+            ParticleSource::LammpsData(l) => 2.0 * l.imported.particles.iter().map(|p| p.radius).fold(0.0, Real::max),
         };
         self.particles.iter().map(source).fold(0.0, Real::max)
     }
@@ -256,6 +260,17 @@ impl Scene {
             ParticleSource::RandomAxisymmetric(a) => {
                 check_axisymmetric(a, at)?;
                 &a.material
+            }
+            ParticleSource::Csv(c) => {
+                self.check_imported(&c.imported, at)?;
+                &c.material
+            }
+            ParticleSource::LammpsData(l) => {
+                for (atom_type, material) in &l.types {
+                    self.known_material(material, &format!("{at}.types[{atom_type}]"))?;
+                }
+                self.check_imported(&l.imported, at)?;
+                &l.material
             }
         };
         self.known_material(material, &format!("{at}.material"))

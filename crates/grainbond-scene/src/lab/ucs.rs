@@ -4,6 +4,7 @@
 //! bonded, the mould taken away and the platen eased to a seating stress, then driven down at
 //! a constant speed until the sample has failed.
 
+use crate::BondPairs;
 use crate::scene::{
     AssignStage, BondStage, CompressEnd, CompressStage, Diameters, Material, OutputSettings, ParticleSource,
     PlaceWallStage, Probe, RandomCylinderSpec, Record, Region, RemoveStage, RunStage, Scene, Selection, ServoSpec,
@@ -161,7 +162,7 @@ impl UcsSpec {
                 Stage::PlaceWall(PlaceWallStage { wall: "platen".into(), against: Selection::All, gap: 0.0 }),
                 servo(self.compaction_stress, self.diameter),
                 Stage::Run(RunStage { duration: 0.02 }),
-                Stage::Bond(BondStage { material: "glass".into(), tolerance: 2e-5 }),
+                Stage::Bond(BondStage { material: "glass".into(), tolerance: 2e-5, pairs: BondPairs::Touching }),
                 Stage::Remove(RemoveStage { walls: vec!["mould".into()] }),
                 servo(self.seating_stress, self.diameter),
                 Stage::Run(RunStage { duration: 0.01 }),
