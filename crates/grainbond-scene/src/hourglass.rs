@@ -269,10 +269,11 @@ impl HourglassSpec {
                 seed: self.seed,
             })],
             walls,
-            // The device and its funnel with a margin of two and a half of the largest beads:
-            // grains that fall off the sample once the walls are gone leave it.
+            // The device and its funnel with a margin of two and a half of the largest beads,
+            // rounded to the micrometre (12 mm, not 0.011999999999999999, for the default
+            // beads): grains that fall off the sample once the walls are gone leave it.
             domain: Some({
-                let margin = 2.5 * self.diameters.max();
+                let margin = (2.5e6 * self.diameters.max()).round() / 1e6;
                 let (side, top) = (rb + margin, 2.0 * h + funnel_height + margin);
                 Region::Box { min: Vector::new(-side, -side, -margin), max: Vector::new(side, side, top) }
             }),

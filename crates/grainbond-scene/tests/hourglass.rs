@@ -1,6 +1,6 @@
 //! Pins the hourglass scene (docs/model.md section 6): `data/scenes/hourglass.ron`, the scene the
-//! binary carries built in, is exactly what `HourglassSpec::default()` builds (run with
-//! `GRAINBOND_BLESS=1` to rewrite the file after a deliberate change), and the pour is sized
+//! binary carries built in, is exactly what `HourglassSpec::default()` builds; it is written by
+//! hand, commented, its numbers round except the few the spec computes; and the pour is sized
 //! to the paper's "over a thousand" beads: 1,000-1,500 at a solid fraction of 0.6.
 
 use grainbond_scene::{HourglassSpec, ParticleSource, Scene};
@@ -10,17 +10,66 @@ fn data_file() -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/scenes/hourglass.ron")
 }
 
+/// The lines of the two scenes written out by ron that differ: they name the fields.
+fn differences(a: &Scene, b: &Scene) -> Vec<String> {
+    let pretty = |s: &Scene| ron::ser::to_string_pretty(s, ron::ser::PrettyConfig::default()).unwrap();
+    let (a, b) = (pretty(a), pretty(b));
+    let mut out: Vec<String> = a
+        .lines()
+        .zip(b.lines())
+        .filter(|(x, y)| x != y)
+        .map(|(x, y)| format!("file `{}`, spec `{}`", x.trim(), y.trim()))
+        .collect();
+    if a.lines().count() != b.lines().count() {
+        out.push(format!("{} lines written out against {}", a.lines().count(), b.lines().count()));
+    }
+    out
+}
+
 #[test]
 fn the_data_file_is_the_default_spec() {
     let built = HourglassSpec::default().scene();
-    if std::env::var_os("GRAINBOND_BLESS").is_some() {
-        let header = "// The hourglass traction test of the seed paper (docs/model.md section 6, Table 1), built by\n\
-                      // grainbond_scene::HourglassSpec::default(); the grainbond binary carries it built in.\n";
-        let text = ron::ser::to_string_pretty(&built, ron::ser::PrettyConfig::default()).unwrap();
-        std::fs::write(data_file(), format!("{header}{text}\n")).unwrap();
-    }
     let file = Scene::from_file(&data_file()).unwrap();
-    assert_eq!(file, built, "data/scenes/hourglass.ron differs from HourglassSpec::default().scene()");
+    assert!(
+        file == built,
+        "data/scenes/hourglass.ron differs from HourglassSpec::default().scene(); edit the file (it is commented) \
+         where they differ:\n{}",
+        differences(&file, &built).join("\n")
+    );
+}
+
+/// The numbers of `text` outside comments and quotes.
+fn numbers(text: &str) -> Vec<&str> {
+    let code = text.lines().map(|line| line.split("//").next().unwrap_or(""));
+    // The pieces between quotes are texts: every other piece of a line.
+    let unquoted = code.flat_map(|line| line.split('"').step_by(2));
+    let is_number = |c: char| c.is_ascii_digit() || ".eE+-".contains(c);
+    unquoted
+        .flat_map(|piece| piece.split(move |c: char| !is_number(c)))
+        .filter(|token| token.starts_with(|c: char| c.is_ascii_digit() || c == '-') && token.parse::<f64>().is_ok())
+        .collect()
+}
+
+/// The significant digits of a number as written (`0.0405` has three, `5.1e7` two).
+fn significant_digits(number: &str) -> usize {
+    let mantissa = number.split(['e', 'E']).next().unwrap_or("");
+    let digits: String = mantissa.chars().filter(char::is_ascii_digit).collect();
+    digits.trim_matches('0').len()
+}
+
+#[test]
+fn the_data_file_is_commented_and_its_numbers_round() {
+    let text = std::fs::read_to_string(data_file()).unwrap();
+    let comments = text.lines().filter(|line| line.trim_start().starts_with("//")).count();
+    assert!(comments >= 30, "{comments} comment lines");
+    // What HourglassSpec computes: the funnel's top (the pour's volume), the domain's top
+    // above it, and the settling threshold (1e-4 m g d_mean); each is explained in the file.
+    let computed = ["0.20590116666666664", "0.21790116666666665", "3.5556113370180145e-10"];
+    let long: Vec<&str> = numbers(&text).into_iter().filter(|n| significant_digits(n) > 4).collect();
+    assert!(long.iter().all(|n| computed.contains(n)), "machine-printed numbers: {long:?}");
+    assert_eq!(long.len(), 4, "the funnel's top twice, the domain's top, the threshold: {long:?}");
+    assert_eq!((significant_digits("0.0405"), significant_digits("5.1e7"), significant_digits("1351")), (3, 2, 4));
+    assert_eq!(significant_digits("0.011999999999999999"), 17);
 }
 
 #[test]

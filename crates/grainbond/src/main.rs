@@ -4,6 +4,7 @@
 // carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
 #![deny(clippy::unwrap_used, clippy::expect_used)]
 
+mod cli_example;
 mod cli_sweep;
 
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};
@@ -20,11 +21,18 @@ use std::time::Duration;
 
 /// grainbond: discrete element simulation of cemented granular materials.
 #[derive(Parser)]
-#[command(version, about, long_about = None)]
+#[command(version, about, long_about = None, after_help = SCENES_HELP)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
 }
+
+/// What `--help` says of scene files.
+const SCENES_HELP: &str = "A scene file (RON, `//` comments allowed) is the whole experiment: materials, particles, \
+walls, time step, what is recorded, which files are written and the stages run in order (Run, Settle, Bond, Assign, \
+Remove, Load, Hold). docs/scenes.md is its reference: every field with its unit, default and accepted range. \
+`grainbond example` lists the built-in tests; `grainbond example NAME --out FILE` writes one, commented, to start \
+a new test from; `grainbond check FILE` judges it.";
 
 #[derive(Subcommand)]
 enum Command {
@@ -83,6 +91,10 @@ enum Command {
     /// (Ctrl-C stops the runs in progress with checkpoints) and run again with the same
     /// arguments, it redoes only the runs that are not complete.
     Sweep(cli_sweep::SweepArgs),
+    /// Print the commented scene file of a built-in test (`grainbond example hourglass`), or
+    /// write it to --out: a starting point for a new test, each section explained
+    /// (docs/scenes.md is the reference of every field). Without a name, lists the tests.
+    Example(cli_example::ExampleArgs),
 }
 
 /// How the idle worker threads wait.
@@ -190,6 +202,7 @@ fn main() -> ExitCode {
             let matches = matches.subcommand_matches("sweep").unwrap_or(&matches);
             cli_sweep::sweep(&args, matches, stop).map_err(|(message, status)| Failure { message, status })
         }),
+        Command::Example(args) => cli_example::example(&args, say).map_err(Failure::from),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -201,7 +214,7 @@ fn main() -> ExitCode {
 }
 
 /// The hourglass traction test the binary carries built in.
-const BUILT_IN_HOURGLASS: &str = include_str!("../../../data/scenes/hourglass.ron");
+const BUILT_IN_HOURGLASS: &str = cli_example::HOURGLASS;
 const BUILT_IN_NAME: &str = "the built-in data/scenes/hourglass.ron";
 
 fn run(path: Option<&Path>, out: &Path, options: &RunOptions) -> Result<(), Failure> {
