@@ -74,14 +74,14 @@ fn parse_as(name: &str, text: &str) -> Option<Result<(), String>> {
             }
         };
     }
-    parsers!(
+    parsers! {
         Scene, Material, ContactMaterial, StiffnessReading, NormalDamping, NormalLaw, BondMaterial, BondReference,
         ContactPoint, Criterion, ThresholdSpec, Thresholds, StrengthDistribution, Damage, Softening, FractureEnergy,
         SofteningBranch, Creep, CreepRate, ParticleSource, ParticleSpec, MotionSpec, LatticeSpec, Diameters,
         RandomBoxSpec, RandomCylinderSpec, RandomAxisymmetricSpec, WallSpec, Wall, Plane, Cylinder, Cone, Side,
         TimeStep, NeighborSettings, Region, Record, Probe, OutputSettings, Stage, RunStage, SettleStage, BondStage,
         AssignStage, Selection, RemoveStage, LoadStage, LoadEnd, HoldStage,
-    )
+    }
 }
 
 /// Why `text`, an example (`what`) of the section of type `name`, does not parse; `None` where
@@ -134,23 +134,21 @@ fn broken_examples(page: &str, format: &Registry) -> Vec<String> {
     out
 }
 
-/// The types a scene file holds today, an independent list: the tracer must reach them all.
-const KNOWN_TYPES: [&str; 49] = [
-    "Scene", "Material", "ContactMaterial", "StiffnessReading", "NormalDamping", "NormalLaw", "BondMaterial",
-    "BondReference", "ContactPoint", "Criterion", "ThresholdSpec", "Thresholds", "StrengthDistribution", "Damage",
-    "Softening", "FractureEnergy", "SofteningBranch", "Creep", "CreepRate", "ParticleSource", "ParticleSpec",
-    "MotionSpec", "LatticeSpec", "Diameters", "RandomBoxSpec", "RandomCylinderSpec", "RandomAxisymmetricSpec",
-    "WallSpec", "Wall", "Plane", "Cylinder", "Cone", "Side", "TimeStep", "NeighborSettings", "Region", "Record",
-    "Probe", "OutputSettings", "Stage", "RunStage", "SettleStage", "BondStage", "AssignStage", "Selection",
-    "RemoveStage", "LoadStage", "LoadEnd", "HoldStage",
-];
+/// The types a scene file holds today, an independent list (by name, space-separated): the
+/// tracer must reach them all.
+const KNOWN_TYPES: &str = "Scene Material ContactMaterial StiffnessReading NormalDamping NormalLaw BondMaterial \
+    BondReference ContactPoint Criterion ThresholdSpec Thresholds StrengthDistribution Damage Softening \
+    FractureEnergy SofteningBranch Creep CreepRate ParticleSource ParticleSpec MotionSpec LatticeSpec \
+    Diameters RandomBoxSpec RandomCylinderSpec RandomAxisymmetricSpec WallSpec Wall Plane Cylinder Cone \
+    Side TimeStep NeighborSettings Region Record Probe OutputSettings Stage RunStage SettleStage \
+    BondStage AssignStage Selection RemoveStage LoadStage LoadEnd HoldStage";
 
 #[test]
 fn the_tracer_reaches_every_type_and_name_of_a_scene() {
     let format = scene_format();
     let names: Vec<&str> = format.keys().copied().collect();
     eprintln!("the scene format holds {} types: {}", names.len(), names.join(", "));
-    for known in KNOWN_TYPES {
+    for known in KNOWN_TYPES.split_whitespace() {
         assert!(format.contains_key(known), "the tracer did not reach `{known}` (it found {names:?})");
     }
     // Names read off the sources: a struct's fields, a struct variant's, a nested enum's variants.

@@ -69,6 +69,8 @@ struct Tracer {
     new_variants: bool,
     /// How deep in sequences the current value lies (a guard against recursion through them).
     depth: usize,
+    /// The structs and enums being deserialized now, outermost first, for the errors.
+    path: Vec<&'static str>,
 }
 
 /// Deeper than this, sequences are made up empty.
@@ -189,7 +191,11 @@ impl<'de> de::Deserializer<'de> for &mut Tracer {
     type Error = Error;
 
     fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Error> {
-        Err(Error("a self-describing value (deserialize_any) cannot be traced".into()))
+        Err(Error(format!(
+            "a value whose type its data tells (deserialize_any: an untagged or internally tagged enum) cannot be \
+             traced; it lies in {}",
+            self.path.join(" > ")
+        )))
     }
 
     fn deserialize_bool<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
@@ -304,7 +310,10 @@ impl<'de> de::Deserializer<'de> for &mut Tracer {
         visitor: V,
     ) -> Result<V::Value, Error> {
         self.registry.insert(name, Shape::Struct(fields.to_vec()));
-        visitor.visit_seq(Elements { tracer: self, left: fields.len() })
+        self.path.push(name);
+        let value = visitor.visit_seq(Elements { tracer: &mut *self, left: fields.len() });
+        self.path.pop();
+        value
     }
 
     fn deserialize_enum<V: Visitor<'de>>(
@@ -322,7 +331,9 @@ impl<'de> de::Deserializer<'de> for &mut Tracer {
         let chosen = self.choose(name, variants.len());
         let variant = variants.get(chosen).ok_or_else(|| Error(format!("enum `{name}` has no variant")))?;
         self.stack.push((name, chosen));
+        self.path.push(name);
         let value = visitor.visit_enum(Variant { tracer: &mut *self, enum_name: name, name: variant });
+        self.path.pop();
         self.stack.pop();
         value
     }
@@ -334,4 +345,44 @@ impl<'de> de::Deserializer<'de> for &mut Tracer {
     fn deserialize_ignored_any<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
         visitor.visit_unit()
     }
+}
+
+#[test]
+fn the_tracer_finds_variants_beneath_variants_and_ends_recursion() {
+    use serde::Deserialize;
+    /// The root: a list of a recursive enum.
+    #[derive(Deserialize)]
+    #[expect(dead_code, reason = "only its format is read")]
+    struct Top {
+        items: Vec<Outer>,
+        flag: bool,
+    }
+    /// An enum whose struct lies beneath its last variant but one, and which holds itself.
+    #[derive(Deserialize)]
+    #[expect(dead_code, reason = "only its format is read")]
+    enum Outer {
+        Plain,
+        Deep(Middle),
+        Many(Vec<Outer>),
+    }
+    /// A struct reached through one variant only.
+    #[derive(Deserialize)]
+    #[expect(dead_code, reason = "only its format is read")]
+    struct Middle {
+        inner: Inner,
+    }
+    /// An enum reached through that struct, with a struct variant.
+    #[derive(Deserialize)]
+    #[expect(dead_code, reason = "only its format is read")]
+    enum Inner {
+        First,
+        Second { a: f64, b: Option<(u32, u32)> },
+        Third(String),
+    }
+    let registry = trace::<Top>().unwrap();
+    assert_eq!(registry.len(), 4, "{registry:?}");
+    assert_eq!(registry["Top"], Shape::Struct(vec!["items", "flag"]));
+    assert_eq!(registry["Middle"], Shape::Struct(vec!["inner"]));
+    let inner = Shape::Enum(vec![("First", vec![]), ("Second", vec!["a", "b"]), ("Third", vec![])]);
+    assert_eq!(registry["Inner"], inner);
 }
