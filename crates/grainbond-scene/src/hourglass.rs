@@ -94,6 +94,18 @@ const INSERTION_FRACTION: Real = 0.2;
 /// The group of the beads kept out of the grips by `grip_clearance`.
 const NECK_GROUP: &str = "neck";
 
+/// `x` (positive) rounded down to three significant digits: the float a scene file writes as
+/// `3.55e-10` rather than `3.5556113370180145e-10`. The digits are a whole number and the
+/// power of ten is exact (up to 1e22), so the one division or product rounds once, to the
+/// float nearest the decimal. Rounded down, a threshold of the settling energy never ends a
+/// pour earlier than the unrounded one would; for the default beads it ends at the same step
+/// (3.5556e-10 J unrounded, 3.542e-10 J at the step the pour ends).
+fn three_digits_down(x: Real) -> Real {
+    let shift = 2 - x.log10().floor() as i32;
+    let scale = 10.0_f64.powi(shift.abs());
+    if shift >= 0 { (x * scale).floor() / scale } else { (x / scale).floor() * scale }
+}
+
 impl HourglassSpec {
     /// Volume of the two truncated cones (m^3).
     pub fn device_volume(&self) -> Real {
@@ -210,8 +222,8 @@ impl HourglassSpec {
         };
         let mut stages = vec![
             Stage::Settle(SettleStage {
-                // A ten-thousandth of a bead's weight times its diameter.
-                kinetic_energy_per_particle: 1e-4 * bead_mass * 9.81 * d_mean,
+                // A ten-thousandth of a bead's weight times its diameter, to three digits.
+                kinetic_energy_per_particle: three_digits_down(1e-4 * bead_mass * 9.81 * d_mean),
                 min_time: 0.1,
                 max_time: 1.5,
             }),

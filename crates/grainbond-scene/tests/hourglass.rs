@@ -62,14 +62,34 @@ fn the_data_file_is_commented_and_its_numbers_round() {
     let text = std::fs::read_to_string(data_file()).unwrap();
     let comments = text.lines().filter(|line| line.trim_start().starts_with("//")).count();
     assert!(comments >= 30, "{comments} comment lines");
-    // What HourglassSpec computes: the funnel's top (the pour's volume), the domain's top
-    // above it, and the settling threshold (1e-4 m g d_mean); each is explained in the file.
-    let computed = ["0.20590116666666664", "0.21790116666666665", "3.5556113370180145e-10"];
+    // What HourglassSpec computes from the pour's volume: the funnel's top, and the domain's
+    // top above it; the file explains them.
+    let computed = ["0.20590116666666664", "0.21790116666666665"];
     let long: Vec<&str> = numbers(&text).into_iter().filter(|n| significant_digits(n) > 4).collect();
     assert!(long.iter().all(|n| computed.contains(n)), "machine-printed numbers: {long:?}");
-    assert_eq!(long.len(), 4, "the funnel's top twice, the domain's top, the threshold: {long:?}");
+    assert_eq!(long.len(), 3, "the funnel's top twice, the domain's top: {long:?}");
     assert_eq!((significant_digits("0.0405"), significant_digits("5.1e7"), significant_digits("1351")), (3, 2, 4));
     assert_eq!(significant_digits("0.011999999999999999"), 17);
+}
+
+#[test]
+fn the_settling_threshold_is_the_papers_rounded_down_to_three_digits() {
+    let spec = HourglassSpec::default();
+    // 1e-4 m g d_mean, m the mass of a bead of mean volume: 3.5556e-10 J.
+    let exact = 1e-4 * spec.density * spec.mean_bead_volume() * 9.81 * 0.004;
+    assert!((exact / 3.5556113370180145e-10 - 1.0).abs() < 1e-15, "{exact:e}");
+    let settle = spec.scene().stages.iter().find_map(|s| match s {
+        grainbond_scene::Stage::Settle(settle) => Some(settle.kinetic_energy_per_particle),
+        _ => None,
+    });
+    assert_eq!(settle, Some(3.55e-10), "the float nearest 3.55e-10, not 3.5500000000000004e-10");
+    // Beads ten times as large: a thousand times the mass, ten times the diameter.
+    let large = HourglassSpec { diameters: grainbond_scene::Diameters::Uniform(0.032, 0.048), ..spec };
+    let settle = large.scene().stages.iter().find_map(|s| match s {
+        grainbond_scene::Stage::Settle(settle) => Some(settle.kinetic_energy_per_particle),
+        _ => None,
+    });
+    assert_eq!(settle, Some(3.55e-6), "1e4 times as much, 3.5556e-6 J, rounded down");
 }
 
 #[test]
