@@ -99,6 +99,18 @@ const VTK_INTERVAL: Real = 0.04;
 /// The group of the beads kept out of the grips by `grip_clearance`.
 const NECK_GROUP: &str = "neck";
 
+/// `x` (positive) rounded down to three significant digits: the float a scene file writes as
+/// `3.55e-10` rather than `3.5556113370180145e-10`. The digits are a whole number and the
+/// power of ten is exact (up to 1e22), so the one division or product rounds once, to the
+/// float nearest the decimal. Rounded down, a threshold of the settling energy never ends a
+/// pour earlier than the unrounded one would; for the default beads it ends at the same step
+/// (3.5556e-10 J unrounded, 3.542e-10 J at the step the pour ends).
+fn three_digits_down(x: Real) -> Real {
+    let shift = 2 - x.log10().floor() as i32;
+    let scale = 10.0_f64.powi(shift.abs());
+    if shift >= 0 { (x * scale).floor() / scale } else { (x / scale).floor() * scale }
+}
+
 impl HourglassSpec {
     /// Volume of the two truncated cones (m^3).
     pub fn device_volume(&self) -> Real {
@@ -211,8 +223,8 @@ impl HourglassSpec {
         };
         let mut stages = vec![
             Stage::Settle(SettleStage {
-                // A ten-thousandth of a bead's weight times its diameter.
-                kinetic_energy_per_particle: 1e-4 * bead_mass * 9.81 * d_mean,
+                // A ten-thousandth of a bead's weight times its diameter, to three digits.
+                kinetic_energy_per_particle: three_digits_down(1e-4 * bead_mass * 9.81 * d_mean),
                 min_time: 0.1,
                 max_time: 1.5,
             }),
@@ -270,10 +282,11 @@ impl HourglassSpec {
                 seed: self.seed,
             })],
             walls,
-            // The device and its funnel with a margin of two and a half of the largest beads:
-            // grains that fall off the sample once the walls are gone leave it.
+            // The device and its funnel with a margin of two and a half of the largest beads,
+            // rounded to the micrometre (12 mm, not 0.011999999999999999, for the default
+            // beads): grains that fall off the sample once the walls are gone leave it.
             domain: Some({
-                let margin = 2.5 * self.diameters.max();
+                let margin = (2.5e6 * self.diameters.max()).round() / 1e6;
                 let (side, top) = (rb + margin, 2.0 * h + funnel_height + margin);
                 Region::Box { min: Vector::new(-side, -side, -margin), max: Vector::new(side, side, top) }
             }),
