@@ -46,6 +46,12 @@ pub(crate) const EXAMPLES: &[Example] = &[
         summary: "the hourglass as a creep test: ageing bonds, the pulling force held by a servo until failure",
         text: include_str!("../../../data/scenes/hourglass_creep.ron"),
     },
+    Example {
+        name: "ucs",
+        summary: "unconfined compression of a bonded cylinder between platens: peak stress, Young's modulus, \
+                  Poisson's ratio",
+        text: include_str!("../../../data/scenes/ucs.ron"),
+    },
 ];
 
 /// The arguments of `grainbond example`.
