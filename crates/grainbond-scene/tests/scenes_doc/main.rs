@@ -19,9 +19,11 @@ use grainbond_bond::{
 use grainbond_contact::{ContactMaterial, NormalDamping, NormalLaw, StiffnessReading};
 use grainbond_geom::{Cone, ContactPoint, Cylinder, Plane, Side, Wall};
 use grainbond_scene::{
-    AssignStage, BondStage, Diameters, HoldStage, LatticeSpec, LoadEnd, LoadStage, Material, MotionSpec,
-    NeighborSettings, OutputSettings, ParticleSource, ParticleSpec, Probe, RandomAxisymmetricSpec, RandomBoxSpec,
-    RandomCylinderSpec, Record, Region, RemoveStage, RunStage, Scene, Selection, SettleStage, Stage, TimeStep,
+    AssignStage, BondListFile, BondPairs, BondStage, CompressEnd, CompressStage, CsvSource, Diameters, HoldStage,
+    Imported, ImportedParticle, LammpsDataSource, LatticeSpec, LoadEnd, LoadStage, Material, MotionSpec,
+    NeighborSettings, OutputSettings, ParticleSource, ParticleSpec, PlaceWallStage, Probe, RandomAxisymmetricSpec,
+    RandomBoxSpec, RandomCylinderSpec, Record, Region, RemoveStage, RunStage, Scene, Selection, ServoSpec,
+    ServoTarget, SettleStage, Stage, StressMeasure, TimeStep, VtkFormat, WallArea, WallMotion, WallMotionStage,
     WallSpec,
 };
 use page::{names, ron_blocks, rows, sections, with_field};
@@ -80,7 +82,9 @@ fn parse_as(name: &str, text: &str) -> Option<Result<(), String>> {
         SofteningBranch, Creep, CreepRate, ParticleSource, ParticleSpec, MotionSpec, LatticeSpec, Diameters,
         RandomBoxSpec, RandomCylinderSpec, RandomAxisymmetricSpec, WallSpec, Wall, Plane, Cylinder, Cone, Side,
         TimeStep, NeighborSettings, Region, Record, Probe, OutputSettings, Stage, RunStage, SettleStage, BondStage,
-        AssignStage, Selection, RemoveStage, LoadStage, LoadEnd, HoldStage,
+        AssignStage, Selection, RemoveStage, LoadStage, LoadEnd, HoldStage, CsvSource, LammpsDataSource, Imported,
+        ImportedParticle, WallArea, VtkFormat, BondPairs, BondListFile, WallMotionStage, WallMotion, ServoSpec,
+        ServoTarget, PlaceWallStage, CompressStage, StressMeasure, CompressEnd,
     }
 }
 
