@@ -111,8 +111,8 @@ fn stage_steps(scene: &Scene, k: usize, dt: Real) -> Result<Real, RunError> {
                     scene,
                     format!("{name}.wall"),
                     format!(
-                        "neither `{}` nor `{}` is set moving by an earlier WallMotion stage, so the sample is never \
-                         compressed",
+                        "neither `{}` nor `{}` is set moving towards the sample (along its normal) by an earlier \
+                         WallMotion stage, so the sample is never compressed",
                         compress.wall, compress.opposite
                     ),
                 ));
@@ -132,17 +132,18 @@ fn wall_gap(scene: &Scene, a: &str, b: &str) -> Real {
     }
 }
 
-/// The speed along its normal (m/s) at which the plane wall `name` moves when stage `k` begins,
-/// as the scene and its WallMotion stages before `k` set it; a servo's largest speed.
+/// The speed along its normal towards the particles (m/s, negative: away) at which the plane
+/// wall `name` moves when stage `k` begins, as the scene and its WallMotion stages before `k`
+/// set it; a servo's largest speed.
 fn wall_speed(scene: &Scene, k: usize, name: &str) -> Real {
     let Some(spec) = scene.walls.get(name) else { return 0.0 };
     let Wall::Plane(plane) = &spec.shape else { return 0.0 };
-    let mut speed = spec.velocity.dot(&plane.normal).abs();
+    let mut speed = spec.velocity.dot(&plane.normal);
     for stage in &scene.stages[..k] {
         match stage {
             Stage::WallMotion(m) if m.wall == name => {
                 speed = match &m.motion {
-                    WallMotion::Velocity(v) => v.dot(&plane.normal).abs(),
+                    WallMotion::Velocity(v) => v.dot(&plane.normal),
                     // A ramp ends before the stage may: it counts as a wall at rest.
                     WallMotion::Ramp { .. } => 0.0,
                     WallMotion::Servo(servo) => servo.max_speed,

@@ -157,3 +157,12 @@ fn a_run_stopped_inside_a_compression_resumes_to_the_same_bits() {
     assert_eq!(rows(&resumed), rows(&whole));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_compression_whose_platen_moves_away_is_refused() {
+    let stages = r#"PlaceWall((wall: "platen")),
+        WallMotion((wall: "platen", motion: Velocity((0.0, 0.0, 0.001)))),
+        Compress((wall: "platen", opposite: "floor", stress: Area(Fixed(36e-6)), until: Strain(0.002))),"#;
+    let error = run_scene(&scene(stages, "BondsIntact"), None).expect_err("the run is refused").to_string();
+    assert!(error.contains("stages[3] (Compress).wall") && error.contains("never compressed"), "{error}");
+}

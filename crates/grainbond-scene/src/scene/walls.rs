@@ -76,7 +76,8 @@ pub enum WallArea {
     /// The section of a cylinder of this diameter (m): `pi D^2 / 4`.
     Disc(Real),
     /// The rectangle spanned by two pairs of opposite plane walls, `gap(a, b) gap(c, d)` (m^2)
-    /// as the walls stand now: the face of a box of six walls.
+    /// as the walls stand now: the face of a box of six walls. Written as a tuple of the four
+    /// names, `Between(("x-", "x+", "y-", "y+"))`.
     Between([String; 4]),
 }
 

@@ -54,7 +54,14 @@ impl Scene {
             WallMotion::Velocity(v) => bounded(&format!("{motion}.Velocity"), v, MAX_SPEED, "m/s"),
             WallMotion::Ramp { displacement, duration } => {
                 bounded(&format!("{motion}.Ramp.displacement"), displacement, LENGTH.hi, "m")?;
-                in_range(&format!("{motion}.Ramp.duration"), *duration, DURATION)
+                in_range(&format!("{motion}.Ramp.duration"), *duration, DURATION)?;
+                // The ramp's velocity is held to the bounds of a `Velocity`.
+                bounded(
+                    &format!("{motion}.Ramp (displacement / duration)"),
+                    &(displacement / *duration),
+                    MAX_SPEED,
+                    "m/s",
+                )
             }
             WallMotion::Servo(servo) => {
                 self.check_plane(&stage.wall, walls, &field)?;

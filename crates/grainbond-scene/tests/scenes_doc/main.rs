@@ -22,9 +22,8 @@ use grainbond_scene::{
     AssignStage, BondListFile, BondPairs, BondStage, CompressEnd, CompressStage, CsvSource, Diameters, HoldStage,
     Imported, ImportedParticle, LammpsDataSource, LatticeSpec, LoadEnd, LoadStage, Material, MotionSpec,
     NeighborSettings, OutputSettings, ParticleSource, ParticleSpec, PlaceWallStage, Probe, RandomAxisymmetricSpec,
-    RandomBoxSpec, RandomCylinderSpec, Record, Region, RemoveStage, RunStage, Scene, Selection, ServoSpec,
-    ServoTarget, SettleStage, Stage, StressMeasure, TimeStep, VtkFormat, WallArea, WallMotion, WallMotionStage,
-    WallSpec,
+    RandomBoxSpec, RandomCylinderSpec, Record, Region, RemoveStage, RunStage, Scene, Selection, ServoSpec, ServoTarget,
+    SettleStage, Stage, StressMeasure, TimeStep, VtkFormat, WallArea, WallMotion, WallMotionStage, WallSpec,
 };
 use page::{names, ron_blocks, rows, sections, with_field};
 use std::path::Path;
@@ -145,7 +144,9 @@ const KNOWN_TYPES: &str = "Scene Material ContactMaterial StiffnessReading Norma
     FractureEnergy SofteningBranch Creep CreepRate ParticleSource ParticleSpec MotionSpec LatticeSpec \
     Diameters RandomBoxSpec RandomCylinderSpec RandomAxisymmetricSpec WallSpec Wall Plane Cylinder Cone \
     Side TimeStep NeighborSettings Region Record Probe OutputSettings Stage RunStage SettleStage \
-    BondStage AssignStage Selection RemoveStage LoadStage LoadEnd HoldStage";
+    BondStage AssignStage Selection RemoveStage LoadStage LoadEnd HoldStage BondPairs BondListFile CsvSource \
+    LammpsDataSource Imported ImportedParticle VtkFormat WallMotionStage WallMotion ServoSpec ServoTarget WallArea \
+    PlaceWallStage CompressStage StressMeasure CompressEnd";
 
 #[test]
 fn the_tracer_reaches_every_type_and_name_of_a_scene() {
