@@ -24,6 +24,7 @@ mod damage;
 mod dt_sweep;
 mod grips;
 mod hourglass;
+mod lab;
 mod math;
 mod parametric;
 mod report;
@@ -88,6 +89,8 @@ pub enum CheckName {
     CrossCode,
     /// The sweep: the hourglass-rate table again, and sigma_M over C, k_s/k_n and coordination.
     Parametric,
+    /// Laboratory tests: a bonded lattice's modulus, servo and Love-Weber stress; UCS against rate; triaxial envelope.
+    Lab,
 }
 
 impl CheckName {
@@ -112,6 +115,7 @@ impl CheckName {
             CheckName::Damage => damage::run(ctx),
             CheckName::CrossCode => cross_code::run(ctx),
             CheckName::Parametric => parametric::run(ctx),
+            CheckName::Lab => lab::run(ctx),
         }
     }
 }
