@@ -26,14 +26,16 @@ pub enum WallMotion {
 /// A servo wall: each step a plane wall moves along its normal at
 ///
 /// ```text
-/// v = clamp(gain (N_target - N) / (K dt), -max_speed, max_speed)
+/// v = clamp(gain (N_target - N) / (K dt + Gamma), -max_speed, max_speed)
 /// ```
 ///
 /// towards the particles (positive along the normal), with `N` the compressive normal force the
-/// particles exert on it and `K` the summed normal contact stiffness of the particles touching it
-/// (the stiffest the wall can feel); without a touching particle it advances at `max_speed`. The
-/// force error decays by a factor `1 - gain K_s/K` a step on a sample of stiffness `K_s <= K`:
-/// stable for `0 < gain < 2`, without overshoot for `gain <= 1`.
+/// particles exert on it, `K` the summed normal contact stiffness and `Gamma` the summed normal
+/// contact damping of the particles touching it (the stiffest response the wall can feel: `K v
+/// dt` through the springs and `Gamma v` through the dashpots for an advance `v dt`); without a
+/// touching particle it advances at `max_speed`. The force error decays by a factor
+/// `1 - gain (K_s dt + Gamma_s)/(K dt + Gamma)` a step on a sample of response
+/// `K_s dt + Gamma_s <= K dt + Gamma`: stable for `0 < gain < 2`, without overshoot for `gain <= 1`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ServoSpec {

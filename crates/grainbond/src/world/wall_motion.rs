@@ -69,9 +69,11 @@ impl World {
             ServoTarget::Force(f) => *f,
             ServoTarget::Stress { stress, area } => stress * self.wall_area(area).unwrap_or(0.0),
         };
-        let stiffness = self.wall_contact_stiffness(w);
+        // An advance `v dt` raises the force by `K v dt` through the springs and by `Gamma v`
+        // through the dashpots at once: both are in the loop's gain.
+        let (stiffness, damping) = self.wall_contact_response(w);
         let speed = if stiffness > 0.0 {
-            (servo.gain * (target - self.wall_normal_force(w)) / (stiffness * self.dt))
+            (servo.gain * (target - self.wall_normal_force(w)) / (stiffness * self.dt + damping))
                 .clamp(-servo.max_speed, servo.max_speed)
         } else {
             servo.max_speed
@@ -79,17 +81,19 @@ impl World {
         normal * speed
     }
 
-    /// The summed normal contact stiffness of the particles touching wall `w` (N/m), summed in
-    /// slot order (the slots are the same on any number of threads and after a restart).
-    fn wall_contact_stiffness(&self, w: usize) -> Real {
+    /// The summed normal contact stiffness `K` (N/m) and normal damping `Gamma` (N s/m) of the
+    /// particles touching wall `w`, summed in slot order (the slots are the same on any number
+    /// of threads and after a restart).
+    fn wall_contact_response(&self, w: usize) -> (Real, Real) {
         let (p, wall) = (&self.particles, &self.walls[w]);
         (0..p.len())
             .filter(|&i| wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|g| g.overlap > 0.0))
             .map(|i| {
                 let material = &self.contact[p.material[i] * self.material_count + wall.material];
-                material.pair_parameters(p.radius[i], None, p.mass[i]).k_n
+                let params = material.pair_parameters(p.radius[i], None, p.mass[i]);
+                (params.k_n, params.gamma_n)
             })
-            .sum()
+            .fold((0.0, 0.0), |(k, g), (dk, dg)| (k + dk, g + dg))
     }
 
     /// Sets how the wall named `name` moves from now on; false if there is no such wall.

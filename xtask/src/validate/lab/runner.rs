@@ -78,7 +78,9 @@ pub fn cached<R: Serialize + DeserializeOwned>(
         Some(checkpoint) => {
             let mut c = Checkpoint::read(checkpoint)?;
             if c.scene.stages.len() > scene.stages.len() || c.scene.stages[..] != scene.stages[..c.scene.stages.len()] {
-                return Err(format!("{label}: the scene does not begin with the stages of {}", checkpoint.display()).into());
+                return Err(
+                    format!("{label}: the scene does not begin with the stages of {}", checkpoint.display()).into()
+                );
             }
             c.scene = scene.clone();
             resume_with(c, Some(&dir), &shown())?
