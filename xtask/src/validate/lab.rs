@@ -23,7 +23,6 @@ use crate::Result;
 use serde_json::json;
 
 /// What one part of the check found.
-#[derive(Default)]
 struct Part {
     tests: Vec<Test>,
     tables: Vec<Table>,

@@ -46,7 +46,8 @@ fn triaxial_scene() -> Result<Scene> {
     Ok(Scene::from_file(&path)?)
 }
 
-/// The stages that set a servo after the Bond stage: the confinement.
+/// The stages that set a servo after the Bond stage (the confinement), and the first of them,
+/// where the prepared sample's stages end.
 fn confining_stages(scene: &Scene) -> Result<(usize, Vec<usize>)> {
     let bond = scene.stages.iter().position(|s| matches!(s, Stage::Bond(_))).ok_or("no Bond stage")?;
     let servos: Vec<usize> = (bond + 1..scene.stages.len())
@@ -55,7 +56,7 @@ fn confining_stages(scene: &Scene) -> Result<(usize, Vec<usize>)> {
     if servos.is_empty() {
         return Err("no servo after the Bond stage".into());
     }
-    Ok((bond + 1, servos))
+    Ok((servos[0], servos))
 }
 
 /// `scene` with every confining servo at `sigma_3`.
@@ -185,7 +186,7 @@ pub fn run(ctx: &Context) -> Result<Part> {
     Ok(Part {
         summary: format!("triaxial {fitted}"),
         method: format!(
-            "**Triaxial.** data/scenes/triaxial.ron is run to its Bond stage once (pour, compaction at 20 kPa, \
+            "**Triaxial.** data/scenes/triaxial.ron is run to its first confining servo once (pour, compaction at 20 kPa, \
              bonding) and continued from that state with its five confining servos at sigma_3 = {CONFINEMENTS:?} Pa. \
              The side walls' stresses (xmin, ymin, recorded every 1e-4 s) must stay within {} % of sigma_3 from the \
              start of the compression until q first passes half its peak (the branch E and nu are measured on); \
@@ -201,6 +202,5 @@ pub fn run(ctx: &Context) -> Result<Part> {
             "peak_q_pa": runs.iter().map(|(_, r)| r.peak_q_pa).collect::<Vec<_>>(),
             "phi_deg": envelope.map(|m| m.phi_deg), "cohesion_pa": envelope.map(|m| m.cohesion_pa),
         }),
-        ..Part::default()
     })
 }
