@@ -52,6 +52,18 @@ pub(crate) const EXAMPLES: &[Example] = &[
                   Poisson's ratio",
         text: include_str!("../../../data/scenes/ucs.ron"),
     },
+    Example {
+        name: "brazilian",
+        summary: "diametral (Brazilian) compression of a bonded disc between platens: the tensile strength \
+                  2P/(pi D t)",
+        text: include_str!("../../../data/scenes/brazilian.ron"),
+    },
+    Example {
+        name: "triaxial",
+        summary: "triaxial compression of a bonded cuboid in six walls, the sides servo-held at a confining \
+                  pressure: the peak deviator stress",
+        text: include_str!("../../../data/scenes/triaxial.ron"),
+    },
 ];
 
 /// The arguments of `grainbond example`.

@@ -24,6 +24,7 @@ mod damage;
 mod dt_sweep;
 mod grips;
 mod hourglass;
+mod lab;
 mod lammps;
 mod math;
 mod parametric;
@@ -92,6 +93,8 @@ pub enum CheckName {
     /// The LAMMPS export and import against LAMMPS: one bond, and a bonded lattice read from a
     /// LAMMPS data file.
     Lammps,
+    /// Laboratory tests: a bonded lattice's modulus, servo and Love-Weber stress; UCS against rate; triaxial envelope.
+    Lab,
 }
 
 impl CheckName {
@@ -117,6 +120,7 @@ impl CheckName {
             CheckName::CrossCode => cross_code::run(ctx),
             CheckName::Parametric => parametric::run(ctx),
             CheckName::Lammps => lammps::run(ctx),
+            CheckName::Lab => lab::run(ctx),
         }
     }
 }

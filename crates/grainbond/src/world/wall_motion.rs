@@ -69,20 +69,21 @@ impl World {
             ServoTarget::Force(f) => *f,
             ServoTarget::Stress { stress, area } => stress * self.wall_area(area).unwrap_or(0.0),
         };
+        // An advance `v dt` raises the force by `K v dt` through the springs and by `Gamma v`
+        // through the dashpots at once: both are in the loop's gain.
         let (stiffness, damping) = self.wall_contact_response(w);
-        // The force a wall speed v adds over a step: the springs' K v dt and the dashpots' C v.
-        let response = stiffness * self.dt + damping;
-        let speed = if response > 0.0 {
-            (servo.gain * (target - self.wall_normal_force(w)) / response).clamp(-servo.max_speed, servo.max_speed)
+        let speed = if stiffness > 0.0 {
+            (servo.gain * (target - self.wall_normal_force(w)) / (stiffness * self.dt + damping))
+                .clamp(-servo.max_speed, servo.max_speed)
         } else {
             servo.max_speed
         };
         normal * speed
     }
 
-    /// The summed normal stiffness (N/m) and damping coefficient (N s/m) of the contacts of
-    /// the particles touching wall `w`, summed in slot order (the slots are the same on any
-    /// number of threads and after a restart).
+    /// The summed normal contact stiffness `K` (N/m) and normal damping `Gamma` (N s/m) of the
+    /// particles touching wall `w`, summed in slot order (the slots are the same on any number
+    /// of threads and after a restart).
     fn wall_contact_response(&self, w: usize) -> (Real, Real) {
         let (p, wall) = (&self.particles, &self.walls[w]);
         (0..p.len())
@@ -92,7 +93,7 @@ impl World {
                 let params = material.pair_parameters(p.radius[i], None, p.mass[i]);
                 (params.k_n, params.gamma_n)
             })
-            .fold((0.0, 0.0), |(k, c), (k_i, c_i)| (k + k_i, c + c_i))
+            .fold((0.0, 0.0), |(k, g), (dk, dg)| (k + dk, g + dg))
     }
 
     /// Sets how the wall named `name` moves from now on; false if there is no such wall.
