@@ -21,22 +21,10 @@ mod runner;
 mod softening;
 
 use super::Context;
-use super::result::{Figure, Findings, Table, Test};
+use super::result::Findings;
+pub(super) use super::result::Part;
 use crate::Result;
-use serde_json::json;
 use std::path::PathBuf;
-
-/// What one part of the check found.
-#[derive(Default)]
-struct Part {
-    tests: Vec<Test>,
-    tables: Vec<Table>,
-    figures: Vec<Figure>,
-    notes: Vec<String>,
-    summary: String,
-    method: String,
-    data: serde_json::Value,
-}
 
 /// The folder `hourglass::pull` runs `label` in.
 fn run_dir(ctx: &Context, label: &str) -> PathBuf {
@@ -44,29 +32,6 @@ fn run_dir(ctx: &Context, label: &str) -> PathBuf {
 }
 
 pub fn run(ctx: &Context) -> Result<Findings> {
-    let parts = [softening::run(ctx)?, creep::run(ctx)?];
-    let mut findings = Findings {
-        title: "Damaging bonds in the hourglass: softening and creep".into(),
-        summary: String::new(),
-        method: String::new(),
-        tests: Vec::new(),
-        tables: Vec::new(),
-        figures: Vec::new(),
-        notes: Vec::new(),
-        data: json!({}),
-    };
-    let mut summaries = Vec::new();
-    let mut methods = Vec::new();
-    for (name, part) in ["softening", "creep"].iter().zip(parts) {
-        summaries.push(part.summary);
-        methods.push(part.method);
-        findings.tests.extend(part.tests);
-        findings.tables.extend(part.tables);
-        findings.figures.extend(part.figures);
-        findings.notes.extend(part.notes);
-        findings.data[*name] = part.data;
-    }
-    findings.summary = summaries.join("; ");
-    findings.method = methods.join("\n\n");
-    Ok(findings)
+    let parts = [("softening", softening::run(ctx)?), ("creep", creep::run(ctx)?)];
+    Ok(Findings::of_parts("Damaging bonds in the hourglass: softening and creep", parts))
 }

@@ -18,41 +18,11 @@ mod runner;
 mod triaxial;
 
 use super::Context;
-use super::result::{Findings, Table, Test};
+use super::result::Findings;
+pub(super) use super::result::Part;
 use crate::Result;
-use serde_json::json;
-
-/// What one part of the check found.
-struct Part {
-    tests: Vec<Test>,
-    tables: Vec<Table>,
-    summary: String,
-    method: String,
-    data: serde_json::Value,
-}
 
 pub fn run(ctx: &Context) -> Result<Findings> {
     let parts = [("lattice", lattice::run(ctx)?), ("rate", rate::run(ctx)?), ("triaxial", triaxial::run(ctx)?)];
-    let mut findings = Findings {
-        title: "Laboratory tests: a bonded lattice, UCS against the loading rate, triaxial envelope".into(),
-        summary: String::new(),
-        method: String::new(),
-        tests: Vec::new(),
-        tables: Vec::new(),
-        figures: Vec::new(),
-        notes: Vec::new(),
-        data: json!({}),
-    };
-    let mut summaries = Vec::new();
-    let mut methods = Vec::new();
-    for (name, part) in parts {
-        summaries.push(part.summary);
-        methods.push(part.method);
-        findings.tests.extend(part.tests);
-        findings.tables.extend(part.tables);
-        findings.data[name] = part.data;
-    }
-    findings.summary = summaries.join("; ");
-    findings.method = methods.join("\n\n");
-    Ok(findings)
+    Ok(Findings::of_parts("Laboratory tests: a bonded lattice, UCS against the loading rate, triaxial envelope", parts))
 }

@@ -21,21 +21,11 @@ mod response;
 
 use super::Context;
 use super::cache;
-use super::result::{Figure, Findings, Table, Test};
+use super::result::Findings;
+pub(super) use super::result::Part;
 use crate::Result;
 use grainbond::sweep::{RunStatus, Sweep, SweepOptions, SweepReport};
 use serde_json::json;
-
-/// What one part of the check found.
-#[derive(Default)]
-struct Part {
-    tests: Vec<Test>,
-    tables: Vec<Table>,
-    figures: Vec<Figure>,
-    summary: String,
-    method: String,
-    data: serde_json::Value,
-}
 
 /// Runs `sweep` in `runs/parametric/<name>`, taking the complete runs a folder of the same
 /// engine state holds (with `--fresh`, only those of this invocation); every run must finish.

@@ -326,7 +326,55 @@ pub struct Findings {
     pub data: serde_json::Value,
 }
 
+/// What one part of a check made of parts found.
+#[derive(Default)]
+pub struct Part {
+    /// Its tests.
+    pub tests: Vec<Test>,
+    /// Its tables.
+    pub tables: Vec<Table>,
+    /// Its figures.
+    pub figures: Vec<Figure>,
+    /// Its remarks.
+    pub notes: Vec<String>,
+    /// Its line of the console summary.
+    pub summary: String,
+    /// Its paragraph of the method.
+    pub method: String,
+    /// Its raw numbers.
+    pub data: serde_json::Value,
+}
+
 impl Findings {
+    /// The findings of a check made of named parts: their tests, tables, figures and notes in
+    /// order, the summaries joined by `; `, the methods by blank lines, each part's numbers
+    /// under its name.
+    pub fn of_parts(title: impl Into<String>, parts: impl IntoIterator<Item = (&'static str, Part)>) -> Findings {
+        let mut findings = Findings {
+            title: title.into(),
+            summary: String::new(),
+            method: String::new(),
+            tests: Vec::new(),
+            tables: Vec::new(),
+            figures: Vec::new(),
+            notes: Vec::new(),
+            data: serde_json::json!({}),
+        };
+        let (mut summaries, mut methods) = (Vec::new(), Vec::new());
+        for (name, part) in parts {
+            summaries.push(part.summary);
+            methods.push(part.method);
+            findings.tests.extend(part.tests);
+            findings.tables.extend(part.tables);
+            findings.figures.extend(part.figures);
+            findings.notes.extend(part.notes);
+            findings.data[name] = part.data;
+        }
+        findings.summary = summaries.join("; ");
+        findings.method = methods.join("\n\n");
+        findings
+    }
+
     /// The check's verdict: the worst of its tests' (a check without tests is MEASURED).
     pub fn verdict(&self) -> Verdict {
         Verdict::ORDER.into_iter().find(|v| self.tests.iter().any(|t| t.verdict == *v)).unwrap_or(Verdict::Measured)

@@ -223,5 +223,6 @@ pub fn run(ctx: &Context) -> Result<Part> {
             "group_strain": r.group_strain, "wall_strain": r.wall_strain, "love_weber_pa": r.love_weber,
             "modulus_interior_pa": from_group, "modulus_platens_pa": from_walls, "expected_pa": expected,
         }),
+        ..Part::default()
     })
 }

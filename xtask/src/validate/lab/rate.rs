@@ -140,5 +140,6 @@ pub fn run(ctx: &Context) -> Result<Part> {
             "speeds_m_s": SPEEDS, "peaks_pa": runs.iter().map(|(_, r)| r.peak_pa).collect::<Vec<_>>(),
             "settled_from_m_s": settled,
         }),
+        ..Part::default()
     })
 }

@@ -202,5 +202,6 @@ pub fn run(ctx: &Context) -> Result<Part> {
             "peak_q_pa": runs.iter().map(|(_, r)| r.peak_q_pa).collect::<Vec<_>>(),
             "phi_deg": envelope.map(|m| m.phi_deg), "cohesion_pa": envelope.map(|m| m.cohesion_pa),
         }),
+        ..Part::default()
     })
 }
