@@ -40,15 +40,18 @@ impl World {
             let velocity = match &self.walls[w].drive {
                 WallDrive::Constant => None,
                 WallDrive::Ramp { remaining } => {
-                    let wall = &self.walls[w];
+                    let remaining = *remaining;
+                    let wall = &mut self.walls[w];
                     let step = wall.velocity * dt;
                     // The last step covers exactly what remains, so a ramp ends where it said.
-                    let last = remaining.norm() <= step.norm();
-                    let advance = if last { *remaining } else { step };
-                    let left = if last { Vector::zeros() } else { remaining - step };
-                    self.walls[w].drive = if last { WallDrive::Constant } else { WallDrive::Ramp { remaining: left } };
-                    self.walls[w].shape.translate(advance);
-                    self.walls[w].velocity = if last { Vector::zeros() } else { wall_velocity(advance, dt) };
+                    if remaining.norm() <= step.norm() {
+                        wall.shape.translate(remaining);
+                        wall.velocity = Vector::zeros();
+                        wall.drive = WallDrive::Constant;
+                    } else {
+                        wall.shape.translate(step);
+                        wall.drive = WallDrive::Ramp { remaining: remaining - step };
+                    }
                     continue;
                 }
                 WallDrive::Servo(servo) => Some(self.servo_velocity(w, servo)),
@@ -192,9 +195,4 @@ impl World {
             wall.reference = wall.shape.anchor();
         }
     }
-}
-
-/// The velocity that covers `advance` in one step `dt`.
-fn wall_velocity(advance: Vector, dt: Real) -> Vector {
-    advance / dt
 }
