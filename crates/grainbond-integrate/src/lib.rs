@@ -54,9 +54,11 @@
 #![forbid(unsafe_code)]
 
 mod critical;
+mod damping;
 mod motion;
 mod verlet;
 
 pub use critical::{Spheres, SpringConstants, StabilityRows, critical_time_step};
+pub use damping::{Damping, damp};
 pub use motion::{Motion, Motions};
 pub use verlet::{drift, kick, kick_drift_predict};

@@ -49,6 +49,7 @@ pub fn stage_name(k: usize, stage: &Stage) -> String {
         Stage::WallMotion(_) => "WallMotion",
         Stage::PlaceWall(_) => "PlaceWall",
         Stage::Compress(_) => "Compress",
+        Stage::Damping(_) => "Damping",
     };
     format!("stages[{k}] ({kind})")
 }
@@ -111,15 +112,21 @@ fn stage_steps(scene: &Scene, k: usize, dt: Real) -> Result<Real, RunError> {
                     scene,
                     format!("{name}.wall"),
                     format!(
-                        "neither `{}` nor `{}` is set moving towards the sample (along its normal) by an earlier \
-                         WallMotion stage, so the sample is never compressed",
+                        "neither `{}` nor `{}` is set moving towards the sample (along its normal) at a velocity \
+                         by an earlier WallMotion stage, so the sample is never compressed (a servo holds a force, \
+                         not a rate: it may stand still, and the stage would not end)",
                         compress.wall, compress.opposite
                     ),
                 ));
             }
             strain * gap / (speed * dt)
         }
-        Stage::Bond(_) | Stage::Assign(_) | Stage::Remove(_) | Stage::WallMotion(_) | Stage::PlaceWall(_) => 0.0,
+        Stage::Bond(_)
+        | Stage::Assign(_)
+        | Stage::Remove(_)
+        | Stage::WallMotion(_)
+        | Stage::PlaceWall(_)
+        | Stage::Damping(_) => 0.0,
     })
 }
 
@@ -134,7 +141,7 @@ fn wall_gap(scene: &Scene, a: &str, b: &str) -> Real {
 
 /// The speed along its normal towards the particles (m/s, negative: away) at which the plane
 /// wall `name` moves when stage `k` begins, as the scene and its WallMotion stages before `k`
-/// set it; a servo's largest speed.
+/// set it; 0 for a servo, which may stand still.
 fn wall_speed(scene: &Scene, k: usize, name: &str) -> Real {
     let Some(spec) = scene.walls.get(name) else { return 0.0 };
     let Wall::Plane(plane) = &spec.shape else { return 0.0 };
@@ -146,7 +153,7 @@ fn wall_speed(scene: &Scene, k: usize, name: &str) -> Real {
                     WallMotion::Velocity(v) => v.dot(&plane.normal),
                     // A ramp ends before the stage may: it counts as a wall at rest.
                     WallMotion::Ramp { .. } => 0.0,
-                    WallMotion::Servo(servo) => servo.max_speed,
+                    WallMotion::Servo(_) => 0.0,
                 }
             }
             Stage::PlaceWall(p) if p.wall == name => speed = 0.0,

@@ -31,7 +31,7 @@ use crate::particles::Particles;
 use grainbond_contact::{ContactHistory, PreparedMaterial};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{PairForces, ParticleId, spheres_touch};
-use grainbond_integrate::{Motion, kick, kick_drift_predict};
+use grainbond_integrate::{Damping, Motion, damp, kick, kick_drift_predict};
 use grainbond_neighbor::VerletList;
 use grainbond_scene::Region;
 use ids::{IdIndex, id_of};
@@ -129,10 +129,19 @@ pub struct World {
     /// Where each id is stored, rebuilt from `ids`.
     #[serde(skip)]
     index: IdIndex,
+    /// How the free particles' motion is damped (the scene's Damping stages); written only
+    /// where it damps, so other checkpoints read as before.
+    #[serde(default, skip_serializing_if = "is_undamped")]
+    pub damping: Damping,
     /// Whether the velocities and spins wait for the last step's closing half kick
     /// ([`World::step_deferring_kick`]); written only then, so other checkpoints read as before.
     #[serde(default, skip_serializing_if = "is_false")]
     kick_pending: bool,
+}
+
+/// Serde's test to leave `damping` out while it damps nothing.
+fn is_undamped(damping: &Damping) -> bool {
+    !damping.is_active()
 }
 
 /// Serde's test to leave `kick_pending` out while false.
@@ -196,6 +205,11 @@ impl World {
         self.step += 1;
         self.update_neighbors(Some(drifted));
         self.compute_forces(self.dt);
+        if self.damping.is_active() {
+            let p = &mut self.particles;
+            let (f, t, v, w) = (&mut p.force, &mut p.torque, &p.velocity, &p.spin);
+            damp(f, t, v, w, &p.inv_mass, &p.inv_inertia, &p.motion, self.gravity, self.damping);
+        }
         self.kick_pending = true;
     }
 

@@ -158,11 +158,17 @@ fn a_run_stopped_inside_a_compression_resumes_to_the_same_bits() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// A platen moving away, or servo-held (a servo may stand still on a sample that holds its force,
+/// and the strain the stage waits for would never come): the run is refused before it starts.
 #[test]
-fn a_compression_whose_platen_moves_away_is_refused() {
-    let stages = r#"PlaceWall((wall: "platen")),
-        WallMotion((wall: "platen", motion: Velocity((0.0, 0.0, 0.001)))),
-        Compress((wall: "platen", opposite: "floor", stress: Area(Fixed(36e-6)), until: Strain(0.002))),"#;
-    let error = run_scene(&scene(stages, "BondsIntact"), None).expect_err("the run is refused").to_string();
-    assert!(error.contains("stages[3] (Compress).wall") && error.contains("never compressed"), "{error}");
+fn a_compression_whose_platen_moves_away_or_is_servo_held_is_refused() {
+    for motion in ["Velocity((0.0, 0.0, 0.001))", "Servo((target: Force(0.1), max_speed: 0.01))"] {
+        let stages = format!(
+            r#"PlaceWall((wall: "platen")),
+        WallMotion((wall: "platen", motion: {motion})),
+        Compress((wall: "platen", opposite: "floor", stress: Area(Fixed(36e-6)), until: Strain(0.002))),"#
+        );
+        let error = run_scene(&scene(&stages, "BondsIntact"), None).expect_err("the run is refused").to_string();
+        assert!(error.contains("stages[3] (Compress).wall") && error.contains("never compressed"), "{motion}: {error}");
+    }
 }

@@ -3,6 +3,7 @@
 use crate::scene::{CompressStage, MotionSpec, PlaceWallStage, WallMotionStage};
 use grainbond_geom::ParticleId;
 use grainbond_geom::math::{Real, Vector};
+use grainbond_integrate::Damping;
 use serde::{Deserialize, Serialize};
 
 /// A stage of the run. Stages run in order; each ends on its own condition.
@@ -28,6 +29,9 @@ pub enum Stage {
     PlaceWall(PlaceWallStage),
     /// Load a sample between walls and measure its stress-strain curve and strength.
     Compress(CompressStage),
+    /// Damp the free particles' motion from now on (docs/model.md section 5, "Damping"):
+    /// `Damping((local: 0.7))` for Cundall's local damping, `Damping(())` to stop damping.
+    Damping(Damping),
 }
 
 /// Run for a fixed simulated time.

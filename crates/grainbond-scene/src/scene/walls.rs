@@ -26,16 +26,17 @@ pub enum WallMotion {
 /// A servo wall: each step a plane wall moves along its normal at
 ///
 /// ```text
-/// v = clamp(gain (N_target - N) / (K dt + Gamma), -max_speed, max_speed)
+/// v = clamp(v_c + gain (N_target - N) / (K dt + Gamma), -max_speed, max_speed)
 /// ```
 ///
 /// towards the particles (positive along the normal), with `N` the compressive normal force the
 /// particles exert on it, `K` the summed normal contact stiffness and `Gamma` the summed normal
 /// contact damping of the particles touching it (the stiffest response the wall can feel: `K v
-/// dt` through the springs and `Gamma v` through the dashpots for an advance `v dt`); without a
-/// touching particle it advances at `max_speed`. The force error decays by a factor
-/// `1 - gain (K_s dt + Gamma_s)/(K dt + Gamma)` a step on a sample of response
-/// `K_s dt + Gamma_s <= K dt + Gamma`: stable for `0 < gain < 2`, without overshoot for `gain <= 1`.
+/// dt` through the springs and `Gamma v` through the dashpots for an advance `v dt` relative to
+/// them), and `v_c` those particles' stiffness-weighted mean velocity along the normal: moving
+/// with its contacts keeps the wall's force, so it follows a bulging or dilating sample instead
+/// of trailing it. Without a touching particle it advances at `max_speed`. The force error
+/// decays by a factor between `1 - gain` and 1 a step: without overshoot for `gain <= 1`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ServoSpec {

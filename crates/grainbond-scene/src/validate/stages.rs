@@ -6,6 +6,7 @@ use super::values::{
 };
 use super::{Checked, explain, fault};
 use crate::scene::{AssignStage, HoldStage, LoadEnd, LoadStage, MotionSpec, Scene, Selection, SettleStage, Stage};
+use grainbond_integrate::Damping;
 
 impl Scene {
     /// Checks the stage sequence: each stage's values, and that every group, wall and bond
@@ -58,6 +59,7 @@ impl Scene {
                     self.check_selection(&place.against, &walls, &groups, &format!("{}.against", at("PlaceWall")))?;
                 }
                 Stage::Compress(compress) => self.check_compress(compress, &at("Compress"), &walls, &groups)?,
+                Stage::Damping(damping) => check_damping(damping, &at("Damping"))?,
             }
         }
         Ok(())
@@ -158,4 +160,15 @@ fn check_hold(hold: &HoldStage, at: &str, groups: &[(&str, bool)]) -> Checked {
     in_range(&format!("{at}.tolerance"), hold.tolerance, Range::above(0.0, 1.0, ""))?;
     in_range(&format!("{at}.max_time"), hold.max_time, DURATION)?;
     in_range(&format!("{at}.failure_displacement"), hold.failure_displacement, LENGTH)
+}
+
+/// A Damping stage, its fields under `at`: a local damping that takes the whole net force away
+/// (or more) would stop every motion, a viscous one is bounded as a rate.
+fn check_damping(damping: &Damping, at: &str) -> Checked {
+    in_range(
+        &format!("{at}.local"),
+        damping.local,
+        Range { lo: 0.0, hi: 1.0, open_lo: false, open_hi: true, unit: "" },
+    )?;
+    in_range(&format!("{at}.viscous"), damping.viscous, Range::closed(0.0, 1e9, "1/s"))
 }

@@ -19,8 +19,8 @@ use grainbond_bond::{
 use grainbond_contact::{ContactMaterial, NormalDamping, NormalLaw, StiffnessReading};
 use grainbond_geom::{Cone, ContactPoint, Cylinder, Plane, Side, Wall};
 use grainbond_scene::{
-    AssignStage, BondListFile, BondPairs, BondStage, CompressEnd, CompressStage, CsvSource, Diameters, HoldStage,
-    Imported, ImportedParticle, LammpsDataSource, LatticeSpec, LoadEnd, LoadStage, Material, MotionSpec,
+    AssignStage, BondListFile, BondPairs, BondStage, CompressEnd, CompressStage, CsvSource, Damping, Diameters,
+    HoldStage, Imported, ImportedParticle, LammpsDataSource, LatticeSpec, LoadEnd, LoadStage, Material, MotionSpec,
     NeighborSettings, OutputSettings, ParticleSource, ParticleSpec, PlaceWallStage, Probe, RandomAxisymmetricSpec,
     RandomBoxSpec, RandomCylinderSpec, Record, Region, RemoveStage, RunStage, Scene, Selection, ServoSpec, ServoTarget,
     SettleStage, Stage, StressMeasure, TimeStep, VtkFormat, WallArea, WallMotion, WallMotionStage, WallSpec,
@@ -83,7 +83,7 @@ fn parse_as(name: &str, text: &str) -> Option<Result<(), String>> {
         TimeStep, NeighborSettings, Region, Record, Probe, OutputSettings, Stage, RunStage, SettleStage, BondStage,
         AssignStage, Selection, RemoveStage, LoadStage, LoadEnd, HoldStage, CsvSource, LammpsDataSource, Imported,
         ImportedParticle, WallArea, VtkFormat, BondPairs, BondListFile, WallMotionStage, WallMotion, ServoSpec,
-        ServoTarget, PlaceWallStage, CompressStage, StressMeasure, CompressEnd,
+        ServoTarget, PlaceWallStage, CompressStage, StressMeasure, CompressEnd, Damping,
     }
 }
 
@@ -146,7 +146,7 @@ const KNOWN_TYPES: &str = "Scene Material ContactMaterial StiffnessReading Norma
     Side TimeStep NeighborSettings Region Record Probe OutputSettings Stage RunStage SettleStage \
     BondStage AssignStage Selection RemoveStage LoadStage LoadEnd HoldStage BondPairs BondListFile CsvSource \
     LammpsDataSource Imported ImportedParticle VtkFormat WallMotionStage WallMotion ServoSpec ServoTarget WallArea \
-    PlaceWallStage CompressStage StressMeasure CompressEnd";
+    PlaceWallStage CompressStage StressMeasure CompressEnd Damping";
 
 #[test]
 fn the_tracer_reaches_every_type_and_name_of_a_scene() {

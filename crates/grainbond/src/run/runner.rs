@@ -201,6 +201,21 @@ impl Runner<'_> {
                 format!("`{}` moved {moved:.6e} m along its normal", place.wall)
             }
             Stage::Compress(compress) => self.compress(world, compress, &name)?,
+            Stage::Damping(damping) => {
+                // The viscous term is explicit: it decays a velocity by `1 - c dt` a step.
+                if damping.viscous * world.dt >= 1.0 {
+                    return Err(failed(format!(
+                        "viscous damping {} 1/s times the time step {:e} s is {}, not below 1: the explicit \
+                         update would overshoot rest; lower it below {:e} 1/s",
+                        damping.viscous,
+                        world.dt,
+                        damping.viscous * world.dt,
+                        1.0 / world.dt
+                    )));
+                }
+                world.damping = *damping;
+                format!("local damping {}, viscous damping {} 1/s", damping.local, damping.viscous)
+            }
         };
         world.finish_kick();
         self.progress.finish();

@@ -8,6 +8,7 @@ use crate::pairs::PairList;
 use crate::particles::Particles;
 use grainbond_contact::{ContactHistory, ContactMaterial, PreparedMaterial};
 use grainbond_geom::math::{Real, Vector};
+use grainbond_integrate::Damping;
 use grainbond_neighbor::VerletList;
 use grainbond_scene::Scene;
 
@@ -87,6 +88,7 @@ impl World {
             lost: Vec::new(),
             index: IdIndex::new(&ids),
             ids,
+            damping: Damping::default(),
             kick_pending: false,
         };
         for (name, members) in scene.imported_groups() {

@@ -31,6 +31,25 @@ fn plane_normal(shape: &Wall) -> Option<Vector> {
     }
 }
 
+/// How the particles touching a wall answer its motion along its normal `n`.
+#[derive(Clone, Copy, Default)]
+struct ContactResponse {
+    /// The summed normal contact stiffness `K` (N/m).
+    stiffness: Real,
+    /// The summed normal contact damping `Gamma` (N s/m).
+    damping: Real,
+    /// `sum_i k_n,i (v_i . n)` (N/s).
+    stiffness_speed: Real,
+}
+
+impl ContactResponse {
+    /// The stiffness-weighted mean speed of the particles along `n`, `v_c` (m/s): a wall moving
+    /// at it keeps the force of its contacts' springs.
+    fn contacts_speed(&self) -> Real {
+        self.stiffness_speed / self.stiffness
+    }
+}
+
 impl World {
     /// Moves every wall by one step as its drive says (the particles' positions are those at
     /// the start of the step, the walls' forces those of the last evaluation).
@@ -72,31 +91,40 @@ impl World {
             ServoTarget::Force(f) => *f,
             ServoTarget::Stress { stress, area } => stress * self.wall_area(area).unwrap_or(0.0),
         };
-        // An advance `v dt` raises the force by `K v dt` through the springs and by `Gamma v`
-        // through the dashpots at once: both are in the loop's gain.
-        let (stiffness, damping) = self.wall_contact_response(w);
-        let speed = if stiffness > 0.0 {
-            (servo.gain * (target - self.wall_normal_force(w)) / (stiffness * self.dt + damping))
-                .clamp(-servo.max_speed, servo.max_speed)
+        // Moving with its contacts (`v_c`) keeps the wall's force; an advance `v dt` beyond
+        // them raises it by `K v dt` through the springs and by `Gamma v` through the dashpots
+        // at once: both are in the correction's gain.
+        let response = self.wall_contact_response(w, normal);
+        let speed = if response.stiffness > 0.0 {
+            let correction =
+                servo.gain * (target - self.wall_normal_force(w)) / (response.stiffness * self.dt + response.damping);
+            (response.contacts_speed() + correction).clamp(-servo.max_speed, servo.max_speed)
         } else {
             servo.max_speed
         };
         normal * speed
     }
 
-    /// The summed normal contact stiffness `K` (N/m) and normal damping `Gamma` (N s/m) of the
-    /// particles touching wall `w`, summed in slot order (the slots are the same on any number
-    /// of threads and after a restart).
-    fn wall_contact_response(&self, w: usize) -> (Real, Real) {
+    /// How the particles touching wall `w` (of unit normal `normal`) answer it, summed in slot
+    /// order (the slots are the same on any number of threads and after a restart).
+    fn wall_contact_response(&self, w: usize, normal: Vector) -> ContactResponse {
         let (p, wall) = (&self.particles, &self.walls[w]);
         (0..p.len())
             .filter(|&i| wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|g| g.overlap > 0.0))
             .map(|i| {
                 let material = &self.contact[p.material[i] * self.material_count + wall.material];
                 let params = material.pair_parameters(p.radius[i], None, p.mass[i]);
-                (params.k_n, params.gamma_n)
+                ContactResponse {
+                    stiffness: params.k_n,
+                    damping: params.gamma_n,
+                    stiffness_speed: params.k_n * p.velocity[i].dot(&normal),
+                }
             })
-            .fold((0.0, 0.0), |(k, g), (dk, dg)| (k + dk, g + dg))
+            .fold(ContactResponse::default(), |sum, c| ContactResponse {
+                stiffness: sum.stiffness + c.stiffness,
+                damping: sum.damping + c.damping,
+                stiffness_speed: sum.stiffness_speed + c.stiffness_speed,
+            })
     }
 
     /// Sets how the wall named `name` moves from now on; false if there is no such wall.

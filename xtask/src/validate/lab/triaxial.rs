@@ -161,12 +161,13 @@ pub fn run(ctx: &Context) -> Result<Part> {
             1.0,
             SERVO_TOLERANCE,
         ));
-        tests.push(Test::compare(
+        tests.push(Test::relative(
             format!("mean confinement at the peak, sigma_3 = {s3} Pa"),
-            "the servos' target sigma_3 (a proportional servo lags a bulging sample)",
+            "the servos' target sigma_3 (the four side walls' mean stress at the peak of q)",
             *s3,
             r.confinement_pa,
             "Pa",
+            SERVO_TOLERANCE,
         ));
     }
     let fitted = match envelope {
@@ -189,10 +190,10 @@ pub fn run(ctx: &Context) -> Result<Part> {
             "**Triaxial.** data/scenes/triaxial.ron is run to its first confining servo once (pour, compaction at 20 kPa, \
              bonding) and continued from that state with its five confining servos at sigma_3 = {CONFINEMENTS:?} Pa. \
              The side walls' stresses (xmin, ymin, recorded every 1e-4 s) must stay within {} % of sigma_3 from the \
-             start of the compression until q first passes half its peak (the branch E and nu are measured on); \
-             the mean confinement at the peak is reported beside sigma_3: a proportional servo trails a wall that \
-             the bulging sample pushes out by `v (K dt + Gamma)/gain` of force (docs/model.md section 6). The peaks (sigma_1 = q + sigma_3 at the peak's confinement) give \
-             the friction angle and the cohesion.",
+             start of the compression until q first passes half its peak (the branch E and nu are measured on), \
+             and the four side walls' mean stress at the peak of q within as much: the servos follow the beads they \
+             touch (docs/model.md section 6, \"Servo walls\"). The peaks (sigma_1 = q + sigma_3 at the peak's \
+             confinement) give the friction angle and the cohesion.",
             100.0 * SERVO_TOLERANCE
         ),
         tests,
