@@ -7,11 +7,14 @@
 //! 2. **Loading rate** (`lab/rate.rs`): the UCS of `data/scenes/ucs.ron` at four platen speeds.
 //! 3. **Triaxial** (`lab/triaxial.rs`): `data/scenes/triaxial.ron` at three confinements: the
 //!    side walls' servos against `sigma_3`, and the Mohr-Coulomb friction angle and cohesion.
+//! 4. **Love-Weber on a random packing** (`lab/love_weber.rs`): the UCS sample compressed on its
+//!    initial branch: the Love-Weber stress of the whole sample against the platen's force.
 //!
 //! Every run is kept in `target/validate/runs/lab/<label>/` and reused for the same engine state
 //! and scene (`lab/runner.rs`); the samples of the rate and triaxial parts are prepared once.
 
 mod lattice;
+mod love_weber;
 mod mohr;
 mod rate;
 mod runner;
@@ -23,6 +26,11 @@ pub(super) use super::result::Part;
 use crate::Result;
 
 pub fn run(ctx: &Context) -> Result<Findings> {
-    let parts = [("lattice", lattice::run(ctx)?), ("rate", rate::run(ctx)?), ("triaxial", triaxial::run(ctx)?)];
+    let parts = [
+        ("lattice", lattice::run(ctx)?),
+        ("rate", rate::run(ctx)?),
+        ("triaxial", triaxial::run(ctx)?),
+        ("love-weber", love_weber::run(ctx)?),
+    ];
     Ok(Findings::of_parts("Laboratory tests: a bonded lattice, UCS against the loading rate, triaxial envelope", parts))
 }
