@@ -1,6 +1,7 @@
 //! The critical time step of velocity Verlet for a spring network (docs/model.md section 5): the
 //! closed form for one stiffness, mass and coordination, and the block Gershgorin bound over
-//! the translation and rotation of every free particle that the driver gathers pair by pair.
+//! the translation and rotation of every free particle that the driver gathers pair by pair
+//! (the exact limit of the same springs: [`crate::MassScaledStiffness`]).
 
 use crate::{Motion, Motions};
 use grainbond_geom::math::Real;
@@ -24,8 +25,10 @@ pub struct SpringConstants {
     pub normal: Real,
     /// Tangential (shear) spring.
     pub tangential: Real,
-    /// The stiffer of the rolling and torsion springs (zero when switched off).
+    /// Rolling (bending) spring (zero when switched off).
     pub rolling: Real,
+    /// Torsion spring (zero when switched off).
+    pub torsion: Real,
 }
 
 impl SpringConstants {
@@ -35,6 +38,7 @@ impl SpringConstants {
             normal: self.normal.max(other.normal),
             tangential: self.tangential.max(other.tangential),
             rolling: self.rolling.max(other.rolling),
+            torsion: self.torsion.max(other.torsion),
         }
     }
 }
@@ -78,7 +82,7 @@ pub struct Spheres<'a> {
 /// let motion = Motions::from(vec![Motion::Free; 2]);
 /// let inv_inertia = [1.0 / (0.4 * m * a * a); 2];
 /// let spheres = Spheres { mass: &[m, m], inv_inertia: &inv_inertia, radius: &[a, a], motion: &motion };
-/// let k = SpringConstants { normal: 1e5, tangential: 0.0, rolling: 0.0 };
+/// let k = SpringConstants { normal: 1e5, ..SpringConstants::default() };
 /// let mut rows = StabilityRows::new(2);
 /// rows.add(&spheres, 0, Some(1), &k);
 /// assert!((rows.critical_time_step(&spheres, 0, &k) - 2.0 / (2.0 * 1e5 / m).sqrt()).abs() < 1e-15);
@@ -105,7 +109,7 @@ impl StabilityRows {
         let mut row = |a: usize, b: Option<usize>| {
             let (m, inertia, r) = (p.mass[a], 1.0 / p.inv_inertia[a], p.radius[a]);
             let reduced = b.map_or(r, |b| r * p.radius[b] / (r + p.radius[b]));
-            let moment = k.rolling * reduced * reduced;
+            let moment = k.rolling.max(k.torsion) * reduced * reduced;
             let mut translation = k.normal.max(k.tangential) / m + k.tangential * r / (m * inertia).sqrt();
             let mut rotation = (k.tangential * r * r + moment) / inertia + k.tangential * r / (inertia * m).sqrt();
             if let Some(b) = b.filter(|&b| free(b)) {
@@ -143,7 +147,7 @@ impl StabilityRows {
     /// Adds one pair between two copies of particle `i`, both free: the floor estimate.
     fn add_floor(&mut self, p: &Spheres, i: usize, k: &SpringConstants) {
         let (m, inertia, r) = (p.mass[i], 1.0 / p.inv_inertia[i], p.radius[i]);
-        let moment = k.rolling * 0.25 * r * r;
+        let moment = k.rolling.max(k.torsion) * 0.25 * r * r;
         self.translation[i] += 2.0 * k.normal.max(k.tangential) / m + 2.0 * k.tangential * r / (m * inertia).sqrt();
         self.rotation[i] +=
             2.0 * (k.tangential * r * r + moment) / inertia + 2.0 * k.tangential * r / (inertia * m).sqrt();

@@ -1,5 +1,6 @@
 //! Time integration of grainbond (docs/model.md section 5): velocity Verlet for the translation
-//! and rotation of spheres, with fixed and driven particles, and the critical time step.
+//! and rotation of spheres, with fixed and driven particles, and the critical time step (a
+//! Gershgorin bound, and the exact limit by faer's eigensolvers).
 //!
 //! One step of velocity Verlet, as the driver runs it:
 //!
@@ -54,11 +55,13 @@
 #![forbid(unsafe_code)]
 
 mod critical;
+mod critical_exact;
 mod damping;
 mod motion;
 mod verlet;
 
 pub use critical::{Spheres, SpringConstants, StabilityRows, critical_time_step};
+pub use critical_exact::{DENSE_DOF, Interaction, MassScaledStiffness, time_step_of};
 pub use damping::{Damping, damp};
 pub use motion::{Motion, Motions};
 pub use verlet::{drift, kick, kick_drift_predict};

@@ -15,6 +15,7 @@ mod groups;
 mod ids;
 mod resort;
 mod stability;
+mod stability_exact;
 mod stress;
 mod wall_motion;
 mod walls;
@@ -22,6 +23,7 @@ mod walls;
 pub use bonds::Bonds;
 pub use groups::Group;
 pub use stability::StabilityEstimate;
+pub use stability_exact::ExactStability;
 pub use stress::voigt;
 pub use walls::{WallDrive, WorldWall};
 
