@@ -117,7 +117,8 @@ impl MassScaledStiffness {
         let (i, j) = (interaction.i, interaction.j);
         let zero = Vector::zeros();
         // (translation of i, rotation of i, translation of j, rotation of j) of each term.
-        let mut terms = vec![(k.normal, [n, zero, -n, zero]), (k.torsion * g.reduced_radius.powi(2), [zero, n, zero, -n])];
+        let mut terms =
+            vec![(k.normal, [n, zero, -n, zero]), (k.torsion * g.reduced_radius.powi(2), [zero, n, zero, -n])];
         for t in [t1, t2] {
             let arm = t.cross(&n);
             terms.push((k.tangential, [t, arm * g.corrected_radius_i, -t, arm * g.corrected_radius_j]));
@@ -321,19 +322,21 @@ mod tests {
         assert!(relative(k.largest_eigenvalue().unwrap(), 3.5 * K / bead_mass(A)) < 1e-12);
     }
 
-    /// A 5x5x5 bonded lattice of touching beads of random masses (so no symmetry helps), one
+    /// A 4x4x4 bonded lattice of touching beads of random masses (so no symmetry helps), one
     /// held: the Krylov iteration's largest eigenvalue is the dense decomposition's, and both
     /// lie below the Gershgorin bound of the same springs.
     #[test]
     fn krylov_agrees_with_dense_on_a_lattice() {
-        let side = 5;
+        let side = 4;
         let mut seed = 1u64;
         let mut random = || {
             seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             (seed >> 11) as Real / (1u64 << 53) as Real
         };
         let x: Vec<Vector> = (0..side * side * side)
-            .map(|k| Vector::new((k % side) as Real, ((k / side) % side) as Real, (k / (side * side)) as Real) * 2.0 * A)
+            .map(|k| {
+                Vector::new((k % side) as Real, ((k / side) % side) as Real, (k / (side * side)) as Real) * 2.0 * A
+            })
             .collect();
         let mut motion = vec![Motion::Free; x.len()];
         motion[0] = Motion::Fixed;

@@ -8,7 +8,7 @@ use crate::error::RunError;
 use crate::progress::ProgressMode;
 use crate::run::{RunControl, bond_stage, dry_run};
 use crate::run_length::{RunLength, stage_name};
-use crate::world::{StabilityEstimate, World};
+use crate::world::{ExactStability, StabilityEstimate, World};
 use grainbond_geom::math::Real;
 use grainbond_scene::{Scene, Stage};
 use std::time::{Duration, Instant};
@@ -42,6 +42,8 @@ pub struct TimeStepVerdict {
     pub dt: Real,
     /// The critical step estimate and what it comes from.
     pub stability: StabilityEstimate,
+    /// The exact critical step of the same springs (`None`: the eigensolver did not converge).
+    pub exact: Option<ExactStability>,
     /// The largest accepted step, `dt_safety` times the critical step (s).
     pub limit: Real,
     /// Bonds made by then.
@@ -116,6 +118,7 @@ fn verdict(world: &World, scene: &Scene, at: String, estimated: bool) -> TimeSte
         at,
         dt: world.dt,
         stability,
+        exact: world.exact_stability(),
         limit: scene.dt_safety * stability.critical,
         bonds: world.bonds.as_ref().map_or(0, |b| b.store.intact()),
         estimated,
@@ -186,6 +189,16 @@ impl CheckReport {
                 "  critical      {:.4e} s (stiffness {:.4e} N/m, lightest free particle {:.4e} kg, coordination {})",
                 s.critical, s.stiffness, s.mass, s.coordination
             ));
+            if let Some(e) = &v.exact {
+                let how = if e.dense { "dense" } else { "Krylov" };
+                line(format!(
+                    "  exact         {:.4e} s (largest eigenvalue of {} degrees of freedom, {how}; \
+                     the estimate is {:.3} of it)",
+                    e.critical,
+                    e.dof,
+                    s.critical / e.critical
+                ));
+            }
             let ratio = v.dt / s.critical;
             line(format!("  chosen        {:.4e} s = {ratio:.3} x critical, limit {:.4e} s: ok", v.dt, v.limit));
         }

@@ -125,7 +125,9 @@ impl World {
         }
         for wall in &self.walls {
             for i in 0..p.len() {
-                if let Some(geometry) = wall.shape.sphere_contact(p.position[i], p.radius[i]).filter(|c| c.overlap > 0.0) {
+                if let Some(geometry) =
+                    wall.shape.sphere_contact(p.position[i], p.radius[i]).filter(|c| c.overlap > 0.0)
+                {
                     let m = self.contact[p.material[i] * self.material_count + wall.material].material();
                     all.push(Interaction { i, j: None, springs: contact_springs(m, p.radius[i], None), geometry });
                 }

@@ -45,7 +45,7 @@ impl World {
     fn floor_eigenvalue(&self) -> Option<Real> {
         let p = &self.particles;
         let lightest = self.lightest_free();
-        if p.motion.get(lightest) != Some(&Motion::Free) {
+        if lightest >= p.len() || p.motion[lightest] != Motion::Free {
             return Some(0.0);
         }
         let (m, inv_inertia, a) = (p.mass[lightest], p.inv_inertia[lightest], p.radius[lightest]);
@@ -55,5 +55,80 @@ impl World {
         let mut pair = MassScaledStiffness::new(&spheres);
         pair.add(&Interaction { i: 0, j: Some(1), springs: self.stiffest_springs(), geometry });
         pair.largest_eigenvalue()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use grainbond_scene::Scene;
+
+    const K: Real = 5.1e7 * 4e-3;
+
+    fn bead_mass() -> Real {
+        2600.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.002f64.powi(3)
+    }
+
+    fn world(particles: &str, walls: &str, stages: &str) -> World {
+        let text = format!(
+            r#"Scene(
+            name: "exact stability",
+            materials: {{ "glass": (density: 2600.0, contact: (stiffness: Scaled, k_n: 5.1e7, k_t: 5.1e7, mu_s: 0.3, mu_d: 0.3),
+                bond: Some((k_n: 5.1e7, k_s: 5.1e7, k_r: 5.1e6, k_o: 5.1e6, criterion: Paraboloid,
+                    thresholds: FromStrength(strength: 0.42, d_mean: 0.004)))) }},
+            particles: [{particles}],
+            walls: {{ {walls} }},
+            gravity: (0.0, 0.0, 0.0),
+            time_step: Fixed(1e-7),
+            stages: [{stages}],
+            output: (final_checkpoint: false, plot: false),
+        )"#
+        );
+        let scene = Scene::from_ron(&text, "exact.ron").unwrap();
+        crate::run_scene(&scene, None).unwrap().world
+    }
+
+    /// A bonded pair of 4 mm beads: `omega^2 = 7 k_s/m`, the shear coupled with the rotations
+    /// (the bending and torsion modes, `1.25 k_r/m`, and the normal one, `2 k_n/m`, are
+    /// slower); the Gershgorin bound lies below it.
+    #[test]
+    fn a_bonded_pair_has_its_closed_form() {
+        let pair = r#"Explicit([(position: (0.0, 0.0, 0.0), radius: 0.002, material: "glass"),
+            (position: (0.0, 0.0, 0.004), radius: 0.002, material: "glass")])"#;
+        let world = world(pair, "", r#"Bond((material: "glass", tolerance: 1e-9))"#);
+        let exact = world.exact_stability().unwrap();
+        let expected = 2.0 / (7.0 * K / bead_mass()).sqrt();
+        assert!((exact.critical / expected - 1.0).abs() < 1e-9, "{} against {expected}", exact.critical);
+        assert!(exact.dense && exact.dof == 12);
+        assert!(world.stability().critical < exact.critical);
+    }
+
+    /// A bead pressed 1e-7 m into a floor: sliding coupled with rolling, `omega^2 = k_t (1/m +
+    /// a'^2/I)` = 3.5 k_t/m for `k_t = 4 k a` (to the overlap's correction of the lever).
+    #[test]
+    fn a_bead_on_a_wall_slides_and_rolls() {
+        let bead = r#"Explicit([(position: (0.0, 0.0, 0.0019999), radius: 0.002, material: "glass")])"#;
+        let floor = r#""floor": (shape: Plane((point: (0.0, 0.0, 0.0), normal: (0.0, 0.0, 1.0))), material: "glass")"#;
+        let world = world(bead, floor, "Run((duration: 1e-7))");
+        let expected = 2.0 / (3.5 * 4.0 * 5.1e7 * 0.002 / bead_mass()).sqrt();
+        // The floor (two free beads on a pair spring, 7 k_pair/m = 3.5 k_t/m) is the same.
+        let exact = world.exact_stability().unwrap();
+        assert!((exact.critical / expected - 1.0).abs() < 1e-4, "{} against {expected}", exact.critical);
+        assert!((time_step_of(exact.omega_squared) / expected - 1.0).abs() < 1e-4);
+    }
+
+    /// A bonded 5x5x5 lattice (750 degrees of freedom, solved by the Krylov iteration): its
+    /// limit is the dense decomposition's of the same interactions, above the Gershgorin bound.
+    #[test]
+    fn a_bonded_lattice_by_krylov_is_the_dense_answer() {
+        let lattice = r#"Lattice((origin: (0.0, 0.0, 0.0), spacing: 0.004, counts: (5, 5, 5), radius: 0.002, material: "glass"))"#;
+        let world = world(lattice, "", r#"Bond((material: "glass", tolerance: 1e-9))"#);
+        let exact = world.exact_stability().unwrap();
+        assert!(!exact.dense && exact.dof == 750);
+        let mut network = MassScaledStiffness::new(&world.spheres());
+        world.interactions().iter().for_each(|s| network.add(s));
+        let dense = network.dense_largest_eigenvalue().unwrap();
+        assert!((exact.omega_squared / dense - 1.0).abs() < 1e-9, "{} against {dense}", exact.omega_squared);
+        assert!(world.stability().critical < exact.critical);
     }
 }
