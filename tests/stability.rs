@@ -1,5 +1,5 @@
 //! Pins the time-step guard and the watchdog (issue: engine core, test 8): a step of twice the
-//! critical estimate is refused before the run with both values in the
+//! critical estimate (and above the exact limit) is refused before the run with both values in the
 //! message; allowed with `allow_unstable_dt`, the run blows up and the watchdog stops it with
 //! a clear error, leaving outputs without a NaN.
 
@@ -38,9 +38,12 @@ fn a_step_above_critical_is_refused_with_both_values() {
     let bound = 2.0 / (2.0 * (2.5 + 2.5f64.sqrt()) * k_pair / m).sqrt();
     assert!((critical / bound - 1.0).abs() < 1e-12, "critical step {critical}, expected {bound}");
     assert!(critical < exact && critical > 0.9 * exact, "{critical} against the exact {exact}");
+    // Twice the bound is above the exact limit too, which the refusal names (to the overlap's
+    // correction of the lever).
     match World::from_scene(&scene) {
         Err(RunError::UnstableTimeStep { dt, critical: c, .. }) => {
-            assert!((dt / (2.0 * c) - 1.0).abs() < 1e-12);
+            assert!((dt / (2.0 * critical) - 1.0).abs() < 1e-12);
+            assert!((c / exact - 1.0).abs() < 1e-4, "the refusal's critical step {c}, exact {exact}");
             let message = World::from_scene(&scene).unwrap_err().to_string();
             assert!(message.contains(&format!("{dt:e}")) && message.contains(&format!("{c:e}")), "{message}");
         }

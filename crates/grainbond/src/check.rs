@@ -44,7 +44,8 @@ pub struct TimeStepVerdict {
     pub stability: StabilityEstimate,
     /// The exact critical step of the same springs (`None`: the eigensolver did not converge).
     pub exact: Option<ExactStability>,
-    /// The largest accepted step, `dt_safety` times the critical step (s).
+    /// The largest accepted step, `dt_safety` times the critical step the guard judged by
+    /// (s): the estimate's where it admits the step, else the exact one.
     pub limit: Real,
     /// Bonds made by then.
     pub bonds: usize,
@@ -119,7 +120,7 @@ fn verdict(world: &World, scene: &Scene, at: String, estimated: bool) -> TimeSte
         dt: world.dt,
         stability,
         exact: world.exact_stability(),
-        limit: scene.dt_safety * stability.critical,
+        limit: scene.dt_safety * world.guard_critical(scene, &stability),
         bonds: world.bonds.as_ref().map_or(0, |b| b.store.intact()),
         estimated,
     }

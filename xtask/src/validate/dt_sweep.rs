@@ -1,6 +1,7 @@
 //! `dt-sweep`: velocity Verlet's energy error against the time step, from 0.02 to 1.5 times the
-//! engine's critical step (docs/model.md section 5), for a spinning bonded pair and a small bonded
-//! lattice; where the integration really becomes unstable; and the guard that refuses a step
+//! engine's exact critical step (docs/model.md section 5, `World::exact_stability`), for a
+//! spinning bonded pair and a small bonded lattice; where the integration really becomes
+//! unstable, against the exact limit and the Gershgorin bound; and the guard that refuses a step
 //! above the critical one.
 //!
 //! The error is judged against velocity Verlet's own analysis: for a linear system it is of
@@ -8,7 +9,7 @@
 //! `E' = E_kin + (1 - q) E_pot` exactly, with `q = (omega dt)^2/4`, so the energy of the whole
 //! system stays within `q/(1 - q)` of its start for the fastest mode's `q` (below the stability
 //! limit `omega dt < 2`). The pair's fastest frequency is known (`omega^2 = 7 k_s/m`); the
-//! lattice's lies below the engine's Gershgorin bound `2/dt_crit`, which gives a looser bound.
+//! lattice's is the exact limit's `2/dt_crit`.
 
 use super::Context;
 use super::math::{bead_mass, log_log_slope};
@@ -37,7 +38,7 @@ const ASYMPTOTIC: f64 = 0.2;
 struct System {
     name: &'static str,
     particles: String,
-    /// Its fastest frequency, or an upper bound on it (rad/s); `None`: the engine's bound.
+    /// Its fastest frequency in closed form (rad/s); `None`: the exact limit's.
     omega_max: Option<f64>,
 }
 
@@ -173,7 +174,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     );
     let mut chart = Chart::new(
         "Velocity Verlet: energy error against the time step",
-        "dt / dt_crit (engine's bound)",
+        "dt / dt_crit (exact limit)",
         "largest relative energy error",
     );
     chart.y_log = true;
@@ -182,8 +183,10 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     let mut data_rows = Vec::new();
     let mut orders = Vec::new();
     for system in systems() {
-        let critical = bonded_world(&scene(&system, 1e-9, false, duration)?)?.stability().critical;
-        ctx.progress(format!("{}: dt_crit = {critical:.4e} s", system.name));
+        let bonded = bonded_world(&scene(&system, 1e-9, false, duration)?)?;
+        let critical = bonded.exact_stability().ok_or("the eigensolver did not converge")?.critical;
+        let gershgorin = bonded.stability().critical;
+        ctx.progress(format!("{}: dt_crit = {critical:.4e} s (Gershgorin bound {gershgorin:.4e} s)", system.name));
         let omega_max = system.omega_max.unwrap_or(2.0 / critical);
         let (mut stable, mut diverged) = (Vec::new(), Vec::new());
         let mut all_below_critical_stable = true;
@@ -203,7 +206,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
                 }
                 None => {
                     diverged.push((f, DIVERGED));
-                    all_below_critical_stable &= f > 1.0;
+                    all_below_critical_stable &= f >= 1.0;
                     missed += usize::from(!watchdog);
                 }
             }
@@ -226,9 +229,9 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         let onset = onset(&system, (lo, hi), critical, duration, bisections)?;
         ctx.progress(format!("{}: unstable from {onset:.4} dt_crit", system.name));
         tests.push(Test::holds(
-            format!("{}: stable at every dt <= dt_crit", system.name),
-            "docs/model.md 5: the estimate must not lie above the stability limit",
-            "no divergence for dt/dt_crit <= 1",
+            format!("{}: stable at every dt < dt_crit", system.name),
+            "docs/model.md 5: the exact limit must not lie above the stability limit",
+            "no divergence for dt/dt_crit < 1",
             if all_below_critical_stable { "none diverged".to_string() } else { "diverged below dt_crit".into() },
             all_below_critical_stable,
         ));
@@ -261,7 +264,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         let bound_source = if system.omega_max.is_some() {
             "q/(1-q), q = (omega dt)^2/4, omega^2 = 7 k_s/m"
         } else {
-            "q/(1-q), q = (omega dt)^2/4, omega = 2/dt_crit (Gershgorin: above the fastest mode)"
+            "q/(1-q), q = (omega dt)^2/4, omega = 2/dt_crit (the exact limit's fastest mode)"
         };
         let (mut worst_ratio, mut judged) = (0.0_f64, 0);
         for &(f, e) in &stable {
@@ -293,21 +296,28 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             "builtin_dt_s": builtin, "builtin_fraction": fraction, "builtin_error": error, "builtin_bound": bound}));
         if system.name.starts_with("spinning") {
             tests.push(Test::relative(
-                "spinning bonded pair: onset of instability",
+                "spinning bonded pair: exact limit against the closed form",
                 "omega dt = 2 for omega^2 = 7 k_s/m (shear coupled with rotation)",
-                2.0 / omega / critical,
-                onset,
-                "dt_crit",
-                0.01,
-            ));
-        } else {
-            tests.push(Test::info(
-                format!("{}: onset of instability", system.name),
-                "the engine's bound is a Gershgorin bound: conservative",
-                "> 1 dt_crit",
-                format!("{onset:.3} dt_crit"),
+                2.0 / omega,
+                critical,
+                "s",
+                1e-9,
             ));
         }
+        tests.push(Test::relative(
+            format!("{}: onset of instability against the exact limit", system.name),
+            "docs/model.md 5: dt_crit = 2/omega_max, omega_max^2 the largest eigenvalue of M^-1/2 K M^-1/2",
+            1.0,
+            onset,
+            "dt_crit",
+            0.01,
+        ));
+        tests.push(Test::info(
+            format!("{}: the Gershgorin bound", system.name),
+            "docs/model.md 5: block Gershgorin discs of the same springs, conservative",
+            "< 1 dt_crit",
+            format!("{:.3} dt_crit ({gershgorin:.4e} s)", gershgorin / critical),
+        ));
         for (fraction, allowed) in [(1.01, false), (0.99, true)] {
             let outcome = run_scene(&scene(&system, fraction * critical, false, duration)?, None);
             let (ok, what) = match (&outcome, allowed) {
@@ -318,7 +328,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
             };
             tests.push(Test::holds(
                 format!("{}: dt = {fraction} dt_crit without allow_unstable_dt", system.name),
-                "docs/model.md 5: refuse dt > safety x dt_crit (safety 1)",
+                "docs/model.md 5: refuse dt > safety x dt_crit, the exact limit where the bound refuses (safety 1)",
                 if allowed { "runs" } else { "refused" },
                 what,
                 ok,
@@ -328,7 +338,8 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         if !diverged.is_empty() {
             chart.series.push(Series::new(format!("{}: diverged", system.name), diverged, SeriesStyle::Points));
         }
-        data.push(json!({"system": system.name, "critical_s": critical, "onset_fraction": onset, "runs": rows}));
+        data.push(json!({"system": system.name, "critical_s": critical, "gershgorin_s": gershgorin,
+            "onset_fraction": onset, "runs": rows}));
     }
     let figure = ctx.figure(
         &chart,
@@ -348,7 +359,8 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              pair with one bead spinning at 5 rad/s across the bond, which excites the fastest mode (shear \
              coupled with rotation, omega^2 = 7 k_s/m), and a 3x3x3 lattice with random velocities (up to 1 mm/s) \
              and spins (up to 0.5 rad/s). Each is stepped with `World::step` at dt from 0.02 to 1.5 times the \
-             engine's critical step after bonding (`World::stability`) with allow_unstable_dt, for {periods} \
+             engine's exact critical step after bonding (`World::exact_stability`, against which the Gershgorin \
+             bound `World::stability` is reported) with allow_unstable_dt, for {periods} \
              periods of the pair mode; the energy is kinetic (translation and rotation) plus the elastic energy \
              of the four springs of every bond. A broken bond, a relative error above {DIVERGED:e} or a non-finite \
              state counts as diverged; the onset is then bisected to {bisections} halvings. The same runs through `run_scene` \

@@ -34,17 +34,22 @@ impl World {
         }
     }
 
-    /// Refuses a time step above `dt_safety` times the critical estimate, unless the scene
-    /// allows it.
+    /// Refuses a time step above `dt_safety` times the critical step, unless the scene allows
+    /// it: the Gershgorin bound where that admits the step (the exact limit lies above it),
+    /// else the exact limit ([`World::guard_critical`]).
     pub fn check_time_step(&self, scene: &Scene) -> Result<(), RunError> {
+        if scene.allow_unstable_dt {
+            return Ok(());
+        }
         let estimate = self.stability();
-        let limit = scene.dt_safety * estimate.critical;
-        if self.dt > limit && !scene.allow_unstable_dt {
+        let critical = self.guard_critical(scene, &estimate);
+        let limit = scene.dt_safety * critical;
+        if self.dt > limit {
             return Err(RunError::UnstableTimeStep {
                 file: scene.source().to_string(),
                 dt: self.dt,
                 limit,
-                critical: estimate.critical,
+                critical,
                 safety: scene.dt_safety,
                 stiffness: estimate.stiffness,
                 mass: estimate.mass,
@@ -52,6 +57,18 @@ impl World {
             });
         }
         Ok(())
+    }
+
+    /// The critical step the guard judges the present step by: the Gershgorin `estimate` where
+    /// `dt_safety` times it admits the step, else the exact limit ([`World::exact_stability`];
+    /// the estimate where the eigensolver fails). The step is so accepted exactly where the
+    /// exact limit accepts it, and the eigenvalue is only sought where the bound refuses.
+    pub fn guard_critical(&self, scene: &Scene, estimate: &StabilityEstimate) -> Real {
+        if self.dt <= scene.dt_safety * estimate.critical {
+            estimate.critical
+        } else {
+            self.exact_stability().map_or(estimate.critical, |e| e.critical.max(estimate.critical))
+        }
     }
 
     /// The critical time step of the current configuration (docs/model.md section 5): the
