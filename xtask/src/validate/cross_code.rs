@@ -50,6 +50,24 @@ pub(super) struct Side {
     wall_s: f64,
 }
 
+impl Side {
+    /// The grip travel (m) of the first bond break and the largest stored force (N) before it
+    /// (the curve keeps a point every 10 nm of travel): the end of the elastic branch, before
+    /// the fragments of the two codes may part ways. `None` before any break.
+    pub(super) fn first_break(&self) -> Option<(f64, f64)> {
+        let at = *self.breaks().first()?;
+        let force = self.curve.iter().take_while(|p| p.0 < at).map(|p| p.1).reduce(f64::max)?;
+        Some((at, force))
+    }
+
+    /// The grip travels (m) of the pull's bond breaks, in order.
+    pub(super) fn breaks(&self) -> Vec<f64> {
+        let mut at = self.broken_at.clone();
+        at.sort_by(f64::total_cmp);
+        at
+    }
+}
+
 /// The hourglass material (Table 1, scaled stiffness) with bpm/rotational's bond: the
 /// linear-sum criterion and the shear arm at half the bond (the midpoint contact point).
 fn bpm_bond(spec: &mut HourglassSpec) {
