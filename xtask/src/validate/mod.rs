@@ -90,8 +90,8 @@ pub enum CheckName {
     CrossCode,
     /// The sweep: the hourglass-rate table again, and sigma_M over C, k_s/k_n and coordination.
     Parametric,
-    /// The LAMMPS export and import against LAMMPS: one bond, and a bonded lattice read from a
-    /// LAMMPS data file.
+    /// The LAMMPS export and import against LAMMPS: one bond, and a bonded lattice and a settled
+    /// random packing read from LAMMPS data files.
     Lammps,
     /// Laboratory tests: a bonded lattice's modulus, servo and Love-Weber stress; UCS against rate; triaxial envelope.
     Lab,
