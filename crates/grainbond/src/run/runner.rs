@@ -206,7 +206,7 @@ impl Runner<'_> {
                 if damping.viscous * world.dt >= 1.0 {
                     return Err(failed(format!(
                         "viscous damping {} 1/s times the time step {:e} s is {}, not below 1: the explicit \
-                         update would overshoot rest; lower it below {:e} 1/s",
+                         update would overshoot rest; lower it below {:.4e} 1/s",
                         damping.viscous,
                         world.dt,
                         damping.viscous * world.dt,
