@@ -90,3 +90,62 @@ fn the_watchdog_stops_an_unstable_run_before_any_nan() {
     }
     assert!(summary.contains("unstable"));
 }
+
+/// Twenty-five beads resting on a floor, 1 mm apart, under a ceiling that comes down on them
+/// at 5 cm/s (`ceiling: false`: none).
+fn beads_under_a_ceiling(dt: f64, ceiling: bool) -> grainbond_scene::Scene {
+    let beads: String = (0..25)
+        .map(|k| {
+            let (x, y) = ((k % 5) as f64 * 0.005, (k / 5) as f64 * 0.005);
+            format!("(position: ({x:e}, {y:e}, 0.0019999), radius: 0.002, material: \"glass\"),")
+        })
+        .collect();
+    let ceiling = if ceiling {
+        r#""ceiling": (shape: Plane((point: (0.0, 0.0, 0.0041), normal: (0.0, 0.0, -1.0))), material: "glass",
+            velocity: (0.0, 0.0, -0.05)),"#
+    } else {
+        ""
+    };
+    scene(&format!(
+        r#"Scene(
+        name: "beads under a ceiling",
+        materials: {{ "glass": (density: 2600.0) }},
+        particles: [Explicit([{beads}])],
+        walls: {{
+            "floor": (shape: Plane((point: (0.0, 0.0, 0.0), normal: (0.0, 0.0, 1.0))), material: "glass"),
+            {ceiling}
+        }},
+        time_step: Fixed({dt:e}),
+        record: (interval: 1e-3, probes: [KineticEnergy]),
+        stages: [Run((duration: 0.004))],
+        output: (final_checkpoint: false, plot: false),
+    )"#
+    ))
+}
+
+/// The time step is judged again as contacts form: a bead on a floor slides and rolls at
+/// `omega^2 = 3.5 k_t/m` (`k_t = 4 k a`); pressed between floor and ceiling, its sliding and
+/// rolling part, and it rolls at `2 k_t a^2/I = 5 k_t/m`. A step of 0.9 times the first limit
+/// is accepted at the start and runs on the floor alone; once the ceiling has reached the beads
+/// (50 touching pairs, 25 at the start) it is 1.08 times the limit, and the run is refused,
+/// naming the stage, the time, the contacts and the limit.
+#[test]
+fn a_step_is_judged_again_as_contacts_form() {
+    let m = 2600.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.002f64.powi(3);
+    let k_t = 4.0 * 5.1e7 * 0.002;
+    let on_the_floor = 2.0 / (3.5 * k_t / m).sqrt();
+    let dt = 0.9 * on_the_floor;
+    assert!(run_scene(&beads_under_a_ceiling(dt, false), None).is_ok());
+    match run_scene(&beads_under_a_ceiling(dt, true), None) {
+        Err(RunError::Stage { stage, reason, .. }) => {
+            assert_eq!(stage, "stages[0] (Run)");
+            assert!(reason.contains("50 touching pairs") && reason.contains("judged again"), "{reason}");
+            let critical = 2.0 / (5.0 * k_t / m).sqrt();
+            assert!(reason.contains(&format!("{dt:e}")), "{reason}");
+            let limit: f64 =
+                reason.split("stability limit ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+            assert!((limit / critical - 1.0).abs() < 1e-3, "limit {limit}, expected {critical}");
+        }
+        other => panic!("expected a refusal once the ceiling touches, got {other:?}"),
+    }
+}

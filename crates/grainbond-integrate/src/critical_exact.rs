@@ -132,8 +132,8 @@ impl MassScaledStiffness {
                 let Some(first) = self.first[p] else { continue };
                 let rotation = block % 2;
                 let scale = self.scale[p][rotation];
-                for axis in 0..3 {
-                    let v = b[block][axis] * scale;
+                for (axis, &component) in b[block].iter().enumerate() {
+                    let v = component * scale;
                     if v != 0.0 {
                         entries.push((first + 3 * rotation + axis, v));
                     }

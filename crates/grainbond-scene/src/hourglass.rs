@@ -293,10 +293,9 @@ impl HourglassSpec {
             gravity: Vector::new(0.0, 0.0, -9.81),
             time_step: TimeStep::Fixed(self.time_step),
             allow_unstable_dt: false,
-            // Table 1's step is 1.24 times the engine's conservative (block Gershgorin) bound
-            // once the sample is bonded; the bound over-estimates the fastest mode of a
-            // random packing, and the run is stable at this step (docs/decisions.md).
-            dt_safety: 1.3,
+            // Table 1's step is 0.70 of the bonded sample's exact stability limit, which the
+            // guard consults where the cheap (Gershgorin) bound refuses it (docs/model.md 5).
+            dt_safety: 1.0,
             neighbor: Default::default(),
             record: Record {
                 interval: 1e-4,

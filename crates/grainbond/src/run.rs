@@ -19,6 +19,11 @@ use std::time::Instant;
 const CHECK_INTERVAL: u64 = 10;
 /// The kinetic energy may not exceed this multiple of the energy the system received.
 const RUNAWAY_FACTOR: Real = 10.0;
+/// The time step is judged again once the touching pairs have grown by this fraction (and by
+/// [`REJUDGE_MIN_CONTACTS`]) over the fewest since it was last judged: new contacts stiffen the
+/// network, broken bonds only soften it.
+const REJUDGE_GROWTH: Real = 0.25;
+const REJUDGE_MIN_CONTACTS: usize = 16;
 
 mod checkpoint;
 mod compress;
@@ -36,16 +41,50 @@ pub use summary::{BondSummary, RunOutcome, StageReport, Summary};
 
 /// Guards against blow-ups: non-finite state, or kinetic energy beyond what the system
 /// received (initial kinetic and elastic energy plus the work of gravity, driven particles
-/// and moving walls).
+/// and moving walls); and judges the time step again as contacts form.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Watchdog {
     budget: Real,
     steps_since_check: u64,
+    /// The fewest touching pairs since the time step was last judged.
+    #[serde(default)]
+    judged_contacts: usize,
 }
 
 impl Watchdog {
     fn new(world: &World) -> Self {
-        Self { budget: world.kinetic_energy() + world.elastic_energy(), steps_since_check: 0 }
+        Self {
+            budget: world.kinetic_energy() + world.elastic_energy(),
+            steps_since_check: 0,
+            judged_contacts: world.contact_count(),
+        }
+    }
+
+    /// Judges the time step again ([`World::check_time_step`]) where the touching pairs have
+    /// grown by [`REJUDGE_GROWTH`] since it was last judged; a refusal names the stage `k`, the
+    /// time and the contacts.
+    fn rejudge(&mut self, world: &World, scene: &Scene, k: usize) -> Result<(), RunError> {
+        let contacts = world.contact_count();
+        self.judged_contacts = self.judged_contacts.min(contacts);
+        let grown = (self.judged_contacts as Real * REJUDGE_GROWTH) as usize;
+        if contacts < self.judged_contacts + grown.max(REJUDGE_MIN_CONTACTS) {
+            return Ok(());
+        }
+        if let Err(RunError::UnstableTimeStep { file, dt, limit, critical, safety, .. }) = world.check_time_step(scene)
+        {
+            return Err(RunError::Stage {
+                file,
+                stage: stage_name(k, &scene.stages[k]),
+                reason: format!(
+                    "at t = {:e} s, with {contacts} touching pairs (the time step is judged again as contacts \
+                     form), the time step {dt:e} s is above the stability limit {limit:e} s ({safety} x the \
+                     critical step {critical:e} s); lower `time_step` or set `allow_unstable_dt: true`",
+                    world.time
+                ),
+            });
+        }
+        self.judged_contacts = contacts;
+        Ok(())
     }
 
     fn check(&mut self, world: &World) -> Result<(), RunError> {

@@ -1,8 +1,8 @@
 //! `dt-sweep`: velocity Verlet's energy error against the time step, from 0.02 to 1.5 times the
 //! engine's exact critical step (docs/model.md section 5, `World::exact_stability`), for a
 //! spinning bonded pair and a small bonded lattice; where the integration really becomes
-//! unstable, against the exact limit and the Gershgorin bound; and the guard that refuses a step
-//! above the critical one.
+//! unstable, against the exact limit and the Gershgorin bound, for those two and the bonded
+//! hourglass packing; and the guard that refuses a step above the critical one.
 //!
 //! The error is judged against velocity Verlet's own analysis: for a linear system it is of
 //! second order in dt, and it is bounded. Each normal mode of frequency omega keeps
@@ -23,6 +23,7 @@ use grainbond_scene::{HourglassSpec, Scene, Stage};
 use rand::{Rng, SeedableRng};
 use serde_json::json;
 use std::f64::consts::PI;
+use std::time::Instant;
 
 /// A relative energy error above this (or a non-finite state) counts as diverged.
 const DIVERGED: f64 = 1e3;
@@ -152,6 +153,120 @@ fn onset(system: &System, (mut lo, mut hi): (f64, f64), critical: f64, duration:
         if energy_error(system, mid, critical, duration)?.is_some() { lo = mid } else { hi = mid }
     }
     Ok(0.5 * (lo + hi))
+}
+
+/// Steps of each run of the bonded hourglass: over 600 periods of its fastest mode, in which an
+/// unstable mode even 1e-4 above the limit grows by e^50 from round-off.
+const HOURGLASS_STEPS: usize = 2000;
+
+/// The built-in hourglass sample (`HourglassSpec::default()`), poured, settled and bonded: its
+/// scene with the stages after the Bond stage cut, and the bonded world.
+fn bonded_hourglass() -> Result<(Scene, World)> {
+    let mut scene = HourglassSpec::default().scene();
+    let bond =
+        scene.stages.iter().position(|s| matches!(s, Stage::Bond(_))).ok_or("the hourglass has no Bond stage")?;
+    scene.stages.truncate(bond + 1);
+    scene.output.final_checkpoint = false;
+    scene.output.plot = false;
+    Ok((scene.clone(), run_scene(&scene, None)?.world))
+}
+
+/// Whether the bonded hourglass stays stable for [`HOURGLASS_STEPS`] at `dt`: no bond breaks
+/// (the sample rests on its walls, far below any threshold), the state stays finite and the
+/// kinetic energy below the sample's weight times a diameter (its beads would be flying).
+fn hourglass_stable(bonded: &World, dt: f64) -> bool {
+    let mut world = bonded.clone();
+    world.dt = dt;
+    let p = &world.particles;
+    let scale = p.mass.iter().sum::<f64>() * world.gravity.norm() * 2.0 * p.largest_radius();
+    for _ in 0..HOURGLASS_STEPS {
+        world.step();
+        let broken = world.bonds.as_ref().is_some_and(|b| !b.broken.is_empty());
+        if broken || !world.state_is_finite() || world.kinetic_energy() > scale {
+            return false;
+        }
+    }
+    true
+}
+
+/// The bonded hourglass packing: the exact limit and its cost, the onset of instability
+/// bisected between a stable and an unstable fraction of it, the Gershgorin bound, and the
+/// guard at safety 1 on Table 1's step and on either side of the exact limit.
+fn hourglass(ctx: &Context, bisections: usize, tests: &mut Vec<Test>) -> Result<serde_json::Value> {
+    let (mut scene, bonded) = bonded_hourglass()?;
+    let started = Instant::now();
+    let exact = bonded.exact_stability().ok_or("the eigensolver did not converge on the hourglass")?;
+    let cost = started.elapsed().as_secs_f64();
+    let (critical, gershgorin) = (exact.critical, bonded.stability().critical);
+    ctx.progress(format!(
+        "bonded hourglass: dt_crit = {critical:.4e} s ({} degrees of freedom, {cost:.2} s; Gershgorin {gershgorin:.4e} s)",
+        exact.dof
+    ));
+    let scan = [0.9, 0.95, 0.99, 1.01, 1.05, 1.2, 1.5, 2.0];
+    let mut bracket = None;
+    let mut lo = None;
+    for &f in &scan {
+        if hourglass_stable(&bonded, f * critical) {
+            lo = Some(f);
+        } else {
+            bracket = lo.map(|lo| (lo, f));
+            break;
+        }
+    }
+    let onset = match bracket {
+        Some((mut lo, mut hi)) => {
+            for _ in 0..bisections {
+                let mid = 0.5 * (lo + hi);
+                if hourglass_stable(&bonded, mid * critical) { lo = mid } else { hi = mid }
+            }
+            0.5 * (lo + hi)
+        }
+        None => f64::NAN,
+    };
+    ctx.progress(format!("bonded hourglass: unstable from {onset:.4} dt_crit"));
+    tests.push(Test::relative(
+        "bonded hourglass packing: onset of instability against the exact limit",
+        "docs/model.md 5: dt_crit = 2/omega_max of the bonds, contacts and wall contacts",
+        1.0,
+        onset,
+        "dt_crit",
+        0.01,
+    ));
+    tests.push(Test::info(
+        "bonded hourglass packing: the exact limit and its cost",
+        format!(
+            "largest eigenvalue of {} degrees of freedom ({})",
+            exact.dof,
+            if exact.dense { "dense" } else { "Krylov" }
+        ),
+        "",
+        format!("{critical:.4e} s in {cost:.2} s of wall time"),
+    ));
+    tests.push(Test::info(
+        "bonded hourglass packing: the Gershgorin bound",
+        "docs/model.md 5: block Gershgorin discs of the same springs, conservative",
+        "< 1 dt_crit",
+        format!("{:.3} dt_crit ({gershgorin:.4e} s)", gershgorin / critical),
+    ));
+    scene.dt_safety = 1.0;
+    let table1 = HourglassSpec::default().time_step;
+    for (what, dt) in [("Table 1's step", table1), ("1.01 dt_crit", 1.01 * critical), ("0.99 dt_crit", 0.99 * critical)]
+    {
+        let mut world = bonded.clone();
+        world.dt = dt;
+        let accepted = world.check_time_step(&scene).is_ok();
+        let expected = dt <= critical;
+        let verdict = |yes: bool| if yes { "accepted" } else { "refused" };
+        tests.push(Test::holds(
+            format!("bonded hourglass packing: the guard at dt_safety 1 on {what} ({dt:.4e} s)"),
+            "docs/model.md 5: accepted if and only if dt <= the exact limit",
+            verdict(expected),
+            verdict(accepted),
+            accepted == expected,
+        ));
+    }
+    Ok(json!({"system": "bonded hourglass packing", "critical_s": critical, "gershgorin_s": gershgorin,
+        "dof": exact.dof, "eigen_wall_s": cost, "onset_fraction": onset, "table1_dt_s": table1}))
 }
 
 pub fn run(ctx: &Context) -> Result<Findings> {
@@ -341,6 +456,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         data.push(json!({"system": system.name, "critical_s": critical, "gershgorin_s": gershgorin,
             "onset_fraction": onset, "runs": rows}));
     }
+    data.push(hourglass(ctx, bisections, &mut tests)?);
     let figure = ctx.figure(
         &chart,
         "dt_sweep_energy",
@@ -367,7 +483,13 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              show whether the watchdog stops them, and dt = 1.01 and 0.99 dt_crit without allow_unstable_dt \
              whether the guard refuses and accepts. The error is judged against Verlet's analysis (module docs): \
              its order from the slope over dt <= {ASYMPTOTIC} dt_crit (2 within 10 %), its size against \
-             q/(1-q) at every stable step below the limit and at the built-in scene's step."
+             q/(1-q) at every stable step below the limit and at the built-in scene's step. The built-in \
+             hourglass sample, poured, settled and bonded on its walls (`HourglassSpec::default()` to its Bond \
+             stage, gravity on), is stepped {HOURGLASS_STEPS} steps at fractions of its exact limit: stable while no \
+             bond breaks, the state stays finite and the kinetic energy below its weight times a diameter; the \
+             onset is bisected to {bisections} halvings between the last stable and the first unstable of 0.9, \
+             0.95, 0.99, 1.01, 1.05, 1.2, 1.5 and 2 dt_crit, and the guard (dt_safety 1) is asked about Table 1's \
+             step and 1.01 and 0.99 dt_crit."
         ),
         tests,
         tables: vec![table],

@@ -182,7 +182,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         figures: vec![figure],
         notes: vec![format!(
             "The built-in scene keeps Table 1's dt = {:e} s ({builtin_ratio:.2} times the conservative bound, \
-             dt_safety 1.3; docs/decisions.md): it is the paper's setting, it runs stably, and its error against \
+             which the guard then checks against the exact limit; docs/decisions.md): it is the paper's setting, it runs stably, and its error against \
              the finest step, measured here at the fastest rate (where the dynamics are hardest to resolve), is \
              the first row of the table, for {:.0} s of wall time against {finest_wall:.0} s at {smallest} dt_crit. \
              The default skin is kept: the skin does not change the result, only the cost, shown in the table.",

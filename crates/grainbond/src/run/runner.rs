@@ -53,6 +53,7 @@ impl Runner<'_> {
             world.finish_kick();
         }
         if check {
+            self.state.watchdog.rejudge(world, self.scene, self.state.stage)?;
             self.state.watchdog.check(world)?;
         }
         if due {
