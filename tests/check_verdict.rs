@@ -1,6 +1,6 @@
 //! Pins `check`'s verdict to `run`'s (issue: every input gets an answer): a poured packing
-//! whose fixed step is safe before bonding and unsafe after it is refused by both, after the
-//! same Bond stage and with the same message, and accepted by both at a smaller step; the
+//! whose fixed step is safe while it settles and unsafe once bonded is refused by both, after
+//! the same Bond stage and with the same message, and accepted by both at a smaller step; the
 //! built-in scene passes check on the 2,709 bonds the main job makes; and a time step that
 //! rounds to zero, one that takes more than 1e12 steps, and a driven bead whose steps are
 //! lost to rounding are refused by both with what to fix.
@@ -16,7 +16,7 @@ fn poured(time_step: &str) -> Scene {
         r#"Scene(
         name: "poured box",
         materials: {{ "glass": (density: 2600.0, contact: (normal_damping: Restitution(0.2)),
-            bond: Some((thresholds: FromStrength(strength: 0.42, d_mean: 4e-3)))) }},
+            bond: Some((k_n: 2.04e8, k_s: 2.04e8, thresholds: FromStrength(strength: 0.42, d_mean: 4e-3)))) }},
         particles: [RandomBox((min: (0.0, 0.0, 0.0), max: (0.03, 0.03, 0.06), count: 300,
             diameters: Uniform(3.6e-3, 4.4e-3), material: "glass", seed: 5))],
         walls: {{
@@ -39,13 +39,15 @@ fn poured(time_step: &str) -> Scene {
 
 #[test]
 fn check_refuses_a_step_unsafe_after_bonding_as_run_does_and_accepts_a_safe_one() {
-    // The step of the unbonded start: below its limit, above the bonded packing's.
+    // The bonds are four times as stiff as the contacts: 0.6 of the start's exact limit (one
+    // pair) is safe while the packing settles (its limit, judged again as contacts form, stays
+    // above 0.65 of the pair's) and unsafe once it is bonded.
     let start = check_scene(&poured("Auto(0.5)"), &CheckOptions::default()).unwrap();
-    let critical = start.verdicts[0].stability.critical;
+    let critical = start.verdicts[0].exact.unwrap().critical;
     let bonded = &start.verdicts[1];
     assert!(bonded.bonds > 300 && !bonded.estimated, "{} bonds", bonded.bonds);
-    assert!(bonded.stability.critical < 0.8 * critical, "bonding stiffens the packing");
-    let unsafe_after = poured(&format!("Fixed({:e})", 0.9 * critical));
+    assert!(bonded.exact.unwrap().critical < 0.45 * critical, "bonding stiffens the packing");
+    let unsafe_after = poured(&format!("Fixed({:e})", 0.6 * critical));
 
     let checked = check_scene(&unsafe_after, &CheckOptions::default()).unwrap_err();
     let ran = run_scene(&unsafe_after, None).unwrap_err();

@@ -76,16 +76,22 @@ fn invalid(scene: &Scene, field: String, reason: String) -> RunError {
     SceneError::Invalid { file: scene.source().to_string(), field, reason }.into()
 }
 
+/// The steps a stage of `duration` takes at most: it ends at the first step within half a step
+/// of its end time, one more where the clock's rounding keeps it just short.
+fn timed_steps(duration: Real, dt: Real) -> Real {
+    (duration / dt + 0.5).ceil()
+}
+
 /// The steps stage `k` takes at most at time step `dt`, or why it would never end.
 fn stage_steps(scene: &Scene, k: usize, dt: Real) -> Result<Real, RunError> {
     let name = stage_name(k, &scene.stages[k]);
     Ok(match &scene.stages[k] {
-        Stage::Run(run) => run.duration / dt,
-        Stage::Settle(settle) => settle.max_time / dt,
-        Stage::Hold(hold) => hold.max_time / dt,
+        Stage::Run(run) => timed_steps(run.duration, dt),
+        Stage::Settle(settle) => timed_steps(settle.max_time, dt),
+        Stage::Hold(hold) => timed_steps(hold.max_time, dt),
         Stage::Load(load) => {
             let travel = match load.until {
-                LoadEnd::Time(t) => return Ok(t / dt),
+                LoadEnd::Time(t) => return Ok(timed_steps(t, dt)),
                 LoadEnd::Displacement(d) | LoadEnd::Failure { max_displacement: d, .. } => d,
             };
             match driven_speed(scene, k, &load.group) {
