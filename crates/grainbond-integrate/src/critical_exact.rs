@@ -124,24 +124,32 @@ impl MassScaledStiffness {
             terms.push((k.tangential, [t, arm * g.corrected_radius_i, -t, arm * g.corrected_radius_j]));
             terms.push((k.rolling * g.reduced_radius * g.reduced_corrected_radius, [zero, t, zero, -t]));
         }
+        // The interaction's 12 local degrees of freedom (the four blocks' three axes): global
+        // index and scale, `None` where the particle has none.
+        let local: Vec<Option<(usize, Real)>> = [(Some(i), 0), (Some(i), 1), (j, 0), (j, 1)]
+            .into_iter()
+            .flat_map(|(particle, rotation)| {
+                let block =
+                    particle.and_then(|p| self.first[p].map(|first| (first + 3 * rotation, self.scale[p][rotation])));
+                (0..3).map(move |axis| block.map(|(first, scale)| (first + axis, scale)))
+            })
+            .collect();
+        // Summed over the terms first: one entry per pair of local degrees of freedom.
+        let mut block = [[0.0; 12]; 12];
         for (c, b) in terms.into_iter().filter(|&(c, _)| c > 0.0) {
-            // The term's non-zero entries: (degree of freedom, scaled coefficient).
-            let mut entries = Vec::with_capacity(12);
-            for (block, particle) in [(0, Some(i)), (1, Some(i)), (2, j), (3, j)] {
-                let Some(p) = particle else { continue };
-                let Some(first) = self.first[p] else { continue };
-                let rotation = block % 2;
-                let scale = self.scale[p][rotation];
-                for (axis, &component) in b[block].iter().enumerate() {
-                    let v = component * scale;
-                    if v != 0.0 {
-                        entries.push((first + 3 * rotation + axis, v));
-                    }
+            let b: Vec<Real> = b.iter().flat_map(|v| [v.x, v.y, v.z]).collect();
+            for (row, &u) in b.iter().enumerate().filter(|&(_, &u)| u != 0.0) {
+                for (col, &v) in b.iter().enumerate().filter(|&(_, &v)| v != 0.0) {
+                    block[row][col] += c * u * v;
                 }
             }
-            for &(row, u) in &entries {
-                for &(col, v) in &entries {
-                    self.entries.push(Triplet::new(row, col, c * u * v));
+        }
+        for (row, r) in local.iter().enumerate() {
+            let Some((global_row, scale_row)) = *r else { continue };
+            for (col, c) in local.iter().enumerate() {
+                let Some((global_col, scale_col)) = *c else { continue };
+                if block[row][col] != 0.0 {
+                    self.entries.push(Triplet::new(global_row, global_col, block[row][col] * scale_row * scale_col));
                 }
             }
         }

@@ -8,7 +8,7 @@ use crate::error::RunError;
 use crate::progress::ProgressMode;
 use crate::run::{RunControl, bond_stage, dry_run};
 use crate::run_length::{RunLength, stage_name};
-use crate::world::{ExactStability, StabilityEstimate, World};
+use crate::world::{EXACT_MAX_DOF, ExactStability, StabilityEstimate, World};
 use grainbond_geom::math::Real;
 use grainbond_scene::{Scene, Stage};
 use std::time::{Duration, Instant};
@@ -42,8 +42,11 @@ pub struct TimeStepVerdict {
     pub dt: Real,
     /// The critical step estimate and what it comes from.
     pub stability: StabilityEstimate,
-    /// The exact critical step of the same springs (`None`: the eigensolver did not converge).
+    /// The exact critical step of the same springs (`None`: more than [`EXACT_MAX_DOF`]
+    /// degrees of freedom, or the eigensolver did not converge).
     pub exact: Option<ExactStability>,
+    /// Degrees of freedom of the network (six a free particle).
+    pub dof: usize,
     /// The largest accepted step, `dt_safety` times the critical step the guard judged by
     /// (s): the estimate's where it admits the step, else the exact one.
     pub limit: Real,
@@ -120,6 +123,7 @@ fn verdict(world: &World, scene: &Scene, at: String, estimated: bool) -> TimeSte
         dt: world.dt,
         stability,
         exact: world.exact_stability(),
+        dof: 6 * world.particles.free_count(),
         limit: scene.dt_safety * world.guard_critical(scene, &stability),
         bonds: world.bonds.as_ref().map_or(0, |b| b.store.intact()),
         estimated,
@@ -199,6 +203,13 @@ impl CheckReport {
                     e.dof,
                     s.critical / e.critical
                 ));
+            } else {
+                let why = if v.dof > EXACT_MAX_DOF {
+                    format!("not sought: {} degrees of freedom, more than {EXACT_MAX_DOF}", v.dof)
+                } else {
+                    "the eigensolver did not converge".to_string()
+                };
+                line(format!("  exact         none ({why}): the estimate stands"));
             }
             let ratio = v.dt / s.critical;
             line(format!("  chosen        {:.4e} s = {ratio:.3} x critical, limit {:.4e} s: ok", v.dt, v.limit));

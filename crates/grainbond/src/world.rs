@@ -23,7 +23,7 @@ mod walls;
 pub use bonds::Bonds;
 pub use groups::Group;
 pub use stability::StabilityEstimate;
-pub use stability_exact::ExactStability;
+pub use stability_exact::{EXACT_MAX_DOF, ExactStability};
 pub use stress::voigt;
 pub use walls::{WallDrive, WorldWall};
 

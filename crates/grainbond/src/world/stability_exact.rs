@@ -8,6 +8,11 @@ use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::sphere_sphere;
 use grainbond_integrate::{DENSE_DOF, Interaction, MassScaledStiffness, Motion, Motions, Spheres, time_step_of};
 
+/// The most degrees of freedom the exact limit is sought for, 200,000 free particles (a bonded
+/// lattice of 1e5 beads, 622,938 degrees of freedom, takes 21 s and 1.1 GB on 2 cores; twice
+/// as many, about twice that); beyond, the Gershgorin bound stands.
+pub const EXACT_MAX_DOF: usize = 1_200_000;
+
 /// The exact critical time step and how it was found.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ExactStability {
@@ -29,8 +34,12 @@ impl World {
     /// eigenvalue `omega_max^2` of the mass-scaled stiffness of every touching pair, intact bond
     /// and wall contact (the springs [`World::stability`] bounds), with the same floor, exact:
     /// one pair of the stiffest springs between two lightest free particles. `None` where the
-    /// eigensolver did not converge (the Gershgorin bound then stands).
+    /// network has more than [`EXACT_MAX_DOF`] degrees of freedom or the eigensolver did not
+    /// converge (the Gershgorin bound then stands).
     pub fn exact_stability(&self) -> Option<ExactStability> {
+        if 6 * self.particles.free_count() > EXACT_MAX_DOF {
+            return None;
+        }
         let spheres = self.spheres();
         let mut network = MassScaledStiffness::new(&spheres);
         self.interactions().iter().for_each(|s| network.add(s));
