@@ -165,9 +165,12 @@ impl MassScaledStiffness {
     /// `omega_max^2` (1/s^2): by [`dense_largest_eigenvalue`](Self::dense_largest_eigenvalue)
     /// up to [`DENSE_DOF`] degrees of freedom, by
     /// [`krylov_largest_eigenvalue`](Self::krylov_largest_eigenvalue) beyond; zero without
-    /// springs. `None` where the method failed (it did not converge).
+    /// springs. `None` where the method failed (it did not converge) or a stiffness is not
+    /// finite (a spring beyond the range of a float).
     pub fn largest_eigenvalue(&self) -> Option<Real> {
-        if self.entries.is_empty() {
+        if self.entries.iter().any(|e| !e.val.is_finite()) {
+            None
+        } else if self.entries.is_empty() {
             Some(0.0)
         } else if self.dimension <= DENSE_DOF {
             self.dense_largest_eigenvalue()
@@ -179,7 +182,8 @@ impl MassScaledStiffness {
     /// The largest eigenvalue of the dense matrix, by faer's symmetric eigen decomposition.
     pub fn dense_largest_eigenvalue(&self) -> Option<Real> {
         let eigenvalues = self.matrix().to_dense().self_adjoint_eigenvalues(Side::Lower).ok()?;
-        Some(eigenvalues.last().copied().unwrap_or(0.0).max(0.0))
+        let largest = eigenvalues.last().copied().unwrap_or(0.0);
+        largest.is_finite().then_some(largest.max(0.0))
     }
 
     /// The largest eigenvalue by faer's thick-restart Lanczos iteration on the sparse matrix
@@ -316,6 +320,14 @@ mod tests {
             let inertia = 0.4 * m * A * A;
             assert!(relative(pair(bending, axis).largest_eigenvalue().unwrap(), K * A * A / (2.0 * inertia)) < 1e-12);
         }
+    }
+
+    /// A spring beyond a float's range has no finite eigenvalue: `None`, never an infinite
+    /// critical step.
+    #[test]
+    fn an_overflowing_spring_has_no_answer() {
+        let springs = SpringConstants { normal: 1e308, tangential: 1e308, ..SpringConstants::default() };
+        assert_eq!(pair(springs, Vector::z()).largest_eigenvalue(), None);
     }
 
     /// A bead bonded to a held one: the held bead drops out, the free one keeps its springs,

@@ -42,8 +42,8 @@ pub struct TimeStepVerdict {
     pub dt: Real,
     /// The critical step estimate and what it comes from.
     pub stability: StabilityEstimate,
-    /// The exact critical step of the same springs (`None`: more than [`EXACT_MAX_DOF`]
-    /// degrees of freedom, or the eigensolver did not converge).
+    /// The exact critical step of the same springs (`None`: no free particle, more than
+    /// [`EXACT_MAX_DOF`] degrees of freedom, or the eigensolver found no finite answer).
     pub exact: Option<ExactStability>,
     /// Degrees of freedom of the network (six a free particle).
     pub dof: usize,
@@ -204,10 +204,12 @@ impl CheckReport {
                     s.critical / e.critical
                 ));
             } else {
-                let why = if v.dof > EXACT_MAX_DOF {
+                let why = if v.dof == 0 {
+                    "not sought: no free particle".to_string()
+                } else if v.dof > EXACT_MAX_DOF {
                     format!("not sought: {} degrees of freedom, more than {EXACT_MAX_DOF}", v.dof)
                 } else {
-                    "the eigensolver did not converge".to_string()
+                    "the eigensolver found no finite answer".to_string()
                 };
                 line(format!("  exact         none ({why}): the estimate stands"));
             }

@@ -33,11 +33,13 @@ impl World {
     /// The exact critical time step of the current configuration: `2/omega_max` for the largest
     /// eigenvalue `omega_max^2` of the mass-scaled stiffness of every touching pair, intact bond
     /// and wall contact (the springs [`World::stability`] bounds), with the same floor, exact:
-    /// one pair of the stiffest springs between two lightest free particles. `None` where the
-    /// network has more than [`EXACT_MAX_DOF`] degrees of freedom or the eigensolver did not
-    /// converge (the Gershgorin bound then stands).
+    /// one pair of the stiffest springs between two lightest free particles. `None` without a
+    /// free particle or spring, where the network has more than [`EXACT_MAX_DOF`] degrees of
+    /// freedom or where the eigensolver found no finite answer (the Gershgorin bound then
+    /// stands).
     pub fn exact_stability(&self) -> Option<ExactStability> {
-        if 6 * self.particles.free_count() > EXACT_MAX_DOF {
+        let dof = 6 * self.particles.free_count();
+        if dof == 0 || dof > EXACT_MAX_DOF {
             return None;
         }
         let spheres = self.spheres();
@@ -46,7 +48,9 @@ impl World {
         let omega_squared = network.largest_eigenvalue()?;
         let floor = self.floor_eigenvalue()?;
         let (dof, dense) = (network.dimension(), network.dimension() <= DENSE_DOF);
-        Some(ExactStability { critical: time_step_of(omega_squared.max(floor)), omega_squared, floor, dof, dense })
+        let critical = time_step_of(omega_squared.max(floor));
+        // No spring at all (an infinite step) tells the guard nothing.
+        critical.is_finite().then_some(ExactStability { critical, omega_squared, floor, dof, dense })
     }
 
     /// `omega_max^2` of two free copies of the lightest free particle touching on the stiffest
