@@ -118,13 +118,14 @@ pub fn check_scene(scene: &Scene, options: &CheckOptions) -> Result<CheckReport,
 
 fn verdict(world: &World, scene: &Scene, at: String, estimated: bool) -> TimeStepVerdict {
     let stability = world.stability();
+    let exact = world.exact_stability();
     TimeStepVerdict {
         at,
         dt: world.dt,
         stability,
-        exact: world.exact_stability(),
+        limit: scene.dt_safety * world.guard_critical(scene, &stability, || exact),
+        exact,
         dof: 6 * world.particles.free_count(),
-        limit: scene.dt_safety * world.guard_critical(scene, &stability),
         bonds: world.bonds.as_ref().map_or(0, |b| b.store.intact()),
         estimated,
     }

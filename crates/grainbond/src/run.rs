@@ -70,9 +70,8 @@ impl Watchdog {
         if contacts < self.judged_contacts + grown.max(REJUDGE_MIN_CONTACTS) {
             return Ok(());
         }
-        if let Err(RunError::UnstableTimeStep { file, dt, limit, critical, safety, .. }) = world.check_time_step(scene)
-        {
-            return Err(RunError::Stage {
+        match world.check_time_step(scene) {
+            Err(RunError::UnstableTimeStep { file, dt, limit, critical, safety, .. }) => Err(RunError::Stage {
                 file,
                 stage: stage_name(k, &scene.stages[k]),
                 reason: format!(
@@ -81,10 +80,13 @@ impl Watchdog {
                      critical step {critical:e} s); lower `time_step` or set `allow_unstable_dt: true`",
                     world.time
                 ),
-            });
+            }),
+            Err(other) => Err(other),
+            Ok(()) => {
+                self.judged_contacts = contacts;
+                Ok(())
+            }
         }
-        self.judged_contacts = contacts;
-        Ok(())
     }
 
     fn check(&mut self, world: &World) -> Result<(), RunError> {

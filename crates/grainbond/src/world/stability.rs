@@ -3,7 +3,7 @@
 //! Gershgorin bound of `grainbond_integrate` ([`StabilityRows`]) and the exact limit
 //! (`stability_exact.rs`); the coordination numbers.
 
-use super::{Bonds, World};
+use super::{Bonds, ExactStability, World};
 use crate::error::RunError;
 use grainbond_contact::{ContactMaterial, pair_stiffness};
 use grainbond_geom::math::Real;
@@ -42,7 +42,7 @@ impl World {
             return Ok(());
         }
         let estimate = self.stability();
-        let critical = self.guard_critical(scene, &estimate);
+        let critical = self.guard_critical(scene, &estimate, || self.exact_stability());
         let limit = scene.dt_safety * critical;
         if self.dt > limit {
             return Err(RunError::UnstableTimeStep {
@@ -60,14 +60,20 @@ impl World {
     }
 
     /// The critical step the guard judges the present step by: the Gershgorin `estimate` where
-    /// `dt_safety` times it admits the step, else the exact limit ([`World::exact_stability`];
-    /// the estimate where the eigensolver fails). The step is so accepted exactly where the
-    /// exact limit accepts it, and the eigenvalue is only sought where the bound refuses.
-    pub fn guard_critical(&self, scene: &Scene, estimate: &StabilityEstimate) -> Real {
+    /// `dt_safety` times it admits the step, else the exact limit `exact` gives
+    /// ([`World::exact_stability`]; the estimate where there is none). The step is so accepted
+    /// exactly where the exact limit accepts it, and `exact` is only called where the bound
+    /// refuses.
+    pub fn guard_critical(
+        &self,
+        scene: &Scene,
+        estimate: &StabilityEstimate,
+        exact: impl FnOnce() -> Option<ExactStability>,
+    ) -> Real {
         if self.dt <= scene.dt_safety * estimate.critical {
             estimate.critical
         } else {
-            self.exact_stability().map_or(estimate.critical, |e| e.critical.max(estimate.critical))
+            exact().map_or(estimate.critical, |e| e.critical.max(estimate.critical))
         }
     }
 

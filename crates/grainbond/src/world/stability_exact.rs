@@ -47,7 +47,7 @@ impl World {
         self.interactions().iter().for_each(|s| network.add(s));
         let omega_squared = network.largest_eigenvalue()?;
         let floor = self.floor_eigenvalue()?;
-        let (dof, dense) = (network.dimension(), network.dimension() <= DENSE_DOF);
+        let dense = dof <= DENSE_DOF;
         let critical = time_step_of(omega_squared.max(floor));
         // No spring at all (an infinite step) tells the guard nothing.
         critical.is_finite().then_some(ExactStability { critical, omega_squared, floor, dof, dense })
