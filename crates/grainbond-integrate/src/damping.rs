@@ -3,6 +3,7 @@
 //! viscous damping, applied to the forces and torques between their evaluation and the kicks.
 
 use crate::motion::Motions;
+use crate::verlet::same_lengths;
 use grainbond_geom::math::{Real, Vector};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -69,12 +70,9 @@ pub fn damp(
     damping: Damping,
 ) {
     let (_, free) = motion.columns();
-    let n = force.len();
-    assert!(
-        [torque.len(), velocity.len(), spin.len(), inv_mass.len(), inv_inertia.len(), free.len()]
-            .iter()
-            .all(|&len| len == n),
-        "per-particle slices of different lengths"
+    same_lengths(
+        force.len(),
+        &[torque.len(), velocity.len(), spin.len(), inv_mass.len(), inv_inertia.len(), free.len()],
     );
     force.par_iter_mut().zip(torque.par_iter_mut()).enumerate().filter(|(i, _)| free[*i]).for_each(|(i, (f, t))| {
         *f = damped(*f, gravity / inv_mass[i], velocity[i], inv_mass[i], damping);

@@ -75,7 +75,7 @@ pub fn kick(
 
 /// Panics unless every one of `lengths` is `n`: per-particle slices of different lengths are a
 /// caller's bug, not a state of the run.
-fn same_lengths(n: usize, lengths: &[usize]) {
+pub(crate) fn same_lengths(n: usize, lengths: &[usize]) {
     assert!(lengths.iter().all(|&len| len == n), "per-particle slices of different lengths: {n} and {lengths:?}");
 }
 
