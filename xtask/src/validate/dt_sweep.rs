@@ -12,6 +12,7 @@
 //! lattice's is the exact limit's `2/dt_crit`.
 
 use super::Context;
+use super::hourglass::{packing, pull_scene};
 use super::math::{bead_mass, log_log_slope};
 use super::result::{Findings, Table, Test, Verdict};
 use crate::Result;
@@ -159,16 +160,14 @@ fn onset(system: &System, (mut lo, mut hi): (f64, f64), critical: f64, duration:
 /// unstable mode even 1e-4 above the limit grows by e^50 from round-off.
 const HOURGLASS_STEPS: usize = 2000;
 
-/// The built-in hourglass sample (`HourglassSpec::default()`), poured, settled and bonded: its
-/// scene with the stages after the Bond stage cut, and the bonded world.
-fn bonded_hourglass() -> Result<(Scene, World)> {
-    let mut scene = HourglassSpec::default().scene();
-    let bond =
-        scene.stages.iter().position(|s| matches!(s, Stage::Bond(_))).ok_or("the hourglass has no Bond stage")?;
-    scene.stages.truncate(bond + 1);
-    scene.output.final_checkpoint = false;
-    scene.output.plot = false;
-    Ok((scene.clone(), run_scene(&scene, None)?.world))
+/// The built-in hourglass sample (`HourglassSpec::default()`), bonded on the settled packing
+/// the hourglass checks share (`hourglass::packing`): its scene from the Bond stage on, and the
+/// bonded world.
+fn bonded_hourglass(ctx: &Context) -> Result<(Scene, World)> {
+    let spec = HourglassSpec::default();
+    let scene = pull_scene(&spec, &*packing(ctx, &spec)?)?;
+    let world = bonded_world(&scene)?;
+    Ok((scene, world))
 }
 
 /// Whether the bonded hourglass stays stable for [`HOURGLASS_STEPS`] at `dt`: no bond breaks
@@ -193,7 +192,7 @@ fn hourglass_stable(bonded: &World, dt: f64) -> bool {
 /// bisected between a stable and an unstable fraction of it, the Gershgorin bound, and the
 /// guard at safety 1 on Table 1's step and on either side of the exact limit.
 fn hourglass(ctx: &Context, bisections: usize, tests: &mut Vec<Test>) -> Result<serde_json::Value> {
-    let (mut scene, bonded) = bonded_hourglass()?;
+    let (mut scene, bonded) = bonded_hourglass(ctx)?;
     let started = Instant::now();
     let exact = bonded.exact_stability().ok_or("the eigensolver did not converge on the hourglass")?;
     let cost = started.elapsed().as_secs_f64();
@@ -484,8 +483,8 @@ pub fn run(ctx: &Context) -> Result<Findings> {
              whether the guard refuses and accepts. The error is judged against Verlet's analysis (module docs): \
              its order from the slope over dt <= {ASYMPTOTIC} dt_crit (2 within 10 %), its size against \
              q/(1-q) at every stable step below the limit and at the built-in scene's step. The built-in \
-             hourglass sample, poured, settled and bonded on its walls (`HourglassSpec::default()` to its Bond \
-             stage, gravity on), is stepped {HOURGLASS_STEPS} steps at fractions of its exact limit: stable while no \
+             hourglass sample, its settled packing (the one the hourglass checks share) bonded on its walls \
+             (`HourglassSpec::default()`, gravity on), is stepped {HOURGLASS_STEPS} steps at fractions of its exact limit: stable while no \
              bond breaks, the state stays finite and the kinetic energy below its weight times a diameter; the \
              onset is bisected to {bisections} halvings between the last stable and the first unstable of 0.9, \
              0.95, 0.99, 1.01, 1.05, 1.2, 1.5 and 2 dt_crit, and the guard (dt_safety 1) is asked about Table 1's \
