@@ -15,9 +15,7 @@
 //! registers ([`grainbond_geom::isa::Avx2`]), four lanes an instruction; elsewhere they are
 //! computed lane by lane. Results do not depend on which: no operation is fused or reordered.
 
-use crate::law::{
-    BondForces, BondLoads, BondOutcome, Breakage, bond_interaction_over_step, bond_step, breakage, damage_step,
-};
+use crate::law::{BondForces, BondLoads, BondOutcome, Breakage, bond_outcome, bond_step, breakage, damage_step};
 use crate::state::BondState;
 use crate::store::BondPass as Pass;
 use crate::thresholds::Thresholds;
@@ -192,7 +190,7 @@ fn advance_one(pass: &Pass, block: &mut Block, (k, slot): Listed) {
         thresholds: block.thresholds[k],
         damage: block.damage[k], // zero for a brittle bond
     };
-    match bond_interaction_over_step(&geometry, &drift, &current, &params, &mut state, pass.dt) {
+    match bond_outcome(&geometry, (&drift, &current), &params, &mut state, pass.dt, pass.hold) {
         BondOutcome::Intact(f) => {
             let damage = (!params.damage.is_brittle()).then_some(state.damage);
             let springs = ([state.xi_s, state.xi_r, state.xi_o], damage);
@@ -248,7 +246,7 @@ fn advance_lanes<S: Isa, const MIDPOINT: bool>(isa: S, pass: &Pass, block: &mut 
 
     // Mostly all four hold: their outcome is stored straight from the lanes (lane by lane,
     // spelled out: a closure here is compiled out of line, without the caller's AVX2).
-    let broke = pass.material.damage.breaks(g, damage).bits();
+    let broke = if pass.hold { 0 } else { pass.material.damage.breaks(g, damage).bits() };
     if broke == 0 {
         for (l, bond) in group.into_iter().enumerate() {
             let springs = ([xi_s.lane(l), xi_r.lane(l), xi_o.lane(l)], (!brittle).then_some(damage.0[l]));
@@ -367,7 +365,7 @@ mod tests {
                     damage,
                     ..Default::default()
                 };
-                let pass = Pass { bodies, material: &material, reading, dt: 1e-6 };
+                let pass = Pass { bodies, material: &material, reading, dt: 1e-6, hold: false };
                 // (breakages, the listed slots, every bond's springs and damage)
                 let run = |listed: &[u32], advance: &dyn Fn(Block) -> Vec<(usize, Breakage)>| {
                     let [mut xi_s, mut xi_r, mut xi_o] = initial.clone();
@@ -448,6 +446,18 @@ mod tests {
                     }
                     let portable = format!("{:?}", run(listed, &|block| advance_block_in(Portable, &pass, block)));
                     assert_eq!(portable, scalar, "{case}, portable lanes");
+                }
+                // Held, no bond breaks: those that hold anyway give the same forces, those that
+                // broke carry theirs, in the lanes as in the scalar law.
+                let held_pass = Pass { hold: true, ..pass };
+                let held = run(&every, &|block| advance_block(&held_pass, block));
+                assert!(held.0.is_empty(), "{damage:?} {criterion:?} {reading:?}: a held bond broke");
+                for k in (0..bonds).filter(|&k| !broken[k]) {
+                    if all.0.iter().any(|(b, _)| *b == k) {
+                        assert_ne!(held.1[k], format!("{:?}", PairForces::default()), "broken bond {k} held");
+                    } else {
+                        assert_eq!(held.1[k], all.1[k], "bond {k}");
+                    }
                 }
                 checked.0 += all.0.len();
                 checked.1 += (0..bonds).filter(|&k| !broken[k] && !all.0.iter().any(|(b, _)| *b == k)).count();

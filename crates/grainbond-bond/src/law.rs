@@ -150,12 +150,26 @@ pub fn bond_interaction_over_step(
     state: &mut BondState,
     dt: Real,
 ) -> BondOutcome {
+    bond_outcome(geometry, (drift, current), params, state, dt, false)
+}
+
+/// [`bond_interaction_over_step`], the bond held intact whatever its yield function where
+/// `hold`.
+#[inline(always)]
+pub(crate) fn bond_outcome(
+    geometry: &PairGeometry,
+    (drift, current): (&PairKinematics, &PairKinematics),
+    params: &BondParameters,
+    state: &mut BondState,
+    dt: Real,
+    hold: bool,
+) -> BondOutcome {
     let before = state.damage;
     let mut forces = bond_step(geometry, drift, current, params, state, dt);
     if !params.damage.is_brittle() {
         damage_step(&mut forces, params, state, geometry, dt);
     }
-    let broke = params.damage.breaks(forces.g, forces.damage);
+    let broke = !hold && params.damage.breaks(forces.g, forces.damage);
     match breakage(broke, params.criterion, (forces.elastic, forces.g), before, &state.thresholds) {
         Some(breakage) => BondOutcome::Broken(breakage),
         None => BondOutcome::Intact(forces),

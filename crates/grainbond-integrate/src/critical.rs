@@ -1,7 +1,7 @@
 //! The critical time step of velocity Verlet for a spring network (docs/model.md section 5): the
 //! closed form for one stiffness, mass and coordination, and the block Gershgorin bound over
 //! the translation and rotation of every free particle that the driver gathers pair by pair
-//! (the exact limit of the same springs: [`crate::MassScaledStiffness`]).
+//! (the exact limit of the same springs: [`crate::NetworkStiffness`]).
 
 use crate::{Motion, Motions};
 use grainbond_geom::math::Real;

@@ -55,13 +55,14 @@ pub struct Interaction {
     pub geometry: PairGeometry,
 }
 
-/// The mass-scaled stiffness matrix `M^-1/2 K M^-1/2` of a network (module docs), assembled
-/// interaction by interaction.
+/// The stiffness matrix of a network (module docs), assembled interaction by interaction:
+/// mass-scaled, `M^-1/2 K M^-1/2`, for the stability limit ([`NetworkStiffness::mass_scaled`]),
+/// or plain, `K`, the tangent of a quasi-static solve ([`NetworkStiffness::tangent`]).
 ///
 /// ```
 /// use grainbond_geom::{PairGeometry, sphere_sphere};
 /// use grainbond_geom::math::Vector;
-/// use grainbond_integrate::{Interaction, MassScaledStiffness, Motion, Motions, Spheres, SpringConstants};
+/// use grainbond_integrate::{Interaction, NetworkStiffness, Motion, Motions, Spheres, SpringConstants};
 ///
 /// // Two equal free spheres touching on a normal spring only: omega^2 = 2 k/m.
 /// let (m, a, k) = (1e-4, 2e-3, 1e5);
@@ -70,13 +71,13 @@ pub struct Interaction {
 /// let spheres = Spheres { mass: &[m, m], inv_inertia: &inv_inertia, radius: &[a, a], motion: &motion };
 /// let geometry = sphere_sphere(Vector::zeros(), a, Vector::new(0.0, 0.0, 2.0 * a), a).unwrap();
 /// let springs = SpringConstants { normal: k, ..SpringConstants::default() };
-/// let mut stiffness = MassScaledStiffness::new(&spheres);
+/// let mut stiffness = NetworkStiffness::mass_scaled(&spheres);
 /// stiffness.add(&Interaction { i: 0, j: Some(1), springs, geometry });
 /// let omega_squared = stiffness.largest_eigenvalue().unwrap();
 /// assert!((omega_squared / (2.0 * k / m) - 1.0).abs() < 1e-12);
 /// ```
 #[derive(Clone, Debug)]
-pub struct MassScaledStiffness {
+pub struct NetworkStiffness {
     /// The first degree of freedom of each particle (translation, then rotation), `None` if held.
     first: Vec<Option<usize>>,
     /// `1/sqrt(m)` and `1/sqrt(I)` of each particle.
@@ -85,21 +86,39 @@ pub struct MassScaledStiffness {
     entries: Vec<Triplet<usize, usize, Real>>,
 }
 
-impl MassScaledStiffness {
-    /// The matrix of the particles `p`, no interaction added yet: six degrees of freedom for
-    /// each free particle, none for the others.
-    pub fn new(p: &Spheres) -> Self {
+impl NetworkStiffness {
+    /// The mass-scaled matrix of the particles `p`, no interaction added yet: six degrees of
+    /// freedom for each free particle, none for the others.
+    pub fn mass_scaled(p: &Spheres) -> Self {
+        let scale = (0..p.mass.len()).map(|i| [1.0 / p.mass[i].sqrt(), p.inv_inertia[i].sqrt()]).collect();
+        Self::over(scale, (0..p.mass.len()).map(|i| p.motion[i] == Motion::Free))
+    }
+
+    /// The plain stiffness `K` of `moving.len()` particles, no interaction added yet: six
+    /// degrees of freedom for each particle `i` with `moving[i]`, none for the others.
+    pub fn tangent(moving: &[bool]) -> Self {
+        Self::over(vec![[1.0; 2]; moving.len()], moving.iter().copied())
+    }
+
+    /// The matrix of particles that move where `moving` says, each row and column of
+    /// particle `i` multiplied by `scale[i]` (translation, rotation).
+    fn over(scale: Vec<[Real; 2]>, moving: impl Iterator<Item = bool>) -> Self {
         let mut dimension = 0;
-        let first = (0..p.mass.len())
-            .map(|i| {
-                (p.motion[i] == Motion::Free).then(|| {
+        let first = moving
+            .map(|moves| {
+                moves.then(|| {
                     dimension += 6;
                     dimension - 6
                 })
             })
             .collect();
-        let scale = (0..p.mass.len()).map(|i| [1.0 / p.mass[i].sqrt(), p.inv_inertia[i].sqrt()]).collect();
         Self { first, scale, dimension, entries: Vec::new() }
+    }
+
+    /// The first of the six degrees of freedom (translation, then rotation) of particle `i`,
+    /// `None` where it has none.
+    pub fn first_dof(&self, i: usize) -> Option<usize> {
+        self.first.get(i).copied().flatten()
     }
 
     /// The number of degrees of freedom.
@@ -151,6 +170,20 @@ impl MassScaledStiffness {
                 if block[row][col] != 0.0 {
                     self.entries.push(Triplet::new(global_row, global_col, block[row][col] * scale_row * scale_col));
                 }
+            }
+        }
+    }
+
+    /// Adds `translation` to the three diagonal entries of particle `i`'s translation and
+    /// `rotation` to those of its rotation (scaled as every entry), where it has degrees of
+    /// freedom.
+    pub fn add_to_diagonal(&mut self, i: usize, translation: Real, rotation: Real) {
+        let Some(first) = self.first_dof(i) else { return };
+        for (offset, value) in [(0, translation), (3, rotation)] {
+            let scale = self.scale[i][offset / 3];
+            for axis in 0..3 {
+                let k = first + offset + axis;
+                self.entries.push(Triplet::new(k, k, value * scale * scale));
             }
         }
     }
@@ -283,20 +316,20 @@ mod tests {
             Self { mass, inv_inertia, radius, motion: Motions::from(motion), interactions }
         }
 
-        fn stiffness(&self) -> MassScaledStiffness {
+        fn stiffness(&self) -> NetworkStiffness {
             let spheres = Spheres {
                 mass: &self.mass,
                 inv_inertia: &self.inv_inertia,
                 radius: &self.radius,
                 motion: &self.motion,
             };
-            let mut k = MassScaledStiffness::new(&spheres);
+            let mut k = NetworkStiffness::mass_scaled(&spheres);
             self.interactions.iter().for_each(|i| k.add(i));
             k
         }
     }
 
-    fn pair(springs: SpringConstants, axis: Vector) -> MassScaledStiffness {
+    fn pair(springs: SpringConstants, axis: Vector) -> NetworkStiffness {
         let x = [Vector::zeros(), axis.normalize() * 2.0 * A];
         Network::new(&x, vec![A; 2], vec![Motion::Free; 2], springs).stiffness()
     }

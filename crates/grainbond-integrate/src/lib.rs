@@ -58,10 +58,12 @@ mod critical;
 mod critical_exact;
 mod damping;
 mod motion;
+mod tangent;
 mod verlet;
 
 pub use critical::{Spheres, SpringConstants, StabilityRows, critical_time_step};
-pub use critical_exact::{DENSE_DOF, Interaction, MassScaledStiffness, time_step_of};
+pub use critical_exact::{DENSE_DOF, Interaction, NetworkStiffness, time_step_of};
 pub use damping::{Damping, damp};
 pub use motion::{Motion, Motions};
+pub use tangent::Tangent;
 pub use verlet::{drift, kick, kick_drift_predict};

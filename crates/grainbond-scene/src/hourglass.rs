@@ -7,9 +7,9 @@
 
 use crate::BondPairs;
 use crate::scene::{
-    AssignStage, BondStage, Diameters, LoadEnd, LoadStage, Material, MotionSpec, OutputSettings, ParticleSource, Probe,
-    RandomAxisymmetricSpec, Record, Region, RemoveStage, RunStage, Scene, Selection, SettleStage, Stage, TimeStep,
-    WallSpec,
+    AssignStage, BondStage, Diameters, LoadEnd, LoadMethod, LoadStage, Material, MotionSpec, OutputSettings,
+    ParticleSource, Probe, RandomAxisymmetricSpec, Record, Region, RemoveStage, RunStage, Scene, Selection,
+    SettleStage, Stage, TimeStep, WallSpec,
 };
 use grainbond_bond::BondMaterial;
 use grainbond_contact::{ContactMaterial, NormalDamping, StiffnessReading};
@@ -257,6 +257,7 @@ impl HourglassSpec {
                 group: "upper".into(),
                 until: failure_end(1e-3),
                 section_diameter: Some(self.neck_diameter),
+                method: LoadMethod::Explicit,
             }),
         ]);
         Scene {

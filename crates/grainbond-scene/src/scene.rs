@@ -17,7 +17,8 @@ pub use sources::{
     LatticeSpec, MotionSpec, ParticleSource, ParticleSpec, RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec,
 };
 pub use stages::{
-    AssignStage, BondStage, HoldStage, LoadEnd, LoadStage, Region, RemoveStage, RunStage, Selection, SettleStage, Stage,
+    AssignStage, BondStage, HoldStage, LoadEnd, LoadMethod, LoadStage, QuasiStaticSpec, Region, RemoveStage, RunStage,
+    Selection, SettleStage, Stage,
 };
 pub use walls::{
     CompressEnd, CompressStage, PlaceWallStage, ServoSpec, ServoTarget, StressMeasure, WallArea, WallMotion,

@@ -70,5 +70,6 @@ pub use run::{
 pub use run_length::{MAX_STEPS, RunLength, stage_name};
 pub use traction::{LoadCurve, TractionResult};
 pub use world::{
-    Bonds, EXACT_MAX_DOF, ExactStability, Group, ParticleState, StabilityEstimate, WallDrive, World, WorldWall, voigt,
+    BondYield, Bonds, EXACT_MAX_DOF, ExactStability, Group, ParticleState, QuasiStaticError, QuasiStaticSettings,
+    QuasiStaticSolve, StabilityEstimate, WallDrive, World, WorldWall, voigt,
 };

@@ -28,6 +28,7 @@ const REJUDGE_MIN_CONTACTS: usize = 16;
 mod checkpoint;
 mod compress;
 mod hold;
+mod quasi_static;
 mod runner;
 mod summary;
 
@@ -108,6 +109,11 @@ impl Watchdog {
     }
 }
 
+/// Serde's test to leave a value out while it is its default.
+fn is_default<T: Default + PartialEq>(value: &T) -> bool {
+    *value == T::default()
+}
+
 /// Where the stage in progress stands.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 enum Progress {
@@ -119,7 +125,14 @@ enum Progress {
     /// A settle stage started at this time (s).
     Settle { start: Real },
     /// A load stage started at this time (s) with the group's displacement then (m).
-    Load { start: Real, origin: Vector, curve: LoadCurve },
+    Load {
+        start: Real,
+        origin: Vector,
+        curve: LoadCurve,
+        /// A quasi-static stage's increments (empty for the dynamics).
+        #[serde(default, skip_serializing_if = "is_default")]
+        increments: quasi_static::Increments,
+    },
     /// A hold stage.
     Hold(hold::Holding),
     /// A compression stage, its curve so far.

@@ -13,6 +13,7 @@ mod contact_pass;
 mod energy;
 mod groups;
 mod ids;
+mod quasi_static;
 mod resort;
 mod stability;
 mod stability_exact;
@@ -22,6 +23,7 @@ mod walls;
 
 pub use bonds::Bonds;
 pub use groups::Group;
+pub use quasi_static::{BondYield, QuasiStaticError, QuasiStaticSettings, QuasiStaticSolve};
 pub use stability::StabilityEstimate;
 pub use stability_exact::{EXACT_MAX_DOF, ExactStability};
 pub use stress::voigt;
@@ -139,6 +141,10 @@ pub struct World {
     /// ([`World::step_deferring_kick`]); written only then, so other checkpoints read as before.
     #[serde(default, skip_serializing_if = "is_false")]
     kick_pending: bool,
+    /// Whether every bond holds whatever its yield function (a quasi-static trial state,
+    /// [`World::quasi_static_increment`]).
+    #[serde(skip)]
+    holding_bonds: bool,
 }
 
 /// Serde's test to leave `damping` out while it damps nothing.

@@ -76,7 +76,7 @@ impl BondStore {
         out: &mut Vec<PairForces>,
     ) -> Vec<(usize, Breakage)> {
         out.resize(self.len(), PairForces::default());
-        let pass = BondPass { bodies: *bodies, material, reading, dt };
+        let pass = BondPass { bodies: *bodies, material, reading, dt, hold: false };
         let broke = advance_in_order(self.slice_mut(), &pass, out);
         for (k, breakage) in &broke {
             self.mark_broken(*k, breakage.mode);
@@ -115,6 +115,10 @@ pub struct BondPass<'a> {
     pub reading: StiffnessReading,
     /// The step (s); zero evaluates the forces without advancing the springs.
     pub dt: Real,
+    /// Whether every bond holds whatever its yield function says (the trial states of a
+    /// quasi-static solve, which decides itself which bond breaks); a pass breaks bonds where
+    /// this is false.
+    pub hold: bool,
 }
 
 /// A run of consecutive bonds of a [`BondStore`], lent to advance them: disjoint runs
@@ -138,7 +142,7 @@ pub struct BondPass<'a> {
 /// let thresholds = Thresholds { c_n: 1.0, c_s: 1.0, c_r: 1.0, c_o: 1.0 };
 /// let mut store = BondStore::from_pairs([(0, 1, BondState::new(0.0, thresholds)), (1, 2, BondState::new(0.0, thresholds))]).unwrap();
 /// let material = BondMaterial::default();
-/// let pass = BondPass { bodies, material: &material, reading: StiffnessReading::Scaled, dt: 1e-7 };
+/// let pass = BondPass { bodies, material: &material, reading: StiffnessReading::Scaled, dt: 1e-7, hold: false };
 /// let (mut first, mut second) = store.slice_mut().split_at(1);
 /// let mut out = [PairForces::default(); 1];
 /// assert!(first.advance(&[0], &pass, &mut out).is_empty());

@@ -191,6 +191,59 @@ pub struct LoadStage {
     /// Diameter of the failure section (m), for `sigma_M = F_M / (pi/4 D^2)`.
     #[serde(default)]
     pub section_diameter: Option<Real>,
+    /// How the group is moved: by the dynamics at the scene's time step, or through states of
+    /// equilibrium (the quasi-static limit).
+    #[serde(default, skip_serializing_if = "LoadMethod::is_explicit")]
+    pub method: LoadMethod,
+}
+
+/// How a Load stage moves its group (docs/model.md section 5, Quasi-static loading).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum LoadMethod {
+    /// The dynamics: the group moves at its `Driven` velocity, step by step.
+    #[default]
+    Explicit,
+    /// The limit of a vanishing rate: the group moves by increments of its travel, and after
+    /// each the free particles are brought to equilibrium by Newton iterations on the tangent
+    /// stiffness; a bond whose yield function reaches zero breaks, the most loaded first, one
+    /// at a time, each followed by a new equilibrium at the same travel. The `Driven` velocity
+    /// gives only the direction, and the clock (travel over speed) of the records.
+    QuasiStatic(QuasiStaticSpec),
+}
+
+impl LoadMethod {
+    /// Whether this is the explicit dynamics (serde's test to leave it out).
+    pub fn is_explicit(&self) -> bool {
+        *self == Self::Explicit
+    }
+}
+
+/// The increments and the equilibrium of a quasi-static Load stage.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QuasiStaticSpec {
+    /// The largest travel of one increment (m). Between two breaks the increments aim at the
+    /// next bond to reach its yield surface, extrapolating each bond's yield function from
+    /// the last two equilibria; this bounds them where the network is not linear.
+    pub max_increment: Real,
+    /// The smallest travel of one increment (m): how far past the travel at which a bond
+    /// reaches its yield surface it may break.
+    pub min_increment: Real,
+    /// The equilibrium's tolerance: every out-of-balance force (a torque over its particle's
+    /// radius) below this times the force of the stiffest spring stretched by `max_increment`.
+    #[serde(default = "default_equilibrium_tolerance")]
+    pub tolerance: Real,
+    /// Newton iterations after which an equilibrium counts as not found (an error).
+    #[serde(default = "default_max_iterations")]
+    pub max_iterations: usize,
+}
+
+fn default_equilibrium_tolerance() -> Real {
+    1e-6
+}
+
+fn default_max_iterations() -> usize {
+    100
 }
 
 /// Hold the pulling force of a driven group at a target by a servo: each step the group is

@@ -5,7 +5,10 @@ use super::values::{
     DURATION, DURATION_OR_ZERO, GAP, LENGTH, MAX_BOND_GAP_DIAMETERS, Range, check_region, in_range, motion,
 };
 use super::{Checked, explain, fault};
-use crate::scene::{AssignStage, HoldStage, LoadEnd, LoadStage, MotionSpec, Scene, Selection, SettleStage, Stage};
+use crate::scene::{
+    AssignStage, HoldStage, LoadEnd, LoadMethod, LoadStage, MotionSpec, QuasiStaticSpec, Scene, Selection, SettleStage,
+    Stage,
+};
 use grainbond_integrate::Damping;
 
 impl Scene {
@@ -134,10 +137,23 @@ fn check_load(load: &LoadStage, at: &str, groups: &[(&str, bool)]) -> Checked {
             in_range(&format!("{until}.max_displacement"), max_displacement, LENGTH)?;
         }
     }
-    match load.section_diameter {
-        Some(d) => in_range(&format!("{at}.section_diameter"), d, LENGTH),
-        None => Ok(()),
+    if let Some(d) = load.section_diameter {
+        in_range(&format!("{at}.section_diameter"), d, LENGTH)?;
     }
+    match load.method {
+        LoadMethod::Explicit => Ok(()),
+        LoadMethod::QuasiStatic(spec) => check_quasi_static(&spec, &format!("{at}.method.QuasiStatic")),
+    }
+}
+
+/// The increments and tolerance of a quasi-static Load stage, its fields under `at`.
+fn check_quasi_static(spec: &QuasiStaticSpec, at: &str) -> Checked {
+    in_range(&format!("{at}.max_increment"), spec.max_increment, LENGTH)?;
+    in_range(&format!("{at}.min_increment"), spec.min_increment, Range::above(0.0, spec.max_increment, "m"))
+        .map_err(|f| explain(f, "`max_increment`"))?;
+    in_range(&format!("{at}.tolerance"), spec.tolerance, Range::above(0.0, 1e-2, ""))?;
+    let iterations = spec.max_iterations as f64;
+    in_range(&format!("{at}.max_iterations"), iterations, Range::closed(1.0, 1e6, "iterations"))
 }
 
 /// The group a Load or Hold stage under `at` drives: assigned by an earlier stage, driven.

@@ -96,7 +96,7 @@ impl Checkpoint {
             // A run stage ends at most its duration from now (its steps are counted so).
             (Progress::Run { until }, Some(Stage::Run(run))) => finite(*until) && *until - world.time <= run.duration,
             (Progress::Settle { start }, Some(Stage::Settle(_))) => finite(*start) && *start <= world.time,
-            (Progress::Load { start, origin, curve }, Some(Stage::Load(_))) => {
+            (Progress::Load { start, origin, curve, .. }, Some(Stage::Load(_))) => {
                 finite(*start) && *start <= world.time && origin.iter().all(|c| c.is_finite()) && curve.is_finite()
             }
             (Progress::Hold(holding), Some(Stage::Hold(_))) => holding.fits(world.time),

@@ -9,11 +9,10 @@ use crate::error::{RunError, StopReason};
 use crate::output::Snapshots;
 use crate::record::Recorder;
 use crate::run_length::stage_name;
-use crate::traction::LoadCurve;
 use crate::world::World;
 use grainbond_geom::math::Real;
 use grainbond_io::IoError;
-use grainbond_scene::{LoadEnd, LoadStage, Scene, SettleStage, Stage};
+use grainbond_scene::{LoadEnd, LoadMethod, LoadStage, Scene, SettleStage, Stage};
 use std::path::Path;
 use std::sync::atomic::Ordering;
 use std::time::Instant;
@@ -278,10 +277,14 @@ impl Runner<'_> {
         };
         if matches!(self.state.progress, Progress::Start) {
             let origin = world.group_displacement(&group);
-            self.state.progress = Progress::Load { start: world.time, origin, curve: LoadCurve::default() };
+            let (curve, increments) = Default::default();
+            self.state.progress = Progress::Load { start: world.time, origin, curve, increments };
         }
-        loop {
-            let Progress::Load { start, origin, curve } = &mut self.state.progress else {
+        if let LoadMethod::QuasiStatic(spec) = &load.method {
+            self.load_quasi_static(world, load, spec, (&group, direction, velocity.norm()), name)?;
+        }
+        while load.method.is_explicit() {
+            let Progress::Load { start, origin, curve, .. } = &mut self.state.progress else {
                 return Err(mismatched(self.scene, name));
             };
             let displacement = (world.group_displacement(&group) - *origin).dot(&direction);
@@ -292,17 +295,20 @@ impl Runner<'_> {
             }
             self.step(world)?;
         }
-        let Progress::Load { curve, .. } = std::mem::take(&mut self.state.progress) else {
+        let Progress::Load { curve, increments, .. } = std::mem::take(&mut self.state.progress) else {
             return Err(mismatched(self.scene, name));
         };
         let result = curve.result(&load.group, load.section_diameter, &load.until);
-        let note = format!(
+        let mut note = format!(
             "peak {:.4} N at {:.3e} m, residual {:.4} N{}",
             result.peak_force_n,
             result.displacement_at_peak_m,
             result.residual_force_n,
             result.sigma_m_kpa.map_or(String::new(), |s| format!(", sigma_M {s:.2} kPa"))
         );
+        if !load.method.is_explicit() {
+            note = format!("{note}; {}", increments.note());
+        }
         self.state.curves.push(curve);
         self.state.traction.push(result);
         Ok(note)

@@ -115,7 +115,7 @@ impl World {
             velocity: &self.predicted_velocity,
             spin: &self.predicted_spin,
         };
-        let pass = BondPass { bodies, material: &bonds.material, reading: bonds.reading, dt };
+        let pass = BondPass { bodies, material: &bonds.material, reading: bonds.reading, dt, hold: self.holding_bonds };
         let Layout { table, out, .. } = &mut self.scratch.bond_blocks;
         let table: &BlockTable = table;
         // Round 1: the crossing bonds, into their slots, piece by piece.
@@ -143,7 +143,18 @@ impl World {
         }
         broke.extend(broke_inside);
         broke.sort_by_key(|(k, _)| *k);
-        for (k, breakage) in &broke {
+        self.record_breaks(&broke);
+        true
+    }
+
+    /// Marks the bonds that broke at this step (store index and how, in index order) and logs
+    /// them by pair of ids.
+    pub(super) fn record_breaks(&mut self, broke: &[(usize, Breakage)]) {
+        let Some(bonds) = &mut self.bonds else {
+            return;
+        };
+        let p = &self.particles;
+        for (k, breakage) in broke {
             bonds.store.mark_broken(*k, breakage.mode);
             let (i, j) = bonds.store.pair(*k);
             let (a, b) = (i as usize, j as usize);
@@ -157,6 +168,5 @@ impl World {
         // The bonds of one step are logged by pair of ids, whatever the particles' slots.
         let first_of_step = bonds.broken.len() - broke.len();
         bonds.broken[first_of_step..].sort_by_key(|b| (b.i, b.j));
-        true
     }
 }

@@ -90,6 +90,7 @@ impl World {
             ids,
             damping: Damping::default(),
             kick_pending: false,
+            holding_bonds: false,
         };
         for (name, members) in scene.imported_groups() {
             world.assign_group(&name, members);

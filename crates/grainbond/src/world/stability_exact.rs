@@ -1,12 +1,12 @@
 //! The exact critical time step of a World (docs/model.md section 5): the interactions that
 //! [`World::stability`]'s Gershgorin bound reads ([`World::interactions`]), assembled into the
-//! mass-scaled stiffness matrix of `grainbond_integrate` ([`MassScaledStiffness`]), and its
+//! mass-scaled stiffness matrix of `grainbond_integrate` ([`NetworkStiffness`]), and its
 //! largest eigenvalue.
 
 use super::World;
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::sphere_sphere;
-use grainbond_integrate::{DENSE_DOF, Interaction, MassScaledStiffness, Motion, Motions, Spheres, time_step_of};
+use grainbond_integrate::{DENSE_DOF, Interaction, Motion, Motions, NetworkStiffness, Spheres, time_step_of};
 
 /// The most degrees of freedom the exact limit is sought for, 200,000 free particles (a bonded
 /// lattice of 1e5 beads, 622,938 degrees of freedom, takes 21 s and 1.1 GB on 2 cores; twice
@@ -43,7 +43,7 @@ impl World {
             return None;
         }
         let spheres = self.spheres();
-        let mut network = MassScaledStiffness::new(&spheres);
+        let mut network = NetworkStiffness::mass_scaled(&spheres);
         self.interactions().iter().for_each(|s| network.add(s));
         let omega_squared = network.largest_eigenvalue()?;
         let floor = self.floor_eigenvalue()?;
@@ -65,7 +65,7 @@ impl World {
         let motion = Motions::from(vec![Motion::Free; 2]);
         let spheres = Spheres { mass: &[m, m], inv_inertia: &[inv_inertia; 2], radius: &[a, a], motion: &motion };
         let geometry = sphere_sphere(Vector::zeros(), a, Vector::new(0.0, 0.0, 2.0 * a), a)?;
-        let mut pair = MassScaledStiffness::new(&spheres);
+        let mut pair = NetworkStiffness::mass_scaled(&spheres);
         pair.add(&Interaction { i: 0, j: Some(1), springs: self.stiffest_springs(), geometry });
         pair.largest_eigenvalue()
     }
@@ -138,7 +138,7 @@ mod tests {
         let world = world(lattice, "", r#"Bond((material: "glass", tolerance: 1e-9))"#);
         let exact = world.exact_stability().unwrap();
         assert!(!exact.dense && exact.dof == 750);
-        let mut network = MassScaledStiffness::new(&world.spheres());
+        let mut network = NetworkStiffness::mass_scaled(&world.spheres());
         world.interactions().iter().for_each(|s| network.add(s));
         let dense = network.dense_largest_eigenvalue().unwrap();
         assert!((exact.omega_squared / dense - 1.0).abs() < 1e-9, "{} against {dense}", exact.omega_squared);

@@ -1,0 +1,421 @@
+//! Quasi-static loading (docs/model.md section 5, Quasi-static loading): the equilibrium of the
+//! free particles under the prescribed motion of the driven ones, by Newton steps on the
+//! tangent stiffness of the network, and the bonds' yield functions there.
+//!
+//! An increment of pseudo-duration `t` moves every driven particle by its velocity times `t`;
+//! the displacements and rotations `u` of the free particles (six a particle) then solve
+//! `F(u) + m g = 0`, `T(u) = 0`. Each iteration evaluates the forces of the engine's own laws
+//! on a trial copy of the world moved by `u` from the last equilibrium: the springs stretched by
+//! the motion as one nominal step of [`NOMINAL_STEP`] at velocity `u / NOMINAL_STEP`, the
+//! dashpots at rest, every bond held whatever its yield function. It then corrects `u` by
+//! `K du = R` with the out-of-balance force `R` and `K` the tangent stiffness of the last
+//! equilibrium ([`NetworkStiffness::tangent`], faer's sparse Cholesky), factorised once an
+//! increment. `K` leaves out the sliding of contacts and the geometric stiffness of the
+//! preload: it is never softer than the network, so the iteration (a modified Newton one)
+//! converges, linearly, as long as an equilibrium exists.
+//!
+//! The free particles that move are those a chain of intact bonds ties to a held or driven
+//! particle; an increment holds the others where they are, and counts them: a fragment with no
+//! bond to a grip has no equilibrium under gravity (it makes `K` singular), and a grain held by
+//! contacts alone has soft modes (two touching neighbours on opposite sides let it spin about
+//! their line, its contacts sliding) that no linear solve settles. Contacts still act on, and
+//! stiffen, the bonded particles they touch, held ones counting as obstacles. Which bond breaks, and when, is the caller's
+//! ([`World::bond_yields`], [`World::break_bond`]): the trial states never break one.
+
+use super::{World, id_of};
+use grainbond_bond::{BondOutcome, bond_single};
+use grainbond_geom::ParticleId;
+use grainbond_geom::math::{Real, Vector};
+use grainbond_integrate::{Interaction, Motion, NetworkStiffness, Tangent};
+
+/// The nominal duration (s) of the step through which a trial state's springs stretch by its
+/// displacement: any positive value gives the same springs; the dashpots read no velocity.
+const NOMINAL_STEP: Real = 1.0;
+
+/// The tangent's floor on every degree of freedom, relative to the stiffest spring.
+const REGULARIZATION: Real = 1e-6;
+
+/// How an equilibrium is sought.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QuasiStaticSettings {
+    /// Converged where every free particle's out-of-balance force, and its torque over its
+    /// radius, is below `tolerance` times the force of the stiffest spring stretched by
+    /// `length`.
+    pub tolerance: Real,
+    /// The length (m) that scales the tolerance: the largest grip travel of an increment.
+    pub length: Real,
+    /// Iterations after which the equilibrium counts as not found.
+    pub max_iterations: usize,
+}
+
+/// An equilibrium found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QuasiStaticSolve {
+    /// Newton iterations it took (each one force evaluation and one solve).
+    pub iterations: usize,
+    /// The largest out-of-balance force left (N).
+    pub residual: Real,
+    /// Free particles held where they were because nothing tied them to a held one.
+    pub held_loose: usize,
+}
+
+/// Why no equilibrium was found.
+#[derive(Clone, Debug, PartialEq)]
+pub enum QuasiStaticError {
+    /// The iterations did not bring the out-of-balance force below the tolerance (a particle
+    /// sliding off with no equilibrium, or a network too nonlinear for the increment).
+    NotConverged {
+        /// Iterations taken.
+        iterations: usize,
+        /// The largest out-of-balance force left (N), and where.
+        residual: Real,
+        /// The particle that carries it.
+        particle: ParticleId,
+        /// The tolerance (N).
+        tolerance: Real,
+    },
+    /// The tangent stiffness is not positive definite (or not finite).
+    Singular {
+        /// Degrees of freedom of the network.
+        dof: usize,
+    },
+}
+
+impl std::fmt::Display for QuasiStaticError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::NotConverged { iterations, residual, particle, tolerance } => write!(
+                f,
+                "no equilibrium after {iterations} Newton iterations: particle {particle} is still out of balance by \
+                 {residual:.3e} N (tolerance {tolerance:.3e} N); a smaller increment, or more iterations, may find it"
+            ),
+            Self::Singular { dof } => write!(
+                f,
+                "the tangent stiffness of the network ({dof} degrees of freedom) is not positive definite: a group of \
+                 particles can move without loading a spring"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for QuasiStaticError {}
+
+/// An intact bond's yield function at the present state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BondYield {
+    /// The bond's index in the store (valid until the next force evaluation).
+    pub index: usize,
+    /// The ids of its particles, the smaller first.
+    pub ids: (ParticleId, ParticleId),
+    /// Its yield function `g` (negative: inside the surface).
+    pub g: Real,
+}
+
+/// The network linearised about one state: its tangent stiffness, factorised, the tolerance it
+/// gives, and the interactions it was built on.
+struct Linearised {
+    stiffness: NetworkStiffness,
+    /// `None` without degrees of freedom.
+    solver: Option<Tangent>,
+    /// The largest out-of-balance force accepted (N).
+    tolerance: Real,
+    interactions: Vec<Interaction>,
+    /// The interactions' particles, in increasing order.
+    touching: Vec<(usize, Option<usize>)>,
+}
+
+impl Linearised {
+    /// The tangent of `world` over the particles that are `moving`.
+    fn of(world: &World, moving: &[bool], settings: &QuasiStaticSettings) -> Result<Self, QuasiStaticError> {
+        Self::over(world, world.interactions(), moving, settings)
+    }
+
+    /// The tangent of `interactions` in `world` and of those of `self` that are not among them
+    /// (contacts that have opened since).
+    fn grown(
+        self,
+        world: &World,
+        mut interactions: Vec<Interaction>,
+        moving: &[bool],
+        settings: &QuasiStaticSettings,
+    ) -> Result<Self, QuasiStaticError> {
+        let now: Vec<(usize, Option<usize>)> = interactions.iter().map(|s| (s.i, s.j)).collect();
+        interactions.extend(self.interactions.into_iter().filter(|s| !now.contains(&(s.i, s.j))));
+        Self::over(world, interactions, moving, settings)
+    }
+
+    fn over(
+        world: &World,
+        interactions: Vec<Interaction>,
+        moving: &[bool],
+        settings: &QuasiStaticSettings,
+    ) -> Result<Self, QuasiStaticError> {
+        let mut stiffness = NetworkStiffness::tangent(moving);
+        interactions.iter().for_each(|s| stiffness.add(s));
+        let stiffest = interactions.iter().map(|s| s.springs.normal.max(s.springs.tangential)).fold(0.0, Real::max);
+        // A sphere between two neighbours on opposite sides turns about their line against
+        // nothing but its bonds' torsion, or freely between contacts without rolling friction:
+        // the tangent gets a floor of a millionth of the stiffest spring (for a rotation, over
+        // the radius squared) on every degree of freedom, which keeps it no softer than the
+        // network and the equilibrium as it is.
+        for i in (0..moving.len()).filter(|&i| moving[i]) {
+            let floor = REGULARIZATION * stiffest;
+            stiffness.add_to_diagonal(i, floor, floor * world.particles.radius[i].powi(2));
+        }
+        let dof = stiffness.dimension();
+        let solver = match dof {
+            0 => None,
+            _ => Some(Tangent::factorize(&stiffness).ok_or(QuasiStaticError::Singular { dof })?),
+        };
+        let tolerance = settings.tolerance * stiffest * settings.length;
+        let mut touching: Vec<(usize, Option<usize>)> = interactions.iter().map(|s| (s.i, s.j)).collect();
+        touching.sort();
+        Ok(Self { stiffness, solver, tolerance, interactions, touching })
+    }
+}
+
+impl World {
+    /// Moves every driven particle by its velocity times `duration` (s) and finds the
+    /// equilibrium of the free ones (module docs); on success the world is there, at rest,
+    /// `duration` later, every bond intact that was. Free particles that nothing ties to a held
+    /// or driven one are held first. On error the world is as it was but for those.
+    pub fn quasi_static_increment(
+        &mut self,
+        duration: Real,
+        settings: &QuasiStaticSettings,
+    ) -> Result<QuasiStaticSolve, QuasiStaticError> {
+        self.finish_kick();
+        let held_loose = self.hold_loose_particles();
+        let moving: Vec<bool> = self.particles.motion.iter().map(|m| *m == Motion::Free).collect();
+        let mut tangent = Linearised::of(self, &moving, settings)?;
+        let mut u = vec![0.0; tangent.stiffness.dimension()];
+        let mut worst = (Real::INFINITY, 0);
+        for iteration in 0..=settings.max_iterations {
+            let trial = self.trial(duration, &u, &tangent.stiffness);
+            let (residual, largest, at) = trial.out_of_balance(&tangent.stiffness);
+            worst = (largest, at);
+            if largest <= tangent.tolerance {
+                *self = trial;
+                self.come_to_rest(duration);
+                return Ok(QuasiStaticSolve { iterations: iteration, residual: largest, held_loose });
+            }
+            // A contact that closed stiffens the network: the tangent takes it in. One that
+            // opened stays in, so that the tangent is never softer than the network (and a
+            // contact at the edge does not flip in and out of it at every iteration).
+            let interactions = trial.interactions();
+            if interactions.iter().any(|s| tangent.touching.binary_search(&(s.i, s.j)).is_err()) {
+                tangent = tangent.grown(&trial, interactions, &moving, settings)?;
+            }
+            if let Some(solver) = &tangent.solver {
+                solver.solve(&residual).iter().zip(&mut u).for_each(|(du, u)| *u += du);
+            }
+        }
+        Err(QuasiStaticError::NotConverged {
+            iterations: settings.max_iterations,
+            residual: worst.0,
+            particle: id_of(&self.ids, worst.1),
+            tolerance: tangent.tolerance,
+        })
+    }
+
+    /// The yield function of every intact bond at the present state, in store order.
+    pub fn bond_yields(&self) -> Vec<BondYield> {
+        let Some(bonds) = &self.bonds else {
+            return Vec::new();
+        };
+        (0..bonds.store.len())
+            .filter(|&k| !bonds.store.is_broken(k))
+            .filter_map(|k| {
+                let outcome = self.bond_outcome_now(k)?;
+                let g = match outcome {
+                    BondOutcome::Intact(forces) => forces.g,
+                    BondOutcome::Broken(breakage) => breakage.g,
+                };
+                let (i, j) = bonds.store.pair(k);
+                let (a, b) = (id_of(&self.ids, i as usize), id_of(&self.ids, j as usize));
+                Some(BondYield { index: k, ids: (a.min(b), a.max(b)), g })
+            })
+            .collect()
+    }
+
+    /// Breaks the intact bond `index` of the store if its yield function has reached zero at
+    /// the present state, logging it as a step would; says whether it did.
+    pub fn break_bond(&mut self, index: usize) -> bool {
+        let Some(BondOutcome::Broken(breakage)) = self.bond_outcome_now(index) else {
+            return false;
+        };
+        self.record_breaks(&[(index, breakage)]);
+        self.refresh_pairs();
+        true
+    }
+
+    /// The law's verdict on intact bond `k` at the present state, its springs as they are.
+    fn bond_outcome_now(&self, k: usize) -> Option<BondOutcome> {
+        let bonds = self.bonds.as_ref().filter(|b| k < b.store.len() && !b.store.is_broken(k))?;
+        let p = &self.particles;
+        let (i, j) = bonds.store.pair(k);
+        let (a, b) = (i as usize, j as usize);
+        let geometry = bonds.material.bond_geometry(p.position[a], p.radius[a], p.position[b], p.radius[b])?;
+        let at_rest = geometry.kinematics(Vector::zeros(), Vector::zeros(), Vector::zeros(), Vector::zeros());
+        let params = bonds.material.pair_parameters(bonds.reading, p.radius[a], p.radius[b]);
+        Some(bond_single(&geometry, &at_rest, &params, &bonds.store.state(k), 0.0))
+    }
+
+    /// A copy of the world moved by `u` (the free particles' degrees of freedom in
+    /// `stiffness`) and the driven ones by their velocity over `duration`, its forces evaluated
+    /// with every bond held.
+    fn trial(&self, duration: Real, u: &[Real], stiffness: &NetworkStiffness) -> World {
+        let mut w = self.clone();
+        w.holding_bonds = true;
+        let p = &mut w.particles;
+        for i in 0..p.len() {
+            let (moved, turned) = match (stiffness.first_dof(i), p.motion[i].prescribed_velocity()) {
+                (Some(f), _) => (Vector::new(u[f], u[f + 1], u[f + 2]), Vector::new(u[f + 3], u[f + 4], u[f + 5])),
+                (None, Some(velocity)) => (velocity * duration, Vector::zeros()),
+                (None, None) => (Vector::zeros(), Vector::zeros()),
+            };
+            p.position[i] += moved;
+            p.velocity[i] = moved / NOMINAL_STEP;
+            p.spin[i] = turned / NOMINAL_STEP;
+        }
+        w.predicted_velocity.fill(Vector::zeros());
+        w.predicted_spin.fill(Vector::zeros());
+        w.update_neighbors(None);
+        w.particles.force.fill(Vector::zeros());
+        w.particles.torque.fill(Vector::zeros());
+        w.compute_forces(NOMINAL_STEP);
+        w
+    }
+
+    /// The out-of-balance force and torque of every free particle in `stiffness` (one entry a
+    /// degree of freedom), the largest of their norms (a torque over its particle's radius)
+    /// and the particle that has it.
+    fn out_of_balance(&self, stiffness: &NetworkStiffness) -> (Vec<Real>, Real, usize) {
+        let p = &self.particles;
+        let mut residual = vec![0.0; stiffness.dimension()];
+        let mut worst = (0.0, 0);
+        for i in 0..p.len() {
+            let Some(f) = stiffness.first_dof(i) else { continue };
+            let force = p.force[i] + p.mass[i] * self.gravity;
+            residual[f..f + 3].copy_from_slice(force.as_slice());
+            residual[f + 3..f + 6].copy_from_slice(p.torque[i].as_slice());
+            let size = force.norm().max(p.torque[i].norm() / p.radius[i]);
+            if !(size <= worst.0) {
+                worst = (size, i);
+            }
+        }
+        (residual, worst.0, worst.1)
+    }
+
+    /// After an equilibrium: bonds may break again, the free particles are at rest, the driven
+    /// ones at their velocity, and the clock `duration` on.
+    fn come_to_rest(&mut self, duration: Real) {
+        self.holding_bonds = false;
+        let p = &mut self.particles;
+        for i in 0..p.len() {
+            p.velocity[i] = p.motion[i].prescribed_velocity().unwrap_or(Vector::zeros());
+            p.spin[i] = Vector::zeros();
+        }
+        self.predicted_velocity.clone_from(&p.velocity);
+        self.predicted_spin.fill(Vector::zeros());
+        self.time += duration;
+    }
+
+    /// Holds every free particle that no chain of intact bonds ties to a held or driven
+    /// particle; returns how many.
+    fn hold_loose_particles(&mut self) -> usize {
+        let n = self.particles.len();
+        // Union-find over the particles and one ground node (index n) for walls and every
+        // particle that is not free.
+        let mut parent: Vec<usize> = (0..=n).collect();
+        fn root(parent: &mut [usize], mut i: usize) -> usize {
+            while parent[i] != i {
+                parent[i] = parent[parent[i]];
+                i = parent[i];
+            }
+            i
+        }
+        let join = |parent: &mut Vec<usize>, a: usize, b: usize| {
+            let (ra, rb) = (root(parent, a), root(parent, b));
+            parent[ra.max(rb)] = ra.min(rb);
+        };
+        let ground = n;
+        if let Some(bonds) = &self.bonds {
+            for k in (0..bonds.store.len()).filter(|&k| !bonds.store.is_broken(k)) {
+                let (i, j) = bonds.store.pair(k);
+                join(&mut parent, i as usize, j as usize);
+            }
+        }
+        for i in (0..n).filter(|&i| self.particles.motion[i] != Motion::Free) {
+            join(&mut parent, i, ground);
+        }
+        let grounded = root(&mut parent, ground);
+        let loose: Vec<usize> =
+            (0..n).filter(|&i| self.particles.motion[i] == Motion::Free && root(&mut parent, i) != grounded).collect();
+        for &i in &loose {
+            self.particles.motion.set(i, Motion::Fixed);
+            self.particles.velocity[i] = Vector::zeros();
+            self.particles.spin[i] = Vector::zeros();
+        }
+        loose.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use grainbond_scene::Scene;
+
+    /// A pair, the lower bead held, the upper free, no gravity: bonded, or pressed 1 um into a
+    /// contact.
+    fn pair(bonded: bool) -> World {
+        let text = r#"Scene(
+            name: "pair",
+            materials: { "glass": (density: 2600.0, contact: (stiffness: Scaled, k_n: 5.1e7, k_t: 5.1e7, mu_s: 0.3, mu_d: 0.3),
+                bond: Some((k_n: 5.1e7, k_s: 5.1e7, k_r: 5.1e6, k_o: 5.1e6, criterion: Paraboloid,
+                    thresholds: FromStrength(strength: 0.42, d_mean: 0.004)))) },
+            particles: [Explicit([(position: (0.0, 0.0, 0.0), radius: 0.002, material: "glass"),
+                (position: (0.0, 0.0, POSITION), radius: 0.002, material: "glass")])],
+            gravity: (0.0, 0.0, 0.0),
+            time_step: Fixed(1e-7),
+            stages: [BOND Assign((group: "base", select: Ids([0]), motion: Some(Fixed)))],
+            output: (final_checkpoint: false, plot: false),
+        )"#;
+        let text = text.replace("POSITION", if bonded { "0.004" } else { "0.003999" });
+        let text = text.replace("BOND", if bonded { r#"Bond((material: "glass", tolerance: 1e-9)),"# } else { "" });
+        let scene = Scene::from_ron(&text, "pair.ron").unwrap();
+        crate::run_scene(&scene, None).unwrap().world
+    }
+
+    /// The tangent is the derivative of the forces: each column of `K` is minus the change of
+    /// the out-of-balance force a small move of its degree of freedom makes.
+    #[test]
+    fn the_tangent_is_the_derivative_of_the_forces() {
+        for bonded in [true, false] {
+            tangent_is_derivative(pair(bonded));
+        }
+    }
+
+    fn tangent_is_derivative(world: World) {
+        let moving: Vec<bool> = world.particles.motion.iter().map(|m| *m == Motion::Free).collect();
+        let mut stiffness = NetworkStiffness::tangent(&moving);
+        world.interactions().iter().for_each(|s| stiffness.add(s));
+        let k = stiffness.matrix().to_dense();
+        let (r0, _, _) = world.trial(0.0, &[0.0; 6], &stiffness).out_of_balance(&stiffness);
+        for dof in 0..6 {
+            let step = if dof < 3 { 1e-10 } else { 1e-8 };
+            let mut u = [0.0; 6];
+            u[dof] = step;
+            let (r, _, _) = world.trial(0.0, &u, &stiffness).out_of_balance(&stiffness);
+            for row in 0..6 {
+                let derivative = -(r[row] - r0[row]) / step;
+                let scale = k[(row, row)].abs().max(k[(dof, dof)].abs()).sqrt().powi(2);
+                assert!(
+                    (derivative - k[(row, dof)]).abs() <= 1e-3 * scale,
+                    "K[{row}][{dof}] = {:e}, the forces' derivative {derivative:e}",
+                    k[(row, dof)]
+                );
+            }
+        }
+    }
+}

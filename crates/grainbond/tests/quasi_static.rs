@@ -1,0 +1,93 @@
+//! The quasi-static Load stage (docs/model.md section 5, Quasi-static loading) on a vertical
+//! chain of three 4 mm glass beads, two bonds of strength C = 0.42 N (`k = 4 (5.1e7 N/m^2) a =
+//! 2.04e5 N/m`), under gravity: the bottom bead held, the middle one free, the top one the grip
+//! pulled up. At every equilibrium the upper bond carries the lower one's tension plus the
+//! middle bead's weight, so it reaches `C_n` first, when the grip pulls `C_n` plus its own
+//! weight `m g`: the peak force. Afterwards the middle bead stays on the held one, and the grip
+//! carries its own weight alone.
+
+use grainbond::run_scene;
+use grainbond_geom::math::Real;
+use grainbond_scene::Scene;
+
+const A: Real = 2e-3;
+const K: Real = 4.0 * 5.1e7 * A;
+const C: Real = 0.42;
+
+fn weight() -> Real {
+    2600.0 * 4.0 / 3.0 * std::f64::consts::PI * A.powi(3) * 9.81
+}
+
+fn chain(method: &str) -> Scene {
+    let text = format!(
+        r#"(
+    name: "a bonded chain",
+    materials: {{ "glass": (density: 2600.0,
+        contact: (stiffness: Scaled, k_n: 5.1e7, k_t: 5.1e7, k_r: 5.1e6, k_o: 5.1e6, mu_s: 0.3, mu_d: 0.3),
+        bond: Some((k_n: 5.1e7, k_s: 5.1e7, k_r: 5.1e6, k_o: 5.1e6, criterion: Paraboloid,
+            thresholds: FromStrength(strength: {C:?}, d_mean: 0.004)))) }},
+    particles: [Explicit([
+        (position: (0.0, 0.0, 0.0), radius: {A:?}, material: "glass"),
+        (position: (0.0, 0.0, 0.004), radius: {A:?}, material: "glass"),
+        (position: (0.0, 0.0, 0.008), radius: {A:?}, material: "glass"),
+    ])],
+    gravity: (0.0, 0.0, -9.81),
+    time_step: Fixed(5.6e-6),
+    stages: [
+        Bond((material: "glass", tolerance: 1e-9)),
+        Assign((group: "lower", select: Ids([0]), motion: Some(Fixed))),
+        Assign((group: "upper", select: Ids([2]), motion: Some(Driven((0.0, 0.0, 1e-3))))),
+        Load((group: "upper", until: Failure(drop_fraction: 0.1, confirm_displacement: 1e-6, max_displacement: 1e-4),
+            method: {method})),
+    ],
+    output: (final_checkpoint: false, plot: false),
+)"#
+    );
+    Scene::from_ron(&text, "chain.ron").expect("a valid scene")
+}
+
+#[test]
+fn the_upper_bond_breaks_first_at_the_bond_strength_and_the_grip_keeps_its_weight() {
+    let min_increment = 1e-10;
+    let method = format!("QuasiStatic((max_increment: 1e-7, min_increment: {min_increment:?}))");
+    let outcome = run_scene(&chain(&method), None).expect("the quasi-static pull");
+    let traction = &outcome.summary.traction[0];
+    // The break may come at most one smallest increment past the yield point.
+    let peak_error = traction.peak_force_n - (C + weight());
+    let expected = C + weight();
+    assert!(
+        (0.0..=K * min_increment * 1.01).contains(&peak_error),
+        "peak {} N against {expected} N",
+        traction.peak_force_n
+    );
+    assert!(traction.failed);
+    let residual = traction.residual_force_n / weight() - 1.0;
+    assert!(residual.abs() < 1e-6, "residual {} N against m g = {} N", traction.residual_force_n, weight());
+    let bonds = outcome.world.bonds.as_ref().expect("bonds");
+    assert_eq!(bonds.broken.len(), 1, "only the upper bond breaks");
+    assert_eq!((bonds.broken[0].i.0, bonds.broken[0].j.0), (1, 2));
+}
+
+/// The explicit pull at 1 mm/s meets the same peak: the quasi-static one is its limit.
+#[test]
+fn the_explicit_pull_meets_the_same_peak() {
+    let quasi_static = run_scene(&chain("QuasiStatic((max_increment: 1e-7, min_increment: 1e-10))"), None)
+        .expect("the quasi-static pull");
+    let explicit = run_scene(&chain("Explicit"), None).expect("the explicit pull");
+    let (q, e) = (quasi_static.summary.traction[0].peak_force_n, explicit.summary.traction[0].peak_force_n);
+    assert!((e / q - 1.0).abs() < 0.01, "explicit {e} N against quasi-static {q} N");
+}
+
+/// A quasi-static stage refuses what it cannot do: bonds with a damage law (their time).
+#[test]
+fn a_damage_law_is_refused_by_name() {
+    let method = "QuasiStatic((max_increment: 1e-7, min_increment: 1e-10))";
+    let mut scene = chain(method);
+    let bond = scene.materials.get_mut("glass").and_then(|m| m.bond.as_mut()).expect("a bond");
+    bond.damage = grainbond_bond::Damage::Softening(grainbond_bond::Softening {
+        fracture_energy: grainbond_bond::FractureEnergy::PerBond(1e-6),
+        branch: grainbond_bond::SofteningBranch::Linear,
+    });
+    let error = run_scene(&scene, None).expect_err("refused").to_string();
+    assert!(error.contains("damage law") && error.contains("Explicit"), "{error}");
+}
