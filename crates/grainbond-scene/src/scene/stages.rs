@@ -243,7 +243,7 @@ fn default_equilibrium_tolerance() -> Real {
 }
 
 fn default_max_iterations() -> usize {
-    100
+    1000
 }
 
 /// Hold the pulling force of a driven group at a target by a servo: each step the group is

@@ -8,25 +8,29 @@
 //! on a trial copy of the world moved by `u` from the last equilibrium: the springs stretched by
 //! the motion as one nominal step of [`NOMINAL_STEP`] at velocity `u / NOMINAL_STEP`, the
 //! dashpots at rest, every bond held whatever its yield function. It then corrects `u` by
-//! `K du = R` with the out-of-balance force `R` and `K` the tangent stiffness of the last
-//! equilibrium ([`NetworkStiffness::tangent`], faer's sparse Cholesky), factorised once an
-//! increment. `K` leaves out the sliding of contacts and the geometric stiffness of the
-//! preload: it is never softer than the network, so the iteration (a modified Newton one)
-//! converges, linearly, as long as an equilibrium exists.
+//! `K du = R` with the out-of-balance force `R` and `K` the tangent stiffness of the network
+//! ([`NetworkStiffness::tangent`], faer's sparse Cholesky), factorised again only where a
+//! contact has closed or opened since it was built (a contact that opens a second time stays
+//! in: at the edge it would flip at every iteration). `K` leaves out the sliding of contacts
+//! and the geometric stiffness of the preload, so the iteration is a modified Newton one: it
+//! converges linearly, slowly where a sliding contact is the stiffest spring of a mode.
 //!
 //! The free particles that move are those a chain of intact bonds ties to a held or driven
 //! particle; an increment holds the others where they are, and counts them: a fragment with no
 //! bond to a grip has no equilibrium under gravity (it makes `K` singular), and a grain held by
 //! contacts alone has soft modes (two touching neighbours on opposite sides let it spin about
 //! their line, its contacts sliding) that no linear solve settles. Contacts still act on, and
-//! stiffen, the bonded particles they touch, held ones counting as obstacles. Which bond breaks, and when, is the caller's
-//! ([`World::bond_yields`], [`World::break_bond`]): the trial states never break one.
+//! stiffen, the bonded particles they touch, held ones counting as obstacles.
+//!
+//! Which bond breaks, and when, is the caller's ([`World::bond_yields`], [`World::break_bond`]):
+//! the trial states never break one.
 
 use super::{World, id_of};
 use grainbond_bond::{BondOutcome, bond_single};
 use grainbond_geom::ParticleId;
 use grainbond_geom::math::{Real, Vector};
 use grainbond_integrate::{Interaction, Motion, NetworkStiffness, Tangent};
+use std::collections::BTreeMap;
 
 /// The nominal duration (s) of the step through which a trial state's springs stretch by its
 /// displacement: any positive value gives the same springs; the dashpots read no velocity.
@@ -121,7 +125,16 @@ struct Linearised {
     tolerance: Real,
     interactions: Vec<Interaction>,
     /// The interactions' particles, in increasing order.
-    touching: Vec<(usize, Option<usize>)>,
+    touching: Vec<Key>,
+    /// How often each contact has opened since the increment began.
+    openings: BTreeMap<Key, u32>,
+}
+
+/// An interaction by its particles (`None`: a wall).
+type Key = (usize, Option<usize>);
+
+fn key(s: &Interaction) -> Key {
+    (s.i, s.j)
 }
 
 impl Linearised {
@@ -130,18 +143,34 @@ impl Linearised {
         Self::over(world, world.interactions(), moving, settings)
     }
 
-    /// The tangent of `interactions` in `world` and of those of `self` that are not among them
-    /// (contacts that have opened since).
-    fn grown(
-        self,
+    /// The tangent that follows the network to `interactions` in `world`, or `self` where they
+    /// are those it was built on: contacts that closed come in, those that opened go out,
+    /// unless they have opened twice already (a contact at the edge would flip in and out at
+    /// every iteration; kept in, it only makes the tangent stiffer than the network).
+    fn follow(
+        mut self,
         world: &World,
         mut interactions: Vec<Interaction>,
         moving: &[bool],
         settings: &QuasiStaticSettings,
     ) -> Result<Self, QuasiStaticError> {
-        let now: Vec<(usize, Option<usize>)> = interactions.iter().map(|s| (s.i, s.j)).collect();
-        interactions.extend(self.interactions.into_iter().filter(|s| !now.contains(&(s.i, s.j))));
-        Self::over(world, interactions, moving, settings)
+        let mut now: Vec<Key> = interactions.iter().map(key).collect();
+        now.sort();
+        let is_now = |key: &Key| now.binary_search(key).is_ok();
+        let closed = now.iter().any(|key| self.touching.binary_search(key).is_err());
+        let opened = self.touching.iter().any(|key| !is_now(key) && self.openings.get(key).is_none_or(|&n| n < 2));
+        if !closed && !opened {
+            return Ok(self);
+        }
+        for s in std::mem::take(&mut self.interactions).into_iter().filter(|s| !is_now(&key(s))) {
+            let openings = self.openings.entry(key(&s)).or_insert(0);
+            *openings += 1;
+            if *openings >= 2 {
+                interactions.push(s);
+            }
+        }
+        let openings = std::mem::take(&mut self.openings);
+        Ok(Self { openings, ..Self::over(world, interactions, moving, settings)? })
     }
 
     fn over(
@@ -168,9 +197,9 @@ impl Linearised {
             _ => Some(Tangent::factorize(&stiffness).ok_or(QuasiStaticError::Singular { dof })?),
         };
         let tolerance = settings.tolerance * stiffest * settings.length;
-        let mut touching: Vec<(usize, Option<usize>)> = interactions.iter().map(|s| (s.i, s.j)).collect();
+        let mut touching: Vec<Key> = interactions.iter().map(key).collect();
         touching.sort();
-        Ok(Self { stiffness, solver, tolerance, interactions, touching })
+        Ok(Self { stiffness, solver, tolerance, interactions, touching, openings: BTreeMap::new() })
     }
 }
 
@@ -199,13 +228,7 @@ impl World {
                 self.come_to_rest(duration);
                 return Ok(QuasiStaticSolve { iterations: iteration, residual: largest, held_loose });
             }
-            // A contact that closed stiffens the network: the tangent takes it in. One that
-            // opened stays in, so that the tangent is never softer than the network (and a
-            // contact at the edge does not flip in and out of it at every iteration).
-            let interactions = trial.interactions();
-            if interactions.iter().any(|s| tangent.touching.binary_search(&(s.i, s.j)).is_err()) {
-                tangent = tangent.grown(&trial, interactions, &moving, settings)?;
-            }
+            tangent = tangent.follow(&trial, trial.interactions(), &moving, settings)?;
             if let Some(solver) = &tangent.solver {
                 solver.solve(&residual).iter().zip(&mut u).for_each(|(du, u)| *u += du);
             }
