@@ -39,6 +39,7 @@
 
 mod awake;
 mod blocks;
+pub mod calibrate;
 mod check;
 mod contacts;
 mod error;

@@ -4,6 +4,7 @@
 // carry their reason (`#[expect(clippy::expect_used, reason = ...)]`).
 #![deny(clippy::unwrap_used, clippy::expect_used)]
 
+mod cli_calibrate;
 mod cli_example;
 mod cli_export;
 mod cli_sweep;
@@ -98,6 +99,17 @@ enum Command {
     /// (Ctrl-C stops the runs in progress with checkpoints) and run again with the same
     /// arguments, it redoes only the runs that are not complete.
     Sweep(cli_sweep::SweepArgs),
+    /// Back-analyse the bond strength: search the C of the Bond stage's material
+    /// (FromStrength thresholds) at which the mean sigma_M of the Load stage over the pour seeds
+    /// reaches --target-kpa. The first evaluation is the scene's own C, the first guess scales
+    /// it by the missing factor, then secant steps until the target is bracketed and regula
+    /// falsi (Illinois) until it is within --tolerance. At strength C the pull's Driven
+    /// velocity and the Load end's travels are scaled by C over the scene's own strength, so
+    /// that every evaluation pulls at the scene's own dimensionless rate (v sqrt(k m)/C): the
+    /// scene's rate is taken as given. Each evaluation runs the whole scene once per seed, in
+    /// parallel, each run on one thread (bitwise the same whatever --jobs). Prints each
+    /// evaluation as it ends and the answer; interrupted and run again, it continues.
+    Calibrate(cli_calibrate::CalibrateArgs),
     /// Print the commented scene file of a built-in test (`grainbond example hourglass`), or
     /// write it to --out: a starting point for a new test, each section explained
     /// (docs/scenes.md is the reference of every field). Without a name, lists the tests.
@@ -209,6 +221,9 @@ fn main() -> ExitCode {
         Command::Sweep(args) => stop_on_signals().map_err(Failure::from).and_then(|stop| {
             let matches = matches.subcommand_matches("sweep").unwrap_or(&matches);
             cli_sweep::sweep(&args, matches, stop).map_err(|(message, status)| Failure { message, status })
+        }),
+        Command::Calibrate(args) => stop_on_signals().map_err(Failure::from).and_then(|stop| {
+            cli_calibrate::calibrate(&args, stop).map_err(|(message, status)| Failure { message, status })
         }),
         Command::Example(args) => cli_example::example(&args, say).map_err(Failure::from),
     };

@@ -56,6 +56,11 @@ mod resolve;
 mod table;
 mod tree;
 
+// What a calibration shares with a sweep: its runs, their folder and table.
+pub(crate) use execute::{run_all, stopped};
+pub(crate) use folder::{Definition, prepare};
+pub(crate) use table::write as write_table;
+
 pub use error::SweepError;
 pub use execute::{RunRecord, RunStatus, SweepOptions, SweepReport};
 pub use fields::ALIASES;

@@ -1,8 +1,8 @@
-//! Running a sweep's grid: its runs in parallel, each alone on a one-thread pool, the
-//! complete ones skipped, then `sweep.csv` and the plots.
+//! Running a study's runs in parallel, each alone on a one-thread pool, the complete ones
+//! skipped; for a sweep, its grid, then `sweep.csv` and the plots.
 
 use super::error::SweepError;
-use super::folder::{COMPLETE, Completion, SCENE, completion, prepare, run_dir};
+use super::folder::{COMPLETE, Completion, SCENE, SweepDefinition, completion, prepare, run_dir};
 use super::grid::{Sweep, SweepRun};
 use crate::{
     Checkpoint, ProgressMode, RunControl, RunError, remove_run_outputs, remove_temporaries, resume_with, run_scene_with,
@@ -101,80 +101,86 @@ pub struct SweepReport {
 impl Sweep {
     /// Runs the grid into `out` (see the [module documentation](super)).
     pub fn run(&self, out: &Path, options: &SweepOptions) -> Result<SweepReport, SweepError> {
-        prepare(out, self, options.force)?;
-        let jobs = options.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
-        // Plain threads, each taking the next run: a rayon worker waiting on another pool would
-        // take up more runs meanwhile, beyond `jobs`.
-        let next = AtomicUsize::new(0);
-        let finished = AtomicUsize::new(0);
-        let total = self.runs.len();
-        let slots: Vec<Mutex<Option<RunRecord>>> = self.runs.iter().map(|_| Mutex::new(None)).collect();
-        std::thread::scope(|scope| {
-            for _ in 0..jobs.clamp(1, total.max(1)) {
-                scope.spawn(|| {
-                    loop {
-                        let index = next.fetch_add(1, Ordering::Relaxed);
-                        let (Some(run), Some(slot)) = (self.runs.get(index), slots.get(index)) else { break };
-                        let started = Instant::now();
-                        let record = self.run_one(run, out, options);
-                        let k = finished.fetch_add(1, Ordering::Relaxed) + 1;
-                        if options.progress {
-                            let took = if record.ran {
-                                format!(" in {:.1} s", started.elapsed().as_secs_f64())
-                            } else {
-                                String::new()
-                            };
-                            eprintln!(
-                                "  [{k}/{total}] {}: {}{took}",
-                                run.name,
-                                super::table::status_text(&record.status)
-                            );
-                        }
-                        *slot.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = Some(record);
-                    }
-                });
-            }
-        });
-        let records: Vec<RunRecord> = slots
-            .into_iter()
-            .zip(&self.runs)
-            .map(|(slot, run)| {
-                slot.into_inner().unwrap_or_else(|poisoned| poisoned.into_inner()).unwrap_or_else(|| RunRecord {
-                    name: run.name.clone(),
-                    values: run.values.clone(),
-                    seed: run.seed,
-                    status: RunStatus::Incomplete("its worker thread ended early".into()),
-                    ran: false,
-                    summary: None,
-                })
-            })
-            .collect();
+        prepare(out, &SweepDefinition::of(self), options.force)?;
+        let records = run_all(&self.runs, out, options);
         let table = out.join("sweep.csv");
         super::table::write(&table, &records)?;
         let plots = super::plots::write(&out.join("plots"), self, &records, &options.plots)?;
-        let stopped = options.stop.as_ref().map(|s| s.load(Ordering::Relaxed)).filter(|&s| s != 0);
-        Ok(SweepReport { runs: records, table, plots, stopped })
+        Ok(SweepReport { runs: records, table, plots, stopped: stopped(options) })
     }
+}
 
-    /// Runs `run` unless it is complete, and reads its summary.
-    fn run_one(&self, run: &SweepRun, out: &Path, options: &SweepOptions) -> RunRecord {
-        let dir = run_dir(out, run);
-        let (status, ran) = match completion(out, run) {
-            Some(done) => (done.error.map_or(RunStatus::Done, RunStatus::Failed), false),
-            None if options.stop.as_ref().is_some_and(|s| s.load(Ordering::Relaxed) != 0) => {
-                (RunStatus::Incomplete("not started: the sweep was stopped".into()), false)
-            }
-            None => {
-                if options.progress {
-                    eprintln!("  {}: running", run.name);
+/// The signal that stopped the runs, if one did.
+pub(crate) fn stopped(options: &SweepOptions) -> Option<usize> {
+    options.stop.as_ref().map(|s| s.load(Ordering::Relaxed)).filter(|&s| s != 0)
+}
+
+/// Runs `runs` into `out/runs/`, `options.jobs` at once, each alone on a one-thread pool, the
+/// complete ones skipped; returns their records in the order of `runs`.
+pub(crate) fn run_all(runs: &[SweepRun], out: &Path, options: &SweepOptions) -> Vec<RunRecord> {
+    let jobs = options.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
+    // Plain threads, each taking the next run: a rayon worker waiting on another pool would
+    // take up more runs meanwhile, beyond `jobs`.
+    let next = AtomicUsize::new(0);
+    let finished = AtomicUsize::new(0);
+    let total = runs.len();
+    let slots: Vec<Mutex<Option<RunRecord>>> = runs.iter().map(|_| Mutex::new(None)).collect();
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.clamp(1, total.max(1)) {
+            scope.spawn(|| {
+                loop {
+                    let index = next.fetch_add(1, Ordering::Relaxed);
+                    let (Some(run), Some(slot)) = (runs.get(index), slots.get(index)) else { break };
+                    let started = Instant::now();
+                    let record = run_one(run, out, options);
+                    let k = finished.fetch_add(1, Ordering::Relaxed) + 1;
+                    if options.progress {
+                        let took = if record.ran {
+                            format!(" in {:.1} s", started.elapsed().as_secs_f64())
+                        } else {
+                            String::new()
+                        };
+                        eprintln!("  [{k}/{total}] {}: {}{took}", run.name, super::table::status_text(&record.status));
+                    }
+                    *slot.lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = Some(record);
                 }
-                (execute(run, &dir, options).unwrap_or_else(|e| RunStatus::Incomplete(e.to_string())), true)
+            });
+        }
+    });
+    slots
+        .into_iter()
+        .zip(runs)
+        .map(|(slot, run)| {
+            slot.into_inner().unwrap_or_else(|poisoned| poisoned.into_inner()).unwrap_or_else(|| RunRecord {
+                name: run.name.clone(),
+                values: run.values.clone(),
+                seed: run.seed,
+                status: RunStatus::Incomplete("its worker thread ended early".into()),
+                ran: false,
+                summary: None,
+            })
+        })
+        .collect()
+}
+
+/// Runs `run` unless it is complete, and reads its summary.
+fn run_one(run: &SweepRun, out: &Path, options: &SweepOptions) -> RunRecord {
+    let dir = run_dir(out, run);
+    let (status, ran) = match completion(out, run) {
+        Some(done) => (done.error.map_or(RunStatus::Done, RunStatus::Failed), false),
+        None if stopped(options).is_some() => {
+            (RunStatus::Incomplete("not started: the runs were stopped".into()), false)
+        }
+        None => {
+            if options.progress {
+                eprintln!("  {}: running", run.name);
             }
-        };
-        // Read exactly: serde_json's float reader may miss the last bit.
-        let summary = std::fs::read_to_string(dir.join("summary.json")).ok().and_then(|t| super::json::read(&t).ok());
-        RunRecord { name: run.name.clone(), values: run.values.clone(), seed: run.seed, status, ran, summary }
-    }
+            (execute(run, &dir, options).unwrap_or_else(|e| RunStatus::Incomplete(e.to_string())), true)
+        }
+    };
+    // Read exactly: serde_json's float reader may miss the last bit.
+    let summary = std::fs::read_to_string(dir.join("summary.json")).ok().and_then(|t| super::json::read(&t).ok());
+    RunRecord { name: run.name.clone(), values: run.values.clone(), seed: run.seed, status, ran, summary }
 }
 
 /// Runs `run` in `dir` on a pool of one thread: from its checkpoint where `dir` holds one of

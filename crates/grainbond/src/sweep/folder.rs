@@ -1,9 +1,11 @@
-//! The sweep folder: its definition (`sweep.ron`), which runs in it are complete
-//! (`complete.json`), and the refusal of a folder that holds another sweep.
+//! The folder of a study (a sweep, a calibration): its definition (`sweep.ron`,
+//! `calibration.ron`), which runs in it are complete (`complete.json`), and the refusal of a
+//! folder that holds another study.
 
 use super::error::SweepError;
 use super::grid::{Field, Sweep, SweepRun};
 use grainbond_io::IoError;
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -39,9 +41,25 @@ impl From<&Field> for FieldRecord {
     }
 }
 
+/// A study's definition as its folder keeps it. A folder holds one study: another one there is
+/// refused unless forced.
+pub(crate) trait Definition: Serialize + DeserializeOwned {
+    /// Its file in the folder.
+    const FILE: &'static str;
+
+    /// The study in words: `a sweep of scene.ron`.
+    fn describe(&self) -> String;
+
+    /// What differs from `old` in words; empty where the folder's runs serve this study.
+    fn differences(&self, old: &Self) -> Vec<&'static str>;
+}
+
+/// The files of every kind of study in its folder, beside `runs/` and `plots/`.
+const STUDY_FILES: [&str; 5] = ["sweep.ron", "sweep.csv", "calibration.ron", "calibration.json", "calibration.csv"];
+
 /// What `sweep.ron` holds: the sweep's definition.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-struct Definition {
+pub(crate) struct SweepDefinition {
     format: u32,
     /// The scene as named when the sweep was made (not compared: a path may be spelt two ways).
     scene: String,
@@ -53,9 +71,9 @@ struct Definition {
     runs: Vec<String>,
 }
 
-impl Definition {
-    fn of(sweep: &Sweep) -> Self {
-        Definition {
+impl SweepDefinition {
+    pub fn of(sweep: &Sweep) -> Self {
+        SweepDefinition {
             format: FORMAT,
             scene: sweep.source.clone(),
             scene_hash: sweep.hash.clone(),
@@ -64,9 +82,16 @@ impl Definition {
             runs: sweep.runs.iter().map(|r| r.name.clone()).collect(),
         }
     }
+}
 
-    /// What differs from `other`, in words; empty if nothing that matters.
-    fn differences(&self, other: &Definition) -> Vec<&'static str> {
+impl Definition for SweepDefinition {
+    const FILE: &'static str = "sweep.ron";
+
+    fn describe(&self) -> String {
+        format!("a sweep of {}", self.scene)
+    }
+
+    fn differences(&self, other: &SweepDefinition) -> Vec<&'static str> {
         let mut out = Vec::new();
         if self.format != other.format {
             out.push("format");
@@ -122,48 +147,50 @@ pub(crate) fn completion(out: &Path, run: &SweepRun) -> Option<Completion> {
     (whole && (record.error.is_some() || dir.join("summary.json").is_file())).then_some(record)
 }
 
-/// Readies `out` for `sweep`: a folder of the same definition is taken as it is (its complete
-/// runs are kept); one of another definition, or one with a sweep's files but no definition,
-/// is refused unless `force`, which removes the sweep's own files first. Writes `sweep.ron`.
-pub(crate) fn prepare(out: &Path, sweep: &Sweep, force: bool) -> Result<(), SweepError> {
-    let definition = Definition::of(sweep);
-    let file = out.join("sweep.ron");
+/// Readies `out` for the study of `definition`: a folder of the same definition is taken as it
+/// is (its complete runs are kept); one of another definition, or one with a study's files but
+/// not this definition's file, is refused unless `force`, which removes the study's own files
+/// first. Writes the definition's file.
+pub(crate) fn prepare<D: Definition>(out: &Path, definition: &D, force: bool) -> Result<(), SweepError> {
+    let file = out.join(D::FILE);
     let refuse = |reason: String| SweepError::Folder { dir: out.to_path_buf(), reason };
     let found = match std::fs::read_to_string(&file) {
-        Ok(text) => Some(ron::from_str::<Definition>(&text).map_err(|e| e.to_string())),
+        Ok(text) => Some(ron::from_str::<D>(&text).map_err(|e| e.to_string())),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
-        Err(e) => return Err(refuse(format!("cannot read sweep.ron: {e}"))),
+        Err(e) => return Err(refuse(format!("cannot read {}: {e}", D::FILE))),
     };
     let conflict = match &found {
         Some(Ok(old)) => {
             let differs = definition.differences(old);
-            (!differs.is_empty()).then(|| format!("holds a sweep of {} with other {}", old.scene, differs.join(", ")))
+            (!differs.is_empty()).then(|| format!("holds {} with other {}", old.describe(), differs.join(", ")))
         }
-        Some(Err(e)) => Some(format!("its sweep.ron is not a sweep definition this build reads ({e})")),
-        None if out.join("runs").exists() || out.join("sweep.csv").exists() => {
-            Some("holds a sweep's files (runs/, sweep.csv) but no sweep.ron".into())
+        Some(Err(e)) => Some(format!("its {} is not a definition this build reads ({e})", D::FILE)),
+        None => {
+            let present: Vec<&str> =
+                ["runs"].into_iter().chain(STUDY_FILES).filter(|name| out.join(name).exists()).collect();
+            (!present.is_empty()).then(|| format!("holds a study's files ({}) but no {}", present.join(", "), D::FILE))
         }
-        None => None,
     };
     if let Some(conflict) = conflict {
         if !force {
             return Err(refuse(format!(
-                "{conflict}; choose another --out, or pass --force to remove the sweep's own files there (nothing \
+                "{conflict}; choose another --out, or pass --force to remove the study's own files there (nothing \
                  else) first"
             )));
         }
-        remove_sweep_files(out)?;
+        remove_study_files(out)?;
     }
     std::fs::create_dir_all(out).map_err(|source| IoError::Io { path: out.to_path_buf(), source })?;
-    let text = ron::ser::to_string_pretty(&definition, ron::ser::PrettyConfig::default())
-        .map_err(|e| refuse(format!("cannot write sweep.ron: {e}")))?;
+    let text = ron::ser::to_string_pretty(definition, ron::ser::PrettyConfig::default())
+        .map_err(|e| refuse(format!("cannot write {}: {e}", D::FILE)))?;
     grainbond_io::write_atomically(&file, |w| w.write_all(text.as_bytes()))?;
     Ok(())
 }
 
-/// Removes what a sweep writes in `out`: every run folder's outputs (grainbond's own files,
-/// its scene and completion record), the plots, `sweep.csv` and `sweep.ron`; folders left empty.
-fn remove_sweep_files(out: &Path) -> Result<(), SweepError> {
+/// Removes what a study writes in `out`: every run folder's outputs (grainbond's own files,
+/// its scene and completion record), the plots, the definitions and tables ([`STUDY_FILES`]);
+/// folders left empty.
+fn remove_study_files(out: &Path) -> Result<(), SweepError> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| SweepError::Output(IoError::Io { path, source })
@@ -194,7 +221,7 @@ fn remove_sweep_files(out: &Path) -> Result<(), SweepError> {
         }
         remove_if_empty(&plots)?;
     }
-    for own in ["sweep.csv", "sweep.ron"] {
+    for own in STUDY_FILES {
         remove_file(&out.join(own))?;
     }
     Ok(())
