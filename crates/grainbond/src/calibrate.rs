@@ -59,6 +59,6 @@ pub use error::CalibrationError;
 pub use scaling::{at_strength, scene_strength};
 pub use search::{SearchError, secant_root, solve};
 pub use study::{
-    Calibration, CalibrationOptions, CalibrationReport, DEFAULT_MAX_EVALUATIONS, DEFAULT_TOLERANCE, Evaluation,
-    SeedRun, SeedStrength, Target,
+    Calibration, CalibrationReport, DEFAULT_MAX_EVALUATIONS, DEFAULT_TOLERANCE, Evaluation, SeedRun, SeedStrength,
+    Target,
 };

@@ -2,7 +2,7 @@
 
 use clap::Args;
 use grainbond::calibrate::{
-    Calibration, CalibrationError, CalibrationOptions, DEFAULT_MAX_EVALUATIONS, DEFAULT_TOLERANCE, Evaluation, Target,
+    Calibration, CalibrationError, DEFAULT_MAX_EVALUATIONS, DEFAULT_TOLERANCE, Evaluation, Target,
 };
 use grainbond_scene::Scene;
 use std::path::{Path, PathBuf};
@@ -37,17 +37,8 @@ pub struct CalibrateArgs {
     /// and seeds, the search goes the same way and takes the complete runs as they are.
     #[arg(long)]
     out: PathBuf,
-    /// Runs at once (each on one thread; their outputs are bitwise the same whatever this is,
-    /// wall times aside); an evaluation's seeds run in parallel. Default: one a CPU.
-    #[arg(long, value_name = "N")]
-    jobs: Option<usize>,
-    /// Take a folder that holds another calibration or a sweep, removing that study's own
-    /// files (its definition, tables, plots, the runs' outputs) first; nothing else is touched.
-    #[arg(long)]
-    force: bool,
-    /// No progress lines of the runs on stderr.
-    #[arg(long)]
-    quiet: bool,
+    #[command(flatten)]
+    runs: super::cli_study::StudyArgs,
 }
 
 /// One evaluation as it ends.
@@ -69,21 +60,12 @@ pub fn calibrate(args: &CalibrateArgs, stop: Arc<AtomicUsize>) -> Result<(), (St
         CalibrationError::Stopped { signal } => (e.to_string(), 128 + signal.min(127) as u8),
         e => (e.to_string(), 1),
     };
-    if args.jobs == Some(0) {
-        return Err(("--jobs: 0 runs at once (accepted: 1 or more)".into(), 1));
-    }
+    let options = args.runs.options(stop).map_err(|e| (e, 1))?;
     let scene = Scene::from_file(&args.scene).map_err(|e| (e.to_string(), 1))?;
     let base = args.scene.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let target =
         Target { sigma_m_kpa: args.target_kpa, tolerance: args.tolerance, max_evaluations: args.max_evaluations };
     let calibration = Calibration::new(&scene, base, args.seeds.as_deref(), target).map_err(fail)?;
-    let options = CalibrationOptions {
-        jobs: args.jobs,
-        force: args.force,
-        stop: Some(stop),
-        progress: !args.quiet,
-        ..CalibrationOptions::default()
-    };
     super::say(format_args!(
         "calibrating the bond strength of {} ({} N) to sigma_M = {} kPa within {} % into {}\n",
         scene.name,

@@ -4,7 +4,6 @@ use clap::{ArgMatches, Args};
 use grainbond::sweep::{Axis, RunStatus, Sweep, SweepOptions};
 use grainbond_scene::Scene;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 
 /// The options of `grainbond sweep`.
 #[derive(Args)]
@@ -40,25 +39,13 @@ pub struct SweepArgs {
     /// where they left one).
     #[arg(long)]
     out: PathBuf,
-    /// Runs at once (each on one thread; their outputs are bitwise the same whatever this is,
-    /// wall times aside); default: one a CPU.
-    #[arg(long, value_name = "N")]
-    jobs: Option<usize>,
-    /// Take a folder that holds a sweep of other arguments, removing that sweep's own files
-    /// (sweep.ron, sweep.csv, plots, the runs' outputs) first; nothing else is touched.
-    #[arg(long)]
-    force: bool,
     /// A summary quantity to plot against each numeric axis, by its name in sweep.csv
     /// (repeat for more); default: traction.sigma_m_kpa, traction.peak_force_n,
     /// traction.strength_force_n, bonds.broken.total.
     #[arg(long = "plot", value_name = "QUANTITY")]
     plot: Vec<String>,
-    /// Wall-clock seconds between two checkpoints of each run (0: only the scene's own).
-    #[arg(long, value_name = "SECONDS", default_value_t = 60.0)]
-    checkpoint_every: f64,
-    /// No progress lines on stderr.
-    #[arg(long)]
-    quiet: bool,
+    #[command(flatten)]
+    runs: super::cli_study::StudyArgs,
 }
 
 /// The axes in the order given, each --with linked to the --set before it.
@@ -92,29 +79,16 @@ pub fn sweep(
     stop: std::sync::Arc<std::sync::atomic::AtomicUsize>,
 ) -> Result<(), (String, u8)> {
     let fail = |message: String| (message, 1);
-    let every = args.checkpoint_every;
-    if !(every >= 0.0 && every.is_finite()) {
-        return Err(fail(format!("--checkpoint-every: {every} is not a number of seconds (accepted: 0 or more)")));
-    }
-    if args.jobs == Some(0) {
-        return Err(fail("--jobs: 0 runs at once (accepted: 1 or more)".into()));
-    }
+    let runs = args.runs.options(stop).map_err(fail)?;
     let scene = Scene::from_file(&args.scene).map_err(|e| fail(e.to_string()))?;
     let base = args.scene.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let sweep = Sweep::new(&scene, base, &axes(matches).map_err(fail)?, args.seeds.as_deref())
         .map_err(|e| fail(e.to_string()))?;
-    let mut options = SweepOptions {
-        jobs: args.jobs,
-        force: args.force,
-        stop: Some(stop),
-        progress: !args.quiet,
-        checkpoint_every: (every > 0.0).then(|| Duration::from_secs_f64(every)),
-        ..SweepOptions::default()
-    };
+    let mut options = SweepOptions { runs, ..SweepOptions::default() };
     if !args.plot.is_empty() {
         options.plots = args.plot.clone();
     }
-    if !args.quiet {
+    if !args.runs.quiet {
         eprintln!("sweep of {} runs of {} into {}", sweep.runs().len(), scene.name, args.out.display());
     }
     let report = sweep.run(&args.out, &options).map_err(|e| fail(e.to_string()))?;

@@ -7,6 +7,7 @@
 mod cli_calibrate;
 mod cli_example;
 mod cli_export;
+mod cli_study;
 mod cli_sweep;
 
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};

@@ -58,11 +58,11 @@ mod tree;
 
 // What a calibration shares with a sweep: its runs, their folder and table.
 pub(crate) use execute::{run_all, stopped};
-pub(crate) use folder::{Definition, prepare};
+pub(crate) use folder::{Definition, named, prepare};
 pub(crate) use table::write as write_table;
 
 pub use error::SweepError;
-pub use execute::{RunRecord, RunStatus, SweepOptions, SweepReport};
+pub use execute::{RunRecord, RunStatus, StudyOptions, SweepOptions, SweepReport};
 pub use fields::ALIASES;
 pub use grid::{Axis, Sweep, SweepRun};
 pub use plots::DEFAULT_PLOTS;

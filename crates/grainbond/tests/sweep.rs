@@ -1,7 +1,7 @@
 //! `grainbond::sweep`: the grid and its paths, the refusals, resume, the parallel runs' bitwise
 //! outputs, and a real sweep of the single bond whose force at break follows the bond strength.
 
-use grainbond::sweep::{Axis, RunStatus, Sweep, SweepError, SweepOptions};
+use grainbond::sweep::{Axis, RunStatus, StudyOptions, Sweep, SweepError, SweepOptions};
 use grainbond::{RunControl, run_scene_with};
 use grainbond_scene::{ParticleSource, Scene, Stage};
 use std::path::{Path, PathBuf};
@@ -35,7 +35,7 @@ fn strength_sweep(values: &[&str]) -> Sweep {
 }
 
 fn quiet(jobs: usize) -> SweepOptions {
-    SweepOptions { jobs: Some(jobs), ..SweepOptions::default() }
+    SweepOptions { runs: StudyOptions { jobs: Some(jobs), ..StudyOptions::default() }, ..SweepOptions::default() }
 }
 
 #[test]
@@ -176,7 +176,8 @@ fn a_sweep_run_again_redoes_only_its_incomplete_runs() {
     let out = tempfile::tempdir().unwrap();
     let sweep = strength_sweep(&["0.3", "0.42"]);
     // Stopped before it began: no run started, the table says so.
-    let stopped = SweepOptions { stop: Some(Arc::new(AtomicUsize::new(2))), ..quiet(2) };
+    let mut stopped = quiet(2);
+    stopped.runs.stop = Some(Arc::new(AtomicUsize::new(2)));
     let report = sweep.run(out.path(), &stopped).unwrap();
     assert_eq!(report.stopped, Some(2));
     assert!(report.runs.iter().all(|r| !r.ran && matches!(r.status, RunStatus::Incomplete(_))));
@@ -207,7 +208,9 @@ fn a_sweep_run_again_redoes_only_its_incomplete_runs() {
     let refused = other.run(out.path(), &quiet(2)).unwrap_err().to_string();
     assert!(refused.contains("holds a sweep of") && refused.contains("--force"), "{refused}");
     std::fs::write(out.path().join("notes.txt"), "mine").unwrap();
-    other.run(out.path(), &SweepOptions { force: true, ..quiet(2) }).unwrap();
+    let mut forced = quiet(2);
+    forced.runs.force = true;
+    other.run(out.path(), &forced).unwrap();
     assert!(!dirs[1].exists() && out.path().join("notes.txt").is_file());
     assert!(out.path().join("runs/C=0.5/summary.json").is_file());
 }

@@ -24,7 +24,7 @@ use super::cache;
 use super::result::Findings;
 pub(super) use super::result::Part;
 use crate::Result;
-use grainbond::sweep::{RunStatus, Sweep, SweepOptions, SweepReport};
+use grainbond::sweep::{RunStatus, StudyOptions, Sweep, SweepOptions, SweepReport};
 use serde_json::json;
 
 /// Runs `sweep` in `runs/parametric/<name>`, taking the complete runs a folder of the same
@@ -38,7 +38,9 @@ fn sweep_in(ctx: &Context, name: &str, sweep: &Sweep) -> Result<SweepReport> {
         cache::claim(&dir, key.as_deref())?;
     }
     ctx.progress(format!("{name}: {} runs in {}", sweep.runs().len(), dir.display()));
-    let report = sweep.run(&dir, &SweepOptions { progress: true, ..SweepOptions::default() })?;
+    let options =
+        SweepOptions { runs: StudyOptions { progress: true, ..StudyOptions::default() }, ..SweepOptions::default() };
+    let report = sweep.run(&dir, &options)?;
     ctx.ran.borrow_mut().insert(dir.clone());
     let failed: Vec<String> = report
         .runs

@@ -3,7 +3,7 @@
 //! [`calibrate`](super) says why).
 
 use grainbond_bond::ThresholdSpec;
-use grainbond_scene::{BondStage, LoadEnd, LoadStage, MotionSpec, Scene, SceneError, Stage};
+use grainbond_scene::{LoadEnd, MotionSpec, Scene, SceneError, Stage};
 
 /// What of a scene the strength moves.
 struct Parts {
@@ -27,30 +27,33 @@ fn refuse(scene: &Scene, field: impl Into<String>, reason: impl Into<String>) ->
     SceneError::Invalid { file, field: field.into(), reason: reason.into() }
 }
 
+/// The one stage of a kind (`Bond`, `Load`) that `pick` takes, with its index, or why the
+/// scene has not one: the calibration searches the strength of one Bond stage's bonds and reads
+/// sigma_M at the end of one Load stage.
+fn one_stage<'a, T>(
+    scene: &'a Scene,
+    kind: &str,
+    pick: impl Fn(&'a Stage) -> Option<&'a T>,
+) -> Result<(usize, &'a T), SceneError> {
+    let found: Vec<(usize, &T)> =
+        scene.stages.iter().enumerate().filter_map(|(k, s)| pick(s).map(|t| (k, t))).collect();
+    match found[..] {
+        [one] => Ok(one),
+        [] => Err(refuse(scene, "stages", format!("no {kind} stage: the calibration needs one"))),
+        [(k, _), (j, _), ..] => Err(refuse(
+            scene,
+            "stages",
+            format!("stages {k} and {j} are both {kind} stages: the calibration needs one"),
+        )),
+    }
+}
+
 /// Finds the parts, or says why the scene has none to calibrate: one Bond stage whose
 /// material's thresholds follow one strength, one Load stage after it that gives sigma_M, and
 /// its group driven by an Assign stage between the two.
 fn parts(scene: &Scene) -> Result<Parts, SceneError> {
-    let bonds: Vec<(usize, &BondStage)> = scene
-        .stages
-        .iter()
-        .enumerate()
-        .filter_map(|(k, s)| match s {
-            Stage::Bond(b) => Some((k, b)),
-            _ => None,
-        })
-        .collect();
-    let (bond, material) = match bonds[..] {
-        [(k, b)] => (k, b.material.clone()),
-        [] => return Err(refuse(scene, "stages", "no Bond stage: the calibration searches the strength of its bonds")),
-        [(k, _), (j, _), ..] => {
-            return Err(refuse(
-                scene,
-                "stages",
-                format!("stages {k} and {j} are both Bond stages: one strength is searched"),
-            ));
-        }
-    };
+    let (bond, stage) = one_stage(scene, "Bond", |s| if let Stage::Bond(b) = s { Some(b) } else { None })?;
+    let material = stage.material.clone();
     let field = format!("materials.{material}.bond");
     let bond_material = scene.materials.get(&material).and_then(|m| m.bond.as_ref());
     let bond_material = bond_material.ok_or_else(|| {
@@ -70,27 +73,10 @@ fn parts(scene: &Scene) -> Result<Parts, SceneError> {
             ));
         }
     };
-    let loads: Vec<(usize, &LoadStage)> = scene
-        .stages
-        .iter()
-        .enumerate()
-        .filter_map(|(k, s)| match s {
-            Stage::Load(l) => Some((k, l)),
-            _ => None,
-        })
-        .collect();
-    let (load, stage) = match loads[..] {
-        [(k, l)] if k > bond => (k, l),
-        [(k, _)] => return Err(refuse(scene, format!("stages.{k}"), "the Load stage comes before the Bond stage")),
-        [] => return Err(refuse(scene, "stages", "no Load stage: the calibration reads sigma_M at its end")),
-        [(k, _), (j, _), ..] => {
-            return Err(refuse(
-                scene,
-                "stages",
-                format!("stages {k} and {j} are both Load stages: sigma_M is read at one"),
-            ));
-        }
-    };
+    let (load, stage) = one_stage(scene, "Load", |s| if let Stage::Load(l) = s { Some(l) } else { None })?;
+    if load < bond {
+        return Err(refuse(scene, format!("stages.{load}"), "the Load stage comes before the Bond stage"));
+    }
     if stage.section_diameter.is_none() {
         return Err(refuse(
             scene,

@@ -4,13 +4,10 @@
 use super::error::CalibrationError;
 use super::scaling::{at_strength, scene_strength};
 use super::search::{SearchError, list, secant_root, solve};
-use crate::sweep::{self, Axis, Definition, RunRecord, RunStatus, Sweep, SweepOptions};
+use crate::sweep::{self, Axis, Definition, RunRecord, RunStatus, StudyOptions, Sweep};
 use grainbond_scene::Scene;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::AtomicUsize;
-use std::time::Duration;
 
 /// The version of `calibration.ron` this build writes.
 const FORMAT: u32 = 1;
@@ -59,34 +56,6 @@ impl Target {
             );
         }
         Ok(())
-    }
-}
-
-/// How the runs go.
-#[derive(Clone, Debug)]
-pub struct CalibrationOptions {
-    /// Runs at once (an evaluation's seeds run in parallel); default: one a CPU.
-    pub jobs: Option<usize>,
-    /// Take a folder that holds another study, removing that study's own files first.
-    pub force: bool,
-    /// Stops every run in progress after its step (with a checkpoint) once it holds a value
-    /// other than 0 (a signal handler sets it).
-    pub stop: Option<Arc<AtomicUsize>>,
-    /// A line on stderr as each run starts and ends.
-    pub progress: bool,
-    /// Wall-clock time between two checkpoints of a run.
-    pub checkpoint_every: Option<Duration>,
-}
-
-impl Default for CalibrationOptions {
-    fn default() -> Self {
-        CalibrationOptions {
-            jobs: None,
-            force: false,
-            stop: None,
-            progress: false,
-            checkpoint_every: Some(Duration::from_secs(60)),
-        }
     }
 }
 
@@ -174,20 +143,12 @@ impl Definition for CalibrationDefinition {
     }
 
     fn differences(&self, old: &Self) -> Vec<&'static str> {
-        let mut out = Vec::new();
-        if self.format != old.format {
-            out.push("format");
-        }
-        if self.scene_hash != old.scene_hash {
-            out.push("scene contents");
-        }
-        if self.target_kpa != old.target_kpa {
-            out.push("target");
-        }
-        if self.seeds != old.seeds {
-            out.push("seeds");
-        }
-        out
+        sweep::named(&[
+            ("format", self.format != old.format),
+            ("scene contents", self.scene_hash != old.scene_hash),
+            ("target", self.target_kpa != old.target_kpa),
+            ("seeds", self.seeds != old.seeds),
+        ])
     }
 }
 
@@ -240,12 +201,13 @@ impl Calibration {
         Ok(Sweep::new(&at_strength(&self.scene, c)?, &self.base, &[axis], self.seeds.as_deref())?)
     }
 
-    /// Searches the strength into `out` (see the [module documentation](super)), calling
+    /// Searches the strength into `out` (see the [module documentation](super)), its runs as
+    /// `options` say (`jobs` at once: an evaluation's seeds run in parallel), calling
     /// `on_evaluation` as each evaluation ends.
     pub fn run(
         &self,
         out: &Path,
-        options: &CalibrationOptions,
+        options: &StudyOptions,
         mut on_evaluation: impl FnMut(&Evaluation),
     ) -> Result<CalibrationReport, CalibrationError> {
         let Target { sigma_m_kpa: target, tolerance, max_evaluations } = self.target;
@@ -259,19 +221,11 @@ impl Calibration {
             seeds: self.seeds.clone(),
         };
         sweep::prepare(out, &definition, options.force)?;
-        let run_options = SweepOptions {
-            jobs: options.jobs,
-            force: options.force,
-            stop: options.stop.clone(),
-            progress: options.progress,
-            checkpoint_every: options.checkpoint_every,
-            plots: Vec::new(),
-        };
         let mut evaluations: Vec<Evaluation> = Vec::new();
         let mut records: Vec<RunRecord> = Vec::new();
         let mut evaluate = |c: f64| -> Result<f64, CalibrationError> {
-            let ran = sweep::run_all(self.sweep_at(c)?.runs(), out, &run_options);
-            if let Some(signal) = sweep::stopped(&run_options) {
+            let ran = sweep::run_all(self.sweep_at(c)?.runs(), out, options);
+            if let Some(signal) = sweep::stopped(options) {
                 return Err(CalibrationError::Stopped { signal });
             }
             let runs = ran.iter().map(|r| self.seed_run(r, c)).collect::<Result<Vec<_>, _>>()?;

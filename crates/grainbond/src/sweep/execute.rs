@@ -12,21 +12,40 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-/// How a sweep runs.
+/// How the runs of a study (a sweep, a calibration) go.
 #[derive(Clone, Debug)]
-pub struct SweepOptions {
+pub struct StudyOptions {
     /// Runs at once; default: one a CPU.
     pub jobs: Option<usize>,
-    /// Take a folder that holds another sweep, removing that sweep's own files first.
+    /// Take a folder that holds another study, removing that study's own files first.
     pub force: bool,
     /// Stops every run in progress after its step (with a checkpoint) and starts no more, once
     /// it holds a value other than 0 (a signal handler sets it).
     pub stop: Option<Arc<AtomicUsize>>,
     /// A line on stderr as each run starts and ends.
     pub progress: bool,
-    /// Wall-clock time between two checkpoints of a run, so that a killed sweep resumes its
+    /// Wall-clock time between two checkpoints of a run, so that a killed study resumes its
     /// runs where they were.
     pub checkpoint_every: Option<Duration>,
+}
+
+impl Default for StudyOptions {
+    fn default() -> Self {
+        StudyOptions {
+            jobs: None,
+            force: false,
+            stop: None,
+            progress: false,
+            checkpoint_every: Some(Duration::from_secs(60)),
+        }
+    }
+}
+
+/// How a sweep runs.
+#[derive(Clone, Debug)]
+pub struct SweepOptions {
+    /// How its runs go.
+    pub runs: StudyOptions,
     /// The summary quantities to plot against each axis (flattened names).
     pub plots: Vec<String>,
 }
@@ -34,11 +53,7 @@ pub struct SweepOptions {
 impl Default for SweepOptions {
     fn default() -> Self {
         SweepOptions {
-            jobs: None,
-            force: false,
-            stop: None,
-            progress: false,
-            checkpoint_every: Some(Duration::from_secs(60)),
+            runs: StudyOptions::default(),
             plots: super::DEFAULT_PLOTS.iter().map(|s| s.to_string()).collect(),
         }
     }
@@ -101,23 +116,23 @@ pub struct SweepReport {
 impl Sweep {
     /// Runs the grid into `out` (see the [module documentation](super)).
     pub fn run(&self, out: &Path, options: &SweepOptions) -> Result<SweepReport, SweepError> {
-        prepare(out, &SweepDefinition::of(self), options.force)?;
-        let records = run_all(&self.runs, out, options);
+        prepare(out, &SweepDefinition::of(self), options.runs.force)?;
+        let records = run_all(&self.runs, out, &options.runs);
         let table = out.join("sweep.csv");
         super::table::write(&table, &records)?;
         let plots = super::plots::write(&out.join("plots"), self, &records, &options.plots)?;
-        Ok(SweepReport { runs: records, table, plots, stopped: stopped(options) })
+        Ok(SweepReport { runs: records, table, plots, stopped: stopped(&options.runs) })
     }
 }
 
 /// The signal that stopped the runs, if one did.
-pub(crate) fn stopped(options: &SweepOptions) -> Option<usize> {
+pub(crate) fn stopped(options: &StudyOptions) -> Option<usize> {
     options.stop.as_ref().map(|s| s.load(Ordering::Relaxed)).filter(|&s| s != 0)
 }
 
 /// Runs `runs` into `out/runs/`, `options.jobs` at once, each alone on a one-thread pool, the
 /// complete ones skipped; returns their records in the order of `runs`.
-pub(crate) fn run_all(runs: &[SweepRun], out: &Path, options: &SweepOptions) -> Vec<RunRecord> {
+pub(crate) fn run_all(runs: &[SweepRun], out: &Path, options: &StudyOptions) -> Vec<RunRecord> {
     let jobs = options.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
     // Plain threads, each taking the next run: a rayon worker waiting on another pool would
     // take up more runs meanwhile, beyond `jobs`.
@@ -164,7 +179,7 @@ pub(crate) fn run_all(runs: &[SweepRun], out: &Path, options: &SweepOptions) -> 
 }
 
 /// Runs `run` unless it is complete, and reads its summary.
-fn run_one(run: &SweepRun, out: &Path, options: &SweepOptions) -> RunRecord {
+fn run_one(run: &SweepRun, out: &Path, options: &StudyOptions) -> RunRecord {
     let dir = run_dir(out, run);
     let (status, ran) = match completion(out, run) {
         Some(done) => (done.error.map_or(RunStatus::Done, RunStatus::Failed), false),
@@ -185,7 +200,7 @@ fn run_one(run: &SweepRun, out: &Path, options: &SweepOptions) -> RunRecord {
 
 /// Runs `run` in `dir` on a pool of one thread: from its checkpoint where `dir` holds one of
 /// the same scene, else afresh; marks it complete unless it was stopped or could not write.
-fn execute(run: &SweepRun, dir: &Path, options: &SweepOptions) -> Result<RunStatus, SweepError> {
+fn execute(run: &SweepRun, dir: &Path, options: &StudyOptions) -> Result<RunStatus, SweepError> {
     std::fs::create_dir_all(dir).map_err(|source| grainbond_io::IoError::Io { path: dir.to_path_buf(), source })?;
     remove_temporaries(dir)?;
     let control = RunControl {

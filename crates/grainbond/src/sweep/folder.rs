@@ -92,24 +92,22 @@ impl Definition for SweepDefinition {
     }
 
     fn differences(&self, other: &SweepDefinition) -> Vec<&'static str> {
-        let mut out = Vec::new();
-        if self.format != other.format {
-            out.push("format");
-        }
-        if self.scene_hash != other.scene_hash {
-            out.push("scene contents");
-        }
-        if self.axes != other.axes {
-            out.push("--set values");
-        }
-        if self.seeds != other.seeds {
-            out.push("seeds");
-        }
+        let mut out = named(&[
+            ("format", self.format != other.format),
+            ("scene contents", self.scene_hash != other.scene_hash),
+            ("--set values", self.axes != other.axes),
+            ("seeds", self.seeds != other.seeds),
+        ]);
         if out.is_empty() && self.runs != other.runs {
             out.push("runs");
         }
         out
     }
+}
+
+/// The names whose flag is set: what differs between two definitions.
+pub(crate) fn named(differences: &[(&'static str, bool)]) -> Vec<&'static str> {
+    differences.iter().filter(|(_, differs)| *differs).map(|(name, _)| *name).collect()
 }
 
 /// What `complete.json` records of a finished run.
