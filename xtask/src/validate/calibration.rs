@@ -32,7 +32,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
         .iter()
         .map(|&seed| {
             let spec = HourglassSpec { seed, ..base.clone() };
-            pull_scene(&spec, &packing(ctx, &spec)?)
+            pull_scene(&spec, &*packing(ctx, &spec)?)
         })
         .collect::<Result<Vec<_>>>()?;
     let c0 = scene_strength(&pulls[0])?;
