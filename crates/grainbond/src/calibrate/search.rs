@@ -8,7 +8,7 @@ use std::fmt;
 pub enum SearchError<E> {
     /// An evaluation failed.
     Evaluation(E),
-    /// The secant through the last two evaluations leads to no positive, finite `x`: the
+    /// The next secant step (the first guess included) leads to no positive, finite `x`: the
     /// function is flat there (equal values) or leads away from the target.
     Flat {
         /// Where the secant leads.
@@ -39,8 +39,7 @@ impl<E: fmt::Display> fmt::Display for SearchError<E> {
             SearchError::Evaluation(e) => e.fmt(f),
             SearchError::Flat { step, evaluations } => write!(
                 f,
-                "the function does not respond: the secant through the last two evaluations leads to {step}, not a \
-                 positive number ({})",
+                "the function does not respond: the next secant step leads to {step}, not a positive number ({})",
                 list(evaluations)
             ),
             SearchError::NoBracket { evaluations } => {

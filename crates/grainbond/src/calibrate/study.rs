@@ -298,8 +298,8 @@ impl Calibration {
         let reason = match error {
             SearchError::Evaluation(e) => return e,
             SearchError::Flat { step, evaluations } => format!(
-                "sigma_M does not respond to the strength: the secant through the last two evaluations leads to C = \
-                 {step} N, no strength (C (N) -> sigma_M (kPa): {})",
+                "sigma_M does not respond to the strength: the next secant step leads to C = {step} N, no strength \
+                 (C (N) -> sigma_M (kPa): {})",
                 list(&evaluations)
             ),
             SearchError::NoBracket { evaluations } => format!(
