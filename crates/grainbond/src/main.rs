@@ -107,7 +107,8 @@ enum Command {
     /// falsi (Illinois) until it is within --tolerance. At strength C the pull's Driven
     /// velocity and the Load end's travels are scaled by C over the scene's own strength, so
     /// that every evaluation pulls at the scene's own dimensionless rate (v sqrt(k m)/C): the
-    /// scene's rate is taken as given. Each evaluation runs the whole scene once per seed, in
+    /// scene's rate is taken as given (to calibrate at another rate, change the scene's Driven
+    /// velocity and its travel limit). Each evaluation runs the whole scene once per seed, in
     /// parallel, each run on one thread (bitwise the same whatever --jobs). Prints each
     /// evaluation as it ends and the answer; interrupted and run again, it continues.
     Calibrate(cli_calibrate::CalibrateArgs),
