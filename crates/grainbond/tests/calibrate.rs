@@ -1,10 +1,15 @@
 //! `grainbond calibrate` on one bond in pure tension, whose sigma_M is C over the section: the
 //! fitted strength against the analytic one, the folder and its tables, the run again that
-//! takes the complete runs, and the refusals.
+//! takes the complete runs, a stopped calibration, and the refusals.
 
+use grainbond::calibrate::{Calibration, CalibrationError, Target};
+use grainbond::sweep::StudyOptions;
+use grainbond_scene::Scene;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use std::sync::Arc;
+use std::sync::atomic::AtomicUsize;
 
 const GRAINBOND: &str = env!("CARGO_BIN_EXE_grainbond");
 
@@ -116,4 +121,22 @@ fn bad_options_and_scenes_are_refused_with_a_reason() {
     assert!(message.contains("`stages.3.section_diameter`: not given"), "{message}");
     // Nothing was written for any of them.
     assert!(!out.path().join("runs").exists() && !out.path().join("calibration.ron").exists());
+}
+
+#[test]
+fn a_stopped_calibration_writes_no_tables_and_goes_on_where_it_stopped() {
+    let scene = Scene::from_file(&bond_scene()).unwrap();
+    let target = Target { tolerance: 1e-3, ..Target::new(50.0) };
+    let calibration = Calibration::new(&scene, bond_scene().parent().unwrap(), None, target).unwrap();
+    assert_eq!(calibration.strength(), 0.42);
+    let out = tempfile::tempdir().unwrap();
+    // SIGTERM before the first run: nothing runs, no table is written.
+    let stopped = StudyOptions { stop: Some(Arc::new(AtomicUsize::new(15))), ..StudyOptions::default() };
+    let error = calibration.run(out.path(), &stopped, |_| panic!("no evaluation ends")).unwrap_err();
+    assert!(matches!(error, CalibrationError::Stopped { signal: 15 }), "{error}");
+    assert!(!out.path().join("calibration.json").exists() && !out.path().join("calibration.csv").exists());
+    let mut seen = Vec::new();
+    let report = calibration.run(out.path(), &StudyOptions::default(), |e| seen.push(e.strength_n)).unwrap();
+    assert_eq!(seen, report.evaluations.iter().map(|e| e.strength_n).collect::<Vec<_>>());
+    assert!((report.strength_n / (50e3 * SECTION) - 1.0).abs() <= 1e-3, "{report:?}");
 }
