@@ -47,6 +47,12 @@ pub(crate) const EXAMPLES: &[Example] = &[
         text: include_str!("../../../data/scenes/hourglass_creep.ron"),
     },
     Example {
+        name: "hourglass_quasi_static",
+        summary: "the hourglass pulled quasi-statically: increments of equilibrium, bonds broken one at a time \
+                  (the limit of a vanishing pull rate)",
+        text: include_str!("../../../data/scenes/hourglass_quasi_static.ron"),
+    },
+    Example {
         name: "ucs",
         summary: "unconfined compression of a bonded cylinder between platens: peak stress, Young's modulus, \
                   Poisson's ratio",

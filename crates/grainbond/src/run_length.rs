@@ -91,10 +91,13 @@ fn stage_steps(scene: &Scene, k: usize, dt: Real) -> Result<Real, RunError> {
         Stage::Hold(hold) => timed_steps(hold.max_time, dt),
         Stage::Load(load) => {
             let travel = match load.until {
-                LoadEnd::Time(t) => return Ok(timed_steps(t, dt)),
+                LoadEnd::Time(t) if load.method.is_explicit() => return Ok(timed_steps(t, dt)),
+                LoadEnd::Time(_) => return Ok(0.0),
                 LoadEnd::Displacement(d) | LoadEnd::Failure { max_displacement: d, .. } => d,
             };
             match driven_speed(scene, k, &load.group) {
+                // A quasi-static stage takes no step of the dynamics.
+                Some(speed) if speed > 0.0 && !load.method.is_explicit() => 0.0,
                 Some(speed) if speed > 0.0 => travel / (speed * dt),
                 _ => {
                     return Err(invalid(

@@ -3,7 +3,7 @@
 //! [`calibrate`](super) says why).
 
 use grainbond_bond::ThresholdSpec;
-use grainbond_scene::{LoadEnd, MotionSpec, Scene, SceneError, Stage};
+use grainbond_scene::{LoadEnd, LoadMethod, MotionSpec, Scene, SceneError, Stage};
 
 /// What of a scene the strength moves.
 struct Parts {
@@ -141,6 +141,11 @@ pub fn at_strength(scene: &Scene, c: f64) -> Result<Scene, SceneError> {
             }
             LoadEnd::Displacement(travel) => *travel *= scale,
             LoadEnd::Time(_) => {}
+        }
+        // A quasi-static pull's increments are travels too.
+        if let LoadMethod::QuasiStatic(spec) = &mut stage.method {
+            spec.max_increment *= scale;
+            spec.min_increment *= scale;
         }
     }
     scaled.validate()?;

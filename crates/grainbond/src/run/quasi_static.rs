@@ -59,7 +59,7 @@ impl Increments {
         }
         self.next = (to_yield + spec.min_increment).clamp(spec.min_increment, spec.max_increment);
         self.yields = now.iter().map(|b| (b.ids, b.g)).collect();
-        self.yields.sort_by(|a, b| a.0.cmp(&b.0));
+        self.yields.sort_by_key(|&(ids, _)| ids);
         self.yields_at = self.at;
     }
 
@@ -91,7 +91,7 @@ impl Runner<'_> {
         name: &str,
     ) -> Result<(), RunError> {
         let file = self.scene.source().to_string();
-        let failed = |reason: String| RunError::Stage { file: file.clone().into(), stage: name.into(), reason };
+        let failed = |reason: String| RunError::Stage { file: file.clone(), stage: name.into(), reason };
         let moving = |w: &&WorldWall| w.velocity != Vector::zeros() || !matches!(w.drive, WallDrive::Constant);
         if let Some(wall) = world.walls.iter().find(moving) {
             return Err(failed(format!("the wall `{}` moves: a quasi-static stage holds every wall still", wall.name)));

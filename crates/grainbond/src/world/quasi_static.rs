@@ -323,7 +323,8 @@ impl World {
             residual[f..f + 3].copy_from_slice(force.as_slice());
             residual[f + 3..f + 6].copy_from_slice(p.torque[i].as_slice());
             let size = force.norm().max(p.torque[i].norm() / p.radius[i]);
-            if !(size <= worst.0) {
+            // A non-finite force is the worst of all.
+            if size > worst.0 || size.is_nan() {
                 worst = (size, i);
             }
         }
