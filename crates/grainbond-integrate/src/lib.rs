@@ -54,6 +54,7 @@
 // No unsafe code here: the SIMD and prefetch intrinsics live in grainbond-geom.
 #![forbid(unsafe_code)]
 
+mod anderson;
 mod critical;
 mod critical_exact;
 mod damping;
@@ -61,6 +62,7 @@ mod motion;
 mod tangent;
 mod verlet;
 
+pub use anderson::Anderson;
 pub use critical::{Spheres, SpringConstants, StabilityRows, critical_time_step};
 pub use critical_exact::{DENSE_DOF, Interaction, NetworkStiffness, time_step_of};
 pub use damping::{Damping, damp};

@@ -29,12 +29,15 @@ use super::{World, id_of};
 use grainbond_bond::{BondOutcome, bond_single};
 use grainbond_geom::ParticleId;
 use grainbond_geom::math::{Real, Vector};
-use grainbond_integrate::{Interaction, Motion, NetworkStiffness, Tangent};
+use grainbond_integrate::{Anderson, Interaction, Motion, NetworkStiffness, Tangent};
 use std::collections::BTreeMap;
 
 /// The nominal duration (s) of the step through which a trial state's springs stretch by its
 /// displacement: any positive value gives the same springs; the dashpots read no velocity.
 const NOMINAL_STEP: Real = 1.0;
+
+/// How many past iterations the Anderson acceleration combines.
+const ANDERSON_DEPTH: usize = 5;
 
 /// The tangent's floor on every degree of freedom, relative to the stiffest spring.
 const REGULARIZATION: Real = 1e-6;
@@ -143,8 +146,8 @@ impl Linearised {
         Self::over(world, world.interactions(), moving, settings)
     }
 
-    /// The tangent that follows the network to `interactions` in `world`, or `self` where they
-    /// are those it was built on: contacts that closed come in, those that opened go out,
+    /// The tangent that follows the network to `interactions` in `world` (and true), or `self`
+    /// (and false) where they are those it was built on: contacts that closed come in, those that opened go out,
     /// unless they have opened twice already (a contact at the edge would flip in and out at
     /// every iteration; kept in, it only makes the tangent stiffer than the network).
     fn follow(
@@ -153,14 +156,14 @@ impl Linearised {
         mut interactions: Vec<Interaction>,
         moving: &[bool],
         settings: &QuasiStaticSettings,
-    ) -> Result<Self, QuasiStaticError> {
+    ) -> Result<(Self, bool), QuasiStaticError> {
         let mut now: Vec<Key> = interactions.iter().map(key).collect();
         now.sort();
         let is_now = |key: &Key| now.binary_search(key).is_ok();
         let closed = now.iter().any(|key| self.touching.binary_search(key).is_err());
         let opened = self.touching.iter().any(|key| !is_now(key) && self.openings.get(key).is_none_or(|&n| n < 2));
         if !closed && !opened {
-            return Ok(self);
+            return Ok((self, false));
         }
         for s in std::mem::take(&mut self.interactions).into_iter().filter(|s| !is_now(&key(s))) {
             let openings = self.openings.entry(key(&s)).or_insert(0);
@@ -170,7 +173,7 @@ impl Linearised {
             }
         }
         let openings = std::mem::take(&mut self.openings);
-        Ok(Self { openings, ..Self::over(world, interactions, moving, settings)? })
+        Ok((Self { openings, ..Self::over(world, interactions, moving, settings)? }, true))
     }
 
     fn over(
@@ -219,6 +222,7 @@ impl World {
         let mut tangent = Linearised::of(self, &moving, settings)?;
         let mut u = vec![0.0; tangent.stiffness.dimension()];
         let mut worst = (Real::INFINITY, 0);
+        let mut anderson = Anderson::new(ANDERSON_DEPTH);
         for iteration in 0..=settings.max_iterations {
             let trial = self.trial(duration, &u, &tangent.stiffness);
             let (residual, largest, at) = trial.out_of_balance(&tangent.stiffness);
@@ -228,9 +232,13 @@ impl World {
                 self.come_to_rest(duration);
                 return Ok(QuasiStaticSolve { iterations: iteration, residual: largest, held_loose });
             }
-            tangent = tangent.follow(&trial, trial.interactions(), &moving, settings)?;
+            let followed = tangent.follow(&trial, trial.interactions(), &moving, settings)?;
+            if followed.1 {
+                anderson.reset();
+            }
+            tangent = followed.0;
             if let Some(solver) = &tangent.solver {
-                solver.solve(&residual).iter().zip(&mut u).for_each(|(du, u)| *u += du);
+                u = anderson.next(&u, &solver.solve(&residual));
             }
         }
         Err(QuasiStaticError::NotConverged {
