@@ -6,9 +6,13 @@
 //! weight `m g`: the peak force. Afterwards the middle bead stays on the held one, and the grip
 //! carries its own weight alone.
 
-use grainbond::run_scene;
+use grainbond::{Checkpoint, RunControl, RunError, resume, run_scene, run_scene_with};
 use grainbond_geom::math::Real;
 use grainbond_scene::Scene;
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::AtomicUsize;
+use std::time::Duration;
 
 const A: Real = 2e-3;
 const K: Real = 4.0 * 5.1e7 * A;
@@ -33,6 +37,7 @@ fn chain(method: &str) -> Scene {
     ])],
     gravity: (0.0, 0.0, -9.81),
     time_step: Fixed(5.6e-6),
+    record: (interval: 0.0, probes: [GroupForce("upper"), GroupDisplacement("upper"), BondsIntact]),
     stages: [
         Bond((material: "glass", tolerance: 1e-9)),
         Assign((group: "lower", select: Ids([0]), motion: Some(Fixed))),
@@ -90,4 +95,42 @@ fn a_damage_law_is_refused_by_name() {
     });
     let error = run_scene(&scene, None).expect_err("refused").to_string();
     assert!(error.contains("damage law") && error.contains("Explicit"), "{error}");
+}
+
+fn read(dir: &Path, file: &str) -> Vec<u8> {
+    std::fs::read(dir.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"))
+}
+
+/// A quasi-static stage stopped between two increments resumes from its checkpoint to the
+/// outputs of the uninterrupted run, and checkpoints at every increment change no bit.
+#[test]
+fn a_stopped_quasi_static_stage_resumes_to_the_same_bits() {
+    let scene = chain("QuasiStatic((max_increment: 1e-7, min_increment: 1e-10))");
+    let outputs = ["series.csv", "broken_bonds.csv", "summary.json"];
+    let whole = tempfile::tempdir().unwrap();
+    run_scene(&scene, Some(whole.path())).unwrap();
+
+    let timed = tempfile::tempdir().unwrap();
+    let control = RunControl { checkpoint_every: Some(Duration::ZERO), ..RunControl::default() };
+    run_scene_with(&scene, Some(timed.path()), &control).unwrap();
+    for file in ["series.csv", "broken_bonds.csv"] {
+        assert!(read(whole.path(), file) == read(timed.path(), file), "{file} differs with checkpoints");
+    }
+
+    // A stop request standing from the start is met after the stage's first increment.
+    let stopped = tempfile::tempdir().unwrap();
+    let control = RunControl { stop: Some(Arc::new(AtomicUsize::new(15))), ..RunControl::default() };
+    let error = run_scene_with(&scene, Some(stopped.path()), &control).unwrap_err();
+    assert!(matches!(error, RunError::Stopped { .. }), "{error}");
+    assert!(read(stopped.path(), "series.csv").len() < read(whole.path(), "series.csv").len());
+    let checkpoint = Checkpoint::read(&stopped.path().join("checkpoint.ron")).unwrap();
+    resume(checkpoint, Some(stopped.path())).unwrap();
+    for file in &outputs[..2] {
+        assert!(read(whole.path(), file) == read(stopped.path(), file), "{file} differs after the resume");
+    }
+    let traction = |dir: &Path| {
+        let summary: serde_json::Value = serde_json::from_slice(&read(dir, outputs[2])).unwrap();
+        summary["traction"].to_string()
+    };
+    assert_eq!(traction(whole.path()), traction(stopped.path()));
 }
