@@ -67,14 +67,18 @@ pub struct QuasiStaticSolve {
 }
 
 /// Why no equilibrium was found.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum QuasiStaticError {
     /// The iterations did not bring the out-of-balance force below the tolerance (a particle
     /// sliding off with no equilibrium, or a network too nonlinear for the increment).
+    #[error(
+        "no equilibrium after {iterations} Newton iterations: particle {particle} is still out of balance by \
+         {residual:.3e} N (tolerance {tolerance:.3e} N); a smaller increment, or more iterations, may find it"
+    )]
     NotConverged {
         /// Iterations taken.
         iterations: usize,
-        /// The largest out-of-balance force left (N), and where.
+        /// The largest out-of-balance force left (N).
         residual: Real,
         /// The particle that carries it.
         particle: ParticleId,
@@ -82,30 +86,15 @@ pub enum QuasiStaticError {
         tolerance: Real,
     },
     /// The tangent stiffness is not positive definite (or not finite).
+    #[error(
+        "the tangent stiffness of the network ({dof} degrees of freedom) is not positive definite: a group of \
+         particles can move without loading a spring"
+    )]
     Singular {
         /// Degrees of freedom of the network.
         dof: usize,
     },
 }
-
-impl std::fmt::Display for QuasiStaticError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::NotConverged { iterations, residual, particle, tolerance } => write!(
-                f,
-                "no equilibrium after {iterations} Newton iterations: particle {particle} is still out of balance by \
-                 {residual:.3e} N (tolerance {tolerance:.3e} N); a smaller increment, or more iterations, may find it"
-            ),
-            Self::Singular { dof } => write!(
-                f,
-                "the tangent stiffness of the network ({dof} degrees of freedom) is not positive definite: a group of \
-                 particles can move without loading a spring"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for QuasiStaticError {}
 
 /// An intact bond's yield function at the present state.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -357,8 +346,8 @@ impl World {
     /// particle; returns how many.
     fn hold_loose_particles(&mut self) -> usize {
         let n = self.particles.len();
-        // Union-find over the particles and one ground node (index n) for walls and every
-        // particle that is not free.
+        // Union-find over the particles and one ground node (index n) for every particle that
+        // is not free.
         let mut parent: Vec<usize> = (0..=n).collect();
         fn root(parent: &mut [usize], mut i: usize) -> usize {
             while parent[i] != i {
@@ -441,7 +430,7 @@ mod tests {
             let (r, _, _) = world.trial(0.0, &u, &stiffness).out_of_balance(&stiffness);
             for row in 0..6 {
                 let derivative = -(r[row] - r0[row]) / step;
-                let scale = k[(row, row)].abs().max(k[(dof, dof)].abs()).sqrt().powi(2);
+                let scale = k[(row, row)].abs().max(k[(dof, dof)].abs());
                 assert!(
                     (derivative - k[(row, dof)]).abs() <= 1e-3 * scale,
                     "K[{row}][{dof}] = {:e}, the forces' derivative {derivative:e}",
