@@ -4,7 +4,7 @@
 use super::{Scratch, World, id_of};
 use crate::blocks::Work;
 use crate::error::BondingError;
-use grainbond_bond::{BondForces, BondMaterial, BondSite, BondStore, BrokenBond, bond_single};
+use grainbond_bond::{BondForces, BondMaterial, BondOutcome, BondSite, BondStore, BrokenBond, bond_single};
 use grainbond_contact::StiffnessReading;
 use grainbond_geom::math::Real;
 use grainbond_geom::{ParticleId, Slot};
@@ -106,19 +106,25 @@ impl World {
         let Some(bonds) = &self.bonds else {
             return Vec::new();
         };
-        let p = &self.particles;
         (0..bonds.store.len())
-            .filter(|&k| !bonds.store.is_broken(k))
             .filter_map(|k| {
                 let (i, j) = bonds.store.pair(k);
-                let (a, b) = (i as usize, j as usize);
-                let geometry = bonds.material.bond_geometry(p.position[a], p.radius[a], p.position[b], p.radius[b])?;
-                let kinematics = geometry.kinematics(p.velocity[a], p.spin[a], p.velocity[b], p.spin[b]);
-                let params = bonds.material.pair_parameters(bonds.reading, p.radius[a], p.radius[b]);
-                let outcome = bond_single(&geometry, &kinematics, &params, &bonds.store.state(k), 0.0);
-                outcome.forces().map(|f| ([Slot(i), Slot(j)], *f))
+                self.bond_outcome_now(k)?.forces().map(|f| ([Slot(i), Slot(j)], *f))
             })
             .collect()
+    }
+
+    /// The law's verdict on intact bond `k` of the store at the present state, its springs as
+    /// they are (not advanced); `None` for a broken bond or one whose centres coincide.
+    pub(super) fn bond_outcome_now(&self, k: usize) -> Option<BondOutcome> {
+        let bonds = self.bonds.as_ref().filter(|b| k < b.store.len() && !b.store.is_broken(k))?;
+        let p = &self.particles;
+        let (i, j) = bonds.store.pair(k);
+        let (a, b) = (i as usize, j as usize);
+        let geometry = bonds.material.bond_geometry(p.position[a], p.radius[a], p.position[b], p.radius[b])?;
+        let kinematics = geometry.kinematics(p.velocity[a], p.spin[a], p.velocity[b], p.spin[b]);
+        let params = bonds.material.pair_parameters(bonds.reading, p.radius[a], p.radius[b]);
+        Some(bond_single(&geometry, &kinematics, &params, &bonds.store.state(k), 0.0))
     }
 
     pub(super) fn rebuild_bond_table(&mut self) {

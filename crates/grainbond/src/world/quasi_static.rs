@@ -26,7 +26,7 @@
 //! the trial states never break one.
 
 use super::{World, id_of};
-use grainbond_bond::{BondOutcome, bond_single};
+use grainbond_bond::BondOutcome;
 use grainbond_geom::ParticleId;
 use grainbond_geom::math::{Real, Vector};
 use grainbond_integrate::{Anderson, Interaction, Motion, NetworkStiffness, Tangent};
@@ -267,18 +267,6 @@ impl World {
         self.record_breaks(&[(index, breakage)]);
         self.refresh_pairs();
         true
-    }
-
-    /// The law's verdict on intact bond `k` at the present state, its springs as they are.
-    fn bond_outcome_now(&self, k: usize) -> Option<BondOutcome> {
-        let bonds = self.bonds.as_ref().filter(|b| k < b.store.len() && !b.store.is_broken(k))?;
-        let p = &self.particles;
-        let (i, j) = bonds.store.pair(k);
-        let (a, b) = (i as usize, j as usize);
-        let geometry = bonds.material.bond_geometry(p.position[a], p.radius[a], p.position[b], p.radius[b])?;
-        let at_rest = geometry.kinematics(Vector::zeros(), Vector::zeros(), Vector::zeros(), Vector::zeros());
-        let params = bonds.material.pair_parameters(bonds.reading, p.radius[a], p.radius[b]);
-        Some(bond_single(&geometry, &at_rest, &params, &bonds.store.state(k), 0.0))
     }
 
     /// A copy of the world moved by `u` (the free particles' degrees of freedom in
