@@ -79,17 +79,27 @@ impl Increments {
     }
 }
 
+/// The pull of a Load stage as its caller has read it.
+pub(super) struct Pull<'a> {
+    /// The driven group, its direction and its speed (m/s), the clock of a quasi-static stage.
+    pub(super) group: &'a Group,
+    pub(super) direction: Vector,
+    pub(super) speed: Real,
+    /// The failure's fraction of the peak, where the stage ends on failure.
+    pub(super) drop_fraction: Option<Real>,
+}
+
 impl Runner<'_> {
-    /// Runs (or continues) the quasi-static Load stage `load` of `group` along `direction`,
-    /// its clock at `speed` (m/s).
+    /// Runs (or continues) the quasi-static Load stage `load` with its `pull`.
     pub(super) fn load_quasi_static(
         &mut self,
         world: &mut World,
         load: &LoadStage,
         spec: &QuasiStaticSpec,
-        (group, direction, speed): (&Group, Vector, Real),
+        pull: &Pull,
         name: &str,
     ) -> Result<(), RunError> {
+        let speed = pull.speed;
         let file = self.scene.source().to_string();
         let failed = |reason: String| RunError::Stage { file: file.clone(), stage: name.into(), reason };
         let moving = |w: &&WorldWall| w.velocity != Vector::zeros() || !matches!(w.drive, WallDrive::Constant);
@@ -114,10 +124,6 @@ impl Runner<'_> {
             }
             other => other,
         };
-        let drop_fraction = match until {
-            LoadEnd::Failure { drop_fraction, .. } => Some(drop_fraction),
-            _ => None,
-        };
         let solve = |world: &mut World, travel: Real, increments: &mut Increments| {
             let done = world
                 .quasi_static_increment(travel / speed, &settings)
@@ -133,7 +139,7 @@ impl Runner<'_> {
             increments.taken += 1;
             let mut broke = false;
             loop {
-                self.equilibrium_reached(world, group, direction, drop_fraction, name)?;
+                self.equilibrium_reached(world, pull, name)?;
                 let yields = world.bond_yields();
                 let most_loaded =
                     yields.iter().filter(|y| y.g >= 0.0).max_by(|a, b| a.g.total_cmp(&b.g).then(b.ids.cmp(&a.ids)));
@@ -151,7 +157,7 @@ impl Runner<'_> {
             let Progress::Load { start, origin, curve, .. } = &self.state.progress else {
                 return Err(mismatched(self.scene, name));
             };
-            let displacement = (world.group_displacement(group) - *origin).dot(&direction);
+            let displacement = (world.group_displacement(pull.group) - *origin).dot(&pull.direction);
             if curve.finished(&until, displacement, world.time - *start) {
                 return Ok(());
             }
@@ -168,19 +174,13 @@ impl Runner<'_> {
     }
 
     /// At an equilibrium: the curve's point, the records and the snapshots.
-    fn equilibrium_reached(
-        &mut self,
-        world: &World,
-        group: &Group,
-        direction: Vector,
-        drop_fraction: Option<Real>,
-        name: &str,
-    ) -> Result<(), RunError> {
+    fn equilibrium_reached(&mut self, world: &World, pull: &Pull, name: &str) -> Result<(), RunError> {
         let Progress::Load { start, origin, curve, .. } = &mut self.state.progress else {
             return Err(mismatched(self.scene, name));
         };
+        let (group, direction) = (pull.group, pull.direction);
         let displacement = (world.group_displacement(group) - *origin).dot(&direction);
-        curve.push(displacement, world.time - *start, world.group_force(group).dot(&direction), drop_fraction);
+        curve.push(displacement, world.time - *start, world.group_force(group).dot(&direction), pull.drop_fraction);
         self.recorder.sample(world, true)?;
         if self.snapshot_is_due(world) {
             self.write_snapshot(world)?;
@@ -193,13 +193,7 @@ impl Runner<'_> {
     /// the checkpoints and the stop requests, as after a step of the dynamics.
     fn between_increments(&mut self, world: &World) -> Result<(), RunError> {
         let stop = self.stop_reason();
-        let timed = self.control.checkpoint_every.is_some_and(|every| self.last_checkpoint.elapsed() >= every);
-        if timed || stop.is_some() {
-            self.write_checkpoint(world)?;
-        }
-        match stop {
-            Some(reason) => Err(RunError::Stopped { step: world.step, time: world.time, reason }),
-            None => Ok(()),
-        }
+        let timed = self.checkpoint_is_timed();
+        self.checkpoint_and_stop(world, stop, timed)
     }
 }

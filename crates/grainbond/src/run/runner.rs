@@ -1,6 +1,7 @@
 //! The runner: steps a world through a scene's stages, with the watchdog, the records, the
 //! snapshots, checkpoints and the stop requests.
 
+use super::quasi_static::Pull;
 use super::{
     CHECK_INTERVAL, CHECKPOINT_FORMAT, Checkpoint, Progress, RunControl, RunnerState, StageReport, bond_stage,
     mismatched,
@@ -46,7 +47,7 @@ impl Runner<'_> {
         let checkpoint =
             self.scene.output.checkpoint_interval.filter(|_| world.has_reached(self.state.next_checkpoint));
         // The wall clock is read at the watchdog's checks only.
-        let timed = check && self.control.checkpoint_every.is_some_and(|every| self.last_checkpoint.elapsed() >= every);
+        let timed = check && self.checkpoint_is_timed();
         let stop = self.stop_reason();
         if check || snapshot || checkpoint.is_some() || timed || stop.is_some() {
             world.finish_kick();
@@ -65,7 +66,22 @@ impl Runner<'_> {
         if let Some(interval) = checkpoint {
             self.state.next_checkpoint = world.time + interval;
         }
-        if checkpoint.is_some() || timed || stop.is_some() {
+        self.checkpoint_and_stop(world, stop, checkpoint.is_some() || timed)
+    }
+
+    /// Whether the wall-clock interval between checkpoints has passed since the last one.
+    pub(super) fn checkpoint_is_timed(&self) -> bool {
+        self.control.checkpoint_every.is_some_and(|every| self.last_checkpoint.elapsed() >= every)
+    }
+
+    /// Writes the checkpoint where it is `due` or the run must `stop`, then stops it there.
+    pub(super) fn checkpoint_and_stop(
+        &mut self,
+        world: &World,
+        stop: Option<StopReason>,
+        due: bool,
+    ) -> Result<(), RunError> {
+        if due || stop.is_some() {
             self.write_checkpoint(world)?;
         }
         match stop {
@@ -281,7 +297,8 @@ impl Runner<'_> {
             self.state.progress = Progress::Load { start: world.time, origin, curve, increments };
         }
         if let LoadMethod::QuasiStatic(spec) = &load.method {
-            self.load_quasi_static(world, load, spec, (&group, direction, velocity.norm()), name)?;
+            let pull = Pull { group: &group, direction, speed: velocity.norm(), drop_fraction };
+            self.load_quasi_static(world, load, spec, &pull, name)?;
         }
         while load.method.is_explicit() {
             let Progress::Load { start, origin, curve, .. } = &mut self.state.progress else {
