@@ -17,8 +17,8 @@ pub use sources::{
     LatticeSpec, MotionSpec, ParticleSource, ParticleSpec, RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec,
 };
 pub use stages::{
-    AssignStage, BondStage, HoldStage, LoadEnd, LoadMethod, LoadStage, QuasiStaticSpec, Region, RemoveStage, RunStage,
-    Selection, SettleStage, Stage,
+    AssignStage, BondStage, HoldStage, LoadEnd, LoadMethod, LoadStage, MAX_INERTIAL_NUMBER, MassScalingSpec,
+    QuasiStaticSpec, Region, RemoveStage, RunStage, Selection, SettleStage, Stage,
 };
 pub use walls::{
     CompressEnd, CompressStage, PlaceWallStage, ServoSpec, ServoTarget, StressMeasure, WallArea, WallMotion,

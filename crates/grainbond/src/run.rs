@@ -28,6 +28,7 @@ const REJUDGE_MIN_CONTACTS: usize = 16;
 mod checkpoint;
 mod compress;
 mod hold;
+mod inertia;
 mod quasi_static;
 mod runner;
 mod summary;
@@ -132,6 +133,9 @@ enum Progress {
         /// A quasi-static stage's increments (empty for the dynamics).
         #[serde(default, skip_serializing_if = "is_default")]
         increments: quasi_static::Increments,
+        /// A mass-scaled stage's time step before it scaled the masses (s), restored at its end.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        unscaled_dt: Option<Real>,
     },
     /// A hold stage.
     Hold(hold::Holding),

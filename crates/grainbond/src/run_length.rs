@@ -7,7 +7,7 @@ use crate::error::RunError;
 use crate::world::World;
 use grainbond_geom::Wall;
 use grainbond_geom::math::{Real, Vector};
-use grainbond_scene::{CompressEnd, LoadEnd, MotionSpec, Scene, SceneError, Stage, TimeStep, WallMotion};
+use grainbond_scene::{CompressEnd, LoadEnd, LoadMethod, MotionSpec, Scene, SceneError, Stage, TimeStep, WallMotion};
 
 /// The most steps a run may take. At 1e7 particle-steps a second, 1e12 steps of a single
 /// particle take a day; a count beyond it is a time step or a duration mistyped.
@@ -90,14 +90,20 @@ fn stage_steps(scene: &Scene, k: usize, dt: Real) -> Result<Real, RunError> {
         Stage::Settle(settle) => timed_steps(settle.max_time, dt),
         Stage::Hold(hold) => timed_steps(hold.max_time, dt),
         Stage::Load(load) => {
+            // A mass-scaled stage steps at its own time step.
+            let dt = match load.method {
+                LoadMethod::MassScaled(spec) => spec.time_step,
+                _ => dt,
+            };
+            let quasi_static = matches!(load.method, LoadMethod::QuasiStatic(_));
             let travel = match load.until {
-                LoadEnd::Time(t) if load.method.is_explicit() => return Ok(timed_steps(t, dt)),
-                LoadEnd::Time(_) => return Ok(0.0),
+                LoadEnd::Time(_) if quasi_static => return Ok(0.0),
+                LoadEnd::Time(t) => return Ok(timed_steps(t, dt)),
                 LoadEnd::Displacement(d) | LoadEnd::Failure { max_displacement: d, .. } => d,
             };
             match driven_speed(scene, k, &load.group) {
                 // A quasi-static stage takes no step of the dynamics.
-                Some(speed) if speed > 0.0 && !load.method.is_explicit() => 0.0,
+                Some(speed) if speed > 0.0 && quasi_static => 0.0,
                 Some(speed) if speed > 0.0 => travel / (speed * dt),
                 _ => {
                     return Err(invalid(

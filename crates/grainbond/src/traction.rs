@@ -51,13 +51,18 @@ pub struct TractionResult {
     pub displacement_m: Real,
     /// Whether the end condition `Failure` was met (false: stopped at the travel limit).
     pub failed: bool,
+    /// The inertial number of a dynamic pull at its peak force (docs/model.md section 5, Mass
+    /// scaling); none for a quasi-static one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertial_number: Option<Real>,
 }
 
 impl TractionResult {
     /// True while every number of the result is finite (a result read from a file is checked).
     pub fn is_finite(&self) -> bool {
         let values = [self.peak_force_n, self.displacement_at_peak_m, self.residual_force_n, self.strength_force_n];
-        values.iter().chain(&[self.displacement_m]).chain(self.sigma_m_kpa.as_ref()).all(|x| x.is_finite())
+        let optional = self.sigma_m_kpa.iter().chain(&self.inertial_number);
+        values.iter().chain(&[self.displacement_m]).chain(optional).all(|x| x.is_finite())
     }
 }
 
@@ -127,6 +132,7 @@ impl LoadCurve {
             sigma_m_kpa: section_diameter.map(|d| strength / (PI / 4.0 * d * d) / 1e3),
             displacement_m: travel,
             failed,
+            inertial_number: None,
         }
     }
 }

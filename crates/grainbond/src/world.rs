@@ -13,6 +13,7 @@ mod contact_pass;
 mod energy;
 mod groups;
 mod ids;
+mod mass_scale;
 mod quasi_static;
 mod resort;
 mod stability;
@@ -145,6 +146,20 @@ pub struct World {
     /// [`World::quasi_static_increment`]).
     #[serde(skip)]
     holding_bonds: bool,
+    /// The factor on every particle's true mass and moment of inertia ([`World::set_mass_scale`]);
+    /// written only where it is not 1, so other checkpoints read as before.
+    #[serde(default = "unit_mass_scale", skip_serializing_if = "is_unit_mass_scale")]
+    mass_scale: Real,
+}
+
+/// Checkpoints without `mass_scale` hold the true masses.
+fn unit_mass_scale() -> Real {
+    1.0
+}
+
+/// Serde's test to leave `mass_scale` out while the masses are the true ones.
+fn is_unit_mass_scale(scale: &Real) -> bool {
+    *scale == 1.0
 }
 
 /// Serde's test to leave `damping` out while it damps nothing.
@@ -202,10 +217,11 @@ impl World {
     /// then the positions, forces and torques are those of the end of the step, the velocities
     /// and spins those of its middle.
     pub fn step_deferring_kick(&mut self) {
+        let g = self.applied_gravity();
         let p = &mut self.particles;
         let (pv, pw) = (&mut self.predicted_velocity, &mut self.predicted_spin);
         let (x, v, w) = (&mut p.position, &mut p.velocity, &mut p.spin);
-        let (f, t, g, dt) = (&mut p.force, &mut p.torque, self.gravity, self.dt);
+        let (f, t, dt) = (&mut p.force, &mut p.torque, self.dt);
         let (m, i, motion, closing) = (&p.inv_mass, &p.inv_inertia, &p.motion, self.kick_pending);
         let drifted = kick_drift_predict(x, v, w, pv, pw, f, t, m, i, motion, g, dt, closing);
         self.drive_walls();
@@ -214,9 +230,10 @@ impl World {
         self.update_neighbors(Some(drifted));
         self.compute_forces(self.dt);
         if self.damping.is_active() {
+            let g = self.applied_gravity();
             let p = &mut self.particles;
             let (f, t, v, w) = (&mut p.force, &mut p.torque, &p.velocity, &p.spin);
-            damp(f, t, v, w, &p.inv_mass, &p.inv_inertia, &p.motion, self.gravity, self.damping);
+            damp(f, t, v, w, &p.inv_mass, &p.inv_inertia, &p.motion, g, self.damping);
         }
         self.kick_pending = true;
     }
@@ -228,9 +245,10 @@ impl World {
         if !std::mem::take(&mut self.kick_pending) {
             return;
         }
+        let g = self.applied_gravity();
         let p = &mut self.particles;
         let (v, w) = (&mut p.velocity, &mut p.spin);
-        kick(v, w, &p.force, &p.torque, &p.inv_mass, &p.inv_inertia, &p.motion, self.gravity, 0.5 * self.dt);
+        kick(v, w, &p.force, &p.torque, &p.inv_mass, &p.inv_inertia, &p.motion, g, 0.5 * self.dt);
     }
 
     /// Whether the simulated time has reached `time`, to within half a step (steps add up

@@ -1,10 +1,10 @@
-//! The quasi-static Load stage (docs/model.md section 5, Quasi-static loading) on a vertical
-//! chain of three 4 mm glass beads, two bonds of strength C = 0.42 N (`k = 4 (5.1e7 N/m^2) a =
+//! The quasi-static methods of a Load stage (docs/model.md section 5: Quasi-static loading, Mass
+//! scaling) on a vertical chain of three 4 mm glass beads, two bonds of strength C = 0.42 N (`k = 4 (5.1e7 N/m^2) a =
 //! 2.04e5 N/m`), under gravity: the bottom bead held, the middle one free, the top one the grip
 //! pulled up. At every equilibrium the upper bond carries the lower one's tension plus the
 //! middle bead's weight, so it reaches `C_n` first, when the grip pulls `C_n` plus its own
 //! weight `m g`: the peak force. Afterwards the middle bead stays on the held one, and the grip
-//! carries its own weight alone.
+//! carries its own weight alone. Mass scaling reaches the same peak in fewer, longer steps.
 
 use grainbond::{Checkpoint, RunControl, RunError, resume, run_scene, run_scene_with};
 use grainbond_geom::math::Real;
@@ -133,4 +133,37 @@ fn a_stopped_quasi_static_stage_resumes_to_the_same_bits() {
         summary["traction"].to_string()
     };
     assert_eq!(traction(whole.path()), traction(stopped.path()));
+}
+
+/// Mass scaling by 100 lets the explicit pull step ten times longer: the bond still breaks at
+/// `C_n + m g` (gravity pulls with the true weights) within 1 %, in a tenth of the steps a
+/// metre of travel, and the masses and the step are the true ones again after the stage.
+#[test]
+fn a_mass_scaled_pull_meets_the_same_peak_in_a_tenth_of_the_steps() {
+    let explicit = run_scene(&chain("Explicit"), None).expect("the explicit pull");
+    let scaled = run_scene(&chain("MassScaled((time_step: 5.6e-5))"), None).expect("the mass-scaled pull");
+    let peak = scaled.summary.traction[0].peak_force_n;
+    assert!((peak / (C + weight()) - 1.0).abs() < 0.01, "peak {peak} N against {} N", C + weight());
+    let steps_per_metre = |o: &grainbond::RunOutcome| {
+        o.summary.stages.last().expect("stages").steps as Real / o.summary.traction[0].displacement_m
+    };
+    let ratio = steps_per_metre(&explicit) / steps_per_metre(&scaled);
+    assert!((ratio - 10.0).abs() < 0.01, "{ratio} times fewer steps a metre of travel");
+    assert_eq!(scaled.world.mass_scale(), 1.0);
+    assert_eq!(scaled.world.dt, 5.6e-6);
+    let true_mass = weight() / 9.81;
+    assert!((scaled.world.particles.mass[1] / true_mass - 1.0).abs() < 1e-12);
+    let inertia = scaled.summary.traction[0].inertial_number.expect("an inertial number");
+    let unscaled = explicit.summary.traction[0].inertial_number.expect("an inertial number");
+    assert!((inertia / unscaled - 10.0).abs() < 0.1, "inertial number {inertia:e} against {unscaled:e} unscaled");
+}
+
+/// Mass scaling makes particles heavier, never lighter; an inertial number above the stage's
+/// limit is a warning of the summary.
+#[test]
+fn mass_scaling_refuses_a_shorter_step_and_warns_of_inertia() {
+    let error = run_scene(&chain("MassScaled((time_step: 1e-6))"), None).expect_err("refused").to_string();
+    assert!(error.contains("MassScaled.time_step") && error.contains("never lighter"), "{error}");
+    let warned = run_scene(&chain("MassScaled((time_step: 5.6e-5, max_inertial_number: 1e-9))"), None).unwrap();
+    assert!(warned.summary.warnings.iter().any(|w| w.contains("inertial number")), "{:?}", warned.summary.warnings);
 }

@@ -819,6 +819,7 @@ mod tests {
             sigma_m_kpa: None,
             displacement_m: 1e-6,
             failed: false,
+            inertial_number: None,
         };
         assert!((slope(&d, &f, &t).unwrap() / 2e5 - 1.0).abs() < 1e-9);
         let curve: Vec<(f64, f64)> = d.iter().copied().zip(f.iter().copied()).collect();

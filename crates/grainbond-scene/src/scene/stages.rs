@@ -209,6 +209,13 @@ pub enum LoadMethod {
     /// at a time, each followed by a new equilibrium at the same travel. The `Driven` velocity
     /// gives only the direction, and the clock (travel over speed) of the records.
     QuasiStatic(QuasiStaticSpec),
+    /// The dynamics with every particle's mass and moment of inertia multiplied by
+    /// `(time_step / dt)^2` for the stage, `dt` the run's step when it begins: the stage steps
+    /// at `time_step`, which the heavier particles keep as stable as `dt` was. Gravity still
+    /// pulls with the true weights and restitution-damped dashpots keep their restitution, so
+    /// equilibria are unchanged; the inertia is that of a pull `time_step / dt` times faster
+    /// (docs/model.md section 5, Mass scaling).
+    MassScaled(MassScalingSpec),
 }
 
 impl LoadMethod {
@@ -217,6 +224,27 @@ impl LoadMethod {
         *self == Self::Explicit
     }
 }
+
+/// The time step a mass-scaled Load stage is scaled to, and the inertia it accepts.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassScalingSpec {
+    /// The stage's time step (s): not below the run's step when the stage begins.
+    pub time_step: Real,
+    /// The largest inertial number `I = (v / H) d sqrt(rho / sigma)` of the scaled pull that
+    /// still counts as quasi-static (`v` the grip's speed, `H` the sample's extent along it,
+    /// `d` the mean diameter, `rho` the scaled density, `sigma` the peak force over the
+    /// section); above it the run warns that its result carries inertia.
+    #[serde(default = "default_max_inertial_number")]
+    pub max_inertial_number: Real,
+}
+
+fn default_max_inertial_number() -> Real {
+    MAX_INERTIAL_NUMBER
+}
+
+/// The inertial number below which a pull counts as quasi-static by default.
+pub const MAX_INERTIAL_NUMBER: Real = 1e-4;
 
 /// The increments and the equilibrium of a quasi-static Load stage.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

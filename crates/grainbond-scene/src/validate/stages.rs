@@ -143,6 +143,11 @@ fn check_load(load: &LoadStage, at: &str, groups: &[(&str, bool)]) -> Checked {
     match load.method {
         LoadMethod::Explicit => Ok(()),
         LoadMethod::QuasiStatic(spec) => check_quasi_static(&spec, &format!("{at}.method.QuasiStatic")),
+        LoadMethod::MassScaled(spec) => {
+            let at = format!("{at}.method.MassScaled");
+            in_range(&format!("{at}.time_step"), spec.time_step, Range::above(0.0, 1.0, "s"))?;
+            in_range(&format!("{at}.max_inertial_number"), spec.max_inertial_number, Range::above(0.0, 1.0, ""))
+        }
     }
 }
 

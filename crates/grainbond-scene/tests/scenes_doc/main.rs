@@ -20,11 +20,11 @@ use grainbond_contact::{ContactMaterial, NormalDamping, NormalLaw, StiffnessRead
 use grainbond_geom::{Cone, ContactPoint, Cylinder, Plane, Side, Wall};
 use grainbond_scene::{
     AssignStage, BondListFile, BondPairs, BondStage, CompressEnd, CompressStage, CsvSource, Damping, Diameters,
-    HoldStage, Imported, ImportedParticle, LammpsDataSource, LatticeSpec, LoadEnd, LoadMethod, LoadStage, Material,
-    MotionSpec, NeighborSettings, OutputSettings, ParticleSource, ParticleSpec, PlaceWallStage, Probe, QuasiStaticSpec,
-    RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec, Record, Region, RemoveStage, RunStage, Scene, Selection,
-    ServoSpec, ServoTarget, SettleStage, Stage, StressMeasure, TimeStep, VtkFormat, WallArea, WallMotion,
-    WallMotionStage, WallSpec,
+    HoldStage, Imported, ImportedParticle, LammpsDataSource, LatticeSpec, LoadEnd, LoadMethod, LoadStage,
+    MassScalingSpec, Material, MotionSpec, NeighborSettings, OutputSettings, ParticleSource, ParticleSpec,
+    PlaceWallStage, Probe, QuasiStaticSpec, RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec, Record, Region,
+    RemoveStage, RunStage, Scene, Selection, ServoSpec, ServoTarget, SettleStage, Stage, StressMeasure, TimeStep,
+    VtkFormat, WallArea, WallMotion, WallMotionStage, WallSpec,
 };
 use page::{names, ron_blocks, rows, sections, with_field};
 use std::path::Path;
@@ -85,6 +85,7 @@ fn parse_as(name: &str, text: &str) -> Option<Result<(), String>> {
         AssignStage, Selection, RemoveStage, LoadStage, LoadEnd, HoldStage, CsvSource, LammpsDataSource, Imported,
         ImportedParticle, WallArea, VtkFormat, BondPairs, BondListFile, WallMotionStage, WallMotion, ServoSpec,
         ServoTarget, PlaceWallStage, CompressStage, StressMeasure, CompressEnd, Damping, LoadMethod, QuasiStaticSpec,
+        MassScalingSpec,
     }
 }
 

@@ -1,6 +1,7 @@
 //! The runner: steps a world through a scene's stages, with the watchdog, the records, the
 //! snapshots, checkpoints and the stop requests.
 
+use super::inertia::inertial_number;
 use super::quasi_static::Pull;
 use super::{
     CHECK_INTERVAL, CHECKPOINT_FORMAT, Checkpoint, Progress, RunControl, RunnerState, StageReport, bond_stage,
@@ -10,10 +11,11 @@ use crate::error::{RunError, StopReason};
 use crate::output::Snapshots;
 use crate::record::Recorder;
 use crate::run_length::stage_name;
-use crate::world::World;
-use grainbond_geom::math::Real;
+use crate::traction::TractionResult;
+use crate::world::{Group, World};
+use grainbond_geom::math::{Real, Vector};
 use grainbond_io::IoError;
-use grainbond_scene::{LoadEnd, LoadMethod, LoadStage, Scene, SettleStage, Stage};
+use grainbond_scene::{LoadEnd, LoadMethod, LoadStage, MAX_INERTIAL_NUMBER, Scene, SettleStage, Stage};
 use std::path::Path;
 use std::sync::atomic::Ordering;
 use std::time::Instant;
@@ -294,28 +296,33 @@ impl Runner<'_> {
         if matches!(self.state.progress, Progress::Start) {
             let origin = world.group_displacement(&group);
             let (curve, increments) = Default::default();
-            self.state.progress = Progress::Load { start: world.time, origin, curve, increments };
+            let unscaled_dt = match load.method {
+                LoadMethod::MassScaled(spec) => Some(self.scale_masses(world, spec.time_step, name)?),
+                _ => None,
+            };
+            self.state.progress = Progress::Load { start: world.time, origin, curve, increments, unscaled_dt };
         }
+        let dynamic = !matches!(load.method, LoadMethod::QuasiStatic(_));
         if let LoadMethod::QuasiStatic(spec) = &load.method {
             let pull = Pull { group: &group, direction, speed: velocity.norm(), drop_fraction };
             self.load_quasi_static(world, load, spec, &pull, name)?;
+        } else {
+            self.load_dynamically(world, load, &group, &direction, drop_fraction, name)?;
         }
-        while load.method.is_explicit() {
-            let Progress::Load { start, origin, curve, .. } = &mut self.state.progress else {
-                return Err(mismatched(self.scene, name));
-            };
-            let displacement = (world.group_displacement(&group) - *origin).dot(&direction);
-            let time = world.time - *start;
-            curve.push(displacement, time, world.group_force(&group).dot(&direction), drop_fraction);
-            if curve.finished(&load.until, displacement, time) {
-                break;
-            }
-            self.step(world)?;
-        }
-        let Progress::Load { curve, increments, .. } = std::mem::take(&mut self.state.progress) else {
+        let Progress::Load { curve, increments, unscaled_dt, .. } = std::mem::take(&mut self.state.progress) else {
             return Err(mismatched(self.scene, name));
         };
-        let result = curve.result(&load.group, load.section_diameter, &load.until);
+        let mut result = curve.result(&load.group, load.section_diameter, &load.until);
+        if dynamic {
+            let (speed, peak) = (velocity.norm(), result.peak_force_n);
+            result.inertial_number = inertial_number(world, &direction, speed, peak, load.section_diameter);
+        }
+        if let Some(dt) = unscaled_dt {
+            // The last step's closing half kick belongs to the scaled masses.
+            world.finish_kick();
+            world.set_mass_scale(1.0);
+            world.dt = dt;
+        }
         let mut note = format!(
             "peak {:.4} N at {:.3e} m, residual {:.4} N{}",
             result.peak_force_n,
@@ -323,11 +330,72 @@ impl Runner<'_> {
             result.residual_force_n,
             result.sigma_m_kpa.map_or(String::new(), |s| format!(", sigma_M {s:.2} kPa"))
         );
-        if !load.method.is_explicit() {
-            note = format!("{note}; {}", increments.note());
+        match load.method {
+            LoadMethod::QuasiStatic(_) => note = format!("{note}; {}", increments.note()),
+            LoadMethod::MassScaled(spec) => self.judge_inertia(&result, spec.max_inertial_number, name, &mut note),
+            LoadMethod::Explicit => self.judge_inertia(&result, MAX_INERTIAL_NUMBER, name, &mut note),
         }
         self.state.curves.push(curve);
         self.state.traction.push(result);
         Ok(note)
+    }
+
+    /// Scales the masses for a mass-scaled Load stage so that it steps at `time_step`, and
+    /// judges that step against the scaled limit; returns the step it replaced.
+    fn scale_masses(&mut self, world: &mut World, time_step: Real, name: &str) -> Result<Real, RunError> {
+        let dt = world.dt;
+        if time_step < dt {
+            return Err(RunError::Stage {
+                file: self.scene.source().into(),
+                stage: name.to_string(),
+                reason: format!(
+                    "method.MassScaled.time_step {time_step:e} s is below the run's time step {dt:e} s: mass scaling \
+                     makes the particles heavier, never lighter (accepted: {dt:e} s or more)"
+                ),
+            });
+        }
+        world.finish_kick();
+        world.set_mass_scale((time_step / dt).powi(2));
+        world.dt = time_step;
+        world.check_time_step(self.scene)?;
+        Ok(dt)
+    }
+
+    /// Adds the pull's inertial number to the stage's note, and a warning where it lies above
+    /// `limit`: the result then carries the inertia of the pull.
+    fn judge_inertia(&mut self, result: &TractionResult, limit: Real, name: &str, note: &mut String) {
+        let Some(inertia) = result.inertial_number else { return };
+        note.push_str(&format!(", inertial number {inertia:.2e}"));
+        if inertia > limit {
+            self.state.warnings.push(format!(
+                "{name}: the pull's inertial number {inertia:.2e} is above the quasi-static {limit:e}: its \
+                 result carries the inertia of the pull (a slower pull, or the QuasiStatic method, gives the \
+                 rate-independent one)"
+            ));
+        }
+    }
+
+    /// Steps a Load stage's dynamics until its end condition holds, recording the curve.
+    fn load_dynamically(
+        &mut self,
+        world: &mut World,
+        load: &LoadStage,
+        group: &Group,
+        direction: &Vector,
+        drop_fraction: Option<Real>,
+        name: &str,
+    ) -> Result<(), RunError> {
+        loop {
+            let Progress::Load { start, origin, curve, .. } = &mut self.state.progress else {
+                return Err(mismatched(self.scene, name));
+            };
+            let displacement = (world.group_displacement(group) - *origin).dot(direction);
+            let time = world.time - *start;
+            curve.push(displacement, time, world.group_force(group).dot(direction), drop_fraction);
+            if curve.finished(&load.until, displacement, time) {
+                return Ok(());
+            }
+            self.step(world)?;
+        }
     }
 }

@@ -103,6 +103,12 @@ impl World {
         if self.domain != scene.domain {
             return Err(refuse("world.domain", "is not the scene's domain"));
         }
+        if !(self.mass_scale >= 1.0 && self.mass_scale.is_finite()) {
+            return Err(refuse(
+                "world.mass_scale",
+                format!("{:e} is not a finite factor of 1 or more", self.mass_scale),
+            ));
+        }
         Ok(())
     }
 
@@ -159,9 +165,12 @@ impl World {
             if !(a >= lo && a <= hi) {
                 return Err(refuse(at("radius"), format!("{a:e} m lies outside the scene's [{lo:e}, {hi:e}] m")));
             }
-            let mass = density[p.material[i]] * 4.0 / 3.0 * PI * a.powi(3);
+            let mass = self.mass_scale * density[p.material[i]] * 4.0 / 3.0 * PI * a.powi(3);
             if !close(p.mass[i], mass) || !close(p.inv_mass[i], 1.0 / mass) {
-                return Err(refuse(at("mass"), format!("{:e} kg is not the {mass:e} kg of its radius", p.mass[i])));
+                return Err(refuse(
+                    at("mass"),
+                    format!("{:e} kg is not the {mass:e} kg of its radius (mass scale {})", p.mass[i], self.mass_scale),
+                ));
             }
             if !close(p.inv_inertia[i], 1.0 / (0.4 * mass * a * a)) {
                 return Err(refuse(at("inv_inertia"), "is not that of a solid sphere of its mass and radius"));

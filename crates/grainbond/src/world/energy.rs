@@ -41,7 +41,7 @@ impl World {
         let p = &self.particles;
         let particles: Real = (0..p.len())
             .map(|i| match p.motion[i] {
-                Motion::Free => p.mass[i] * self.gravity.dot(&p.velocity[i]),
+                Motion::Free => p.mass[i] * self.applied_gravity().dot(&p.velocity[i]),
                 _ => -p.force[i].dot(&p.velocity[i]),
             })
             .sum();

@@ -112,7 +112,7 @@ impl World {
     /// members, plus their weight, `-sum(F_i) - sum(m_i) g` (N), summed in id order.
     pub fn group_force(&self, group: &Group) -> Vector {
         let p = &self.particles;
-        self.member_slots(group).map(|i| -p.force[i] - p.mass[i] * self.gravity).sum()
+        self.member_slots(group).map(|i| -p.force[i] - p.mass[i] * self.applied_gravity()).sum()
     }
 
     /// The best-fit strain of a group's members since it was made, compression positive: the

@@ -304,7 +304,7 @@ impl World {
         let mut worst = (0.0, 0);
         for i in 0..p.len() {
             let Some(f) = stiffness.first_dof(i) else { continue };
-            let force = p.force[i] + p.mass[i] * self.gravity;
+            let force = p.force[i] + p.mass[i] * self.applied_gravity();
             residual[f..f + 3].copy_from_slice(force.as_slice());
             residual[f + 3..f + 6].copy_from_slice(p.torque[i].as_slice());
             let size = force.norm().max(p.torque[i].norm() / p.radius[i]);
