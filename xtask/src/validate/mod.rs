@@ -72,7 +72,7 @@ pub enum CheckName {
     AbsoluteReading,
     /// Energy error of velocity Verlet against the time step, and the step guard.
     DtSweep,
-    /// sigma_M error and wall time against the time step and the neighbour skin.
+    /// sigma_M error and wall time against the time step, the neighbour skin and the quasi-static method.
     SpeedAccuracy,
     /// sigma_M with a constant bond strength and with the measured scatter.
     StrengthScatter,
