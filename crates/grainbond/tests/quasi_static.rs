@@ -158,6 +158,17 @@ fn a_mass_scaled_pull_meets_the_same_peak_in_a_tenth_of_the_steps() {
     assert!((inertia / unscaled - 10.0).abs() < 0.1, "inertial number {inertia:e} against {unscaled:e} unscaled");
 }
 
+/// A chain still swinging when its masses are scaled keeps its velocities: the kinetic energy
+/// the heavier beads carry is energy the run received, not a runaway.
+#[test]
+fn masses_scaled_in_motion_keep_their_velocities() {
+    let mut scene = chain("MassScaled((time_step: 5.6e-5))");
+    let grainbond_scene::ParticleSource::Explicit(beads) = &mut scene.particles[0] else { panic!("an explicit chain") };
+    beads[1].velocity = grainbond_geom::math::Vector::new(3e-3, 0.0, 0.0);
+    let outcome = run_scene(&scene, None).expect("the watchdog lets the heavier swinging beads run");
+    assert!(outcome.summary.traction[0].failed, "the pull runs on to the bond's failure");
+}
+
 /// Mass scaling makes particles heavier, never lighter; an inertial number above the stage's
 /// limit is a warning of the summary.
 #[test]

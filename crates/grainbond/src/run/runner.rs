@@ -355,7 +355,11 @@ impl Runner<'_> {
             });
         }
         world.finish_kick();
+        // The heavier particles keep their velocities: the kinetic energy they gain is energy
+        // the system received.
+        let kinetic = world.kinetic_energy();
         world.set_mass_scale((time_step / dt).powi(2));
+        self.state.watchdog.budget += world.kinetic_energy() - kinetic;
         world.dt = time_step;
         world.check_time_step(self.scene)?;
         Ok(dt)
