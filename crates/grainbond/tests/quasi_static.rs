@@ -166,7 +166,8 @@ fn masses_scaled_in_motion_keep_their_velocities() {
     let grainbond_scene::ParticleSource::Explicit(beads) = &mut scene.particles[0] else { panic!("an explicit chain") };
     beads[1].velocity = grainbond_geom::math::Vector::new(3e-3, 0.0, 0.0);
     let outcome = run_scene(&scene, None).expect("the watchdog lets the heavier swinging beads run");
-    assert!(outcome.summary.traction[0].failed, "the pull runs on to the bond's failure");
+    let bonds = outcome.world.bonds.as_ref().expect("bonds");
+    assert!(!bonds.broken.is_empty(), "the pull runs on until a bond breaks");
 }
 
 /// Mass scaling makes particles heavier, never lighter; an inertial number above the stage's
