@@ -25,15 +25,18 @@ struct Window {
     /// The runs' folder suffix.
     suffix: &'static str,
     name: &'static str,
+    /// Its key in the check's numbers.
+    key: &'static str,
 }
 
-/// The scene's own window (`failure_end`), which the tests judge, and a ten times longer one:
+/// The scene's own window (`failure_end`), which the tests judge, and (with `--full`) a ten
+/// times longer one:
 /// the parted sample still breaks some 45 um past the peak (pour seed 3), so a 10 um window
 /// holds the last bridges, which a dynamic avalanche and a sequence of equilibria break along
 /// different paths.
 const WINDOWS: [Window; 2] = [
-    Window { confirm: 1e-5, suffix: "-window10um", name: "10 um (the scene's)" },
-    Window { confirm: 1e-4, suffix: "", name: "100 um" },
+    Window { confirm: 1e-5, suffix: "-window10um", name: "10 um (the scene's)", key: "window_10um" },
+    Window { confirm: 1e-4, suffix: "", name: "100 um", key: "window_100um" },
 ];
 /// Local damping of the hang, which brings every method's start to rest.
 const HANG_DAMPING: f64 = 0.7;
@@ -200,26 +203,40 @@ fn pulls(ctx: &Context, settings: &[Method], window: Window) -> Result<Vec<Point
         .collect()
 }
 
-/// What the frontier of one window shows.
-struct Frontier {
-    table: Table,
-    chart: Chart,
-    /// Each method's failure point, in words.
-    failures: Vec<String>,
-    /// The cheapest setting within the band, in words.
-    cheapest: String,
-    data: serde_json::Value,
+/// What a frontier charts: the sample strength, or the peak force it is read from (which the
+/// residual force after the failure does not move).
+#[derive(Clone, Copy, PartialEq)]
+enum Metric {
+    Sigma,
+    Peak,
 }
 
-/// The frontier of `points` against their reference, the explicit pull at [`REFERENCE_RATE`].
-fn frontier(points: &[Point], window: Window) -> Result<Frontier> {
+impl Metric {
+    fn name(&self) -> &'static str {
+        match self {
+            Metric::Sigma => "sigma_M",
+            Metric::Peak => "peak force",
+        }
+    }
+
+    /// The mean over the seeds.
+    fn of(&self, p: &Point) -> f64 {
+        match self {
+            Metric::Sigma => p.mean,
+            Metric::Peak => p.mean_of(|q| q.traction.peak_force_n),
+        }
+    }
+}
+
+/// The table of `points`, their residual read over `window`, against the explicit pull at
+/// [`REFERENCE_RATE`].
+fn table(points: &[Point], window: Window) -> Result<(Table, serde_json::Value)> {
     let reference = reference_of(points)?;
-    let error = |p: &Point| p.mean / reference.mean - 1.0;
     let mut table = Table::new(
         format!(
-            "The hourglass's sigma_M by method, the residual read over {} (pour seeds {POUR_SEEDS:?}, each hung \
-             damped to rest), against the explicit pull at {REFERENCE_RATE:e} m/s; wall time: the pull's run, a \
-             mean over the seeds",
+            "The hourglass by method, the residual read over {} (pour seeds {POUR_SEEDS:?}, each hung damped to \
+             rest), against the explicit pull at {REFERENCE_RATE:e} m/s; wall time: the pull's run, a mean over \
+             the seeds",
             window.name
         ),
         &[
@@ -227,29 +244,21 @@ fn frontier(points: &[Point], window: Window) -> Result<Frontier> {
             "setting",
             "sigma_M per seed (kPa)",
             "mean (kPa)",
-            "error of the mean",
+            "sigma_M error",
             "largest seed error",
-            "peak error (mean)",
-            "residual (N, mean)",
+            "peak error",
+            "residual (N)",
             "wall time (s)",
-            "steps (mean)",
+            "steps",
             "inertial number",
         ],
     );
-    let mut chart = Chart::new(
-        format!("Hourglass: sigma_M error against cost, by method (residual over {})", window.name),
-        "wall time of the pull (s)",
-        "|sigma_M error| (%)",
-    );
-    chart.x_log = true;
-    chart.hlines.push(HLine { label: format!("{} %", BAND * 100.0), y: BAND * 100.0 });
-    let mut series: Vec<(&str, Vec<(f64, f64)>)> = Vec::new();
     let mut data = Vec::new();
     for p in points {
-        let e = error(p);
+        let e = Metric::Sigma.of(p) / Metric::Sigma.of(reference) - 1.0;
+        let peak_error = Metric::Peak.of(p) / Metric::Peak.of(reference) - 1.0;
         let seeds: Vec<f64> = p.sigmas.iter().zip(&reference.sigmas).map(|(s, r)| s / r - 1.0).collect();
         let worst = seeds.iter().cloned().fold(0.0, |a: f64, b| if b.abs() > a.abs() { b } else { a });
-        let peak_error = p.mean_of(|q| q.traction.peak_force_n) / reference.mean_of(|q| q.traction.peak_force_n) - 1.0;
         let residual = p.mean_of(|q| q.traction.residual_force_n);
         let steps = p.mean_of(|q| q.steps as f64);
         let inertia: Vec<f64> = p.pulls.iter().filter_map(|q| q.traction.inertial_number).collect();
@@ -271,17 +280,41 @@ fn frontier(points: &[Point], window: Window) -> Result<Frontier> {
             format!("{steps:.0}"),
             inertia_text,
         ]);
-        // The reference's own error is zero: no point of the chart.
-        if p.method != reference.method {
-            let family = p.method.family();
-            match series.iter_mut().find(|(n, _)| *n == family) {
-                Some((_, s)) => s.push((p.wall, 100.0 * e.abs())),
-                None => series.push((family, vec![(p.wall, 100.0 * e.abs())])),
-            }
-        }
         data.push(json!({"method": p.method.family(), "setting": p.method.setting(), "sigma_m_kpa": p.sigmas,
             "mean_kpa": p.mean, "error": e, "seed_errors": seeds, "peak_error": peak_error, "residual_n": residual,
             "wall_s": p.wall, "steps": steps, "inertial_number": inertia}));
+    }
+    Ok((table, json!(data)))
+}
+
+/// What one frontier shows: its chart, each method's failure point and the cheapest setting
+/// within [`BAND`], in words.
+struct Frontier {
+    chart: Chart,
+    failures: Vec<String>,
+    cheapest: String,
+}
+
+/// The frontier of `metric` over `points` (residual read over `window`).
+fn frontier(points: &[Point], window: Window, metric: Metric) -> Result<Frontier> {
+    let reference = reference_of(points)?;
+    let error = |p: &Point| metric.of(p) / metric.of(reference) - 1.0;
+    let reading = if metric == Metric::Sigma { format!(" (residual over {})", window.name) } else { String::new() };
+    let mut chart = Chart::new(
+        format!("Hourglass: {} error against cost, by method{reading}", metric.name()),
+        "wall time of the pull (s)",
+        format!("|{} error| (%)", metric.name()),
+    );
+    chart.x_log = true;
+    chart.hlines.push(HLine { label: format!("{} %", BAND * 100.0), y: BAND * 100.0 });
+    let mut series: Vec<(&str, Vec<(f64, f64)>)> = Vec::new();
+    // The reference's own error is zero: no point of the chart.
+    for p in points.iter().filter(|p| p.method != reference.method) {
+        let point = (p.wall, 100.0 * error(p).abs());
+        match series.iter_mut().find(|(n, _)| *n == p.method.family()) {
+            Some((_, s)) => s.push(point),
+            None => series.push((p.method.family(), vec![point])),
+        }
     }
     for (name, points) in series {
         chart.series.push(Series::new(name, points, SeriesStyle::LineAndPoints));
@@ -299,25 +332,22 @@ fn frontier(points: &[Point], window: Window) -> Result<Frontier> {
             cheapest = Some(w);
         }
         failures.push(match members.iter().find(|p| error(p).abs() > BAND) {
-            Some(f) => format!(
-                "{family} leaves the {}% band at {} ({:+.1} %)",
-                BAND * 100.0,
-                f.method.setting(),
-                100.0 * error(f)
-            ),
-            None => format!("{family} stays within the {}% band at every setting tried", BAND * 100.0),
+            Some(f) => format!("{family} leaves it at {} ({:+.1} %)", f.method.setting(), 100.0 * error(f)),
+            None => format!("{family} stays within it at every setting tried"),
         });
     }
-    let cheapest = cheapest.ok_or("no method within the band")?;
-    let cheapest = format!(
-        "{} ({}, {:+.2} %, {:.1} s against {:.0} s)",
-        cheapest.method.family(),
-        cheapest.method.setting(),
-        100.0 * error(cheapest),
-        cheapest.wall,
-        reference.wall
-    );
-    Ok(Frontier { table, chart, failures, cheapest, data: json!(data) })
+    let cheapest = match cheapest {
+        Some(c) => format!(
+            "{} ({}, {:+.2} %, {:.1} s against {:.0} s)",
+            c.method.family(),
+            c.method.setting(),
+            100.0 * error(c),
+            c.wall,
+            reference.wall
+        ),
+        None => "none but the reference".into(),
+    };
+    Ok(Frontier { chart, failures, cheapest })
 }
 
 fn reference_of(points: &[Point]) -> Result<&Point> {
@@ -326,23 +356,37 @@ fn reference_of(points: &[Point]) -> Result<&Point> {
 
 pub fn run(ctx: &Context) -> Result<Part> {
     let settings = methods(ctx.full);
-    let [judged, longer] = WINDOWS;
-    let points = pulls(ctx, &settings, judged)?;
-    let longer_points = pulls(ctx, &settings, longer)?;
-    let (main, other) = (frontier(&points, judged)?, frontier(&longer_points, longer)?);
+    let windows = if ctx.full { &WINDOWS[..] } else { &WINDOWS[..1] };
+    let readings = windows.iter().map(|&w| Ok((w, pulls(ctx, &settings, w)?))).collect::<Result<Vec<_>>>()?;
+    let (judged, points) = (readings[0].0, &readings[0].1);
+    let mut frontiers = Vec::new();
+    for (window, points) in &readings {
+        let judging = window.key == judged.key;
+        let stem = if judging { "speed_accuracy_methods" } else { "speed_accuracy_methods_100um" };
+        frontiers.push((stem, frontier(points, *window, Metric::Sigma)?, *window, Metric::Sigma));
+        if judging {
+            // The peak comes before the failure is confirmed: it does not depend on the window.
+            let peak = frontier(points, *window, Metric::Peak)?;
+            frontiers.push(("speed_accuracy_methods_peak", peak, *window, Metric::Peak));
+        }
+    }
     let mut figures = Vec::new();
-    for (f, stem, window) in
-        [(&main, "speed_accuracy_methods", judged), (&other, "speed_accuracy_methods_100um", longer)]
-    {
-        figures.push(ctx.figure(
-            &f.chart,
-            stem,
-            format!(
-                "sigma_M error against the wall time of the pull, hourglass, pour seeds {POUR_SEEDS:?}, by method; \
-                 the residual over {}",
-                window.name
-            ),
-        )?);
+    let mut notes = Vec::new();
+    for (stem, f, window, metric) in &frontiers {
+        let reading =
+            if *metric == Metric::Sigma { format!("; the residual over {}", window.name) } else { String::new() };
+        let caption = format!(
+            "{} error against the wall time of the pull, hourglass, pour seeds {POUR_SEEDS:?}, by method{reading}",
+            metric.name()
+        );
+        figures.push(ctx.figure(&f.chart, stem, caption)?);
+        notes.push(format!(
+            "{}{reading}, the {}% band: {}; cheapest within it: {}",
+            metric.name(),
+            BAND * 100.0,
+            f.failures.join("; "),
+            f.cheapest
+        ));
     }
 
     let mut tests = Vec::new();
@@ -352,7 +396,8 @@ pub fn run(ctx: &Context) -> Result<Part> {
             .position(|p| p.method == Method::QuasiStatic { max_increment: 1e-7 })
             .ok_or("no quasi-static pull")?)
     };
-    for (points, window) in [(&points, judged), (&longer_points, longer)] {
+    for (window, points) in &readings {
+        let is_judged = window.key == judged.key;
         let (quasi, reference) = (&points[finest(points)?], reference_of(points)?);
         for (k, (&s, &r)) in quasi.sigmas.iter().zip(&reference.sigmas).enumerate() {
             let name = format!(
@@ -360,62 +405,79 @@ pub fn run(ctx: &Context) -> Result<Part> {
                 POUR_SEEDS[k], window.name
             );
             let against = format!("the explicit pull at {REFERENCE_RATE:e} m/s from the same state, within 3 %");
-            let test = Test::relative(name, against, r, s, "kPa", 0.03).against_engine();
             // The scene's reading is judged; the longer one is reported beside it.
-            tests.push(if window.suffix == judged.suffix {
-                test
+            tests.push(if is_judged {
+                Test::relative(name, against, r, s, "kPa", 0.03).against_engine()
             } else {
-                Test::compare(test.quantity, test.reference, r, s, "kPa")
+                Test::compare(name, against, r, s, "kPa")
             });
         }
-        tests.push(Test::holds(
+        let (name, against) = (
             format!("wall time of the quasi-static pull (increments <= 0.1 um), residual over {}", window.name),
             format!("below the explicit pull's at {REFERENCE_RATE:e} m/s"),
+        );
+        let (expected, measured) = (
             format!("< {:.0} s", reference.wall),
             format!("{:.0} s ({:.0} % of it)", quasi.wall, 100.0 * quasi.wall / reference.wall),
-            quasi.wall < reference.wall,
-        ));
+        );
+        tests.push(if is_judged {
+            Test::holds(name, against, expected, measured, quasi.wall < reference.wall)
+        } else {
+            Test::info(name, against, expected, measured)
+        });
+    }
+    let (quasi, reference) = (&points[finest(points)?], reference_of(points)?);
+    for (k, (q, r)) in quasi.pulls.iter().zip(&reference.pulls).enumerate() {
+        tests.push(
+            Test::relative(
+                format!("quasi-static peak force (increments <= 0.1 um), pour seed {}", POUR_SEEDS[k]),
+                format!("the explicit pull at {REFERENCE_RATE:e} m/s from the same state, within 1.5 %"),
+                r.traction.peak_force_n,
+                q.traction.peak_force_n,
+                "N",
+                0.015,
+            )
+            .against_engine(),
+        );
     }
     // Mass scaling by s is the inertia of a pull sqrt(s) times faster: beside that pull.
-    let mut equivalence = Vec::new();
     for p in points.iter().filter(|p| p.method.family() == "mass scaling") {
         let Some(rate) = p.method.equivalent_rate() else { continue };
         if let Some(q) = points.iter().find(|q| q.method == Method::Explicit { rate }) {
-            equivalence.push(format!(
-                "{}: {:.3} kPa in {:.1} s, against {:.3} kPa in {:.1} s explicitly at {rate:e} m/s (the same inertia)",
+            notes.push(format!(
+                "{}: peak {:.3} N, sigma_M {:.3} kPa in {:.1} s, against {:.3} N, {:.3} kPa in {:.1} s explicitly at \
+                 {rate:e} m/s (the same inertia)",
                 p.method.setting(),
+                Metric::Peak.of(p),
                 p.mean,
                 p.wall,
+                Metric::Peak.of(q),
                 q.mean,
                 q.wall
             ));
             tests.push(Test::compare(
-                format!("sigma_M, {}", p.method.setting()),
+                format!("peak force, {}", p.method.setting()),
                 format!("the explicit pull at {rate:e} m/s, the same inertia"),
-                q.mean,
-                p.mean,
-                "kPa",
+                Metric::Peak.of(q),
+                Metric::Peak.of(p),
+                "N",
             ));
         }
     }
-    let notes = [
-        vec![format!("residual over {}: {}", judged.name, main.failures.join("; "))],
-        vec![format!(
-            "residual over {}: {}; cheapest within the band: {}",
-            longer.name,
-            other.failures.join("; "),
-            other.cheapest
-        )],
-        equivalence,
-    ]
-    .concat();
+    let (mut tables, mut data) = (Vec::new(), json!({}));
+    for (window, points) in &readings {
+        let (t, d) = table(points, *window)?;
+        tables.push(t);
+        data[window.key] = d;
+    }
     Ok(Part {
         summary: format!(
-            "cheapest within {}% of sigma_M at {REFERENCE_RATE:e} m/s (residual over {}): {}; {}",
+            "within {}% of the explicit {REFERENCE_RATE:e} m/s pull, cheapest for sigma_M (residual over {}): {}; \
+             for the peak force: {}",
             BAND * 100.0,
             judged.name,
-            main.cheapest,
-            main.failures.join("; ")
+            frontiers[0].1.cheapest,
+            frontiers[1].1.cheapest
         ),
         method: format!(
             "The frontier of the methods (docs/model.md section 5). On each of pour seeds {POUR_SEEDS:?} the \
@@ -425,15 +487,16 @@ pub fn run(ctx: &Context) -> Result<Part> {
              scaled (MassScaled, the time step times the square root of the factor); and quasi-statically \
              (increments of at most the given travel, {MIN_INCREMENT:e} m at least). Every pull ends once the \
              force has stood below a quarter of its peak's rise over 10 um of travel (the scene's reading, \
-             judged) or over 100 um (reported), the residual force the mean over that travel. Error: the mean \
-             sigma_M over the seeds against that of the explicit pull at {REFERENCE_RATE:e} m/s with the same \
-             reading; cost: the wall time of the pull's run (bonding, hang, load) as it ran (runs reused from an \
-             earlier invocation keep their time; the machine's load varies); the pour, common to all, is left out."
+             judged; `--full` reports a 100 um one beside it), the residual force the mean over that travel. Error: the mean \
+             over the seeds of sigma_M, and of the peak force, against those of the explicit pull at \
+             {REFERENCE_RATE:e} m/s with the same reading; cost: the wall time of the pull's run (bonding, hang, \
+             load) as it ran (runs reused from an earlier invocation keep their time; the machine's load \
+             varies); the pour, common to all, is left out."
         ),
         tests,
-        tables: vec![main.table, other.table],
+        tables,
         figures,
         notes,
-        data: json!({"window_10um": main.data, "window_100um": other.data}),
+        data,
     })
 }
