@@ -320,11 +320,12 @@ fn frontier(points: &[Point], window: Window, metric: Metric) -> Result<Frontier
         chart.series.push(Series::new(name, points, SeriesStyle::LineAndPoints));
     }
     // Where each method fails: its first setting, from the most accurate, outside the band;
-    // and the cheapest setting of any method inside it.
+    // and the cheapest setting of any method inside it, the reference aside.
     let mut failures = Vec::new();
     let mut cheapest: Option<&Point> = None;
     for family in ["explicit", "local damping", "mass scaling", "quasi-static"] {
-        let members: Vec<&Point> = points.iter().filter(|p| p.method.family() == family).collect();
+        let members: Vec<&Point> =
+            points.iter().filter(|p| p.method.family() == family && p.method != reference.method).collect();
         let within = members.iter().filter(|p| error(p).abs() <= BAND).min_by(|a, b| a.wall.total_cmp(&b.wall));
         if let Some(w) = within
             && cheapest.is_none_or(|c| w.wall < c.wall)
