@@ -50,6 +50,6 @@ pub use import::{
     BondListFile, BondPairs, CsvSource, Imported, ImportedParticle, LammpsDataSource, PACKING_COLUMNS, bond_list_csv,
     packing_csv,
 };
-pub use lab::UcsSpec;
+pub use lab::{ChainSpec, UcsSpec};
 pub use particles::ParticleInit;
 pub use scene::*;

@@ -1,6 +1,6 @@
 //! The quasi-static methods of a Load stage (docs/model.md section 5: Quasi-static loading, Mass
-//! scaling) on a vertical chain of three 4 mm glass beads, two bonds of strength C = 0.42 N (`k = 4 (5.1e7 N/m^2) a =
-//! 2.04e5 N/m`), under gravity: the bottom bead held, the middle one free, the top one the grip
+//! scaling) on `ChainSpec`'s vertical chain of three 4 mm glass beads, two bonds of strength
+//! C = 0.42 N (`k = 4 (5.1e7 N/m^2) a = 2.04e5 N/m`), under gravity: the bottom bead held, the middle one free, the top one the grip
 //! pulled up. At every equilibrium the upper bond carries the lower one's tension plus the
 //! middle bead's weight, so it reaches `C_n` first, when the grip pulls `C_n` plus its own
 //! weight `m g`: the peak force. Afterwards the middle bead stays on the held one, and the grip
@@ -8,7 +8,7 @@
 
 use grainbond::{Checkpoint, RunControl, RunError, resume, run_scene, run_scene_with};
 use grainbond_geom::math::Real;
-use grainbond_scene::Scene;
+use grainbond_scene::{ChainSpec, LoadMethod, Scene};
 use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::AtomicUsize;
@@ -19,36 +19,13 @@ const K: Real = 4.0 * 5.1e7 * A;
 const C: Real = 0.42;
 
 fn weight() -> Real {
-    2600.0 * 4.0 / 3.0 * std::f64::consts::PI * A.powi(3) * 9.81
+    ChainSpec::default().grip_weight()
 }
 
+/// The chain pulled at 1 mm/s by `method` (RON).
 fn chain(method: &str) -> Scene {
-    let text = format!(
-        r#"(
-    name: "a bonded chain",
-    materials: {{ "glass": (density: 2600.0,
-        contact: (stiffness: Scaled, k_n: 5.1e7, k_t: 5.1e7, k_r: 5.1e6, k_o: 5.1e6, mu_s: 0.3, mu_d: 0.3),
-        bond: Some((k_n: 5.1e7, k_s: 5.1e7, k_r: 5.1e6, k_o: 5.1e6, criterion: Paraboloid,
-            thresholds: FromStrength(strength: {C:?}, d_mean: 0.004)))) }},
-    particles: [Explicit([
-        (position: (0.0, 0.0, 0.0), radius: {A:?}, material: "glass"),
-        (position: (0.0, 0.0, 0.004), radius: {A:?}, material: "glass"),
-        (position: (0.0, 0.0, 0.008), radius: {A:?}, material: "glass"),
-    ])],
-    gravity: (0.0, 0.0, -9.81),
-    time_step: Fixed(5.6e-6),
-    record: (interval: 0.0, probes: [GroupForce("upper"), GroupDisplacement("upper"), BondsIntact]),
-    stages: [
-        Bond((material: "glass", tolerance: 1e-9)),
-        Assign((group: "lower", select: Ids([0]), motion: Some(Fixed))),
-        Assign((group: "upper", select: Ids([2]), motion: Some(Driven((0.0, 0.0, 1e-3))))),
-        Load((group: "upper", until: Failure(drop_fraction: 0.1, confirm_displacement: 1e-6, max_displacement: 1e-4),
-            method: {method})),
-    ],
-    output: (final_checkpoint: false, plot: false),
-)"#
-    );
-    Scene::from_ron(&text, "chain.ron").expect("a valid scene")
+    let method: LoadMethod = ron::from_str(method).expect("a load method");
+    ChainSpec { radius: A, strength: C, method, ..ChainSpec::default() }.scene()
 }
 
 #[test]

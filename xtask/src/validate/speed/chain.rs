@@ -7,66 +7,41 @@ use super::super::Context;
 use super::super::result::{Part, Table, Test};
 use crate::Result;
 use grainbond::run_scene;
-use grainbond_scene::Scene;
+use grainbond_scene::{ChainSpec, LoadMethod, MAX_INERTIAL_NUMBER, MassScalingSpec, QuasiStaticSpec, Scene};
 use serde_json::json;
 
-/// Bead radius (m) and bond strength (N), Table 1's.
-const A: f64 = 2e-3;
-const C: f64 = 0.42;
-
-/// The chain pulled at `rate` (m/s) by the Load method `method` (RON), the pull damped by local
-/// damping `local`.
-fn chain(rate: f64, method: &str, local: f64) -> Result<Scene> {
-    let text = format!(
-        r#"(
-    name: "a bonded chain",
-    materials: {{ "glass": (density: 2600.0,
-        contact: (stiffness: Scaled, k_n: 5.1e7, k_t: 5.1e7, k_r: 5.1e6, k_o: 5.1e6, mu_s: 0.3, mu_d: 0.3),
-        bond: Some((k_n: 5.1e7, k_s: 5.1e7, k_r: 5.1e6, k_o: 5.1e6, criterion: Paraboloid,
-            thresholds: FromStrength(strength: {C:?}, d_mean: 0.004)))) }},
-    particles: [Explicit([
-        (position: (0.0, 0.0, 0.0), radius: {A:?}, material: "glass"),
-        (position: (0.0, 0.0, 0.004), radius: {A:?}, material: "glass"),
-        (position: (0.0, 0.0, 0.008), radius: {A:?}, material: "glass"),
-    ])],
-    gravity: (0.0, 0.0, -9.81),
-    time_step: Fixed(5.6e-6),
-    stages: [
-        Bond((material: "glass", tolerance: 1e-9)),
-        Assign((group: "lower", select: Ids([0]), motion: Some(Fixed))),
-        Damping((local: {local:?})),
-        Assign((group: "upper", select: Ids([2]), motion: Some(Driven((0.0, 0.0, {rate:?}))))),
-        Load((group: "upper", until: Failure(drop_fraction: 0.1, confirm_displacement: 1e-6, max_displacement: 1e-4),
-            method: {method})),
-    ],
-    output: (final_checkpoint: false, plot: false),
-)"#
-    );
-    Ok(Scene::from_ron(&text, "validate speed-accuracy chain")?)
+/// The chain pulled at `rate` (m/s) by `method`, the pull under local damping `local`.
+fn chain(rate: f64, method: LoadMethod, local: f64) -> Scene {
+    ChainSpec { pull_velocity: rate, method, pull_damping: local, ..ChainSpec::default() }.scene()
 }
 
 pub fn run(_ctx: &Context) -> Result<Part> {
-    let weight = 2600.0 * 4.0 / 3.0 * std::f64::consts::PI * A.powi(3) * 9.81;
-    let expected = C + weight;
-    let dt: f64 = 5.6e-6;
+    let spec = ChainSpec::default();
+    let (expected, dt) = (spec.quasi_static_peak(), spec.time_step);
     // (method, setting, scene, whether it is a quasi-static answer: a pull no faster in inertia
     // than 1e-3 m/s, or the quasi-static solver).
     let mut settings: Vec<(&str, String, Scene, bool)> = Vec::new();
     for rate in [1e-4, 1e-3, 1e-2, 1e-1] {
-        settings.push(("explicit", format!("{rate:e} m/s"), chain(rate, "Explicit", 0.0)?, rate <= 1e-3));
+        settings.push(("explicit", format!("{rate:e} m/s"), chain(rate, LoadMethod::Explicit, 0.0), rate <= 1e-3));
     }
     for rate in [1e-2, 1e-1] {
-        settings.push(("local damping", format!("{rate:e} m/s, alpha 0.7"), chain(rate, "Explicit", 0.7)?, false));
+        let scene = chain(rate, LoadMethod::Explicit, 0.7);
+        settings.push(("local damping", format!("{rate:e} m/s, alpha 0.7"), scene, false));
     }
-    for factor in [1e2, 1e4] {
-        let method = format!("MassScaled((time_step: {:?}))", dt * f64::sqrt(factor));
-        let scene = chain(1e-4, &method, 0.0)?;
+    for factor in [1e2_f64, 1e4] {
+        let scaling = MassScalingSpec { time_step: dt * factor.sqrt(), max_inertial_number: MAX_INERTIAL_NUMBER };
+        let scene = chain(1e-4, LoadMethod::MassScaled(scaling), 0.0);
         settings.push(("mass scaling", format!("1e-4 m/s, masses x {factor:e}"), scene, factor <= 1e2));
     }
     for increment in [1e-7, 1e-8] {
-        let method = format!("QuasiStatic((max_increment: {increment:?}, min_increment: 1e-10))");
+        let method = LoadMethod::QuasiStatic(QuasiStaticSpec {
+            max_increment: increment,
+            min_increment: 1e-10,
+            tolerance: 1e-6,
+            max_iterations: 1000,
+        });
         let setting = format!("increments <= {:.2} um", increment * 1e6);
-        settings.push(("quasi-static", setting, chain(1e-3, &method, 0.0)?, true));
+        settings.push(("quasi-static", setting, chain(1e-3, method, 0.0), true));
     }
     let mut table = Table::new(
         format!("The bonded chain's peak force by method, against C_n + m g = {expected:.6} N"),
@@ -106,12 +81,13 @@ pub fn run(_ctx: &Context) -> Result<Part> {
              masses scaled by 100 at 1e-4 m/s, and quasi-statically"
         ),
         method: format!(
-            "A vertical chain of three 4 mm glass beads (Table 1's bond, C = {C} N), the bottom one held, the top \
+            "A vertical chain of three 4 mm glass beads (Table 1's bond, C = {} N), the bottom one held, the top \
              one pulled up, under gravity: the upper bond breaks when the grip pulls C_n + m g = {expected:.6} N. \
              Pulled explicitly at four rates, under local damping 0.7, with its masses scaled at 1e-4 m/s \
              (the time step times the square root of the factor) and quasi-statically; each ends 1 um after the \
              force last stood above a tenth of its peak's rise. Judged at 1 %: the pulls whose inertia is that \
-             of 1e-3 m/s or slower, and the quasi-static ones; the others are reported."
+             of 1e-3 m/s or slower, and the quasi-static ones; the others are reported.",
+            spec.strength
         ),
         tests,
         tables: vec![table],
