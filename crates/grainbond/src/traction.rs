@@ -55,13 +55,18 @@ pub struct TractionResult {
     /// scaling); none for a quasi-static one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub inertial_number: Option<Real>,
+    /// At the stage's end, the weight of what the intact bonds hang on the group once no chain
+    /// of them joins it to a held particle (N): the residual of a sample that has parted, but
+    /// for contacts. None while bonds still join the grips (the residual then holds their load).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hanging_weight_n: Option<Real>,
 }
 
 impl TractionResult {
     /// True while every number of the result is finite (a result read from a file is checked).
     pub fn is_finite(&self) -> bool {
         let values = [self.peak_force_n, self.displacement_at_peak_m, self.residual_force_n, self.strength_force_n];
-        let optional = self.sigma_m_kpa.iter().chain(&self.inertial_number);
+        let optional = self.sigma_m_kpa.iter().chain(&self.inertial_number).chain(&self.hanging_weight_n);
         values.iter().chain(&[self.displacement_m]).chain(optional).all(|x| x.is_finite())
     }
 }
@@ -133,6 +138,7 @@ impl LoadCurve {
             displacement_m: travel,
             failed,
             inertial_number: None,
+            hanging_weight_n: None,
         }
     }
 }

@@ -6,6 +6,7 @@
 //! balance, and the check of a world read from a checkpoint.
 
 mod bond_pass;
+mod bonded_parts;
 mod bonds;
 mod build;
 mod check;

@@ -48,6 +48,23 @@ fn the_upper_bond_breaks_first_at_the_bond_strength_and_the_grip_keeps_its_weigh
     let bonds = outcome.world.bonds.as_ref().expect("bonds");
     assert_eq!(bonds.broken.len(), 1, "only the upper bond breaks");
     assert_eq!((bonds.broken[0].i.0, bonds.broken[0].j.0), (1, 2));
+    // Parted: the bonds hang nothing on the grip but itself.
+    let hanging = traction.hanging_weight_n.expect("the grip has parted from the held bead");
+    assert!((hanging / weight() - 1.0).abs() < 1e-12, "hanging weight {hanging} N against m g = {} N", weight());
+}
+
+/// A pull that stops before any bond breaks leaves the grip joined to the held bead: no
+/// hanging weight.
+#[test]
+fn an_unbroken_chain_has_not_parted() {
+    let mut scene = chain("Explicit");
+    for stage in &mut scene.stages {
+        if let grainbond_scene::Stage::Load(load) = stage {
+            load.until = grainbond_scene::LoadEnd::Displacement(1e-7);
+        }
+    }
+    let outcome = run_scene(&scene, None).expect("a short pull");
+    assert_eq!(outcome.summary.traction[0].hanging_weight_n, None);
 }
 
 /// The explicit pull at 1 mm/s meets the same peak: the quasi-static one is its limit.

@@ -820,6 +820,7 @@ mod tests {
             displacement_m: 1e-6,
             failed: false,
             inertial_number: None,
+            hanging_weight_n: None,
         };
         assert!((slope(&d, &f, &t).unwrap() / 2e5 - 1.0).abs() < 1e-9);
         let curve: Vec<(f64, f64)> = d.iter().copied().zip(f.iter().copied()).collect();

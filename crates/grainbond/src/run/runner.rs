@@ -313,6 +313,7 @@ impl Runner<'_> {
             return Err(mismatched(self.scene, name));
         };
         let mut result = curve.result(&load.group, load.section_diameter, &load.until);
+        result.hanging_weight_n = world.hanging_weight(&group);
         if dynamic {
             let (speed, peak) = (velocity.norm(), result.peak_force_n);
             result.inertial_number = inertial_number(world, &direction, speed, peak, load.section_diameter);
@@ -330,6 +331,10 @@ impl Runner<'_> {
             result.residual_force_n,
             result.sigma_m_kpa.map_or(String::new(), |s| format!(", sigma_M {s:.2} kPa"))
         );
+        note.push_str(&match result.hanging_weight_n {
+            Some(w) => format!(", parted: the bonds hang {w:.4} N on `{}`", load.group),
+            None => format!(", bonds still join `{}` to the held particles", load.group),
+        });
         match load.method {
             LoadMethod::QuasiStatic(_) => note = format!("{note}; {}", increments.note()),
             LoadMethod::MassScaled(spec) => self.judge_inertia(&result, spec.max_inertial_number, name, &mut note),

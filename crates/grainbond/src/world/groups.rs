@@ -71,7 +71,7 @@ impl World {
     }
 
     /// The slots of a group's members, in the order of their ids.
-    fn member_slots<'a>(&'a self, group: &'a Group) -> impl Iterator<Item = usize> + 'a {
+    pub(super) fn member_slots<'a>(&'a self, group: &'a Group) -> impl Iterator<Item = usize> + 'a {
         group.members.iter().map(|&id| self.slot_index(id))
     }
 

@@ -333,34 +333,14 @@ impl World {
     /// Holds every free particle that no chain of intact bonds ties to a held or driven
     /// particle; returns how many.
     fn hold_loose_particles(&mut self) -> usize {
+        let parts = self.bonded_parts();
         let n = self.particles.len();
-        // Union-find over the particles and one ground node (index n) for every particle that
-        // is not free.
-        let mut parent: Vec<usize> = (0..=n).collect();
-        fn root(parent: &mut [usize], mut i: usize) -> usize {
-            while parent[i] != i {
-                parent[i] = parent[parent[i]];
-                i = parent[i];
-            }
-            i
-        }
-        let join = |parent: &mut Vec<usize>, a: usize, b: usize| {
-            let (ra, rb) = (root(parent, a), root(parent, b));
-            parent[ra.max(rb)] = ra.min(rb);
-        };
-        let ground = n;
-        if let Some(bonds) = &self.bonds {
-            for k in (0..bonds.store.len()).filter(|&k| !bonds.store.is_broken(k)) {
-                let (i, j) = bonds.store.pair(k);
-                join(&mut parent, i as usize, j as usize);
-            }
-        }
+        let mut anchored = vec![false; n];
         for i in (0..n).filter(|&i| self.particles.motion[i] != Motion::Free) {
-            join(&mut parent, i, ground);
+            anchored[parts[i]] = true;
         }
-        let grounded = root(&mut parent, ground);
         let loose: Vec<usize> =
-            (0..n).filter(|&i| self.particles.motion[i] == Motion::Free && root(&mut parent, i) != grounded).collect();
+            (0..n).filter(|&i| self.particles.motion[i] == Motion::Free && !anchored[parts[i]]).collect();
         for &i in &loose {
             self.particles.motion.set(i, Motion::Fixed);
             self.particles.velocity[i] = Vector::zeros();
