@@ -231,7 +231,6 @@ impl World {
         self.update_neighbors(Some(drifted));
         self.compute_forces(self.dt);
         if self.damping.is_active() {
-            let g = self.applied_gravity();
             let p = &mut self.particles;
             let (f, t, v, w) = (&mut p.force, &mut p.torque, &p.velocity, &p.spin);
             damp(f, t, v, w, &p.inv_mass, &p.inv_inertia, &p.motion, g, self.damping);

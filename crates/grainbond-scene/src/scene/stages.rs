@@ -243,6 +243,13 @@ fn default_max_inertial_number() -> Real {
     MAX_INERTIAL_NUMBER
 }
 
+impl MassScalingSpec {
+    /// Scaling to `time_step`, with the default inertial limit.
+    pub fn to_time_step(time_step: Real) -> Self {
+        Self { time_step, max_inertial_number: default_max_inertial_number() }
+    }
+}
+
 /// The inertial number below which a pull counts as quasi-static by default.
 pub const MAX_INERTIAL_NUMBER: Real = 1e-4;
 
@@ -264,6 +271,19 @@ pub struct QuasiStaticSpec {
     /// Newton iterations after which an equilibrium counts as not found (an error).
     #[serde(default = "default_max_iterations")]
     pub max_iterations: usize,
+}
+
+impl QuasiStaticSpec {
+    /// Increments between `min_increment` and `max_increment` (m), with the default tolerance
+    /// and iterations.
+    pub fn with_increments(max_increment: Real, min_increment: Real) -> Self {
+        Self {
+            max_increment,
+            min_increment,
+            tolerance: default_equilibrium_tolerance(),
+            max_iterations: default_max_iterations(),
+        }
+    }
 }
 
 fn default_equilibrium_tolerance() -> Real {

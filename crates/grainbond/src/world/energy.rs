@@ -38,10 +38,10 @@ impl World {
     /// Power the surroundings put into the particles (W): gravity on free particles, the
     /// prescribed motion of fixed and driven particles, and moving walls.
     pub fn input_power(&self) -> Real {
-        let p = &self.particles;
+        let (p, g) = (&self.particles, self.applied_gravity());
         let particles: Real = (0..p.len())
             .map(|i| match p.motion[i] {
-                Motion::Free => p.mass[i] * self.applied_gravity().dot(&p.velocity[i]),
+                Motion::Free => p.mass[i] * g.dot(&p.velocity[i]),
                 _ => -p.force[i].dot(&p.velocity[i]),
             })
             .sum();

@@ -111,8 +111,8 @@ impl World {
     /// The pulling force of a group (docs/model.md section 6): minus the interaction forces on its
     /// members, plus their weight, `-sum(F_i) - sum(m_i) g` (N), summed in id order.
     pub fn group_force(&self, group: &Group) -> Vector {
-        let p = &self.particles;
-        self.member_slots(group).map(|i| -p.force[i] - p.mass[i] * self.applied_gravity()).sum()
+        let (p, g) = (&self.particles, self.applied_gravity());
+        self.member_slots(group).map(|i| -p.force[i] - p.mass[i] * g).sum()
     }
 
     /// The best-fit strain of a group's members since it was made, compression positive: the

@@ -299,12 +299,12 @@ impl World {
     /// degree of freedom), the largest of their norms (a torque over its particle's radius)
     /// and the particle that has it.
     fn out_of_balance(&self, stiffness: &NetworkStiffness) -> (Vec<Real>, Real, usize) {
-        let p = &self.particles;
+        let (p, g) = (&self.particles, self.applied_gravity());
         let mut residual = vec![0.0; stiffness.dimension()];
         let mut worst = (0.0, 0);
         for i in 0..p.len() {
             let Some(f) = stiffness.first_dof(i) else { continue };
-            let force = p.force[i] + p.mass[i] * self.applied_gravity();
+            let force = p.force[i] + p.mass[i] * g;
             residual[f..f + 3].copy_from_slice(force.as_slice());
             residual[f + 3..f + 6].copy_from_slice(p.torque[i].as_slice());
             let size = force.norm().max(p.torque[i].norm() / p.radius[i]);

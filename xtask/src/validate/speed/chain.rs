@@ -7,7 +7,7 @@ use super::super::Context;
 use super::super::result::{Part, Table, Test};
 use crate::Result;
 use grainbond::run_scene;
-use grainbond_scene::{ChainSpec, LoadMethod, MAX_INERTIAL_NUMBER, MassScalingSpec, QuasiStaticSpec, Scene};
+use grainbond_scene::{ChainSpec, LoadMethod, MassScalingSpec, QuasiStaticSpec, Scene};
 use serde_json::json;
 
 /// The chain pulled at `rate` (m/s) by `method`, the pull under local damping `local`.
@@ -29,17 +29,12 @@ pub fn run(_ctx: &Context) -> Result<Part> {
         settings.push(("local damping", format!("{rate:e} m/s, alpha 0.7"), scene, false));
     }
     for factor in [1e2_f64, 1e4] {
-        let scaling = MassScalingSpec { time_step: dt * factor.sqrt(), max_inertial_number: MAX_INERTIAL_NUMBER };
+        let scaling = MassScalingSpec::to_time_step(dt * factor.sqrt());
         let scene = chain(1e-4, LoadMethod::MassScaled(scaling), 0.0);
         settings.push(("mass scaling", format!("1e-4 m/s, masses x {factor:e}"), scene, factor <= 1e2));
     }
     for increment in [1e-7, 1e-8] {
-        let method = LoadMethod::QuasiStatic(QuasiStaticSpec {
-            max_increment: increment,
-            min_increment: 1e-10,
-            tolerance: 1e-6,
-            max_iterations: 1000,
-        });
+        let method = LoadMethod::QuasiStatic(QuasiStaticSpec::with_increments(increment, 1e-10));
         let setting = format!("increments <= {:.2} um", increment * 1e6);
         settings.push(("quasi-static", setting, chain(1e-3, method, 0.0), true));
     }

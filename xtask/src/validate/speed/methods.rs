@@ -146,16 +146,10 @@ fn scene(
     let load = load.ok_or("the hourglass scene has no Load stage")?;
     load.method = match method {
         Method::Explicit { .. } | Method::Damped { .. } => LoadMethod::Explicit,
-        Method::MassScaled { factor, .. } => LoadMethod::MassScaled(MassScalingSpec {
-            time_step: dt * factor.sqrt(),
-            max_inertial_number: grainbond_scene::MAX_INERTIAL_NUMBER,
-        }),
-        Method::QuasiStatic { max_increment } => LoadMethod::QuasiStatic(QuasiStaticSpec {
-            max_increment,
-            min_increment: MIN_INCREMENT,
-            tolerance: 1e-6,
-            max_iterations: 1000,
-        }),
+        Method::MassScaled { factor, .. } => LoadMethod::MassScaled(MassScalingSpec::to_time_step(dt * factor.sqrt())),
+        Method::QuasiStatic { max_increment } => {
+            LoadMethod::QuasiStatic(QuasiStaticSpec::with_increments(max_increment, MIN_INCREMENT))
+        }
     };
     scene.validate()?;
     Ok(scene)
@@ -165,17 +159,24 @@ fn scene(
 struct Point {
     method: Method,
     pulls: Vec<Pull>,
+    /// sigma_M of each seed's pull (kPa).
     sigmas: Vec<f64>,
-    /// Mean sigma_M over the seeds (kPa).
-    mean: f64,
-    /// Mean wall time of a pull (s).
-    wall: f64,
 }
 
 impl Point {
     /// Mean over the seeds of a pull's number.
     fn mean_of(&self, f: impl Fn(&Pull) -> f64) -> f64 {
         self.pulls.iter().map(f).sum::<f64>() / self.pulls.len() as f64
+    }
+
+    /// Mean sigma_M over the seeds (kPa).
+    fn mean(&self) -> f64 {
+        self.sigmas.iter().sum::<f64>() / self.sigmas.len() as f64
+    }
+
+    /// Mean wall time of a pull (s).
+    fn wall(&self) -> f64 {
+        self.mean_of(|q| q.wall_s)
     }
 }
 
@@ -196,9 +197,7 @@ fn pulls(ctx: &Context, settings: &[Method], window: Window) -> Result<Vec<Point
         .zip(by_seed)
         .map(|(&method, pulls)| {
             let sigmas = pulls.iter().map(sigma).collect::<Result<Vec<f64>>>()?;
-            let mean = sigmas.iter().sum::<f64>() / sigmas.len() as f64;
-            let wall = pulls.iter().map(|p| p.wall_s).sum::<f64>() / pulls.len() as f64;
-            Ok(Point { method, pulls, sigmas, mean, wall })
+            Ok(Point { method, pulls, sigmas })
         })
         .collect()
 }
@@ -222,7 +221,7 @@ impl Metric {
     /// The mean over the seeds.
     fn of(&self, p: &Point) -> f64 {
         match self {
-            Metric::Sigma => p.mean,
+            Metric::Sigma => p.mean(),
             Metric::Peak => p.mean_of(|q| q.traction.peak_force_n),
         }
     }
@@ -271,18 +270,18 @@ fn table(points: &[Point], window: Window) -> Result<(Table, serde_json::Value)>
             p.method.family().into(),
             p.method.setting(),
             p.sigmas.iter().map(|s| format!("{s:.2}")).collect::<Vec<_>>().join(" / "),
-            format!("{:.3}", p.mean),
+            format!("{:.3}", p.mean()),
             format!("{:+.2} %", 100.0 * e),
             format!("{:+.2} %", 100.0 * worst),
             format!("{:+.2} %", 100.0 * peak_error),
             format!("{residual:.3}"),
-            format!("{:.1}", p.wall),
+            format!("{:.1}", p.wall()),
             format!("{steps:.0}"),
             inertia_text,
         ]);
         data.push(json!({"method": p.method.family(), "setting": p.method.setting(), "sigma_m_kpa": p.sigmas,
-            "mean_kpa": p.mean, "error": e, "seed_errors": seeds, "peak_error": peak_error, "residual_n": residual,
-            "wall_s": p.wall, "steps": steps, "inertial_number": inertia}));
+            "mean_kpa": p.mean(), "error": e, "seed_errors": seeds, "peak_error": peak_error, "residual_n": residual,
+            "wall_s": p.wall(), "steps": steps, "inertial_number": inertia}));
     }
     Ok((table, json!(data)))
 }
@@ -310,7 +309,7 @@ fn frontier(points: &[Point], window: Window, metric: Metric) -> Result<Frontier
     let mut series: Vec<(&str, Vec<(f64, f64)>)> = Vec::new();
     // The reference's own error is zero: no point of the chart.
     for p in points.iter().filter(|p| p.method != reference.method) {
-        let point = (p.wall, 100.0 * error(p).abs());
+        let point = (p.wall(), 100.0 * error(p).abs());
         match series.iter_mut().find(|(n, _)| *n == p.method.family()) {
             Some((_, s)) => s.push(point),
             None => series.push((p.method.family(), vec![point])),
@@ -326,9 +325,9 @@ fn frontier(points: &[Point], window: Window, metric: Metric) -> Result<Frontier
     for family in ["explicit", "local damping", "mass scaling", "quasi-static"] {
         let members: Vec<&Point> =
             points.iter().filter(|p| p.method.family() == family && p.method != reference.method).collect();
-        let within = members.iter().filter(|p| error(p).abs() <= BAND).min_by(|a, b| a.wall.total_cmp(&b.wall));
+        let within = members.iter().filter(|p| error(p).abs() <= BAND).min_by(|a, b| a.wall().total_cmp(&b.wall()));
         if let Some(w) = within
-            && cheapest.is_none_or(|c| w.wall < c.wall)
+            && cheapest.is_none_or(|c| w.wall() < c.wall())
         {
             cheapest = Some(w);
         }
@@ -343,8 +342,8 @@ fn frontier(points: &[Point], window: Window, metric: Metric) -> Result<Frontier
             c.method.family(),
             c.method.setting(),
             100.0 * error(c),
-            c.wall,
-            reference.wall
+            c.wall(),
+            reference.wall()
         ),
         None => "none but the reference".into(),
     };
@@ -418,11 +417,11 @@ pub fn run(ctx: &Context) -> Result<Part> {
             format!("below the explicit pull's at {REFERENCE_RATE:e} m/s"),
         );
         let (expected, measured) = (
-            format!("< {:.0} s", reference.wall),
-            format!("{:.0} s ({:.0} % of it)", quasi.wall, 100.0 * quasi.wall / reference.wall),
+            format!("< {:.0} s", reference.wall()),
+            format!("{:.0} s ({:.0} % of it)", quasi.wall(), 100.0 * quasi.wall() / reference.wall()),
         );
         tests.push(if is_judged {
-            Test::holds(name, against, expected, measured, quasi.wall < reference.wall)
+            Test::holds(name, against, expected, measured, quasi.wall() < reference.wall())
         } else {
             Test::info(name, against, expected, measured)
         });
@@ -450,11 +449,11 @@ pub fn run(ctx: &Context) -> Result<Part> {
                  {rate:e} m/s (the same inertia)",
                 p.method.setting(),
                 Metric::Peak.of(p),
-                p.mean,
-                p.wall,
+                p.mean(),
+                p.wall(),
                 Metric::Peak.of(q),
-                q.mean,
-                q.wall
+                q.mean(),
+                q.wall()
             ));
             tests.push(Test::compare(
                 format!("peak force, {}", p.method.setting()),
