@@ -89,6 +89,7 @@ fn scene(spec: &HourglassSpec) -> Scene {
                     confirm_displacement: 5e-6,
                     confirm_time: 0.0,
                     max_displacement: 1e-4,
+                    parting: None,
                 }
             }
             _ => {}

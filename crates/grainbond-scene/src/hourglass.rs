@@ -8,7 +8,7 @@
 use crate::BondPairs;
 use crate::scene::{
     AssignStage, BondStage, Diameters, LoadEnd, LoadMethod, LoadStage, Material, MotionSpec, OutputSettings,
-    ParticleSource, Probe, RandomAxisymmetricSpec, Record, Region, RemoveStage, RunStage, Scene, Selection,
+    ParticleSource, Parting, Probe, RandomAxisymmetricSpec, Record, Region, RemoveStage, RunStage, Scene, Selection,
     SettleStage, Stage, TimeStep, WallSpec,
 };
 use grainbond_bond::BondMaterial;
@@ -26,9 +26,22 @@ use std::f64::consts::PI;
 /// fixed ones at the neck wall and through bonded chains that swing open: the force settles a
 /// little above the load at rest (about a tenth of the peak's rise), so a tenth would confirm
 /// the failure only by chance, after 40 to 150 um of travel (docs/decisions.md).
-pub fn failure_end(max_displacement: Real) -> LoadEnd {
-    LoadEnd::Failure { drop_fraction: 0.25, confirm_displacement: 1e-5, confirm_time: 3e-3, max_displacement }
+/// With `parting`, the failed sample is then pulled apart (the paper's "until separation of the
+/// two cones"), and the residual is the weight the bonds hang on the upper grip.
+pub fn failure_end(max_displacement: Real, parting: Option<Parting>) -> LoadEnd {
+    LoadEnd::Failure { drop_fraction: 0.25, confirm_displacement: 1e-5, confirm_time: 3e-3, max_displacement, parting }
 }
+
+/// The parting of the hourglass's failed sample: the upper grip accelerates at one g to 0.1 m/s,
+/// so that the parting adds at most the weight the bonds hang to their load. Measured on pour
+/// seeds 1-3 (docs/model.md section 6): the last bond across the crack breaks 0.5 to 2.3 mm
+/// after the failure, and the weight it leaves hanging is that of pulls at 1e-3 m/s
+/// throughout within 0.01 N, a quarter of a percent of `F_M`.
+pub const HOURGLASS_PARTING: Parting = Parting { speed: 0.1, acceleration: 9.81 };
+
+/// The travel at which an hourglass pull stops in any case (m): twice the longest parting
+/// measured.
+const MAX_TRAVEL: Real = 5e-3;
 
 /// The parameters of an hourglass traction test. Defaults: the paper's Table 1.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -54,6 +67,9 @@ pub struct HourglassSpec {
     pub bond: BondMaterial,
     /// Upward pull velocity of the upper grip (m/s).
     pub pull_velocity: Real,
+    /// How the failed sample is pulled apart; none ends the pull at the failure, the residual
+    /// the mean force after it.
+    pub parting: Option<Parting>,
     /// Time step (s).
     pub time_step: Real,
     /// A bead within this gap of a cone wall counts as touching it (m).
@@ -80,7 +96,8 @@ impl Default for HourglassSpec {
                 ..ContactMaterial::default()
             },
             bond: BondMaterial::default(),
-            pull_velocity: 1e-2,
+            pull_velocity: 1e-3,
+            parting: Some(HOURGLASS_PARTING),
             time_step: 5.6e-6,
             grip_tolerance: 2e-4,
             grip_clearance: 0.0,
@@ -255,7 +272,7 @@ impl HourglassSpec {
             }),
             Stage::Load(LoadStage {
                 group: "upper".into(),
-                until: failure_end(1e-3),
+                until: failure_end(MAX_TRAVEL, self.parting),
                 section_diameter: Some(self.neck_diameter),
                 method: LoadMethod::Explicit,
             }),
@@ -263,7 +280,7 @@ impl HourglassSpec {
         Scene {
             name: format!("hourglass traction, D = {} mm, v = {} m/s", self.neck_diameter * 1e3, self.pull_velocity),
             description: "The seed paper's hourglass traction test (docs/model.md section 6, Table 1): pour, settle, \
-                          bond, grip, remove the walls, pull until the sample has failed."
+                          bond, grip, remove the walls, pull until the sample has failed, then apart."
                 .into(),
             materials: BTreeMap::from([(
                 "glass".to_string(),

@@ -45,7 +45,7 @@ mod validate;
 pub use error::{PackingError, SceneError};
 pub use generate::{lattice, random_in_axisymmetric, random_in_box, random_in_cylinder};
 pub use grainbond_integrate::Damping;
-pub use hourglass::{HourglassSpec, failure_end};
+pub use hourglass::{HOURGLASS_PARTING, HourglassSpec, failure_end};
 pub use import::{
     BondListFile, BondPairs, CsvSource, Imported, ImportedParticle, LammpsDataSource, PACKING_COLUMNS, bond_list_csv,
     packing_csv,

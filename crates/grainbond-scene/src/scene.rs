@@ -17,7 +17,7 @@ pub use sources::{
     LatticeSpec, MotionSpec, ParticleSource, ParticleSpec, RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec,
 };
 pub use stages::{
-    AssignStage, BondStage, HoldStage, LoadEnd, LoadMethod, LoadStage, MAX_INERTIAL_NUMBER, MassScalingSpec,
+    AssignStage, BondStage, HoldStage, LoadEnd, LoadMethod, LoadStage, MAX_INERTIAL_NUMBER, MassScalingSpec, Parting,
     QuasiStaticSpec, Region, RemoveStage, RunStage, Selection, SettleStage, Stage,
 };
 pub use walls::{

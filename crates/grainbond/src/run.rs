@@ -29,6 +29,7 @@ mod checkpoint;
 mod compress;
 mod hold;
 mod inertia;
+mod parting;
 mod quasi_static;
 mod runner;
 mod summary;
@@ -136,6 +137,9 @@ enum Progress {
         /// A mass-scaled stage's time step before it scaled the masses (s), restored at its end.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         unscaled_dt: Option<Real>,
+        /// Where the parting of the failed sample began, once it has.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        parting: Option<parting::PartingStart>,
     },
     /// A hold stage.
     Hold(hold::Holding),

@@ -30,6 +30,10 @@ pub struct LoadCurve {
     last_above_time: Real,
     /// Displacement of the latest push, stored or not (m).
     travel: Real,
+    /// Where the failure was confirmed and the parting began (m), when the stage parts the
+    /// sample: from there the curve is recorded but its peak and failure stand.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    parting_from: Option<Real>,
 }
 
 /// The result of a load stage, as `summary.json` reports it.
@@ -37,11 +41,17 @@ pub struct LoadCurve {
 pub struct TractionResult {
     /// The driven group.
     pub group: String,
+    /// How the group was moved, and why the result is quasi-static where it is (the pull's
+    /// inertial number against the limit).
+    #[serde(default)]
+    pub method: String,
     /// Peak force along the drive direction (N).
     pub peak_force_n: Real,
     /// Displacement at the peak (m).
     pub displacement_at_peak_m: Real,
-    /// Residual force: mean over the last tenth of the travel (N).
+    /// Residual force (N): the weight the bonds hang on the group where the stage parted the
+    /// sample; else the mean force since the force last stood above the failure fraction of
+    /// the peak where the stage ended on failure, or over the last tenth of the travel.
     pub residual_force_n: Real,
     /// Sample strength `F_M = peak - residual` (N).
     pub strength_force_n: Real,
@@ -49,7 +59,8 @@ pub struct TractionResult {
     pub sigma_m_kpa: Option<Real>,
     /// Total travel of the stage (m).
     pub displacement_m: Real,
-    /// Whether the end condition `Failure` was met (false: stopped at the travel limit).
+    /// Whether the end condition `Failure` was met (false: stopped at the travel limit before
+    /// the failure was confirmed).
     pub failed: bool,
     /// The inertial number of a dynamic pull at its peak force (docs/model.md section 5, Mass
     /// scaling); none for a quasi-static one.
@@ -76,7 +87,13 @@ impl LoadCurve {
     pub fn is_finite(&self) -> bool {
         let values = [self.peak.0, self.peak.1, self.baseline, self.last_above, self.last_above_time, self.travel];
         self.displacement.len() == self.force.len()
-            && self.displacement.iter().chain(&self.force).chain(&values).all(|x| x.is_finite())
+            && self
+                .displacement
+                .iter()
+                .chain(&self.force)
+                .chain(&values)
+                .chain(&self.parting_from)
+                .all(|x| x.is_finite())
     }
 
     /// Adds one step's force at one displacement, `time` into the stage.
@@ -84,13 +101,15 @@ impl LoadCurve {
         if self.force.is_empty() {
             self.baseline = force;
         }
-        if force > self.peak.0 || self.force.is_empty() {
-            self.peak = (force, displacement);
-        }
         self.travel = displacement;
-        let (rise, peak_rise) = (force - self.baseline, self.peak.0 - self.baseline);
-        if drop_fraction.is_none_or(|f| rise >= f * peak_rise) {
-            (self.last_above, self.last_above_time) = (displacement, time);
+        if self.parting_from.is_none() {
+            if force > self.peak.0 || self.force.is_empty() {
+                self.peak = (force, displacement);
+            }
+            let (rise, peak_rise) = (force - self.baseline, self.peak.0 - self.baseline);
+            if drop_fraction.is_none_or(|f| rise >= f * peak_rise) {
+                (self.last_above, self.last_above_time) = (displacement, time);
+            }
         }
         let due = self.displacement.last().is_none_or(|&last| (displacement - last).abs() >= CURVE_RESOLUTION);
         if due {
@@ -99,37 +118,76 @@ impl LoadCurve {
         }
     }
 
-    /// True once the stage's end condition holds at `displacement` and `time` into the stage.
+    /// True once the stage's end condition holds at `displacement` and `time` into the stage
+    /// (for a `Failure`, the failure confirmed or the travel at its limit; a parting comes after).
     pub fn finished(&self, until: &LoadEnd, displacement: Real, time: Real) -> bool {
         match *until {
             LoadEnd::Displacement(d) => displacement >= d,
             LoadEnd::Time(t) => time >= t,
-            LoadEnd::Failure { confirm_displacement, confirm_time, max_displacement, .. } => {
-                displacement >= max_displacement
-                    || (self.peak.0 > self.baseline
-                        && displacement - self.last_above >= confirm_displacement
-                        && time - self.last_above_time >= confirm_time)
+            LoadEnd::Failure { max_displacement, .. } => {
+                displacement >= max_displacement || self.failure_confirmed(until, displacement, time)
             }
         }
     }
 
-    /// The stage's result. The residual force is the mean after the failure (over the travel
-    /// since the force last stood above the failure fraction of the peak) when the stage ended
-    /// on failure, else the mean over the last tenth of the travel.
-    pub fn result(&self, group: &str, section_diameter: Option<Real>, until: &LoadEnd) -> TractionResult {
+    /// True once a `Failure` end's confirmation holds at `displacement` and `time` into the
+    /// stage: the force's rise stayed below the failure fraction over the confirming travel and
+    /// time.
+    fn failure_confirmed(&self, until: &LoadEnd, displacement: Real, time: Real) -> bool {
+        let LoadEnd::Failure { confirm_displacement, confirm_time, .. } = *until else { return false };
+        self.peak.0 > self.baseline
+            && displacement - self.last_above >= confirm_displacement
+            && time - self.last_above_time >= confirm_time
+    }
+
+    /// The travel of the latest push (m).
+    pub fn travel(&self) -> Real {
+        self.travel
+    }
+
+    /// Freezes the peak and the failure where the parting begins, at the latest push.
+    pub fn begin_parting(&mut self) {
+        self.parting_from = Some(self.travel);
+    }
+
+    /// Whether the parting has begun.
+    pub fn is_parting(&self) -> bool {
+        self.parting_from.is_some()
+    }
+
+    /// The stage's result, given the weight the bonds hang on the group where the stage parted
+    /// the sample: that is the residual force then. Else the residual is the mean after the
+    /// failure (over the travel since the force last stood above the failure fraction of the
+    /// peak, up to the failure's confirmation) when the stage ended on failure, or the mean over
+    /// the last tenth of the travel.
+    pub fn result(
+        &self,
+        group: &str,
+        section_diameter: Option<Real>,
+        until: &LoadEnd,
+        parted_weight: Option<Real>,
+    ) -> TractionResult {
         // The stage's true travel, not the last stored point, which may lie short of it.
         let travel = self.travel;
         let failed = match *until {
-            LoadEnd::Failure { max_displacement, .. } => travel < max_displacement,
+            LoadEnd::Failure { max_displacement, .. } => self.parting_from.unwrap_or(travel) < max_displacement,
             _ => false,
         };
-        let from = if failed { self.last_above } else { 0.9 * travel };
-        let tail: Vec<Real> =
-            self.displacement.iter().zip(&self.force).filter(|(d, _)| **d > from).map(|(_, f)| *f).collect();
-        let residual = if tail.is_empty() { 0.0 } else { tail.iter().sum::<Real>() / tail.len() as Real };
+        let (from, to) =
+            if failed { (self.last_above, self.parting_from.unwrap_or(travel)) } else { (0.9 * travel, travel) };
+        let tail: Vec<Real> = self
+            .displacement
+            .iter()
+            .zip(&self.force)
+            .filter(|(d, _)| **d > from && **d <= to)
+            .map(|(_, f)| *f)
+            .collect();
+        let mean = if tail.is_empty() { 0.0 } else { tail.iter().sum::<Real>() / tail.len() as Real };
+        let residual = parted_weight.unwrap_or(mean);
         let strength = self.peak.0 - residual;
         TractionResult {
             group: group.to_string(),
+            method: String::new(),
             peak_force_n: self.peak.0,
             displacement_at_peak_m: self.peak.1,
             residual_force_n: residual,
@@ -156,6 +214,7 @@ mod tests {
             confirm_displacement: 0.05e-6,
             confirm_time: 0.0,
             max_displacement: 1e-3,
+            parting: None,
         };
         let result = triangle_pull(&until, 1e-2);
         assert!((result.peak_force_n - 10.0).abs() < 1e-6);
@@ -177,7 +236,38 @@ mod tests {
             curve.push(d, d / v, f, Some(0.2));
             d += 1e-9;
         }
-        curve.result("top", Some(0.03), until)
+        curve.result("top", Some(0.03), until, None)
+    }
+
+    #[test]
+    fn a_parting_keeps_the_peak_and_takes_the_hanging_weight_as_the_residual() {
+        let until = LoadEnd::Failure {
+            drop_fraction: 0.2,
+            confirm_displacement: 0.05e-6,
+            confirm_time: 0.0,
+            max_displacement: 1e-3,
+            parting: Some(grainbond_scene::Parting { speed: 0.1, acceleration: 9.81 }),
+        };
+        let mut curve = LoadCurve::default();
+        let mut d = 0.0;
+        while !curve.finished(&until, d, d / 1e-2) {
+            let f = if d <= 1e-6 { 10.0 * d / 1e-6 } else { 1.0 };
+            curve.push(d, d / 1e-2, f, Some(0.2));
+            d += 1e-9;
+        }
+        curve.begin_parting();
+        // The grip's jerk into the parting speed may pull harder than the peak: it is not the
+        // sample's strength, and the failure stays where it was confirmed.
+        for k in 0..100 {
+            curve.push(d + k as Real * 1e-8, 0.0, if k == 10 { 30.0 } else { 0.8 }, Some(0.2));
+        }
+        let result = curve.result("top", Some(0.03), &until, Some(0.75));
+        assert!((result.peak_force_n - 10.0).abs() < 1e-6 && result.failed);
+        assert!((result.residual_force_n - 0.75).abs() < 1e-15);
+        assert!((result.strength_force_n - 9.25).abs() < 1e-6);
+        // Not parted: the mean over the failure's window, the parting's forces left out.
+        let window = curve.result("top", Some(0.03), &until, None);
+        assert!((window.residual_force_n - 1.0).abs() < 1e-12, "{}", window.residual_force_n);
     }
 
     #[test]
@@ -188,6 +278,7 @@ mod tests {
             confirm_displacement: 0.05e-6,
             confirm_time: 1e-4,
             max_displacement: 1e-3,
+            parting: None,
         };
         let result = triangle_pull(&until, 1e-2);
         assert!(result.failed);
@@ -205,6 +296,7 @@ mod tests {
             confirm_displacement: 0.05e-6,
             confirm_time: 0.0,
             max_displacement: 1e-3,
+            parting: None,
         };
         let mut curve = LoadCurve::default();
         let mut d = 0.0;
@@ -213,7 +305,7 @@ mod tests {
             curve.push(d, 0.0, f, Some(0.2));
             d += 1e-9;
         }
-        let result = curve.result("top", None, &until);
+        let result = curve.result("top", None, &until, None);
         assert!(result.failed);
         assert!((result.residual_force_n - 2.5).abs() < 1e-12);
         assert!((result.strength_force_n - 7.5).abs() < 1e-6);

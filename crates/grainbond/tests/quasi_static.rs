@@ -67,6 +67,33 @@ fn an_unbroken_chain_has_not_parted() {
     assert_eq!(outcome.summary.traction[0].hanging_weight_n, None);
 }
 
+/// With a parting, the residual is the weight the bonds hang on the grip once it parted: its
+/// own, `m g`, so that `F_M` is the bond strength; the chain parts at the break, so the
+/// parting ends where the failure was confirmed, by either method.
+#[test]
+fn a_parted_chain_leaves_the_grip_its_own_weight_as_the_residual() {
+    for method in ["Explicit", "QuasiStatic((max_increment: 1e-7, min_increment: 1e-10))"] {
+        let mut scene = chain(method);
+        let mut travel = 0.0;
+        for stage in &mut scene.stages {
+            if let grainbond_scene::Stage::Load(load) = stage
+                && let grainbond_scene::LoadEnd::Failure { parting, max_displacement, .. } = &mut load.until
+            {
+                *parting = Some(grainbond_scene::Parting { speed: 1e-2, acceleration: 9.81 });
+                travel = *max_displacement;
+            }
+        }
+        let outcome = run_scene(&scene, None).expect("the pull");
+        let traction = &outcome.summary.traction[0];
+        assert!(traction.failed && traction.displacement_m < 0.1 * travel, "{method}: {traction:?}");
+        assert_eq!(traction.hanging_weight_n, Some(traction.residual_force_n), "{method}");
+        assert!((traction.residual_force_n / weight() - 1.0).abs() < 1e-12, "{method}: {traction:?}");
+        let strength = traction.strength_force_n / C - 1.0;
+        assert!(strength.abs() < 0.01, "{method}: F_M {} N against C = {C} N", traction.strength_force_n);
+        assert!(traction.method.contains("parted at 1e-2 m/s"), "{method}: {}", traction.method);
+    }
+}
+
 /// The explicit pull at 1 mm/s meets the same peak: the quasi-static one is its limit.
 #[test]
 fn the_explicit_pull_meets_the_same_peak() {

@@ -149,7 +149,7 @@ pub fn run(ctx: &Context) -> Result<Findings> {
     // bond to a free bead by up to v sqrt(k m) at once: with the absolute stiffness that reaches
     // C from 6 mm/s, so the comparison is made at 1e-3 m/s.
     let travel = if ctx.full { hourglass::max_travel(RATE) } else { QUICK_TRAVEL };
-    let until = failure_end(travel);
+    let until = failure_end(travel, None);
     let mut pulls = Table::new(
         format!(
             "Pulls at {RATE:e} m/s from the packing at rest, load stage ended at {} um of travel at most; v \

@@ -174,7 +174,7 @@ fn lammps_side(sample: &Sample, run: &Run, until: &LoadEnd, diameter: Option<f64
         }
     }
     let start = run.points.first().ok_or("LAMMPS gave no point")?.bonds;
-    let traction = curve.result("driven", diameter, until);
+    let traction = curve.result("driven", diameter, until, None);
     Ok(Side {
         slope: slope(&curve.displacement, &curve.force, &traction),
         curve: kept(&curve.displacement, &curve.force),
@@ -812,6 +812,7 @@ mod tests {
         let f: Vec<f64> = d.iter().map(|x| 1e-3 + 2e5 * x).collect();
         let t = TractionResult {
             group: "g".into(),
+            method: String::new(),
             peak_force_n: *f.last().unwrap(),
             displacement_at_peak_m: *d.last().unwrap(),
             residual_force_n: 0.0,

@@ -50,7 +50,7 @@ const FIGURE6_INTERVAL: f64 = 1e-3;
 /// How the validation's pulls at `v` (m/s) end: on the scene's failure (`failure_end`), with the
 /// travel limited to [`max_travel`].
 pub fn load_end(v: f64) -> LoadEnd {
-    failure_end(max_travel(v))
+    failure_end(max_travel(v), None)
 }
 
 /// The travel limit of a pull at `v` (m): the scene's 1 mm where 0.1 s of pulling reaches it,
@@ -238,7 +238,7 @@ fn pull_from(outcome: &RunOutcome, scene: &Scene) -> Result<Pull> {
     let traction = outcome.summary.traction.first().ok_or("the pull has no load stage result")?.clone();
     let end = scene.stages.iter().find_map(|s| match s {
         Stage::Load(LoadStage {
-            until: LoadEnd::Failure { drop_fraction, confirm_displacement, confirm_time, max_displacement },
+            until: LoadEnd::Failure { drop_fraction, confirm_displacement, confirm_time, max_displacement, .. },
             ..
         }) => Some((*drop_fraction, *confirm_displacement, *confirm_time, *max_displacement)),
         _ => None,

@@ -127,6 +127,7 @@ impl ChainSpec {
                 confirm_displacement: 1e-6,
                 confirm_time: 0.0,
                 max_displacement: 1e-4,
+                parting: None,
             },
             section_diameter: None,
             method: self.method,

@@ -2,7 +2,8 @@
 //! it names, as they stand at that point of the sequence.
 
 use super::values::{
-    DURATION, DURATION_OR_ZERO, GAP, LENGTH, MAX_BOND_GAP_DIAMETERS, Range, check_region, in_range, motion,
+    DURATION, DURATION_OR_ZERO, GAP, LENGTH, MAX_BOND_GAP_DIAMETERS, MAX_GRAVITY, MAX_SPEED, Range, check_region,
+    in_range, motion,
 };
 use super::{Checked, explain, fault};
 use crate::scene::{
@@ -129,12 +130,17 @@ fn check_load(load: &LoadStage, at: &str, groups: &[(&str, bool)]) -> Checked {
     match load.until {
         LoadEnd::Displacement(d) => in_range(&format!("{until}.Displacement"), d, LENGTH)?,
         LoadEnd::Time(t) => in_range(&format!("{until}.Time"), t, DURATION)?,
-        LoadEnd::Failure { drop_fraction, confirm_displacement, confirm_time, max_displacement } => {
+        LoadEnd::Failure { drop_fraction, confirm_displacement, confirm_time, max_displacement, parting } => {
             let fraction = Range { lo: 0.0, hi: 1.0, open_lo: true, open_hi: true, unit: "" };
             in_range(&format!("{until}.drop_fraction"), drop_fraction, fraction)?;
             in_range(&format!("{until}.confirm_displacement"), confirm_displacement, LENGTH)?;
             in_range(&format!("{until}.confirm_time"), confirm_time, DURATION_OR_ZERO)?;
             in_range(&format!("{until}.max_displacement"), max_displacement, LENGTH)?;
+            if let Some(parting) = parting {
+                let at = format!("{until}.parting");
+                in_range(&format!("{at}.speed"), parting.speed, Range::above(0.0, MAX_SPEED, "m/s"))?;
+                in_range(&format!("{at}.acceleration"), parting.acceleration, Range::above(0.0, MAX_GRAVITY, "m/s^2"))?;
+            }
         }
     }
     if let Some(d) = load.section_diameter {

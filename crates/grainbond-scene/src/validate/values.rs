@@ -70,7 +70,8 @@ pub(super) const GAP: Range = Range::closed(0.0, 2e6, "m");
 pub(super) const MAX_SPEED: Real = 1e6;
 /// The largest component of an angular velocity (rad/s).
 pub(super) const MAX_SPIN: Real = 1e9;
-/// The largest component of gravity (m/s^2); a centrifuge reaches 1e5.
+/// The largest component of gravity, or a driven group's acceleration (m/s^2); a centrifuge
+/// reaches 1e5.
 pub(super) const MAX_GRAVITY: Real = 1e6;
 /// Densities (kg/m^3), scaled densities included.
 pub(super) const DENSITY: Range = Range::closed(1e-6, 1e12, "kg/m^3");

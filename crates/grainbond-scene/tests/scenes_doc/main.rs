@@ -21,7 +21,7 @@ use grainbond_geom::{Cone, ContactPoint, Cylinder, Plane, Side, Wall};
 use grainbond_scene::{
     AssignStage, BondListFile, BondPairs, BondStage, CompressEnd, CompressStage, CsvSource, Damping, Diameters,
     HoldStage, Imported, ImportedParticle, LammpsDataSource, LatticeSpec, LoadEnd, LoadMethod, LoadStage,
-    MassScalingSpec, Material, MotionSpec, NeighborSettings, OutputSettings, ParticleSource, ParticleSpec,
+    MassScalingSpec, Material, MotionSpec, NeighborSettings, OutputSettings, ParticleSource, ParticleSpec, Parting,
     PlaceWallStage, Probe, QuasiStaticSpec, RandomAxisymmetricSpec, RandomBoxSpec, RandomCylinderSpec, Record, Region,
     RemoveStage, RunStage, Scene, Selection, ServoSpec, ServoTarget, SettleStage, Stage, StressMeasure, TimeStep,
     VtkFormat, WallArea, WallMotion, WallMotionStage, WallSpec,
@@ -85,7 +85,7 @@ fn parse_as(name: &str, text: &str) -> Option<Result<(), String>> {
         AssignStage, Selection, RemoveStage, LoadStage, LoadEnd, HoldStage, CsvSource, LammpsDataSource, Imported,
         ImportedParticle, WallArea, VtkFormat, BondPairs, BondListFile, WallMotionStage, WallMotion, ServoSpec,
         ServoTarget, PlaceWallStage, CompressStage, StressMeasure, CompressEnd, Damping, LoadMethod, QuasiStaticSpec,
-        MassScalingSpec,
+        MassScalingSpec, Parting,
     }
 }
 
@@ -163,7 +163,10 @@ fn the_tracer_reaches_every_type_and_name_of_a_scene() {
     assert_eq!(fields, &["kinetic_energy_per_particle", "min_time", "max_time"]);
     let Some(Shape::Enum(variants)) = format.get("LoadEnd") else { panic!("LoadEnd is an enum") };
     let failure = variants.iter().find(|(v, _)| *v == "Failure").map(|(_, f)| f.clone());
-    assert_eq!(failure, Some(vec!["drop_fraction", "confirm_displacement", "confirm_time", "max_displacement"]));
+    assert_eq!(
+        failure,
+        Some(vec!["drop_fraction", "confirm_displacement", "confirm_time", "max_displacement", "parting"])
+    );
     let fields_of = |name: &str, variant: &str| match format.get(name) {
         Some(Shape::Enum(variants)) => variants.iter().find(|(v, _)| *v == variant).map(|(_, f)| f.clone()),
         _ => None,

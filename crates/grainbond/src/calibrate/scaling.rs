@@ -135,9 +135,14 @@ pub fn at_strength(scene: &Scene, c: f64) -> Result<Scene, SceneError> {
     }
     if let Stage::Load(stage) = &mut scaled.stages[load] {
         match &mut stage.until {
-            LoadEnd::Failure { confirm_displacement, max_displacement, .. } => {
+            LoadEnd::Failure { confirm_displacement, max_displacement, parting, .. } => {
                 *confirm_displacement *= scale;
                 *max_displacement *= scale;
+                // The parting's speed and acceleration go with the pull's clock.
+                if let Some(parting) = parting {
+                    parting.speed *= scale;
+                    parting.acceleration *= scale;
+                }
             }
             LoadEnd::Displacement(travel) => *travel *= scale,
             LoadEnd::Time(_) => {}
@@ -156,7 +161,7 @@ pub fn at_strength(scene: &Scene, c: f64) -> Result<Scene, SceneError> {
 mod tests {
     use super::*;
     use grainbond_bond::Thresholds;
-    use grainbond_scene::HourglassSpec;
+    use grainbond_scene::{HourglassSpec, Parting};
 
     fn hourglass() -> Scene {
         HourglassSpec::default().scene()
@@ -181,13 +186,14 @@ mod tests {
         let scale = 2.1 / 0.42;
         let load = load_index(&scene);
         let Stage::Assign(pull) = &scaled.stages[load - 1] else { panic!("no pull before the Load stage") };
-        assert_eq!(pull.motion, Some(MotionSpec::Driven(grainbond_geom::math::Vector::new(0.0, 0.0, 0.01 * scale))));
+        assert_eq!(pull.motion, Some(MotionSpec::Driven(grainbond_geom::math::Vector::new(0.0, 0.0, 1e-3 * scale))));
         let Stage::Load(stage) = &scaled.stages[load] else { panic!() };
         let end = LoadEnd::Failure {
             drop_fraction: 0.25,
             confirm_displacement: 1e-5 * scale,
             confirm_time: 3e-3,
-            max_displacement: 1e-3 * scale,
+            max_displacement: 5e-3 * scale,
+            parting: Some(Parting { speed: 0.1 * scale, acceleration: 9.81 * scale }),
         };
         assert_eq!(stage.until, end);
         let bond = scaled.materials["glass"].bond.as_ref().unwrap();

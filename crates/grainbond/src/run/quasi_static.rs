@@ -119,8 +119,8 @@ impl Runner<'_> {
         };
         // No ringing to wait out: the failure is confirmed by travel alone.
         let until = match load.until.clone() {
-            LoadEnd::Failure { drop_fraction, confirm_displacement, max_displacement, .. } => {
-                LoadEnd::Failure { drop_fraction, confirm_displacement, confirm_time: 0.0, max_displacement }
+            LoadEnd::Failure { drop_fraction, confirm_displacement, max_displacement, parting, .. } => {
+                LoadEnd::Failure { drop_fraction, confirm_displacement, confirm_time: 0.0, max_displacement, parting }
             }
             other => other,
         };

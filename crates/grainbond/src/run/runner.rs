@@ -300,23 +300,42 @@ impl Runner<'_> {
                 LoadMethod::MassScaled(spec) => Some(self.scale_masses(world, spec.time_step, name)?),
                 _ => None,
             };
-            self.state.progress = Progress::Load { start: world.time, origin, curve, increments, unscaled_dt };
+            let parting = None;
+            self.state.progress = Progress::Load { start: world.time, origin, curve, increments, unscaled_dt, parting };
         }
+        // A run resumed during the parting finds the group at the parting's speed.
+        let (pull_speed, parting) = match &self.state.progress {
+            Progress::Load { parting: Some(began), .. } => (began.pull_speed, true),
+            _ => (velocity.norm(), false),
+        };
         let dynamic = !matches!(load.method, LoadMethod::QuasiStatic(_));
-        if let LoadMethod::QuasiStatic(spec) = &load.method {
-            let pull = Pull { group: &group, direction, speed: velocity.norm(), drop_fraction };
-            self.load_quasi_static(world, load, spec, &pull, name)?;
-        } else {
-            self.load_dynamically(world, load, &group, &direction, drop_fraction, name)?;
+        match &load.method {
+            _ if parting => {}
+            LoadMethod::QuasiStatic(spec) => {
+                let pull = Pull { group: &group, direction, speed: pull_speed, drop_fraction };
+                self.load_quasi_static(world, load, spec, &pull, name)?;
+            }
+            _ => self.load_dynamically(world, load, &group, &direction, drop_fraction, name)?,
         }
+        // The pull ended on the failure's confirmation unless at its travel limit.
+        let confirmed = match (&self.state.progress, &load.until) {
+            (Progress::Load { curve, .. }, LoadEnd::Failure { max_displacement, .. }) => {
+                curve.is_parting() || curve.travel() < *max_displacement
+            }
+            _ => false,
+        };
+        let parted_weight = match confirmed {
+            true => self.part(world, load, &group, &direction, pull_speed, name)?,
+            false => None,
+        };
         let Progress::Load { curve, increments, unscaled_dt, .. } = std::mem::take(&mut self.state.progress) else {
             return Err(mismatched(self.scene, name));
         };
-        let mut result = curve.result(&load.group, load.section_diameter, &load.until);
+        let mut result = curve.result(&load.group, load.section_diameter, &load.until, parted_weight);
         result.hanging_weight_n = world.hanging_weight(&group);
         if dynamic {
-            let (speed, peak) = (velocity.norm(), result.peak_force_n);
-            result.inertial_number = inertial_number(world, &direction, speed, peak, load.section_diameter);
+            let peak = result.peak_force_n;
+            result.inertial_number = inertial_number(world, &direction, pull_speed, peak, load.section_diameter);
         }
         if let Some(dt) = unscaled_dt {
             // The last step's closing half kick belongs to the scaled masses.
@@ -324,21 +343,51 @@ impl Runner<'_> {
             world.set_mass_scale(1.0);
             world.dt = dt;
         }
+        result.method = match load.method {
+            LoadMethod::Explicit => format!("explicit at {pull_speed:e} m/s"),
+            LoadMethod::MassScaled(spec) => format!(
+                "explicit at {pull_speed:e} m/s, masses x {:.4e} for a step of {:e} s",
+                (spec.time_step / unscaled_dt.unwrap_or(world.dt)).powi(2),
+                spec.time_step
+            ),
+            LoadMethod::QuasiStatic(spec) => {
+                format!("quasi-static, increments of {:e} to {:e} m", spec.min_increment, spec.max_increment)
+            }
+        };
+        if let LoadEnd::Failure { parting: Some(p), .. } = load.until {
+            result.method.push_str(&format!(", parted at {:e} m/s", p.speed));
+        }
         let mut note = format!(
-            "peak {:.4} N at {:.3e} m, residual {:.4} N{}",
+            "{}: peak {:.4} N at {:.3e} m, residual {:.4} N{}",
+            result.method,
             result.peak_force_n,
             result.displacement_at_peak_m,
             result.residual_force_n,
             result.sigma_m_kpa.map_or(String::new(), |s| format!(", sigma_M {s:.2} kPa"))
         );
-        note.push_str(&match result.hanging_weight_n {
-            Some(w) => format!(", parted: the bonds hang {w:.4} N on `{}`", load.group),
-            None => format!(", bonds still join `{}` to the held particles", load.group),
+        note.push_str(&match (parted_weight, result.hanging_weight_n) {
+            (Some(_), _) => format!(
+                ", parted after {:.3e} m of travel: the residual is the weight the bonds hang on `{}`",
+                result.displacement_m, load.group
+            ),
+            (None, Some(w)) => format!(", parted: the bonds hang {w:.4} N on `{}`", load.group),
+            (None, None) => format!(", bonds still join `{}` to the held particles", load.group),
         });
+        if let LoadEnd::Failure { max_displacement, parting: Some(_), .. } = load.until
+            && confirmed
+            && parted_weight.is_none()
+        {
+            self.state.warnings.push(format!(
+                "{name}: not parted at max_displacement = {max_displacement:e} m: bonds still join `{}` to the held \
+                 particles, and the residual {:.4} N is the mean force after the failure, which holds their load (a \
+                 larger max_displacement parts the sample)",
+                load.group, result.residual_force_n
+            ));
+        }
         match load.method {
             LoadMethod::QuasiStatic(_) => note = format!("{note}; {}", increments.note()),
-            LoadMethod::MassScaled(spec) => self.judge_inertia(&result, spec.max_inertial_number, name, &mut note),
-            LoadMethod::Explicit => self.judge_inertia(&result, MAX_INERTIAL_NUMBER, name, &mut note),
+            LoadMethod::MassScaled(spec) => self.judge_inertia(&mut result, spec.max_inertial_number, name, &mut note),
+            LoadMethod::Explicit => self.judge_inertia(&mut result, MAX_INERTIAL_NUMBER, name, &mut note),
         }
         self.state.curves.push(curve);
         self.state.traction.push(result);
@@ -372,10 +421,13 @@ impl Runner<'_> {
 
     /// Adds the pull's inertial number to the stage's note, and a warning where it lies above
     /// `limit`: the result then carries the inertia of the pull.
-    fn judge_inertia(&mut self, result: &TractionResult, limit: Real, name: &str, note: &mut String) {
+    fn judge_inertia(&mut self, result: &mut TractionResult, limit: Real, name: &str, note: &mut String) {
         let Some(inertia) = result.inertial_number else { return };
         note.push_str(&format!(", inertial number {inertia:.2e}"));
-        if inertia > limit {
+        if inertia <= limit {
+            result.method.push_str(&format!(": quasi-static, its inertial number {inertia:.2e} at most {limit:e}"));
+        } else {
+            result.method.push_str(&format!(": its inertial number {inertia:.2e} above the quasi-static {limit:e}"));
             self.state.warnings.push(format!(
                 "{name}: the pull's inertial number {inertia:.2e} is above the quasi-static {limit:e}: its \
                  result carries the inertia of the pull (a slower pull, or the QuasiStatic method, gives the \

@@ -98,8 +98,9 @@ impl std::fmt::Display for Summary {
         for t in &self.traction {
             writeln!(
                 f,
-                "traction of `{}`: peak {:.4} N at {:.3e} m, residual {:.4} N, F_M {:.4} N{}",
+                "traction of `{}` ({}): peak {:.4} N at {:.3e} m, residual {:.4} N, F_M {:.4} N{}",
                 t.group,
+                t.method,
                 t.peak_force_n,
                 t.displacement_at_peak_m,
                 t.residual_force_n,

@@ -54,7 +54,7 @@ pub fn softening(g_f: f64, branch: SofteningBranch) -> Damage {
 pub fn scene(spec: &HourglassSpec, damage: Damage, packing: &Packing) -> Result<Scene> {
     let mut spec = spec.clone();
     spec.bond.damage = damage;
-    Ok(with_load_end(pull_scene(&spec, packing)?, failure_end(TRAVEL)))
+    Ok(with_load_end(pull_scene(&spec, packing)?, failure_end(TRAVEL, None)))
 }
 
 /// One pull and what the check reads from its files.
@@ -255,7 +255,7 @@ mod tests {
         assert!((g_f / e0 - 5.0).abs() < 0.5, "G_f = {} E_0", g_f / e0);
         let bond = BondMaterial { damage: softening(g_f, SofteningBranch::Linear), ..defaults.bond.clone() };
         let spec = HourglassSpec { pull_velocity: RATE, bond, ..defaults };
-        let mut built = with_load_end(spec.scene(), failure_end(3e-4));
+        let mut built = with_load_end(spec.scene(), failure_end(3e-4, None));
         built.name.clone_from(&file.name);
         built.description.clone_from(&file.description);
         assert_eq!(file, built, "data/scenes/hourglass_softening.ron");

@@ -10,18 +10,24 @@ use super::super::hourglass::{POUR_SEEDS, Pull, packing, pull, pull_scene, sigma
 use super::super::result::{Part, Table, Test};
 use crate::Result;
 use grainbond_io::{Chart, HLine, Series, SeriesStyle};
-use grainbond_scene::{Damping, HourglassSpec, LoadEnd, LoadMethod, MassScalingSpec, QuasiStaticSpec, Stage, TimeStep};
+use grainbond_scene::{
+    Damping, HOURGLASS_PARTING, HourglassSpec, LoadEnd, LoadMethod, MassScalingSpec, Parting, QuasiStaticSpec, Stage,
+    TimeStep,
+};
 use serde_json::json;
 
 /// The band of sigma_M's error within which a method gives the converged answer.
 pub const BAND: f64 = 0.02;
 /// The reference: the slowest explicit pull (m/s).
 const REFERENCE_RATE: f64 = 1e-5;
-/// How the residual force after the failure is read: the travel it is averaged over (m), past
-/// the force's last rise above a quarter of the peak's.
+/// How the residual force after the failure is read.
 #[derive(Clone, Copy)]
 struct Window {
+    /// The travel over which the force's rise must stay below a quarter of the peak's (m).
     confirm: f64,
+    /// How the failed sample is then pulled apart, the residual the weight the bonds hang on
+    /// the grip; none: the residual is the mean force over `confirm`.
+    parting: Option<Parting>,
     /// The runs' folder suffix.
     suffix: &'static str,
     name: &'static str,
@@ -29,14 +35,25 @@ struct Window {
     key: &'static str,
 }
 
-/// The scene's own window (`failure_end`), which the tests judge, and (with `--full`) a ten
-/// times longer one:
-/// the parted sample still breaks some 45 um past the peak (pour seed 3), so a 10 um window
-/// holds the last bridges, which a dynamic avalanche and a sequence of equilibria break along
-/// different paths.
+/// The scene's reading (the parted sample's hanging weight), which the tests judge, and (with
+/// `--full`) the mean force over the 10 um after the failure: the parted sample still breaks
+/// bridges up to millimetres past the peak, so that window holds the last of them, which a
+/// dynamic avalanche and a sequence of equilibria break along different paths.
 const WINDOWS: [Window; 2] = [
-    Window { confirm: 1e-5, suffix: "-window10um", name: "10 um (the scene's)", key: "window_10um" },
-    Window { confirm: 1e-4, suffix: "", name: "100 um", key: "window_100um" },
+    Window {
+        confirm: 1e-5,
+        parting: Some(HOURGLASS_PARTING),
+        suffix: "-parted",
+        name: "the weight the parted sample hangs (the scene's)",
+        key: "parted",
+    },
+    Window {
+        confirm: 1e-5,
+        parting: None,
+        suffix: "-window10um",
+        name: "the mean force over 10 um after the failure",
+        key: "window_10um",
+    },
 ];
 /// Local damping of the hang, which brings every method's start to rest.
 const HANG_DAMPING: f64 = 0.7;
@@ -126,7 +143,8 @@ fn scene(
         drop_fraction: 0.25,
         confirm_displacement: window.confirm,
         confirm_time: 3e-3,
-        max_displacement: 1e-3,
+        max_displacement: 5e-3,
+        parting: window.parting,
     };
     let mut scene = with_load_end(pull_scene(&spec, packing)?, until);
     let TimeStep::Fixed(dt) = scene.time_step else {
@@ -153,6 +171,16 @@ fn scene(
     };
     scene.validate()?;
     Ok(scene)
+}
+
+/// The built-in scene of `spec`'s seed from `packing`: its own end of the pull, the parting
+/// included.
+fn builtin_scene(spec: &HourglassSpec, packing: &super::super::hourglass::Packing) -> Result<grainbond_scene::Scene> {
+    let own = spec.scene().stages.into_iter().find_map(|s| match s {
+        Stage::Load(load) => Some(load.until),
+        _ => None,
+    });
+    Ok(with_load_end(pull_scene(spec, packing)?, own.ok_or("the hourglass scene has no Load stage")?))
 }
 
 /// A method's pulls over the seeds, and what they give.
@@ -233,7 +261,7 @@ fn table(points: &[Point], window: Window) -> Result<(Table, serde_json::Value)>
     let reference = reference_of(points)?;
     let mut table = Table::new(
         format!(
-            "The hourglass by method, the residual read over {} (pour seeds {POUR_SEEDS:?}, each hung damped to \
+            "The hourglass by method, the residual: {} (pour seeds {POUR_SEEDS:?}, each hung damped to \
              rest), against the explicit pull at {REFERENCE_RATE:e} m/s; wall time: the pull's run, a mean over \
              the seeds",
             window.name
@@ -298,7 +326,7 @@ struct Frontier {
 fn frontier(points: &[Point], window: Window, metric: Metric) -> Result<Frontier> {
     let reference = reference_of(points)?;
     let error = |p: &Point| metric.of(p) / metric.of(reference) - 1.0;
-    let reading = if metric == Metric::Sigma { format!(" (residual over {})", window.name) } else { String::new() };
+    let reading = if metric == Metric::Sigma { format!(" (residual: {})", window.name) } else { String::new() };
     let mut chart = Chart::new(
         format!("Hourglass: {} error against cost, by method{reading}", metric.name()),
         "wall time of the pull (s)",
@@ -362,7 +390,7 @@ pub fn run(ctx: &Context) -> Result<Part> {
     let mut frontiers = Vec::new();
     for (window, points) in &readings {
         let judging = window.key == judged.key;
-        let stem = if judging { "speed_accuracy_methods" } else { "speed_accuracy_methods_100um" };
+        let stem = if judging { "speed_accuracy_methods" } else { "speed_accuracy_methods_10um" };
         frontiers.push((stem, frontier(points, *window, Metric::Sigma)?, *window, Metric::Sigma));
         if judging {
             // The peak comes before the failure is confirmed: it does not depend on the window.
@@ -373,8 +401,7 @@ pub fn run(ctx: &Context) -> Result<Part> {
     let mut figures = Vec::new();
     let mut notes = Vec::new();
     for (stem, f, window, metric) in &frontiers {
-        let reading =
-            if *metric == Metric::Sigma { format!("; the residual over {}", window.name) } else { String::new() };
+        let reading = if *metric == Metric::Sigma { format!("; the residual: {}", window.name) } else { String::new() };
         let caption = format!(
             "{} error against the wall time of the pull, hourglass, pour seeds {POUR_SEEDS:?}, by method{reading}",
             metric.name()
@@ -401,7 +428,7 @@ pub fn run(ctx: &Context) -> Result<Part> {
         let (quasi, reference) = (&points[finest(points)?], reference_of(points)?);
         for (k, (&s, &r)) in quasi.sigmas.iter().zip(&reference.sigmas).enumerate() {
             let name = format!(
-                "quasi-static sigma_M (increments <= 0.1 um), pour seed {}, residual over {}",
+                "quasi-static sigma_M (increments <= 0.1 um), pour seed {}, residual: {}",
                 POUR_SEEDS[k], window.name
             );
             let against = format!("the explicit pull at {REFERENCE_RATE:e} m/s from the same state, within 3 %");
@@ -413,7 +440,7 @@ pub fn run(ctx: &Context) -> Result<Part> {
             });
         }
         let (name, against) = (
-            format!("wall time of the quasi-static pull (increments <= 0.1 um), residual over {}", window.name),
+            format!("wall time of the quasi-static pull (increments <= 0.1 um), residual: {}", window.name),
             format!("below the explicit pull's at {REFERENCE_RATE:e} m/s"),
         );
         let (expected, measured) = (
@@ -464,6 +491,29 @@ pub fn run(ctx: &Context) -> Result<Part> {
             ));
         }
     }
+    // The main job: the built-in scene as it is (its own pull, rate and parting, its hang not
+    // damped), on each seed, against the reference's sigma_M.
+    let builtin = HourglassSpec::default();
+    for (k, &seed) in POUR_SEEDS.iter().enumerate() {
+        let spec = HourglassSpec { seed, ..builtin.clone() };
+        let q = pull(ctx, &format!("seed{seed}-builtin"), &builtin_scene(&spec, &*packing(ctx, &spec)?)?)?;
+        let reference = reference_of(points)?;
+        tests.push(
+            Test::relative(
+                format!("the built-in scene's sigma_M ({}), pour seed {seed}", q.traction.method),
+                format!(
+                    "the explicit pull at {REFERENCE_RATE:e} m/s from rest, within {} % (its pull took {:.1} s)",
+                    BAND * 100.0,
+                    q.wall_s
+                ),
+                reference.sigmas[k],
+                sigma(&q)?,
+                "kPa",
+                BAND,
+            )
+            .against_engine(),
+        );
+    }
     let (mut tables, mut data) = (Vec::new(), json!({}));
     for (window, points) in &readings {
         let (t, d) = table(points, *window)?;
@@ -472,7 +522,7 @@ pub fn run(ctx: &Context) -> Result<Part> {
     }
     Ok(Part {
         summary: format!(
-            "within {}% of the explicit {REFERENCE_RATE:e} m/s pull, cheapest for sigma_M (residual over {}): {}; \
+            "within {}% of the explicit {REFERENCE_RATE:e} m/s pull, cheapest for sigma_M (residual: {}): {}; \
              for the peak force: {}",
             BAND * 100.0,
             judged.name,
@@ -485,9 +535,12 @@ pub fn run(ctx: &Context) -> Result<Part> {
              damping {HANG_DAMPING}, so that every method starts from the same state at rest; then the upper \
              grip is pulled: explicitly at each rate; explicitly under local damping alpha = 0.7; with the masses \
              scaled (MassScaled, the time step times the square root of the factor); and quasi-statically \
-             (increments of at most the given travel, {MIN_INCREMENT:e} m at least). Every pull ends once the \
-             force has stood below a quarter of its peak's rise over 10 um of travel (the scene's reading, \
-             judged; `--full` reports a 100 um one beside it), the residual force the mean over that travel. Error: the mean \
+             (increments of at most the given travel, {MIN_INCREMENT:e} m at least). Every pull fails once the \
+             force has stood below a quarter of its peak's rise over 10 um of travel; then the grip accelerates \
+             at one g to 0.1 m/s until no bond joins it to the lower grip, and the residual force is the weight \
+             the bonds hang on it (the scene's reading, judged; `--full` reports beside it the pull that ends at \
+             the failure, its residual the mean force over the 10 um). The built-in scene (its own pull, its hang \
+             undamped) is pulled from each seed too, and judged against the reference. Error: the mean \
              over the seeds of sigma_M, and of the peak force, against those of the explicit pull at \
              {REFERENCE_RATE:e} m/s with the same reading; cost: the wall time of the pull's run (bonding, hang, \
              load) as it ran (runs reused from an earlier invocation keep their time; the machine's load \
