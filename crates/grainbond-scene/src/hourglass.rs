@@ -36,7 +36,7 @@ pub fn failure_end(max_displacement: Real, parting: Option<Parting>) -> LoadEnd 
 /// so that the parting adds at most the weight the bonds hang to their load. Measured on pour
 /// seeds 1-3 (docs/model.md section 6): the last bond across the crack breaks 0.5 to 2.3 mm
 /// after the failure, and the weight it leaves hanging is that of pulls at 1e-3 m/s
-/// throughout within 0.01 N, a quarter of a percent of `F_M`.
+/// throughout within 0.016 N, 0.4 % of `F_M`.
 pub const HOURGLASS_PARTING: Parting = Parting { speed: 0.1, acceleration: 9.81 };
 
 /// The travel at which an hourglass pull stops in any case (m): twice the longest parting

@@ -324,6 +324,14 @@ impl Runner<'_> {
             }
             _ => false,
         };
+        // The parting's inertia is the true one: a mass-scaled stage gets its masses back first.
+        let restored_dt = match (&mut self.state.progress, confirmed) {
+            (Progress::Load { unscaled_dt, .. }, true) => unscaled_dt.take(),
+            _ => None,
+        };
+        if let Some(dt) = restored_dt {
+            unscale_masses(world, dt);
+        }
         let parted_weight = match confirmed {
             true => self.part(world, load, &group, &direction, pull_speed, name)?,
             false => None,
@@ -333,22 +341,25 @@ impl Runner<'_> {
         };
         let mut result = curve.result(&load.group, load.section_diameter, &load.until, parted_weight);
         result.hanging_weight_n = world.hanging_weight(&group);
+        // A mass-scaled stage's scale, its masses restored or not (before a parting, or on a
+        // run resumed during it): the inertial number is that of the scaled density.
+        let stage_scale = match load.method {
+            LoadMethod::MassScaled(spec) => (spec.time_step / unscaled_dt.or(restored_dt).unwrap_or(world.dt)).powi(2),
+            _ => 1.0,
+        };
         if dynamic {
             let peak = result.peak_force_n;
-            result.inertial_number = inertial_number(world, &direction, pull_speed, peak, load.section_diameter);
+            let inertia = inertial_number(world, &direction, pull_speed, peak, load.section_diameter);
+            result.inertial_number = inertia.map(|i| i * (stage_scale / world.mass_scale()).sqrt());
         }
         if let Some(dt) = unscaled_dt {
-            // The last step's closing half kick belongs to the scaled masses.
-            world.finish_kick();
-            world.set_mass_scale(1.0);
-            world.dt = dt;
+            unscale_masses(world, dt);
         }
         result.method = match load.method {
             LoadMethod::Explicit => format!("explicit at {pull_speed:e} m/s"),
             LoadMethod::MassScaled(spec) => format!(
                 "explicit at {pull_speed:e} m/s, masses x {:.4e} for a step of {:e} s",
-                (spec.time_step / unscaled_dt.unwrap_or(world.dt)).powi(2),
-                spec.time_step
+                stage_scale, spec.time_step
             ),
             LoadMethod::QuasiStatic(spec) => {
                 format!("quasi-static, increments of {:e} to {:e} m", spec.min_increment, spec.max_increment)
@@ -459,4 +470,12 @@ impl Runner<'_> {
             self.step(world)?;
         }
     }
+}
+
+/// Gives a mass-scaled stage's world its true masses and the time step `dt` back.
+fn unscale_masses(world: &mut World, dt: Real) {
+    // The last step's closing half kick belongs to the scaled masses.
+    world.finish_kick();
+    world.set_mass_scale(1.0);
+    world.dt = dt;
 }
