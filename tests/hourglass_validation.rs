@@ -11,10 +11,12 @@
 //!   clear of the neck (grips) leave every bead within the clearance out of both grips;
 //! - the bonded coordination of the lattice is that of its nearest-neighbour pairs (rumpf).
 
-use grainbond::{RunOutcome, run_scene};
-use grainbond_bond::BondMaterial;
+use grainbond::{Checkpoint, RunControl, RunOutcome, resume, run_scene, run_scene_with};
+use grainbond_bond::{BondMaterial, Damage, FractureEnergy, Softening};
 use grainbond_geom::math::Vector;
-use grainbond_scene::{Diameters, HourglassSpec, LoadEnd, MotionSpec, ParticleSource, ParticleSpec, Scene, Stage};
+use grainbond_scene::{
+    Diameters, HourglassSpec, LoadEnd, MotionSpec, ParticleSource, ParticleSpec, Parting, Scene, Stage,
+};
 
 /// Bead radius (m).
 const A: f64 = 1e-3;
@@ -277,4 +279,71 @@ fn the_bonded_coordination_is_the_lattices() {
         .count();
     let outcome = gripped(&spec);
     assert_eq!(outcome.summary.bonds.as_ref().unwrap().created, pairs);
+}
+
+/// The tiny hourglass pulled until separation: the residual is the weight its bonds hang on
+/// the upper grip once parted, between the grip's own weight and all the beads'; and a run
+/// stopped while it parts resumes to the same bits.
+#[test]
+fn the_tiny_hourglass_parts_and_a_run_stopped_while_parting_resumes_to_the_same_bits() {
+    // Softening bonds keep the halves joined past the failure's confirmation, so that the
+    // sample parts over many steps.
+    let damage =
+        Damage::Softening(Softening { fracture_energy: FractureEnergy::PerBond(1e-4), branch: Default::default() });
+    let spec = HourglassSpec { bond: BondMaterial { damage, ..spec().bond }, ..spec() };
+    let pulled_until = |parting| {
+        let mut scene = scene(&spec);
+        for stage in &mut scene.stages {
+            if let Stage::Load(load) = stage {
+                load.until = LoadEnd::Failure {
+                    drop_fraction: 0.5,
+                    confirm_displacement: 5e-6,
+                    confirm_time: 0.0,
+                    max_displacement: 5e-3,
+                    parting,
+                };
+            }
+        }
+        scene
+    };
+    let (window, parting) = (pulled_until(None), pulled_until(Some(Parting { speed: 0.1, acceleration: 100.0 })));
+    let load_steps = |o: &RunOutcome| o.summary.stages.last().unwrap().steps;
+    let to_failure = run_scene(&window, None).unwrap();
+    let whole = tempfile::tempdir().unwrap();
+    let parted = run_scene(&parting, Some(whole.path())).unwrap();
+    let t = &parted.summary.traction[0];
+    assert!(t.failed, "{t:?}");
+    assert_eq!(t.hanging_weight_n, Some(t.residual_force_n), "parted: {t:?}");
+    let g = 9.81;
+    let weight_of = |members: &[grainbond_geom::ParticleId]| {
+        let w = &parted.world;
+        members.iter().map(|&id| w.particles.mass[w.slot(id).unwrap().index()]).sum::<f64>() * g
+    };
+    let grip = weight_of(&parted.world.group("upper").unwrap().members);
+    let all = parted.world.particles.mass.iter().sum::<f64>() * g;
+    assert!(grip <= t.residual_force_n && t.residual_force_n < all, "{grip} <= {} < {all} N", t.residual_force_n);
+    assert!((t.strength_force_n - (t.peak_force_n - t.residual_force_n)).abs() < 1e-12);
+    // The parting's steps: those of the parted pull's Load stage past the pull to the failure.
+    let (failure, total) = (load_steps(&to_failure), load_steps(&parted));
+    let w = &to_failure.summary.traction[0];
+    assert_eq!(
+        (w.peak_force_n, w.displacement_at_peak_m),
+        (t.peak_force_n, t.displacement_at_peak_m),
+        "the same pull to its failure"
+    );
+    assert!(total > failure + 100, "the parting took {} steps", total - failure);
+    let stop_at = parted.summary.steps - total + failure + (total - failure) / 2;
+
+    let stopped = tempfile::tempdir().unwrap();
+    let control = RunControl { max_steps: Some(stop_at), ..RunControl::default() };
+    run_scene_with(&parting, Some(stopped.path()), &control).unwrap_err();
+    let checkpoint = Checkpoint::read(&stopped.path().join("checkpoint.ron")).unwrap();
+    let resumed = resume(checkpoint, Some(stopped.path())).unwrap();
+    for file in ["series.csv", "broken_bonds.csv"] {
+        let read = |dir: &std::path::Path| std::fs::read(dir.join(file)).unwrap();
+        assert!(read(whole.path()) == read(stopped.path()), "{file} differs");
+    }
+    let r = &resumed.summary.traction[0];
+    assert_eq!((r.residual_force_n, r.peak_force_n, &r.method), (t.residual_force_n, t.peak_force_n, &t.method));
+    assert_eq!(r.inertial_number, t.inertial_number);
 }
