@@ -306,7 +306,8 @@ fn the_tiny_hourglass_parts_and_a_run_stopped_while_parting_resumes_to_the_same_
         }
         scene
     };
-    let (window, parting) = (pulled_until(None), pulled_until(Some(Parting { speed: 0.1, acceleration: 100.0 })));
+    let (window, parting) =
+        (pulled_until(None), pulled_until(Some(Parting { speed: 0.1, acceleration: 100.0, max_travel: 5e-3 })));
     let load_steps = |o: &RunOutcome| o.summary.stages.last().unwrap().steps;
     let to_failure = run_scene(&window, None).unwrap();
     let whole = tempfile::tempdir().unwrap();

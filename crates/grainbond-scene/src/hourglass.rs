@@ -36,12 +36,13 @@ pub fn failure_end(max_displacement: Real, parting: Option<Parting>) -> LoadEnd 
 /// so that the parting adds at most the weight the bonds hang to their load. Measured on pour
 /// seeds 1-3 (docs/model.md section 6): the last bond across the crack breaks 0.5 to 2.3 mm
 /// after the failure, and the weight it leaves hanging is that of pulls at 1e-3 m/s
-/// throughout within 0.016 N, 0.4 % of `F_M`.
-pub const HOURGLASS_PARTING: Parting = Parting { speed: 0.1, acceleration: 9.81 };
+/// throughout within 0.016 N, 0.4 % of `F_M`. The parting stops after 5 mm in any case, twice
+/// the longest measured.
+pub const HOURGLASS_PARTING: Parting = Parting { speed: 0.1, acceleration: 9.81, max_travel: 5e-3 };
 
-/// The travel at which an hourglass pull stops in any case (m): twice the longest parting
-/// measured.
-const MAX_TRAVEL: Real = 5e-3;
+/// The travel at which an hourglass pull stops if the sample has not failed by then (m): the
+/// failures are confirmed after 19 to 330 um at every rate (docs/decisions.md).
+const MAX_TRAVEL: Real = 1e-3;
 
 /// The parameters of an hourglass traction test. Defaults: the paper's Table 1.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -90,7 +90,15 @@ fn stage_steps(scene: &Scene, k: usize, dt: Real) -> Result<Real, RunError> {
         Stage::Settle(settle) => timed_steps(settle.max_time, dt),
         Stage::Hold(hold) => timed_steps(hold.max_time, dt),
         Stage::Load(load) => {
-            // A mass-scaled stage steps at its own time step.
+            // A parting steps at the run's own time step whatever the method: its ramp, then
+            // its travel at its speed at most.
+            let parting = match load.until {
+                LoadEnd::Failure { parting: Some(p), .. } => {
+                    timed_steps(p.speed / p.acceleration + p.max_travel / p.speed, dt)
+                }
+                _ => 0.0,
+            };
+            // A mass-scaled stage pulls at its own time step.
             let dt = match load.method {
                 LoadMethod::MassScaled(spec) => spec.time_step,
                 _ => dt,
@@ -102,9 +110,9 @@ fn stage_steps(scene: &Scene, k: usize, dt: Real) -> Result<Real, RunError> {
                 LoadEnd::Displacement(d) | LoadEnd::Failure { max_displacement: d, .. } => d,
             };
             match driven_speed(scene, k, &load.group) {
-                // A quasi-static stage takes no step of the dynamics.
-                Some(speed) if speed > 0.0 && quasi_static => 0.0,
-                Some(speed) if speed > 0.0 => travel / (speed * dt),
+                // A quasi-static pull takes no step of the dynamics.
+                Some(speed) if speed > 0.0 && quasi_static => parting,
+                Some(speed) if speed > 0.0 => travel / (speed * dt) + parting,
                 _ => {
                     return Err(invalid(
                         scene,

@@ -150,9 +150,9 @@ impl LoadCurve {
         self.parting_from = Some(self.travel);
     }
 
-    /// Whether the parting has begun.
-    pub fn is_parting(&self) -> bool {
-        self.parting_from.is_some()
+    /// The travel at which the parting began (m), once it has.
+    pub fn parting_from(&self) -> Option<Real> {
+        self.parting_from
     }
 
     /// The stage's result, given the weight the bonds hang on the group where the stage parted
@@ -246,7 +246,7 @@ mod tests {
             confirm_displacement: 0.05e-6,
             confirm_time: 0.0,
             max_displacement: 1e-3,
-            parting: Some(grainbond_scene::Parting { speed: 0.1, acceleration: 9.81 }),
+            parting: Some(grainbond_scene::Parting { speed: 0.1, acceleration: 9.81, max_travel: 1e-3 }),
         };
         let mut curve = LoadCurve::default();
         let mut d = 0.0;

@@ -79,7 +79,8 @@ fn a_parted_chain_leaves_the_grip_its_own_weight_as_the_residual() {
             if let grainbond_scene::Stage::Load(load) = stage
                 && let grainbond_scene::LoadEnd::Failure { parting, max_displacement, .. } = &mut load.until
             {
-                *parting = Some(grainbond_scene::Parting { speed: 1e-2, acceleration: 9.81 });
+                *parting =
+                    Some(grainbond_scene::Parting { speed: 1e-2, acceleration: 9.81, max_travel: *max_displacement });
                 travel = *max_displacement;
             }
         }

@@ -279,9 +279,12 @@ fn sample_pull(ctx: &Context, lammps: &Lammps, diameters: Diameters, label: &str
     let mut spec = HourglassSpec { pull_velocity: V, diameters, ..HourglassSpec::default() };
     bpm_bond(&mut spec);
     let scene = if spec.diameters == HourglassSpec::default().diameters {
-        hourglass::pull_scene(&spec, &*hourglass::packing(ctx, &spec)?)?
+        hourglass::with_load_end(
+            hourglass::pull_scene(&spec, &*hourglass::packing(ctx, &spec)?)?,
+            hourglass::unparted_end(V),
+        )
     } else {
-        let mut whole = hourglass::with_load_end(spec.scene(), hourglass::load_end(V));
+        let mut whole = hourglass::with_load_end(spec.scene(), hourglass::unparted_end(V));
         whole.output = hourglass::quiet_output();
         whole
     };
@@ -416,7 +419,10 @@ fn corrected_radii_pull(ctx: &Context) -> Result<TractionResult> {
     let mut spec = HourglassSpec { pull_velocity: V, ..HourglassSpec::default() };
     bpm_bond(&mut spec);
     spec.bond.contact_point = ContactPoint::CorrectedRadii;
-    let scene = hourglass::pull_scene(&spec, &*hourglass::packing(ctx, &spec)?)?;
+    let scene = hourglass::with_load_end(
+        hourglass::pull_scene(&spec, &*hourglass::packing(ctx, &spec)?)?,
+        hourglass::unparted_end(V),
+    );
     Ok(hourglass::shared_pull(ctx, &pull_label("built-in", &spec), &scene)?.traction.clone())
 }
 

@@ -16,8 +16,8 @@ use grainbond::{Checkpoint, ProgressMode, RunControl, RunOutcome, TractionResult
 use grainbond_bond::BrokenCounts;
 use grainbond_io::{Chart, HLine, PvdCollection, Series, SeriesStyle};
 use grainbond_scene::{
-    HourglassSpec, LoadEnd, LoadStage, MotionSpec, OutputSettings, ParticleSource, ParticleSpec, Probe, Record, Scene,
-    Stage, failure_end,
+    HOURGLASS_PARTING, HourglassSpec, LoadEnd, LoadStage, MotionSpec, OutputSettings, ParticleSource, ParticleSpec,
+    Probe, Record, Scene, Stage, failure_end,
 };
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -47,9 +47,15 @@ pub const QUASI_STATIC_TOLERANCE: f64 = 0.05;
 /// at the quasi-static rate.
 const FIGURE6_INTERVAL: f64 = 1e-3;
 
-/// How the validation's pulls at `v` (m/s) end: on the scene's failure (`failure_end`), with the
-/// travel limited to [`max_travel`].
+/// How the validation's pulls at `v` (m/s) end: on the scene's failure (`failure_end`), the
+/// travel to it limited to [`max_travel`], then parted as the built-in scene parts.
 pub fn load_end(v: f64) -> LoadEnd {
+    failure_end(max_travel(v), Some(HOURGLASS_PARTING))
+}
+
+/// [`load_end`] without the parting, for a code that cannot part the sample (LAMMPS): the
+/// residual is the mean force after the failure.
+pub fn unparted_end(v: f64) -> LoadEnd {
     failure_end(max_travel(v), None)
 }
 

@@ -165,10 +165,10 @@ pub enum LoadEnd {
     /// Once the sample has failed: the force's rise above its value at the first step (the
     /// load the grip carries at rest, e.g. the weight hanging on it) stayed below
     /// `drop_fraction` of the peak's rise over `confirm_displacement` of further travel and
-    /// `confirm_time` of simulated time; or at `max_displacement` in any case. With `parting`,
-    /// the failed sample is then pulled apart: the stage ends once no chain of intact bonds
-    /// joins the group to a held particle, and the residual force is the weight the bonds
-    /// hang on the group.
+    /// `confirm_time` of simulated time; or at `max_displacement` without a failure. With
+    /// `parting`, the failed sample is then pulled apart: the stage ends once no chain of
+    /// intact bonds joins the group to a held particle, and the residual force is the weight
+    /// the bonds hang on the group.
     Failure {
         /// Fraction of the peak's rise below which the sample counts as failed.
         drop_fraction: Real,
@@ -178,7 +178,7 @@ pub enum LoadEnd {
         /// ringing for longer than the pull takes to cover `confirm_displacement`.
         #[serde(default)]
         confirm_time: Real,
-        /// Travel at which the stage ends in any case (m), the parting's included.
+        /// Travel at which the stage ends if the failure is not confirmed by then (m).
         max_displacement: Real,
         /// How the failed sample is pulled apart; none: the stage ends at the failure, and the
         /// residual is the mean force since the force last stood above the failure fraction.
@@ -189,8 +189,9 @@ pub enum LoadEnd {
 
 /// The parting of a failed sample (docs/model.md section 6, The residual force): the group
 /// accelerates from its pull speed to `speed` and keeps it until the bonds no longer join it to
-/// the held particles. The peak is over by then, so the parting may be fast; the acceleration
-/// bounds the inertial load it adds to the bonds, `acceleration / g` times the weight they hang.
+/// the held particles, or until it has travelled `max_travel` since the failure. The peak is
+/// over by then, so the parting may be fast; the acceleration bounds the inertial load it adds
+/// to the bonds, `acceleration / g` times the weight they hang.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Parting {
@@ -198,6 +199,9 @@ pub struct Parting {
     pub speed: Real,
     /// Its acceleration up to that speed (m/s^2).
     pub acceleration: Real,
+    /// The most it travels from the failure's confirmation (m): a sample not parted by then
+    /// ends the stage with a warning, its residual the mean force since the failure.
+    pub max_travel: Real,
 }
 
 /// Drive a group and measure its pulling force (docs/model.md section 6).

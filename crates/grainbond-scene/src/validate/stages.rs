@@ -140,6 +140,7 @@ fn check_load(load: &LoadStage, at: &str, groups: &[(&str, bool)]) -> Checked {
                 let at = format!("{until}.parting");
                 in_range(&format!("{at}.speed"), parting.speed, Range::above(0.0, MAX_SPEED, "m/s"))?;
                 in_range(&format!("{at}.acceleration"), parting.acceleration, Range::above(0.0, MAX_GRAVITY, "m/s^2"))?;
+                in_range(&format!("{at}.max_travel"), parting.max_travel, LENGTH)?;
             }
         }
     }

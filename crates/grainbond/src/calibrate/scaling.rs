@@ -138,10 +138,11 @@ pub fn at_strength(scene: &Scene, c: f64) -> Result<Scene, SceneError> {
             LoadEnd::Failure { confirm_displacement, max_displacement, parting, .. } => {
                 *confirm_displacement *= scale;
                 *max_displacement *= scale;
-                // The parting's speed and acceleration go with the pull's clock.
+                // The parting's speed, acceleration and travel go with the pull's clock.
                 if let Some(parting) = parting {
                     parting.speed *= scale;
                     parting.acceleration *= scale;
+                    parting.max_travel *= scale;
                 }
             }
             LoadEnd::Displacement(travel) => *travel *= scale,
@@ -192,8 +193,8 @@ mod tests {
             drop_fraction: 0.25,
             confirm_displacement: 1e-5 * scale,
             confirm_time: 3e-3,
-            max_displacement: 5e-3 * scale,
-            parting: Some(Parting { speed: 0.1 * scale, acceleration: 9.81 * scale }),
+            max_displacement: 1e-3 * scale,
+            parting: Some(Parting { speed: 0.1 * scale, acceleration: 9.81 * scale, max_travel: 5e-3 * scale }),
         };
         assert_eq!(stage.until, end);
         let bond = scaled.materials["glass"].bond.as_ref().unwrap();

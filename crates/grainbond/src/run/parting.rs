@@ -34,7 +34,7 @@ impl PartingStart {
 impl Runner<'_> {
     /// Parts the failed sample of Load stage `load` (module docs), its group driven along
     /// `direction` at `pull_speed` so far; returns the weight the bonds hang on the group once
-    /// parted, none if the stage's travel ran out first. The group is driven at `pull_speed`
+    /// parted, none if the parting's travel ran out first. The group is driven at `pull_speed`
     /// again at the end.
     pub(super) fn part(
         &mut self,
@@ -45,7 +45,7 @@ impl Runner<'_> {
         pull_speed: Real,
         name: &str,
     ) -> Result<Option<Real>, RunError> {
-        let LoadEnd::Failure { max_displacement, parting: Some(parting), .. } = load.until else {
+        let LoadEnd::Failure { parting: Some(parting), .. } = load.until else {
             return Ok(None);
         };
         let Progress::Load { curve, parting: began, .. } = &mut self.state.progress else {
@@ -70,7 +70,7 @@ impl Runner<'_> {
                     break Some(weight);
                 }
             }
-            if displacement >= max_displacement {
+            if displacement - curve.parting_from().unwrap_or(displacement) >= parting.max_travel {
                 break None;
             }
             let speed = began.speed(&parting, world.time);
@@ -91,7 +91,7 @@ mod tests {
 
     #[test]
     fn the_parting_speed_rises_at_its_acceleration_to_its_speed() {
-        let parting = Parting { speed: 0.1, acceleration: 9.81 };
+        let parting = Parting { speed: 0.1, acceleration: 9.81, max_travel: 5e-3 };
         let start = PartingStart { time: 1.0, pull_speed: 1e-3 };
         assert_eq!(start.speed(&parting, 1.0), 1e-3);
         assert!((start.speed(&parting, 1.005) - (1e-3 + 9.81 * 0.005)).abs() < 1e-12);

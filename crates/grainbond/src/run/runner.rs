@@ -320,7 +320,7 @@ impl Runner<'_> {
         // The pull ended on the failure's confirmation unless at its travel limit.
         let confirmed = match (&self.state.progress, &load.until) {
             (Progress::Load { curve, .. }, LoadEnd::Failure { max_displacement, .. }) => {
-                curve.is_parting() || curve.travel() < *max_displacement
+                curve.parting_from().is_some() || curve.travel() < *max_displacement
             }
             _ => false,
         };
@@ -384,14 +384,15 @@ impl Runner<'_> {
             (None, Some(w)) => format!(", parted: the bonds hang {w:.4} N on `{}`", load.group),
             (None, None) => format!(", bonds still join `{}` to the held particles", load.group),
         });
-        if let LoadEnd::Failure { max_displacement, parting: Some(_), .. } = load.until
+        if let LoadEnd::Failure { parting: Some(parting), .. } = load.until
             && confirmed
             && parted_weight.is_none()
         {
             self.state.warnings.push(format!(
-                "{name}: not parted at max_displacement = {max_displacement:e} m: bonds still join `{}` to the held \
-                 particles, and the residual {:.4} N is the mean force after the failure, which holds their load (a \
-                 larger max_displacement parts the sample)",
+                "{name}: not parted after parting.max_travel = {:e} m: bonds still join `{}` to the held particles, and \
+                 the residual {:.4} N is the mean force after the failure, which holds their load (a larger max_travel \
+                 parts the sample)",
+                parting.max_travel,
                 load.group, result.residual_force_n
             ));
         }
