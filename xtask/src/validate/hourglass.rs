@@ -16,8 +16,8 @@ use grainbond::{Checkpoint, ProgressMode, RunControl, RunOutcome, TractionResult
 use grainbond_bond::BrokenCounts;
 use grainbond_io::{Chart, HLine, PvdCollection, Series, SeriesStyle};
 use grainbond_scene::{
-    HOURGLASS_PARTING, HourglassSpec, LoadEnd, LoadStage, MotionSpec, OutputSettings, ParticleSource, ParticleSpec,
-    Probe, Record, Scene, Stage, failure_end,
+    HOURGLASS_PARTING, HourglassSpec, LoadEnd, LoadMethod, LoadStage, MotionSpec, OutputSettings, ParticleSource,
+    ParticleSpec, Probe, Record, Scene, Stage, failure_end,
 };
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -82,7 +82,7 @@ pub type Packings = RefCell<BTreeMap<u64, Rc<Packing>>>;
 
 /// Version of the stored `Pull` record: raise it when what `pull_from` derives changes, so that
 /// older records are not reused.
-const PULL_RECORD: u32 = 3;
+const PULL_RECORD: u32 = 4;
 
 /// What one pull gave.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -255,13 +255,34 @@ fn pull_from(outcome: &RunOutcome, scene: &Scene) -> Result<Pull> {
     let stages = &outcome.summary.stages;
     let load = stages.iter().position(|r| r.stage.ends_with("(Load)")).ok_or("no load stage report")?;
     let load_start = if load == 0 { 0.0 } else { stages[load - 1].end_time_s };
-    let speed = traction.displacement_m / (stages[load].end_time_s - load_start).max(f64::MIN_POSITIVE);
-    // Stopped at the travel limit: there, and the force's rise above its value at the first step
-    // was still above the drop fraction of the peak's rise within the confirmation window (its
-    // travel, or the travel of its time at the pull's constant speed, whichever is longer).
+    // The pull's speed: that of the last grip driven before the load stage.
+    let speed = scene
+        .stages
+        .iter()
+        .filter_map(|s| match s {
+            Stage::Assign(a) => match a.motion {
+                Some(MotionSpec::Driven(v)) => Some(v.norm()),
+                _ => None,
+            },
+            _ => None,
+        })
+        .next_back()
+        .ok_or("the pull drives no grip")?;
+    // Stopped at the travel limit: within a step's travel of it (a parted sample travels on
+    // past it), and the force's rise above its value at the first step was still above the drop
+    // fraction of the peak's rise within the confirmation window (its travel, or the travel of
+    // its time at the pull's speed, whichever is longer).
     let baseline = curve.force.first().copied().unwrap_or(0.0);
+    let dt = scene.stages.iter().find_map(|s| match s {
+        Stage::Load(LoadStage { method: LoadMethod::MassScaled(m), .. }) => Some(m.time_step),
+        _ => None,
+    });
+    let step_travel = speed * dt.unwrap_or(outcome.summary.time_step_s);
     let at_travel_limit = end.is_some_and(|(drop, confirm, confirm_time, max)| {
         let travel = traction.displacement_m;
+        if travel > max + step_travel + 2e-8 {
+            return false;
+        }
         let last_above = curve
             .displacement
             .iter()

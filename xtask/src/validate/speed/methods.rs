@@ -21,6 +21,8 @@ pub const BAND: f64 = 0.02;
 /// The band of sigma_M within which the quasi-static solver must meet the reference on every
 /// seed.
 const SOLVER_BAND: f64 = 0.03;
+/// The band of the peak force within which it must meet the reference on every seed.
+const SOLVER_PEAK_BAND: f64 = 0.015;
 /// The reference: the slowest explicit pull (m/s).
 const REFERENCE_RATE: f64 = 1e-5;
 /// How the residual force after the failure is read.
@@ -381,12 +383,16 @@ fn frontier(points: &[Point], window: Window, metric: Metric) -> Result<Frontier
     Ok(Frontier { chart, failures, cheapest })
 }
 
-/// The quasi-static setting the tests judge: the cheapest whose sigma_M lies within
-/// [`SOLVER_BAND`] of the reference's on every seed; the finest where none does (the tests then
-/// fail on it).
+/// The quasi-static setting the tests judge: the cheapest whose sigma_M and peak force lie
+/// within [`SOLVER_BAND`] and [`SOLVER_PEAK_BAND`] of the reference's on every seed; the finest
+/// where none does (the tests then fail on it).
 fn solver_setting<'a>(points: &'a [Point], reference: &Point) -> Result<&'a Point> {
     let solver: Vec<&Point> = points.iter().filter(|p| p.method.family() == "quasi-static").collect();
-    let within = |p: &&&Point| p.sigmas.iter().zip(&reference.sigmas).all(|(s, r)| (s / r - 1.0).abs() <= SOLVER_BAND);
+    let near = |a: &[f64], b: &[f64], band: f64| a.iter().zip(b).all(|(x, y)| (x / y - 1.0).abs() <= band);
+    let peaks = |p: &Point| p.pulls.iter().map(|q| q.traction.peak_force_n).collect::<Vec<_>>();
+    let within = |p: &&&Point| {
+        near(&p.sigmas, &reference.sigmas, SOLVER_BAND) && near(&peaks(p), &peaks(reference), SOLVER_PEAK_BAND)
+    };
     let cheapest = solver.iter().filter(within).min_by(|a, b| a.wall().total_cmp(&b.wall()));
     Ok(*cheapest.or(solver.first()).ok_or("no quasi-static pull")?)
 }
@@ -438,7 +444,10 @@ pub fn run(ctx: &Context) -> Result<Part> {
         for (k, (&s, &r)) in quasi.sigmas.iter().zip(&reference.sigmas).enumerate() {
             let name =
                 format!("quasi-static sigma_M ({setting}), pour seed {}, residual: {}", POUR_SEEDS[k], window.name);
-            let against = format!("the explicit pull at {REFERENCE_RATE:e} m/s from the same state, within 3 %");
+            let against = format!(
+                "the explicit pull at {REFERENCE_RATE:e} m/s from the same state, within {} %",
+                SOLVER_BAND * 100.0
+            );
             // The scene's reading is judged; the other is reported beside it.
             tests.push(if is_judged {
                 Test::relative(name, against, r, s, "kPa", SOLVER_BAND).against_engine()
@@ -466,11 +475,14 @@ pub fn run(ctx: &Context) -> Result<Part> {
         tests.push(
             Test::relative(
                 format!("quasi-static peak force ({}), pour seed {}", quasi.method.setting(), POUR_SEEDS[k]),
-                format!("the explicit pull at {REFERENCE_RATE:e} m/s from the same state, within 1.5 %"),
+                format!(
+                    "the explicit pull at {REFERENCE_RATE:e} m/s from the same state, within {} %",
+                    SOLVER_PEAK_BAND * 100.0
+                ),
                 r.traction.peak_force_n,
                 q.traction.peak_force_n,
                 "N",
-                0.015,
+                SOLVER_PEAK_BAND,
             )
             .against_engine(),
         );
