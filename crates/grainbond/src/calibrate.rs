@@ -8,8 +8,9 @@
 //! docs/model.md 4), and one `Load` stage after it with a `section_diameter`, whose group an
 //! `Assign` stage between the two drives ([`at_strength`]). At strength C the thresholds follow
 //! C, the stiffness stays, and the pull is scaled by C/C0 (C0 the scene's own strength): the
-//! `Driven` velocities those Assign stages set, and the Load end's travels (its
-//! `confirm_displacement` and `max_displacement`, or its `Displacement`).
+//! `Driven` velocities those Assign stages set, the Load end's travels (its
+//! `confirm_displacement` and `max_displacement`, or its `Displacement`) and its parting's
+//! speed, acceleration and travel.
 //!
 //! A bond of strength C breaks after C/k of stretch, and a pull at v loads it in C/(k v): a
 //! pull at C is the pull at C0 seen in units of C/C0 when its rate and its travels are scaled

@@ -467,7 +467,9 @@ pub fn describe(spec: &HourglassSpec) -> String {
          within {} mm of the lower cone held, of the upper one driven, walls removed, 10 ms of relaxation, then the \
          pull until the force's rise above its value at rest stays below 25 % of the peak's over 10 um of travel and 3 ms, \
          or at most the travel of 0.1 s of pulling, between 150 um and the scene's 1 mm (1 mm would take hours \
-         at the slow rates; see `max_travel` in xtask/src/validate/hourglass.rs); sigma_M = (peak - residual)/(pi/4 D^2), dt = {:e} s. One pour per \
+         at the slow rates; see `max_travel` in xtask/src/validate/hourglass.rs), then on at up to 0.1 m/s (one g) \
+         until no bond joins the grips, within 5 mm; sigma_M = (peak - residual)/(pi/4 D^2), the residual the \
+         weight the bonds then hang on the upper grip, dt = {:e} s. One pour per \
          seed is reused for every pull (module documentation of `xtask/src/validate/hourglass.rs`).",
         spec.bead_count(),
         spec.neck_diameter * 1e3,

@@ -110,8 +110,9 @@ pub fn scene_strength(scene: &Scene) -> Result<f64, SceneError> {
 
 /// `scene` with the Bond stage material's strength `c` (N, its `d_mean` kept) and, scaled by
 /// `c` over the scene's own strength, the `Driven` velocities of the Assign stages between
-/// the Bond stage and the Load stage and the Load end's travels (`confirm_displacement` and
-/// `max_displacement`, or the `Displacement`; a `Time` and `confirm_time` stay). Refused, naming
+/// the Bond stage and the Load stage, the Load end's travels (`confirm_displacement` and
+/// `max_displacement`, or the `Displacement`; a `Time` and `confirm_time` stay) and its
+/// parting's speed, acceleration and travel. Refused, naming
 /// the field, where the scene has not one Bond stage whose material's thresholds are
 /// `FromStrength`, one Load stage after it with a `section_diameter`, and that stage's group
 /// driven by one of those Assign stages; or where `c` is not a positive strength.
