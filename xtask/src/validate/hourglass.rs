@@ -848,6 +848,44 @@ mod tests {
         assert_eq!(max_travel(1e-5), 1.5e-4);
     }
 
+    /// The quasi-static pull of the checks is the built-in scene from its settled packing: the
+    /// same stages, the parting included, but for the pour and the travel limit to the failure,
+    /// which no pull reaches; so `grainbond calibrate` of the built-in scene finds the
+    /// `calibration` check's C.
+    #[test]
+    fn the_quasi_static_pull_is_the_built_in_scene_after_its_pour() {
+        let spec = HourglassSpec { pull_velocity: QUASI_STATIC, ..HourglassSpec::default() };
+        assert_eq!(spec, HourglassSpec::default());
+        let bead = ParticleSpec {
+            position: grainbond_geom::math::Vector::new(0.0, 0.0, 0.04),
+            radius: 2e-3,
+            material: "glass".into(),
+            velocity: grainbond_geom::math::Vector::zeros(),
+            spin: grainbond_geom::math::Vector::zeros(),
+            motion: MotionSpec::Free,
+        };
+        let packing = Packing { particles: vec![bead], note: String::new() };
+        let mut pulled = pull_scene(&spec, &packing).unwrap();
+        let mut builtin = spec.scene();
+        assert!(matches!(builtin.stages.remove(0), Stage::Settle(_)));
+        let with_limit = |until: &LoadEnd, max_displacement: f64| match until.clone() {
+            LoadEnd::Failure { drop_fraction, confirm_displacement, confirm_time, parting, .. } => {
+                LoadEnd::Failure { drop_fraction, confirm_displacement, confirm_time, max_displacement, parting }
+            }
+            other => panic!("not a Failure end: {other:?}"),
+        };
+        for stage in &mut pulled.stages {
+            if let Stage::Load(load) = stage {
+                assert_eq!(load.until, with_limit(&load.until, max_travel(QUASI_STATIC)));
+                assert!(matches!(load.until, LoadEnd::Failure { parting: Some(HOURGLASS_PARTING), .. }));
+                load.until = with_limit(&load.until, 1e-3);
+            }
+        }
+        (pulled.particles, pulled.output) = (builtin.particles.clone(), builtin.output.clone());
+        pulled.set_source(builtin.source());
+        assert_eq!(pulled, builtin);
+    }
+
     #[test]
     fn figure6_takes_the_frame_before_the_peak_and_the_last() {
         let run = std::env::temp_dir().join(format!("grainbond-figure6-{}", std::process::id()));
