@@ -85,8 +85,9 @@ fn the_built_in_scene_passes_check_on_the_main_jobs_bonds() {
     let bonded = &report.verdicts[1];
     assert_eq!(bonded.bonds, 2709, "the main job creates 2,709 bonds");
     assert!(!bonded.estimated && bonded.dt <= bonded.limit);
-    // At most: the pour's 1.5 s and the pull's 5 mm at 1 mm/s.
-    assert!(report.steps > 5e4 && report.steps < 1.2e6, "{} steps", report.steps);
+    // At most: the pour's 1.5 s, the hang's 10 ms, the pull's 1 mm at 1 mm/s and the parting's
+    // ramp to 0.1 m/s at one g and 5 mm: 4.59e5 steps of 5.6e-6 s.
+    assert!(report.steps > 5e4 && report.steps < 4.6e5, "{} steps", report.steps);
     assert!(report.wall_time_s.is_finite() && report.wall_time_s > 0.0);
 }
 

@@ -166,4 +166,22 @@ impl Scene {
     pub fn material_names(&self) -> Vec<&str> {
         self.materials.keys().map(String::as_str).collect()
     }
+
+    /// The speed (m/s) at which the group `group` is driven when stage `k` begins, as the
+    /// `Assign` stages before it set it; `None` if none drives it.
+    pub fn driven_speed(&self, k: usize, group: &str) -> Option<Real> {
+        let mut speed = None;
+        for stage in &self.stages[..k] {
+            if let Stage::Assign(assign) = stage
+                && assign.group == group
+            {
+                match assign.motion {
+                    Some(MotionSpec::Driven(v)) => speed = Some(v.norm()),
+                    Some(MotionSpec::Fixed | MotionSpec::Free) => speed = None,
+                    None => {}
+                }
+            }
+        }
+        speed
+    }
 }

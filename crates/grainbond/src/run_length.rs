@@ -54,24 +54,6 @@ pub fn stage_name(k: usize, stage: &Stage) -> String {
     format!("stages[{k}] ({kind})")
 }
 
-/// The speed (m/s) at which the group `group` is driven when stage `k` begins, as the
-/// scene's `Assign` stages before it set it; `None` if none drives it.
-fn driven_speed(scene: &Scene, k: usize, group: &str) -> Option<Real> {
-    let mut speed = None;
-    for stage in &scene.stages[..k] {
-        if let Stage::Assign(assign) = stage
-            && assign.group == group
-        {
-            match assign.motion {
-                Some(MotionSpec::Driven(v)) => speed = Some(v.norm()),
-                Some(MotionSpec::Fixed | MotionSpec::Free) => speed = None,
-                None => {}
-            }
-        }
-    }
-    speed
-}
-
 fn invalid(scene: &Scene, field: String, reason: String) -> RunError {
     SceneError::Invalid { file: scene.source().to_string(), field, reason }.into()
 }
@@ -109,7 +91,7 @@ fn stage_steps(scene: &Scene, k: usize, dt: Real) -> Result<Real, RunError> {
                 LoadEnd::Time(t) => return Ok(timed_steps(t, dt)),
                 LoadEnd::Displacement(d) | LoadEnd::Failure { max_displacement: d, .. } => d,
             };
-            match driven_speed(scene, k, &load.group) {
+            match scene.driven_speed(k, &load.group) {
                 // A quasi-static pull takes no step of the dynamics.
                 Some(speed) if speed > 0.0 && quasi_static => parting,
                 Some(speed) if speed > 0.0 => travel / (speed * dt) + parting,

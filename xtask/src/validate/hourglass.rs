@@ -16,8 +16,8 @@ use grainbond::{Checkpoint, ProgressMode, RunControl, RunOutcome, TractionResult
 use grainbond_bond::BrokenCounts;
 use grainbond_io::{Chart, HLine, PvdCollection, Series, SeriesStyle};
 use grainbond_scene::{
-    HOURGLASS_PARTING, HourglassSpec, LoadEnd, LoadMethod, LoadStage, MotionSpec, OutputSettings, ParticleSource,
-    ParticleSpec, Probe, Record, Scene, Stage, failure_end,
+    HOURGLASS_PARTING, HourglassSpec, LoadEnd, LoadMethod, MotionSpec, OutputSettings, ParticleSource, ParticleSpec,
+    Probe, Record, Scene, Stage, failure_end,
 };
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -242,42 +242,38 @@ pub fn quiet_output() -> OutputSettings {
 
 fn pull_from(outcome: &RunOutcome, scene: &Scene) -> Result<Pull> {
     let traction = outcome.summary.traction.first().ok_or("the pull has no load stage result")?.clone();
-    let end = scene.stages.iter().find_map(|s| match s {
-        Stage::Load(LoadStage {
-            until: LoadEnd::Failure { drop_fraction, confirm_displacement, confirm_time, max_displacement, .. },
-            ..
-        }) => Some((*drop_fraction, *confirm_displacement, *confirm_time, *max_displacement)),
+    let (k, pulled) = scene
+        .stages
+        .iter()
+        .enumerate()
+        .find_map(|(k, s)| match s {
+            Stage::Load(load) => Some((k, load)),
+            _ => None,
+        })
+        .ok_or("the pull has no load stage")?;
+    let end = match pulled.until {
+        LoadEnd::Failure { drop_fraction, confirm_displacement, confirm_time, max_displacement, .. } => {
+            Some((drop_fraction, confirm_displacement, confirm_time, max_displacement))
+        }
         _ => None,
-    });
+    };
     let bonds = outcome.summary.bonds.as_ref().ok_or("the pull created no bonds")?;
     let curve = outcome.curves.first().ok_or("no load curve")?;
     // The load stage starts where the stage before it ended.
     let stages = &outcome.summary.stages;
     let load = stages.iter().position(|r| r.stage.ends_with("(Load)")).ok_or("no load stage report")?;
     let load_start = if load == 0 { 0.0 } else { stages[load - 1].end_time_s };
-    // The pull's speed: that of the last grip driven before the load stage.
-    let speed = scene
-        .stages
-        .iter()
-        .filter_map(|s| match s {
-            Stage::Assign(a) => match a.motion {
-                Some(MotionSpec::Driven(v)) => Some(v.norm()),
-                _ => None,
-            },
-            _ => None,
-        })
-        .next_back()
-        .ok_or("the pull drives no grip")?;
+    let speed = scene.driven_speed(k, &pulled.group).ok_or("the load stage's group is not driven")?;
     // Stopped at the travel limit: within a step's travel of it (a parted sample travels on
     // past it), and the force's rise above its value at the first step was still above the drop
     // fraction of the peak's rise within the confirmation window (its travel, or the travel of
     // its time at the pull's speed, whichever is longer).
     let baseline = curve.force.first().copied().unwrap_or(0.0);
-    let dt = scene.stages.iter().find_map(|s| match s {
-        Stage::Load(LoadStage { method: LoadMethod::MassScaled(m), .. }) => Some(m.time_step),
-        _ => None,
-    });
-    let step_travel = speed * dt.unwrap_or(outcome.summary.time_step_s);
+    let dt = match pulled.method {
+        LoadMethod::MassScaled(m) => m.time_step,
+        _ => outcome.summary.time_step_s,
+    };
+    let step_travel = speed * dt;
     let at_travel_limit = end.is_some_and(|(drop, confirm, confirm_time, max)| {
         let travel = traction.displacement_m;
         if travel > max + step_travel + 2e-8 {

@@ -64,8 +64,9 @@ impl Runner<'_> {
             };
             let displacement = (world.group_displacement(group) - *origin).dot(direction);
             curve.push(displacement, world.time - *start, world.group_force(group).dot(direction), None);
-            if intact_when_judged != Some(intact(world)) {
-                intact_when_judged = Some(intact(world));
+            let intact_now = Some(intact(world));
+            if intact_when_judged != intact_now {
+                intact_when_judged = intact_now;
                 if let Some(weight) = world.hanging_weight(group) {
                     break Some(weight);
                 }

@@ -340,7 +340,7 @@ impl Runner<'_> {
             return Err(mismatched(self.scene, name));
         };
         let mut result = curve.result(&load.group, load.section_diameter, &load.until, parted_weight);
-        result.hanging_weight_n = world.hanging_weight(&group);
+        result.hanging_weight_n = parted_weight.or_else(|| world.hanging_weight(&group));
         // A mass-scaled stage's scale, its masses restored or not (before a parting, or on a
         // run resumed during it): the inertial number is that of the scaled density.
         let stage_scale = match load.method {

@@ -148,7 +148,7 @@ fn scene(
         drop_fraction: 0.25,
         confirm_displacement: window.confirm,
         confirm_time: 3e-3,
-        max_displacement: 5e-3,
+        max_displacement: 1e-3,
         parting: window.parting,
     };
     let mut scene = with_load_end(pull_scene(&spec, packing)?, until);
@@ -468,24 +468,25 @@ pub fn run(ctx: &Context) -> Result<Part> {
         } else {
             Test::info(name, against, expected, measured)
         });
-    }
-    let reference = reference_of(points)?;
-    let quasi = solver_setting(points, reference)?;
-    for (k, (q, r)) in quasi.pulls.iter().zip(&reference.pulls).enumerate() {
-        tests.push(
-            Test::relative(
-                format!("quasi-static peak force ({}), pour seed {}", quasi.method.setting(), POUR_SEEDS[k]),
-                format!(
-                    "the explicit pull at {REFERENCE_RATE:e} m/s from the same state, within {} %",
-                    SOLVER_PEAK_BAND * 100.0
-                ),
-                r.traction.peak_force_n,
-                q.traction.peak_force_n,
-                "N",
-                SOLVER_PEAK_BAND,
-            )
-            .against_engine(),
-        );
+        // The peak comes before the failure: it does not depend on the reading, judged once.
+        if is_judged {
+            for (k, (q, r)) in quasi.pulls.iter().zip(&reference.pulls).enumerate() {
+                tests.push(
+                    Test::relative(
+                        format!("quasi-static peak force ({setting}), pour seed {}", POUR_SEEDS[k]),
+                        format!(
+                            "the explicit pull at {REFERENCE_RATE:e} m/s from the same state, within {} %",
+                            SOLVER_PEAK_BAND * 100.0
+                        ),
+                        r.traction.peak_force_n,
+                        q.traction.peak_force_n,
+                        "N",
+                        SOLVER_PEAK_BAND,
+                    )
+                    .against_engine(),
+                );
+            }
+        }
     }
     // Mass scaling by s is the inertia of a pull sqrt(s) times faster: beside that pull.
     for p in points.iter().filter(|p| p.method.family() == "mass scaling") {
@@ -513,11 +514,10 @@ pub fn run(ctx: &Context) -> Result<Part> {
     }
     // The main job: the built-in scene as it is (its own pull, rate and parting, its hang not
     // damped), on each seed, against the reference's sigma_M.
-    let builtin = HourglassSpec::default();
+    let (builtin, reference) = (HourglassSpec::default(), reference_of(points)?);
     for (k, &seed) in POUR_SEEDS.iter().enumerate() {
         let spec = HourglassSpec { seed, ..builtin.clone() };
         let q = pull(ctx, &format!("seed{seed}-main-job"), &builtin_scene(&spec, &*packing(ctx, &spec)?)?)?;
-        let reference = reference_of(points)?;
         tests.push(
             Test::relative(
                 format!("the built-in scene's sigma_M ({}), pour seed {seed}", q.traction.method),
