@@ -136,29 +136,39 @@ impl NetworkStiffness {
         let (i, j) = (interaction.i, interaction.j);
         let zero = Vector::zeros();
         // (translation of i, rotation of i, translation of j, rotation of j) of each term.
-        let mut terms =
-            vec![(k.normal, [n, zero, -n, zero]), (k.torsion * g.reduced_radius.powi(2), [zero, n, zero, -n])];
-        for t in [t1, t2] {
+        let [shear_1, shear_2] = [t1, t2].map(|t| {
             let arm = t.cross(&n);
-            terms.push((k.tangential, [t, arm * g.corrected_radius_i, -t, arm * g.corrected_radius_j]));
-            terms.push((k.rolling * g.reduced_radius * g.reduced_corrected_radius, [zero, t, zero, -t]));
-        }
+            (k.tangential, [t, arm * g.corrected_radius_i, -t, arm * g.corrected_radius_j])
+        });
+        let [bending_1, bending_2] =
+            [t1, t2].map(|t| (k.rolling * g.reduced_radius * g.reduced_corrected_radius, [zero, t, zero, -t]));
+        let terms = [
+            (k.normal, [n, zero, -n, zero]),
+            (k.torsion * g.reduced_radius.powi(2), [zero, n, zero, -n]),
+            shear_1,
+            bending_1,
+            shear_2,
+            bending_2,
+        ];
         // The interaction's 12 local degrees of freedom (the four blocks' three axes): global
         // index and scale, `None` where the particle has none.
-        let local: Vec<Option<(usize, Real)>> = [(Some(i), 0), (Some(i), 1), (j, 0), (j, 1)]
-            .into_iter()
-            .flat_map(|(particle, rotation)| {
-                let block =
-                    particle.and_then(|p| self.first[p].map(|first| (first + 3 * rotation, self.scale[p][rotation])));
-                (0..3).map(move |axis| block.map(|(first, scale)| (first + axis, scale)))
-            })
-            .collect();
+        let mut local = [None; 12];
+        for (block, (particle, rotation)) in [(Some(i), 0), (Some(i), 1), (j, 0), (j, 1)].into_iter().enumerate() {
+            let first =
+                particle.and_then(|p| self.first[p].map(|first| (first + 3 * rotation, self.scale[p][rotation])));
+            for axis in 0..3 {
+                local[3 * block + axis] = first.map(|(first, scale)| (first + axis, scale));
+            }
+        }
         // Summed over the terms first: one entry per pair of local degrees of freedom.
         let mut block = [[0.0; 12]; 12];
         for (c, b) in terms.into_iter().filter(|&(c, _)| c > 0.0) {
-            let b: Vec<Real> = b.iter().flat_map(|v| [v.x, v.y, v.z]).collect();
-            for (row, &u) in b.iter().enumerate().filter(|&(_, &u)| u != 0.0) {
-                for (col, &v) in b.iter().enumerate().filter(|&(_, &v)| v != 0.0) {
+            let mut flat = [0.0; 12];
+            for (axes, v) in flat.chunks_exact_mut(3).zip(b) {
+                axes.copy_from_slice(v.as_slice());
+            }
+            for (row, &u) in flat.iter().enumerate().filter(|&(_, &u)| u != 0.0) {
+                for (col, &v) in flat.iter().enumerate().filter(|&(_, &v)| v != 0.0) {
                     block[row][col] += c * u * v;
                 }
             }
@@ -186,6 +196,11 @@ impl NetworkStiffness {
                 self.entries.push(Triplet::new(k, k, value * scale * scale));
             }
         }
+    }
+
+    /// The entries in the order they were added, duplicates not yet summed.
+    pub(crate) fn entries(&self) -> &[Triplet<usize, usize, Real>] {
+        &self.entries
     }
 
     /// The assembled sparse matrix (duplicate entries summed).

@@ -60,6 +60,7 @@ mod critical_exact;
 mod damping;
 mod motion;
 mod tangent;
+mod tangent_pattern;
 mod verlet;
 
 pub use anderson::Anderson;
@@ -68,4 +69,5 @@ pub use critical_exact::{DENSE_DOF, Interaction, NetworkStiffness, time_step_of}
 pub use damping::{Damping, damp};
 pub use motion::{Motion, Motions};
 pub use tangent::Tangent;
+pub use tangent_pattern::TangentPattern;
 pub use verlet::{drift, kick, kick_drift_predict};

@@ -2,9 +2,11 @@
 //! the plain stiffness `K` of the network ([`NetworkStiffness::tangent`]) factorised by faer's
 //! sparse Cholesky decomposition `K = L L^T`, then solved for the correction `du` that cancels
 //! an out-of-balance force: `K du = R`. `K` is symmetric positive definite where every moving
-//! particle is held, through springs, by a particle that does not move.
+//! particle is held, through springs, by a particle that does not move. Only the lower
+//! triangle is read, laid out in a [`TangentPattern`] whose symbolic analysis serves every
+//! matrix it holds.
 
-use crate::NetworkStiffness;
+use crate::{NetworkStiffness, TangentPattern};
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::Llt;
 use faer::{Col, Side};
@@ -39,11 +41,25 @@ impl Tangent {
     /// The Cholesky factorisation of `stiffness`; `None` where it is not positive definite (a
     /// particle or a group of them free to move without loading a spring) or not finite.
     pub fn factorize(stiffness: &NetworkStiffness) -> Option<Self> {
-        let matrix = stiffness.matrix();
-        if matrix.val().iter().any(|v| !v.is_finite()) {
+        Self::factorize_in(stiffness, &mut TangentPattern::new(stiffness, &[]))
+    }
+
+    /// The Cholesky factorisation of `stiffness` laid out in `pattern`, whose symbolic
+    /// analysis it reuses, the pattern widened first where an entry lies outside it; `None`
+    /// where it is not positive definite or not finite.
+    pub fn factorize_in(stiffness: &NetworkStiffness, pattern: &mut TangentPattern) -> Option<Self> {
+        let values = match pattern.values(stiffness) {
+            Some(values) => values,
+            None => {
+                *pattern = pattern.widened(stiffness);
+                pattern.values(stiffness)?
+            }
+        };
+        if values.iter().any(|v| !v.is_finite()) {
             return None;
         }
-        let llt = matrix.sp_cholesky(Side::Lower).ok()?;
+        let analysis = pattern.analysis()?.clone();
+        let llt = Llt::try_new_with_symbolic(analysis, pattern.matrix(&values), Side::Lower).ok()?;
         Some(Self { llt, dimension: stiffness.dimension() })
     }
 

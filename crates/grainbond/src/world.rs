@@ -37,7 +37,7 @@ use crate::particles::Particles;
 use grainbond_contact::{ContactHistory, PreparedMaterial};
 use grainbond_geom::math::{Real, Vector};
 use grainbond_geom::{PairForces, ParticleId, spheres_touch};
-use grainbond_integrate::{Damping, Motion, damp, kick, kick_drift_predict};
+use grainbond_integrate::{Damping, Motion, TangentPattern, damp, kick, kick_drift_predict};
 use grainbond_neighbor::VerletList;
 use grainbond_scene::Region;
 use ids::{IdIndex, id_of};
@@ -147,6 +147,10 @@ pub struct World {
     /// [`World::quasi_static_increment`]).
     #[serde(skip)]
     holding_bonds: bool,
+    /// The sparsity pattern of the last quasi-static equilibrium's tangent, kept for the next
+    /// increment to reuse where it has the same blocks ([`World::quasi_static_increment`]).
+    #[serde(skip)]
+    tangent_pattern: Option<TangentPattern>,
     /// The factor on every particle's true mass and moment of inertia ([`World::set_mass_scale`]);
     /// written only where it is not 1, so other checkpoints read as before.
     #[serde(default = "unit_mass_scale", skip_serializing_if = "is_unit_mass_scale")]

@@ -91,6 +91,7 @@ impl World {
             damping: Damping::default(),
             kick_pending: false,
             holding_bonds: false,
+            tangent_pattern: None,
             mass_scale: 1.0,
         };
         for (name, members) in scene.imported_groups() {

@@ -11,7 +11,12 @@
 //! `K du = R` with the out-of-balance force `R` and `K` the tangent stiffness of the network
 //! ([`NetworkStiffness::tangent`], faer's sparse Cholesky), factorised again only where a
 //! contact has closed or opened since it was built (a contact that opens a second time stays
-//! in: at the edge it would flip at every iteration). `K` leaves out the sliding of contacts
+//! in: at the edge it would flip at every iteration). Its sparsity pattern holds every pair of
+//! particles within [`PATTERN_GAP`] of touching at the increment's start, so that a contact
+//! closing changes the values only: faer's symbolic analysis of the pattern serves every
+//! factorisation of the increment and of the next ones, as long as their patterns have the
+//! same blocks (the pattern is a function of the state where an increment starts, so a run
+//! resumed from a checkpoint factorises to the same bits). `K` leaves out the sliding of contacts
 //! and the geometric stiffness of the preload, so the iteration is a modified Newton one: it
 //! converges linearly, slowly where a sliding contact is the stiffest spring of a mode.
 //!
@@ -29,7 +34,8 @@ use super::{World, id_of};
 use grainbond_bond::BondOutcome;
 use grainbond_geom::ParticleId;
 use grainbond_geom::math::{Real, Vector};
-use grainbond_integrate::{Anderson, Interaction, Motion, NetworkStiffness, Tangent};
+use grainbond_integrate::{Anderson, Interaction, Motion, NetworkStiffness, Tangent, TangentPattern};
+use grainbond_neighbor::linked_cell_pairs;
 use std::collections::BTreeMap;
 
 /// The nominal duration (s) of the step through which a trial state's springs stretch by its
@@ -41,6 +47,11 @@ const ANDERSON_DEPTH: usize = 5;
 
 /// The tangent's floor on every degree of freedom, relative to the stiffest spring.
 const REGULARIZATION: Real = 1e-6;
+
+/// The gap within which a pair of particles belongs to the tangent's sparsity pattern
+/// (module docs), relative to the smallest radius: a contact that closes within an increment
+/// was nearer than that at its start, or the pattern is widened for it.
+pub const PATTERN_GAP: Real = 0.05;
 
 /// How an equilibrium is sought.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -111,6 +122,8 @@ pub struct BondYield {
 /// gives, and the interactions it was built on.
 struct Linearised {
     stiffness: NetworkStiffness,
+    /// Where `stiffness` lies, with the pairs near enough to touch within the increment.
+    pattern: TangentPattern,
     /// `None` without degrees of freedom.
     solver: Option<Tangent>,
     /// The largest out-of-balance force accepted (N).
@@ -130,9 +143,20 @@ fn key(s: &Interaction) -> Key {
 }
 
 impl Linearised {
-    /// The tangent of `world` over the particles that are `moving`.
-    fn of(world: &World, moving: &[bool], settings: &QuasiStaticSettings) -> Result<Self, QuasiStaticError> {
-        Self::over(world, world.interactions(), moving, settings)
+    /// The tangent of `world` over the particles that are `moving`, in the pattern of its
+    /// near pairs, or in `kept` where that has the same blocks.
+    fn of(
+        world: &World,
+        moving: &[bool],
+        settings: &QuasiStaticSettings,
+        kept: Option<TangentPattern>,
+    ) -> Result<Self, QuasiStaticError> {
+        let interactions = world.interactions();
+        let mut stiffness = NetworkStiffness::tangent(moving);
+        interactions.iter().for_each(|s| stiffness.add(s));
+        let pattern = TangentPattern::new(&stiffness, &world.near_pairs());
+        let pattern = kept.filter(|kept| kept.has_blocks_of(&pattern)).unwrap_or(pattern);
+        Self::over(world, interactions, moving, settings, pattern)
     }
 
     /// The tangent that follows the network to `interactions` in `world` (and true), or `self`
@@ -162,7 +186,7 @@ impl Linearised {
             }
         }
         let openings = std::mem::take(&mut self.openings);
-        Ok((Self { openings, ..Self::over(world, interactions, moving, settings)? }, true))
+        Ok((Self { openings, ..Self::over(world, interactions, moving, settings, self.pattern)? }, true))
     }
 
     fn over(
@@ -170,6 +194,7 @@ impl Linearised {
         interactions: Vec<Interaction>,
         moving: &[bool],
         settings: &QuasiStaticSettings,
+        mut pattern: TangentPattern,
     ) -> Result<Self, QuasiStaticError> {
         let mut stiffness = NetworkStiffness::tangent(moving);
         interactions.iter().for_each(|s| stiffness.add(s));
@@ -186,12 +211,12 @@ impl Linearised {
         let dof = stiffness.dimension();
         let solver = match dof {
             0 => None,
-            _ => Some(Tangent::factorize(&stiffness).ok_or(QuasiStaticError::Singular { dof })?),
+            _ => Some(Tangent::factorize_in(&stiffness, &mut pattern).ok_or(QuasiStaticError::Singular { dof })?),
         };
         let tolerance = settings.tolerance * stiffest * settings.length;
         let mut touching: Vec<Key> = interactions.iter().map(key).collect();
         touching.sort();
-        Ok(Self { stiffness, solver, tolerance, interactions, touching, openings: BTreeMap::new() })
+        Ok(Self { stiffness, pattern, solver, tolerance, interactions, touching, openings: BTreeMap::new() })
     }
 }
 
@@ -208,7 +233,8 @@ impl World {
         self.finish_kick();
         let held_loose = self.hold_loose_particles();
         let moving: Vec<bool> = self.particles.motion.iter().map(|m| *m == Motion::Free).collect();
-        let mut tangent = Linearised::of(self, &moving, settings)?;
+        let kept = self.tangent_pattern.take();
+        let mut tangent = Linearised::of(self, &moving, settings, kept)?;
         let mut u = vec![0.0; tangent.stiffness.dimension()];
         let mut worst = (Real::INFINITY, 0);
         let mut anderson = Anderson::new(ANDERSON_DEPTH);
@@ -218,6 +244,7 @@ impl World {
             worst = (largest, at);
             if largest <= tangent.tolerance {
                 *self = trial;
+                self.tangent_pattern = Some(tangent.pattern);
                 self.come_to_rest(duration);
                 return Ok(QuasiStaticSolve { iterations: iteration, residual: largest, held_loose });
             }
@@ -236,6 +263,15 @@ impl World {
             particle: id_of(&self.ids, worst.1),
             tolerance: tangent.tolerance,
         })
+    }
+
+    /// The pairs of particles within [`PATTERN_GAP`] of touching.
+    fn near_pairs(&self) -> Vec<(usize, usize)> {
+        let p = &self.particles;
+        let gap = PATTERN_GAP * p.radius.iter().copied().fold(Real::INFINITY, Real::min);
+        let mut pairs = Vec::new();
+        linked_cell_pairs(&p.position, &p.radius, gap, &mut pairs);
+        pairs.into_iter().map(|[i, j]| (i as usize, j as usize)).collect()
     }
 
     /// The yield function of every intact bond at the present state, in store order.
