@@ -4,7 +4,8 @@
 use crate::InvalidParameter;
 use crate::math::{Real, Vector};
 use crate::pair::PairGeometry;
-use crate::{sphere_cone, sphere_cylinder, sphere_plane};
+use crate::sphere_axisymmetric::{Reach, cone_contact, cylinder_contact};
+use crate::sphere_plane;
 use serde::{Deserialize, Serialize};
 
 /// An infinite plane through `point`; particles live on the side `normal` points to.
@@ -85,9 +86,21 @@ impl Wall {
     pub fn sphere_contact(&self, x: Vector, a: Real) -> Option<WallContact> {
         match self {
             Wall::Plane(plane) => Some(sphere_plane(x, a, plane)),
-            Wall::Cylinder(cylinder) => sphere_cylinder(x, a, cylinder),
-            Wall::Cone(cone) => sphere_cone(x, a, cone),
+            Wall::Cylinder(cylinder) => cylinder_contact(x, a, cylinder, Reach::Any),
+            Wall::Cone(cone) => cone_contact(x, a, cone, Reach::Any),
         }
+    }
+
+    /// The contact of a sphere that overlaps this wall, bitwise that of
+    /// [`sphere_contact`](Self::sphere_contact); `None` where they are apart (or it is
+    /// undefined), which a curved wall tells without measuring the gap.
+    pub fn sphere_touching(&self, x: Vector, a: Real) -> Option<WallContact> {
+        let contact = match self {
+            Wall::Plane(plane) => Some(sphere_plane(x, a, plane)),
+            Wall::Cylinder(cylinder) => cylinder_contact(x, a, cylinder, Reach::Touching),
+            Wall::Cone(cone) => cone_contact(x, a, cone, Reach::Touching),
+        };
+        contact.filter(|c| c.overlap > 0.0)
     }
 
     /// Moves the wall rigidly by `dx` (a wall driven at a prescribed velocity).
@@ -219,5 +232,54 @@ mod tests {
         assert!(error.field == "radius" && error.value.contains("NaN"), "{error}");
         let error = cylinder(1.0, Vector::new(0.0, f64::NAN, 0.0)).validate().unwrap_err();
         assert!(error.field == "origin" && error.value.contains("NaN"), "{error}");
+    }
+
+    /// Asked only whether it touches, every wall answers as its full contact does, for
+    /// spheres on the faces, beyond the rims, through the wall, and at the touching distance
+    /// to the ulp.
+    #[test]
+    fn a_touching_contact_is_the_full_one_and_a_clear_sphere_none() {
+        let axis = Vector::new(0.3, -0.2, 0.9).normalize();
+        let walls = [
+            cone(axis, 1.0),
+            Wall::Cone(Cone {
+                origin: Vector::new(0.1, 0.2, 0.3),
+                axis,
+                s0: -0.5,
+                r0: 0.2,
+                s1: 0.5,
+                r1: 0.8,
+                side: Side::Outside,
+            }),
+            Wall::Cylinder(Cylinder {
+                origin: Vector::zeros(),
+                axis,
+                radius: 0.6,
+                extent: Some((0.0, 1.0)),
+                side: Side::Inside,
+            }),
+            Wall::Cylinder(Cylinder { origin: Vector::zeros(), axis, radius: 0.6, extent: None, side: Side::Outside }),
+            plane(axis),
+        ];
+        let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut uniform = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as Real / (1u64 << 53) as Real
+        };
+        let (mut touching, mut clear) = (0, 0);
+        for wall in &walls {
+            for _ in 0..4000 {
+                let x = Vector::new(uniform(), uniform(), uniform()) * 3.0 - Vector::repeat(1.5);
+                let Some(gap) = wall.sphere_contact(x, 0.0).map(|c| -c.overlap) else { continue };
+                for a in [0.05, 0.3, 1.0, gap.abs(), gap.abs().next_up(), gap.abs().next_down(), 2.0 * gap.abs()] {
+                    let full = wall.sphere_contact(x, a).filter(|c| c.overlap > 0.0);
+                    assert_eq!(wall.sphere_touching(x, a), full, "{wall:?} at {x:?}, radius {a}");
+                    if full.is_some() { touching += 1 } else { clear += 1 }
+                }
+            }
+        }
+        assert!(touching > 1000 && clear > 1000, "{touching} touching, {clear} clear");
     }
 }

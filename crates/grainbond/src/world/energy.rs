@@ -26,7 +26,7 @@ impl World {
         }
         for wall in &self.walls {
             for i in 0..p.len() {
-                if let Some(g) = wall.shape.sphere_contact(p.position[i], p.radius[i]).filter(|g| g.overlap > 0.0) {
+                if let Some(g) = wall.shape.sphere_touching(p.position[i], p.radius[i]) {
                     let m = self.contact[p.material[i] * self.material_count + wall.material].material();
                     energy += m.normal_energy(p.radius[i], None, &g);
                 }

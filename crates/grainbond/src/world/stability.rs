@@ -148,9 +148,7 @@ impl World {
         }
         for wall in &self.walls {
             for i in 0..p.len() {
-                if let Some(geometry) =
-                    wall.shape.sphere_contact(p.position[i], p.radius[i]).filter(|c| c.overlap > 0.0)
-                {
+                if let Some(geometry) = wall.shape.sphere_touching(p.position[i], p.radius[i]) {
                     let m = self.contact[p.material[i] * self.material_count + wall.material].material();
                     all.push(Interaction { i, j: None, springs: contact_springs(m, p.radius[i], None), geometry });
                 }
@@ -182,7 +180,7 @@ impl World {
         }
         for wall in &self.walls {
             for (i, zi) in z.iter_mut().enumerate() {
-                if wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|c| c.overlap > 0.0) {
+                if wall.shape.sphere_touching(p.position[i], p.radius[i]).is_some() {
                     *zi += 1;
                 }
             }

@@ -107,8 +107,7 @@ impl World {
         }
         for (w, wall) in self.walls.iter().enumerate() {
             for i in (0..p.len()).filter(|&i| inside[i]) {
-                let Some(geometry) = wall.shape.sphere_contact(p.position[i], p.radius[i]).filter(|g| g.overlap > 0.0)
-                else {
+                let Some(geometry) = wall.shape.sphere_touching(p.position[i], p.radius[i]) else {
                     continue;
                 };
                 let kinematics = geometry.kinematics(p.velocity[i], p.spin[i], wall.velocity, Vector::zeros());

@@ -110,7 +110,7 @@ impl World {
     fn wall_contact_response(&self, w: usize, normal: Vector) -> ContactResponse {
         let (p, wall) = (&self.particles, &self.walls[w]);
         (0..p.len())
-            .filter(|&i| wall.shape.sphere_contact(p.position[i], p.radius[i]).is_some_and(|g| g.overlap > 0.0))
+            .filter(|&i| wall.shape.sphere_touching(p.position[i], p.radius[i]).is_some())
             .map(|i| {
                 let material = &self.contact[p.material[i] * self.material_count + wall.material];
                 let params = material.pair_parameters(p.radius[i], None, p.mass[i]);

@@ -62,9 +62,9 @@ fn particle_walls(pass: &WallPass, i: usize, histories: &mut [ContactHistory], o
     let mut touching = 0;
     for ((wall, history), out) in walls.iter().zip(histories).zip(outs) {
         *out = PairForces::default();
-        let geometry = match wall.shape.sphere_contact(p.position[i], p.radius[i]) {
-            Some(g) if g.overlap > 0.0 => g,
-            _ => {
+        let geometry = match wall.shape.sphere_touching(p.position[i], p.radius[i]) {
+            Some(g) => g,
+            None => {
                 forget(history);
                 continue;
             }
