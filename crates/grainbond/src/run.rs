@@ -280,6 +280,31 @@ pub fn resume_with(checkpoint: Checkpoint, out: Option<&Path>, control: &RunCont
     finish(&scene, execution, out, Some(from))
 }
 
+/// Runs the stages before `until` into `out` and writes `checkpoint.ron` there once they are
+/// done: from `checkpoint` where given (the run stopped on its way there), else afresh from
+/// `scene`. Later runs start from that checkpoint (a study's shared pour).
+pub(crate) fn run_stages_before(
+    scene: &Scene,
+    checkpoint: Option<Checkpoint>,
+    until: usize,
+    out: &Path,
+    control: &RunControl,
+) -> Result<(), RunError> {
+    let execution = match checkpoint {
+        Some(Checkpoint { scene, mut world, runner, .. }) => {
+            world.restore();
+            execute(&scene, world, runner, Some(out), control, Start::Resumed, until)?
+        }
+        None => {
+            let world = World::from_scene(scene)?;
+            check_probes(scene, &world)?;
+            let state = fresh_state(scene, &world);
+            execute(scene, world, state, Some(out), control, Start::Fresh, until)?
+        }
+    };
+    execution.result
+}
+
 /// Runs `scene`'s stages before `until` on `world`, fresh from its scene, without outputs: the
 /// world where it got to and how it ended (`check`'s dry run).
 pub(crate) fn dry_run(
@@ -318,7 +343,8 @@ struct Execution {
 /// the pool every one of them is queued into it and waited for through a lock (the 1,351-bead
 /// hourglass on 2 cores: pour 12.6 s against 10.2 s, 71,600 steps of pull 14.1 s against
 /// 11.7 s). Once the last stage is done, the final row is recorded and the final checkpoint
-/// written. Fails only where the run cannot begin (its output folder).
+/// written; a run that stops before the last stage writes its checkpoint there (into `out`, if
+/// given). Fails only where the run cannot begin (its output folder).
 fn execute(
     scene: &Scene,
     world: World,
@@ -389,6 +415,8 @@ fn execute_in_pool(
         if result.is_ok() && scene.output.final_checkpoint {
             result = runner.write_checkpoint(&world);
         }
+    } else if result.is_ok() {
+        result = runner.write_checkpoint(&world);
     }
     Ok(Execution {
         world,

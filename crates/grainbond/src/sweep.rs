@@ -52,6 +52,7 @@ mod grid;
 mod json;
 mod path;
 mod plots;
+mod pour;
 mod resolve;
 mod table;
 mod tree;

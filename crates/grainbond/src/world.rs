@@ -104,9 +104,12 @@ pub struct World {
     pairs: PairList,
     /// Contact histories against walls, `wall_histories[i * walls + w]`.
     wall_histories: Vec<ContactHistory>,
-    #[serde(skip)]
+    /// The velocities and spins the last step predicted for the velocity-dependent forces:
+    /// kept, since a force evaluation between steps (bonding at a stage's start) reads them.
+    /// Empty in a checkpoint written without them: the velocities stand in.
+    #[serde(default)]
     predicted_velocity: Vec<Vector>,
-    #[serde(skip)]
+    #[serde(default)]
     predicted_spin: Vec<Vector>,
     /// The Verlet skin (m).
     skin: Real,
@@ -193,8 +196,11 @@ impl World {
     pub fn restore(&mut self) {
         self.index_ids();
         self.neighbors = VerletList::new(self.skin);
-        self.predicted_velocity = self.particles.velocity.clone();
-        self.predicted_spin = self.particles.spin.clone();
+        let n = self.particles.len();
+        if self.predicted_velocity.len() != n || self.predicted_spin.len() != n {
+            self.predicted_velocity = self.particles.velocity.clone();
+            self.predicted_spin = self.particles.spin.clone();
+        }
         self.update_neighbors(None);
         self.rebuild_bond_table();
     }

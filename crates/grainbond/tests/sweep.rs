@@ -239,3 +239,45 @@ fn the_command_line_sweeps_and_refuses_with_a_reason() {
     assert!(csv.starts_with("run,C,k_s,status,") && csv.contains("\nC=0.42,0.42,5e7,ok,"), "{csv}");
     assert!(out.path().join("sweep.ron").is_file() && out.path().join("runs/C=0.3/scene.ron").is_file());
 }
+
+/// A small bonded cylinder poured, settled and compressed to failure (its first two stages
+/// are the pour that runs of one seed share).
+fn poured_cylinder() -> Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/shared_pour.ron");
+    Scene::from_file(&path).unwrap()
+}
+
+#[test]
+fn runs_of_one_seed_share_one_pour_to_the_same_bits_as_runs_alone() {
+    let scene = poured_cylinder();
+    let sweep = Sweep::new(&scene, Path::new("."), &[axis("C", &["0.3", "0.6"])], Some(&[1, 2])).unwrap();
+    let out = tempfile::tempdir().unwrap();
+    let report = sweep.run(out.path(), &quiet(2)).unwrap();
+    assert!(report.runs.iter().all(|r| r.status == RunStatus::Done), "{:?}", report.runs);
+    // One pour a seed, whatever the bond strength.
+    assert_eq!(std::fs::read_dir(out.path().join("pours")).unwrap().count(), 2);
+    // The pour alone: its stages of the scene, the seed's steps.
+    let pour_steps = |seed: u64| {
+        let mut pour = sweep.runs().iter().find(|r| r.seed == Some(seed)).unwrap().scene.clone();
+        pour.stages.truncate(2);
+        grainbond::run_scene(&pour, None).unwrap().summary.steps as f64
+    };
+    let steps = [pour_steps(1), pour_steps(2)];
+    assert_ne!(steps[0], steps[1], "the seeds pour alike");
+    let mut peaks = Vec::new();
+    for (run, record) in sweep.runs().iter().zip(&report.runs) {
+        let seed = run.seed.unwrap() as usize;
+        assert_eq!(record.number("resumed_from_step"), Some(steps[seed - 1]), "{}", run.name);
+        let alone = tempfile::tempdir().unwrap();
+        grainbond::run_scene(&run.scene, Some(alone.path())).unwrap();
+        let dir = out.path().join("runs").join(&run.name);
+        for file in ["series.csv", "broken_bonds.csv", "stress_strain.csv"] {
+            let (shared, own) =
+                (std::fs::read(dir.join(file)).unwrap(), std::fs::read(alone.path().join(file)).unwrap());
+            assert!(shared == own, "{}/{file} differs from the run alone", run.name);
+        }
+        peaks.push(record.number("compression.peak_stress_pa").unwrap());
+    }
+    // The later stages are each run's own: the stronger bonds hold a higher peak.
+    assert!(peaks[0] < peaks[2] && peaks[1] < peaks[3], "peak stresses {peaks:?}");
+}

@@ -71,14 +71,36 @@ impl Checkpoint {
             return Err(invalid("format", reason));
         }
         checkpoint.scene.set_source(format!("{file} (its scene)"));
-        checkpoint.scene.validate()?;
-        checkpoint.world.check_against(&checkpoint.scene).map_err(|(field, reason)| invalid(&field, reason))?;
-        checkpoint.world.index_ids();
-        checkpoint.check_runner().map_err(|(field, reason)| invalid(&field, reason))?;
+        checkpoint.checked(file)
+    }
+
+    /// The checkpoint with `scene` in place of its own, checked against it as
+    /// [`Checkpoint::from_ron`] checks (`file` names it in errors): a run of `scene` goes on
+    /// from here. Meant for a scene whose stages so far are the checkpoint's own, and that
+    /// differs only in what they do not read (a study's runs from their shared pour).
+    pub(crate) fn with_scene(self, scene: Scene, file: &str) -> Result<Checkpoint, RunError> {
+        Checkpoint { scene, ..self }.checked(file)
+    }
+
+    /// Where the run stands: the index of the stage in progress (the stages before it done).
+    pub(crate) fn stage(&self) -> usize {
+        self.runner.stage
+    }
+
+    /// Checks the scene, the world against it (counts, materials, ids, groups, walls,
+    /// interactions, a finite state) and where the run stands.
+    fn checked(mut self, file: &str) -> Result<Checkpoint, RunError> {
+        let invalid = |field: &str, reason: String| -> RunError {
+            grainbond_scene::SceneError::Invalid { file: file.to_string(), field: field.to_string(), reason }.into()
+        };
+        self.scene.validate()?;
+        self.world.check_against(&self.scene).map_err(|(field, reason)| invalid(&field, reason))?;
+        self.world.index_ids();
+        self.check_runner().map_err(|(field, reason)| invalid(&field, reason))?;
         // The stability limit was judged where the run judges it; a resumed run goes on as
         // the uninterrupted one would.
-        checkpoint.world.check_length(&checkpoint.scene, checkpoint.runner.stage)?;
-        Ok(checkpoint)
+        self.world.check_length(&self.scene, self.runner.stage)?;
+        Ok(self)
     }
 
     /// Checks where the run stands against its scene and world.

@@ -131,8 +131,11 @@ pub(crate) fn stopped(options: &StudyOptions) -> Option<usize> {
 }
 
 /// Runs `runs` into `out/runs/`, `options.jobs` at once, each alone on a one-thread pool, the
-/// complete ones skipped; returns their records in the order of `runs`.
+/// complete ones skipped, each from its shared pour ([`super::pour`]) where it has one; returns
+/// their records in the order of `runs`.
 pub(crate) fn run_all(runs: &[SweepRun], out: &Path, options: &StudyOptions) -> Vec<RunRecord> {
+    let incomplete: Vec<&SweepRun> = runs.iter().filter(|run| completion(out, run).is_none()).collect();
+    super::pour::pour_all(&incomplete, out, options);
     let jobs = options.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from));
     // Plain threads, each taking the next run: a rayon worker waiting on another pool would
     // take up more runs meanwhile, beyond `jobs`.
@@ -190,7 +193,7 @@ fn run_one(run: &SweepRun, out: &Path, options: &StudyOptions) -> RunRecord {
             if options.progress {
                 eprintln!("  {}: running", run.name);
             }
-            (execute(run, &dir, options).unwrap_or_else(|e| RunStatus::Incomplete(e.to_string())), true)
+            (execute(run, out, &dir, options).unwrap_or_else(|e| RunStatus::Incomplete(e.to_string())), true)
         }
     };
     // Read exactly: serde_json's float reader may miss the last bit.
@@ -199,8 +202,9 @@ fn run_one(run: &SweepRun, out: &Path, options: &StudyOptions) -> RunRecord {
 }
 
 /// Runs `run` in `dir` on a pool of one thread: from its checkpoint where `dir` holds one of
-/// the same scene, else afresh; marks it complete unless it was stopped or could not write.
-fn execute(run: &SweepRun, dir: &Path, options: &StudyOptions) -> Result<RunStatus, SweepError> {
+/// the same scene, else from its pour where the study folder `out` holds it done, else afresh;
+/// marks it complete unless it was stopped or could not write.
+fn execute(run: &SweepRun, out: &Path, dir: &Path, options: &StudyOptions) -> Result<RunStatus, SweepError> {
     std::fs::create_dir_all(dir).map_err(|source| grainbond_io::IoError::Io { path: dir.to_path_buf(), source })?;
     remove_temporaries(dir)?;
     let control = RunControl {
@@ -210,7 +214,7 @@ fn execute(run: &SweepRun, dir: &Path, options: &StudyOptions) -> Result<RunStat
         max_steps: None,
     };
     let checkpoint = dir.join("checkpoint.ron");
-    let resumable = checkpoint
+    let mut resumable = checkpoint
         .is_file()
         .then(|| Checkpoint::read(&checkpoint).ok())
         .flatten()
@@ -218,6 +222,11 @@ fn execute(run: &SweepRun, dir: &Path, options: &StudyOptions) -> Result<RunStat
     if resumable.is_none() {
         remove_run_outputs(dir)?;
         grainbond_io::write_atomically(&dir.join(SCENE), |w| w.write_all(run.text.as_bytes()))?;
+        // A pour that does not serve leaves the run to pour on its own, to the same bits.
+        resumable = super::pour::start_from_pour(run, out, dir).ok().flatten();
+        if resumable.is_none() {
+            remove_run_outputs(dir)?;
+        }
     }
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().map_err(|e| SweepError::Threads(e.to_string()))?;
     let result = one.install(|| match resumable {

@@ -165,7 +165,7 @@ pub(crate) fn prepare<D: Definition>(out: &Path, definition: &D, force: bool) ->
         Some(Err(e)) => Some(format!("its {} is not a definition this build reads ({e})", D::FILE)),
         None => {
             let present: Vec<&str> =
-                ["runs"].into_iter().chain(STUDY_FILES).filter(|name| out.join(name).exists()).collect();
+                ["runs", "pours"].into_iter().chain(STUDY_FILES).filter(|name| out.join(name).exists()).collect();
             (!present.is_empty()).then(|| format!("holds a study's files ({}) but no {}", present.join(", "), D::FILE))
         }
     };
@@ -186,7 +186,7 @@ pub(crate) fn prepare<D: Definition>(out: &Path, definition: &D, force: bool) ->
 }
 
 /// Removes what a study writes in `out`: every run folder's outputs (grainbond's own files,
-/// its scene and completion record), the plots, the definitions and tables ([`STUDY_FILES`]);
+/// its scene and completion record), the shared pours' outputs, the plots, the definitions and tables ([`STUDY_FILES`]);
 /// folders left empty.
 fn remove_study_files(out: &Path) -> Result<(), SweepError> {
     let io = |path: &Path| {
@@ -207,6 +207,17 @@ fn remove_study_files(out: &Path) -> Result<(), SweepError> {
             remove_if_empty(&dir)?;
         }
         remove_if_empty(&runs)?;
+    }
+    let pours = out.join("pours");
+    if pours.is_dir() {
+        for entry in std::fs::read_dir(&pours).map_err(io(&pours))? {
+            let dir = entry.map_err(io(&pours))?.path();
+            if dir.is_dir() {
+                crate::remove_run_outputs(&dir)?;
+                remove_if_empty(&dir)?;
+            }
+        }
+        remove_if_empty(&pours)?;
     }
     let plots = out.join("plots");
     if plots.is_dir() {

@@ -136,6 +136,17 @@ impl World {
         if let Some((name, len)) = lengths.iter().find(|(_, len)| *len != n) {
             return Err(refuse(format!("world.particles.{name}"), format!("has {len} entries, `position` {n}")));
         }
+        for (name, predicted) in
+            [("predicted_velocity", &self.predicted_velocity), ("predicted_spin", &self.predicted_spin)]
+        {
+            if !(predicted.is_empty() || predicted.len() == n) {
+                let reason = format!("has {} entries, `particles.position` {n} (or none)", predicted.len());
+                return Err(refuse(format!("world.{name}"), reason));
+            }
+            if let Some(k) = predicted.iter().position(|v| !finite(v)) {
+                return Err(refuse(format!("world.{name}[{k}]"), format!("{:?} is not finite", predicted[k])));
+            }
+        }
         let (contact, material_count) = contact_table(scene);
         if self.material_count != material_count || self.contact != contact {
             return Err(refuse("world.contact", "the contact materials are not those of the scene's materials"));
