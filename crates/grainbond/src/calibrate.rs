@@ -26,10 +26,11 @@
 //! [`solve`]: the first evaluation is the scene's own C0; the first guess scales it by the
 //! missing factor, `C0 target / sigma_M(C0)` (sigma_M grows about as C); secant steps outward
 //! until the target is bracketed, then regula falsi (Illinois) until the mean sigma_M is within
-//! the tolerance of the target. Each evaluation runs the whole scene once per pour seed, the
-//! seeds in parallel, each on one thread, through the sweep's machinery
-//! ([`crate::sweep`]): its outputs are bitwise those of a run alone whatever the number of jobs,
-//! and so is every step of the search. The spread over the seeds is the C each seed alone would
+//! the tolerance of the target. Each evaluation runs the scene once per pour seed, the seeds
+//! in parallel, each on one thread, through the sweep's machinery ([`crate::sweep`]): each
+//! seed's pour (the stages before the first `Bond` stage, which C does not change) runs once
+//! for the whole search, every evaluation continuing from it; its outputs are bitwise those of
+//! a run alone whatever the number of jobs, and so is every step of the search. The spread over the seeds is the C each seed alone would
 //! need, from the secant through its own sigma_M at two evaluations around the answer
 //! ([`secant_root`]).
 //!
@@ -37,6 +38,7 @@
 //!
 //! ```text
 //! DIR/calibration.ron    the definition: scene, its hash, target, tolerance, seeds
+//! DIR/pours/<hash>/      each seed's pour, run once, the runs' starting point
 //! DIR/runs/<name>/       each run's outputs, its scene.ron and complete.json, written last;
 //!                        named C=<C>_seed=<seed>
 //! DIR/calibration.csv    one row per run: C, seed, status, every number of its summary.json

@@ -29,7 +29,8 @@ pub struct CalibrateArgs {
     /// The most evaluations (each a run per seed), the scene's own C counted.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_EVALUATIONS)]
     max_evaluations: usize,
-    /// The calibration folder: calibration.ron (the definition), runs/C=<C>_seed=<S>/ (each
+    /// The calibration folder: calibration.ron (the definition), pours/<hash>/ (each seed's
+    /// pour, run once, the runs' starting point), runs/C=<C>_seed=<S>/ (each
     /// run's outputs, its scene.ron and complete.json), calibration.csv (one row per run: C,
     /// seed, status and every number of its summary.json) and calibration.json (every
     /// evaluation, the fitted C, the C each seed alone would need, their mean and sd), the two

@@ -31,7 +31,8 @@ pub struct SweepArgs {
     /// particle source set to it; default: the scene's own.
     #[arg(long, value_delimiter = ',', value_name = "S1,S2,...")]
     seeds: Option<Vec<u64>>,
-    /// The sweep folder: sweep.ron (the definition), runs/<name>/ (each run's outputs, its
+    /// The sweep folder: sweep.ron (the definition), pours/<hash>/ (the pours runs share, the
+    /// stages before the first Bond stage), runs/<name>/ (each run's outputs, its
     /// scene.ron and complete.json, written last), sweep.csv (one row per run: its values,
     /// seed, status and every number of its summary.json by dotted name, e.g.
     /// traction.sigma_m_kpa) and plots/<quantity>_vs_<axis>.svg/png. Run again with the same

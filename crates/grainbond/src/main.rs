@@ -96,7 +96,10 @@ enum Command {
     /// of the --set values (and --seeds), the runs in parallel, each on one thread, into
     /// --out: the runs' outputs in runs/<name>/, one row per run in sweep.csv (its values and
     /// every number of its summary.json), the main quantities plotted against each swept
-    /// field in plots/. Every path and value is checked before anything runs. Interrupted
+    /// field in plots/. Runs that differ only in the bond material or the stages from the
+    /// first Bond stage on share their pour: it runs once into pours/<hash>/ and each run
+    /// continues from it (bitwise the run alone). Every path and value is checked before
+    /// anything runs. Interrupted
     /// (Ctrl-C stops the runs in progress with checkpoints) and run again with the same
     /// arguments, it redoes only the runs that are not complete.
     Sweep(cli_sweep::SweepArgs),
@@ -108,8 +111,9 @@ enum Command {
     /// velocity and the Load end's travels are scaled by C over the scene's own strength, so
     /// that every evaluation pulls at the scene's own dimensionless rate (v sqrt(k m)/C): the
     /// scene's rate is taken as given (to calibrate at another rate, change the scene's Driven
-    /// velocity and its travel limit). Each evaluation runs the whole scene once per seed, in
-    /// parallel, each run on one thread (bitwise the same whatever --jobs). Prints each
+    /// velocity and its travel limit). Each seed's pour (the stages before the Bond stage) runs
+    /// once into pours/<hash>/; each evaluation continues it once per seed, in parallel, each
+    /// run on one thread (bitwise the same whatever --jobs). Prints each
     /// evaluation as it ends and the answer; interrupted and run again, it continues.
     Calibrate(cli_calibrate::CalibrateArgs),
     /// Print the commented scene file of a built-in test (`grainbond example hourglass`), or

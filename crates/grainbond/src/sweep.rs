@@ -26,6 +26,8 @@
 //!
 //! ```text
 //! DIR/sweep.ron                 the definition: scene, its hash, axes, seeds, run names
+//! DIR/pours/<hash>/             a shared pour: the outputs and checkpoint of the stages
+//!                               before the first `Bond` stage, those runs start from
 //! DIR/runs/<name>/              each run's usual outputs (summary.json, series.csv, ...),
 //!                               its scene (scene.ron) and complete.json, written last
 //! DIR/sweep.csv                 one row per run: its values, seed, status, and every number
@@ -43,6 +45,13 @@
 //! unless `force`, which removes the sweep's own files there first. A run that fails (the
 //! watchdog, a time step refused) is complete with its error in `complete.json` and in the
 //! table; one stopped from outside or kept from writing is not.
+//!
+//! Runs that differ only in the bond material or in the stages from the first `Bond` on (a
+//! sweep of `C`, a calibration's evaluations of one seed) share their pour: it runs once,
+//! first, the jobs' threads spread over the distinct pours, and each run continues from its
+//! checkpoint with its own scene, to the bits of the run alone (its `summary.json` gives
+//! `resumed_from_step`, the pour's steps). A pour that cannot run leaves its runs to pour on
+//! their own.
 
 mod error;
 mod execute;
