@@ -96,6 +96,21 @@ fn corrupted_checkpoints_are_refused_naming_the_field() {
         let message = refusal(&text, corrupt);
         assert!(message.starts_with("corrupted.ron") && message.contains(field), "{field}: {message}");
     }
+    // The velocities the last step predicted: one per particle, finite; a checkpoint without
+    // them reads (the velocities stand in).
+    for (field, from, to) in [
+        ("world.predicted_velocity", "predicted_velocity:[", "predicted_velocity:[(0.0,0.0,0.0),"),
+        ("world.predicted_spin[0]", "predicted_spin:[(0.0,", "predicted_spin:[(NaN,"),
+    ] {
+        let corrupted = text.replacen(from, to, 1);
+        assert_ne!(corrupted, text, "the checkpoint writes `{from}`");
+        let message = Checkpoint::from_ron(&corrupted, "corrupted.ron").unwrap_err().to_string();
+        assert!(message.starts_with("corrupted.ron") && message.contains(field), "{field}: {message}");
+    }
+    let start = text.find("predicted_velocity:[").unwrap();
+    let end = start + text[start..].find("]").unwrap();
+    let without = format!("{}predicted_velocity:[{}", &text[..start], &text[end..]);
+    assert!(Checkpoint::from_ron(&without, "without.ron").is_ok());
     // The stage in progress past the end of the scene.
     let past = text.replacen("runner:(stage:", "runner:(stage:9", 1);
     assert_ne!(past, text, "the runner's stage is written as `runner:(stage:`");

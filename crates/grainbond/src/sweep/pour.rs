@@ -95,6 +95,7 @@ pub(crate) fn pour_all(runs: &[&SweepRun], out: &Path, options: &StudyOptions) {
                                 "  {name}: poured for {runs} run(s) in {:.1} s",
                                 started.elapsed().as_secs_f64()
                             ),
+                            Err(e) if stopped(options).is_some() => eprintln!("  {name}: stopped: {e}"),
                             Err(e) => eprintln!("  {name}: not poured, its runs pour on their own: {e}"),
                         }
                     }
