@@ -280,4 +280,10 @@ fn runs_of_one_seed_share_one_pour_to_the_same_bits_as_runs_alone() {
     }
     // The later stages are each run's own: the stronger bonds hold a higher peak.
     assert!(peaks[0] < peaks[2] && peaks[1] < peaks[3], "peak stresses {peaks:?}");
+    // Another study forced into the folder removes the old pours with the old runs.
+    let other = Sweep::new(&scene, Path::new("."), &[axis("C", &["0.4"])], Some(&[2])).unwrap();
+    let mut forced = quiet(2);
+    forced.runs.force = true;
+    other.run(out.path(), &forced).unwrap();
+    assert_eq!(std::fs::read_dir(out.path().join("pours")).unwrap().count(), 1);
 }
