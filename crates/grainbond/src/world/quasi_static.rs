@@ -151,12 +151,11 @@ impl Linearised {
         settings: &QuasiStaticSettings,
         kept: Option<TangentPattern>,
     ) -> Result<Self, QuasiStaticError> {
-        let interactions = world.interactions();
-        let mut stiffness = NetworkStiffness::tangent(moving);
-        interactions.iter().for_each(|s| stiffness.add(s));
-        let pattern = TangentPattern::new(&stiffness, &world.near_pairs());
-        let pattern = kept.filter(|kept| kept.has_blocks_of(&pattern)).unwrap_or(pattern);
-        Self::over(world, interactions, moving, settings, pattern)
+        let near = world.near_pairs();
+        Self::over(world, world.interactions(), moving, settings, |stiffness| {
+            let fresh = TangentPattern::new(stiffness, &near);
+            kept.filter(|kept| kept.has_blocks_of(&fresh)).unwrap_or(fresh)
+        })
     }
 
     /// The tangent that follows the network to `interactions` in `world` (and true), or `self`
@@ -186,15 +185,17 @@ impl Linearised {
             }
         }
         let openings = std::mem::take(&mut self.openings);
-        Ok((Self { openings, ..Self::over(world, interactions, moving, settings, self.pattern)? }, true))
+        Ok((Self { openings, ..Self::over(world, interactions, moving, settings, |_| self.pattern)? }, true))
     }
 
+    /// The tangent of `interactions` over the particles that are `moving`, laid out in the
+    /// pattern `pattern_of` gives for its stiffness.
     fn over(
         world: &World,
         interactions: Vec<Interaction>,
         moving: &[bool],
         settings: &QuasiStaticSettings,
-        mut pattern: TangentPattern,
+        pattern_of: impl FnOnce(&NetworkStiffness) -> TangentPattern,
     ) -> Result<Self, QuasiStaticError> {
         let mut stiffness = NetworkStiffness::tangent(moving);
         interactions.iter().for_each(|s| stiffness.add(s));
@@ -208,6 +209,8 @@ impl Linearised {
             let floor = REGULARIZATION * stiffest;
             stiffness.add_to_diagonal(i, floor, floor * world.particles.radius[i].powi(2));
         }
+        // The floor lies on the diagonal blocks, which every pattern holds.
+        let mut pattern = pattern_of(&stiffness);
         let dof = stiffness.dimension();
         let solver = match dof {
             0 => None,
