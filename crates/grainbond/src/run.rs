@@ -234,10 +234,28 @@ pub fn run_scene(scene: &Scene, out: Option<&Path>) -> Result<RunOutcome, RunErr
 
 /// [`run_scene`], watched and stopped as `control` says.
 pub fn run_scene_with(scene: &Scene, out: Option<&Path>, control: &RunControl) -> Result<RunOutcome, RunError> {
+    finish(scene, execute_fresh(scene, out, control, scene.stages.len())?, out, None)
+}
+
+/// Runs `scene`'s stages before `until` afresh from the scene.
+fn execute_fresh(scene: &Scene, out: Option<&Path>, control: &RunControl, until: usize) -> Result<Execution, RunError> {
     let world = World::from_scene(scene)?;
     check_probes(scene, &world)?;
     let state = fresh_state(scene, &world);
-    finish(scene, execute(scene, world, state, out, control, Start::Fresh, scene.stages.len())?, out, None)
+    execute(scene, world, state, out, control, Start::Fresh, until)
+}
+
+/// Runs the stages before `until` of the run `checkpoint` holds, on from where it stands.
+fn execute_resumed(
+    checkpoint: Checkpoint,
+    out: Option<&Path>,
+    control: &RunControl,
+    until: usize,
+) -> Result<(Scene, Execution), RunError> {
+    let Checkpoint { scene, mut world, runner, .. } = checkpoint;
+    world.restore();
+    let execution = execute(&scene, world, runner, out, control, Start::Resumed, until)?;
+    Ok((scene, execution))
 }
 
 /// The runner's state at the start of a run.
@@ -273,10 +291,8 @@ pub fn resume(checkpoint: Checkpoint, out: Option<&Path>) -> Result<RunOutcome, 
 
 /// [`resume`], watched and stopped as `control` says.
 pub fn resume_with(checkpoint: Checkpoint, out: Option<&Path>, control: &RunControl) -> Result<RunOutcome, RunError> {
-    let Checkpoint { scene, mut world, runner, .. } = checkpoint;
-    world.restore();
-    let from = world.step;
-    let execution = execute(&scene, world, runner, out, control, Start::Resumed, scene.stages.len())?;
+    let (from, until) = (checkpoint.world.step, checkpoint.scene.stages.len());
+    let (scene, execution) = execute_resumed(checkpoint, out, control, until)?;
     finish(&scene, execution, out, Some(from))
 }
 
@@ -291,16 +307,8 @@ pub(crate) fn run_stages_before(
     control: &RunControl,
 ) -> Result<(), RunError> {
     let execution = match checkpoint {
-        Some(Checkpoint { scene, mut world, runner, .. }) => {
-            world.restore();
-            execute(&scene, world, runner, Some(out), control, Start::Resumed, until)?
-        }
-        None => {
-            let world = World::from_scene(scene)?;
-            check_probes(scene, &world)?;
-            let state = fresh_state(scene, &world);
-            execute(scene, world, state, Some(out), control, Start::Fresh, until)?
-        }
+        Some(checkpoint) => execute_resumed(checkpoint, Some(out), control, until)?.1,
+        None => execute_fresh(scene, Some(out), control, until)?,
     };
     execution.result
 }
