@@ -186,38 +186,30 @@ pub(crate) fn prepare<D: Definition>(out: &Path, definition: &D, force: bool) ->
 }
 
 /// Removes what a study writes in `out`: every run folder's outputs (grainbond's own files,
-/// its scene and completion record), the shared pours' outputs, the plots, the definitions and tables ([`STUDY_FILES`]);
-/// folders left empty.
+/// its scene and completion record), the shared pours' outputs, the plots, the definitions and
+/// tables ([`STUDY_FILES`]); folders left empty.
 fn remove_study_files(out: &Path) -> Result<(), SweepError> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| SweepError::Output(IoError::Io { path, source })
     };
-    let runs = out.join("runs");
-    if runs.is_dir() {
-        for entry in std::fs::read_dir(&runs).map_err(io(&runs))? {
-            let dir = entry.map_err(io(&runs))?.path();
+    for (folder, own) in [("runs", &[COMPLETE, SCENE][..]), ("pours", &[])] {
+        let parent = out.join(folder);
+        if !parent.is_dir() {
+            continue;
+        }
+        for entry in std::fs::read_dir(&parent).map_err(io(&parent))? {
+            let dir = entry.map_err(io(&parent))?.path();
             if !dir.is_dir() {
                 continue;
             }
             crate::remove_run_outputs(&dir)?;
-            for own in [COMPLETE, SCENE] {
+            for own in own {
                 remove_file(&dir.join(own))?;
             }
             remove_if_empty(&dir)?;
         }
-        remove_if_empty(&runs)?;
-    }
-    let pours = out.join("pours");
-    if pours.is_dir() {
-        for entry in std::fs::read_dir(&pours).map_err(io(&pours))? {
-            let dir = entry.map_err(io(&pours))?.path();
-            if dir.is_dir() {
-                crate::remove_run_outputs(&dir)?;
-                remove_if_empty(&dir)?;
-            }
-        }
-        remove_if_empty(&pours)?;
+        remove_if_empty(&parent)?;
     }
     let plots = out.join("plots");
     if plots.is_dir() {
