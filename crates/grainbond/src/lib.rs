@@ -71,6 +71,7 @@ pub use run::{
 pub use run_length::{MAX_STEPS, RunLength, stage_name};
 pub use traction::{LoadCurve, TractionResult};
 pub use world::{
-    BondYield, Bonds, EXACT_MAX_DOF, ExactStability, Group, ParticleState, QuasiStaticError, QuasiStaticSettings,
-    QuasiStaticSolve, StabilityEstimate, WallDrive, World, WorldWall, voigt,
+    BondRow, BondYield, Bonds, EXACT_MAX_DOF, ExactStability, Group, Halo, MotionState, PairRow, ParticleRow,
+    ParticleState, Piece, PieceError, QuasiStaticError, QuasiStaticSettings, QuasiStaticSolve, StabilityEstimate,
+    WallDrive, World, WorldWall, voigt,
 };

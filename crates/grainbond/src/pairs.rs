@@ -120,7 +120,7 @@ impl PairList {
 
 impl PairSprings {
     /// The springs of the pairs' `histories`, in order, the moments kept `with_moments` only.
-    fn from_histories(histories: impl ExactSizeIterator<Item = ContactHistory>, with_moments: bool) -> Self {
+    pub(crate) fn from_histories(histories: impl ExactSizeIterator<Item = ContactHistory>, with_moments: bool) -> Self {
         let len = histories.len();
         let mut springs = PairSprings {
             tangential: Vec::with_capacity(len),

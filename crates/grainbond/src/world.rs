@@ -15,6 +15,7 @@ mod energy;
 mod groups;
 mod ids;
 mod mass_scale;
+mod piece;
 mod quasi_static;
 mod resort;
 mod stability;
@@ -25,6 +26,7 @@ mod walls;
 
 pub use bonds::Bonds;
 pub use groups::Group;
+pub use piece::{BondRow, Halo, MotionState, PairRow, ParticleRow, Piece, PieceError};
 pub use quasi_static::{BondYield, QuasiStaticError, QuasiStaticSettings, QuasiStaticSolve};
 pub use stability::StabilityEstimate;
 pub use stability_exact::{EXACT_MAX_DOF, ExactStability};
@@ -228,6 +230,12 @@ impl World {
     /// then the positions, forces and torques are those of the end of the step, the velocities
     /// and spins those of its middle.
     pub fn step_deferring_kick(&mut self) {
+        self.step_deferring_kick_with(&mut piece::Whole);
+    }
+
+    /// [`World::step_deferring_kick`] of a piece of a decomposed world: `halo` brings the
+    /// ghosts' motion up to date after the drift, before the forces ([`Halo`]).
+    pub fn step_deferring_kick_with(&mut self, halo: &mut impl Halo) {
         let g = self.applied_gravity();
         let p = &mut self.particles;
         let (pv, pw) = (&mut self.predicted_velocity, &mut self.predicted_spin);
@@ -235,6 +243,8 @@ impl World {
         let (f, t, dt) = (&mut p.force, &mut p.torque, self.dt);
         let (m, i, motion, closing) = (&p.inv_mass, &p.inv_inertia, &p.motion, self.kick_pending);
         let drifted = kick_drift_predict(x, v, w, pv, pw, f, t, m, i, motion, g, dt, closing);
+        let state = MotionState { position: x, velocity: v, spin: w, predicted_velocity: pv, predicted_spin: pw };
+        let drifted = halo.exchange(state, drifted);
         self.drive_walls();
         self.time += self.dt;
         self.step += 1;

@@ -29,14 +29,28 @@ impl World {
         spread as Real / pairs.len() as Real > REORDER_SCATTER * (n as Real).powf(2.0 / 3.0)
     }
 
-    /// Stores the particles in the order of the Morton curve (cells of a diameter), carrying
-    /// along everything kept by particle index: state, walls' histories, bonds and contact
-    /// springs (turned round where a pair's order flips), groups; then rebuilds the
-    /// neighbour list for the new indices. Ids ([`World::id`]) stay those of the scene.
+    /// Stores the particles in the order of the Morton curve (cells of a diameter), ids
+    /// unchanged ([`World::reorder`]).
     pub(super) fn reorder_along_morton_curve(&mut self) {
-        let n = self.particles.len();
         let diameter = 2.0 * self.particles.largest_radius();
         let order = morton_order(&self.particles.position, diameter);
+        self.reorder(&order);
+    }
+
+    /// Stores the particles in increasing order of id (what a piece is cut from,
+    /// [`World::piece`]).
+    pub fn sort_by_id(&mut self) {
+        let order: Vec<u32> = self.slots_by_id().map(|s| s as u32).collect();
+        self.reorder(&order);
+        self.refresh_pairs();
+    }
+
+    /// Stores in slot `k` the particle slot `order[k]` holds, carrying along everything kept
+    /// by particle index: state, walls' histories, bonds and contact springs (turned round
+    /// where a pair's order flips), groups; then rebuilds the neighbour list for the new
+    /// indices. Ids ([`World::id`]) stay those of the scene.
+    fn reorder(&mut self, order: &[u32]) {
+        let n = self.particles.len();
         if order.iter().enumerate().all(|(slot, &old)| slot == old as usize) {
             return;
         }
@@ -44,9 +58,9 @@ impl World {
         for (slot, &old) in order.iter().enumerate() {
             new_index[old as usize] = slot as u32;
         }
-        self.particles.permute(&order);
-        permute(&mut self.predicted_velocity, &order);
-        permute(&mut self.predicted_spin, &order);
+        self.particles.permute(order);
+        permute(&mut self.predicted_velocity, order);
+        permute(&mut self.predicted_spin, order);
         let walls = self.walls.len();
         self.wall_histories = order
             .iter()
