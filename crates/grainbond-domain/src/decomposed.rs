@@ -341,15 +341,17 @@ impl<'t, T: Transport> Decomposed<'t, T> {
         Ok(())
     }
 
-    /// Advances the world by one velocity Verlet step, cutting the pieces again first where
-    /// the moves could otherwise outrun the ghost layers.
+    /// Advances the world by one velocity Verlet step but for its closing half kick, which the
+    /// next step fuses into its own or [`Decomposed::gather`] gives (as
+    /// [`World::step_deferring_kick`]); cuts the pieces again first where the moves could
+    /// otherwise outrun the ghost layers.
     pub fn step(&mut self) -> Result<(), DomainError> {
-        let half = 0.5 * self.world.skin();
+        // One piece holds the whole world: it has no ghosts to outrun.
+        let half = if self.exchange.transport.size() > 1 { 0.5 * self.world.skin() } else { Real::INFINITY };
         if self.exchange.moved + LOOKAHEAD_STEPS * self.exchange.last >= half {
             self.redecompose()?;
         }
         self.world.step_deferring_kick_with(&mut self.exchange);
-        self.world.finish_kick();
         if self.exchange.moved > half {
             return Err(DomainError::HaloOutrun { moved: self.exchange.moved, half });
         }
@@ -366,8 +368,9 @@ impl<'t, T: Transport> Decomposed<'t, T> {
     }
 
     /// The whole world on rank 0 (stored in id order, its broken-bond log complete), `None` on
-    /// the others; every rank must call it.
-    pub fn gather(&self) -> Result<Option<World>, DomainError> {
+    /// the others, the last step's closing half kick given; every rank must call it.
+    pub fn gather(&mut self) -> Result<Option<World>, DomainError> {
+        self.world.finish_kick();
         let transport = self.exchange.transport;
         let owned = &self.owned;
         let slot = |id: ParticleId| self.world.slot(id).map_or(usize::MAX, |s| s.index());

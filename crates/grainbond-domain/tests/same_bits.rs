@@ -98,7 +98,8 @@ fn a_pulled_lattice_breaking_across_the_cuts_steps_to_the_same_bits_on_any_numbe
     assert!(broken.len() >= 36, "the pull breaks at least a layer of bonds: {}", broken.len());
     for ranks in 1..=4 {
         let (gathered, cuts) = in_pieces(&whole, ranks, steps);
-        assert!(cuts >= 5, "{ranks} ranks: the particles migrated between cuts ({cuts} cuts)");
+        // One rank holds the whole world and is never cut again.
+        assert!(ranks == 1 || cuts >= 5, "{ranks} ranks: the particles migrated between cuts ({cuts} cuts)");
         assert_eq!(gathered.step, reference.step);
         assert!(state(&gathered) == state(&reference), "{ranks} ranks: the same states, bonds and histories");
         assert_eq!(&gathered.bonds.as_ref().unwrap().broken, broken, "{ranks} ranks: the same breaks, each once");
