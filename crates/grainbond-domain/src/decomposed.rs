@@ -100,10 +100,13 @@ struct GhostExchange<'t, T> {
     moved: Real,
     /// The last step's drift bound (m).
     last: Real,
+    /// Wall time spent in exchanges, waiting for the other ranks included (s).
+    seconds: f64,
 }
 
 impl<T: Transport> Halo for GhostExchange<'_, T> {
     fn exchange(&mut self, state: MotionState<'_>, drifted: Real) -> Real {
+        let started = std::time::Instant::now();
         let mut bound = [drifted];
         self.transport.max(&mut bound);
         let MotionState { position, velocity, spin, predicted_velocity, predicted_spin } = state;
@@ -136,6 +139,7 @@ impl<T: Transport> Halo for GhostExchange<'_, T> {
         }
         self.moved += bound[0];
         self.last = bound[0];
+        self.seconds += started.elapsed().as_secs_f64();
         bound[0]
     }
 }
@@ -262,7 +266,12 @@ impl<'t, T: Transport> Decomposed<'t, T> {
         let piece = routing.route(&whole, &|_| true, me..me + 1).map(|mut p| p.remove(0));
         let world = piece.and_then(|piece| Ok(whole.with_piece(piece)?));
         let world = agree(transport, world)?;
-        Ok(Self::assemble(transport, world, cuts, boxes, width, Vec::new(), 1))
+        // The breaks before the cut, logged once: by rank 0.
+        let earlier = match (&whole.bonds, me) {
+            (Some(bonds), 0) => bonds.broken.clone(),
+            _ => Vec::new(),
+        };
+        Ok(Self::assemble(transport, world, cuts, boxes, width, earlier, 1))
     }
 
     /// The piece of `world` that this rank holds after a cut, its ghosts held still between
@@ -295,7 +304,7 @@ impl<'t, T: Transport> Decomposed<'t, T> {
         for s in (0..owned.len()).filter(|&s| !owned[s]) {
             world.particles.motion.set(s, Motion::Fixed);
         }
-        let exchange = GhostExchange { transport, sends, receives, moved: 0.0, last: 0.0 };
+        let exchange = GhostExchange { transport, sends, receives, moved: 0.0, last: 0.0, seconds: 0.0 };
         Self { world, exchange, owned, width, broken, cut_count }
     }
 
@@ -335,9 +344,10 @@ impl<'t, T: Transport> Decomposed<'t, T> {
         }
         let world = read.and_then(|()| Ok(self.world.with_piece(merged)?));
         let world = agree(transport, world)?;
-        let (last, broken, cuts_made) = (self.exchange.last, std::mem::take(&mut self.broken), self.cut_count + 1);
+        let (last, seconds) = (self.exchange.last, self.exchange.seconds);
+        let (broken, cuts_made) = (std::mem::take(&mut self.broken), self.cut_count + 1);
         *self = Self::assemble(transport, world, cuts, boxes, width[0], broken, cuts_made);
-        self.exchange.last = last;
+        (self.exchange.last, self.exchange.seconds) = (last, seconds);
         Ok(())
     }
 
@@ -425,6 +435,11 @@ impl<'t, T: Transport> Decomposed<'t, T> {
     /// The ghost layer's width at the last cut (m).
     pub fn ghost_width(&self) -> Real {
         self.width
+    }
+
+    /// The wall time this rank spent in ghost exchanges, waiting for the others included (s).
+    pub fn exchange_seconds(&self) -> f64 {
+        self.exchange.seconds
     }
 
     /// How many times the pieces were cut, the first included.

@@ -180,3 +180,20 @@ fn a_step_that_outruns_the_ghost_layers_is_an_error_on_every_rank() {
         assert!(error.to_string().contains("beyond half the skin"), "{error}");
     }
 }
+
+#[test]
+fn a_world_gathered_from_four_ranks_and_written_resumes_on_one_and_on_three_to_the_same_bits() {
+    let whole = shaken(pulled_lattice((6, 6, 10), 1.0, 2e-5), 0.05);
+    let (steps, more) = (700, 800);
+    let reference = alone(whole.clone(), steps + more);
+    let (gathered, _) = in_pieces(&whole, 4, steps);
+    // Through the checkpoint's text: everything the world serialises, read back and restored.
+    let text = ron::to_string(&gathered).unwrap();
+    let mut read: World = ron::from_str(&text).unwrap();
+    read.restore();
+    for ranks in [1, 3] {
+        let (resumed, _) = in_pieces(&read, ranks, more);
+        assert!(state(&resumed) == state(&reference), "resumed on {ranks} ranks: the same states");
+        assert_eq!(resumed.bonds.as_ref().unwrap().broken, reference.bonds.as_ref().unwrap().broken);
+    }
+}

@@ -87,6 +87,8 @@ struct BenchResult {
     particle_steps_per_s: f64,
     ghosts: u64,
     cuts: u64,
+    /// Each rank's wall time in ghost exchanges during the timed steps (s), waits included.
+    exchange_s: Vec<f64>,
 }
 
 /// Each rank's owned particles and ghosts, on every rank.
@@ -196,6 +198,7 @@ fn bench(transport: &Mpi, path: &Path, warmup: u64, seconds: f64) -> Result<(), 
         pieces.step().map_err(|e| e.to_string())?;
     }
     let started = Instant::now();
+    let exchanged_before = pieces.exchange_seconds();
     let mut steps = 0u64;
     loop {
         for _ in 0..10 {
@@ -213,6 +216,9 @@ fn bench(transport: &Mpi, path: &Path, warmup: u64, seconds: f64) -> Result<(), 
     let mut wall = [wall_s];
     transport.max(&mut wall);
     let ghosts: u64 = piece_counts(transport, &pieces).iter().map(|c| c.ghosts).sum();
+    let mut exchange_s = vec![0.0; transport.size()];
+    exchange_s[transport.rank()] = pieces.exchange_seconds() - exchanged_before;
+    transport.max(&mut exchange_s);
     if transport.rank() == 0 {
         let result = BenchResult {
             ranks: transport.size(),
@@ -223,6 +229,7 @@ fn bench(transport: &Mpi, path: &Path, warmup: u64, seconds: f64) -> Result<(), 
             particle_steps_per_s: particles as f64 * steps as f64 / wall[0],
             ghosts,
             cuts: pieces.cut_count(),
+            exchange_s,
         };
         println!("{}", serde_json::to_string(&result).map_err(|e| e.to_string())?);
     }
