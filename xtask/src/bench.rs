@@ -28,16 +28,16 @@ pub struct BenchArgs {
     sizes: Option<Vec<u32>>,
     /// Add the million-particle lattice to the default sizes (a few more minutes, ~1 GiB).
     #[arg(long, conflicts_with = "sizes")]
-    full: bool,
+    pub(crate) full: bool,
     /// Rayon pool sizes to run every case with, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "1,2", value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
     threads: Vec<usize>,
     /// Untimed steps before each measurement.
     #[arg(long, default_value_t = 20)]
-    warmup: u64,
+    pub(crate) warmup: u64,
     /// Least wall time of the timed steps of each case, grainbond and LAMMPS (s).
     #[arg(long, default_value_t = 2.0)]
-    seconds: f64,
+    pub(crate) seconds: f64,
     /// Skip the LAMMPS runs.
     #[arg(long)]
     no_lammps: bool,
@@ -53,7 +53,13 @@ pub struct BenchArgs {
     /// Paired rounds for the targets at N = 1e5: grainbond on 1 and 2 threads and LAMMPS back
     /// to back, bonded then unbonded, ratios taken within each round (0: none).
     #[arg(long, default_value_t = 3)]
-    rounds: usize,
+    pub(crate) rounds: usize,
+    /// Measure the distributed runs instead: the bonded 1e5 lattice (and 1e6 with `--full`) on
+    /// 1 and 2 ranks of `grainbond-mpi` beside 2 threads and LAMMPS on 2 ranks, in `--rounds`
+    /// paired rounds; the break log on 1 to 8 ranks against `grainbond run`; the scaling
+    /// model. Needs OpenMPI; writes target/bench/mpi/report.md.
+    #[arg(long)]
+    mpi: bool,
 }
 
 /// Default lattice sizes, and the one `--full` adds.
@@ -64,7 +70,7 @@ const PAIRED_SIZE: u32 = 100_000;
 
 /// A near-cubic lattice of about `n` spheres: `s x s x round(n / s^2)` with `s = round(n^(1/3))`
 /// (1000 -> 10x10x10, 10000 -> 22x22x21, 100000 -> 46x46x47, as in the LAMMPS examples).
-fn lattice_counts(n: u32) -> [u32; 3] {
+pub(crate) fn lattice_counts(n: u32) -> [u32; 3] {
     let side = (f64::from(n).cbrt().round() as u32).max(1);
     let layers = ((f64::from(n) / f64::from(side * side)).round() as u32).max(1);
     [side, side, layers]
@@ -78,6 +84,9 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let layout = Layout::from_cargo()?;
     let machine = Machine::describe(&layout.workspace);
     let exe = case_binary(&layout)?;
+    if args.mpi {
+        return crate::bench_mpi::run(args, &layout, machine, &exe);
+    }
     let mut sizes = args.sizes.clone().unwrap_or_else(|| DEFAULT_SIZES.to_vec());
     if args.full {
         sizes.push(FULL_SIZE);
@@ -174,7 +183,7 @@ fn run_split_case(exe: &Path, case: Case, counts: [u32; 3], threads: usize, args
     last_json_line(command)
 }
 
-fn case_command(exe: &Path, case: Case, counts: [u32; 3], threads: usize, args: &BenchArgs) -> Command {
+pub(crate) fn case_command(exe: &Path, case: Case, counts: [u32; 3], threads: usize, args: &BenchArgs) -> Command {
     let mut command = Command::new(exe);
     command
         .arg("bench-case")
@@ -197,7 +206,7 @@ fn run_hourglass(exe: &Path, threads: usize, args: &BenchArgs) -> Result<Hourgla
 }
 
 /// Runs a case process and reads the JSON line it prints last.
-fn last_json_line<T: serde::de::DeserializeOwned>(mut command: Command) -> Result<T> {
+pub(crate) fn last_json_line<T: serde::de::DeserializeOwned>(mut command: Command) -> Result<T> {
     let output = command.output()?;
     if !output.status.success() {
         return Err(format!("{} ({})", String::from_utf8_lossy(&output.stderr).trim(), output.status).into());
@@ -208,7 +217,7 @@ fn last_json_line<T: serde::de::DeserializeOwned>(mut command: Command) -> Resul
 }
 
 /// The LAMMPS runner, or why LAMMPS is not run.
-fn lammps_script(args: &BenchArgs, workspace: &Path) -> std::result::Result<PathBuf, String> {
+pub(crate) fn lammps_script(args: &BenchArgs, workspace: &Path) -> std::result::Result<PathBuf, String> {
     if args.no_lammps {
         return Err("skipped (--no-lammps)".into());
     }
@@ -252,7 +261,7 @@ fn run_paired(exe: &Path, args: &BenchArgs, workspace: &Path, lammps: &[LammpsRe
     let lammps = script.as_deref().map(|script| {
         move |case| {
             pin_for(1)?;
-            Ok(lammps::measure(script, case, counts, args.seconds, steps(case))?.particle_steps_per_s)
+            Ok(lammps::measure(script, case, counts, args.seconds, steps(case), 1)?.particle_steps_per_s)
         }
     });
     let lammps = lammps.as_ref().map(|measure| measure as &dyn Fn(Case) -> Result<f64>);
@@ -272,7 +281,7 @@ fn run_lammps(args: &BenchArgs, workspace: &Path) -> (Vec<LammpsResult>, Option<
     let mut errors = Vec::new();
     for &n in &args.lammps_sizes {
         for case in [Case::Bonded, Case::Unbonded] {
-            match lammps::measure(&script, case, lattice_counts(n), args.seconds, None) {
+            match lammps::measure(&script, case, lattice_counts(n), args.seconds, None, 1) {
                 Ok(result) => results.push(result),
                 Err(e) => errors.push(format!("{} N~{n}: {e}", case.name())),
             }

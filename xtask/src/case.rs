@@ -143,13 +143,18 @@ pub struct CaseResult {
 
 /// The lattice scene of a case: touching 4 mm glass beads, the seed's Table 1 material
 /// (scaled stiffness, mu = 0.3), gravity on, the bottom layer fixed.
-pub fn scene(case: Case, (nx, ny, nz): (u32, u32, u32)) -> Result<Scene> {
+pub fn scene(case: Case, counts: (u32, u32, u32)) -> Result<Scene> {
+    Ok(Scene::from_ron(&scene_text(case, counts), "xtask bench lattice")?)
+}
+
+/// The RON text of [`scene`].
+pub fn scene_text(case: Case, (nx, ny, nz): (u32, u32, u32)) -> String {
     let diameter = 2.0 * RADIUS;
     let bond_stage = match case {
         Case::Bonded => "Bond((material: \"glass\", tolerance: 1e-9)),",
         Case::Unbonded => "",
     };
-    let text = format!(
+    format!(
         r#"Scene(
     name: "{case} lattice {nx}x{ny}x{nz}",
     materials: {{ {glass} }},
@@ -164,8 +169,7 @@ pub fn scene(case: Case, (nx, ny, nz): (u32, u32, u32)) -> Result<Scene> {
 )"#,
         case = case.name(),
         glass = table1_glass(0.42, diameter),
-    );
-    Ok(Scene::from_ron(&text, "xtask bench lattice")?)
+    )
 }
 
 /// The material entry `"glass": (...)` of the seed's Table 1 (scaled stiffness, mu = 0.3, the

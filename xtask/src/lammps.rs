@@ -31,20 +31,22 @@ pub struct LammpsResult {
     pub particle_steps_per_s: f64,
 }
 
-/// Runs `script` on the lattice with enough steps for at least `seconds` of loop time, trying
-/// `first_steps` first (a count that served before), or a guess from the lattice's size.
+/// Runs `script` on the lattice on `ranks` MPI ranks with enough steps for at least `seconds`
+/// of loop time, trying `first_steps` first (a count that served before), or a guess from the
+/// lattice's size.
 pub fn measure(
     script: &Path,
     case: Case,
     counts: [u32; 3],
     seconds: f64,
     first_steps: Option<u64>,
+    ranks: usize,
 ) -> Result<LammpsResult> {
     let particles = counts.iter().map(|&c| u64::from(c)).product::<u64>().max(1);
     let mut steps = first_steps.unwrap_or((FIRST_PARTICLE_STEPS / particles).clamp(20, 5_000));
     let mut last = None;
     for _ in 0..TRIES {
-        let result = run_once(script, case, counts, steps)?;
+        let result = run_once(script, case, counts, steps, ranks)?;
         if result.loop_s >= seconds {
             return Ok(result);
         }
@@ -56,12 +58,16 @@ pub fn measure(
     Err(format!("LAMMPS loop time stayed below {seconds} s{tried}").into())
 }
 
-fn run_once(script: &Path, case: Case, [nx, ny, nz]: [u32; 3], steps: u64) -> Result<LammpsResult> {
+fn run_once(script: &Path, case: Case, [nx, ny, nz]: [u32; 3], steps: u64, ranks: usize) -> Result<LammpsResult> {
     let bonded = if case == Case::Bonded { "1" } else { "0" };
-    eprintln!("  lammps {} {nx}x{ny}x{nz}, {steps} steps", case.name());
+    eprintln!("  lammps {} {nx}x{ny}x{nz}, {steps} steps, {ranks} rank(s)", case.name());
     let output = Command::new("bash")
         .arg(script)
         .args([nx.to_string(), ny.to_string(), nz.to_string(), bonded.to_string(), steps.to_string()])
+        .arg(ranks.to_string())
+        // Its mpirun refuses root unless told (CI and containers run as root).
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
         .output()
         .map_err(|e| format!("cannot start {}: {e}", script.display()))?;
     let stdout = String::from_utf8_lossy(&output.stdout);

@@ -10,6 +10,7 @@
 #![deny(clippy::unwrap_used, clippy::expect_used)]
 
 mod bench;
+mod bench_mpi;
 mod case;
 #[allow(unsafe_code, reason = "sched_getaffinity and sched_setaffinity through libc")]
 mod cpus;
