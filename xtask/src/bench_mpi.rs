@@ -7,7 +7,7 @@
 mod model;
 
 use crate::Result;
-use crate::bench::{BenchArgs, case_command, last_json_line, lammps_script, lattice_counts};
+use crate::bench::{BenchArgs, case_command, lammps_script, last_json_line, lattice_counts};
 use crate::case::{Case, CaseResult, scene_text};
 use crate::lammps;
 use crate::machine::{Layout, Machine, cargo};
@@ -182,10 +182,12 @@ fn rounds(
             Ok(Some(result.particle_steps_per_s))
         };
         let threads = || -> Result<CaseResult> { last_json_line(case_command(exe, Case::Bonded, counts, 2, args)) };
-        let (one_a, two_a, threads_a) = (mpi_case(binary, scene, 1, args)?, mpi_case(binary, scene, 2, args)?, threads()?);
+        let (one_a, two_a, threads_a) =
+            (mpi_case(binary, scene, 1, args)?, mpi_case(binary, scene, 2, args)?, threads()?);
         let lammps_a = lammps_run()?;
         let lammps_b = lammps_run()?;
-        let (threads_b, two_b, one_b) = (threads()?, mpi_case(binary, scene, 2, args)?, mpi_case(binary, scene, 1, args)?);
+        let (threads_b, two_b, one_b) =
+            (threads()?, mpi_case(binary, scene, 2, args)?, mpi_case(binary, scene, 1, args)?);
         particles = one_a.particles;
         let one_rank = mean(one_a.particle_steps_per_s, one_b.particle_steps_per_s);
         // A ghost's compute against an owned particle's: the 2-rank runs' compute time per step
@@ -234,7 +236,9 @@ fn sweep(binary: &Path, workspace: &Path, dir: &Path) -> Result<Vec<Sweep>> {
         command.arg(binary).arg("run").arg(&scene_file).arg("--out").arg(&out).arg("--force");
         let output = command.output()?;
         if !output.status.success() {
-            return Err(format!("grainbond-mpi run on {ranks} ranks: {}", String::from_utf8_lossy(&output.stderr)).into());
+            return Err(
+                format!("grainbond-mpi run on {ranks} ranks: {}", String::from_utf8_lossy(&output.stderr)).into()
+            );
         }
         let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json"))?)?;
         let energy = summary["final_kinetic_energy_j"].as_f64().unwrap_or(f64::NAN);
@@ -247,7 +251,10 @@ fn sweep(binary: &Path, workspace: &Path, dir: &Path) -> Result<Vec<Sweep>> {
                 && summary["bonds_intact"].as_u64() == Some(intact),
             cuts: summary["cuts"].as_u64().unwrap_or(0),
         };
-        eprintln!("  {ranks} rank(s): the same break log {}, kinetic energy {}", row.same_break_log, row.same_kinetic_energy);
+        eprintln!(
+            "  {ranks} rank(s): the same break log {}, kinetic energy {}",
+            row.same_break_log, row.same_kinetic_energy
+        );
         sweep.push(row);
     }
     Ok(sweep)
@@ -318,7 +325,10 @@ fn markdown(r: &Results) -> String {
          again every hundred-odd steps) by `grainbond-mpi run` against `grainbond run`; above 2 ranks the \
          ranks share the cores (oversubscribed: for correctness, not speed).\n"
     );
-    let _ = writeln!(s, "| ranks | broken_bonds.csv byte for byte | final kinetic energy bit for bit | steps and intact bonds | cuts |");
+    let _ = writeln!(
+        s,
+        "| ranks | broken_bonds.csv byte for byte | final kinetic energy bit for bit | steps and intact bonds | cuts |"
+    );
     let _ = writeln!(s, "| --- | --- | --- | --- | --- |");
     for row in &r.sweep {
         let yes = |b: bool| if b { "same" } else { "DIFFERENT" };

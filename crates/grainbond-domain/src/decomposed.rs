@@ -144,6 +144,28 @@ impl<T: Transport> Halo for GhostExchange<'_, T> {
     }
 }
 
+/// The messages of every rank, read.
+fn read_all<M: serde::de::DeserializeOwned>(incoming: &[Vec<u8>]) -> Result<Vec<M>, DomainError> {
+    incoming
+        .iter()
+        .enumerate()
+        .map(|(rank, bytes)| {
+            bincode::deserialize(bytes).map_err(|e| DomainError::Message { rank, reason: e.to_string() })
+        })
+        .collect()
+}
+
+/// The pieces as one.
+fn merge(pieces: Vec<Piece>) -> Piece {
+    let mut merged = Piece::default();
+    for piece in pieces {
+        merged.particles.extend(piece.particles);
+        merged.bonds.extend(piece.bonds);
+        merged.pairs.extend(piece.pairs);
+    }
+    merged
+}
+
 /// Where a piece's particles are to go: every particle's new owner (by slot), the new regions'
 /// boxes and the ghost layer's width.
 struct Routing<'a> {
@@ -237,6 +259,26 @@ fn ghost_width(world: &World, answers: &dyn Fn(usize) -> bool) -> Real {
     reach + world.skin()
 }
 
+/// When the pieces are cut again for balance: every `interval` steps the ranks compare the
+/// work they own (modelled, [`Decomposed::imbalance`]); where the heaviest's excess over the
+/// mean has grown by more than `margin` since the last cut, they are cut again. Moves cut them
+/// again too (the ghost layers), each cut by the work of its time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Balance {
+    /// Steps between two comparisons.
+    pub interval: u64,
+    /// The growth of the heaviest rank's excess work over the mean that calls for a cut, as a
+    /// fraction of the mean.
+    pub margin: f64,
+}
+
+impl Default for Balance {
+    /// A comparison every 100 steps; a cut where the excess grew by a tenth of the mean.
+    fn default() -> Self {
+        Balance { interval: 100, margin: 0.1 }
+    }
+}
+
 /// A world in pieces, one a rank of a [`Transport`]; see the module documentation.
 pub struct Decomposed<'t, T> {
     world: World,
@@ -246,11 +288,15 @@ pub struct Decomposed<'t, T> {
     /// The breaks of bonds whose lower id this rank owned when they broke, in order.
     broken: Vec<BrokenBond>,
     cut_count: u64,
+    balance: Balance,
+    steps_since_comparison: u64,
+    /// The heaviest rank's excess work over the mean right after the last cut (a fraction).
+    imbalance_after_cut: f64,
 }
 
 impl<'t, T: Transport> Decomposed<'t, T> {
     /// Cuts `whole`, which every rank holds the same, into pieces by work, and keeps this
-    /// rank's.
+    /// rank's; they are cut again for balance as [`Balance::default`] says.
     pub fn new(transport: &'t T, mut whole: World) -> Result<Self, DomainError> {
         if !whole.walls.is_empty() {
             return Err(DomainError::Walls(whole.walls.len()));
@@ -271,22 +317,35 @@ impl<'t, T: Transport> Decomposed<'t, T> {
             (Some(bonds), 0) => bonds.broken.clone(),
             _ => Vec::new(),
         };
-        Ok(Self::assemble(transport, world, cuts, boxes, width, earlier, 1))
+        let exchange =
+            GhostExchange { transport, sends: Vec::new(), receives: Vec::new(), moved: 0.0, last: 0.0, seconds: 0.0 };
+        let mut pieces = Self {
+            world,
+            exchange,
+            owned: Vec::new(),
+            width,
+            broken: earlier,
+            cut_count: 0,
+            balance: Balance::default(),
+            steps_since_comparison: 0,
+            imbalance_after_cut: 0.0,
+        };
+        pieces.install(&cuts, &boxes, width);
+        Ok(pieces)
     }
 
-    /// The piece of `world` that this rank holds after a cut, its ghosts held still between
-    /// exchanges and its exchange lists made.
-    fn assemble(
-        transport: &'t T,
-        mut world: World,
-        cuts: Cuts,
-        boxes: Boxes,
-        width: Real,
-        broken: Vec<BrokenBond>,
-        cut_count: u64,
-    ) -> Self {
+    /// These pieces, cut again for balance as `balance` says.
+    pub fn with_balance(mut self, balance: Balance) -> Self {
+        self.balance = balance;
+        self
+    }
+
+    /// Takes the piece world holds after a cut: marks what it owns, holds its ghosts still
+    /// between exchanges, makes its exchange lists and notes the balance.
+    fn install(&mut self, cuts: &Cuts, boxes: &Boxes, width: Real) {
+        let transport = self.exchange.transport;
         let (size, me) = (transport.size(), transport.rank());
-        let positions = &world.particles.position;
+        let positions = &self.world.particles.position;
         let owner: Vec<usize> = positions.iter().map(|x| cuts.owner(x)).collect();
         let (mut sends, mut receives) = (vec![Vec::new(); size], vec![Vec::new(); size]);
         for (s, x) in positions.iter().enumerate() {
@@ -298,14 +357,33 @@ impl<'t, T: Transport> Decomposed<'t, T> {
                 receives[owner[s]].push(s as u32);
             }
         }
-        let owned: Vec<bool> = owner.iter().map(|&o| o == me).collect();
+        self.owned = owner.iter().map(|&o| o == me).collect();
         // A ghost's kicks would be from part of its forces: held still, it takes its owner's
         // motion at each exchange, and its own speed stays out of the drift bound.
-        for s in (0..owned.len()).filter(|&s| !owned[s]) {
-            world.particles.motion.set(s, Motion::Fixed);
+        for s in (0..self.owned.len()).filter(|&s| !self.owned[s]) {
+            self.world.particles.motion.set(s, Motion::Fixed);
         }
-        let exchange = GhostExchange { transport, sends, receives, moved: 0.0, last: 0.0, seconds: 0.0 };
-        Self { world, exchange, owned, width, broken, cut_count }
+        (self.exchange.sends, self.exchange.receives, self.exchange.moved) = (sends, receives, 0.0);
+        self.width = width;
+        self.cut_count += 1;
+        self.steps_since_comparison = 0;
+        self.imbalance_after_cut = self.imbalance();
+    }
+
+    /// The heaviest rank's excess of modelled work over the mean, as a fraction of the mean
+    /// (exact integer sums: the same on every rank); every rank must call it.
+    pub fn imbalance(&self) -> f64 {
+        let transport = self.exchange.transport;
+        let mut works = vec![0u64; transport.size()];
+        let all = work(&self.world);
+        works[transport.rank()] = (0..self.owned.len()).filter(|&s| self.owned[s]).map(|s| all[s]).sum();
+        transport.sum(&mut works);
+        let total: u64 = works.iter().sum();
+        let heaviest = works.iter().copied().max().unwrap_or(0);
+        match total {
+            0 => 0.0,
+            _ => heaviest as f64 * works.len() as f64 / total as f64 - 1.0,
+        }
     }
 
     /// Cuts the pieces again by the work they hold now and moves every particle, with its
@@ -330,24 +408,9 @@ impl<'t, T: Transport> Decomposed<'t, T> {
         let pieces = agree(transport, routing.route(world, &|s| owned[s], 0..size))?;
         let outgoing = pieces.iter().map(|p| bincode::serialize(p).unwrap_or_default()).collect();
         let incoming = transport.all_to_all(outgoing);
-        let mut merged = Piece::default();
-        let mut read = Ok(());
-        for (rank, bytes) in incoming.iter().enumerate() {
-            match bincode::deserialize::<Piece>(bytes) {
-                Ok(piece) => {
-                    merged.particles.extend(piece.particles);
-                    merged.bonds.extend(piece.bonds);
-                    merged.pairs.extend(piece.pairs);
-                }
-                Err(error) => read = Err(DomainError::Message { rank, reason: error.to_string() }),
-            }
-        }
-        let world = read.and_then(|()| Ok(self.world.with_piece(merged)?));
-        let world = agree(transport, world)?;
-        let (last, seconds) = (self.exchange.last, self.exchange.seconds);
-        let (broken, cuts_made) = (std::mem::take(&mut self.broken), self.cut_count + 1);
-        *self = Self::assemble(transport, world, cuts, boxes, width[0], broken, cuts_made);
-        (self.exchange.last, self.exchange.seconds) = (last, seconds);
+        let world = read_all::<Piece>(&incoming).and_then(|pieces| Ok(self.world.with_piece(merge(pieces))?));
+        self.world = agree(transport, world)?;
+        self.install(&cuts, &boxes, width[0]);
         Ok(())
     }
 
@@ -358,7 +421,8 @@ impl<'t, T: Transport> Decomposed<'t, T> {
     pub fn step(&mut self) -> Result<(), DomainError> {
         // One piece holds the whole world: it has no ghosts to outrun.
         let half = if self.exchange.transport.size() > 1 { 0.5 * self.world.skin() } else { Real::INFINITY };
-        if self.exchange.moved + LOOKAHEAD_STEPS * self.exchange.last >= half {
+        let outrun = self.exchange.moved + LOOKAHEAD_STEPS * self.exchange.last >= half;
+        if outrun || (half.is_finite() && self.is_unbalanced()) {
             self.redecompose()?;
         }
         self.world.step_deferring_kick_with(&mut self.exchange);
@@ -377,6 +441,16 @@ impl<'t, T: Transport> Decomposed<'t, T> {
         Ok(())
     }
 
+    /// Whether the comparison due at this step finds the work unbalanced ([`Balance`]).
+    fn is_unbalanced(&mut self) -> bool {
+        self.steps_since_comparison += 1;
+        if self.steps_since_comparison < self.balance.interval {
+            return false;
+        }
+        self.steps_since_comparison = 0;
+        self.imbalance() > self.imbalance_after_cut + self.balance.margin
+    }
+
     /// The whole world on rank 0 (stored in id order, its broken-bond log complete), `None` on
     /// the others, the last step's closing half kick given; every rank must call it.
     pub fn gather(&mut self) -> Result<Option<World>, DomainError> {
@@ -393,26 +467,15 @@ impl<'t, T: Transport> Decomposed<'t, T> {
         if transport.rank() != 0 {
             return agree(transport, Ok(None));
         }
-        let mut merged = Piece::default();
-        let mut broken = Vec::new();
-        let mut read = Ok(());
-        for (rank, bytes) in incoming.iter().enumerate() {
-            match bincode::deserialize::<(Piece, Vec<BrokenBond>)>(bytes) {
-                Ok((piece, logged)) => {
-                    merged.particles.extend(piece.particles);
-                    merged.bonds.extend(piece.bonds);
-                    merged.pairs.extend(piece.pairs);
-                    broken.extend(logged);
-                }
-                Err(error) => read = Err(DomainError::Message { rank, reason: error.to_string() }),
-            }
-        }
-        let whole = read.and_then(|()| Ok(self.world.with_piece(merged)?)).map(|mut whole| {
-            broken.sort_by_key(|b: &BrokenBond| (b.step, b.i, b.j));
+        let whole = read_all::<(Piece, Vec<BrokenBond>)>(&incoming).and_then(|messages| {
+            let (pieces, logs): (Vec<Piece>, Vec<Vec<BrokenBond>>) = messages.into_iter().unzip();
+            let mut whole = self.world.with_piece(merge(pieces))?;
+            let mut broken: Vec<BrokenBond> = logs.concat();
+            broken.sort_by_key(|b| (b.step, b.i, b.j));
             if let Some(bonds) = &mut whole.bonds {
                 bonds.broken = broken;
             }
-            Some(whole)
+            Ok(Some(whole))
         });
         agree(transport, whole)
     }

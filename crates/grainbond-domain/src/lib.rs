@@ -7,10 +7,13 @@
 //! The ranks talk through a [`Transport`]: [`Threads`] runs them as threads of one process;
 //! the `grainbond-mpi` crate runs them as MPI processes.
 //!
+//! The driver and the scene format it builds worlds from are re-exported
+//! ([`grainbond`], [`scene`]), so the crate is all a program needs:
+//!
 //! ```
-//! use grainbond::{World, run_scene};
+//! use grainbond_domain::grainbond::{World, run_scene};
+//! use grainbond_domain::scene::Scene;
 //! use grainbond_domain::{Decomposed, Threads};
-//! use grainbond_scene::Scene;
 //!
 //! // A bonded column of ten beads, cut into three pieces and stepped under gravity.
 //! let scene = Scene::from_ron(r#"Scene(
@@ -47,5 +50,7 @@ mod decomposed;
 pub mod rcb;
 mod transport;
 
-pub use decomposed::{Decomposed, DomainError};
+pub use decomposed::{Balance, Decomposed, DomainError};
+pub use grainbond;
+pub use grainbond_scene as scene;
 pub use transport::{ThreadRank, Threads, Transport};

@@ -3,7 +3,7 @@
 //! bitwise the same, through migrations and breaks across the cuts.
 
 use grainbond::{Piece, World, run_scene};
-use grainbond_domain::{Decomposed, DomainError, Threads};
+use grainbond_domain::{Balance, Decomposed, DomainError, Threads};
 use grainbond_scene::Scene;
 
 /// Table 1 glass (scaled stiffness, mu = 0.3), bonds of strength `c` (N) for 4 mm beads.
@@ -196,4 +196,28 @@ fn a_world_gathered_from_four_ranks_and_written_resumes_on_one_and_on_three_to_t
         assert!(state(&resumed) == state(&reference), "resumed on {ranks} ranks: the same states");
         assert_eq!(resumed.bonds.as_ref().unwrap().broken, reference.bonds.as_ref().unwrap().broken);
     }
+}
+
+#[test]
+fn pieces_cut_again_for_balance_alone_keep_the_same_bits() {
+    // A 1 mm skin: the moves never call for a cut. With no margin, a comparison every 50 steps
+    // cuts again wherever the breaks left the work less even than the last cut did.
+    let whole = shaken(pulled_lattice((6, 6, 10), 1.0, 1e-3), 0.05);
+    let steps = 1500;
+    let reference = alone(whole.clone(), steps);
+    let mut results = Threads::run(3, |rank| {
+        let balance = Balance { interval: 50, margin: 0.0 };
+        let mut pieces = Decomposed::new(rank, whole.clone()).unwrap().with_balance(balance);
+        let at_start = pieces.imbalance();
+        for _ in 0..steps {
+            pieces.step().unwrap();
+        }
+        (pieces.cut_count(), at_start, pieces.gather().unwrap())
+    });
+    let (cuts, at_start, gathered) = results.remove(0);
+    // Ten layers of 36 beads do not share evenly among three ranks: the first cut falls
+    // between layers, within a quarter of the mean.
+    assert!((0.0..0.25).contains(&at_start), "the first cut's imbalance: {at_start}");
+    assert!(cuts > 1, "the breaks called for a cut: {cuts} cuts");
+    assert!(state(&gathered.unwrap()) == state(&reference), "the same states");
 }

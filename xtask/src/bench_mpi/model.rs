@@ -42,7 +42,13 @@ impl ModelInputs {
     pub fn measured(rounds: impl Iterator<Item = (f64, f64)> + Clone) -> ModelInputs {
         let rate = median(rounds.clone().map(|(rate, _)| rate)).unwrap_or(f64::NAN);
         let ghost_cost = median(rounds.map(|(_, cost)| cost.max(0.0))).unwrap_or(f64::NAN);
-        ModelInputs { grain_s: 1.0 / rate, ghost_cost, ghost_bytes: GHOST_BYTES, latency_s: LATENCY_S, bandwidth: BANDWIDTH }
+        ModelInputs {
+            grain_s: 1.0 / rate,
+            ghost_cost,
+            ghost_bytes: GHOST_BYTES,
+            latency_s: LATENCY_S,
+            bandwidth: BANDWIDTH,
+        }
     }
 }
 
@@ -117,7 +123,10 @@ impl Model {
             i.bandwidth / 1e9
         );
         let table = |s: &mut String, points: &[Point]| {
-            let _ = writeln!(s, "| ranks | per rank | ghosts | compute | exchange (as built) | efficiency | exchange (neighbours) | efficiency |");
+            let _ = writeln!(
+                s,
+                "| ranks | per rank | ghosts | compute | exchange (as built) | efficiency | exchange (neighbours) | efficiency |"
+            );
             let _ = writeln!(s, "| --- | --- | --- | --- | --- | --- | --- | --- |");
             for p in points {
                 let _ = writeln!(
@@ -165,7 +174,10 @@ fn point(i: &ModelInputs, ranks: u32, per_rank: f64) -> Point {
     let reduce_s = 2.0 * levels * i.latency_s;
     let (exchange_s, neighbour_exchange_s) = match ranks {
         1 => (0.0, 0.0),
-        _ => (2.0 * f64::from(ranks) * i.latency_s + bytes_s + reduce_s, cut_faces(ranks) * i.latency_s + bytes_s + reduce_s),
+        _ => (
+            2.0 * f64::from(ranks) * i.latency_s + bytes_s + reduce_s,
+            cut_faces(ranks) * i.latency_s + bytes_s + reduce_s,
+        ),
     };
     let alone = i.grain_s * per_rank;
     Point {
