@@ -36,6 +36,7 @@ pub struct MpiCase {
     ghosts: u64,
     cuts: u64,
     exchange_s: Vec<f64>,
+    ghost_cost: f64,
 }
 
 /// One paired round on one lattice: each figure the geometric mean of its two runs (forward,
@@ -49,8 +50,8 @@ struct Round {
     /// The 2-rank runs' ghosts (both ranks) and exchange time per step of the slower rank (s).
     ghosts: u64,
     exchange_per_step_s: f64,
-    /// The extra compute of a ghost, as a fraction of an owned particle's, from the 2-rank
-    /// runs' compute time (wall less exchange) against the 1-rank time per particle.
+    /// The compute a ghost adds, as a fraction of an owned particle's: modelled, from the
+    /// work of the 2-rank pieces (`grainbond-mpi bench`).
     ghost_cost: f64,
 }
 
@@ -108,7 +109,7 @@ pub fn run(args: &BenchArgs, layout: &Layout, machine: Machine, exe: &Path) -> R
     }
     let sweep = sweep(&binary, &layout.workspace, &dir)?;
     let first = lattices.first().ok_or("no lattice was measured")?;
-    let inputs = ModelInputs::measured(first.rounds.iter().map(|r| (r.one_rank, r.ghost_cost)));
+    let inputs = ModelInputs::measured(first.rounds.iter().map(|r| r.one_rank));
     let results = Results { machine, seconds: args.seconds, lattices, lammps_note, sweep, model: Model::of(inputs) };
     grainbond_io::write_json(&dir.join("results.json"), &results)?;
     let path = dir.join("report.md");
@@ -190,15 +191,6 @@ fn rounds(
             (threads()?, mpi_case(binary, scene, 2, args)?, mpi_case(binary, scene, 1, args)?);
         particles = one_a.particles;
         let one_rank = mean(one_a.particle_steps_per_s, one_b.particle_steps_per_s);
-        // A ghost's compute against an owned particle's: the 2-rank runs' compute time per step
-        // (wall less the slower rank's exchange) over the 1-rank time per particle.
-        let per_particle = 1.0 / one_rank;
-        let compute = |c: &MpiCase| {
-            let exchange = c.exchange_s.iter().copied().fold(0.0, f64::max);
-            (c.wall_s - exchange) / c.steps as f64
-        };
-        let half = particles as f64 / 2.0;
-        let ghost_cost = |c: &MpiCase| (compute(c) / per_particle - half) / (c.ghosts as f64 / 2.0);
         let exchange_per_step = |c: &MpiCase| c.exchange_s.iter().copied().fold(0.0, f64::max) / c.steps as f64;
         rounds.push(Round {
             one_rank,
@@ -207,7 +199,7 @@ fn rounds(
             lammps_two_ranks: lammps_a.zip(lammps_b).map(|(a, b)| mean(a, b)),
             ghosts: two_a.ghosts,
             exchange_per_step_s: 0.5 * (exchange_per_step(&two_a) + exchange_per_step(&two_b)),
-            ghost_cost: 0.5 * (ghost_cost(&two_a) + ghost_cost(&two_b)),
+            ghost_cost: two_a.ghost_cost,
         });
     }
     let ratio = |f: &dyn Fn(&Round) -> Option<f64>| median(rounds.iter().filter_map(f));
@@ -288,7 +280,7 @@ fn markdown(r: &Results) -> String {
         let _ = writeln!(s, "### {nx} x {ny} x {nz} ({} beads)\n", lattice.particles);
         let _ = writeln!(
             s,
-            "| round | 1 rank | 2 ranks | 2 threads | LAMMPS 2 ranks | 2 ranks / 1 | 2 ranks / LAMMPS | ghosts | exchange a step | ghost cost |"
+            "| round | 1 rank | 2 ranks | 2 threads | LAMMPS 2 ranks | 2 ranks / 1 | 2 ranks / LAMMPS | ghosts | exchange a step | ghost work (modelled) |"
         );
         let _ = writeln!(s, "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
         for (k, round) in lattice.rounds.iter().enumerate() {

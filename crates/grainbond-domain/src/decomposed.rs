@@ -363,6 +363,7 @@ impl<'t, T: Transport> Decomposed<'t, T> {
         for s in (0..self.owned.len()).filter(|&s| !self.owned[s]) {
             self.world.particles.motion.set(s, Motion::Fixed);
         }
+        self.world.set_ghosts(self.owned.iter().map(|&o| !o).collect());
         (self.exchange.sends, self.exchange.receives, self.exchange.moved) = (sends, receives, 0.0);
         self.width = width;
         self.cut_count += 1;
@@ -375,8 +376,7 @@ impl<'t, T: Transport> Decomposed<'t, T> {
     pub fn imbalance(&self) -> f64 {
         let transport = self.exchange.transport;
         let mut works = vec![0u64; transport.size()];
-        let all = work(&self.world);
-        works[transport.rank()] = (0..self.owned.len()).filter(|&s| self.owned[s]).map(|s| all[s]).sum();
+        works[transport.rank()] = self.work().0;
         transport.sum(&mut works);
         let total: u64 = works.iter().sum();
         let heaviest = works.iter().copied().max().unwrap_or(0);
@@ -384,6 +384,18 @@ impl<'t, T: Transport> Decomposed<'t, T> {
             0 => 0.0,
             _ => heaviest as f64 * works.len() as f64 / total as f64 - 1.0,
         }
+    }
+
+    /// This rank's modelled work: of the particles it owns, and of its ghosts (the ghosts'
+    /// share of the crossing bonds and of their pairs with owned particles, and their own
+    /// integration: what a piece computes beyond its owned particles' share of a whole world).
+    pub fn work(&self) -> (u64, u64) {
+        let all = work(&self.world);
+        let (mut owned, mut ghosts) = (0, 0);
+        for (s, w) in all.into_iter().enumerate() {
+            if self.owned[s] { owned += w } else { ghosts += w }
+        }
+        (owned, ghosts)
     }
 
     /// Cuts the pieces again by the work they hold now and moves every particle, with its

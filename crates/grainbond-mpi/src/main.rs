@@ -89,6 +89,9 @@ struct BenchResult {
     cuts: u64,
     /// Each rank's wall time in ghost exchanges during the timed steps (s), waits included.
     exchange_s: Vec<f64>,
+    /// A ghost's modelled work over an owned particle's, all ranks together: the compute a
+    /// ghost adds ([`Decomposed::work`]).
+    ghost_cost: f64,
 }
 
 /// Each rank's owned particles and ghosts, on every rank.
@@ -219,6 +222,11 @@ fn bench(transport: &Mpi, path: &Path, warmup: u64, seconds: f64) -> Result<(), 
     let mut exchange_s = vec![0.0; transport.size()];
     exchange_s[transport.rank()] = pieces.exchange_seconds() - exchanged_before;
     transport.max(&mut exchange_s);
+    let (owned_work, ghost_work) = pieces.work();
+    let mut totals = [owned_work, ghost_work, pieces.owned_count() as u64, pieces.ghost_count() as u64];
+    transport.sum(&mut totals);
+    let per = |work: u64, count: u64| work as f64 / count.max(1) as f64;
+    let ghost_cost = per(totals[1], totals[3]) / per(totals[0], totals[2]);
     if transport.rank() == 0 {
         let result = BenchResult {
             ranks: transport.size(),
@@ -230,6 +238,7 @@ fn bench(transport: &Mpi, path: &Path, warmup: u64, seconds: f64) -> Result<(), 
             ghosts,
             cuts: pieces.cut_count(),
             exchange_s,
+            ghost_cost,
         };
         println!("{}", serde_json::to_string(&result).map_err(|e| e.to_string())?);
     }

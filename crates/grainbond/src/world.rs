@@ -156,6 +156,11 @@ pub struct World {
     /// increment to reuse where it has the same blocks ([`World::quasi_static_increment`]).
     #[serde(skip)]
     tangent_pattern: Option<TangentPattern>,
+    /// The particles another process owns, in a piece of a decomposed world
+    /// ([`World::set_ghosts`]): their contact pairs among themselves are left out, since
+    /// nothing here needs their forces. Empty in a whole world.
+    #[serde(skip)]
+    ghosts: Vec<bool>,
     /// The factor on every particle's true mass and moment of inertia ([`World::set_mass_scale`]);
     /// written only where it is not 1, so other checkpoints read as before.
     #[serde(default = "unit_mass_scale", skip_serializing_if = "is_unit_mass_scale")]
@@ -331,7 +336,9 @@ impl World {
     /// Rebuilds the pair list from the neighbour list's candidates less the intact bonds.
     fn refresh_pairs(&mut self) {
         let with_moments = self.contact.iter().any(|m| m.material().mu_r > 0.0 || m.material().mu_o > 0.0);
-        self.pairs.rebuild(unbonded(self.neighbors.pairs(), self.bonds.as_ref().map(|b| &b.store)), with_moments);
+        let ghost = |k: u32| self.ghosts.get(k as usize).copied().unwrap_or(false);
+        let candidates = unbonded(self.neighbors.pairs(), self.bonds.as_ref().map(|b| &b.store));
+        self.pairs.rebuild(candidates.filter(|&[i, j]| !(ghost(i) && ghost(j))), with_moments);
         self.lay_out_pairs();
     }
 

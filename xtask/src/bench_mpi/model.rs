@@ -14,6 +14,12 @@ const GHOST_BYTES: f64 = 120.0;
 /// EDR-class cluster interconnect.
 const LATENCY_S: f64 = 1.5e-6;
 const BANDWIDTH: f64 = 1.0e10;
+/// The force-pass instructions a ghost adds, over an owned particle's: callgrind of
+/// `compute_forces` on the bonded 20 x 20 x 20 lattice, 2 ranks of 4,000 beads and 400 ghosts
+/// each against one half (20 x 20 x 10) alone, 30 steps: 154.3e6 against 143.2e6
+/// (docs/performance.md, "Distributed runs"). The pieces' modelled work gives less (0.18 on the
+/// 1e5 lattice, in the rounds' table): the crossing bonds cost more than the block cut counts.
+const GHOST_COST: f64 = 0.78;
 /// Rank counts the model is evaluated at.
 const RANKS: [u32; 7] = [1, 2, 8, 64, 216, 512, 1000];
 /// Particles a rank in the weak-scaling series, and the sample sizes of the strong ones.
@@ -25,9 +31,8 @@ const STRONG_SIZES: [f64; 2] = [1e6, 1e8];
 pub struct ModelInputs {
     /// Compute time of a particle-step on one rank (s): one over the 1-rank runs' median rate.
     pub grain_s: f64,
-    /// A ghost's compute as a fraction of an owned particle's (the median of the rounds): its
-    /// integration, its bonds across the cut (evaluated on both sides), its pairs with other
-    /// ghosts.
+    /// The compute a ghost adds as a fraction of an owned particle's ([`GHOST_COST`]): its
+    /// integration and the bonds across the cut (evaluated on both sides).
     pub ghost_cost: f64,
     /// Bytes a ghost receives a step.
     pub ghost_bytes: f64,
@@ -38,13 +43,12 @@ pub struct ModelInputs {
 }
 
 impl ModelInputs {
-    /// The inputs from the rounds' 1-rank rates and ghost costs (particle-steps/s, fraction).
-    pub fn measured(rounds: impl Iterator<Item = (f64, f64)> + Clone) -> ModelInputs {
-        let rate = median(rounds.clone().map(|(rate, _)| rate)).unwrap_or(f64::NAN);
-        let ghost_cost = median(rounds.map(|(_, cost)| cost.max(0.0))).unwrap_or(f64::NAN);
+    /// The inputs from the rounds' 1-rank rates (particle-steps/s).
+    pub fn measured(rates: impl Iterator<Item = f64>) -> ModelInputs {
+        let rate = median(rates).unwrap_or(f64::NAN);
         ModelInputs {
             grain_s: 1.0 / rate,
-            ghost_cost,
+            ghost_cost: GHOST_COST,
             ghost_bytes: GHOST_BYTES,
             latency_s: LATENCY_S,
             bandwidth: BANDWIDTH,
@@ -110,8 +114,8 @@ impl Model {
         let _ = writeln!(
             s,
             "Inputs: a particle-step takes {:.3e} s on one rank (the 1-rank runs above); a ghost costs {:.2} of an \
-             owned particle's compute (the 2-rank runs: compute time less 1-rank time of the owned half, over \
-             the ghosts); each ghost receives {} bytes a step; the network is assumed to have {:.1} us latency and \
+             owned particle's compute (instructions of the force pass measured by callgrind on a 20^3 lattice, \
+             docs/performance.md); each ghost receives {} bytes a step; the network is assumed to have {:.1} us latency and \
              {:.0} GB/s bandwidth (InfiniBand EDR class). A piece is a cube of the simple cubic lattice whose \
              faces that border other ranks (one a bisection, at most six) each carry a layer of ghosts. Compute \
              and exchange follow each other, as built; the bisection again as particles migrate is left out \
@@ -197,7 +201,7 @@ mod tests {
     use super::*;
 
     fn inputs() -> ModelInputs {
-        ModelInputs::measured([(7e6, 1.0), (7e6, 0.8), (7e6, 1.2)].into_iter())
+        ModelInputs::measured([7e6, 6e6, 8e6].into_iter())
     }
 
     #[test]
@@ -205,11 +209,11 @@ mod tests {
         let model = Model::of(inputs());
         assert_eq!(model.weak[0].efficiency, 1.0);
         assert!(model.weak.windows(2).all(|w| w[1].efficiency <= w[0].efficiency));
-        // 1e5 a rank, six faces: 6 x 1e5^(2/3) = 12,927 ghosts at their full cost, 11 % more compute.
+        // 1e5 a rank, six faces: 6 x 1e5^(2/3) = 12,927 ghosts, each adding GHOST_COST of a particle.
         let last = model.weak.last().unwrap();
         assert!((last.ghosts - 6.0 * 1e5_f64.powf(2.0 / 3.0)).abs() < 1e-6);
         assert!(last.neighbour_efficiency > last.efficiency, "fewer messages, less latency");
-        assert!(last.neighbour_efficiency < 1.0 / (1.0 + last.ghosts / 1e5));
+        assert!(last.neighbour_efficiency < 1.0 / (1.0 + GHOST_COST * last.ghosts / 1e5));
     }
 
     #[test]

@@ -92,6 +92,7 @@ impl World {
             kick_pending: false,
             holding_bonds: false,
             tangent_pattern: None,
+            ghosts: Vec::new(),
             mass_scale: 1.0,
         };
         for (name, members) in scene.imported_groups() {

@@ -301,10 +301,18 @@ impl World {
             kick_pending: self.kick_pending,
             holding_bonds: false,
             tangent_pattern: None,
+            ghosts: Vec::new(),
             mass_scale: self.mass_scale,
         };
         world.restore();
         Ok(world)
+    }
+
+    /// Marks the particles another process owns (`ghosts`, by slot) and leaves their contact
+    /// pairs among themselves out of the pair list; an empty mask marks none.
+    pub fn set_ghosts(&mut self, ghosts: Vec<bool>) {
+        self.ghosts = ghosts;
+        self.refresh_pairs();
     }
 
     /// Whether every slot holds a higher id than the slot before it.
