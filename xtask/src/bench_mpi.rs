@@ -71,6 +71,7 @@ struct Lattice {
 #[derive(Clone, Debug, Serialize)]
 struct Sweep {
     ranks: usize,
+    same_series: bool,
     same_break_log: bool,
     same_kinetic_energy: bool,
     same_steps_and_bonds: bool,
@@ -221,6 +222,7 @@ fn sweep(binary: &Path, workspace: &Path, dir: &Path) -> Result<Vec<Sweep>> {
     grainbond::remove_run_outputs(&alone).ok();
     let outcome = grainbond::run_scene(&scene, Some(&alone))?;
     let log = std::fs::read(alone.join("broken_bonds.csv"))?;
+    let series = std::fs::read(alone.join("series.csv"))?;
     let mut sweep = Vec::new();
     for ranks in SWEEP_RANKS {
         let out = dir.join(format!("sweep_{ranks}"));
@@ -237,6 +239,7 @@ fn sweep(binary: &Path, workspace: &Path, dir: &Path) -> Result<Vec<Sweep>> {
         let intact = outcome.summary.bonds.as_ref().map_or(0, |b| b.intact) as u64;
         let row = Sweep {
             ranks,
+            same_series: std::fs::read(out.join("series.csv"))? == series,
             same_break_log: std::fs::read(out.join("broken_bonds.csv"))? == log,
             same_kinetic_energy: energy.to_bits() == outcome.summary.final_kinetic_energy_j.to_bits(),
             same_steps_and_bonds: summary["steps"].as_u64() == Some(outcome.summary.steps)
@@ -326,8 +329,9 @@ fn markdown(r: &Results) -> String {
         let yes = |b: bool| if b { "same" } else { "DIFFERENT" };
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} |",
             row.ranks,
+            yes(row.same_series),
             yes(row.same_break_log),
             yes(row.same_kinetic_energy),
             yes(row.same_steps_and_bonds),

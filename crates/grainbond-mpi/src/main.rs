@@ -2,9 +2,9 @@
 //! SCENE.ron --out DIR`), and the throughput of its steps (`bench`).
 
 use clap::{Parser, Subcommand};
-use grainbond::World;
+use grainbond::Recorder;
 use grainbond_domain::{Decomposed, Transport};
-use grainbond_mpi::{Mpi, distributed_scene};
+use grainbond_mpi::{DistributedScene, Mpi, distributed_scene};
 use grainbond_scene::Scene;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -24,7 +24,8 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a scene of setup stages (Bond, Assign, Remove, Damping) and Run stages; rank 0
-    /// writes DIR/broken_bonds.csv (byte for byte that of `grainbond run`) and DIR/summary.json.
+    /// writes DIR/series.csv and DIR/broken_bonds.csv (byte for byte those of `grainbond
+    /// run`; the world is gathered on rank 0 for each row) and DIR/summary.json.
     Run {
         /// The scene file.
         scene: PathBuf,
@@ -116,11 +117,11 @@ fn agree(transport: &Mpi, result: Result<(), String>) -> Result<(), String> {
     }
 }
 
-/// The world of `scene` after its setup stages, with the durations of its Run stages.
-fn setup(path: &Path) -> Result<(Scene, World, Vec<f64>), String> {
+/// The scene at `path`, cut for a distributed run.
+fn setup(path: &Path) -> Result<(Scene, DistributedScene), String> {
     let scene = Scene::from_file(path).map_err(|e| e.to_string())?;
     let cut = distributed_scene(&scene).map_err(|e| e.to_string())?;
-    Ok((scene, cut.world, cut.runs))
+    Ok((scene, cut))
 }
 
 /// Readies `out` on rank 0: refuses a folder with another run's outputs unless `force`.
@@ -141,20 +142,36 @@ fn prepare(out: &Path, force: bool) -> Result<(), String> {
 fn run(transport: &Mpi, path: &Path, out: &Path, force: bool) -> Result<(), String> {
     let prepared = if transport.rank() == 0 { prepare(out, force) } else { Ok(()) };
     agree(transport, prepared)?;
-    let (scene, world, runs) = setup(path)?;
+    let (scene, DistributedScene { initial, world, runs }) = setup(path)?;
     let (particles, dt, first_step) = (world.particles.len(), world.dt, world.step);
     let started = Instant::now();
+    // Every rank keeps the recorder's clock; rank 0 records the rows, from the gathered world.
+    let record = &scene.record;
+    let mut recorder = Recorder::new(&record.probes, record.interval);
+    recorder.sample(&initial, true).map_err(|e| e.to_string())?;
+    drop(initial);
     let mut pieces = Decomposed::new(transport, world).map_err(|e| e.to_string())?;
+    let sample = |pieces: &mut Decomposed<Mpi>, recorder: &mut Recorder| -> Result<Option<grainbond::World>, String> {
+        let whole = pieces.gather().map_err(|e| e.to_string())?;
+        match &whole {
+            Some(whole) => recorder.sample(whole, true).map_err(|e| e.to_string())?,
+            None => recorder.advance_clock(pieces.piece()),
+        }
+        Ok(whole)
+    };
     for duration in runs {
         let until = pieces.piece().time + duration;
         while !pieces.piece().has_reached(until) {
             pieces.step().map_err(|e| e.to_string())?;
+            if recorder.is_due(pieces.piece()) {
+                sample(&mut pieces, &mut recorder)?;
+            }
         }
     }
     let steps = pieces.piece().step - first_step;
     let counts = piece_counts(transport, &pieces);
     let cuts = pieces.cut_count();
-    let gathered = pieces.gather().map_err(|e| e.to_string())?;
+    let gathered = sample(&mut pieces, &mut recorder)?;
     let wall_time_s = started.elapsed().as_secs_f64();
     let Some(world) = gathered else {
         return Ok(());
@@ -175,6 +192,7 @@ fn run(transport: &Mpi, path: &Path, out: &Path, force: bool) -> Result<(), Stri
         cuts,
         pieces: counts,
     };
+    recorder.table.write(&out.join("series.csv")).map_err(|e| e.to_string())?;
     if world.bonds.is_some() {
         grainbond::write_broken_bonds(&world, &out.join("broken_bonds.csv")).map_err(|e| e.to_string())?;
     }
@@ -194,7 +212,7 @@ fn run(transport: &Mpi, path: &Path, out: &Path, force: bool) -> Result<(), Stri
 }
 
 fn bench(transport: &Mpi, path: &Path, warmup: u64, seconds: f64) -> Result<(), String> {
-    let (_, world, _) = setup(path)?;
+    let (_, DistributedScene { world, .. }) = setup(path)?;
     let particles = world.particles.len();
     let mut pieces = Decomposed::new(transport, world).map_err(|e| e.to_string())?;
     for _ in 0..warmup {

@@ -1,6 +1,6 @@
-//! `grainbond-mpi run` on 1 to 4 MPI ranks (oversubscribed) against `grainbond run` of the
-//! same scene: byte for byte the same broken_bonds.csv, the same steps, intact bonds and final
-//! kinetic energy.
+//! `grainbond-mpi run` on 1 to 4 MPI ranks of a thread each, and on 2 of two threads each
+//! (oversubscribed), against `grainbond run` of the same scene: byte for byte the same
+//! series.csv and broken_bonds.csv, the same steps, intact bonds and final kinetic energy.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -10,14 +10,20 @@ fn scene_file() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/pulled_lattice.ron")
 }
 
-/// `mpirun` with the flags a test host needs: more ranks than cores, and root in CI.
+/// `mpirun` with the flags a test host needs (more ranks than cores, and root in CI), each rank
+/// on one thread.
 fn mpirun(ranks: usize) -> Command {
+    mpirun_threads(ranks, 1)
+}
+
+/// [`mpirun`] with `threads` threads a rank.
+fn mpirun_threads(ranks: usize, threads: usize) -> Command {
     let mut command = Command::new("mpirun");
     command.args(["-n", &ranks.to_string(), "--oversubscribe"]);
     if std::env::var("USER").is_ok_and(|u| u == "root") || is_root() {
         command.arg("--allow-run-as-root");
     }
-    command.env("RAYON_NUM_THREADS", "1");
+    command.env("RAYON_NUM_THREADS", threads.to_string());
     command
 }
 
@@ -35,24 +41,27 @@ fn field(summary: &serde_json::Value, path: &[&str]) -> serde_json::Value {
 }
 
 #[test]
-fn a_distributed_run_writes_the_break_log_of_a_run_in_one_process_on_any_number_of_ranks() {
+fn a_distributed_run_writes_the_series_and_break_log_of_a_run_in_one_process_on_any_number_of_ranks() {
     let dir = tempfile::tempdir().unwrap();
     let reference = dir.path().join("alone");
     let scene = grainbond_scene::Scene::from_file(&scene_file()).unwrap();
     let outcome = grainbond::run_scene(&scene, Some(&reference)).unwrap();
     let log = std::fs::read(reference.join("broken_bonds.csv")).unwrap();
+    let series = std::fs::read(reference.join("series.csv")).unwrap();
+    assert_eq!(series.iter().filter(|&&b| b == b'\n').count(), 1 + 1 + 15 + 1, "a header, t = 0, every 10 us, the end");
     let breaks = log.iter().filter(|&&b| b == b'\n').count() - 1;
     assert!(breaks >= 36, "the pull breaks at least a layer of bonds: {breaks}");
     let summary = &outcome.summary;
-    for ranks in 1..=4 {
-        let out = dir.path().join(format!("ranks_{ranks}"));
-        let status = mpirun(ranks)
+    for (ranks, threads) in [(1, 1), (2, 1), (3, 1), (4, 1), (2, 2)] {
+        let out = dir.path().join(format!("ranks_{ranks}_threads_{threads}"));
+        let status = mpirun_threads(ranks, threads)
             .arg(env!("CARGO_BIN_EXE_grainbond-mpi"))
             .args(["run", scene_file().to_str().unwrap(), "--out", out.to_str().unwrap()])
             .status()
             .unwrap();
         assert!(status.success(), "{ranks} ranks: grainbond-mpi run failed");
         assert!(std::fs::read(out.join("broken_bonds.csv")).unwrap() == log, "{ranks} ranks: the same break log");
+        assert!(std::fs::read(out.join("series.csv")).unwrap() == series, "{ranks} ranks: the same series");
         let text = std::fs::read_to_string(out.join("summary.json")).unwrap();
         let distributed: serde_json::Value = serde_json::from_str(&text).unwrap();
         assert_eq!(field(&distributed, &["steps"]), summary.steps, "{ranks} ranks");
@@ -86,4 +95,22 @@ fn a_scene_with_a_stage_not_run_in_pieces_is_refused_naming_it() {
     assert!(!output.status.success());
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("settle.ron: stages[3] (Settle) is not run in pieces yet"), "{stderr}");
+}
+
+#[test]
+fn a_probe_not_recorded_in_pieces_is_refused_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(scene_file())
+        .unwrap()
+        .replace("probes: [KineticEnergy,", "probes: [Contacts, KineticEnergy,");
+    let path = dir.path().join("contacts.ron");
+    std::fs::write(&path, text).unwrap();
+    let output = mpirun(2)
+        .arg(env!("CARGO_BIN_EXE_grainbond-mpi"))
+        .args(["run", path.to_str().unwrap(), "--out", dir.path().join("out").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("contacts.ron: record.probes: Contacts is not recorded in pieces yet"), "{stderr}");
 }

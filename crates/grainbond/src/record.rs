@@ -83,12 +83,18 @@ impl Recorder {
         world.has_reached(self.next_time)
     }
 
+    /// Moves the time of the next row on as a row taken now would, without taking it: a rank of
+    /// a distributed run keeps the clock of the recorder whose rows rank 0 takes.
+    pub fn advance_clock(&mut self, world: &World) {
+        self.next_time = world.time + self.interval;
+    }
+
     /// Records a row if it is due (or `force`).
     pub fn sample(&mut self, world: &World, force: bool) -> Result<(), IoError> {
         if !force && !self.is_due(world) {
             return Ok(());
         }
-        self.next_time = world.time + self.interval;
+        self.advance_clock(world);
         let mut row = vec![world.time, world.step as Real];
         let particle = |id: ParticleId| {
             world.particle(id).ok_or_else(|| IoError::Invalid {
