@@ -297,11 +297,10 @@ pub struct Decomposed<'t, T> {
 impl<'t, T: Transport> Decomposed<'t, T> {
     /// Cuts `whole`, which every rank holds the same, into pieces by work, and keeps this
     /// rank's; they are cut again for balance as [`Balance::default`] says.
-    pub fn new(transport: &'t T, mut whole: World) -> Result<Self, DomainError> {
+    pub fn new(transport: &'t T, whole: World) -> Result<Self, DomainError> {
         if !whole.walls.is_empty() {
             return Err(DomainError::Walls(whole.walls.len()));
         }
-        whole.sort_by_id();
         let (size, me) = (transport.size(), transport.rank());
         let positions = whole.particles.position.clone();
         let cuts = rcb::bisect(&Solo, size, &positions, &work(&whole));

@@ -153,15 +153,14 @@ impl Halo for Whole {
 
 impl World {
     /// The piece of the particles `keep` takes, with their intact bonds and contact pairs that
-    /// `interaction` takes (called with the lower id first) among them. The world must be
-    /// stored in id order ([`World::sort_by_id`]), so that every interaction reads the same
-    /// way round by slot as by id.
+    /// `interaction` takes (called with the lower id first) among them. An interaction stored
+    /// the other way round by slot (in a world re-sorted along the Morton curve) is turned
+    /// round, as a re-sort turns it: its shear (tangential) and torsion springs change sign.
     pub fn piece(
         &self,
         keep: impl Fn(ParticleId) -> bool,
         interaction: impl Fn(ParticleId, ParticleId) -> bool,
     ) -> Piece {
-        debug_assert!(self.is_in_id_order(), "a piece is cut from a world stored in id order");
         let p = &self.particles;
         let walls = self.walls.len();
         let kept: Vec<bool> = (0..p.len()).map(|s| keep(id_of(&self.ids, s))).collect();
@@ -185,24 +184,37 @@ impl World {
                 wall_histories: self.wall_histories[s * walls..(s + 1) * walls].to_vec(),
             })
             .collect();
+        // The ids of a kept interaction, the lower first, and whether that turns it round.
         let taken = |i: u32, j: u32| {
             let (i, j) = (i as usize, j as usize);
-            let ids = [id_of(&self.ids, i), id_of(&self.ids, j)];
-            (kept[i] && kept[j] && interaction(ids[0], ids[1])).then_some(ids)
+            let (a, b) = (id_of(&self.ids, i), id_of(&self.ids, j));
+            let (ids, turned) = if a < b { ([a, b], false) } else { ([b, a], true) };
+            (kept[i] && kept[j] && interaction(ids[0], ids[1])).then_some((ids, turned))
         };
         let bonds = self.bonds.as_ref().map_or_else(Vec::new, |bonds| {
             let store = &bonds.store;
+            let row = |k: usize, (ids, turned): ([ParticleId; 2], bool)| {
+                let state = store.state(k);
+                let state = if turned { BondState { xi_s: -state.xi_s, xi_o: -state.xi_o, ..state } } else { state };
+                BondRow { ids, state }
+            };
             (0..store.len())
                 .filter(|&k| !store.is_broken(k))
-                .filter_map(|k| taken(store.i()[k], store.j()[k]).map(|ids| BondRow { ids, state: store.state(k) }))
+                .filter_map(|k| taken(store.i()[k], store.j()[k]).map(|t| row(k, t)))
                 .collect()
         });
+        let pair_row = |k: usize, (ids, turned): ([ParticleId; 2], bool)| {
+            let h = self.pairs.springs.history(k);
+            let history =
+                if turned { ContactHistory { tangential: -h.tangential, torsion: -h.torsion, ..h } } else { h };
+            PairRow { ids, history }
+        };
         let pairs = self
             .pairs
             .pairs
             .iter()
             .enumerate()
-            .filter_map(|(k, &[i, j])| taken(i, j).map(|ids| PairRow { ids, history: self.pairs.springs.history(k) }))
+            .filter_map(|(k, &[i, j])| taken(i, j).map(|t| pair_row(k, t)))
             .collect();
         Piece { particles, bonds, pairs }
     }
@@ -315,11 +327,6 @@ impl World {
         self.refresh_pairs();
     }
 
-    /// Whether every slot holds a higher id than the slot before it.
-    pub fn is_in_id_order(&self) -> bool {
-        self.ids.windows(2).all(|w| w[0] < w[1])
-    }
-
     /// The candidate contact pairs `[i, j]` by slot (`i < j`, sorted; intact bonds left out):
     /// with the bonds, what a step's work is counted by.
     pub fn contact_pairs(&self) -> &[[u32; 2]] {
@@ -330,5 +337,59 @@ impl World {
     /// before it is rebuilt is half of it.
     pub fn skin(&self) -> Real {
         self.skin
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use grainbond_scene::Scene;
+
+    /// A bonded chain of five beads along x, shaken so its springs hold shear and torsion.
+    fn strained_chain() -> World {
+        let scene = Scene::from_ron(
+            r#"Scene(
+    name: "chain",
+    materials: { "glass": (density: 2600.0,
+        contact: (stiffness: Scaled, k_n: 5.1e7, k_t: 5.1e7, mu_s: 0.3, mu_d: 0.3),
+        bond: Some((k_n: 5.1e7, k_s: 5.1e7, k_r: 5.1e6, k_o: 5.1e6, criterion: Paraboloid,
+            thresholds: FromStrength(strength: 10.0, d_mean: 0.004)))) },
+    particles: [Lattice((origin: (0.0, 0.0, 0.0), spacing: 0.004, counts: (5, 1, 1), radius: 0.002, material: "glass"))],
+    time_step: Fixed(1e-7),
+    stages: [Run((duration: 1e-6))],
+)"#,
+            "chain.ron",
+        )
+        .unwrap();
+        let mut world = World::from_scene(&scene).unwrap();
+        let bond = scene.materials["glass"].bond.clone().unwrap();
+        world.activate_bonds(&bond, Default::default(), 1e-9).unwrap();
+        for (k, (v, w)) in world.particles.velocity.iter_mut().zip(&mut world.particles.spin).enumerate() {
+            (*v, *w) = (Vector::new(0.0, 0.01 * k as Real, 0.0), Vector::new(3.0 * k as Real, 0.0, 1.0));
+        }
+        for _ in 0..50 {
+            world.step();
+        }
+        world
+    }
+
+    #[test]
+    fn a_piece_of_a_world_stored_out_of_id_order_reads_as_one_stored_in_order() {
+        let world = strained_chain();
+        let mut reversed = world.clone();
+        reversed.reorder(&[4, 3, 2, 1, 0]);
+        assert_eq!(reversed.id(grainbond_geom::Slot(0)), ParticleId(4));
+        // Rows come in slot order: compared by id.
+        let by_id = |mut piece: Piece| {
+            piece.particles.sort_by_key(|r| r.id);
+            piece.bonds.sort_by_key(|b| b.ids);
+            piece.pairs.sort_by_key(|p| p.ids);
+            piece
+        };
+        let (straight, turned) = (world.piece(|_| true, |_, _| true), by_id(reversed.piece(|_| true, |_, _| true)));
+        assert!(straight.bonds.iter().any(|b| b.state.xi_s != Vector::zeros()), "the springs hold shear");
+        assert_eq!(turned, straight);
+        let rebuilt = world.with_piece(turned).unwrap();
+        assert_eq!(rebuilt.piece(|_| true, |_, _| true), straight, "rows to a world and back");
     }
 }

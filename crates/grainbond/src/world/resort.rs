@@ -30,26 +30,18 @@ impl World {
     }
 
     /// Stores the particles in the order of the Morton curve (cells of a diameter), ids
-    /// unchanged ([`World::reorder`]).
+    /// unchanged.
     pub(super) fn reorder_along_morton_curve(&mut self) {
         let diameter = 2.0 * self.particles.largest_radius();
         let order = morton_order(&self.particles.position, diameter);
         self.reorder(&order);
     }
 
-    /// Stores the particles in increasing order of id (what a piece is cut from,
-    /// [`World::piece`]).
-    pub fn sort_by_id(&mut self) {
-        let order: Vec<u32> = self.slots_by_id().map(|s| s as u32).collect();
-        self.reorder(&order);
-        self.refresh_pairs();
-    }
-
     /// Stores in slot `k` the particle slot `order[k]` holds, carrying along everything kept
     /// by particle index: state, walls' histories, bonds and contact springs (turned round
     /// where a pair's order flips), groups; then rebuilds the neighbour list for the new
     /// indices. Ids ([`World::id`]) stay those of the scene.
-    fn reorder(&mut self, order: &[u32]) {
+    pub(super) fn reorder(&mut self, order: &[u32]) {
         let n = self.particles.len();
         if order.iter().enumerate().all(|(slot, &old)| slot == old as usize) {
             return;
