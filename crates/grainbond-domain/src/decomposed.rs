@@ -11,7 +11,7 @@
 
 use crate::boxes::Boxes;
 use crate::rcb::{self, Cuts, Solo};
-use crate::transport::{Transport, f64_at};
+use crate::transport::{Transport, agree, f64_at};
 use grainbond::{Halo, MotionState, Piece, PieceError, World};
 use grainbond_bond::BrokenBond;
 use grainbond_geom::math::{Real, Vector};
@@ -75,19 +75,6 @@ pub enum DomainError {
     /// Another rank failed (its own error says why).
     #[error("rank {0} failed; its error says why")]
     OtherRank(usize),
-}
-
-/// Returns `result` on every rank, or an error on all of them where any failed: a rank never
-/// goes on to a collective call that a failed one will not make.
-fn agree<T>(transport: &impl Transport, result: Result<T, DomainError>) -> Result<T, DomainError> {
-    let mut failed = vec![0.0; transport.size()];
-    failed[transport.rank()] = if result.is_err() { 1.0 } else { 0.0 };
-    transport.max(&mut failed);
-    let value = result?;
-    match failed.iter().position(|&f| f > 0.0) {
-        Some(rank) => Err(DomainError::OtherRank(rank)),
-        None => Ok(value),
-    }
 }
 
 /// The per-step ghost exchange of a piece: which owned slots go to each rank, which ghost
@@ -302,15 +289,15 @@ impl<'t, T: Transport> Decomposed<'t, T> {
             return Err(DomainError::Walls(whole.walls.len()));
         }
         let (size, me) = (transport.size(), transport.rank());
-        let positions = whole.particles.position.clone();
-        let cuts = rcb::bisect(&Solo, size, &positions, &work(&whole));
+        let positions = &whole.particles.position;
+        let cuts = rcb::bisect(&Solo, size, positions, &work(&whole));
         let owner: Vec<usize> = positions.iter().map(|x| cuts.owner(x)).collect();
-        let boxes = Boxes::of(size, &positions, &owner);
+        let boxes = Boxes::of(size, positions, &owner);
         let width = ghost_width(&whole, &|_| true);
-        let routing = Routing { owner: &owner, positions: &positions, boxes: &boxes, width };
+        let routing = Routing { owner: &owner, positions, boxes: &boxes, width };
         let piece = routing.route(&whole, &|_| true, me..me + 1).map(|mut p| p.remove(0));
         let world = piece.and_then(|piece| Ok(whole.with_piece(piece)?));
-        let world = agree(transport, world)?;
+        let world = agree(transport, world, DomainError::OtherRank)?;
         // The breaks before the cut, logged once: by rank 0.
         let earlier = match (&whole.bonds, me) {
             (Some(bonds), 0) => bonds.broken.clone(),
@@ -416,11 +403,11 @@ impl<'t, T: Transport> Decomposed<'t, T> {
         let mut width = [ghost_width(world, &|s| owned[s])];
         transport.max(&mut width);
         let routing = Routing { owner: &owner, positions, boxes: &boxes, width: width[0] };
-        let pieces = agree(transport, routing.route(world, &|s| owned[s], 0..size))?;
+        let pieces = agree(transport, routing.route(world, &|s| owned[s], 0..size), DomainError::OtherRank)?;
         let outgoing = pieces.iter().map(|p| bincode::serialize(p).unwrap_or_default()).collect();
         let incoming = transport.all_to_all(outgoing);
         let world = read_all::<Piece>(&incoming).and_then(|pieces| Ok(self.world.with_piece(merge(pieces))?));
-        self.world = agree(transport, world)?;
+        self.world = agree(transport, world, DomainError::OtherRank)?;
         self.install(&cuts, &boxes, width[0]);
         Ok(())
     }
@@ -476,7 +463,7 @@ impl<'t, T: Transport> Decomposed<'t, T> {
         outgoing[0] = message;
         let incoming = transport.all_to_all(outgoing);
         if transport.rank() != 0 {
-            return agree(transport, Ok(None));
+            return agree(transport, Ok(None), DomainError::OtherRank);
         }
         let whole = read_all::<(Piece, Vec<BrokenBond>)>(&incoming).and_then(|messages| {
             let (pieces, logs): (Vec<Piece>, Vec<Vec<BrokenBond>>) = messages.into_iter().unzip();
@@ -488,7 +475,7 @@ impl<'t, T: Transport> Decomposed<'t, T> {
             }
             Ok(Some(whole))
         });
-        agree(transport, whole)
+        agree(transport, whole, DomainError::OtherRank)
     }
 
     /// This rank's piece: the particles it owns and their ghosts.

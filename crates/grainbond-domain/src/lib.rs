@@ -53,4 +53,4 @@ mod transport;
 pub use decomposed::{Balance, Decomposed, DomainError};
 pub use grainbond;
 pub use grainbond_scene as scene;
-pub use transport::{ThreadRank, Threads, Transport};
+pub use transport::{ThreadRank, Threads, Transport, agree};

@@ -36,6 +36,24 @@ pub trait Transport {
     }
 }
 
+/// Returns `result` on every rank, or on all of them an error where any failed (this rank's
+/// own, else `other_rank(r)` of the first rank `r` that failed): a rank never goes on to a
+/// collective call that a failed one will not make. Every rank must call it.
+pub fn agree<T, E>(
+    transport: &impl Transport,
+    result: Result<T, E>,
+    other_rank: impl FnOnce(usize) -> E,
+) -> Result<T, E> {
+    let mut failed = vec![0.0; transport.size()];
+    failed[transport.rank()] = if result.is_err() { 1.0 } else { 0.0 };
+    transport.max(&mut failed);
+    let value = result?;
+    match failed.iter().position(|&f| f > 0.0) {
+        Some(rank) => Err(other_rank(rank)),
+        None => Ok(value),
+    }
+}
+
 /// Entry `k` of a little-endian array of `f64`.
 pub(crate) fn f64_at(bytes: &[u8], k: usize) -> f64 {
     let mut word = [0; 8];

@@ -3,7 +3,7 @@
 
 use clap::{Parser, Subcommand};
 use grainbond::Recorder;
-use grainbond_domain::{Decomposed, Transport};
+use grainbond_domain::{Decomposed, Transport, agree};
 use grainbond_mpi::{DistributedScene, Mpi, distributed_scene};
 use grainbond_scene::Scene;
 use serde::Serialize;
@@ -105,18 +105,6 @@ fn piece_counts(transport: &Mpi, pieces: &Decomposed<Mpi>) -> Vec<PieceCounts> {
     counts.chunks(2).map(|c| PieceCounts { owned: c[0], ghosts: c[1] }).collect()
 }
 
-/// Whether every rank got `Ok`: the error of this rank, or of the first that failed.
-fn agree(transport: &Mpi, result: Result<(), String>) -> Result<(), String> {
-    let mut failed = vec![0.0; transport.size()];
-    failed[transport.rank()] = if result.is_err() { 1.0 } else { 0.0 };
-    transport.max(&mut failed);
-    result?;
-    match failed.iter().position(|&f| f > 0.0) {
-        Some(rank) => Err(format!("rank {rank} failed (its message says why)")),
-        None => Ok(()),
-    }
-}
-
 /// The scene at `path`, cut for a distributed run.
 fn setup(path: &Path) -> Result<(Scene, DistributedScene), String> {
     let scene = Scene::from_file(path).map_err(|e| e.to_string())?;
@@ -124,24 +112,15 @@ fn setup(path: &Path) -> Result<(Scene, DistributedScene), String> {
     Ok((scene, cut))
 }
 
-/// Readies `out` on rank 0: refuses a folder with another run's outputs unless `force`.
+/// Readies `out` on rank 0 as `grainbond run` does ([`grainbond::prepare_output`]).
 fn prepare(out: &Path, force: bool) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    grainbond::remove_temporaries(out).map_err(|e| e.to_string())?;
-    let outputs = grainbond::run_outputs(out).map_err(|e| e.to_string())?;
-    match (outputs.is_empty(), force) {
-        (true, _) => Ok(()),
-        (false, true) => grainbond::remove_run_outputs(out).map_err(|e| e.to_string()),
-        (false, false) => Err(format!(
-            "{}: holds the outputs of another run; choose another --out, or pass --force to remove grainbond's own files there first",
-            out.display()
-        )),
-    }
+    grainbond::prepare_output(out, force, None)
 }
 
 fn run(transport: &Mpi, path: &Path, out: &Path, force: bool) -> Result<(), String> {
     let prepared = if transport.rank() == 0 { prepare(out, force) } else { Ok(()) };
-    agree(transport, prepared)?;
+    agree(transport, prepared, |rank| format!("rank {rank} failed (its message says why)"))?;
     let (scene, DistributedScene { initial, world, runs }) = setup(path)?;
     let (particles, dt, first_step) = (world.particles.len(), world.dt, world.step);
     let started = Instant::now();

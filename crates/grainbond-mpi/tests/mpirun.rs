@@ -78,14 +78,12 @@ fn a_distributed_run_writes_the_series_and_break_log_of_a_run_in_one_process_on_
     }
 }
 
-#[test]
-fn a_scene_with_a_stage_not_run_in_pieces_is_refused_naming_it() {
+/// The error output of `grainbond-mpi run` on 2 ranks of the tests' scene with `from`
+/// replaced by `to`, written as `name`; the run must fail.
+fn refusal(name: &str, from: &str, to: &str) -> String {
     let dir = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(scene_file()).unwrap().replace(
-        "Run((duration: 1.5e-4))",
-        "Settle((kinetic_energy_per_particle: 1e-9, min_time: 0.0, max_time: 1e-4))",
-    );
-    let path = dir.path().join("settle.ron");
+    let text = std::fs::read_to_string(scene_file()).unwrap().replace(from, to);
+    let path = dir.path().join(name);
     std::fs::write(&path, text).unwrap();
     let output = mpirun(2)
         .arg(env!("CARGO_BIN_EXE_grainbond-mpi"))
@@ -93,24 +91,18 @@ fn a_scene_with_a_stage_not_run_in_pieces_is_refused_naming_it() {
         .output()
         .unwrap();
     assert!(!output.status.success());
-    let stderr = String::from_utf8_lossy(&output.stderr);
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+#[test]
+fn a_scene_with_a_stage_not_run_in_pieces_is_refused_naming_it() {
+    let settle = "Settle((kinetic_energy_per_particle: 1e-9, min_time: 0.0, max_time: 1e-4))";
+    let stderr = refusal("settle.ron", "Run((duration: 1.5e-4))", settle);
     assert!(stderr.contains("settle.ron: stages[3] (Settle) is not run in pieces yet"), "{stderr}");
 }
 
 #[test]
 fn a_probe_not_recorded_in_pieces_is_refused_naming_it() {
-    let dir = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(scene_file())
-        .unwrap()
-        .replace("probes: [KineticEnergy,", "probes: [Contacts, KineticEnergy,");
-    let path = dir.path().join("contacts.ron");
-    std::fs::write(&path, text).unwrap();
-    let output = mpirun(2)
-        .arg(env!("CARGO_BIN_EXE_grainbond-mpi"))
-        .args(["run", path.to_str().unwrap(), "--out", dir.path().join("out").to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(!output.status.success());
-    let stderr = String::from_utf8_lossy(&output.stderr);
+    let stderr = refusal("contacts.ron", "probes: [KineticEnergy,", "probes: [Contacts, KineticEnergy,");
     assert!(stderr.contains("contacts.ron: record.probes: Contacts is not recorded in pieces yet"), "{stderr}");
 }

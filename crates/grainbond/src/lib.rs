@@ -60,7 +60,7 @@ mod world;
 pub use awake::AwakeWorkers;
 pub use check::{CheckOptions, CheckReport, TimeStepVerdict, check_scene};
 pub use error::{BondingError, RunError, SelectionError, StopReason};
-pub use output::{remove_run_outputs, remove_temporaries, run_outputs, write_broken_bonds};
+pub use output::{prepare_output, remove_run_outputs, remove_temporaries, run_outputs, write_broken_bonds};
 pub use particles::Particles;
 pub use progress::ProgressMode;
 pub use record::Recorder;

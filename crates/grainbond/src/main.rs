@@ -253,7 +253,7 @@ fn run(path: Option<&Path>, out: &Path, options: &RunOptions) -> Result<(), Fail
     }
     .map_err(|e| e.to_string())?;
     let control = options.control()?;
-    prepare_output(out, options.force, None)?;
+    grainbond::prepare_output(out, options.force, None)?;
     say(format_args!("running {} ({}) into {}\n", scene.name, scene.source(), out.display()));
     let outcome = options.workers.run_in_pool(|| run_scene_with(&scene, Some(out), &control))?;
     finish(outcome, out)
@@ -265,7 +265,7 @@ fn resume_run(path: &Path, out: Option<&Path>, options: &RunOptions) -> Result<(
     let home = if home.as_os_str().is_empty() { PathBuf::from(".") } else { home };
     let out = out.map_or_else(|| home.clone(), Path::to_path_buf);
     let control = options.control()?;
-    prepare_output(&out, options.force, Some(&home))?;
+    grainbond::prepare_output(&out, options.force, Some(&home))?;
     say(format_args!(
         "resuming {} at step {} (t = {:.4e} s) from {} into {}\n",
         checkpoint.scene.name,
@@ -276,36 +276,6 @@ fn resume_run(path: &Path, out: Option<&Path>, options: &RunOptions) -> Result<(
     ));
     let outcome = options.workers.run_in_pool(|| resume_with(checkpoint, Some(&out), &control))?;
     finish(outcome, &out)
-}
-
-/// Readies the output folder: removes the temporary files a killed run left there, and refuses
-/// one that holds another run's outputs unless `force` (which removes them). A resume may write
-/// into `own`, the folder of its checkpoint, whose outputs are its run's.
-fn prepare_output(out: &Path, force: bool, own: Option<&Path>) -> Result<(), String> {
-    let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => a == b,
-    };
-    grainbond::remove_temporaries(out).map_err(|e| e.to_string())?;
-    if own.is_some_and(|own| same(own, out)) {
-        return Ok(());
-    }
-    let outputs = grainbond::run_outputs(out).map_err(|e| e.to_string())?;
-    if outputs.is_empty() {
-        return Ok(());
-    }
-    if force {
-        return grainbond::remove_run_outputs(out).map_err(|e| e.to_string());
-    }
-    let names: Vec<String> =
-        outputs.iter().take(4).map(|p| p.strip_prefix(out).unwrap_or(p).display().to_string()).collect();
-    let more = if outputs.len() > 4 { format!(" and {} more", outputs.len() - 4) } else { String::new() };
-    Err(format!(
-        "{}: holds the outputs of another run ({}{more}); choose another --out, or pass --force to remove \
-         grainbond's own files there (nothing else) first",
-        out.display(),
-        names.join(", ")
-    ))
 }
 
 /// Reports a run's end; a stopped run's exit status is that of a process the signal ended.

@@ -23,6 +23,36 @@ pub fn mode_name(mode: FailureMode) -> &'static str {
     }
 }
 
+/// Readies the output folder: removes the temporary files a killed run left there, and refuses
+/// one that holds another run's outputs unless `force` (which removes them). A resume may write
+/// into `own`, the folder of its checkpoint, whose outputs are its run's.
+pub fn prepare_output(out: &Path, force: bool, own: Option<&Path>) -> Result<(), String> {
+    let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    };
+    remove_temporaries(out).map_err(|e| e.to_string())?;
+    if own.is_some_and(|own| same(own, out)) {
+        return Ok(());
+    }
+    let outputs = run_outputs(out).map_err(|e| e.to_string())?;
+    if outputs.is_empty() {
+        return Ok(());
+    }
+    if force {
+        return remove_run_outputs(out).map_err(|e| e.to_string());
+    }
+    let names: Vec<String> =
+        outputs.iter().take(4).map(|p| p.strip_prefix(out).unwrap_or(p).display().to_string()).collect();
+    let more = if outputs.len() > 4 { format!(" and {} more", outputs.len() - 4) } else { String::new() };
+    Err(format!(
+        "{}: holds the outputs of another run ({}{more}); choose another --out, or pass --force to remove \
+         grainbond's own files there (nothing else) first",
+        out.display(),
+        names.join(", ")
+    ))
+}
+
 /// Writes `broken_bonds.csv`: one row per broken bond, in the order they broke.
 pub fn write_broken_bonds(world: &World, path: &Path) -> Result<(), IoError> {
     let header = [
